@@ -1,0 +1,62 @@
+"""The ``slipkit`` command line: one dispatcher, one module per subcommand.
+
+Each subcommand module exposes ``register(subparsers)``, which adds its parser
+and sets ``func`` to a function ``run(args) -> int``. Modules import their
+heavy dependencies (Pinocchio, meshcat, matplotlib) inside ``run`` so that
+``slipkit --help`` and ``slipkit recognize`` start quickly.
+
+Any :class:`recognize.exceptions.SlipkitError` that reaches this level is a
+user error: it is printed as one line and the exit status is 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from recognize.exceptions import SlipkitError
+
+# Order is the order of the data flow, and of ``slipkit --help``.
+SUBCOMMAND_MODULES = (
+    "recognize.cli_recognize",
+    "recognize.cli_simulate",
+    "execute.cli_plan",
+    "execute.cli_view",
+    "execute.cli_demo",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="slipkit",
+        description="Recognize constraints and orientation slip in tong "
+        "demonstrations, and plan robot motion that does the same.",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for module_name in SUBCOMMAND_MODULES:
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as error:
+            if error.name != module_name:
+                raise
+            continue  # subcommand not built yet in this checkout
+        module.register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except SlipkitError as error:
+        print(f"slipkit {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

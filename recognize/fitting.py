@@ -1,0 +1,195 @@
+"""Fitting every model to a recording: closed-form starts, then IRLS.
+
+The paper fits each model by iteratively reweighted least squares (its
+eq. 10). No fit here depends on a random start: each begins from a closed
+form (weighted principal axes for the line and plane, an algebraic circle
+fit, an SVD for the slip axis, a chordal mean for fixed orientations) and
+IRLS then refines it with Tukey weights (``recognize.robust``).
+
+Decision where the paper is vague: IRLS minimises geometric residuals (the
+distance to the constraint, the angle to the allowed orientation) rather than
+the raw Φ, whose components mix units; both vanish on the same poses, and the
+geometric form makes the robust scale a physical noise level.
+
+Inputs: ``r`` grasp-point positions ``(N, 3)`` (m) and ``A`` world_R_tong
+``(N, 3, 3)``, only valid rows; ``weights`` ``(N,)`` initial weights (0 for
+glitches). Every fit returns ``(part, weights, iterations)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
+from recognize.robust import robust_scale, tukey_weights
+from recognize.rotations import angle_between, chordal_mean, cross, orthonormal_basis, rotations_about_axis
+
+
+def _principal_axes(r, weights):
+    """Weighted centroid and eigenvectors of the scatter (ascending eigenvalues)."""
+    centroid = weights @ r / weights.sum()
+    centred = r - centroid
+    scatter = (centred * weights[:, None]).T @ centred
+    _, vectors = np.linalg.eigh(scatter)
+    return centroid, vectors
+
+
+def _irls(refit, residual, weights, floor, iterations):
+    """Alternate ``part = refit(w)`` and ``w = tukey(residual(part))``.
+
+    Samples with zero initial weight (glitches) stay out; every other sample
+    may lose and regain weight as the fit moves.
+    """
+    allowed = weights > 0
+    part = refit(weights)
+    for iteration in range(1, iterations + 1):
+        errors = residual(part)
+        new_weights = tukey_weights(errors, robust_scale(errors[allowed], floor)) * allowed
+        if new_weights.sum() < 3:
+            return part, weights, iteration
+        converged = np.allclose(new_weights, weights, atol=1e-3)
+        weights = new_weights
+        part = refit(weights)
+        if converged:
+            return part, weights, iteration
+    return part, weights, iterations
+
+
+def fit_line(r, weights, floor_m, iterations):
+    def refit(w):
+        centroid, axes = _principal_axes(r, w)
+        direction = axes[:, 2]
+        return Line(origin=centroid + ((r[0] - centroid) @ direction) * direction, direction=direction)
+
+    return _irls(refit, lambda line: np.linalg.norm(line.constraints(r), axis=1), weights, floor_m, iterations)
+
+
+def fit_plane(r, weights, floor_m, iterations):
+    def refit(w):
+        centroid, axes = _principal_axes(r, w)
+        return Plane(origin=centroid, normal=axes[:, 0])
+
+    return _irls(refit, lambda plane: np.abs(plane.constraints(r)[:, 0]), weights, floor_m, iterations)
+
+
+def _algebraic_circle(xy, w):
+    """Kåsa's circle fit in 2-D: centre and radius by linear least squares."""
+    design = np.column_stack([xy, np.ones(len(xy))])
+    target = -(xy**2).sum(axis=1)
+    sw = np.sqrt(w)
+    solution = np.linalg.lstsq(design * sw[:, None], target * sw, rcond=None)[0]
+    centre = -0.5 * solution[:2]
+    return centre, np.sqrt(max(centre @ centre - solution[2], 1e-12))
+
+
+def _arc_step(r, w, centre, axis, radius):
+    """One damped Gauss–Newton step on the geometric arc residuals [h, ρ - l]."""
+    e1, e2 = orthonormal_basis(axis)
+    q = r - centre
+    h = q @ axis
+    in_plane = q - np.outer(h, axis)
+    rho = np.linalg.norm(in_plane, axis=1)
+    u = in_plane / np.maximum(rho, 1e-12)[:, None]
+    n = len(r)
+    J = np.zeros((2 * n, 6))
+    J[:n, :3], J[:n, 3], J[:n, 4] = -axis, q @ e1, q @ e2
+    J[n:, :3], J[n:, 3], J[n:, 4], J[n:, 5] = -u, -h * (u @ e1), -h * (u @ e2), -1.0
+    e = np.concatenate([h, rho - radius])
+    ww = np.concatenate([w, w])
+    JtW = J.T * ww
+    H = JtW @ J
+    step = np.linalg.solve(H + 1e-9 * np.trace(H) * np.eye(6), -JtW @ e)
+    new_axis = axis + step[3] * e1 + step[4] * e2
+    return centre + step[:3], new_axis / np.linalg.norm(new_axis), radius + step[5]
+
+
+def _arc_from(r, w, centre, axis, radius):
+    """An ``Arc`` with ``zero_direction`` at the first inlier and the axis sign
+    chosen so that the demonstrated angle increases overall."""
+    first, last = np.flatnonzero(w > 0)[[0, -1]]
+    arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=np.zeros(3))
+    zero = arc.in_plane_direction(r[[first]])[0]
+    arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=zero)
+    angles = np.unwrap(arc.coordinate(r[w > 0]))
+    if angles[-1] - angles[0] < 0:
+        arc = Arc(center=centre, axis=-axis, radius=radius, zero_direction=zero)
+    return arc
+
+
+def fit_arc(r, weights, floor_m, iterations):
+    """Circle in 3-D: plane by principal axes, circle by Kåsa, then IRLS with
+    Gauss–Newton steps on the geometric distance to the circle."""
+    centroid, axes = _principal_axes(r, weights)
+    axis = axes[:, 0]
+    e1, e2 = axes[:, 2], cross(axis, axes[:, 2])
+    xy = np.column_stack([(r - centroid) @ e1, (r - centroid) @ e2])
+    centre_2d, radius = _algebraic_circle(xy, weights)
+    state = [centroid + centre_2d[0] * e1 + centre_2d[1] * e2, axis, radius]
+
+    def refit(w):
+        for _ in range(3):
+            state[:] = _arc_step(r, w, *state)
+        return _arc_from(r, w, *state)
+
+    def residual(arc):
+        return np.linalg.norm(arc.constraints(r), axis=1)
+
+    return _irls(refit, residual, weights, floor_m, iterations)
+
+
+def fit_slip_axis(A, weights, floor_rad, iterations):
+    """World axis ``s`` and tong axis ``s̄`` maximising ``Σ w (A s̄)·s``:
+    the leading singular pair of ``Σ w A`` (closed form at every iteration)."""
+    def refit(w):
+        U, _, Vt = np.linalg.svd(np.einsum("n,nij->ij", w, A))
+        return SlipAxis(tong_axis=Vt[0], world_axis=U[:, 0])
+
+    def residual(part):
+        return np.arccos(np.clip((A @ part.tong_axis) @ part.world_axis, -1.0, 1.0))
+
+    return _irls(refit, residual, weights, floor_rad, iterations)
+
+
+def fit_fixed_orientation(A, weights, floor_rad, iterations):
+    def refit(w):
+        return FixedOrientation(world_R_fixed=chordal_mean(A, w))
+
+    return _irls(refit, lambda part: angle_between(A, part.world_R_fixed), weights, floor_rad, iterations)
+
+
+def _pivot(r, A, weights, tong_axis):
+    """Centre ``d`` and tong-frame vector ``l̄`` ⊥ ``tong_axis`` minimising
+    ``Σ w |r + A l̄ - d|²`` (paper eq. 1): linear least squares."""
+    e1, e2 = orthonormal_basis(tong_axis)
+    design = np.zeros((len(r), 3, 5))
+    design[:, :, :3] = -np.eye(3)
+    design[:, :, 3], design[:, :, 4] = A @ e1, A @ e2
+    normal = np.einsum("n,nki,nkj->ij", weights, design, design)
+    rhs = np.einsum("n,nki,nk->i", weights, design, -r)
+    x = np.linalg.solve(normal + 1e-12 * np.eye(5), rhs)
+    return x[:3], x[3] * e1 + x[4] * e2
+
+
+def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iterations):
+    """Tongs fixed to a door (paper eqs. 1–4), from position and orientation together.
+
+    The hinge axis is the world axis that a tong-frame axis stays on (the
+    slip-axis SVD); centre and ``l̄`` then solve eq. 1 by linear least squares
+    with ``l̄`` ⊥ the axis (eq. 2 fixes the gauge along it). Using the
+    orientation this way makes the rigid model's axis as precise as the
+    tongs' rotation, not only as the arc's shape.
+    """
+    def refit(w):
+        axis_fit = fit_slip_axis(A, w, orientation_scale_rad, 0)[0]
+        centre, l_bar = _pivot(r, A, w, axis_fit.tong_axis)
+        axis = axis_fit.world_axis
+        radius = float(np.linalg.norm(l_bar))
+        arc = _arc_from(r, w, centre, axis, radius)
+        theta = arc.coordinate(r - np.outer((r - centre) @ arc.axis, arc.axis))
+        door_R_tong = chordal_mean(np.swapaxes(rotations_about_axis(arc.axis, theta), 1, 2) @ A, w)
+        return RigidAxial(arc, door_R_tong, position_scale_m, orientation_scale_rad)
+
+    def residual(part):
+        return np.linalg.norm(part.constraints(r, A)[:, :3], axis=1)
+
+    return _irls(refit, residual, weights, position_scale_m, iterations)

@@ -1,0 +1,121 @@
+"""Grip and friction forces from two pad sensors (paper eq. kinetic1), and the net wrench.
+
+Each pad's force-torque sensor measures the wrench that the pad applies to the grasped
+object, in that sensor's own frame, moment about the sensor origin. A pad wrench is a
+(N, 6) array ``[fx, fy, fz, mx, my, mz]`` (N, N·m), the column order of the recording's
+``left_fx … left_mz``. NaN entries propagate to the samples that need them.
+
+Eq. kinetic1 splits the two readings along an axis into a common part (the net external
+load) and an opposite part (squeeze or friction couple):
+
+    F_c = 1/2 (|F_L·x_Lc| + |F_R·x_Rc| - |F_L·x_Lc + F_R·x_Rc|),  c in {friction, grip}
+
+which equals ``min(|a|, |b|)`` when the two projections ``a = F_L·x_Lc`` and
+``b = F_R·x_Rc`` have opposite signs and 0 otherwise. With an internal force ``N`` and
+an external load ``e`` along the axis, shared equally (``a = -N + e/2``, ``b = N + e/2``),
+it gives ``N - |e|/2`` while ``|e| < 2N``: exactly ``N`` only when the external load has
+no component along that axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .geometry import PadGeometry, TongGeometry
+
+
+def opposite_component(
+    left_force: np.ndarray,
+    right_force: np.ndarray,
+    left_axis: np.ndarray,
+    right_axis: np.ndarray,
+) -> np.ndarray:
+    """Eq. kinetic1 for one axis: the magnitude read with opposite signs on the pads.
+
+    Args:
+        left_force: (N, 3) force of the left pad on the object, left sensor frame, N.
+        right_force: (N, 3) force of the right pad on the object, right sensor frame, N.
+        left_axis: (3,) unit axis in the left sensor frame.
+        right_axis: (3,) unit axis in the right sensor frame, pointing the same way in
+            the tong frame as ``left_axis``.
+
+    Returns:
+        (N,) F_c >= 0, N.
+    """
+    left_projection = np.asarray(left_force, dtype=float) @ np.asarray(left_axis, dtype=float)
+    right_projection = np.asarray(right_force, dtype=float) @ np.asarray(right_axis, dtype=float)
+    return 0.5 * (
+        np.abs(left_projection) + np.abs(right_projection) - np.abs(left_projection + right_projection)
+    )
+
+
+def grip_and_friction_forces(
+    left_wrench: np.ndarray, right_wrench: np.ndarray, geometry: TongGeometry
+) -> tuple[np.ndarray, np.ndarray]:
+    """Grip (normal) force F_g and friction force F_f per sample (eq. kinetic1).
+
+    Args:
+        left_wrench: (N, 6) left pad wrench on the object, left sensor frame.
+        right_wrench: (N, 6) right pad wrench on the object, right sensor frame.
+        geometry: the tongs; its pads' ``grip_axis`` and ``friction_axis``.
+
+    Returns:
+        ``(grip_force, friction_force)``, each (N,), N; NaN where a wrench is NaN.
+    """
+    left_force = np.asarray(left_wrench, dtype=float)[:, :3]
+    right_force = np.asarray(right_wrench, dtype=float)[:, :3]
+    grip_force = opposite_component(
+        left_force, right_force, geometry.left.grip_axis, geometry.right.grip_axis
+    )
+    friction_force = opposite_component(
+        left_force, right_force, geometry.left.friction_axis, geometry.right.friction_axis
+    )
+    return grip_force, friction_force
+
+
+def _pad_wrench_in_tong_frame(
+    wrench: np.ndarray, pad: PadGeometry, tong_grasp_point: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """One pad's force and its moment about the grasp point, both in the tong frame."""
+    wrench = np.asarray(wrench, dtype=float)
+    tong_R_sensor = pad.tong_R_sensor
+    tong_force = wrench[:, :3] @ tong_R_sensor.T
+    tong_moment = wrench[:, 3:] @ tong_R_sensor.T
+    lever = pad.position - tong_grasp_point  # grasp point -> sensor origin, tong frame, m
+    return tong_force, tong_moment + np.cross(lever, tong_force)
+
+
+def net_wrench_at_grasp(
+    world_R_tong: np.ndarray,
+    left_wrench: np.ndarray,
+    right_wrench: np.ndarray,
+    geometry: TongGeometry,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Net wrench that both pads apply to the object, at the grasp point, world frame.
+
+    For pad i with force f_i and moment m_i about its sensor origin (sensor frame i),
+    at position p_i in the tong frame, and grasp point g (tong frame)::
+
+        F_i = world_R_tong tong_R_sensor_i f_i
+        M_i = world_R_tong (tong_R_sensor_i m_i + (p_i - g) x tong_R_sensor_i f_i)
+
+    and the net wrench is ``(F_L + F_R, M_L + M_R)``.
+
+    Args:
+        world_R_tong: (N, 3, 3) tong orientation in the world frame per sample.
+        left_wrench: (N, 6) left pad wrench, left sensor frame.
+        right_wrench: (N, 6) right pad wrench, right sensor frame.
+        geometry: the tongs.
+
+    Returns:
+        ``(force, moment)``: (N, 3) N and (N, 3) N·m about the grasp point, world
+        frame; NaN where an input is NaN.
+    """
+    left_force, left_moment = _pad_wrench_in_tong_frame(left_wrench, geometry.left, geometry.grasp_point)
+    right_force, right_moment = _pad_wrench_in_tong_frame(
+        right_wrench, geometry.right, geometry.grasp_point
+    )
+    world_R_tong = np.asarray(world_R_tong, dtype=float)
+    force = np.einsum("nij,nj->ni", world_R_tong, left_force + right_force)
+    moment = np.einsum("nij,nj->ni", world_R_tong, left_moment + right_moment)
+    return force, moment

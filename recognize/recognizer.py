@@ -1,0 +1,341 @@
+"""Recognition of one recording: fit the catalogue, weigh the evidence, select.
+
+``recognize(recording)`` runs the paper's four steps (§IV): fit all models,
+choose the base from position and force evidence, weigh rigid / slip / free
+from orientation and moment residuals, weigh them again from kinetic
+friction, and combine. It returns a ``Recognition`` holding the result
+dictionary (contract §3 plus extras, see ``recognize.result``) and the
+per-sample residuals behind it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from recognize import evidence, fitting, selection
+from recognize.exceptions import RecognizeError
+from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
+from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
+from recognize.result import build_result
+from recognize.rotations import angle_between, chordal_mean, matrices_from_quaternions
+from recognize.smoothing import evaluation_rows, local_quadratic
+from recognize.settings import Settings
+
+
+@dataclass
+class ErrorLevels:
+    """The measurement-error levels of the paper (subscript SE), this recording's."""
+
+    position_m: float
+    orientation_rad: float | None
+    force_N: float | None
+    moment_Nm: float | None
+    force_ratio: float
+
+    @classmethod
+    def from_noise(cls, noise: NoiseLevels, extent_m: float, turn_rad: float,
+                   settings: Settings) -> "ErrorLevels":
+        """Levels from the smoothed signals' noise, the motion's extent (m) and
+        how far the tongs turn (rad)."""
+        orientation = moment = force = None
+        if noise.orientation_rad is not None:
+            tolerance = max(np.radians(settings.orientation_tolerance_deg),
+                            settings.orientation_tolerance_fraction * turn_rad)
+            orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
+        if noise.moment_Nm is not None:
+            moment = float(np.hypot(settings.moment_sigmas * noise.moment_Nm, settings.moment_tolerance_Nm))
+        if noise.force_N is not None:
+            force = settings.force_sigmas * noise.force_N
+        tolerance = max(settings.position_floor_m, settings.position_tolerance_fraction * extent_m)
+        position = float(np.hypot(settings.position_sigmas * noise.position_m, tolerance))
+        return cls(position, orientation, force, moment, settings.force_ratio)
+
+
+@dataclass
+class Recognition:
+    """What recognition found, and why."""
+
+    result: dict
+    residuals: dict[str, dict[str, np.ndarray]]  # model key -> channel -> (N,), NaN = not evaluated
+    mu_k: np.ndarray | None
+    settings: Settings
+    models: dict[str, ConstraintModel] = field(repr=False)
+    t: np.ndarray = field(repr=False)
+
+
+@dataclass
+class _Samples:
+    """The rows of a recording that each kind of evidence can use."""
+
+    t: np.ndarray
+    position: np.ndarray
+    world_R_tong: np.ndarray | None  # (N, 3, 3), NaN rows where missing
+    force: np.ndarray | None
+    moment: np.ndarray | None
+    has_position: np.ndarray
+    has_pose: np.ndarray
+    has_force: np.ndarray
+    has_wrench: np.ndarray
+    quaternion: np.ndarray | None  # (N, 4), sign-continuous, for smoothing
+
+    @classmethod
+    def of(cls, recording) -> "_Samples":
+        world_R_tong = None
+        if recording.quaternion is not None:
+            rows = np.all(np.isfinite(recording.quaternion), axis=1)
+            world_R_tong = np.full((len(recording.t), 3, 3), np.nan)
+            if rows.any():
+                world_R_tong[rows] = matrices_from_quaternions(recording.quaternion[rows])
+        return cls.build(recording.t, recording.position, world_R_tong, recording.force, recording.moment,
+                         recording.quaternion)
+
+    @classmethod
+    def build(cls, t, position, world_R_tong, force, moment, quaternion) -> "_Samples":
+        n = len(t)
+        has_position = np.all(np.isfinite(position), axis=1)
+        has_pose = np.zeros(n, dtype=bool)
+        if world_R_tong is not None:
+            has_pose = has_position & np.all(np.isfinite(world_R_tong.reshape(n, 9)), axis=1)
+        has_force = has_position & _rows_finite(force, n)
+        has_wrench = has_pose & has_force & _rows_finite(moment, n)
+        return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
+                   quaternion)
+
+    def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["_Samples", dict[str, float]]:
+        """These samples smoothed (``recognize.smoothing``) at the evaluation
+        rows, glitches left out, and the median noise gain of each channel."""
+        at = evaluation_rows(self.t, window_s)
+
+        def smooth(values, rows):
+            if values is None:
+                return None, 1.0
+            result, gain = local_quadratic(self.t, values, rows & ~glitches, window_s, at)
+            kept = (rows & ~glitches)[at]
+            return result, float(np.median(gain[kept])) if kept.any() else 1.0
+
+        position, g_position = smooth(self.position, self.has_position)
+        world_R_tong, g_orientation = None, 1.0
+        if self.world_R_tong is not None:
+            flat, g_orientation = smooth(self.quaternion, self.has_pose)
+            world_R_tong = np.full((len(at), 3, 3), np.nan)
+            rows = np.all(np.isfinite(flat), axis=1)
+            if rows.any():
+                world_R_tong[rows] = matrices_from_quaternions(flat[rows])
+        force, g_force = smooth(self.force, self.has_force)
+        moment, g_moment = smooth(self.moment, self.has_wrench)
+        smoothed = _Samples.build(self.t[at], position, world_R_tong, force, moment,
+                                  None if world_R_tong is None else flat)
+        return smoothed, {"position": g_position, "orientation": g_orientation,
+                          "force": g_force, "moment": g_moment}
+
+
+def _rows_finite(values, n):
+    return np.zeros(n, dtype=bool) if values is None else np.all(np.isfinite(values), axis=1)
+
+
+def _extent(recording, samples, noise, settings) -> float:
+    """Size of the motion (m): the diagonal of the box holding 98 % of the
+    grasp positions; an error when it is no more than noise."""
+    r = samples.position[samples.has_position]
+    low, high = np.percentile(r, [1, 99], axis=0)
+    extent = float(np.linalg.norm(high - low))
+    needed = max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
+    if extent < needed:
+        raise RecognizeError(
+            f"{recording.path}: nothing moved: the grasp point stays within {extent * 1e3:.1f} mm "
+            f"(at least {needed * 1e3:.1f} mm of motion is needed)")
+    return extent
+
+
+def _turn(samples) -> float:
+    """How far the tongs turn (rad): twice the 98th percentile of the angle
+    between each orientation and their mean."""
+    if samples.world_R_tong is None or not samples.has_pose.any():
+        return 0.0
+    A = samples.world_R_tong[samples.has_pose]
+    mean = chordal_mean(A, np.ones(len(A)))
+    return 2.0 * float(np.percentile(angle_between(A, mean), 98))
+
+
+def _fit_catalogue(samples, noise, levels, initial_weights, settings):
+    """Fit the nine models; returns models, base weights and iteration counts."""
+    r = samples.position[samples.has_position]
+    w0 = initial_weights[samples.has_position]
+    floor = max(noise.position_m, 1e-5)
+    it = settings.irls_iterations
+    base_fits = {"prismatic": fitting.fit_line(r, w0, floor, it),
+                 "planar": fitting.fit_plane(r, w0, floor, it),
+                 "axial": fitting.fit_arc(r, w0, floor, it)}
+    parts = {b: fit[0] for b, fit in base_fits.items()}
+    weights = {b: fit[1] for b, fit in base_fits.items()}
+    iterations = {f"{b}/free": fit[2] for b, fit in base_fits.items()}
+    models = {f"{b}/free": ConstraintModel(parts[b], "free", None) for b in BASES}
+    if samples.world_R_tong is None or samples.has_pose.sum() < 4:
+        return models, weights, iterations
+    pose_rows = samples.has_pose
+    A = samples.world_R_tong[pose_rows]
+    wq = initial_weights[pose_rows]
+    q_floor = max(noise.orientation_rad or 0.0, 1e-4)
+    slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it)
+    fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
+    rigid_axial, _, iterations["axial/rigid"] = fitting.fit_rigid_axial(
+        samples.position[pose_rows], A, wq, max(noise.position_m, 1e-5), levels.orientation_rad, it)
+    for b in BASES:
+        models[f"{b}/slip"] = ConstraintModel(parts[b], "slip", slip)
+        iterations[f"{b}/slip"] = iterations["slip"]
+        if b != "axial":
+            models[f"{b}/rigid"] = ConstraintModel(parts[b], "rigid", fixed)
+            iterations[f"{b}/rigid"] = iterations["fixed"]
+    models["axial/rigid"] = ConstraintModel(rigid_axial.arc, "rigid", rigid_axial)
+    return models, weights, iterations
+
+
+@dataclass
+class _Motion:
+    """Measured twist of the smoothed recording, shared by every model: each
+    model projects it onto the motions it allows (``recognize.evidence``)."""
+
+    velocity: np.ndarray  # (N, 3) m/s, NaN where unknown
+    omega: np.ndarray  # (N, 3) rad/s, world frame
+    moving: np.ndarray  # (N,) bool: fast enough for friction to have a direction
+
+    @classmethod
+    def of(cls, samples, noise, settings) -> "_Motion":
+        n = len(samples.t)
+        velocity, omega = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+        rows = samples.has_position
+        velocity[rows] = evidence.linear_velocity(samples.t[rows], samples.position[rows], settings.velocity_window_s)
+        if samples.has_pose.sum() >= 2:
+            rows = samples.has_pose
+            omega[rows] = evidence.angular_velocity(samples.t[rows], samples.world_R_tong[rows],
+                                                    settings.velocity_window_s)
+        speed = np.linalg.norm(velocity, axis=1)
+        finite = np.isfinite(speed)
+        # Fast enough that the direction of motion is known to within a few
+        # degrees: speed well above the velocity noise of the window's difference.
+        velocity_noise = np.sqrt(2.0) * noise.position_m / settings.velocity_window_s
+        threshold = max(settings.min_speed_m_s, 0.1 * np.percentile(speed[finite], 90),
+                        settings.speed_sigmas * velocity_noise)
+        moving = np.zeros(n, dtype=bool)
+        moving[finite] = speed[finite] > threshold
+        return cls(velocity, omega, moving)
+
+
+def _residuals(model, samples, motion):
+    """Per-sample E_r, E_f (free models: the base's evidence) and E_q of one
+    model over all rows (NaN = not evaluated)."""
+    n = len(samples.t)
+    out = {channel: np.full(n, np.nan) for channel in ("position", "force", "force_N", "orientation", "moment")}
+    rows = samples.has_position
+    r_star = model.base_part.closest_point(samples.position[rows])
+    out["position"][rows] = np.linalg.norm(r_star - samples.position[rows], axis=1)
+    if samples.force is not None and model.interaction == "free":
+        use = np.flatnonzero(samples.has_force & motion.moving)
+        r_star = model.base_part.closest_point(samples.position[use])
+        unexplained = evidence.force_residual(model, r_star, samples.force[use], motion.velocity[use])
+        out["force_N"][use] = np.linalg.norm(unexplained, axis=1)
+        out["force"][use] = out["force_N"][use] / np.maximum(np.linalg.norm(samples.force[use], axis=1), 1e-9)
+    if samples.has_pose.any():
+        rows = samples.has_pose
+        r, A = samples.position[rows], samples.world_R_tong[rows]
+        r_star, A_star = model.closest_pose(r, A)
+        out["position"][rows] = np.linalg.norm(r_star - r, axis=1)
+        out["orientation"][rows] = angle_between(A, A_star)
+    return out
+
+
+def _add_moment_residuals(residuals, model, samples, motion, settings):
+    """E_n of one model, into its residual dictionary (N·m)."""
+    use = np.flatnonzero(samples.has_wrench & np.all(np.isfinite(motion.omega), axis=1))
+    if use.size == 0:
+        return
+    r_star, A_star = model.closest_pose(samples.position[use], samples.world_R_tong[use])
+    unexplained = evidence.moment_residual(model, r_star, A_star, samples.force[use], samples.moment[use],
+                                           motion.velocity[use], motion.omega[use], settings.wrench_length_m)
+    residuals["moment"][use] = np.linalg.norm(unexplained, axis=1)
+
+
+def _count(values, level):
+    """(exceedances, samples evaluated) of one residual channel."""
+    evaluated = np.isfinite(values)
+    return int(np.sum(values[evaluated] > level)), int(evaluated.sum())
+
+
+def _base_counts(residuals, samples, levels, settings):
+    counts = {}
+    for b in BASES:
+        res = residuals[f"{b}/free"]
+        above_r, n_r = _count(res["position"], levels.position_m)
+        entry = {"position": above_r, "force": 0}
+        total = selection.excess(above_r, n_r, settings)
+        if samples.force is not None:
+            evaluated = np.isfinite(res["force_N"])
+            limit = np.maximum(levels.force_ratio * np.linalg.norm(samples.force, axis=1), levels.force_N or 0.0)
+            entry["force"] = int(np.sum(res["force_N"][evaluated] > limit[evaluated]))
+            total += selection.excess(entry["force"], int(evaluated.sum()), settings)
+        entry["total"] = total
+        counts[b] = entry
+    return counts
+
+
+def _interaction_counts(residuals, base, levels, settings):
+    """Exceedances of E_q and E_n per interaction of ``base`` (eq. MS), and of
+    E_r: the closest consistent pose is one pose, so a model that turns the
+    tongs right only by moving the grasp point off the path does not fit."""
+    counts = {}
+    for m in INTERACTIONS:
+        res = residuals[f"{base}/{m}"]
+        above_r, n_r = _count(res["position"], levels.position_m)
+        above_q, n_q = _count(res["orientation"], levels.orientation_rad)
+        entry = {"position": above_r, "orientation": above_q, "moment": 0}
+        total = selection.excess(above_r, n_r, settings) + selection.excess(above_q, n_q, settings)
+        if levels.moment_Nm is not None:
+            entry["moment"], n_n = _count(res["moment"], levels.moment_Nm)
+            total += selection.excess(entry["moment"], n_n, settings)
+        entry["total"] = total
+        counts[m] = entry
+    return counts
+
+
+def recognize(recording, settings: Settings | None = None) -> Recognition:
+    """Recognize base articulation, interaction and parameters of ``recording``."""
+    settings = settings or Settings()
+    raw = _Samples.of(recording)
+    if raw.has_position.sum() < 10:
+        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
+    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment)
+    glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
+    samples, gains = raw.smoothed(glitches, settings.smoothing_window_s)
+    noise = raw_noise.scaled(gains)
+    initial_weights = samples.has_position.astype(float)
+    extent = _extent(recording, samples, noise, settings)
+    levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
+
+    models, base_weights, iterations = _fit_catalogue(samples, noise, levels, initial_weights, settings)
+    motion = _Motion.of(samples, noise, settings)
+    residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
+
+    base_counts = _base_counts(residuals, samples, levels, settings)
+    base = selection.choose_base({b: c["total"] for b, c in base_counts.items()}, settings)
+    mu_k = recording.mu_k
+    interaction = counts = p_residual = p_friction = probabilities = None
+    if f"{base}/rigid" in models:
+        if samples.has_wrench.any():  # only the chosen base's models need moments
+            for m in INTERACTIONS:
+                _add_moment_residuals(residuals[f"{base}/{m}"], models[f"{base}/{m}"], samples, motion, settings)
+        counts = _interaction_counts(residuals, base, levels, settings)
+        p_residual = selection.residual_probabilities({m: c["total"] for m, c in counts.items()})
+        valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)
+        sliding = counts["rigid"]["total"] > counts["slip"]["total"]
+        p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
+        probabilities = selection.combine(p_residual, p_friction)
+        interaction = selection.choose_interaction(probabilities)
+
+    result = build_result(
+        recording=recording, samples=samples, models=models, base=base, interaction=interaction,
+        base_weights=base_weights[base], residuals=residuals, iterations=iterations, noise=noise,
+        levels=levels, base_counts=base_counts, interaction_counts=counts,
+        probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings)
+    return Recognition(result, residuals, mu_k, settings, models, samples.t)

@@ -1,0 +1,450 @@
+"""A tong recording (contract §1) turned into world-frame grasp poses and wrenches.
+
+Frames and units: world = the motion-capture frame; tong frame and pad sensor frames as
+in :mod:`recognize.geometry`. SI units throughout (s, m, N, N·m).
+
+Reading rules, beyond the contract:
+
+- Rows are numbered from 1 for the first data row (the header is row 0), counting every
+  line of the file, so "row N" is line N + 1 in an editor. Blank lines are skipped.
+- Every data row has as many comma-separated fields as the header (no quoting). Header names are
+  stripped of surrounding whitespace and compared case-sensitively; a name may appear
+  only once (empty names are ignored like unknown ones).
+- A cell is a decimal number (``1``, ``-2.5e-3``, ``nan``; surrounding whitespace
+  allowed), or empty / ``nan``: missing. A number must be finite and of magnitude at
+  most :data:`~recognize.geometry.MAX_ABS_VALUE`.
+- A group of columns (position, orientation, the twelve pad columns, net force, net
+  moment) is missing in a row when any of its cells there is missing; its other cells
+  are then ignored in that row, never filled in.
+- ``t`` is present in every row and strictly increasing.
+- Quaternions are renormalised; one shorter than :data:`MIN_QUATERNION_NORM` is missing;
+  signs are flipped so that ``q·q_prev >= 0`` along the rows that have one.
+- Without orientation columns the tracked point (``x, y, z``) is the grasp point and the
+  geometry's ``grasp_point`` is ignored. With them, a row lacking orientation has no
+  grasp position, unless ``grasp_point`` is zero.
+- Net wrench: from the pads when the recording has pad and orientation columns (any
+  ``fx … mz`` columns are then ignored, and :attr:`Recording.notes` says so); else from
+  the ``fx … mz`` columns; else none. Pads without orientation still give grip and
+  friction forces, but no net wrench (it cannot be put in the world frame).
+- At least :data:`MIN_POSE_SAMPLES` rows must have a complete pose (grasp position, and
+  orientation when the recording has orientation columns).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from operator import itemgetter
+
+import numpy as np
+
+from .exceptions import RecognizeError
+from .geometry import (
+    MAX_ABS_VALUE,
+    TongGeometry,
+    display_name,
+    geometry_from_dict,
+    quaternion_to_matrix,
+    read_text,
+    resolve_tongs,
+)
+from .pads import grip_and_friction_forces, net_wrench_at_grasp
+
+TIME_COLUMN = "t"
+POSITION_COLUMNS = ("x", "y", "z")
+QUATERNION_COLUMNS = ("qx", "qy", "qz", "qw")
+PAD_COLUMNS = tuple(
+    f"{side}_{name}" for side in ("left", "right") for name in ("fx", "fy", "fz", "mx", "my", "mz")
+)
+FORCE_COLUMNS = ("fx", "fy", "fz")
+MOMENT_COLUMNS = ("mx", "my", "mz")
+KNOWN_COLUMNS = (
+    (TIME_COLUMN,) + POSITION_COLUMNS + QUATERNION_COLUMNS + PAD_COLUMNS + FORCE_COLUMNS + MOMENT_COLUMNS
+)
+
+#: Fewest rows with a complete pose that a recording must have.
+MIN_POSE_SAMPLES = 10
+
+#: Grip force (N) below which mu_k = F_f / F_g is not computed (NaN): a tong that
+#: barely touches gives no usable friction coefficient.
+MIN_GRIP_FORCE_N = 0.5
+
+#: A quaternion shorter than this is a missing sample, not a rotation.
+MIN_QUATERNION_NORM = 1e-6
+
+_NUMBER = re.compile(
+    r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|nan|inf|infinity)",
+    re.IGNORECASE | re.ASCII,
+)
+
+
+@dataclass(frozen=True, eq=False)
+class Recording:
+    """One demonstration segment in the world frame.
+
+    The arrays are the recording's own: treat them as read-only (they are left
+    writeable because scipy's ``Rotation.apply`` refuses read-only arrays).
+    Recordings compare and hash by identity (``eq=False``): arrays have no single truth value.
+
+    Attributes:
+        path: the source, for messages.
+        geometry: the tongs used.
+        geometry_source: ``"flag"``, ``"sidecar"`` or ``"default"``.
+        t: (N,) time, s, strictly increasing.
+        position: (N, 3) grasp point in the world frame, m; NaN row = missing.
+        quaternion: (N, 4) world_q_tong ``[qx, qy, qz, qw]``, unit, sign-continuous;
+            NaN row = missing; None without orientation columns.
+        force: (N, 3) net force on the object at the grasp point, world, N; or None.
+        moment: (N, 3) net moment on the object about the grasp point, world, N·m; or None.
+        grip_force: (N,) F_g of eq. kinetic1, N; None without pad columns.
+        friction_force: (N,) F_f of eq. kinetic1, N; None without pad columns.
+        wrench_source: ``"pads"``, ``"net"`` (the ``fx … mz`` columns) or None.
+        notes: remarks on how the recording was read (columns ignored, and why).
+    """
+
+    path: str
+    geometry: TongGeometry
+    geometry_source: str
+    t: np.ndarray
+    position: np.ndarray
+    quaternion: np.ndarray | None
+    force: np.ndarray | None
+    moment: np.ndarray | None
+    grip_force: np.ndarray | None
+    friction_force: np.ndarray | None
+    wrench_source: str | None = None
+    notes: tuple[str, ...] = ()
+
+    @property
+    def mu_k(self) -> np.ndarray | None:
+        """(N,) F_f / F_g; NaN where F_g < :data:`MIN_GRIP_FORCE_N` or missing; None without pads."""
+        if self.grip_force is None:
+            return None
+        grip_force = np.where(self.grip_force >= MIN_GRIP_FORCE_N, self.grip_force, np.nan)
+        return self.friction_force / grip_force
+
+    @property
+    def evidence_available(self) -> tuple[str, ...]:
+        """The kinds of evidence with at least one sample, among
+        ``("position", "orientation", "force", "moment", "pads")``."""
+        arrays = {
+            "position": self.position,
+            "orientation": self.quaternion,
+            "force": self.force,
+            "moment": self.moment,
+            "pads": self.grip_force,
+        }
+        return tuple(
+            kind for kind, values in arrays.items() if values is not None and np.any(np.isfinite(values))
+        )
+
+
+def _quoted(names) -> str:
+    return ", ".join(f"'{name}'" for name in names)
+
+
+def _check_column_set(names, name: str) -> None:
+    """Required columns present, optional groups whole."""
+    missing = [column for column in (TIME_COLUMN,) + POSITION_COLUMNS if column not in names]
+    if missing:
+        raise RecognizeError(f"{name}: missing required column{'s' if len(missing) > 1 else ''} {_quoted(missing)}")
+    for group in (QUATERNION_COLUMNS, PAD_COLUMNS, FORCE_COLUMNS, MOMENT_COLUMNS):
+        absent = [column for column in group if column not in names]
+        if 0 < len(absent) < len(group):
+            raise RecognizeError(
+                f"{name}: column group {', '.join(group)} is incomplete: missing {_quoted(absent)}"
+            )
+    if MOMENT_COLUMNS[0] in names and FORCE_COLUMNS[0] not in names:
+        raise RecognizeError(f"{name}: columns mx, my, mz need the net force columns fx, fy, fz")
+
+
+def _check_values(columns: dict, name: str, rows: np.ndarray) -> None:
+    """Every value NaN (missing) or finite and within MAX_ABS_VALUE; t never missing."""
+    first_bad = None  # (index, column, value)
+    for column, values in columns.items():
+        bad = ~np.isnan(values) & ~(np.abs(values) <= MAX_ABS_VALUE)
+        if bad.any():
+            index = int(np.argmax(bad))
+            if first_bad is None or index < first_bad[0]:
+                first_bad = (index, column, values[index])
+    if first_bad is not None:
+        index, column, value = first_bad
+        raise RecognizeError(
+            f"{name}: row {rows[index]}: column '{column}' is not a finite number of magnitude "
+            f"at most {MAX_ABS_VALUE:g}: {value:g}"
+        )
+    t = columns[TIME_COLUMN]
+    if np.isnan(t).any():
+        index = int(np.argmax(np.isnan(t)))
+        raise RecognizeError(f"{name}: row {rows[index]}: column 't' is missing (every row needs a time)")
+    not_increasing = ~(np.diff(t) > 0)
+    if not_increasing.any():
+        index = int(np.argmax(not_increasing)) + 1
+        raise RecognizeError(
+            f"{name}: row {rows[index]}: t = {t[index]:g} does not come after the previous row's "
+            f"t = {t[index - 1]:g} (t must be strictly increasing)"
+        )
+
+
+def _group(columns: dict, names) -> np.ndarray:
+    """(N, k) stack of a column group; a row with any missing cell is all NaN."""
+    values = np.stack([columns[column] for column in names], axis=1)
+    values[np.isnan(values).any(axis=1)] = np.nan
+    return values
+
+
+def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
+    """Renormalise, mark near-zero ones missing (NaN), flip signs so that q·q_prev >= 0."""
+    # Scaled by the largest component first so that huge values cannot overflow.
+    scale = np.max(np.abs(quaternion), axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scaled = quaternion / scale
+        norm = np.linalg.norm(scaled, axis=1) * scale[:, 0]
+        unit = scaled / np.linalg.norm(scaled, axis=1, keepdims=True)
+    valid = norm >= MIN_QUATERNION_NORM  # False for NaN rows too
+    result = np.full_like(quaternion, np.nan)
+    kept = unit[valid]
+    if len(kept) > 1:
+        flips = np.einsum("ij,ij->i", kept[1:], kept[:-1]) < 0.0
+        signs = np.cumprod(np.where(flips, -1.0, 1.0))
+        kept[1:] *= signs[:, None]
+    result[valid] = kept
+    return result
+
+
+def _grasp_pose(columns: dict, geometry: TongGeometry, notes: list):
+    """(position, quaternion, world_R_tong) of the grasp point; the last two None without orientation."""
+    tong_position = _group(columns, POSITION_COLUMNS)
+    grasp_point = geometry.grasp_point
+    if QUATERNION_COLUMNS[0] not in columns:
+        if np.any(grasp_point != 0.0):
+            notes.append("no orientation columns: the tracked point is the grasp point (grasp_point ignored)")
+        return tong_position, None, None
+    quaternion = _continuous_unit_quaternions(_group(columns, QUATERNION_COLUMNS))
+    world_R_tong = quaternion_to_matrix(quaternion)
+    if np.all(grasp_point == 0.0):  # the tracked point itself: placed even without orientation
+        return tong_position, quaternion, world_R_tong
+    return tong_position + world_R_tong @ grasp_point, quaternion, world_R_tong
+
+
+def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) -> dict:
+    """Net force and moment (world, at the grasp point), grip and friction forces, wrench source."""
+    result = dict(force=None, moment=None, grip_force=None, friction_force=None, wrench_source=None)
+    has_pads = PAD_COLUMNS[0] in columns
+    has_net = FORCE_COLUMNS[0] in columns
+    if has_pads:
+        pads = _group(columns, PAD_COLUMNS)
+        left_wrench, right_wrench = pads[:, :6], pads[:, 6:]
+        result["grip_force"], result["friction_force"] = grip_and_friction_forces(left_wrench, right_wrench, geometry)
+    if has_pads and world_R_tong is not None:
+        result["force"], result["moment"] = net_wrench_at_grasp(world_R_tong, left_wrench, right_wrench, geometry)
+        result["wrench_source"] = "pads"
+        if has_net:
+            notes.append("net wrench columns fx ... mz ignored: the pad wrenches give the net wrench")
+    elif has_net:
+        result["force"] = _group(columns, FORCE_COLUMNS)
+        if MOMENT_COLUMNS[0] in columns:
+            result["moment"] = _group(columns, MOMENT_COLUMNS)
+        result["wrench_source"] = "net"
+        if has_pads:
+            notes.append("pad wrenches give grip and friction only (no orientation); net wrench from fx ... mz")
+    elif has_pads:
+        notes.append("pad wrenches give grip and friction only: without orientation there is no net wrench")
+    return result
+
+
+def _check_pose_count(position: np.ndarray, quaternion, name: str) -> None:
+    complete = np.isfinite(position).all(axis=1)
+    if quaternion is not None:
+        complete &= np.isfinite(quaternion).all(axis=1)
+    count = int(complete.sum())
+    if count < MIN_POSE_SAMPLES:
+        what = "position" if quaternion is None else "position and orientation"
+        raise RecognizeError(
+            f"{name}: only {count} row{'' if count == 1 else 's'} with a complete pose ({what}); "
+            f"at least {MIN_POSE_SAMPLES} are needed"
+        )
+
+
+def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str, name: str, rows) -> Recording:
+    """The checks and conversion shared by the CSV reader and in-memory columns."""
+    _check_column_set(columns, name)
+    _check_values(columns, name, rows)
+    notes = []
+    position, quaternion, world_R_tong = _grasp_pose(columns, geometry, notes)
+    _check_pose_count(position, quaternion, name)
+    return Recording(
+        path=name,
+        geometry=geometry,
+        geometry_source=geometry_source,
+        t=columns[TIME_COLUMN].copy(),
+        position=position,
+        quaternion=quaternion,
+        **_wrenches(columns, geometry, world_R_tong, notes),
+        notes=tuple(notes),
+    )
+
+
+def recording_from_columns(
+    columns: dict, geometry, path: str = "<memory>", *, geometry_source: str = "flag"
+) -> Recording:
+    """A :class:`Recording` from in-memory columns, with the same checks as the CSV reader.
+
+    Args:
+        columns: column name (contract §1) -> 1-D array of floats, NaN = missing; unknown
+            names are ignored. Row N of messages is element N - 1.
+        geometry: a :class:`TongGeometry`, or its contract §2 dictionary.
+        path: the name used in messages.
+        geometry_source: recorded as :attr:`Recording.geometry_source`.
+
+    Raises:
+        RecognizeError: any violation of the reading rules (see the module docstring).
+    """
+    name = display_name(path)
+    if not isinstance(geometry, TongGeometry):
+        geometry = geometry_from_dict(geometry, name)
+    arrays = {}
+    for column in KNOWN_COLUMNS:
+        if column not in columns:
+            continue
+        try:
+            values = np.array(columns[column], dtype=float)
+        except (TypeError, ValueError):
+            raise RecognizeError(f"{name}: column '{column}' is not numeric") from None
+        if values.ndim != 1:
+            raise RecognizeError(f"{name}: column '{column}': expected a 1-D array, got shape {values.shape}")
+        arrays[column] = values
+    lengths = {len(values) for values in arrays.values()}
+    if len(lengths) > 1:
+        shapes = ", ".join(f"{column}: {len(values)}" for column, values in arrays.items())
+        raise RecognizeError(f"{name}: columns differ in length ({shapes})")
+    _check_column_set(arrays, name)
+    if lengths == {0}:
+        raise RecognizeError(f"{name}: no data rows")
+    rows = np.arange(1, len(arrays[TIME_COLUMN]) + 1)
+    return _build_recording(arrays, geometry, geometry_source, name, rows)
+
+
+def _parse_cell(cell: str) -> float:
+    """A cell's value: NaN when empty or blank; ValueError when not a number."""
+    text = cell.strip()
+    if not text:
+        return np.nan
+    if not _NUMBER.fullmatch(text):
+        raise ValueError(text)
+    return float(text)
+
+
+def _fill_empty_fields(text: str) -> str:
+    """Text with every empty field written ``nan`` (blank fields are left to the slow path)."""
+    # str.replace is C-fast; a pass over ",," fills every other field of a run of empty ones.
+    text = "\n" + text + "\n"
+    for empty, filled in (("\n,", "\nnan,"), (",\n", ",nan\n")):
+        text = text.replace(empty, filled)
+    while ",," in text:
+        text = text.replace(",,", ",nan,")
+    return text[1:-1]
+
+
+def _loadtxt(lines: list, indices: list) -> np.ndarray | None:
+    try:
+        values = np.loadtxt(lines, delimiter=",", comments=None, usecols=indices, ndmin=2, dtype=float)
+    except ValueError:
+        return None
+    return values if values.shape == (len(lines), len(indices)) else None  # a line it skipped
+
+
+def _parse_fast(lines: list, indices: list) -> np.ndarray | None:
+    """(rows, columns) values through numpy's C parser, or None when it refuses a cell.
+
+    Empty cells are filled in only after a first refusal: scanning for them costs as
+    much as parsing a clean file.
+    """
+    values = _loadtxt(lines, indices)
+    if values is None:
+        values = _loadtxt(_fill_empty_fields("\n".join(lines)).split("\n"), indices)
+    return values
+
+
+def _parse_slow(lines: list, indices: list, header: list, rows: list, name: str) -> np.ndarray:
+    """(rows, columns) values cell by cell, raising on the first bad cell."""
+    values = np.empty((len(lines), len(indices)))
+    pick = itemgetter(*indices) if len(indices) > 1 else (lambda fields: (fields[indices[0]],))
+    for i, line in enumerate(lines):
+        for k, cell in enumerate(pick(line.split(","))):
+            try:
+                values[i, k] = _parse_cell(cell)
+            except ValueError:
+                shown = cell.strip()
+                shown = shown if len(shown) <= 40 else shown[:37] + "..."
+                raise RecognizeError(
+                    f"{name}: row {rows[i]}: column '{header[indices[k]]}' is not a number: {shown!r}"
+                ) from None
+    return values
+
+
+def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
+    """The known columns of a recording CSV text, and the row number of each value.
+
+    Args:
+        text: the whole file.
+        name: the file, for messages.
+
+    Returns:
+        ``(columns, rows)``: column name -> (N,) float array (NaN = missing), and
+        (N,) the row number (1-based, header = row 0) of each data line.
+
+    Raises:
+        RecognizeError: empty text, no data rows, duplicate or missing columns,
+            incomplete groups, a row of the wrong width, a cell that is not a number.
+    """
+    if not text.strip():
+        raise RecognizeError(f"{name}: empty file")
+    lines = text.splitlines()
+    header = [column.strip() for column in lines[0].split(",")]
+    seen = set()
+    for column in header:
+        if column and column in seen:
+            raise RecognizeError(f"{name}: duplicate column {column!r} in the header")
+        seen.add(column)
+    _check_column_set(seen, name)
+    numbered = [(row, line) for row, line in enumerate(lines) if row and line.strip()]
+    if not numbered:
+        raise RecognizeError(f"{name}: no data rows")
+    rows = [row for row, _ in numbered]
+    data = [line for _, line in numbered]
+    commas = len(header) - 1
+    for row, line in numbered:
+        if line.count(",") != commas:
+            raise RecognizeError(
+                f"{name}: row {row}: {line.count(',') + 1} fields, the header has {len(header)}"
+            )
+    indices = [index for index, column in enumerate(header) if column in KNOWN_COLUMNS]
+    values = _parse_fast(data, indices)
+    if values is None:
+        values = _parse_slow(data, indices, header, rows, name)
+    columns = {header[index]: values[:, k].copy() for k, index in enumerate(indices)}
+    return columns, np.asarray(rows)
+
+
+def read_recording(path, tongs=None) -> Recording:
+    """Read a recording CSV (contract §1) into a :class:`Recording`.
+
+    Args:
+        path: the CSV file.
+        tongs: None (use ``STEM.tongs.json`` beside the file when present, else
+            :data:`~recognize.geometry.DEFAULT_TONGS`), a geometry file (``--tongs``), or
+            a :class:`TongGeometry`; the last two are recorded as source ``"flag"``.
+
+    Raises:
+        RecognizeError: the file or its geometry is unusable; one line naming the file
+            and the row, column or key at fault (rows as in the module docstring).
+    """
+    name = display_name(path)
+    text = read_text(path, "recording")
+    if isinstance(tongs, TongGeometry):
+        geometry, source = tongs, "flag"
+    else:
+        geometry, source = resolve_tongs(path, tongs)
+    columns, rows = parse_csv_columns(text, name)
+    return _build_recording(columns, geometry, source, name, rows)

@@ -1,0 +1,101 @@
+"""Hierarchical model selection (paper §IV): base first, then interaction.
+
+1. Base: count, per base model, the samples whose position residual exceeds
+   r_SE and whose force residual exceeds f_SE; the smallest count wins.
+2. Interaction: P(D|m) = 1 / (count of E_q > q_SE and E_n > n_SE + 1) for
+   rigid, slip and free of the chosen base, normalised (eq. MS).
+3. Kinetic friction: per sample weights of mu_k under half-normal curves
+   (slip at mu_k, free at 0, sigma = mu_k/6) and a uniform curve (rigid),
+   times the priors (slip = free = 1, rigid = 0.625), summed and normalised.
+4. The final probabilities are the normalised product of 2 and 3.
+
+Decisions where the paper is vague, as its authors would have it:
+
+- "Ties go to the model with fewer degrees of freedom" is read
+  statistically: a more complex base must beat a simpler one by
+  ``base_margin_sigmas`` standard deviations of the count difference
+  (sqrt of the summed counts, as in a sign test). Order of simplicity:
+  prismatic (1 DoF, 4 parameters), axial (1 DoF, 6), planar (2 DoF). Without
+  this, a drawer's line is fitted as well by a circle of huge radius, and a
+  door's arc as well by a plane, and noise alone would pick the larger model.
+- Counts are taken in excess of ``outlier_fraction`` of the samples, the
+  exceedances every model shows by chance; so a model that fits is not
+  penalised for a few glitches, and equal fits tie.
+- Equal probabilities go to the interaction with fewer degrees of freedom
+  (rigid, then slip, then free). This matters when evidence is missing: with
+  pose alone nothing can reject the free model, so it must not win by
+  default when a rigid or slip model explains the orientation as well.
+- The friction curves are the normalised Gaussian densities; rigid's uniform
+  curve is the constant 1.0 that the paper gives.
+- Kinetic friction needs sliding. When the rigid model explains the pose as
+  well as the slip model (no more excess exceedances), the handle did not
+  turn in the grasp beyond the error level, so a friction-to-grip ratio near
+  mu_k is a rigid grasp's internal force, not slip: slip's friction weight
+  is then zero. (A rigid grasp "can register internal forces that are
+  indistinguishable from friction", the paper says; the pose tells them apart.)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from recognize.models import INTERACTIONS
+
+BASE_SIMPLICITY = ("prismatic", "axial", "planar")
+
+
+def excess(count: int, samples: int, settings) -> float:
+    """Exceedances beyond those expected by chance in ``samples`` samples."""
+    return max(0.0, count - settings.outlier_fraction * samples)
+
+
+def choose_base(totals: dict[str, float], settings) -> str:
+    """The simplest base that no more complex base beats significantly."""
+    best = BASE_SIMPLICITY[0]
+    for candidate in BASE_SIMPLICITY[1:]:
+        margin = settings.base_margin_sigmas * np.sqrt(totals[candidate] + totals[best])
+        if totals[candidate] < totals[best] - margin:
+            best = candidate
+    return best
+
+
+def residual_probabilities(totals: dict[str, float]) -> dict[str, float]:
+    """P(m|D) from excess counts (eq. MS), equal priors."""
+    likelihood = {m: 1.0 / (totals[m] + 1.0) for m in INTERACTIONS}
+    total = sum(likelihood.values())
+    return {m: likelihood[m] / total for m in INTERACTIONS}
+
+
+def _gaussian_density(x, mean, sigma):
+    return np.exp(-0.5 * ((x - mean) / sigma) ** 2) / (sigma * np.sqrt(2.0 * np.pi))
+
+
+def friction_probabilities(mu_k: np.ndarray, settings, sliding: bool = True) -> dict[str, float]:
+    """P(m | mu_k) from the per-sample friction-to-grip ratios (paper §IV-B).
+
+    ``sliding`` False: the pose shows no turning in the grasp, so no kinetic
+    friction can have acted and slip gets no weight from friction.
+    """
+    sigma = settings.mu_k_sigma
+    score = {
+        "slip": _gaussian_density(mu_k, settings.mu_k, sigma).sum() * settings.prior_slip * sliding,
+        "free": _gaussian_density(mu_k, 0.0, sigma).sum() * settings.prior_free,
+        "rigid": float(len(mu_k)) * settings.prior_rigid,
+    }
+    total = sum(score.values())
+    return {m: float(score[m] / total) for m in INTERACTIONS}
+
+
+def combine(residual: dict[str, float], friction: dict[str, float] | None) -> dict[str, float]:
+    """Normalised product of the two probability sets (friction may be absent)."""
+    if friction is None:
+        return dict(residual)
+    product = {m: residual[m] * friction[m] for m in INTERACTIONS}
+    total = sum(product.values())
+    return {m: product[m] / total for m in INTERACTIONS}
+
+
+def choose_interaction(probabilities: dict[str, float]) -> str:
+    """Most probable interaction; near-equal ones go to the fewer DoF."""
+    best = max(probabilities.values())
+    return next(m for m in INTERACTIONS if probabilities[m] >= best * (1.0 - 1e-9))

@@ -1,0 +1,94 @@
+"""Thresholds, priors and iteration counts of recognition, with their defaults.
+
+The paper leaves the measurement-error levels (r_SE, f_SE, q_SE, n_SE) to
+"the estimated error of the system (DAQ and mechanical tolerances)". Here each
+is built from the noise measured on the recording itself (``recognize.noise``)
+times a number of standard deviations, combined with a floor or tolerance for
+what noise does not show (marker resolution, tong flex, grasp compliance).
+Every field can be set from the command line (``slipkit recognize --set
+KEY=VALUE``) or the API.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from recognize.exceptions import RecognizeError
+
+
+@dataclass(frozen=True)
+class Settings:
+    # Position error level r_SE = hypot(position_sigmas * sigma_r, tolerance), where
+    # tolerance = max(position_floor_m, position_tolerance_fraction * extent of the motion):
+    # real mechanisms are not perfect lines and circles (hinge play, rails, grasp compliance).
+    position_sigmas: float = 3.5
+    position_floor_m: float = 0.5e-3
+    position_tolerance_fraction: float = 0.02
+    # Orientation error level q_SE = hypot(orientation_sigmas * sigma_q, tolerance), where
+    # tolerance = max(orientation_tolerance_deg, orientation_tolerance_fraction * how far the
+    # tongs turn): grasp compliance lets a "rigid" grasp drift a little, and trackers err
+    # more the farther a body turns.
+    orientation_sigmas: float = 3.5
+    orientation_tolerance_deg: float = 2.5
+    orientation_tolerance_fraction: float = 0.05
+    # Force residual E_f (a ratio) counts when above force_ratio and above the
+    # force noise: |residual| > max(force_ratio |f|, force_sigmas * sigma_f).
+    force_ratio: float = 0.15
+    force_sigmas: float = 3.5
+    # Moment error level n_SE = hypot(moment_sigmas * sigma_n, moment_tolerance_Nm).
+    moment_sigmas: float = 3.5
+    moment_tolerance_Nm: float = 0.03
+    # Length (m) that turns moments into forces when wrenches are split into
+    # reaction, friction and residual parts (a metric on the wrench space).
+    wrench_length_m: float = 0.1
+    # Fraction of samples any model may exceed its error level by chance
+    # (glitches, outliers): counts are taken in excess of it.
+    outlier_fraction: float = 0.02
+    # A more complex base must beat a simpler one by this many standard
+    # deviations of the count difference (sign-test like) to be chosen.
+    base_margin_sigmas: float = 2.0
+    # Kinetic-friction evidence (paper §IV-B).
+    mu_k: float = 0.58
+    prior_rigid: float = 0.625
+    prior_slip: float = 1.0
+    prior_free: float = 1.0
+    # Fitting.
+    irls_iterations: int = 10
+    glitch_sigmas: float = 8.0
+    glitch_position_floor_m: float = 0.01
+    glitch_orientation_floor_deg: float = 8.0
+    velocity_window_s: float = 0.1
+    # Force evidence is used only while the grasp point moves faster than
+    # min_speed_m_s and speed_sigmas times the velocity noise (direction known).
+    min_speed_m_s: float = 0.01
+    speed_sigmas: float = 8.0
+    # Residuals are taken on the recording smoothed over this window (recognize.smoothing).
+    smoothing_window_s: float = 0.2
+    # Smallest motion (m) that counts as moving, and as a multiple of noise.
+    min_motion_m: float = 0.005
+    min_motion_sigmas: float = 10.0
+
+    @property
+    def mu_k_sigma(self) -> float:
+        """Spread of the slip and free friction curves: the paper's mu_k / 6."""
+        return self.mu_k / 6.0
+
+    def replaced(self, assignments: dict[str, str]) -> "Settings":
+        """A copy with fields set from ``{"name": "text"}`` (command-line form)."""
+        fields = {f.name: f for f in dataclasses.fields(self)}
+        values = {}
+        for name, text in assignments.items():
+            if name not in fields:
+                raise RecognizeError(f"unknown setting '{name}' (known: {', '.join(fields)})")
+            kind = int if fields[name].type in (int, "int") else float
+            try:
+                values[name] = kind(text)
+            except ValueError:
+                raise RecognizeError(f"setting '{name}': not a number: {text!r}") from None
+            if not values[name] >= 0:
+                raise RecognizeError(f"setting '{name}': must be >= 0, got {text!r}")
+        return dataclasses.replace(self, **values)
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)

@@ -1,0 +1,83 @@
+"""Local quadratic smoothing of recorded signals, and how much noise it leaves.
+
+Counting samples whose residual exceeds the measurement error (paper §IV-A)
+only sees a model's misfit where it exceeds the noise of one sample. A
+short door swing measured through the tongs' lever arm has a misfit of a few
+millimetres under a noise of a few millimetres, so residuals are taken on the
+recording smoothed over a short window: white noise falls by the square root
+of the samples in the window while a smooth motion passes unchanged (a local
+quadratic follows curvature without the bias of a moving average).
+
+Each sample's value is the centre of a least-squares quadratic in time fitted
+to the valid samples within ±window/2. ``noise_gain`` is the standard
+deviation of that centre value for unit white noise (≤ 1), so a smoothed
+signal's noise level is the raw one times the gain.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _window_sums(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Sums of ``values`` rows over index windows [lower, upper], via cumsum."""
+    cumulative = np.concatenate([np.zeros((1,) + values.shape[1:]), np.cumsum(values, axis=0)])
+    return cumulative[upper + 1] - cumulative[lower]
+
+
+def evaluation_rows(t: np.ndarray, window_s: float) -> np.ndarray:
+    """Rows at which to evaluate the smoothed recording: one every quarter
+    window (or every sample, when sampled slower than that).
+
+    Smoothed samples closer than that are nearly the same measurement; counting
+    them all would make evidence grow with the sampling rate, not the data.
+    """
+    step = max(float(np.median(np.diff(t))), 0.25 * window_s)
+    grid = np.arange(t[0], t[-1] + 0.5 * step, step)
+    return np.unique(np.clip(np.searchsorted(t, grid), 0, len(t) - 1))
+
+
+def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window_s: float,
+                    at: np.ndarray | None = None):
+    """Smooth ``values`` ``(N, d)`` over time ``t`` using only ``valid`` rows,
+    evaluated at rows ``at`` (default: every row).
+
+    Returns ``(smoothed, noise_gain)`` for those rows: the raw value where the
+    window holds fewer than 4 valid samples (nothing to average), NaN where
+    the row itself is not valid.
+    """
+    at = np.arange(len(t)) if at is None else at
+    lower = np.searchsorted(t, t[at] - 0.5 * window_s, side="left")
+    upper = np.searchsorted(t, t[at] + 0.5 * window_s, side="right") - 1
+    tau_global = t - t.mean()
+    weight = valid.astype(float)
+    x = np.where(valid[:, None], values, 0.0)
+    powers = np.stack([weight * tau_global**k for k in range(5)], axis=1)
+    moments_global = _window_sums(powers, lower, upper)  # Σ w τ^k, k = 0..4
+    first_global = _window_sums(np.stack([x * (weight * tau_global**k)[:, None] for k in range(3)], axis=1),
+                                lower, upper)  # Σ w τ^k x, k = 0..2
+    # Re-centre the window sums on each sample's own time (binomial expansion).
+    c = tau_global[at]
+    m = moments_global
+    # Window moments Σ w (t - t_i)^k about each sample's own time, k = 0..4.
+    mu = [m[:, 0], m[:, 1] - c * m[:, 0], m[:, 2] - 2 * c * m[:, 1] + c**2 * m[:, 0],
+          m[:, 3] - 3 * c * m[:, 2] + 3 * c**2 * m[:, 1] - c**3 * m[:, 0],
+          m[:, 4] - 4 * c * m[:, 3] + 6 * c**2 * m[:, 2] - 4 * c**3 * m[:, 1] + c**4 * m[:, 0]]
+    f = first_global
+    b = [f[:, 0], f[:, 1] - c[:, None] * f[:, 0], f[:, 2] - 2 * c[:, None] * f[:, 1] + (c**2)[:, None] * f[:, 0]]
+    # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
+    # by cofactors: the quadratic's value at the sample is row0 · b.
+    c00 = mu[2] * mu[4] - mu[3] ** 2
+    c01 = mu[2] * mu[3] - mu[1] * mu[4]
+    c02 = mu[1] * mu[3] - mu[2] ** 2
+    determinant = mu[0] * c00 + mu[1] * c01 + mu[2] * c02
+    enough = (mu[0] >= 4) & (np.abs(determinant) > 1e-30)
+    smoothed = np.where(valid[at, None], values[at], np.nan)
+    gain = np.ones(len(at))
+    d = np.where(enough, determinant, 1.0)
+    row = [c00 / d, c01 / d, c02 / d]
+    estimate = row[0][:, None] * b[0] + row[1][:, None] * b[1] + row[2][:, None] * b[2]
+    smoothed[enough] = estimate[enough]
+    gain[enough] = np.sqrt(np.clip(row[0][enough], 0.0, 1.0))
+    smoothed[~valid[at]] = np.nan
+    return smoothed, gain

@@ -263,19 +263,17 @@ def _count(values, level):
     return int(np.sum(values[evaluated] > level)), int(evaluated.sum())
 
 
-def _base_counts(residuals, samples, levels, settings):
+def _base_counts(residuals, samples, levels):
+    """Exceedances of E_r and E_f per base model (the paper's base criterion)."""
     counts = {}
     for b in BASES:
         res = residuals[f"{b}/free"]
-        above_r, n_r = _count(res["position"], levels.position_m)
-        entry = {"position": above_r, "force": 0}
-        total = selection.excess(above_r, n_r, settings)
+        entry = {"position": _count(res["position"], levels.position_m)[0], "force": 0}
         if samples.force is not None:
             evaluated = np.isfinite(res["force_N"])
             limit = np.maximum(levels.force_ratio * np.linalg.norm(samples.force, axis=1), levels.force_N or 0.0)
             entry["force"] = int(np.sum(res["force_N"][evaluated] > limit[evaluated]))
-            total += selection.excess(entry["force"], int(evaluated.sum()), settings)
-        entry["total"] = total
+        entry["total"] = entry["position"] + entry["force"]
         counts[b] = entry
     return counts
 
@@ -317,8 +315,9 @@ def recognize(recording, settings: Settings | None = None) -> Recognition:
     motion = _Motion.of(samples, noise, settings)
     residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
 
-    base_counts = _base_counts(residuals, samples, levels, settings)
-    base = selection.choose_base({b: c["total"] for b, c in base_counts.items()}, settings)
+    base_counts = _base_counts(residuals, samples, levels)
+    base = selection.choose_base({b: c["total"] for b, c in base_counts.items()},
+                                 int(samples.has_position.sum()), settings)
     mu_k = recording.mu_k
     interaction = counts = p_residual = p_friction = probabilities = None
     if f"{base}/rigid" in models:
@@ -326,9 +325,9 @@ def recognize(recording, settings: Settings | None = None) -> Recognition:
             for m in INTERACTIONS:
                 _add_moment_residuals(residuals[f"{base}/{m}"], models[f"{base}/{m}"], samples, motion, settings)
         counts = _interaction_counts(residuals, base, levels, settings)
-        p_residual = selection.residual_probabilities({m: c["total"] for m, c in counts.items()})
+        p_residual = selection.residual_probabilities({m: c["total"] for m, c in counts.items()}, settings)
         valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)
-        sliding = counts["rigid"]["total"] > counts["slip"]["total"]
+        sliding = selection.turned_in_grasp(counts, settings)
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
         probabilities = selection.combine(p_residual, p_friction)
         interaction = selection.choose_interaction(probabilities)

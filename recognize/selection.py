@@ -14,22 +14,26 @@ Decisions where the paper is vague, as its authors would have it:
 - "Ties go to the model with fewer degrees of freedom" is read
   statistically: a more complex base must beat a simpler one by
   ``base_margin_sigmas`` standard deviations of the count difference
-  (sqrt of the summed counts, as in a sign test). Order of simplicity:
+  (sqrt of the summed counts, as in a sign test) plus
+  ``base_margin_fraction`` of the samples: the larger model must explain a
+  real part of the demonstration, not a moment at its end when the hand let go. Order of simplicity:
   prismatic (1 DoF, 4 parameters), axial (1 DoF, 6), planar (2 DoF). Without
   this, a drawer's line is fitted as well by a circle of huge radius, and a
   door's arc as well by a plane, and noise alone would pick the larger model.
-- Counts are taken in excess of ``outlier_fraction`` of the samples, the
-  exceedances every model shows by chance; so a model that fits is not
-  penalised for a few glitches, and equal fits tie.
+- Interaction counts are taken in excess of ``outlier_fraction`` of the
+  samples, the exceedances a model may show by chance (tracker bursts,
+  outliers); so a model that fits is not penalised for a few, and equal fits
+  tie. Without it, the free model, which nothing but moments and friction can
+  reject, would win every pose-only recording with a tracker glitch.
 - Equal probabilities go to the interaction with fewer degrees of freedom
   (rigid, then slip, then free). This matters when evidence is missing: with
   pose alone nothing can reject the free model, so it must not win by
   default when a rigid or slip model explains the orientation as well.
 - The friction curves are the normalised Gaussian densities; rigid's uniform
   curve is the constant 1.0 that the paper gives.
-- Kinetic friction needs sliding. When the rigid model explains the pose as
-  well as the slip model (no more excess exceedances), the handle did not
-  turn in the grasp beyond the error level, so a friction-to-grip ratio near
+- Kinetic friction needs sliding. When the rigid model explains the pose
+  as well as the slip model (not significantly more exceedances, see
+  ``turned_in_grasp``), the handle did not turn in the grasp beyond the error level, so a friction-to-grip ratio near
   mu_k is a rigid grasp's internal force, not slip: slip's friction weight
   is then zero. (A rigid grasp "can register internal forces that are
   indistinguishable from friction", the paper says; the pose tells them apart.)
@@ -49,19 +53,37 @@ def excess(count: int, samples: int, settings) -> float:
     return max(0.0, count - settings.outlier_fraction * samples)
 
 
-def choose_base(totals: dict[str, float], settings) -> str:
+def choose_base(totals: dict[str, float], samples: int, settings) -> str:
     """The simplest base that no more complex base beats significantly."""
     best = BASE_SIMPLICITY[0]
     for candidate in BASE_SIMPLICITY[1:]:
-        margin = settings.base_margin_sigmas * np.sqrt(totals[candidate] + totals[best])
+        margin = (settings.base_margin_sigmas * np.sqrt(totals[candidate] + totals[best])
+                  + settings.base_margin_fraction * samples)
         if totals[candidate] < totals[best] - margin:
             best = candidate
     return best
 
 
-def residual_probabilities(totals: dict[str, float]) -> dict[str, float]:
-    """P(m|D) from excess counts (eq. MS), equal priors."""
-    likelihood = {m: 1.0 / (totals[m] + 1.0) for m in INTERACTIONS}
+def turned_in_grasp(counts: dict[str, dict], settings) -> bool:
+    """Whether the pose shows the handle turning in the grasp: the rigid model
+    misses significantly more poses than the slip model (raw exceedances of
+    position and orientation, the base's margin test)."""
+    rigid = counts["rigid"]["position"] + counts["rigid"]["orientation"]
+    slip = counts["slip"]["position"] + counts["slip"]["orientation"]
+    return rigid - slip > settings.base_margin_sigmas * np.sqrt(rigid + slip)
+
+
+def residual_probabilities(totals: dict[str, float], settings) -> dict[str, float]:
+    """P(m|D) from excess counts (eq. MS), equal priors.
+
+    Each count is first reduced by the margin within which it does not differ
+    significantly from the smallest (as for the base): a model is penalised
+    for what it fails to explain beyond chance, and equal fits tie.
+    """
+    least = min(totals.values())
+    significant = {m: max(0.0, totals[m] - least - settings.base_margin_sigmas * np.sqrt(totals[m] + least))
+                   for m in INTERACTIONS}
+    likelihood = {m: 1.0 / (significant[m] + 1.0) for m in INTERACTIONS}
     total = sum(likelihood.values())
     return {m: likelihood[m] / total for m in INTERACTIONS}
 

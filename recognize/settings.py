@@ -42,12 +42,13 @@ class Settings:
     # Length (m) that turns moments into forces when wrenches are split into
     # reaction, friction and residual parts (a metric on the wrench space).
     wrench_length_m: float = 0.1
-    # Fraction of samples any model may exceed its error level by chance
-    # (glitches, outliers): counts are taken in excess of it.
-    outlier_fraction: float = 0.02
+    # Fraction of samples an interaction model may exceed its error levels by
+    # chance (tracker bursts, outliers): its counts are taken in excess of it.
+    outlier_fraction: float = 0.1
     # A more complex base must beat a simpler one by this many standard
     # deviations of the count difference (sign-test like) to be chosen.
     base_margin_sigmas: float = 2.0
+    base_margin_fraction: float = 0.02
     # Kinetic-friction evidence (paper §IV-B).
     mu_k: float = 0.58
     prior_rigid: float = 0.625

@@ -1,0 +1,128 @@
+"""Plan several strategies for one result from the same base placement, and compare them.
+
+Which strategies are applicable: ``rigid`` and ``slip`` always (a parallel
+gripper can hold a cylindrical handle firmly or let it roll), ``free`` only when
+the recognized interaction is ``free`` or unknown (the handle then turns in
+every direction, a knob or a pivoting grasp, which a cylinder held across the
+fingers does not allow). All three are planned and shown; the recommendation is
+made among the applicable ones:
+
+1. only feasible plans;
+2. the one that keeps the demonstrated pace best (smallest time scale, within 5 %);
+3. then the demonstrated interaction, if it is among them;
+4. then the largest joint-limit margin.
+"""
+
+from __future__ import annotations
+
+
+from dataclasses import dataclass
+
+from execute.ik_qp import STRATEGIES
+
+
+@dataclass
+class Comparison:
+    trajectories: dict          # strategy -> Trajectory
+    applicable: tuple
+    recommended: str | None
+    reason: str
+    placement_time_s: float
+
+    def rows(self):
+        """(label, {strategy: text}) rows of the table."""
+        def cell(trajectory, key, fmt, scale=1.0):
+            value = trajectory.metrics.get(key)
+            return "-" if value is None else fmt.format(value * scale)
+
+        def grip(trajectory):
+            g = trajectory.metrics.get("grip_force_N")
+            return "-" if not g else f"{g['min_N']:.1f}-{g['max_N']:.1f}"
+
+        rows = [
+            ("feasible", lambda tr: "yes" if tr.feasible else "NO"),
+            ("position error max (mm)", lambda tr: cell(tr, "position_error_max_mm", "{:.3f}")),
+            ("orientation-rule error max (deg)",
+             lambda tr: cell(tr, "orientation_rule_error_max_deg", "{:.3f}")),
+            ("hand turn (deg)", lambda tr: cell(tr, "hand_turn_deg", "{:.1f}")),
+            ("joint path length (rad)", lambda tr: cell(tr, "joint_path_length_rad", "{:.2f}")),
+            ("peak joint speed / limit", lambda tr: cell(tr, "peak_speed_fraction", "{:.2f}")),
+            ("time scale", lambda tr: cell(tr, "time_scale", "{:.2f}")),
+            ("joint-limit margin min (rad)", lambda tr: cell(tr, "joint_limit_margin_min_rad", "{:.3f}")),
+            ("manipulability min", lambda tr: cell(tr, "manipulability_min", "{:.4f}")),
+            ("grip force (N)", grip),
+            ("planning time (ms)", lambda tr: cell(tr, "planning_time_s", "{:.1f}", 1e3)),
+        ]
+        return [(label, {s: f(tr) for s, tr in self.trajectories.items()}) for label, f in rows]
+
+    def __str__(self) -> str:
+        strategies = list(self.trajectories)
+        header = ["", *[s + ("" if s in self.applicable else " (n/a)") for s in strategies]]
+        table = [header] + [[label, *[cells[s] for s in strategies]] for label, cells in self.rows()]
+        widths = [max(len(row[i]) for row in table) for i in range(len(header))]
+        lines = ["  ".join(text.ljust(w) if i == 0 else text.rjust(w)
+                           for i, (text, w) in enumerate(zip(row, widths))) for row in table]
+        lines.insert(1, "  ".join("-" * w for w in widths))
+        for strategy, trajectory in self.trajectories.items():
+            if not trajectory.feasible:
+                lines.append(f"{strategy}: infeasible: {trajectory.infeasible_reason}")
+        lines.append(f"placement search: {self.placement_time_s * 1e3:.0f} ms")
+        lines.append(f"recommended: {self.recommended or 'none'}: {self.reason}")
+        return "\n".join(lines)
+
+
+def applicable_strategies(interaction: str | None) -> tuple:
+    return STRATEGIES if interaction in (None, "free") else ("rigid", "slip")
+
+
+def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, str]:
+    feasible = {s: tr for s, tr in trajectories.items() if tr.feasible and s in applicable}
+    if not feasible:
+        return None, "no applicable strategy is feasible for this arm and placement"
+    fastest = min(tr.time_scale for tr in feasible.values())
+    paced = {s: tr for s, tr in feasible.items() if tr.time_scale <= fastest * 1.05}
+    if interaction in paced:
+        choice, why = interaction, "it is what the person did"
+    else:
+        choice = max(paced, key=lambda s: paced[s].metrics["joint_limit_margin_min_rad"])
+        why = "it keeps the largest joint-limit margin"
+    chosen = paced[choice]
+    parts = [f"feasible, {why}"]
+    if chosen.time_scale > 1.0:
+        parts.append(f"{chosen.time_scale:.2f}x slower than demonstrated")
+    others = [s for s in trajectories if s != choice]
+    turns = {s: trajectories[s].metrics.get("hand_turn_deg") for s in trajectories}
+    if choice == "slip" and turns.get("rigid") is not None:
+        parts.append(f"hand turns {turns['slip']:.0f} deg instead of {turns['rigid']:.0f} deg")
+    infeasible = [s for s in others if not trajectories[s].feasible and s in applicable]
+    if infeasible:
+        parts.append(f"{', '.join(infeasible)} infeasible")
+    return choice, "; ".join(parts)
+
+
+def compare_strategies(result: dict, arm, options=None, strategies=STRATEGIES,
+                       source: str = "result") -> Comparison:
+    """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement."""
+    import time
+
+    from execute.placement import search_placement
+    from execute.planner import PlanOptions, plan_task
+    from execute.task import task_from_result
+
+    options = options or PlanOptions()
+    task = task_from_result(result, options.rate_hz, options.coordinate_range,
+                            options.duration, source=source)
+    applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
+    placement_s = 0.0
+    world_T_base, report = options.world_T_base, {"source": "given"}
+    if world_T_base is None:
+        started = time.perf_counter()
+        world_T_base, report = search_placement(task, arm, list(applicable) or list(strategies), options)
+        placement_s = time.perf_counter() - started
+    trajectories = {s: plan_task(task, arm, s, world_T_base, options, placement_s, report)
+                    for s in strategies}
+    choice, reason = recommend(trajectories, applicable, task.interaction)
+    return Comparison(trajectories, applicable, choice, reason, placement_s)
+
+
+

@@ -1,0 +1,79 @@
+"""Grip force for a cylindrical handle held across two flat pads.
+
+Contact model (../shared/STACK.md): each pad holds with Coulomb friction, so
+the two pads together carry a tangential force up to ``2 mu N`` and, about the
+handle's axis, a friction couple up to ``2 mu N r`` (``r``: handle radius),
+coupled by the limit surface ``(f_t / 2 mu N)^2 + (tau / 2 mu N r)^2 <= 1``.
+
+``f_t(t) = F_load + m_handle |a(t)|``: the force the grasp must pass to the
+handle along the path (``F_load`` the mechanism's resistance, ``a`` the tool
+point's acceleration along the planned, time-scaled path). ``tau`` is the
+torque about the handle's axis that turning it in the fingers (slip) or with
+the hand (rigid) involves (``handle_torque_Nm``).
+
+- slip and free: hold translation and let the handle turn:
+  ``N_slip = s f_t / (2 mu)``; turning stays possible while
+  ``N < N_turn = sqrt(f_t^2 + (tau / r)^2) / (2 mu)``, the grip at which the
+  couple ``tau`` no longer makes the handle slip (Waltersson and
+  Karayiannidis 2024, with the handle radius as lever). The window
+  ``N_slip < N_turn`` must be non-empty.
+- rigid: keep the handle from turning as well:
+  ``N_rigid = s sqrt(f_t^2 + (tau / r)^2) / (2 mu)``.
+
+``mu`` is the recognized kinetic friction coefficient ``mu_k`` (result key
+``friction.mu_k_median``) when the result has one, else ``default_mu``
+(0.58, the paper's expected sliding friction of the tong pads).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GripSettings:
+    default_mu: float = 0.58
+    handle_radius_m: float = 0.015
+    load_force_N: float = 10.0
+    handle_mass_kg: float = 0.5
+    handle_torque_Nm: float = 0.3
+    safety_factor: float = 1.5
+
+
+@dataclass(frozen=True)
+class GripProfile:
+    force_N: np.ndarray        # (N,) commanded grip force per sample
+    turn_limit_N: np.ndarray   # (N,) slip/free: grip above which the handle stops turning
+    mu: float
+    mu_source: str             # "recognized" or "default"
+    window_ok: bool            # slip/free: force < turn_limit at every sample
+
+    def summary(self) -> dict:
+        return {"min_N": float(self.force_N.min()), "max_N": float(self.force_N.max()),
+                "mu": self.mu, "mu_source": self.mu_source, "window_ok": self.window_ok}
+
+
+def path_acceleration(t: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """Norm of the second time derivative of ``positions`` (N, 3), m/s^2 (finite differences)."""
+    if len(t) < 3:
+        return np.zeros(len(t))
+    velocity = np.gradient(positions, t, axis=0)
+    return np.linalg.norm(np.gradient(velocity, t, axis=0), axis=1)
+
+
+def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
+                 mu_k: float | None, settings: GripSettings = GripSettings()) -> GripProfile:
+    """Grip force (N) per sample for ``strategy`` along the time-scaled path."""
+    mu, source = (mu_k, "recognized") if mu_k else (settings.default_mu, "default")
+    f_t = settings.load_force_N + settings.handle_mass_kg * path_acceleration(t, positions)
+    turn_limit = np.hypot(f_t, settings.handle_torque_Nm / settings.handle_radius_m) / (2 * mu)
+    if strategy == "rigid":
+        force = settings.safety_factor * turn_limit
+        window_ok = True
+    else:
+        force = settings.safety_factor * f_t / (2 * mu)
+        window_ok = bool(np.all(force < turn_limit))
+    return GripProfile(force_N=force, turn_limit_N=turn_limit, mu=float(mu), mu_source=source,
+                       window_ok=window_ok)

@@ -1,0 +1,45 @@
+"""Comparing strategies from one placement: the table and the recommendation."""
+
+import sys
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from execute.compare import applicable_strategies, compare_strategies
+from execute.planner import PlanOptions
+from robots.arms import load_arm
+
+sys.path.insert(0, __file__.rsplit("/", 1)[0])
+from test_execute_planner import door_result  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def comparison():
+    return compare_strategies(door_result(duration=2.0), load_arm("panda"))
+
+
+def test_all_strategies_share_one_base_placement(comparison):
+    bases = [tr.world_T_base for tr in comparison.trajectories.values()]
+    assert all(np.allclose(b.homogeneous, bases[0].homogeneous) for b in bases)
+    assert set(comparison.trajectories) == {"rigid", "slip", "free"}
+
+
+def test_table_rows_come_from_the_trajectories(comparison):
+    text = str(comparison)
+    rows = dict(comparison.rows())
+    for strategy, trajectory in comparison.trajectories.items():
+        assert rows["hand turn (deg)"][strategy] == f"{trajectory.metrics['hand_turn_deg']:.1f}"
+    assert rows["hand turn (deg)"]["rigid"] == "90.0"
+    assert "free (n/a)" in text.splitlines()[0]  # a slip result: free is not applicable
+
+
+def test_recommends_the_demonstrated_slip_when_feasible(comparison):
+    assert comparison.recommended == "slip" and "what the person did" in comparison.reason
+
+
+def test_infeasible_everywhere_recommends_nothing():
+    options = PlanOptions(world_T_base=pin.SE3(np.eye(3), np.array([5.0, 0, 0])))
+    result = compare_strategies(door_result(duration=1.0), load_arm("panda"), options)
+    assert result.recommended is None and "no applicable strategy" in result.reason
+    assert applicable_strategies(None) == ("rigid", "slip", "free")

@@ -1,0 +1,55 @@
+"""Trajectory JSON: contract keys, quaternion convention, and whole-or-nothing writes."""
+
+import json
+import os
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from scipy.spatial.transform import Rotation
+
+from execute.exceptions import ExecuteError
+from execute.trajectory import Trajectory, trajectory_to_dict, write_json
+
+
+def sample_trajectory(feasible=True):
+    world_R_base = Rotation.from_euler("xyz", [0.1, -0.2, 0.7]).as_matrix()
+    return Trajectory(
+        robot="panda", urdf="panda_description/urdf/panda.urdf", strategy="slip",
+        joint_names=["a", "b"], t=np.array([0.0, 0.5]), q=np.zeros((2, 2)),
+        world_T_base=pin.SE3(world_R_base, np.array([1.0, 2.0, 3.0])), tool_frame="panda_hand",
+        frame_T_tool=pin.SE3(np.eye(3), np.array([0, 0, 0.1034])),
+        tool_slip_axis=np.array([1.0, 0, 0]), world_slip_axis=np.array([0, 0, 1.0]),
+        feasible=feasible, failures=[] if feasible else [{"sample": 1, "t": 0.5, "where": "x",
+                                                          "why": "y"}],
+        time_scale=1.0, grip_force_N=np.array([5.0, 5.0]), metrics={"nan": float("nan")},
+        tool_position_world=np.zeros((2, 3)), base="axial", interaction="slip")
+
+
+def test_dict_has_contract_keys_and_scalar_last_quaternions():
+    data = trajectory_to_dict(sample_trajectory())
+    json.dumps(data, allow_nan=False)  # strictly valid JSON: NaN became null
+    assert data["metrics"]["nan"] is None
+    quaternion = data["base_placement"]["quaternion"]
+    expected = Rotation.from_euler("xyz", [0.1, -0.2, 0.7]).as_quat()  # [x, y, z, w]
+    assert np.allclose(quaternion, expected) or np.allclose(quaternion, -expected)
+    assert data["tool"] == {"frame": "panda_hand", "position": [0, 0, 0.1034],
+                            "quaternion": [0.0, 0.0, 0.0, 1.0]}
+    assert data["tool_slip_axis"] == [1.0, 0.0, 0.0] and "infeasible" not in data
+
+
+def test_infeasible_trajectory_carries_its_reasons():
+    data = trajectory_to_dict(sample_trajectory(feasible=False))
+    assert data["feasible"] is False and data["infeasible"][0]["why"] == "y"
+
+
+def test_write_is_whole_or_nothing(tmp_path):
+    target = tmp_path / "out.json"
+    write_json({"a": 1}, str(target))
+    assert json.loads(target.read_text()) == {"a": 1}
+    with pytest.raises(TypeError):
+        write_json({"a": object()}, str(target))  # fails half-way through serialising
+    assert json.loads(target.read_text()) == {"a": 1}
+    assert os.listdir(tmp_path) == ["out.json"]
+    with pytest.raises(ExecuteError, match="cannot write"):
+        write_json({}, str(tmp_path / "missing" / "x.json"))

@@ -1,0 +1,117 @@
+"""End-to-end recognition on simulated demonstrations (known truth) and on the
+real recordings of ../shared/data/real (labelled by others)."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from recognize import RecognizeError, Settings, read_recording, recognize, recording_from_columns
+from recognize.geometry import DEFAULT_TONGS
+from recognize.models import MODEL_KEYS
+from recognize.simulate import random_scenario, simulate
+
+REAL = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "real"
+
+
+def _angle_deg(a, b):
+    return np.degrees(np.arccos(min(1.0, abs(float(np.dot(a, b))))))
+
+
+def _simulated(key, seed, **changes):
+    base, interaction = key.split("/")
+    scenario = random_scenario(base, interaction, np.random.default_rng(seed))
+    demo = simulate(dataclasses.replace(scenario, **changes), seed=seed)
+    return demo, recording_from_columns(demo.columns, DEFAULT_TONGS)
+
+
+@pytest.mark.parametrize("key", MODEL_KEYS)
+def test_each_model_is_recognized_with_its_parameters(key):
+    demo, recording = _simulated(key, seed=11)
+    result = recognize(recording).result
+    truth, p = {**demo.truth, **demo.truth["parameters"]}, result["parameters"]
+    assert f"{result['base']}/{result['interaction']}" == key
+    assert sum(result["probabilities"].values()) == pytest.approx(1.0)
+    assert max(result["probabilities"], key=result["probabilities"].get) == truth["interaction"]
+    if truth["base"] == "axial":
+        assert _angle_deg(truth["axis"], p["axis"]) < 3.0
+        assert np.linalg.norm(np.subtract(truth["center"], p["center"])) < 0.02
+        assert p["radius"] == pytest.approx(truth["radius"], abs=0.02)
+    elif truth["base"] == "prismatic":
+        assert _angle_deg(truth["direction"], p["direction"]) < 3.0
+    else:
+        assert _angle_deg(truth["normal"], p["normal"]) < 3.0
+    if truth["interaction"] == "slip":
+        assert _angle_deg(truth["slip_axis"], p["slip_axis"]) < 5.0
+
+
+@pytest.mark.parametrize("key", ["axial/slip", "prismatic/rigid", "planar/free"])
+def test_faults_do_not_change_the_answer(key):
+    demo, recording = _simulated(key, seed=5, dropout_fraction=0.05, glitches=4)
+    result = recognize(recording).result
+    assert f"{result['base']}/{result['interaction']}" == key
+
+
+def test_demonstration_on_the_door_spans_its_swing():
+    demo, recording = _simulated("axial/slip", seed=3)
+    demonstration = recognize(recording).result["demonstration"]
+    angles = np.asarray(demonstration["coordinate"])
+    assert demonstration["coordinate_kind"] == "angle_rad"
+    swing = np.radians(abs(demo.truth["scenario"]["swing_deg"]))
+    assert np.ptp(angles) == pytest.approx(swing, rel=0.05)
+    assert angles[-1] > angles[0]  # the axis is signed so the door opens positively
+
+
+def test_position_only_recording_says_only_the_base():
+    demo, _ = _simulated("axial/rigid", seed=2)
+    columns = {k: v for k, v in demo.columns.items() if k in ("t", "x", "y", "z")}
+    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    assert result["base"] == "axial" and result["interaction"] is None
+    assert "probabilities" not in result
+    assert set(result["evidence"]["missing"]) == {"orientation", "force", "moment", "pads"}
+
+
+def test_net_wrench_recording_has_no_friction_evidence():
+    demo, _ = _simulated("prismatic/slip", seed=4, columns="net_wrench")
+    result = recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result
+    assert result["probabilities_friction"] is None
+    assert "pads" in result["evidence"]["missing"]
+    assert result["base"] == "prismatic"
+
+
+def test_a_recording_where_nothing_moved_is_an_error():
+    t = np.arange(0, 3, 0.01)
+    rng = np.random.default_rng(0)
+    columns = {"t": t, **{c: 0.5 + rng.normal(0, 2e-4, len(t)) for c in "xyz"}}
+    with pytest.raises(RecognizeError, match="nothing moved"):
+        recognize(recording_from_columns(columns, DEFAULT_TONGS, path="still.csv"))
+
+
+def test_settings_change_the_error_levels():
+    _, recording = _simulated("planar/rigid", seed=8)
+    loose = recognize(recording, Settings().replaced({"position_tolerance_fraction": "0.2"})).result
+    tight = recognize(recording).result
+    assert loose["evidence"]["thresholds"]["position_m"] > 5 * tight["evidence"]["thresholds"]["position_m"]
+
+
+@pytest.mark.parametrize("bad, message", [({"nonsense": "1"}, "unknown setting"),
+                                          ({"mu_k": "abc"}, "not a number"),
+                                          ({"mu_k": "-1"}, ">= 0")])
+def test_bad_settings_are_refused(bad, message):
+    with pytest.raises(RecognizeError, match=message):
+        Settings().replaced(bad)
+
+
+@pytest.mark.skipif(not REAL.is_dir(), reason=f"no real recordings at {REAL}")
+def test_real_recordings_get_their_base_articulation_right():
+    truth = json.loads((REAL / "truth.json").read_text())
+    wrong = []
+    for stem, label in truth.items():
+        result = recognize(read_recording(REAL / f"{stem}.csv")).result
+        if result["base"] != label["base"]:
+            wrong.append(stem)
+        if label["interaction"] is None:
+            assert result["interaction"] is None
+    assert wrong == []

@@ -282,7 +282,9 @@ def random_constraint_fields(base: str, interaction: str, rng: np.random.Generat
         normal = random_direction(rng, weights=(0.6, 0.25, 0.15))
         fields = dict(normal=normal, origin_m=place,
                       patch_m=rng.uniform(0.04, 0.1) if envelope else rng.uniform(0.1, 0.3),
-                      planar_path=str(rng.choice(["circle", "figure8", "wipe"])))
+                      # Not "circle": a circle traced on a plane is, in pose and
+                      # force alike, a crank; a planar demonstration covers an area.
+                      planar_path=str(rng.choice(["figure8", "wipe"])))
         slip_deg = subtle_slip if envelope else rng.uniform(20.0, 90.0)
         if slip:  # knob along the normal, tongs held beside it
             approach, handle = random_perpendicular(normal, rng), normal

@@ -19,12 +19,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def _window_sums(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Sums of ``values`` rows over index windows [lower, upper], via cumsum."""
-    cumulative = np.concatenate([np.zeros((1,) + values.shape[1:]), np.cumsum(values, axis=0)])
-    return cumulative[upper + 1] - cumulative[lower]
-
-
 def evaluation_rows(t: np.ndarray, window_s: float) -> np.ndarray:
     """Rows at which to evaluate the smoothed recording: one every quarter
     window (or every sample, when sampled slower than that).
@@ -34,7 +28,11 @@ def evaluation_rows(t: np.ndarray, window_s: float) -> np.ndarray:
     """
     step = max(float(np.median(np.diff(t))), 0.25 * window_s)
     grid = np.arange(t[0], t[-1] + 0.5 * step, step)
-    return np.unique(np.clip(np.searchsorted(t, grid), 0, len(t) - 1))
+    # The sample nearest each grid time: the first one at or after it would skip
+    # samples whenever rounding puts a grid time a hair past its sample.
+    after = np.clip(np.searchsorted(t, grid), 1, len(t) - 1)
+    nearer_before = grid - t[after - 1] < t[after] - grid
+    return np.unique(np.where(nearer_before, after - 1, after))
 
 
 def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window_s: float,
@@ -49,22 +47,18 @@ def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window
     at = np.arange(len(t)) if at is None else at
     lower = np.searchsorted(t, t[at] - 0.5 * window_s, side="left")
     upper = np.searchsorted(t, t[at] + 0.5 * window_s, side="right") - 1
-    tau_global = t - t.mean()
-    weight = valid.astype(float)
-    x = np.where(valid[:, None], values, 0.0)
-    powers = np.stack([weight * tau_global**k for k in range(5)], axis=1)
-    moments_global = _window_sums(powers, lower, upper)  # Σ w τ^k, k = 0..4
-    first_global = _window_sums(np.stack([x * (weight * tau_global**k)[:, None] for k in range(3)], axis=1),
-                                lower, upper)  # Σ w τ^k x, k = 0..2
-    # Re-centre the window sums on each sample's own time (binomial expansion).
-    c = tau_global[at]
-    m = moments_global
-    # Window moments Σ w (t - t_i)^k about each sample's own time, k = 0..4.
-    mu = [m[:, 0], m[:, 1] - c * m[:, 0], m[:, 2] - 2 * c * m[:, 1] + c**2 * m[:, 0],
-          m[:, 3] - 3 * c * m[:, 2] + 3 * c**2 * m[:, 1] - c**3 * m[:, 0],
-          m[:, 4] - 4 * c * m[:, 3] + 6 * c**2 * m[:, 2] - 4 * c**3 * m[:, 1] + c**4 * m[:, 0]]
-    f = first_global
-    b = [f[:, 0], f[:, 1] - c[:, None] * f[:, 0], f[:, 2] - 2 * c[:, None] * f[:, 1] + (c**2)[:, None] * f[:, 0]]
+    # Window sums taken directly about each sample's own time: sums accumulated
+    # over the whole recording and re-centred lose the quadratic to rounding
+    # in recordings of a minute or more.
+    width = int(np.max(upper - lower, initial=0)) + 1
+    index = lower[:, None] + np.arange(width)
+    weight = np.where(index <= upper[:, None], valid[np.minimum(index, len(t) - 1)], False).astype(float)
+    index = np.minimum(index, len(t) - 1)
+    tau = t[index] - t[at][:, None]
+    x = np.where(valid[:, None], values, 0.0)[index]
+    # Window moments Σ w (t - t_i)^k, k = 0..4, and Σ w (t - t_i)^k x, k = 0..2.
+    mu = [np.sum(weight * tau**k, axis=1) for k in range(5)]
+    b = [np.einsum("mw,mwd->md", weight * tau**k, x) for k in range(3)]
     # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
     # by cofactors: the quadratic's value at the sample is row0 · b.
     c00 = mu[2] * mu[4] - mu[3] ** 2

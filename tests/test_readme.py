@@ -1,0 +1,31 @@
+"""The README's two set-up commands stay true: CI runs the README's test command
+verbatim, and the main-job command names a subcommand that exists."""
+
+import re
+from pathlib import Path
+
+from execute.cli import build_parser
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _readme_commands():
+    block = re.search(r"```bash\n(.*?)```", (ROOT / "README.md").read_text(), re.S).group(1)
+    return [line for line in block.splitlines() if line and not line.startswith("#")]
+
+
+def test_readme_opens_with_two_commands():
+    commands = _readme_commands()
+    assert len(commands) == 2
+    assert "slipkit demo" in commands[0] and "pytest" in commands[1]
+
+
+def test_ci_runs_the_readme_test_command_verbatim():
+    ci = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert _readme_commands()[1] in ci
+
+
+def test_main_job_subcommand_exists():
+    subcommand = _readme_commands()[0].split("slipkit ")[-1].split()[0]
+    actions = [a for a in build_parser()._actions if a.dest == "command"]
+    assert subcommand in actions[0].choices

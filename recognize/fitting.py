@@ -22,7 +22,7 @@ import numpy as np
 
 from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
 from recognize.robust import robust_scale, tukey_weights
-from recognize.rotations import angle_between, chordal_mean, cross, orthonormal_basis, rotations_about_axis
+from recognize.rotations import angle_between, chordal_mean, cross, orthonormal_basis, rotations_about_axis, row_norms
 
 
 def _principal_axes(r, weights):
@@ -47,7 +47,7 @@ def _irls(refit, residual, weights, floor, iterations):
         new_weights = tukey_weights(errors, robust_scale(errors[allowed], floor)) * allowed
         if new_weights.sum() < 3:
             return part, weights, iteration
-        converged = np.allclose(new_weights, weights, atol=1e-3)
+        converged = np.max(np.abs(new_weights - weights)) < 1e-3
         weights = new_weights
         part = refit(weights)
         if converged:
@@ -61,7 +61,7 @@ def fit_line(r, weights, floor_m, iterations):
         direction = axes[:, 2]
         return Line(origin=centroid + ((r[0] - centroid) @ direction) * direction, direction=direction)
 
-    return _irls(refit, lambda line: np.linalg.norm(line.constraints(r), axis=1), weights, floor_m, iterations)
+    return _irls(refit, lambda line: row_norms(line.constraints(r)), weights, floor_m, iterations)
 
 
 def fit_plane(r, weights, floor_m, iterations):
@@ -88,7 +88,7 @@ def _arc_step(r, w, centre, axis, radius):
     q = r - centre
     h = q @ axis
     in_plane = q - np.outer(h, axis)
-    rho = np.linalg.norm(in_plane, axis=1)
+    rho = row_norms(in_plane)
     u = in_plane / np.maximum(rho, 1e-12)[:, None]
     n = len(r)
     J = np.zeros((2 * n, 6))
@@ -126,13 +126,14 @@ def fit_arc(r, weights, floor_m, iterations):
     centre_2d, radius = _algebraic_circle(xy, weights)
     state = [centroid + centre_2d[0] * e1 + centre_2d[1] * e2, axis, radius]
 
-    def refit(w):
-        for _ in range(3):
-            state[:] = _arc_step(r, w, *state)
+    state[:] = _arc_step(r, weights, *_arc_step(r, weights, *state))
+
+    def refit(w):  # one Gauss–Newton step per reweighting: the two converge together
+        state[:] = _arc_step(r, w, *state)
         return _arc_from(r, w, *state)
 
     def residual(arc):
-        return np.linalg.norm(arc.constraints(r), axis=1)
+        return row_norms(arc.constraints(r))
 
     return _irls(refit, residual, weights, floor_m, iterations)
 
@@ -190,6 +191,6 @@ def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iter
         return RigidAxial(arc, door_R_tong, position_scale_m, orientation_scale_rad)
 
     def residual(part):
-        return np.linalg.norm(part.constraints(r, A)[:, :3], axis=1)
+        return row_norms(part.constraints(r, A)[:, :3])
 
     return _irls(refit, residual, weights, position_scale_m, iterations)

@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from recognize.rotations import angle_between
 
@@ -57,14 +56,15 @@ def _third_difference_sigma(values: np.ndarray) -> float | None:
 
 
 def _orientation_increments(world_R_tong: np.ndarray) -> np.ndarray:
-    """Body-frame rotation vectors between consecutive samples, ``(N-1, 3)``."""
-    increments = np.full((len(world_R_tong) - 1, 3), np.nan)
-    valid = np.all(np.isfinite(world_R_tong.reshape(-1, 9)), axis=1)
-    pair = valid[:-1] & valid[1:]
-    if pair.any():
-        relative = np.swapaxes(world_R_tong[:-1][pair], 1, 2) @ world_R_tong[1:][pair]
-        increments[pair] = Rotation.from_matrix(relative).as_rotvec()
-    return increments
+    """Body-frame rotation vectors between consecutive samples, ``(N-1, 3)``.
+
+    Taken as ``vee(R - Rᵀ) / 2`` of each relative rotation, which is the
+    rotation vector times sin(angle)/angle: exact enough for the small
+    sample-to-sample turns whose noise is measured here, and cheap.
+    """
+    relative = np.swapaxes(world_R_tong[:-1], 1, 2) @ world_R_tong[1:]
+    return 0.5 * np.stack([relative[:, 2, 1] - relative[:, 1, 2], relative[:, 0, 2] - relative[:, 2, 0],
+                           relative[:, 1, 0] - relative[:, 0, 1]], axis=1)
 
 
 def estimate_noise(position, world_R_tong, force, moment) -> NoiseLevels:

@@ -19,7 +19,7 @@ from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
 from recognize.result import build_result
-from recognize.rotations import angle_between, chordal_mean, matrices_from_quaternions
+from recognize.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms
 from recognize.smoothing import evaluation_rows, local_quadratic
 from recognize.settings import Settings
 
@@ -211,7 +211,7 @@ class _Motion:
             rows = samples.has_pose
             omega[rows] = evidence.angular_velocity(samples.t[rows], samples.world_R_tong[rows],
                                                     settings.velocity_window_s)
-        speed = np.linalg.norm(velocity, axis=1)
+        speed = row_norms(velocity)
         finite = np.isfinite(speed)
         # Fast enough that the direction of motion is known to within a few
         # degrees: speed well above the velocity noise of the window's difference.
@@ -230,18 +230,18 @@ def _residuals(model, samples, motion):
     out = {channel: np.full(n, np.nan) for channel in ("position", "force", "force_N", "orientation", "moment")}
     rows = samples.has_position
     r_star = model.base_part.closest_point(samples.position[rows])
-    out["position"][rows] = np.linalg.norm(r_star - samples.position[rows], axis=1)
+    out["position"][rows] = row_norms(r_star - samples.position[rows])
     if samples.force is not None and model.interaction == "free":
         use = np.flatnonzero(samples.has_force & motion.moving)
         r_star = model.base_part.closest_point(samples.position[use])
         unexplained = evidence.force_residual(model, r_star, samples.force[use], motion.velocity[use])
-        out["force_N"][use] = np.linalg.norm(unexplained, axis=1)
-        out["force"][use] = out["force_N"][use] / np.maximum(np.linalg.norm(samples.force[use], axis=1), 1e-9)
+        out["force_N"][use] = row_norms(unexplained)
+        out["force"][use] = out["force_N"][use] / np.maximum(row_norms(samples.force[use]), 1e-9)
     if samples.has_pose.any():
         rows = samples.has_pose
         r, A = samples.position[rows], samples.world_R_tong[rows]
         r_star, A_star = model.closest_pose(r, A)
-        out["position"][rows] = np.linalg.norm(r_star - r, axis=1)
+        out["position"][rows] = row_norms(r_star - r)
         out["orientation"][rows] = angle_between(A, A_star)
     return out
 
@@ -254,7 +254,7 @@ def _add_moment_residuals(residuals, model, samples, motion, settings):
     r_star, A_star = model.closest_pose(samples.position[use], samples.world_R_tong[use])
     unexplained = evidence.moment_residual(model, r_star, A_star, samples.force[use], samples.moment[use],
                                            motion.velocity[use], motion.omega[use], settings.wrench_length_m)
-    residuals["moment"][use] = np.linalg.norm(unexplained, axis=1)
+    residuals["moment"][use] = row_norms(unexplained)
 
 
 def _count(values, level):
@@ -271,7 +271,7 @@ def _base_counts(residuals, samples, levels):
         entry = {"position": _count(res["position"], levels.position_m)[0], "force": 0}
         if samples.force is not None:
             evaluated = np.isfinite(res["force_N"])
-            limit = np.maximum(levels.force_ratio * np.linalg.norm(samples.force, axis=1), levels.force_N or 0.0)
+            limit = np.maximum(levels.force_ratio * row_norms(samples.force), levels.force_N or 0.0)
             entry["force"] = int(np.sum(res["force_N"][evaluated] > limit[evaluated]))
         entry["total"] = entry["position"] + entry["force"]
         counts[b] = entry

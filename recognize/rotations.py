@@ -24,6 +24,11 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def row_norms(vectors: np.ndarray) -> np.ndarray:
+    """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
+    return np.sqrt(np.einsum("ij,ij->i", vectors, vectors))
+
+
 def skew(vector: np.ndarray) -> np.ndarray:
     """Cross-product matrix ``[v]x`` of a 3-vector, so ``skew(a) @ b == a x b``."""
     x, y, z = vector
@@ -36,7 +41,7 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     Uses ``||A - B||_F = 2 sqrt(2) sin(angle / 2)``, which stays accurate for
     small angles where ``arccos`` of the trace does not.
     """
-    difference = np.linalg.norm((world_R_a - world_R_b).reshape(-1, 9), axis=1)
+    difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
     return 2.0 * np.arcsin(np.clip(difference / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
 
 

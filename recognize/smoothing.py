@@ -57,8 +57,12 @@ def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window
     tau = t[index] - t[at][:, None]
     x = np.where(valid[:, None], values, 0.0)[index]
     # Window moments Σ w (t - t_i)^k, k = 0..4, and Σ w (t - t_i)^k x, k = 0..2.
-    mu = [np.sum(weight * tau**k, axis=1) for k in range(5)]
-    b = [np.einsum("mw,mwd->md", weight * tau**k, x) for k in range(3)]
+    # Powers by repeated products: libm's pow costs tens of times more.
+    weighted = [weight]
+    for _ in range(4):
+        weighted.append(weighted[-1] * tau)
+    mu = [np.sum(w, axis=1) for w in weighted]
+    b = [np.einsum("mw,mwd->md", weighted[k], x) for k in range(3)]
     # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
     # by cofactors: the quadratic's value at the sample is row0 · b.
     c00 = mu[2] * mu[4] - mu[3] ** 2

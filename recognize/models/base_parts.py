@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize.rotations import cross, orthonormal_basis
+from recognize.rotations import cross, orthonormal_basis, row_norms
 
 
 def _listed(vector) -> list[float]:
@@ -48,7 +48,7 @@ class Arc:
 
     def constraints(self, r):
         offset = self.center - r
-        return np.stack([offset @ self.axis, np.linalg.norm(offset, axis=1) - self.radius], axis=1)
+        return np.stack([offset @ self.axis, row_norms(offset) - self.radius], axis=1)
 
     def position_jacobian(self, r):
         offset = self.center - r

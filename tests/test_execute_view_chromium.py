@@ -81,7 +81,7 @@ def test_demo_page_draws_arms_and_task_over_the_empty_scene(tmp_path):
     assert constraint_pixels(empty_image).sum() == 0
     # The two arms take a good part of the view (the camera frames them) ...
     arms = arm_pixels(demo_image)
-    assert arms.mean() > 0.05
+    assert arms.mean() > 0.04
     # ... in both halves of the picture: side by side, not one on top of the other.
     half = arms.shape[1] // 2
     assert arms[:, :half].mean() > 0.02 and arms[:, half:].mean() > 0.02

@@ -110,3 +110,15 @@ def panda_trajectory(result: dict, strategy: str, samples: int = 40, duration_s:
         "feasible": True, "grip_force_N": grip.tolist(),
         "task": {"tool_position_world": targets.tolist()},
     }
+
+
+_CACHE: dict = {}
+
+
+def cached_trajectory(case: str, strategy: str) -> dict:
+    """``panda_trajectory`` of a named case, computed once per test session."""
+    key = (case, strategy)
+    if key not in _CACHE:
+        result = {"toaster": toaster_result, "drawer": drawer_result, "planar": planar_result}[case]()
+        _CACHE[key] = panda_trajectory(result, strategy, samples=25)
+    return _CACHE[key]

@@ -106,9 +106,8 @@ def _arc_step(r, w, centre, axis, radius):
 def _arc_from(r, w, centre, axis, radius):
     """An ``Arc`` with ``zero_direction`` at the first inlier and the axis sign
     chosen so that the demonstrated angle increases overall."""
-    first, last = np.flatnonzero(w > 0)[[0, -1]]
-    arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=np.zeros(3))
-    zero = arc.in_plane_direction(r[[first]])[0]
+    first = np.flatnonzero(w > 0)[0]
+    zero = Arc(center=centre, axis=axis, radius=radius, zero_direction=None).in_plane_direction(r[[first]])[0]
     arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=zero)
     angles = np.unwrap(arc.coordinate(r[w > 0]))
     if angles[-1] - angles[0] < 0:
@@ -130,12 +129,13 @@ def fit_arc(r, weights, floor_m, iterations):
 
     def refit(w):  # one Gauss–Newton step per reweighting: the two converge together
         state[:] = _arc_step(r, w, *state)
-        return _arc_from(r, w, *state)
+        return Arc(center=state[0], axis=state[1], radius=state[2], zero_direction=None)
 
     def residual(arc):
         return row_norms(arc.constraints(r))
 
-    return _irls(refit, residual, weights, floor_m, iterations)
+    arc, weights, iterations = _irls(refit, residual, weights, floor_m, iterations)
+    return _arc_from(r, weights, arc.center, arc.axis, arc.radius), weights, iterations
 
 
 def fit_slip_axis(A, weights, floor_rad, iterations):

@@ -59,10 +59,21 @@ def unit(vector: np.ndarray) -> np.ndarray:
 
 
 def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``."""
-    helper = np.eye(3)[np.argmin(np.abs(axis))]
-    e1 = unit(cross(helper, axis))
-    return e1, cross(axis, e1)
+    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``.
+
+    Plain floats: this is called on single vectors in inner loops, where
+    numpy's per-call overhead would dominate.
+    """
+    x, y, z = (float(c) for c in axis)
+    if abs(x) <= abs(y) and abs(x) <= abs(z):  # helper (1, 0, 0): e1 = helper x axis
+        e1 = (0.0, -z, y)
+    elif abs(y) <= abs(z):  # helper (0, 1, 0)
+        e1 = (z, 0.0, -x)
+    else:  # helper (0, 0, 1)
+        e1 = (-y, x, 0.0)
+    size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
+    a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
+    return np.array([a, b, c]), np.array([y * c - z * b, z * a - x * c, x * b - y * a])
 
 
 def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ unconstrained). ``dof`` is the grasp point's number of degrees of freedom.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -99,14 +100,15 @@ class Line:
     base = "prismatic"
     dof = 1
 
+    @cached_property
     def _normals(self):
         return np.stack(orthonormal_basis(self.direction))
 
     def constraints(self, r):
-        return (r - self.origin) @ self._normals().T
+        return (r - self.origin) @ self._normals.T
 
     def position_jacobian(self, r):
-        return np.broadcast_to(self._normals(), (len(r), 2, 3))
+        return np.broadcast_to(self._normals, (len(r), 2, 3))
 
     def closest_point(self, r):
         return self.origin + np.outer(self.coordinate(r), self.direction)
@@ -139,7 +141,7 @@ class Plane:
     base = "planar"
     dof = 2
 
-    @property
+    @cached_property
     def plane_axes(self):
         return np.stack(orthonormal_basis(self.normal))
 

@@ -14,6 +14,7 @@ so for any tong-frame vector ``ȳ`` and world vector ``x``,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -131,17 +132,18 @@ class SlipAxis:
     tong_axis: np.ndarray
     world_axis: np.ndarray
 
+    @cached_property
     def _uv(self):
         return orthonormal_basis(self.world_axis)
 
     def constraints(self, r, A):
         s_world = A @ self.tong_axis
-        u, v = self._uv()
+        u, v = self._uv
         return np.column_stack([s_world @ u, s_world @ v])
 
     def jacobians(self, r, A):
         s_world = A @ self.tong_axis
-        phi_pi = np.stack([cross(s_world, e) for e in self._uv()], axis=1)
+        phi_pi = np.stack([cross(s_world, e) for e in self._uv], axis=1)
         return np.zeros_like(phi_pi), phi_pi
 
     def closest_pose(self, r, A):

@@ -90,7 +90,7 @@ def show(result, trajectories, sources, result_source, demonstration, html_path,
                                          demonstration)
         if html_path:
             with step(f"writing {html_path}"):
-                export.write_text_atomically(html_path, export.static_page(server.visualizer, title))
+                export.write_page(html_path, export.static_page(server.visualizer, title))
             print(f"wrote {html_path} ({', '.join(t['strategy'] for t in trajectories)}; "
                   f"animation {layout.duration_s:.1f} s): open it in a browser", file=stream)
             return

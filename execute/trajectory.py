@@ -10,15 +10,13 @@ false.
 
 from __future__ import annotations
 
-import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 
 import numpy as np
 
 from execute.exceptions import ExecuteError
+from recognize.output import write_json_atomically
 
 
 @dataclass
@@ -108,19 +106,5 @@ def trajectory_to_dict(trajectory: Trajectory) -> dict:
 
 
 def write_json(data, path: str) -> None:
-    """Write ``data`` as JSON to ``path`` whole or not at all (temp file + os.replace)."""
-    folder = os.path.dirname(os.path.abspath(path))
-    try:
-        handle, temporary = tempfile.mkstemp(dir=folder, prefix=".slipkit-", suffix=".json")
-    except OSError as error:
-        raise ExecuteError(f"{path}: cannot write: {error.strerror}") from None
-    try:
-        with os.fdopen(handle, "w") as stream:
-            json.dump(data, stream)
-            stream.write("\n")
-        os.replace(temporary, path)
-    except BaseException as error:
-        os.unlink(temporary)
-        if isinstance(error, OSError):
-            raise ExecuteError(f"{path}: cannot write: {error.strerror}") from None
-        raise
+    """Write ``data`` as JSON to ``path`` whole or not at all."""
+    write_json_atomically(path, data, ExecuteError, indent=None)

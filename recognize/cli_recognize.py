@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError, SlipkitError
-from recognize.output import write_json_atomically, json_ready
+from recognize.output import json_ready, write_json_atomically
 
 
 def register(subparsers) -> None:
@@ -50,6 +50,7 @@ def _destination(option: str | None, csv_path: str, several: bool, suffix: str) 
         return None
     if not several:
         return Path(option)
+    Path(option).mkdir(parents=True, exist_ok=True)
     return Path(option) / f"{Path(csv_path).stem}{suffix}"
 
 

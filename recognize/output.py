@@ -1,4 +1,9 @@
-"""Writing results: JSON without NaN, and files written whole or not at all."""
+"""Writing outputs: JSON without NaN, and every file whole or not at all.
+
+All of slipkit's output files (results, trajectories, recordings, pictures,
+pages) go through :func:`write_atomically`, so a reader sees the old file or
+the whole new one, never a part, even when writing fails half-way.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,6 @@ import json
 import math
 import os
 import tempfile
-from pathlib import Path
 
 from recognize.exceptions import RecognizeError
 
@@ -22,23 +26,51 @@ def json_ready(value):
     return value
 
 
-def write_atomically(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder,
-    so a reader sees the old file or the whole new one, never a part."""
-    path = Path(path)
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def write_atomically(path, write, error=RecognizeError) -> None:
+    """Write ``path`` whole or not at all.
+
+    ``write(stream)`` fills a binary temporary file in the same folder, which
+    then replaces ``path``; on any failure the temporary file is removed and
+    ``path`` is untouched. OS errors become ``error`` (the caller's package
+    exception) with a one-line message naming the file.
+    """
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise error(f"{path}: cannot write: folder {folder} does not exist")
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
-        try:
-            with os.fdopen(handle, "wb") as stream:
-                stream.write(data)
-            os.replace(temporary, path)
-        except BaseException:
-            os.unlink(temporary)
-            raise
-    except OSError as error:
-        raise RecognizeError(f"{path}: cannot write: {error.strerror or error}") from None
+        descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".slipkit-", suffix=".part")
+    except OSError as failure:
+        raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+    try:
+        with os.fdopen(descriptor, "wb") as stream:
+            write(stream)
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private
+        os.replace(temporary, path)
+    except BaseException as failure:
+        os.unlink(temporary)
+        if isinstance(failure, OSError):
+            raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+        raise
 
 
-def write_json_atomically(path: Path, value) -> None:
-    write_atomically(path, (json.dumps(json_ready(value), indent=1, allow_nan=False) + "\n").encode())
+def write_text_atomically(path, text: str, error=RecognizeError) -> None:
+    """:func:`write_atomically` for UTF-8 text (newlines as given)."""
+    data = text.encode("utf-8")
+    write_atomically(path, lambda stream: stream.write(data), error)
+
+
+def write_json_atomically(path, value, error=RecognizeError, indent: int | None = 1) -> None:
+    """``value`` as JSON (non-finite numbers as null), whole or not at all.
+
+    The text is made before anything is written, so a value that cannot be
+    serialised leaves no file behind.
+    """
+    text = json.dumps(json_ready(value), indent=indent, allow_nan=False) + "\n"
+    write_text_atomically(path, text, error)

@@ -12,12 +12,10 @@ Matplotlib with the Agg backend; the PNG is written whole or not at all.
 
 from __future__ import annotations
 
-import os
-import tempfile
 
 import numpy as np
 
-from recognize.exceptions import RecognizeError
+from recognize.output import write_atomically
 
 BASES = ("axial", "prismatic", "planar")
 INTERACTIONS = ("rigid", "slip", "free")
@@ -130,19 +128,4 @@ def _floored(values: np.ndarray, floor: float = 1e-3) -> np.ndarray:
 
 
 def _save_atomically(figure, png_path: str) -> None:
-    folder = os.path.dirname(os.path.abspath(png_path))
-    if not os.path.isdir(folder):
-        raise RecognizeError(f"{png_path}: folder {folder} does not exist")
-    descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".slipkit-", suffix=".png")
-    os.close(descriptor)
-    try:
-        figure.savefig(temporary, format="png", dpi=110)
-        mask = os.umask(0o022)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)  # mkstemp makes it private
-        os.replace(temporary, png_path)
-    except BaseException as error:
-        os.unlink(temporary)
-        if isinstance(error, OSError):
-            raise RecognizeError(f"{png_path}: cannot write: {error.strerror}") from None
-        raise
+    write_atomically(png_path, lambda stream: figure.savefig(stream, format="png", dpi=110))

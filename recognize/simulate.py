@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,6 +24,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
+from recognize.output import write_text_atomically
 from recognize.simulate_motion import (constraint_motion, default_tong_rotation, frame_from,
                                        random_constraint_fields,
                                        perpendicular_basis, rotations_about, unit)
@@ -441,21 +440,5 @@ def write_demonstration(demo: Demonstration, csv_path) -> tuple[Path, Path, Path
         (stem.with_name(stem.name + ".truth.json"), json.dumps(demo.truth, indent=1) + "\n"),
     )
     for path, text in outputs:
-        _write_whole(path, text)
+        write_text_atomically(path, text)
     return tuple(path for path, _ in outputs)
-
-
-def _write_whole(path: Path, text: str) -> None:
-    """Write through a temporary file in the same folder, then rename over ``path``."""
-    temporary = None
-    try:
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-        temporary = None
-    except OSError as error:
-        raise RecognizeError(f"{path}: cannot write: {error.strerror or error}") from None
-    finally:
-        if temporary is not None and os.path.exists(temporary):
-            os.unlink(temporary)

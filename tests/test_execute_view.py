@@ -152,7 +152,7 @@ def test_html_export_is_whole_or_not_at_all(tmp_path, monkeypatch):
 
     monkeypatch.setattr(os, "replace", fail)
     with pytest.raises(ExecuteError, match="page.html: cannot write: No space left on device"):
-        export.write_text_atomically(str(target), "new page")
+        export.write_page(str(target), "new page")
     assert target.read_text() == "old page"
     assert os.listdir(tmp_path) == ["page.html"]   # no temporary left behind
 

@@ -71,7 +71,7 @@ def test_demo_page_draws_arms_and_task_over_the_empty_scene(tmp_path):
     assert main(["demo", "--html", str(page)]) == 0
     empty = tmp_path / "empty.html"
     with LoopbackServer() as server:
-        export.write_text_atomically(str(empty), export.static_page(server.visualizer, "empty"))
+        export.write_page(str(empty), export.static_page(server.visualizer, "empty"))
 
     demo_image = screenshot(str(page), str(tmp_path / "demo.png"), str(tmp_path / "profile-demo"))
     empty_image = screenshot(str(empty), str(tmp_path / "empty.png"), str(tmp_path / "profile-empty"))

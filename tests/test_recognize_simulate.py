@@ -12,7 +12,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from execute.cli import main as slipkit
-from recognize import simulate as simulate_module
+from recognize import output as output_module
 from recognize.exceptions import RecognizeError
 from recognize.simulate import (BASES, INTERACTIONS, Noise, Scenario, random_scenario, scenario_from_dict,
                                 simulate, toaster_door_slip, write_demonstration)
@@ -350,7 +350,7 @@ def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch):
     def refuse(source, destination):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(simulate_module.os, "replace", refuse)
+    monkeypatch.setattr(output_module.os, "replace", refuse)
     with pytest.raises(RecognizeError, match="door.csv: cannot write: No space left"):
         write_demonstration(demo, target)
     assert target.read_text() == "old recording\n"

@@ -172,7 +172,9 @@ def _pivot(r, A, weights, tong_axis):
 
 
 def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iterations):
-    """Tongs fixed to a door (paper eqs. 1–4), from position and orientation together.
+    """Tongs fixed to a door (paper eqs. 1–4), from position and orientation
+    together, with a hinge of its own (the recognizer checks it against the
+    chosen arc's, see ``recognize.recognizer._rigid_axial``).
 
     The hinge axis is the world axis that a tong-frame axis stays on (the
     slip-axis SVD); centre and ``l̄`` then solve eq. 1 by linear least squares
@@ -194,3 +196,12 @@ def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iter
         return row_norms(part.constraints(r, A)[:, :3])
 
     return _irls(refit, residual, weights, position_scale_m, iterations)
+
+
+def door_orientation(arc, r, A, weights, position_scale_m, orientation_scale_rad):
+    """The rigid axial model on a given ``arc``: the tongs' orientation in the
+    door frame is the chordal mean of ``Rot(axis, θ_i)ᵀ A_i`` at the door
+    angles of the grasp positions."""
+    theta = arc.coordinate(r)
+    door_R_tong = chordal_mean(np.swapaxes(rotations_about_axis(arc.axis, theta), 1, 2) @ A, weights)
+    return RigidAxial(arc, door_R_tong, position_scale_m, orientation_scale_rad)

@@ -159,6 +159,31 @@ def _turn(samples) -> float:
     return 2.0 * float(np.percentile(angle_between(A, mean), 98))
 
 
+def _rigid_axial(arc, r, A, weights, noise, levels, settings):
+    """The rigid axial model of the chosen arc, and its IRLS iterations.
+
+    Tongs and door as one body are first fitted from pose alone (the pivot
+    least squares of ``fitting.fit_rigid_axial``): that gives the hinge the
+    rigid hypothesis itself implies. The hierarchy fixes the base
+    articulation first, so the rigid model is the rigid model of *this* arc
+    only if that hinge is the arc's: centres within
+    ``rigid_centre_tolerance_fraction`` of the radius. Then the model is the
+    arc with the tongs' door-frame orientation fitted on it
+    (``fitting.door_orientation``), so a grasp that drifts a few degrees
+    shows as orientation error, not as a moved door. Otherwise the
+    hypothesis needs another, imaginary door (a hand that turns less than
+    the door does it: slip), and the pivot model is returned with its own
+    hinge, which ``_interaction_counts`` counts as missing every pose.
+    """
+    pivot, _, iterations = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5),
+                                                   levels.orientation_rad, settings.irls_iterations)
+    offset = float(np.linalg.norm(pivot.arc.center - arc.center))
+    if offset > settings.rigid_centre_tolerance_fraction * arc.radius:
+        return ConstraintModel(pivot.arc, "rigid", pivot), iterations
+    door = fitting.door_orientation(arc, r, A, weights, levels.position_m, levels.orientation_rad)
+    return ConstraintModel(arc, "rigid", door), iterations
+
+
 def _fit_catalogue(samples, noise, levels, initial_weights, settings):
     """Fit the nine models; returns models, base weights and iteration counts."""
     r = samples.position[samples.has_position]
@@ -180,15 +205,14 @@ def _fit_catalogue(samples, noise, levels, initial_weights, settings):
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
-    rigid_axial, _, iterations["axial/rigid"] = fitting.fit_rigid_axial(
-        samples.position[pose_rows], A, wq, max(noise.position_m, 1e-5), levels.orientation_rad, it)
     for b in BASES:
         models[f"{b}/slip"] = ConstraintModel(parts[b], "slip", slip)
         iterations[f"{b}/slip"] = iterations["slip"]
         if b != "axial":
             models[f"{b}/rigid"] = ConstraintModel(parts[b], "rigid", fixed)
             iterations[f"{b}/rigid"] = iterations["fixed"]
-    models["axial/rigid"] = ConstraintModel(rigid_axial.arc, "rigid", rigid_axial)
+    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
+        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings)
     return models, weights, iterations
 
 
@@ -278,15 +302,19 @@ def _base_counts(residuals, samples, levels):
     return counts
 
 
-def _interaction_counts(residuals, base, levels, settings):
+def _interaction_counts(residuals, models, base, levels, settings):
     """Exceedances of E_q and E_n per interaction of ``base`` (eq. MS), and of
     E_r: the closest consistent pose is one pose, so a model that turns the
-    tongs right only by moving the grasp point off the path does not fit."""
+    tongs right only by moving the grasp point off the path does not fit.
+    A rigid axial model about another hinge than the base's (see
+    ``_rigid_axial``) misses every pose."""
     counts = {}
     for m in INTERACTIONS:
         res = residuals[f"{base}/{m}"]
         above_r, n_r = _count(res["position"], levels.position_m)
         above_q, n_q = _count(res["orientation"], levels.orientation_rad)
+        if models[f"{base}/{m}"].base_part is not models[f"{base}/free"].base_part:
+            above_r = n_r
         entry = {"position": above_r, "orientation": above_q, "moment": 0}
         total = selection.excess(above_r, n_r, settings) + selection.excess(above_q, n_q, settings)
         if levels.moment_Nm is not None:
@@ -324,7 +352,7 @@ def recognize(recording, settings: Settings | None = None) -> Recognition:
         if samples.has_wrench.any():  # only the chosen base's models need moments
             for m in INTERACTIONS:
                 _add_moment_residuals(residuals[f"{base}/{m}"], models[f"{base}/{m}"], samples, motion, settings)
-        counts = _interaction_counts(residuals, base, levels, settings)
+        counts = _interaction_counts(residuals, models, base, levels, settings)
         p_residual = selection.residual_probabilities({m: c["total"] for m, c in counts.items()}, settings)
         valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)
         sliding = selection.turned_in_grasp(counts, settings)

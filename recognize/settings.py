@@ -49,6 +49,9 @@ class Settings:
     # deviations of the count difference (sign-test like) to be chosen.
     base_margin_sigmas: float = 2.0
     base_margin_fraction: float = 0.02
+    # A rigid axial model whose hinge centre is farther than this fraction of the
+    # radius from the base arc's centre is not the rigid model of that base.
+    rigid_centre_tolerance_fraction: float = 0.25
     # Kinetic-friction evidence (paper §IV-B).
     mu_k: float = 0.58
     prior_rigid: float = 0.625

@@ -115,3 +115,24 @@ def test_real_recordings_get_their_base_articulation_right():
         if label["interaction"] is None:
             assert result["interaction"] is None
     assert wrong == []
+
+
+def _envelope(key, seed, **changes):
+    base, interaction = key.split("/")
+    scenario = random_scenario(base, interaction, np.random.default_rng(seed), envelope=True)
+    demo = simulate(dataclasses.replace(scenario, **changes), seed=seed)
+    return recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_subtle_slip_on_a_small_door_is_slip(seed):
+    """15 deg of handle rotation in the grasp on a 30 deg swing: a rigid grasp
+    would need an imaginary, larger door (see _rigid_door_is_the_base_door)."""
+    result = _envelope("axial/slip", seed, swing_deg=30.0, slip_deg=15.0)
+    assert (result["base"], result["interaction"]) == ("axial", "slip")
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_drifting_rigid_grasp_on_a_small_door_is_rigid(seed):
+    result = _envelope("axial/rigid", seed, swing_deg=30.0, rigid_drift_deg=3.0)
+    assert (result["base"], result["interaction"]) == ("axial", "rigid")

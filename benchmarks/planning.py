@@ -203,6 +203,7 @@ def run(arm_names, repeat):
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy,
                              "ours_ok": ours_ok, "ours_claims": trajectory.feasible,
                              "ours_s": statistics.median(ours_s), "baseline_ok": base_ok,
+                             "start_s": trajectory.metrics["timing_s"]["start_search"],
                              "baseline_s": base_s, "placement_s": placement_s,
                              "why": trajectory.infeasible_reason})
                 print(f"{arm_name:6s} {name:32s} {strategy:5s} ours {'ok ' if ours_ok else 'NO '}"
@@ -222,7 +223,7 @@ def _base_R_tool(trajectory, world_T_base, arm):
 def summarize(rows):
     print()
     print(f"{'arm':6s} {'plans':>5s} {'ours ok':>8s} {'pink ok':>8s} {'ours ms (median, IQR)':>24s} "
-          f"{'pink ms (median, IQR)':>24s} {'placement ms':>13s}")
+          f"{'of which start search':>22s} {'pink ms (median, IQR)':>24s} {'placement ms':>13s}")
     for arm in dict.fromkeys(r["arm"] for r in rows):
         mine = [r for r in rows if r["arm"] == arm]
         def stats(key):
@@ -232,7 +233,7 @@ def summarize(rows):
         placements = np.median([r["placement_s"] for r in mine]) * 1e3
         print(f"{arm:6s} {len(mine):5d} {sum(r['ours_ok'] for r in mine):8d} "
               f"{sum(r['baseline_ok'] for r in mine):8d} {stats('ours_s'):>24s} "
-              f"{stats('baseline_s'):>24s} {placements:13.0f}")
+              f"{stats('start_s'):>22s} {stats('baseline_s'):>24s} {placements:13.0f}")
     claims = sum(r["ours_claims"] and not r["ours_ok"] for r in rows)
     print(f"plans claimed feasible that the independent check rejects: {claims}")
 
@@ -245,6 +246,7 @@ def main():
     print(f"{len(tasks())} tasks, {DURATION:g} s at {RATE:g} Hz; os.cpu_count() = {os.cpu_count()}; "
           f"load average at start {os.getloadavg()[0]:.2f}")
     summarize(run(args.arms, args.repeat))
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -24,13 +24,17 @@ outweigh, so it acts in the task's null space.
 Bounds make joint position limits hard at every sample; the step bound
 ``v_max dt_max`` (``dt_max`` = the sample interval times the largest time scale
 allowed) keeps the joint path one that time scaling can make meet the velocity
-limits. The QP has box constraints only, and daqp (a dual active-set solver) is
-called directly: about 13 us per solve for 7 joints (../shared/STACK.md).
+limits. The QP has box constraints only; one ``daqp.Model`` (a dual active-set
+solver) per workspace is updated in place and solved, warm-started from the
+last step's active set: about 6 us per update and solve for 7 joints, the
+whole step 25-45 us in Python. tests/test_execute_ik_qp.py solves the same
+QP in its stacked-rows form with OSQP and compares.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import daqp
 import numpy as np
@@ -43,7 +47,7 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class DiffIK:
-    """Per-arm workspace for differential-IK steps; not thread safe (one ``data``)."""
+    """Per-arm workspace for differential-IK steps; not thread safe (one ``data``, one QP)."""
 
     def __init__(self, arm, position_tol: float = 2e-3, orientation_tol: float = math.radians(1.0),
                  still_weight: float = 0.05, posture_weight: float = 1e-3,
@@ -59,81 +63,91 @@ class DiffIK:
         self.v_max = arm.velocity_limits.copy()
         self.position_scale = 1.0 / position_tol
         self.orientation_scale = 1.0 / orientation_tol
-        self.still_scale = math.sqrt(still_weight) * self.orientation_scale
-        self.posture_weight = posture_weight
-        self.posture_gain = posture_gain
+        still_scale = math.sqrt(still_weight) * self.orientation_scale
         # Posture weight per joint: normalised by the joint range so that
         # clearing a narrow joint's limits weighs as much as a wide one's.
         joint_range = np.minimum(arm.upper_limits - arm.lower_limits, 2 * math.pi)
-        self.posture_diag = posture_weight * (math.pi / joint_range) ** 2
-        self.regularization = np.diag(self.posture_diag + damping)
-        # Barrier zone: 10 % of a joint's range (at most 0.3 rad) from each limit.
-        self.limit_zone = np.minimum(0.1 * joint_range, 0.3)
+        posture_diag = posture_weight * (math.pi / joint_range) ** 2
+        self.regularization = np.diag(posture_diag + damping)
+        self.posture_pull = posture_diag * posture_gain
+        # Barrier zone: 10 % of a joint's range (at most 0.3 rad) from each limit;
+        # push = clip(q, zone_low, zone_high) - q is the barrier's pull.
+        limit_zone = np.minimum(0.1 * joint_range, 0.3)
+        self.zone_low = self.q_min + limit_zone
+        self.zone_high = self.q_max - limit_zone
         self.barrier_weight = 0.1
         self.barrier_gain = 0.2
-        self.posture_pull = self.posture_diag * posture_gain
-        self.rigid_scale = np.r_[[self.position_scale] * 3, [self.orientation_scale] * 3][:, None]
-        self.free_scale = np.r_[[self.position_scale] * 3, [self.still_scale] * 3][:, None]
-        self.orientation_eye = self.orientation_scale * np.eye(3)
-        self.still_minus_orientation = self.still_scale - self.orientation_scale
+        # Squared row scales (1 / tolerance^2) of the task rows: position, then
+        # rotation (rigid and slip) or the light "keep still" rows (free).
+        p2, o2, s2 = self.position_scale ** 2, self.orientation_scale ** 2, still_scale ** 2
+        self.rigid_weights = np.r_[[p2] * 3, [o2] * 3][:, None]
+        self.free_weights = np.r_[[p2] * 3, [s2] * 3][:, None]
+        # Slip: rotation about the tool's slip axis weighs as a "still" row.
+        self.slip_about_axis = s2 - o2
         self.zero3 = np.zeros(3)
-        self.no_constraints = np.zeros((0, self.n))
-        self.sense = np.zeros(self.n, dtype=np.int32)
+        self.last_error = math.inf
+        self.qp = daqp.Model()
+        self.qp.setup(np.eye(self.n), np.zeros(self.n), np.zeros((0, self.n)),
+                      np.ones(self.n), -np.ones(self.n), np.zeros(self.n, dtype=np.int32))
 
     # -- pose and errors -------------------------------------------------
 
     def tool_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(world_p_tool (3,), world_R_tool (3, 3)) at ``q``."""
         pin.forwardKinematics(self.model, self.data, q)
-        placement = pin.updateFramePlacement(self.model, self.data, self.frame_id)
-        return placement.translation.copy(), placement.rotation.copy()
+        X = pin.updateFramePlacement(self.model, self.data, self.frame_id).homogeneous
+        return X[:3, 3].copy(), X[:3, :3].copy()
 
-    def _rows(self, q, strategy, target_p, target, clamp=False):
-        """Scaled task matrix A (6 x n) and vector b (6,) at ``q``.
+    def step(self, q, strategy, target_p, target, q_post, dq_low, dq_high, clamp=False):
+        """One QP step towards the target, with ``dq_low <= dq <= dq_high``.
 
-        ``clamp`` caps the error at 5 cm and 0.3 rad: a trust region for IK
-        from far away, where the linearisation is poor.
+        The cost is expanded into H, f directly (``J^T W J``, W the squared row
+        scales) rather than by stacking scaled rows: the same QP in fewer array
+        operations. ``clamp`` (for IK from far away, where the linearisation is
+        poor) caps the error at 5 cm and 0.3 rad, a trust region, and sets
+        ``self.last_error``: the scaled squared task error before the step
+        (1 = one tolerance).
+
+        Returns (dq, J (6, n) and the tool pose (4, 4 homogeneous) at ``q``).
         """
         J = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)
-        placement = self.data.oMf[self.frame_id]
-        R = placement.rotation
-        e_p = self.position_scale * (target_p - placement.translation)
+        X = self.data.oMf[self.frame_id].homogeneous
+        R = X[:3, :3]
         if strategy == "rigid":
-            A = self.rigid_scale * J
-            e_w = self.orientation_scale * pin.log3(target @ R.T)
+            e = np.concatenate((target_p - X[:3, 3], pin.log3(target @ R.T)))
+            weights = self.rigid_weights
+            WJ = weights * J
+            H = J.T @ WJ
         elif strategy == "slip":
             a = R @ self.tool_slip_axis
-            sqrt_W = self.orientation_eye + self.still_minus_orientation * np.outer(a, a)
-            A = np.vstack((self.position_scale * J[:3], sqrt_W @ J[3:]))
-            e_w = self.orientation_scale * _align_error(a, target)
+            e = np.concatenate((target_p - X[:3, 3], _align_error(a, target)))
+            weights = self.rigid_weights
+            WJ = weights * J
+            Ja = a @ J[3:]
+            H = J.T @ WJ + self.slip_about_axis * (Ja[:, None] * Ja)
         else:
-            A = self.free_scale * J
-            e_w = self.zero3
+            e = np.concatenate((target_p - X[:3, 3], self.zero3))
+            weights = self.free_weights
+            WJ = weights * J
+            H = J.T @ WJ
         if clamp:
-            e_p = e_p * min(1.0, 0.05 * self.position_scale / (np.linalg.norm(e_p) + 1e-300))
-            e_w = e_w * min(1.0, 0.3 * self.orientation_scale / (np.linalg.norm(e_w) + 1e-300))
-        return A, np.concatenate((e_p, e_w)), J
-
-    def step(self, q, strategy, target_p, target, q_post, q_low, q_high, clamp=False):
-        """One QP step towards the target, keeping q + dq in [q_low, q_high].
-
-        Returns (dq, scaled task error before the step: 1 = one tolerance)."""
-        A, b, J = self._rows(q, strategy, target_p, target, clamp)
-        H = A.T @ A + self.regularization
-        f = self.posture_pull * (q - q_post) - b @ A
-        # Soft barrier: within limit_zone of a limit, pull away (null space mostly).
-        push = np.maximum(self.limit_zone - (q - self.q_min), 0.0) \
-            - np.maximum(self.limit_zone - (self.q_max - q), 0.0)
-        if push.any():
+            self.last_error = float(weights[:, 0] @ (e * e))
+            e[:3] *= min(1.0, 0.05 / (math.sqrt(e[:3] @ e[:3]) + 1e-300))
+            e[3:] *= min(1.0, 0.3 / (math.sqrt(e[3:] @ e[3:]) + 1e-300))
+        H += self.regularization
+        f = self.posture_pull * (q - q_post) - e @ WJ
+        # Soft barrier: within the zone near a limit, pull away (null space mostly).
+        push = np.minimum(np.maximum(q, self.zone_low), self.zone_high) - q
+        if push @ push > 0.0:
             weight = self.barrier_weight * (push != 0.0)
-            H = H + np.diag(weight)
-            f = f - weight * (self.barrier_gain * push)
-        upper = q_high - q
-        lower = q_low - q
-        dq, _, exitflag, _ = daqp.solve(H, f, self.no_constraints, upper, lower, self.sense)
-        if exitflag < 1:  # bounds cross only if q lies outside them already
-            dq = np.clip(np.zeros(self.n), lower, upper)
-        return dq, float(b @ b)
+            diagonal = H.reshape(-1)[::self.n + 1]  # a view: H is C-contiguous
+            diagonal += weight
+            f -= weight * (self.barrier_gain * push)
+        self.qp.update(H=H, f=f, bupper=dq_high, blower=dq_low)
+        dq, _, exitflag, _ = self.qp.solve()
+        if exitflag < 1:  # bounds cross only if q lies outside the limits already
+            dq = np.clip(np.zeros(self.n), dq_low, dq_high)
+        return dq, J, X
 
     # -- whole problems --------------------------------------------------
 
@@ -141,12 +155,18 @@ class DiffIK:
                    step_max: float = 0.25, tol: float = 1e-5):
         """Full-pose IK by repeated QP steps; returns (q, converged)."""
         q = np.clip(np.array(q_seed, dtype=float), self.q_min, self.q_max)
-        for _ in range(iterations):
-            dq, error = self.step(q, "rigid", target_p, target_R, q_seed,
-                              np.maximum(self.q_min, q - step_max), np.minimum(self.q_max, q + step_max),
-                              clamp=True)
-            if error < 1e-4:  # already within 1 % of the tolerances
-                break
+        for iteration in range(iterations):
+            dq, _, _ = self.step(q, "rigid", target_p, target_R, q_seed,
+                                 np.maximum(self.q_min - q, -step_max),
+                                 np.minimum(self.q_max - q, step_max), clamp=True)
+            if self.last_error < 1e-2:  # already within 10 % of the tolerances
+                return q, True
+            # Still 10 tolerances off after 12 steps, or 3 after 16: held by a
+            # joint limit. (On the benchmark's tasks no solve that converged
+            # was that far off then; the caller tries another seed or grasp.)
+            if (iteration == 12 and self.last_error > 100.0) or \
+                    (iteration == 16 and self.last_error > 10.0):
+                return q, False
             q = q + dq
             if float(dq @ dq) < tol * tol:
                 break
@@ -155,41 +175,58 @@ class DiffIK:
                      and np.linalg.norm(pin.log3(target_R @ R.T)) < 0.2 / self.orientation_scale)
         return q, converged
 
-    def track(self, q_start, strategy, positions, targets, dt, max_time_scale,
-              corrections: int = 1):
-        """Follow ``positions`` (N, 3) from ``q_start``, which meets sample 0.
+    def track(self, q_start, strategy, positions, targets, dt, max_time_scale, q_post=None):
+        """Follow ``positions`` (N, 3) from ``q_start``, which meets sample 0: one QP per sample.
 
         ``targets``: (N, 3, 3) orientations for rigid, the world slip axis (3,)
         for slip, ignored for free. ``dt`` (N-1,) sample intervals, s.
-        Returns (Q (N, n), step_limited (N,) bool: the velocity bound was active).
-        ``corrections`` extra QP steps per sample (coarse tracking uses 1).
+        ``q_post``: the posture the light posture cost pulls towards (default
+        ``q_start``). Returns a :class:`Tracked`.
         """
+        q_post = q_start if q_post is None else q_post
         n_samples = len(positions)
         Q = np.empty((n_samples, self.n))
-        limited = np.zeros(n_samples, dtype=bool)
+        jacobians = np.empty((n_samples, 6, self.n))
+        poses = np.empty((n_samples, 4, 4))
         q = np.array(q_start, dtype=float)
         Q[0] = q
-        v_step = self.v_max * max_time_scale
+        step_max = (self.v_max * max_time_scale) * np.asarray(dt)[:, None]
         per_sample = strategy == "rigid"
+        q_min, q_max = self.q_min, self.q_max
         for k in range(1, n_samples):
             target = targets[k] if per_sample else targets
-            step_max = v_step * dt[k - 1]
-            q_low = np.maximum(self.q_min, Q[k - 1] - step_max)
-            q_high = np.minimum(self.q_max, Q[k - 1] + step_max)
-            for _ in range(1 + corrections):
-                dq, _ = self.step(q, strategy, positions[k], target, q_start, q_low, q_high)
-                q = q + dq
-                if float(dq @ dq) < 1e-12:
-                    break
-            limited[k] = bool(np.any(np.abs(q - Q[k - 1]) >= step_max * 0.999))
+            bound = step_max[k - 1]
+            dq, jacobians[k - 1], poses[k - 1] = self.step(
+                q, strategy, positions[k], target, q_post,
+                np.maximum(q_min - q, -bound), np.minimum(q_max - q, bound))
+            q = q + dq
             Q[k] = q
-        return Q, limited
+        jacobians[-1] = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)
+        poses[-1] = self.data.oMf[self.frame_id].homogeneous
+        limited = np.zeros(n_samples, dtype=bool)
+        limited[1:] = (np.abs(np.diff(Q, axis=0)) >= 0.999 * step_max).any(axis=1)
+        return Tracked(Q, limited, jacobians, poses)
+
+
+@dataclass
+class Tracked:
+    """A joint path from :meth:`DiffIK.track`, with what the QP steps computed on the way."""
+    Q: np.ndarray             # (N, n) rad
+    limited: np.ndarray       # (N,) bool: the step bound (velocity at the largest time scale) was active
+    jacobians: np.ndarray     # (N, 6, n) tool Jacobian at each Q row (LOCAL_WORLD_ALIGNED)
+    poses: np.ndarray         # (N, 4, 4) tool pose at each Q row, homogeneous, base frame
+
+    def manipulability(self) -> np.ndarray:
+        """sqrt(det(J J^T)) at each row."""
+        JJt = self.jacobians @ self.jacobians.transpose(0, 2, 1)
+        return np.sqrt(np.maximum(np.linalg.det(JJt), 0.0))
 
 
 def _align_error(a: np.ndarray, s: np.ndarray) -> np.ndarray:
     """World rotation vector that turns unit ``a`` onto unit ``s`` (shortest way)."""
-    cross = pin.skew(a) @ s
-    sin_angle = math.sqrt(float(cross @ cross))
-    if sin_angle < 1e-12:
-        return cross
-    return cross * (math.atan2(sin_angle, float(a @ s)) / sin_angle)
+    ax, ay, az = a.tolist()
+    sx, sy, sz = s.tolist()
+    cx, cy, cz = ay * sz - az * sy, az * sx - ax * sz, ax * sy - ay * sx
+    sin_angle = math.sqrt(cx * cx + cy * cy + cz * cz)
+    scale = 1.0 if sin_angle < 1e-12 else math.atan2(sin_angle, ax * sx + ay * sy + az * sz) / sin_angle
+    return np.array((cx * scale, cy * scale, cz * scale))

@@ -16,7 +16,7 @@ path's centroid, in direction ``phi`` and at height offset ``h``:
    the spread of distances.
 2. Joint-limit margin and manipulability, for the best few (4): the
    planner's own start search (candidate grasps tracked along the whole path
-   at 10 Hz, :func:`execute.planner.choose_start`) for each strategy asked
+   at coarse knots, :func:`execute.planner.choose_start`) for each strategy asked
    for; a placement where all of them succeed beats one where some fail, then
    the larger sum of (joint-limit margin / pi + 5 x manipulability) wins.
 

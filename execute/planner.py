@@ -7,14 +7,20 @@ Method (docs/execution.md gives the formulas):
 3. The start, chosen for the whole path: candidate grasp orientations (the
    tool's slip axis along the handle, turned about it in 45 deg steps, both
    signs), each solved by IK from the nearest seeds of a fixed library of
-   configurations, then each tracked over the whole path at 10 Hz. The
-   candidate whose coarse plan is feasible with the largest joint-limit margin
-   and manipulability wins: a greedy first step never decides alone.
-4. The fine pass: one QP per sample (:mod:`execute.ik_qp`), hard joint limits.
+   configurations, then each tracked over the whole path at coarse knots
+   (:mod:`execute.knots`). The candidate whose coarse plan is feasible with
+   the largest joint-limit margin and manipulability wins: a greedy first
+   step never decides alone. A candidate that can no longer beat the best so
+   far is dropped part-way (every term of the score is a running minimum).
+4. The fine pass: one QP (:mod:`execute.ik_qp`) per knot, knots spaced by
+   task progress, PCHIP between them, refined where a sample misses, a QP
+   per sample as the last resort; hard joint limits. Should the best start
+   fail, the next ones are planned.
 5. Time scaling: when the demonstrated timing asks more joint speed than the
    arm has, the times are stretched by the smallest factor that fits.
-6. The check: forward kinematics at every sample (path, orientation rule),
-   limits, speeds, self-collision; a failure says where and why.
+6. The check: forward kinematics at every sample (path, orientation rule;
+   batched, :mod:`execute.kinematics`), limits, speeds, self-collision; a
+   failure says where and why (:mod:`execute.diagnose`).
 7. The grip-force profile (:mod:`execute.grip`).
 """
 
@@ -29,7 +35,10 @@ import pinocchio as pin
 
 from execute.exceptions import ExecuteError
 from execute.grip import GripSettings, grip_profile
-from execute.ik_qp import STRATEGIES, DiffIK
+from execute.diagnose import explain
+from execute.ik_qp import STRATEGIES, DiffIK, Tracked
+from execute.kinematics import PathKinematics
+from execute.knots import interpolate, knot_indices, progress, refine
 from execute.task import Task, task_from_result
 from execute.trajectory import Trajectory
 
@@ -43,44 +52,64 @@ class PlanOptions:
     position_tol: float = 2e-3               # m
     orientation_tol_deg: float = 1.0
     max_time_scale: float = 10.0             # slowest allowed vs the demonstration
-    coarse_rate_hz: float = 5.0              # start search
-    start_candidates: int = 4                # grasp orientations tracked coarsely
-    knot_rate_hz: float = 25.0               # QP steps; PCHIP between, checked at every sample
+    start_candidates: int = 4                # grasp orientations tracked over the whole path
+    knot_length_m: float = 0.015             # QP knots: one per this much tool travel,
+    knot_angle_deg: float = 3.0              #   this much handle turn (rigid),
+    knot_period_s: float = 0.5               #   this much time (execute.knots)
+    coarse_spacing: float = 3.0              # start search: knots this many times sparser
+    refinements: int = 2                     # local knot refinements before a full-rate pass
+    fine_attempts: int = 3                   # starts planned in turn until one is feasible,
+    start_rounds: int = 2                    #   in rounds of start_candidates grasps
     collision_resolution_rad: float = 0.05   # self-collision checked at this joint motion
     grip: GripSettings = field(default_factory=GripSettings)
 
 
 # -- per-arm caches ---------------------------------------------------------
 
+#: Configurations in the IK seed library (per arm, computed once).
+SEED_COUNT = 4096
+
 _IK_CACHE: dict = {}
 _SEED_CACHE: dict = {}
+_KINEMATICS_CACHE: dict = {}
+_COLLISION_CACHE: dict = {}
+
+
+def _arm_key(arm):
+    """Cache key: the arm's name and limits (a variant with other limits is another arm)."""
+    return (arm.name, arm.lower_limits.tobytes(), arm.upper_limits.tobytes(),
+            arm.velocity_limits.tobytes())
 
 
 def diff_ik(arm, options: PlanOptions) -> DiffIK:
-    key = (arm.name, options.position_tol, options.orientation_tol_deg)
+    key = (_arm_key(arm), options.position_tol, options.orientation_tol_deg)
     if key not in _IK_CACHE:
         _IK_CACHE[key] = DiffIK(arm, options.position_tol, math.radians(options.orientation_tol_deg))
     return _IK_CACHE[key]
 
 
-def seed_library(arm, count: int = 256):
+def path_kinematics(arm) -> PathKinematics:
+    key = _arm_key(arm)
+    if key not in _KINEMATICS_CACHE:
+        _KINEMATICS_CACHE[key] = PathKinematics(arm.model, arm.tool_frame_id)
+    return _KINEMATICS_CACHE[key]
+
+
+def seed_library(arm, count: int = SEED_COUNT):
     """Fixed random configurations in the inner 80 % of each joint's range, with tool poses.
 
     Returns (Q (count, n), base_p_tool (count, 3), base_R_tool (count, 3, 3)),
     ``arm.q_reference`` first.
     """
-    if arm.name not in _SEED_CACHE:
+    key = (_arm_key(arm), count)
+    if key not in _SEED_CACHE:
         rng = np.random.default_rng(1)
         lower, upper = arm.lower_limits, arm.upper_limits
         middle, half = (lower + upper) / 2, np.minimum((upper - lower) / 2, math.pi) * 0.8
         Q = np.vstack([arm.q_reference, rng.uniform(middle - half, middle + half, (count - 1, arm.nq))])
-        model, data = arm.model, arm.model.createData()
-        P, R = np.empty((count, 3)), np.empty((count, 3, 3))
-        for i, q in enumerate(Q):
-            pin.framesForwardKinematics(model, data, q)
-            P[i], R[i] = data.oMf[arm.tool_frame_id].translation, data.oMf[arm.tool_frame_id].rotation
-        _SEED_CACHE[arm.name] = (Q, P, R)
-    return _SEED_CACHE[arm.name]
+        P, R = path_kinematics(arm).tool_poses(Q)
+        _SEED_CACHE[key] = (Q, P, R)
+    return _SEED_CACHE[key]
 
 
 # -- the task in the base frame --------------------------------------------
@@ -103,10 +132,18 @@ def base_task(task: Task, world_T_base) -> BaseTask:
     return BaseTask(positions, R_handle, axis, np.diff(task.t), base_R_world)
 
 
+_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (numpy's cross costs ~40 us on 3-vectors)."""
+    return a[..., _NEXT] * b[..., _AFTER] - a[..., _AFTER] * b[..., _NEXT]
+
+
 def _perpendicular(x: np.ndarray) -> np.ndarray:
     helper = np.eye(3)[np.argmin(np.abs(x))]
-    u = np.cross(x, helper)
-    return u / np.linalg.norm(u)
+    u = _cross(x, helper)
+    return u / math.sqrt(float(u @ u))
 
 
 def handle_axis_candidates(task: Task, btask: BaseTask):
@@ -122,11 +159,11 @@ def handle_axis_candidates(task: Task, btask: BaseTask):
         d = base_R_world @ np.asarray(task.parameters["direction"], float)
         d /= np.linalg.norm(d)
         u = _perpendicular(d)
-        return [u, np.cross(d, u)]
+        return [u, _cross(d, u)]
     n = base_R_world @ np.asarray(task.parameters["normal"], float)
     n /= np.linalg.norm(n)
     u = _perpendicular(n)
-    return [n, u, np.cross(n, u)]
+    return [n, u, _cross(n, u)]
 
 
 def grasp_orientations(axes, approach_hint: np.ndarray):
@@ -137,18 +174,21 @@ def grasp_orientations(axes, approach_hint: np.ndarray):
     reaching outwards is the comfortable one; with several axes, their
     candidates alternate.
     """
+    psi = np.arange(8) * (math.pi / 4)
     per_axis = []
     for axis in axes:
         candidates = []
         for sign in (1.0, -1.0):
-            x = sign * axis
+            x = sign * np.asarray(axis, float)
             u = _perpendicular(x)
-            w = np.cross(x, u)
-            for psi in np.arange(8) * (math.pi / 4):
-                z = math.cos(psi) * u + math.sin(psi) * w
-                candidates.append(np.column_stack([x, np.cross(z, x), z]))
-        candidates.sort(key=lambda R: -float(R[:, 2] @ approach_hint))
-        per_axis.append(candidates)
+            w = _cross(x, u)
+            z = np.cos(psi)[:, None] * u + np.sin(psi)[:, None] * w   # (8, 3)
+            y = _cross(z, x)
+            candidates.append(np.stack([np.broadcast_to(x, z.shape), y, z], axis=2))
+        candidates = np.concatenate(candidates)                       # (16, 3, 3)
+        # Rounded so that exact ties (x = +axis and -axis, the same z) keep list order.
+        order = np.argsort(np.round(-(candidates[:, :, 2] @ approach_hint), 9), kind="stable")
+        per_axis.append(candidates[order])
     # Several axes to choose from: take their best candidates in turn.
     return [R for group in zip(*per_axis) for R in group]
 
@@ -165,24 +205,6 @@ def rule_errors(strategy, R_tool, R_target, slip_axis, tool_slip_axis):
         a = R_tool @ tool_slip_axis
         return np.arccos(np.clip(np.abs(a @ slip_axis), -1, 1))
     return np.zeros(len(R_tool))
-
-
-def fk_along(ik: DiffIK, Q: np.ndarray, with_jacobian: bool = False):
-    """Tool positions (N, 3), rotations (N, 3, 3), and manipulability (N,) if asked."""
-    n = len(Q)
-    P, R = np.empty((n, 3)), np.empty((n, 3, 3))
-    manip = np.empty(n) if with_jacobian else None
-    model, data, fid = ik.model, ik.data, ik.frame_id
-    for i, q in enumerate(Q):
-        if with_jacobian:
-            J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
-            manip[i] = math.sqrt(max(np.linalg.det(J @ J.T), 0.0))
-            placement = data.oMf[fid]
-        else:
-            pin.forwardKinematics(model, data, q)
-            placement = pin.updateFramePlacement(model, data, fid)
-        P[i], R[i] = placement.translation, placement.rotation
-    return P, R, manip
 
 
 def joint_margin(arm, Q: np.ndarray) -> np.ndarray:
@@ -212,22 +234,41 @@ def _targets(strategy, btask: BaseTask, R0, ik):
 def choose_start(arm, ik: DiffIK, task: Task, btask: BaseTask, strategy: str,
                  options: PlanOptions) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
+    starts, _ = choose_starts(arm, ik, task, btask, strategy, options)
+    return starts[0] if starts else None
+
+
+def choose_starts(arm, ik: DiffIK, task: Task, btask: BaseTask, strategy: str,
+                  options: PlanOptions, first: int = 0) -> tuple[list[Start], int]:
+    """Candidate starts, best coarse plan first, and the grasp index to go on from.
+
+    Tries grasp orientations from index ``first`` of :func:`grasp_orientations`
+    until ``options.start_candidates`` reach IK. Candidates whose coarse plan
+    was dropped (it could not beat the best) come last, in the order they were
+    tried: fallbacks should the best one's fine pass fail.
+    """
     Q_lib, P_lib, R_lib = seed_library(arm)
     p0 = btask.positions[0]
     hint = p0 - arm.shoulder_position
     hint /= np.linalg.norm(hint) + 1e-12
     axes = handle_axis_candidates(task, btask)
-    step = max(int(round(options.rate_hz / options.coarse_rate_hz)), 1)
-    coarse = np.unique(np.r_[np.arange(0, len(btask.positions), step), len(btask.positions) - 1])
+    x = task_progress(btask, strategy, options)
+    coarse = knot_indices(x, options.coarse_spacing)
     coarse_dt = np.diff(np.r_[0.0, np.cumsum(btask.dt)][coarse])
     seed_position_error = np.linalg.norm(P_lib - p0, axis=1)
+    R_lib_rows = R_lib.reshape(len(R_lib), 9)  # trace(R_lib^T R0) = R_lib_rows @ R0.ravel()
     best = None
+    scored, dropped = [], []
     tried = 0
-    for R0 in grasp_orientations(axes, hint):
-        if tried >= options.start_candidates:
-            break
-        angle = np.arccos(np.clip((np.einsum("nij,ij->n", R_lib, R0) - 1) / 2, -1, 1))
-        order = np.argsort(seed_position_error / 0.2 + angle / 1.0)[:2]
+    grasps = grasp_orientations(axes, hint)
+    index = first
+    while index < len(grasps) and tried < options.start_candidates:
+        R0 = grasps[index]
+        index += 1
+        angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
+        distance = seed_position_error / 0.2 + angle / 1.0
+        nearest = np.argpartition(distance, 2)[:2]
+        order = nearest[np.argsort(distance[nearest])]
         q0 = None
         for seed in order:
             q, converged = ik.solve_pose(Q_lib[seed], p0, R0)
@@ -237,49 +278,150 @@ def choose_start(arm, ik: DiffIK, task: Task, btask: BaseTask, strategy: str,
         if q0 is None:
             continue
         tried += 1
-        targets = _targets(strategy, btask, R0, ik)
-        coarse_targets = targets[coarse] if strategy == "rigid" else targets
-        Qc, _ = ik.track(q0, strategy, btask.positions[coarse], coarse_targets, coarse_dt,
-                         options.max_time_scale, corrections=0)
-        Pc, Rc, manip = fk_along(ik, Qc, with_jacobian=True)
-        pos_err = np.linalg.norm(Pc - btask.positions[coarse], axis=1).max()
-        rule_err = rule_errors(strategy, Rc, coarse_targets if strategy == "rigid" else None,
-                               coarse_targets if strategy == "slip" else None,
-                               ik.tool_slip_axis).max()
-        ok = pos_err < 3 * options.position_tol and \
-            rule_err < 3 * math.radians(options.orientation_tol_deg)
-        margin = joint_margin(arm, Qc).min() / math.pi
-        speed = (np.abs(np.diff(Qc, axis=0)) / (coarse_dt[:, None] * arm.velocity_limits)).max() \
-            if len(Qc) > 1 else 0.0
-        quality = (margin + 5.0 * manip.min() - 0.01 * max(speed - 1.0, 0.0)) if ok \
-            else -pos_err / options.position_tol - rule_err / math.radians(options.orientation_tol_deg)
-        candidate = Start(q0, R0, ok, quality)
+        candidate = _coarse_plan(arm, ik, q0, R0, strategy, btask, coarse, coarse_dt, options,
+                                 beat=best.quality if best is not None and best.coarse_ok else None)
+        if candidate is None:
+            dropped.append(Start(q0, R0, False, -math.inf))
+            continue
+        scored.append(candidate)
         if best is None or candidate.key > best.key:
             best = candidate
-    return best
+    scored.sort(key=lambda start: start.key, reverse=True)  # stable: ties keep the first tried
+    return scored + dropped, index
+
+
+def _coarse_plan(arm, ik, q0, R0, strategy, btask, coarse, coarse_dt, options,
+                 beat: float | None, chunk: int = 8) -> Start | None:
+    """Track the path from ``q0`` at the ``coarse`` knots and score it (a :class:`Start`).
+
+    ``beat``: the quality of the best coarse plan that met the tolerances so
+    far. Every term of the quality is a running minimum (joint-limit margin,
+    manipulability, minus the peak speed), so once the path so far scores
+    ``beat`` or less, or misses the tolerances, the candidate cannot win and
+    is dropped (None) without tracking the rest.
+    """
+    position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
+    targets = _targets(strategy, btask, R0, ik)
+    per_sample = strategy == "rigid"
+    q, pos_err, rule_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
+    for begin in range(0, len(coarse) - 1, chunk):
+        knots = coarse[begin:begin + chunk + 1]
+        chunk_targets = targets[knots] if per_sample else targets
+        tracked = ik.track(q, strategy, btask.positions[knots], chunk_targets,
+                           coarse_dt[begin:begin + chunk], options.max_time_scale, q_post=q0)
+        q = tracked.Q[-1]
+        pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
+                                                    axis=1).max()))
+        rule_err = max(rule_err, float(rule_errors(
+            strategy, tracked.poses[:, :3, :3], chunk_targets if per_sample else None,
+            chunk_targets if strategy == "slip" else None, ik.tool_slip_axis).max()))
+        margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
+        manipulability = min(manipulability, float(tracked.manipulability().min()))
+        speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
+                                  / (coarse_dt[begin:begin + chunk, None] * arm.velocity_limits)).max()))
+        ok = pos_err < 3 * position_tol and rule_err < 3 * orientation_tol
+        quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
+        if beat is not None and (not ok or quality <= beat):
+            return None
+    if len(coarse) == 1:  # a one-sample path: nothing to track
+        ok, quality = True, float(joint_margin(arm, q0[None]).min()) / math.pi
+    if not ok:
+        quality = -pos_err / position_tol - rule_err / orientation_tol
+    return Start(q0, R0, ok, quality)
 
 
 # -- the plan -------------------------------------------------------------
 
-def track_knots(ik, q_start, strategy, btask: BaseTask, targets, options, knot_step: int):
-    """Joint path at every sample: QP steps at every ``knot_step``-th sample, PCHIP between.
+def task_progress(btask: BaseTask, strategy: str, options: PlanOptions) -> np.ndarray:
+    """Progress along the path at each sample (execute.knots): travel, rigid handle turn, time."""
+    return progress(btask.positions, btask.dt, options.knot_length_m, options.knot_period_s,
+                    btask.R_handle if strategy == "rigid" else None,
+                    math.radians(options.knot_angle_deg))
 
-    PCHIP (monotone cubic) does not overshoot its knots, so joint limits that
-    hold at the knots hold between them. Returns (Q (N, n), step_limited (N,)).
+
+@dataclass
+class FinePass:
+    """The joint path at every sample and what the QP steps at its knots computed."""
+    knots: np.ndarray          # sample indices of the QP steps
+    tracked: Tracked           # at the knots
+    Q: np.ndarray              # (N, n) every sample
+    P: np.ndarray              # (N, 3) tool positions, base frame (batched FK)
+    R: np.ndarray              # (N, 3, 3) tool rotations
+    position_error: np.ndarray  # (N,) m
+    rule_error: np.ndarray     # (N,) rad
+    qp_steps: int
+
+    @property
+    def limited(self) -> np.ndarray:
+        """(N,) the step bound was active in the QP step into this sample's knot interval."""
+        n = len(self.Q)
+        return self.tracked.limited[np.minimum(np.searchsorted(self.knots, np.arange(n)),
+                                               len(self.knots) - 1)]
+
+
+def fine_pass(ik, kinematics, q_start, strategy, btask: BaseTask, targets, options,
+              full_rate: bool = True) -> FinePass:
+    """Track the path at progress-spaced knots, refine where samples miss, last a QP per sample.
+
+    A refinement re-tracks only from the knot before the first interval it
+    splits. ``full_rate`` False: no QP-per-sample pass at the end (for
+    fallback starts, after the best start's plan had one).
     """
-    from scipy.interpolate import PchipInterpolator
-
     n = len(btask.positions)
-    knots = np.unique(np.r_[np.arange(0, n, knot_step), n - 1])
     t = np.r_[0.0, np.cumsum(btask.dt)]
-    knot_targets = targets[knots] if strategy == "rigid" else targets
-    Qk, limited_k = ik.track(q_start, strategy, btask.positions[knots], knot_targets,
-                             np.diff(t[knots]), options.max_time_scale, corrections=0)
-    if len(knots) == n:
-        return Qk, limited_k
-    Q = PchipInterpolator(t[knots], Qk, axis=0)(t)
-    limited = limited_k[np.minimum(np.searchsorted(knots, np.arange(n)), len(knots) - 1)]
-    return Q, limited
+    x = task_progress(btask, strategy, options)
+    position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
+
+    def follow(q, knots, q_post):
+        knot_targets = targets[knots] if strategy == "rigid" else targets
+        return ik.track(q, strategy, btask.positions[knots], knot_targets, np.diff(t[knots]),
+                        options.max_time_scale, q_post=q_post)
+
+    def evaluate(knots, tracked, steps):
+        Q = interpolate(x, knots, tracked.Q)
+        P, R = kinematics.tool_poses(Q)
+        position_error, rule_error = _errors(strategy, ik, btask, targets, P, R)
+        return FinePass(knots, tracked, Q, P, R, position_error, rule_error, steps)
+
+    knots = knot_indices(x)
+    result = evaluate(knots, follow(q_start, knots, q_start), len(knots) - 1)
+    for attempt in range(options.refinements + 1):
+        bad = np.flatnonzero((result.position_error > position_tol)
+                             | (result.rule_error > orientation_tol))
+        if not len(bad) or len(result.knots) == n:
+            return result
+        finer = refine(result.knots, x, bad) if attempt < options.refinements else np.arange(n)
+        if len(finer) == len(result.knots):
+            finer = np.arange(n)
+        if len(finer) == n and not full_rate:
+            return result
+        # Knots before the first new one are unchanged, and so is the path up to them.
+        first_new = int(np.argmax(~np.isin(finer, result.knots)))
+        keep = first_new - 1
+        suffix = follow(result.tracked.Q[keep], finer[keep:], q_start)
+        old = result.tracked
+        tracked = Tracked(*(np.concatenate((getattr(old, name)[:keep + 1], getattr(suffix, name)[1:]))
+                            for name in ("Q", "limited", "jacobians", "poses")))
+        result = evaluate(finer, tracked, result.qp_steps + len(finer) - 1 - keep)
+    return result
+
+
+def _without_speed_limit(ik, arm, q_start, strategy, btask, targets, options, knots, k):
+    """Whether the path up to sample ``k``, tracked again at the same knots with no
+    step bound, meets the tolerances (the diagnosis's counterfactual)."""
+    used = knots[:int(np.searchsorted(knots, k)) + 1]
+    t = np.r_[0.0, np.cumsum(btask.dt)]
+    knot_targets = targets[used] if strategy == "rigid" else targets
+    tracked = ik.track(q_start, strategy, btask.positions[used], knot_targets, np.diff(t[used]),
+                       max_time_scale=1e6)
+    x = task_progress(btask, strategy, options)[:used[-1] + 1]
+    Q = interpolate(x, used, tracked.Q)[:k + 1]
+    P, R = path_kinematics(arm).tool_poses(Q)
+    position_error = np.linalg.norm(P - btask.positions[:k + 1], axis=1)
+    rule_error = rule_errors(strategy, R, targets[:k + 1] if strategy == "rigid" else None,
+                             targets if strategy == "slip" else None, ik.tool_slip_axis)
+    return bool(position_error.max() <= options.position_tol
+                and rule_error.max() <= math.radians(options.orientation_tol_deg))
 
 
 def _errors(strategy, ik, btask, targets, P, R):
@@ -290,41 +432,52 @@ def _errors(strategy, ik, btask, targets, P, R):
     return position_error, rule_error
 
 
-def _why(arm, ik, btask, Q, limited, k, max_time_scale) -> str:
-    q = Q[k]
-    for name, value, low, high in zip(arm.joint_names, q, arm.lower_limits, arm.upper_limits):
-        if value - low < 2e-3:
-            return f"joint {name} at its lower limit ({low:.3f} rad)"
-        if high - value < 2e-3:
-            return f"joint {name} at its upper limit ({high:.3f} rad)"
-    distance = float(np.linalg.norm(btask.positions[k] - arm.shoulder_position))
-    if distance > 0.97 * arm.reach_m:
-        return f"out of reach ({distance:.3f} m from the shoulder, reach {arm.reach_m:.3f} m)"
-    if limited[k]:
-        return f"joint speed limit even at {max_time_scale:g}x the demonstrated time"
-    J = pin.computeFrameJacobian(ik.model, ik.data, q, ik.frame_id, pin.LOCAL_WORLD_ALIGNED)
-    manipulability = math.sqrt(max(np.linalg.det(J @ J.T), 0.0))
-    return f"the arm cannot follow the path here (near a singularity: manipulability {manipulability:.4f})"
+def _collision_workspace(arm):
+    """(data, geometry data, broad-phase manager) for ``arm``'s self-collision pairs.
+
+    The broad phase (coal's dynamic AABB tree, through Pinocchio) skips pairs
+    whose bounding boxes are apart before the exact mesh test: the same
+    answer as testing every pair (tests/test_execute_planner.py checks it on
+    random configurations) in a quarter of the time.
+    """
+    key = _arm_key(arm)
+    if key not in _COLLISION_CACHE:
+        data, geometry_data = arm.model.createData(), arm.collision_model.createData()
+        manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
+            arm.model, arm.collision_model, geometry_data)
+        _COLLISION_CACHE[key] = (data, geometry_data, manager)
+    return _COLLISION_CACHE[key]
+
+
+def in_self_collision(arm, q: np.ndarray) -> bool:
+    """Whether ``q`` puts two bodies of one of the arm's self-collision pairs in contact."""
+    data, _, manager = _collision_workspace(arm)
+    return bool(pin.computeCollisions(arm.model, data, manager, q, True))
+
+
+def _colliding_pair(arm, q: np.ndarray) -> tuple[str, str]:
+    """The first colliding pair at ``q``, by testing the pairs one by one."""
+    data, geometry_data, _ = _collision_workspace(arm)
+    geometry_model = arm.collision_model
+    pin.computeCollisions(arm.model, data, geometry_model, geometry_data, q, True)
+    for pair, result in zip(geometry_model.collisionPairs, geometry_data.collisionResults):
+        if result.isCollision():
+            return (geometry_model.geometryObjects[pair.first].name,
+                    geometry_model.geometryObjects[pair.second].name)
+    return ("?", "?")
 
 
 def _self_collisions(arm, Q: np.ndarray, resolution: float):
     """First colliding sample and pair, checking the first and last samples and
     every sample where some joint has moved ``resolution`` (rad) since the last check."""
-    model, data = arm.model, arm.model.createData()
-    geometry_model = arm.collision_model
-    geometry_data = geometry_model.createData()
     indices = [0]
-    for k in range(1, len(Q)):
-        if np.abs(Q[k] - Q[indices[-1]]).max() >= resolution or k == len(Q) - 1:
-            indices.append(k)
+    while indices[-1] < len(Q) - 1:
+        c = indices[-1]
+        moved = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
+        indices.append(c + 1 + int(np.argmax(moved)) if moved.any() else len(Q) - 1)
     for k in indices:
-        if pin.computeCollisions(model, data, geometry_model, geometry_data, Q[k], True):
-            for pair, result in zip(geometry_model.collisionPairs, geometry_data.collisionResults):
-                if result.isCollision():
-                    names = (geometry_model.geometryObjects[pair.first].name,
-                             geometry_model.geometryObjects[pair.second].name)
-                    return int(k), names, len(indices)
-            return int(k), ("?", "?"), len(indices)
+        if in_self_collision(arm, Q[k]):
+            return int(k), _colliding_pair(arm, Q[k]), len(indices)
     return None, None, len(indices)
 
 
@@ -370,30 +523,58 @@ def plan(result: dict, arm, strategy: str, options: PlanOptions | None = None,
 
 def plan_task(task: Task, arm, strategy: str, world_T_base, options: PlanOptions,
               placement_s: float = 0.0, placement_report: dict | None = None) -> Trajectory:
-    """Plan a :class:`Task` with the base at ``world_T_base`` (the steps 3-7 above)."""
+    """Plan a :class:`Task` with the base at ``world_T_base`` (the steps 3-7 above).
+
+    The best start's plan is returned when it is feasible; otherwise the next
+    candidate starts are planned in turn (up to ``options.fine_attempts``),
+    and the first feasible plan, else the best start's, is returned.
+    """
     started = time.perf_counter()
     ik = diff_ik(arm, options)
     btask = base_task(task, world_T_base)
-    start = choose_start(arm, ik, task, btask, strategy, options)
+    starts, next_grasp = choose_starts(arm, ik, task, btask, strategy, options)
     start_s = time.perf_counter() - started
-    n = task.samples
-    orientation_tol = math.radians(options.orientation_tol_deg)
-    if start is None:
+    if not starts:
         return _unreachable_start(task, arm, strategy, world_T_base, options, btask,
                                   time.perf_counter() - started, placement_s, placement_report)
+    first, attempts = None, 0
+    for round_ in range(options.start_rounds):
+        if round_:  # every start so far failed: the next grasps
+            began = time.perf_counter()
+            starts, next_grasp = choose_starts(arm, ik, task, btask, strategy, options, next_grasp)
+            start_s += time.perf_counter() - began
+        for start in starts[:options.fine_attempts]:
+            attempts += 1
+            trajectory = _plan_from(task, arm, strategy, world_T_base, options, ik, btask, start,
+                                    full_rate=attempts == 1)
+            if trajectory.feasible:
+                break
+            first = first or trajectory
+        else:
+            continue
+        break
+    else:
+        trajectory = first
+    elapsed = time.perf_counter() - started
+    timing = trajectory.metrics["timing_s"]
+    timing.update({"start_search": start_s, "fine_passes_and_checks": elapsed - start_s,
+                   "placement_search": placement_s})
+    trajectory.metrics.update({"planning_time_s": elapsed, "placement": placement_report or {},
+                               "start_attempts": attempts})
+    return trajectory
 
+
+def _plan_from(task: Task, arm, strategy: str, world_T_base, options: PlanOptions, ik, btask,
+               start: Start, full_rate: bool = True) -> Trajectory:
+    """The plan from one start: fine pass, time scaling, checks, grip (steps 4-7)."""
+    started = time.perf_counter()
+    n = task.samples
+    orientation_tol = math.radians(options.orientation_tol_deg)
     targets = _targets(strategy, btask, start.base_R_tool, ik)
-    knot_step = max(int(round(options.rate_hz / options.knot_rate_hz)), 1)
-    Q, limited = track_knots(ik, start.q, strategy, btask, targets, options, knot_step)
-    P, R, _ = fk_along(ik, Q)
-    position_error, rule_error = _errors(strategy, ik, btask, targets, P, R)
-    if knot_step > 1 and (position_error.max() > options.position_tol
-                          or rule_error.max() > orientation_tol):
-        # Knots too far apart for this path (or the path is hard): every sample a QP.
-        Q, limited = track_knots(ik, start.q, strategy, btask, targets, options, 1)
-        P, R, _ = fk_along(ik, Q)
-        position_error, rule_error = _errors(strategy, ik, btask, targets, P, R)
-        knot_step = 1
+    fine = fine_pass(ik, path_kinematics(arm), start.q, strategy, btask, targets, options,
+                     full_rate)
+    Q, P, R = fine.Q, fine.P, fine.R
+    position_error, rule_error = fine.position_error, fine.rule_error
     tracked_s = time.perf_counter() - started
 
     # -- check: limits, speeds, collisions --------------------------------
@@ -402,7 +583,7 @@ def plan_task(task: Task, arm, strategy: str, world_T_base, options: PlanOptions
     time_scale = max(1.0, required_scale * (1.0 + 1e-6))
     t = task.t * time_scale
     margin = joint_margin(arm, Q)
-    _, _, manip_sampled = fk_along(ik, Q[::knot_step], with_jacobian=True)
+    manipulability = fine.tracked.manipulability()
     collision_k, collision_pair, collision_checks = _self_collisions(
         arm, Q, options.collision_resolution_rad)
 
@@ -410,16 +591,26 @@ def plan_task(task: Task, arm, strategy: str, world_T_base, options: PlanOptions
     bad = np.flatnonzero((position_error > options.position_tol) | (rule_error > orientation_tol))
     if len(bad):
         k = int(bad[0])
+        j = int(np.searchsorted(fine.knots, k))  # the knot at or after k
+        window = slice(int(fine.knots[max(j - 2, 0)]), k + 1)
+        why = explain(arm, strategy, Q, fine.limited, k, window, btask.positions[k],
+                      float(position_error[k]), options.position_tol, float(rule_error[k]),
+                      float(manipulability[min(j, len(manipulability) - 1)]),
+                      float(manipulability[0]), btask.dt, options.max_time_scale,
+                      lambda: _without_speed_limit(ik, arm, start.q, strategy, btask, targets,
+                                                   options, fine.knots, k))
         failures.append({
-            "sample": k, "t": float(t[k]), "where": task.describe_sample(k),
-            "why": _why(arm, ik, btask, Q, limited, k, options.max_time_scale),
+            "sample": k, "t": float(t[k]), "where": task.describe_sample(k), "why": why,
             "position_error_mm": float(position_error[k] * 1e3),
             "orientation_error_deg": float(math.degrees(rule_error[k]))})
     if required_scale > options.max_time_scale * (1 + 1e-9):
-        k = int(np.argmax(speed_needed.max(axis=1))) + 1
-        failures.append({"sample": k, "t": float(t[k]), "where": task.describe_sample(k),
-                         "why": f"needs {required_scale:.1f}x the demonstrated time, "
-                                f"more than the {options.max_time_scale:g}x allowed"})
+        k, i = np.unravel_index(int(np.argmax(speed_needed)), speed_needed.shape)
+        failures.append({"sample": int(k) + 1, "t": float(t[k + 1]),
+                         "where": task.describe_sample(int(k) + 1),
+                         "why": f"joint {arm.joint_names[i]} velocity limit "
+                                f"({arm.velocity_limits[i]:.2f} rad/s): the path needs "
+                                f"{required_scale:.1f}x the demonstrated time, more than the "
+                                f"{options.max_time_scale:g}x allowed"})
     if collision_k is not None:
         failures.append({"sample": collision_k, "t": float(t[collision_k]),
                          "where": task.describe_sample(collision_k),
@@ -451,16 +642,14 @@ def plan_task(task: Task, arm, strategy: str, world_T_base, options: PlanOptions
         "peak_speed_fraction": float(required_scale / time_scale),
         "peak_speed_fraction_demonstrated_timing": required_scale,
         "joint_limit_margin_min_rad": float(margin.min()),
-        "manipulability_min": float(manip_sampled.min()),
+        "manipulability_min": float(manipulability.min()),
         "self_collision_checks": int(collision_checks),
-        "qp_steps": int(math.ceil((n - 1) / knot_step)),
+        "qp_steps": int(fine.qp_steps),
+        "knots": int(len(fine.knots)),
         "grip_force_N": grip.summary(),
         "time_scale": time_scale,
-        "planning_time_s": checked_s,
-        "timing_s": {"start_search": start_s, "tracking": tracked_s - start_s,
-                     "checks": checked_s - tracked_s, "placement_search": placement_s},
+        "timing_s": {"tracking": tracked_s, "checks": checked_s - tracked_s},
         "start_search_coarse_ok": start.coarse_ok,
-        "placement": placement_report or {},
     }
     return Trajectory(
         robot=arm.name, urdf=arm.urdf, strategy=strategy, joint_names=list(arm.joint_names),

@@ -148,11 +148,11 @@ def test_slip_needs_less_grip_than_rigid(door_plans):
 
 
 def test_fast_demonstration_is_slowed_down_not_made_inaccurate(panda):
-    result = door_result(degrees=90, duration=0.5)
+    result = door_result(degrees=90, duration=0.3)
     traj = trajectory_to_dict(plan(result, panda, "slip"))
     assert traj["feasible"], traj.get("infeasible")
-    assert traj["time_scale"] > 1.0
-    assert traj["t"][-1] == pytest.approx(0.5 * traj["time_scale"])
+    assert traj["time_scale"] > 1.5
+    assert traj["t"][-1] == pytest.approx(0.3 * traj["time_scale"])
     check_trajectory(traj, result)
     q, t = np.asarray(traj["q"]), np.asarray(traj["t"])
     peak = (np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None] / panda.velocity_limits).max()
@@ -189,3 +189,19 @@ def test_other_arms_plan_a_door_with_slip(name):
     traj = trajectory_to_dict(plan(result, load_arm(name), "slip"))
     assert traj["feasible"], traj.get("infeasible")
     check_trajectory(traj, result)
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5"])
+def test_self_collision_check_agrees_with_testing_every_pair(name):
+    from execute.planner import in_self_collision
+
+    arm = load_arm(name)
+    model, geometry = arm.model, arm.collision_model
+    data, geometry_data = model.createData(), geometry.createData()
+    rng = np.random.default_rng(11)
+    hits = 0
+    for q in rng.uniform(arm.lower_limits, arm.upper_limits, (1500, arm.nq)):
+        every_pair = pin.computeCollisions(model, data, geometry, geometry_data, q, False)
+        assert in_self_collision(arm, q) == every_pair
+        hits += every_pair
+    assert hits > 20  # the sample holds colliding configurations too

@@ -1,0 +1,161 @@
+"""Why a plan fails: each cause constructed, and the explanation checked against the trajectory.
+
+Every check reads the trajectory (joint rows, times) and a model built afresh
+from the URDF, not the planner's own numbers.
+"""
+
+import dataclasses
+import math
+import re
+import sys
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from execute.diagnose import explain
+from execute.planner import PlanOptions, plan
+from robots.arms import load_arm
+
+sys.path.insert(0, __file__.rsplit("/", 1)[0])
+from test_execute_planner import door_result, drawer_result  # noqa: E402
+
+BASE = pin.SE3(np.eye(3), np.zeros(3))      # the arm's base at the world origin
+DOOR = dict(radius=0.3, degrees=90, center=(0.55, 0.0, 0.45))
+
+
+@pytest.fixture(scope="module")
+def panda():
+    return load_arm("panda")
+
+
+@pytest.fixture(scope="module")
+def urdf_model(panda):
+    return pin.buildModelFromUrdf(panda.urdf_path)
+
+
+def _variant(arm, **limits):
+    """The arm with other limits (a model copy carries them too)."""
+    model = pin.Model(arm.model)
+    if "velocity_limits" in limits:
+        model.velocityLimit = limits["velocity_limits"]
+    return dataclasses.replace(arm, model=model, **limits)
+
+
+def _first_failure(trajectory):
+    assert not trajectory.feasible
+    return trajectory.failures[0]
+
+
+def _joint_index(urdf_model, name):
+    return urdf_model.joints[urdf_model.getJointId(name)].idx_q
+
+
+def test_joint_position_limit_names_the_joint_that_is_at_it(panda, urdf_model):
+    # A rigid full-circle crank: the hand must turn 360 deg with it.
+    trajectory = plan(door_result(radius=0.15, degrees=360, interaction="rigid"), panda, "rigid")
+    failure = _first_failure(trajectory)
+    match = re.match(r"joint (\S+) at its (lower|upper) position limit \((-?\d+\.\d+) rad\)",
+                     failure["why"])
+    assert match, failure["why"]
+    name, side, value = match.group(1), match.group(2), float(match.group(3))
+    idx = _joint_index(urdf_model, name)
+    limit = (urdf_model.lowerPositionLimit if side == "lower" else urdf_model.upperPositionLimit)[idx]
+    assert value == pytest.approx(limit, abs=1e-3)
+    column = trajectory.q[: failure["sample"] + 1, panda.joint_names.index(name)]
+    assert np.abs(column - limit).min() < 2e-3
+
+
+def test_speed_that_no_time_scale_allows_names_the_velocity_limit(panda):
+    options = PlanOptions(world_T_base=BASE)
+    result = door_result(**DOOR)
+    assert plan(result, panda, "slip", options).feasible  # the path itself is fine
+    slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.004)
+    trajectory = plan(result, slow, "slip", options)
+    failure = _first_failure(trajectory)
+    match = re.match(r"joint (\S+) velocity limit \((\d+\.\d+) rad/s\): too slow for the path "
+                     r"even at 10x the demonstrated time", failure["why"])
+    assert match, failure["why"]
+    i = slow.joint_names.index(match.group(1))
+    # The named joint ran at its (slowed) limit on the way to the miss.
+    speed = np.abs(np.diff(trajectory.q, axis=0)) / np.diff(trajectory.t)[:, None]
+    assert speed[: failure["sample"], i].max() == pytest.approx(slow.velocity_limits[i], rel=1e-3)
+    assert failure["position_error_mm"] > 2.0 or failure["orientation_error_deg"] > 1.0
+
+
+def test_time_scale_cap_reports_the_factor_the_path_needs(panda):
+    slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.02)
+    trajectory = plan(door_result(**DOOR), slow, "slip", PlanOptions(world_T_base=BASE))
+    failure = next(f for f in trajectory.failures if "the path needs" in f["why"])
+    match = re.search(r"joint (\S+) velocity limit .* needs (\d+\.\d)x the demonstrated time, "
+                      r"more than the 10x allowed", failure["why"])
+    assert match, failure["why"]
+    demonstrated_dt = np.diff(trajectory.t) / trajectory.time_scale
+    needed = np.abs(np.diff(trajectory.q, axis=0)) / (demonstrated_dt[:, None] * slow.velocity_limits)
+    assert float(match.group(2)) == pytest.approx(needed.max(), abs=0.06)
+    assert slow.joint_names[int(np.argmax(needed.max(axis=0)))] == match.group(1)
+
+
+def test_out_of_reach_midway_gives_the_distance_from_the_shoulder(panda, urdf_model):
+    # A drawer pulled 0.6 m straight away from the base: reachable at first, not at the end.
+    trajectory = plan(drawer_result(travel=0.6, direction=(1, 0, 0), origin=(0.5, 0.0, 0.4)),
+                      panda, "rigid", PlanOptions(world_T_base=BASE))
+    failure = _first_failure(trajectory)
+    assert failure["sample"] > 0
+    match = re.match(r"out of reach \((\d+\.\d+) m from the shoulder, reach (\d+\.\d+) m\)",
+                     failure["why"])
+    assert match, failure["why"]
+    data = urdf_model.createData()
+    pin.forwardKinematics(urdf_model, data, pin.neutral(urdf_model))
+    shoulder = data.oMi[urdf_model.getJointId("panda_joint2")].translation  # on joint 1's axis
+    target = trajectory.tool_position_world[failure["sample"]]  # base frame = world here
+    distance = np.linalg.norm(target - shoulder)
+    assert float(match.group(1)) == pytest.approx(distance, abs=1e-3)
+    # The reach it quotes is no less than what random configurations reach.
+    tcp = urdf_model.addFrame(pin.Frame("tcp", 7, urdf_model.getFrameId("panda_hand"),
+                                        urdf_model.frames[urdf_model.getFrameId("panda_hand")].placement
+                                        * pin.SE3(np.eye(3), np.array([0, 0, 0.1034])),
+                                        pin.FrameType.OP_FRAME))
+    data = urdf_model.createData()
+    rng = np.random.default_rng(5)
+    farthest = 0.0
+    for q in rng.uniform(urdf_model.lowerPositionLimit, urdf_model.upperPositionLimit, (300, 9)):
+        pin.framesForwardKinematics(urdf_model, data, q)
+        farthest = max(farthest, np.linalg.norm(data.oMf[tcp].translation - shoulder))
+    assert float(match.group(2)) >= farthest - 1e-3
+    assert distance > 0.97 * float(match.group(2))
+
+
+def test_self_collision_names_a_pair_that_collides(panda):
+    import example_robot_data
+
+    # A drawer pulled low towards the base's own column.
+    trajectory = plan(drawer_result(travel=0.5, direction=(-1, 0, 0), origin=(0.55, 0.0, 0.15)),
+                      panda, "rigid", PlanOptions(world_T_base=BASE))
+    failure = next(f for f in trajectory.failures if f["why"].startswith("self-collision"))
+    first, second = re.match(r"self-collision between (\S+) and (\S+)$", failure["why"]).groups()
+    robot = example_robot_data.load("panda")  # a fresh model, all its geometry
+    model, geometry = robot.model, robot.collision_model
+    q = pin.neutral(model)
+    q[[model.joints[model.getJointId(n)].idx_q for n in panda.joint_names]] = \
+        trajectory.q[failure["sample"]]
+    fingers = ("panda_finger_joint1", "panda_finger_joint2")
+    q[[model.joints[model.getJointId(n)].idx_q for n in fingers]] = 0.02
+    pair = pin.CollisionPair(geometry.getGeometryId(first), geometry.getGeometryId(second))
+    if not geometry.existCollisionPair(pair):
+        geometry.addCollisionPair(pair)
+    data, geometry_data = model.createData(), geometry.createData()
+    pin.updateGeometryPlacements(model, data, geometry, geometry_data, q)
+    assert pin.computeCollision(geometry, geometry_data, geometry.findCollisionPair(pair))
+
+
+def test_orientation_rule_alone_is_named_when_the_position_holds(panda):
+    # The classification on its own: a joint path well inside its limits and
+    # speeds, a position within tolerance and a slip axis 2 deg off.
+    trajectory = plan(door_result(**DOOR), panda, "slip", PlanOptions(world_T_base=BASE))
+    Q = trajectory.q
+    why = explain(panda, "slip", Q, np.zeros(len(Q), bool), 100, slice(90, 101),
+                  trajectory.tool_position_world[100], 0.5e-3, 2e-3, math.radians(2.0),
+                  0.05, 0.06, np.diff(trajectory.t), 10.0)
+    assert why.startswith("the orientation rule (the tool's slip axis parallel to the world slip axis)")
+    assert "2.00 deg off" in why

@@ -1,0 +1,137 @@
+"""Simulated demonstration -> recognizer -> planner -> joint trajectory, checked by forward kinematics.
+
+The trajectories are checked from their JSON form alone (contract section 4)
+against the recognized constraint (contract section 3), with a model built
+afresh from the URDF: nothing the planner computed about its own plan is used.
+"""
+
+import dataclasses
+import math
+import sys
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from execute.planner import plan
+from execute.trajectory import trajectory_to_dict
+from recognize import recognize, recording_from_columns
+from recognize.geometry import DEFAULT_TONGS
+from recognize.simulate import simulate, toaster_door_slip
+from robots.arms import load_arm
+
+sys.path.insert(0, __file__.rsplit("/", 1)[0])
+from test_execute_planner import independent_tool_poses  # noqa: E402
+
+POSITION_TOL = 2e-3
+ORIENTATION_TOL = math.radians(1.0)
+# The planner resamples the 50 ms demonstration samples at 100 Hz and smooths
+# them (0.15 s); against the raw samples, linearly interpolated, allow this much more.
+RESAMPLING_SLACK = 0.5e-3
+
+
+def _recognized(scenario, seed):
+    return recognize(recording_from_columns(simulate(scenario, seed=seed).columns,
+                                            DEFAULT_TONGS)).result
+
+
+@pytest.fixture(scope="module")
+def door():
+    """The toaster door (slip), recognized, and its slip and rigid plans on the Panda."""
+    result = _recognized(toaster_door_slip(), seed=1)
+    assert result["base"] == "axial" and result["interaction"] == "slip"
+    panda = load_arm("panda")
+    return result, {s: trajectory_to_dict(plan(result, panda, s)) for s in ("slip", "rigid")}
+
+
+@pytest.fixture(scope="module")
+def drawer():
+    scenario = dataclasses.replace(toaster_door_slip(), base="prismatic", interaction="rigid")
+    result = _recognized(scenario, seed=2)
+    assert result["base"] == "prismatic"
+    return result, trajectory_to_dict(plan(result, load_arm("panda"), "rigid"))
+
+
+def _limits_and_speeds_hold(traj, model, index):
+    q, t = np.asarray(traj["q"]), np.asarray(traj["t"])
+    assert np.all(q >= model.lowerPositionLimit[index] - 1e-9)
+    assert np.all(q <= model.upperPositionLimit[index] + 1e-9)
+    speed = np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None]
+    assert np.all(speed <= model.velocityLimit[index] * (1 + 1e-6))
+
+
+def _door_angles(P, params):
+    """Angle of each tool position about the recognized hinge, from zero_direction (rad, unwrapped)."""
+    axis, center = np.asarray(params["axis"]), np.asarray(params["center"])
+    e0 = np.asarray(params["zero_direction"])
+    e1 = np.cross(axis, e0)
+    radial = P - center
+    return np.unwrap(np.arctan2(radial @ e1, radial @ e0)), radial, axis
+
+
+@pytest.mark.parametrize("strategy", ["slip", "rigid"])
+def test_door_tool_point_follows_the_recognized_arc(door, strategy):
+    result, plans = door
+    traj = plans[strategy]
+    assert traj["feasible"], traj.get("infeasible")
+    P, R, model, index = independent_tool_poses(traj)
+    params = result["parameters"]
+    angle, radial, axis = _door_angles(P, params)
+    # On the recognized circle: in its plane, at its radius.
+    in_plane = radial - np.outer(radial @ axis, axis)
+    off_circle = np.hypot(radial @ axis, np.linalg.norm(in_plane, axis=1) - params["radius"])
+    assert off_circle.max() < POSITION_TOL
+    # Where the demonstration was at that (demonstrated) time.
+    demo = result["demonstration"]
+    t_demo = np.asarray(traj["t"]) / traj["time_scale"]
+    expected = np.interp(t_demo, np.asarray(demo["t"]) - demo["t"][0], demo["coordinate"])
+    along = params["radius"] * np.abs(angle - expected)
+    assert along.max() < POSITION_TOL + RESAMPLING_SLACK
+    _limits_and_speeds_hold(traj, model, index)
+
+
+def test_door_slip_rule_holds_and_the_hand_barely_turns(door):
+    result, plans = door
+    _, R, _, _ = independent_tool_poses(plans["slip"])
+    slip_world = np.asarray(result["parameters"]["slip_axis"])
+    a = R @ np.asarray(plans["slip"]["tool_slip_axis"])
+    assert np.arccos(np.clip(np.abs(a @ slip_world), 0, 1)).max() < ORIENTATION_TOL
+
+
+def test_door_rigid_rule_holds(door):
+    result, plans = door
+    P, R, _, _ = independent_tool_poses(plans["rigid"])
+    angle, _, axis = _door_angles(P, result["parameters"])
+    # The hand turns with the door: R(k) = Rot(axis, angle_k - angle_0) R(0).
+    turned = Rotation.from_rotvec(np.outer(angle - angle[0], axis)).as_matrix() @ R[0]
+    error = Rotation.from_matrix(np.transpose(turned, (0, 2, 1)) @ R).magnitude()
+    assert error.max() < ORIENTATION_TOL
+
+
+def test_door_slip_turns_the_hand_much_less_than_rigid(door):
+    result, plans = door
+    axis = np.asarray(result["parameters"]["slip_axis"])
+    turns = {}
+    for strategy, traj in plans.items():
+        _, R, _, _ = independent_tool_poses(traj)
+        rotvec = Rotation.from_matrix(R @ R[0].T).as_rotvec()
+        turns[strategy] = np.abs(rotvec @ axis).max()
+    swing = abs(result["demonstration"]["coordinate"][-1] - result["demonstration"]["coordinate"][0])
+    assert turns["rigid"] == pytest.approx(swing, abs=math.radians(1.5))
+    assert turns["slip"] < 0.1 * turns["rigid"]
+
+
+def test_drawer_rigid_follows_the_recognized_line_and_keeps_the_hand_still(drawer):
+    result, traj = drawer
+    assert traj["feasible"], traj.get("infeasible")
+    P, R, model, index = independent_tool_poses(traj)
+    direction = np.asarray(result["parameters"]["direction"])
+    offset = P - np.asarray(result["parameters"]["origin"])
+    off_line = np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
+    assert off_line.max() < POSITION_TOL
+    demo = result["demonstration"]
+    t_demo = np.asarray(traj["t"]) / traj["time_scale"]
+    expected = np.interp(t_demo, np.asarray(demo["t"]) - demo["t"][0], demo["coordinate"])
+    assert np.abs(offset @ direction - expected).max() < POSITION_TOL + RESAMPLING_SLACK
+    assert Rotation.from_matrix(np.transpose(R[:1], (0, 2, 1)) @ R).magnitude().max() < ORIENTATION_TOL
+    _limits_and_speeds_hold(traj, model, index)

@@ -482,10 +482,15 @@ def _self_collisions(arm, Q: np.ndarray, resolution: float):
 
 
 def hand_turn(R_tool: np.ndarray, axis: np.ndarray | None):
-    """(largest turn of the hand from its start, rad; signed turn about ``axis`` at the end, rad)."""
+    """(how far the hand turns: the angle it travels, summed sample to sample, rad;
+    signed turn about ``axis`` at the end, rad).
+
+    Summed, not measured from the start: a hand that turns a crank a full
+    circle has turned 360 degrees, though it ends where it began.
+    """
+    step = np.einsum("nij,nij->n", R_tool[1:], R_tool[:-1])  # trace(R_k R_{k-1}^T)
+    total = float(np.arccos(np.clip((step - 1) / 2, -1, 1)).sum())
     relative = R_tool @ R_tool[0].T
-    cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1) / 2, -1, 1)
-    total = float(np.arccos(cos).max())
     if axis is None:
         return total, None
     # Twist about the axis: the rotation of a vector perpendicular to it.

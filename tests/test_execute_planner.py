@@ -205,3 +205,16 @@ def test_self_collision_check_agrees_with_testing_every_pair(name):
         assert in_self_collision(arm, q) == every_pair
         hits += every_pair
     assert hits > 20  # the sample holds colliding configurations too
+
+
+def test_hand_turn_counts_a_full_circle():
+    """A hand that turns a crank once ends where it began but has turned 360 deg."""
+    from scipy.spatial.transform import Rotation
+
+    from execute.planner import hand_turn
+
+    angles = np.linspace(0.0, 2.0 * np.pi, 721)
+    R_tool = Rotation.from_rotvec(np.outer(angles, [0.0, 0.0, 1.0])).as_matrix()
+    total, twist = hand_turn(R_tool, np.array([0.0, 0.0, 1.0]))
+    assert np.degrees(total) == pytest.approx(360.0, abs=0.1)
+    assert np.degrees(twist) == pytest.approx(360.0, abs=0.1)

@@ -26,6 +26,9 @@ CHROMIUM_BINARY = "/usr/lib/chromium/chromium"  # /usr/bin/chromium is a wrapper
 FLAGS = ["--headless", "--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--no-first-run", "--disable-quic", "--hide-scrollbars", "--window-size=640,360"]
+# The demo page decodes its inlined meshes after load: virtual time lets that
+# finish before the screenshot, which would otherwise race the meshes.
+WAIT_FOR_MESHES = ["--virtual-time-budget=20000"]
 
 
 def chromium() -> str:
@@ -37,11 +40,11 @@ def chromium() -> str:
     return found
 
 
-def screenshot(page: str, png: str, profile: str) -> np.ndarray:
+def screenshot(page: str, png: str, profile: str, extra=()) -> np.ndarray:
     """An RGB array of ``page`` as headless Chromium renders it."""
     from PIL import Image
 
-    process = subprocess.Popen([chromium(), *FLAGS, f"--user-data-dir={profile}", f"--screenshot={png}",
+    process = subprocess.Popen([chromium(), *FLAGS, *extra, f"--user-data-dir={profile}", f"--screenshot={png}",
                                 "file://" + os.path.abspath(page)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
@@ -73,7 +76,8 @@ def test_demo_page_draws_arms_and_task_over_the_empty_scene(tmp_path):
     with LoopbackServer() as server:
         export.write_page(str(empty), export.static_page(server.visualizer, "empty"))
 
-    demo_image = screenshot(str(page), str(tmp_path / "demo.png"), str(tmp_path / "profile-demo"))
+    demo_image = screenshot(str(page), str(tmp_path / "demo.png"), str(tmp_path / "profile-demo"),
+                            WAIT_FOR_MESHES)
     empty_image = screenshot(str(empty), str(tmp_path / "empty.png"), str(tmp_path / "profile-empty"))
 
     assert demo_image.shape == empty_image.shape

@@ -31,7 +31,6 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 
 from execute.exceptions import ExecuteError
 from execute.grip import GripSettings, grip_profile
@@ -39,6 +38,7 @@ from execute.diagnose import explain
 from execute.ik_qp import STRATEGIES, DiffIK, Tracked
 from execute.kinematics import PathKinematics
 from execute.knots import interpolate, knot_indices, progress, refine
+from execute.self_collision import first_self_collision
 from execute.task import Task, task_from_result
 from execute.trajectory import Trajectory
 
@@ -72,7 +72,6 @@ SEED_COUNT = 4096
 _IK_CACHE: dict = {}
 _SEED_CACHE: dict = {}
 _KINEMATICS_CACHE: dict = {}
-_COLLISION_CACHE: dict = {}
 
 
 def _arm_key(arm):
@@ -432,55 +431,6 @@ def _errors(strategy, ik, btask, targets, P, R):
     return position_error, rule_error
 
 
-def _collision_workspace(arm):
-    """(data, geometry data, broad-phase manager) for ``arm``'s self-collision pairs.
-
-    The broad phase (coal's dynamic AABB tree, through Pinocchio) skips pairs
-    whose bounding boxes are apart before the exact mesh test: the same
-    answer as testing every pair (tests/test_execute_planner.py checks it on
-    random configurations) in a quarter of the time.
-    """
-    key = _arm_key(arm)
-    if key not in _COLLISION_CACHE:
-        data, geometry_data = arm.model.createData(), arm.collision_model.createData()
-        manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
-            arm.model, arm.collision_model, geometry_data)
-        _COLLISION_CACHE[key] = (data, geometry_data, manager)
-    return _COLLISION_CACHE[key]
-
-
-def in_self_collision(arm, q: np.ndarray) -> bool:
-    """Whether ``q`` puts two bodies of one of the arm's self-collision pairs in contact."""
-    data, _, manager = _collision_workspace(arm)
-    return bool(pin.computeCollisions(arm.model, data, manager, q, True))
-
-
-def _colliding_pair(arm, q: np.ndarray) -> tuple[str, str]:
-    """The first colliding pair at ``q``, by testing the pairs one by one."""
-    data, geometry_data, _ = _collision_workspace(arm)
-    geometry_model = arm.collision_model
-    pin.computeCollisions(arm.model, data, geometry_model, geometry_data, q, True)
-    for pair, result in zip(geometry_model.collisionPairs, geometry_data.collisionResults):
-        if result.isCollision():
-            return (geometry_model.geometryObjects[pair.first].name,
-                    geometry_model.geometryObjects[pair.second].name)
-    return ("?", "?")
-
-
-def _self_collisions(arm, Q: np.ndarray, resolution: float):
-    """First colliding sample and pair, checking the first and last samples and
-    every sample where some joint has moved ``resolution`` (rad) since the last check."""
-    indices = [0]
-    while indices[-1] < len(Q) - 1:
-        c = indices[-1]
-        moved = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
-        indices.append(c + 1 + int(np.argmax(moved)) if moved.any() else len(Q) - 1)
-    for k in indices:
-        if in_self_collision(arm, Q[k]):
-            return int(k), _colliding_pair(arm, Q[k]), len(indices)
-    return None, None, len(indices)
-
-
 def hand_turn(R_tool: np.ndarray, axis: np.ndarray | None):
     """(how far the hand turns: the angle it travels, summed sample to sample, rad;
     signed turn about ``axis`` at the end, rad).
@@ -589,7 +539,7 @@ def _plan_from(task: Task, arm, strategy: str, world_T_base, options: PlanOption
     t = task.t * time_scale
     margin = joint_margin(arm, Q)
     manipulability = fine.tracked.manipulability()
-    collision_k, collision_pair, collision_checks = _self_collisions(
+    collision_k, collision_pair, collision_checks = first_self_collision(
         arm, Q, options.collision_resolution_rad)
 
     failures = []

@@ -341,7 +341,6 @@ def _dropout_mask(n: int, fraction: float, rng) -> np.ndarray:
 
 def _glitch_rows(missing: np.ndarray, count: int, rng) -> np.ndarray:
     """``count`` rows, each between two valid rows that are no glitch themselves."""
-    n = len(missing)
     chosen: list[int] = []
     blocked = missing.copy()
     blocked[:2] = blocked[-2:] = True

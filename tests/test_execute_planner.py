@@ -193,7 +193,7 @@ def test_other_arms_plan_a_door_with_slip(name):
 
 @pytest.mark.parametrize("name", ["panda", "ur5"])
 def test_self_collision_check_agrees_with_testing_every_pair(name):
-    from execute.planner import in_self_collision
+    from execute.self_collision import in_self_collision
 
     arm = load_arm(name)
     model, geometry = arm.model, arm.collision_model

@@ -38,6 +38,7 @@ from execute.placement import search_placement  # noqa: E402
 from execute.planner import (PlanOptions, base_task, grasp_orientations,  # noqa: E402
                              handle_axis_candidates, plan_task)
 from execute.task import task_from_result  # noqa: E402
+from recognize.rotations import perpendicular  # noqa: E402
 from robots.arms import load_arm  # noqa: E402
 
 DURATION, RATE = 5.0, 100.0
@@ -49,12 +50,6 @@ def _unit(v):
     return v / np.linalg.norm(v)
 
 
-def _perpendicular(axis):
-    helper = np.eye(3)[np.argmin(np.abs(axis))]
-    u = np.cross(axis, helper)
-    return u / np.linalg.norm(u)
-
-
 def _profile(n):
     s = np.linspace(0, 1, n)
     return 10 * s**3 - 15 * s**4 + 6 * s**5
@@ -64,7 +59,7 @@ def axial(radius, degrees, axis, interaction="slip"):
     axis = _unit(axis)
     n = int(DURATION * RATE) + 1
     params = {"axis": axis.tolist(), "center": [0.0, 0.0, 0.5], "radius": radius,
-              "zero_direction": _perpendicular(axis).tolist(), "slip_axis": axis.tolist()}
+              "zero_direction": perpendicular(axis).tolist(), "slip_axis": axis.tolist()}
     return {"base": "axial", "interaction": interaction, "parameters": params,
             "demonstration": {"t": np.linspace(0, DURATION, n).tolist(),
                               "coordinate": (math.radians(degrees) * _profile(n)).tolist()}}
@@ -80,7 +75,7 @@ def drawer(travel, direction):
 
 def wipe(normal, width=0.3, strokes=3):
     normal = _unit(normal)
-    u = _perpendicular(normal)
+    u = perpendicular(normal)
     v = np.cross(normal, u)
     n = int(DURATION * RATE) + 1
     s = np.linspace(0, 1, n)

@@ -41,6 +41,7 @@ from execute.knots import interpolate, knot_indices, progress, refine
 from execute.self_collision import first_self_collision
 from execute.task import Task, task_from_result
 from execute.trajectory import Trajectory
+from recognize.rotations import cross, perpendicular
 
 
 @dataclass(frozen=True)
@@ -131,20 +132,6 @@ def base_task(task: Task, world_T_base) -> BaseTask:
     return BaseTask(positions, R_handle, axis, np.diff(task.t), base_R_world)
 
 
-_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b over the last axis (numpy's cross costs ~40 us on 3-vectors)."""
-    return a[..., _NEXT] * b[..., _AFTER] - a[..., _AFTER] * b[..., _NEXT]
-
-
-def _perpendicular(x: np.ndarray) -> np.ndarray:
-    helper = np.eye(3)[np.argmin(np.abs(x))]
-    u = _cross(x, helper)
-    return u / math.sqrt(float(u @ u))
-
-
 def handle_axis_candidates(task: Task, btask: BaseTask):
     """Handle axes (base frame) to grasp along: the result's, else a few to choose from.
 
@@ -157,12 +144,12 @@ def handle_axis_candidates(task: Task, btask: BaseTask):
     if task.base == "prismatic":
         d = base_R_world @ np.asarray(task.parameters["direction"], float)
         d /= np.linalg.norm(d)
-        u = _perpendicular(d)
-        return [u, _cross(d, u)]
+        u = perpendicular(d)
+        return [u, cross(d, u)]
     n = base_R_world @ np.asarray(task.parameters["normal"], float)
     n /= np.linalg.norm(n)
-    u = _perpendicular(n)
-    return [n, u, _cross(n, u)]
+    u = perpendicular(n)
+    return [n, u, cross(n, u)]
 
 
 def grasp_orientations(axes, approach_hint: np.ndarray):
@@ -179,10 +166,10 @@ def grasp_orientations(axes, approach_hint: np.ndarray):
         candidates = []
         for sign in (1.0, -1.0):
             x = sign * np.asarray(axis, float)
-            u = _perpendicular(x)
-            w = _cross(x, u)
+            u = perpendicular(x)
+            w = cross(x, u)
             z = np.cos(psi)[:, None] * u + np.sin(psi)[:, None] * w   # (8, 3)
-            y = _cross(z, x)
+            y = cross(z, x)
             candidates.append(np.stack([np.broadcast_to(x, z.shape), y, z], axis=2))
         candidates = np.concatenate(candidates)                       # (16, 3, 3)
         # Rounded so that exact ties (x = +axis and -axis, the same z) keep list order.
@@ -444,7 +431,7 @@ def hand_turn(R_tool: np.ndarray, axis: np.ndarray | None):
     if axis is None:
         return total, None
     # Twist about the axis: the rotation of a vector perpendicular to it.
-    u = _perpendicular(axis)
+    u = perpendicular(axis)
     moved = relative @ u
     moved_perp = moved - np.outer(moved @ axis, axis)
     twist = np.arctan2(np.cross(u, moved_perp) @ axis, moved_perp @ u)

@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .exceptions import RecognizeError
+from .rotations import matrices_from_quaternions
 
 #: Largest magnitude accepted for any number (m, N, N·m, s); keeps every product finite.
 MAX_ABS_VALUE = 1e12
@@ -40,30 +41,6 @@ MAX_GRIP_FRICTION_COS = math.cos(math.radians(45.0))
 
 #: A quaternion or axis shorter than this is "zero length".
 MIN_NORM = 1e-9
-
-
-def quaternion_to_matrix(quaternion: np.ndarray) -> np.ndarray:
-    """Rotation matrices of unit quaternions ``[qx, qy, qz, qw]``.
-
-    Args:
-        quaternion: (..., 4) unit quaternions, scalar last. NaN entries propagate.
-
-    Returns:
-        (..., 3, 3) rotation matrices ``a_R_b`` for quaternions ``a_q_b``.
-    """
-    q = np.asarray(quaternion, dtype=float)
-    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    matrix = np.empty(q.shape[:-1] + (3, 3))
-    matrix[..., 0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    matrix[..., 0, 1] = 2.0 * (x * y - z * w)
-    matrix[..., 0, 2] = 2.0 * (x * z + y * w)
-    matrix[..., 1, 0] = 2.0 * (x * y + z * w)
-    matrix[..., 1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    matrix[..., 1, 2] = 2.0 * (y * z - x * w)
-    matrix[..., 2, 0] = 2.0 * (x * z - y * w)
-    matrix[..., 2, 1] = 2.0 * (y * z + x * w)
-    matrix[..., 2, 2] = 1.0 - 2.0 * (x * x + y * y)
-    return matrix
 
 
 def _vector(values, length: int) -> np.ndarray:
@@ -106,7 +83,7 @@ class PadGeometry:
     @property
     def tong_R_sensor(self) -> np.ndarray:
         """(3, 3) rotation from the sensor frame to the tong frame."""
-        return quaternion_to_matrix(self.quaternion)
+        return matrices_from_quaternions(self.quaternion)
 
     def __eq__(self, other) -> bool:
         if not isinstance(other, PadGeometry):

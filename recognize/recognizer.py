@@ -19,7 +19,7 @@ from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
 from recognize.result import build_result
-from recognize.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms
+from recognize.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms, unit
 from recognize.smoothing import evaluation_rows, local_quadratic
 from recognize.settings import Settings
 
@@ -82,12 +82,7 @@ class _Samples:
 
     @classmethod
     def of(cls, recording) -> "_Samples":
-        world_R_tong = None
-        if recording.quaternion is not None:
-            rows = np.all(np.isfinite(recording.quaternion), axis=1)
-            world_R_tong = np.full((len(recording.t), 3, 3), np.nan)
-            if rows.any():
-                world_R_tong[rows] = matrices_from_quaternions(recording.quaternion[rows])
+        world_R_tong = None if recording.quaternion is None else matrices_from_quaternions(recording.quaternion)
         return cls.build(recording.t, recording.position, world_R_tong, recording.force, recording.moment,
                          recording.quaternion)
 
@@ -119,10 +114,8 @@ class _Samples:
         world_R_tong, g_orientation = None, 1.0
         if self.world_R_tong is not None:
             flat, g_orientation = smooth(self.quaternion, self.has_pose)
-            world_R_tong = np.full((len(at), 3, 3), np.nan)
-            rows = np.all(np.isfinite(flat), axis=1)
-            if rows.any():
-                world_R_tong[rows] = matrices_from_quaternions(flat[rows])
+            flat = unit(flat)  # an average of unit quaternions is shorter than one
+            world_R_tong = matrices_from_quaternions(flat)
         force, g_force = smooth(self.force, self.has_force)
         moment, g_moment = smooth(self.moment, self.has_wrench)
         smoothed = _Samples.build(self.t[at], position, world_R_tong, force, moment,

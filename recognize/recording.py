@@ -44,11 +44,11 @@ from .geometry import (
     TongGeometry,
     display_name,
     geometry_from_dict,
-    quaternion_to_matrix,
     read_text,
     resolve_tongs,
 )
 from .pads import grip_and_friction_forces, net_wrench_at_grasp
+from .rotations import matrices_from_quaternions
 
 TIME_COLUMN = "t"
 POSITION_COLUMNS = ("x", "y", "z")
@@ -221,7 +221,7 @@ def _grasp_pose(columns: dict, geometry: TongGeometry, notes: list):
             notes.append("no orientation columns: the tracked point is the grasp point (grasp_point ignored)")
         return tong_position, None, None
     quaternion = _continuous_unit_quaternions(_group(columns, QUATERNION_COLUMNS))
-    world_R_tong = quaternion_to_matrix(quaternion)
+    world_R_tong = matrices_from_quaternions(quaternion)
     if np.all(grasp_point == 0.0):  # the tracked point itself: placed even without orientation
         return tong_position, quaternion, world_R_tong
     return tong_position + world_R_tong @ grasp_point, quaternion, world_R_tong

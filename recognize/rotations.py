@@ -8,12 +8,22 @@ loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
-
-
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
-    """``(N, 4)`` quaternions ``[qx, qy, qz, qw]`` to ``(N, 3, 3)`` matrices."""
-    return Rotation.from_quat(quaternions).as_matrix()
+    """Rotation matrices ``a_R_b`` ``(..., 3, 3)`` of unit quaternions ``a_q_b``
+    ``(..., 4)``, ``[qx, qy, qz, qw]``; NaN entries propagate (missing samples)."""
+    q = np.asarray(quaternions, dtype=float)
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    matrix = np.empty(q.shape[:-1] + (3, 3))
+    matrix[..., 0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    matrix[..., 0, 1] = 2.0 * (x * y - z * w)
+    matrix[..., 0, 2] = 2.0 * (x * z + y * w)
+    matrix[..., 1, 0] = 2.0 * (x * y + z * w)
+    matrix[..., 1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    matrix[..., 1, 2] = 2.0 * (y * z - x * w)
+    matrix[..., 2, 0] = 2.0 * (x * z - y * w)
+    matrix[..., 2, 1] = 2.0 * (y * z + x * w)
+    matrix[..., 2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return matrix
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -53,9 +63,26 @@ def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     return np.eye(3) + sine * K + versine * (K @ K)
 
 
-def unit(vector: np.ndarray) -> np.ndarray:
+def skew_rows(vectors: np.ndarray) -> np.ndarray:
+    """``(N, 3, 3)`` cross-product matrices of ``(N, 3)`` vectors."""
+    K = np.zeros((len(vectors), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -vectors[:, 2], vectors[:, 1], -vectors[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = vectors[:, 2], -vectors[:, 1], vectors[:, 0]
+    return K
+
+
+def unit(vector) -> np.ndarray:
     """``vector`` scaled to unit length (rows, for a 2-D array)."""
+    vector = np.asarray(vector, dtype=float)
     return vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+
+
+def perpendicular(direction) -> np.ndarray:
+    """A unit vector perpendicular to ``direction``: ``direction x helper``
+    normalised, with ``helper`` the world axis least aligned with it."""
+    direction = unit(direction)
+    helper = np.eye(3)[int(np.argmin(np.abs(direction)))]
+    return unit(cross(direction, helper))
 
 
 def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -88,9 +115,7 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
     axes = np.where(sine[:, None] > 1e-12, normal / np.maximum(sine, 1e-300)[:, None],
                     orthonormal_basis(to_vector)[0])
     angles = np.arctan2(sine, cosine)
-    K = np.zeros((len(axes), 3, 3))
-    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
-    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = axes[:, 2], -axes[:, 1], axes[:, 0]
+    K = skew_rows(axes)
     s = np.sin(angles)[:, None, None]
     v = (1.0 - np.cos(angles))[:, None, None]
     return np.eye(3) + s * K + v * (K @ K)

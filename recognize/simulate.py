@@ -25,9 +25,10 @@ from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
 from recognize.output import write_text_atomically
+from recognize.rotations import orthonormal_basis, unit
 from recognize.simulate_motion import (constraint_motion, default_tong_rotation, frame_from,
                                        random_constraint_fields,
-                                       perpendicular_basis, rotations_about, unit)
+                                       rotations_about)
 from recognize.simulate_wrench import net_wrench, pad_wrenches
 
 BASES = ("axial", "prismatic", "planar")
@@ -248,7 +249,7 @@ def _plane_axes(scenario: Scenario, rng) -> np.ndarray | None:
     if scenario.base != "planar":
         return None
     normal = unit(scenario.normal)
-    e1, e2 = perpendicular_basis(normal)
+    e1, e2 = orthonormal_basis(normal)
     turn = rng.uniform(0.0, 2.0 * np.pi)
     first = np.cos(turn) * e1 + np.sin(turn) * e2
     return np.array([first, np.cross(normal, first)])

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from recognize.rotations import orthonormal_basis, unit
+
 
 @dataclass(frozen=True)
 class Motion:
@@ -28,18 +30,6 @@ class Motion:
     coordinate: np.ndarray         # axial: door angle (rad); prismatic: travel (m); planar: (N, 2) in-plane (m)
     handle_slip_rad: np.ndarray    # (N,) signed rotation of the handle in the grasp about tong z, rad
     handle_slip_rate: np.ndarray   # (N,) its rate, rad/s (handle relative to tongs, about tong z)
-
-
-def unit(vector) -> np.ndarray:
-    vector = np.asarray(vector, dtype=float)
-    return vector / np.linalg.norm(vector, axis=-1, keepdims=True)
-
-
-def perpendicular_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis``."""
-    helper = np.eye(3)[np.argmin(np.abs(axis))]
-    e1 = unit(np.cross(helper, axis))
-    return e1, np.cross(axis, e1)
 
 
 def rotations_about(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -136,7 +126,7 @@ def frame_from(approach: np.ndarray, handle: np.ndarray) -> np.ndarray:
     z = unit(handle)
     x = approach - (approach @ z) * z
     if np.linalg.norm(x) < 1e-6:
-        x = perpendicular_basis(z)[0]
+        x = orthonormal_basis(z)[0]
     x = unit(x)
     return np.column_stack([x, np.cross(z, x), z])
 
@@ -153,12 +143,12 @@ def default_tong_rotation(scenario) -> np.ndarray:
     if scenario.base == "prismatic":
         direction = unit(scenario.direction)
         handle = (unit(scenario.slip_axis) if slip and scenario.slip_axis is not None
-                  else perpendicular_basis(direction)[0])
+                  else orthonormal_basis(direction)[0])
         return frame_from(-direction, handle)
     normal = unit(scenario.normal)
     if slip:
-        return frame_from(perpendicular_basis(normal)[0], normal)
-    return frame_from(-normal, perpendicular_basis(normal)[0])
+        return frame_from(orthonormal_basis(normal)[0], normal)
+    return frame_from(-normal, orthonormal_basis(normal)[0])
 
 
 def constraint_motion(scenario, t: np.ndarray, world_R_start: np.ndarray,
@@ -227,7 +217,7 @@ def random_direction(rng: np.random.Generator, weights=(0.4, 0.4, 0.2)) -> np.nd
 
 
 def random_perpendicular(axis: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    e1, e2 = perpendicular_basis(axis)
+    e1, e2 = orthonormal_basis(axis)
     angle = rng.uniform(0.0, 2.0 * np.pi)
     return np.cos(angle) * e1 + np.sin(angle) * e2
 

@@ -30,7 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from recognize.simulate_motion import Motion, perpendicular_basis, smooth_noise, unit
+from recognize.rotations import orthonormal_basis, unit
+from recognize.simulate_motion import Motion, smooth_noise
 
 SPEED_AT_REST_M_S = 0.005        # below this the mechanism's Coulomb friction fades (smoothly)
 SLIP_RATE_AT_REST_RAD_S = np.radians(1.0)  # below this the pads' friction is partly static
@@ -170,7 +171,7 @@ def _external_wrench(scenario, motion: Motion, t, rng, couple_Nm):
         drive = resistance - (moment @ axis) / scenario.radius_m * np.sign(
             np.einsum("ni,ni->n", direction, np.cross(axis, radial)))
     elif scenario.base == "prismatic":
-        e1, e2 = perpendicular_basis(unit(scenario.direction))
+        e1, e2 = orthonormal_basis(unit(scenario.direction))
         reaction = (smooth_level(t, rng, -2.0, 2.0, 0.7)[:, None] * e1
                     + smooth_level(t, rng, -2.0, 2.0, 0.7)[:, None] * e2)
         moment = _interaction_moment(scenario, t, rng, list(eye), couple,
@@ -194,7 +195,7 @@ def _interaction_moment(scenario, t, rng, rigid_directions, couple, slip_axes, s
     if scenario.interaction == "free":
         return np.zeros((len(t), 3))
     if slip_perpendicular is None:
-        slip_perpendicular = list(perpendicular_basis(slip_axes[0]))
+        slip_perpendicular = list(orthonormal_basis(slip_axes[0]))
     return reaction_moments(t, rng, slip_perpendicular, 0.12) + couple
 
 

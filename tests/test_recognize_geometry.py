@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
+from recognize.rotations import matrices_from_quaternions
 from recognize.geometry import (
     DEFAULT_TONGS,
     PadGeometry,
@@ -17,7 +18,6 @@ from recognize.geometry import (
     geometry_from_dict,
     geometry_to_dict,
     load_tongs,
-    quaternion_to_matrix,
     resolve_tongs,
 )
 
@@ -68,11 +68,11 @@ def test_default_axes_point_the_same_way_in_the_tong_frame():
         np.testing.assert_allclose(tong_R_sensor @ pad.friction_axis, [1, 0, 0], atol=1e-15)
 
 
-def test_quaternion_to_matrix_matches_scipy():
+def test_quaternion_matrices_match_scipy():
     rotations = Rotation.random(50, random_state=3)
-    np.testing.assert_allclose(quaternion_to_matrix(rotations.as_quat()), rotations.as_matrix(), atol=1e-14)
+    np.testing.assert_allclose(matrices_from_quaternions(rotations.as_quat()), rotations.as_matrix(), atol=1e-14)
     # Both signs give the same rotation.
-    np.testing.assert_allclose(quaternion_to_matrix(-rotations.as_quat()), rotations.as_matrix(), atol=1e-14)
+    np.testing.assert_allclose(matrices_from_quaternions(-rotations.as_quat()), rotations.as_matrix(), atol=1e-14)
 
 
 def test_geometry_is_frozen():

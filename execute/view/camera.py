@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from execute.view import shapes
+from recognize.rotations import perpendicular, unit
 
 FOV_DEG = 50.0          # vertical field of view set on the camera
 ASPECT = 16.0 / 9.0     # the window shape the framing is made for
@@ -36,13 +36,13 @@ def three_quarter_view(world_up, reach_direction) -> View:
     ``reach_direction``: from the arm's base towards the task (any length);
     the camera then sees the arm from its side with the task in front of it.
     """
-    up = shapes.unit(world_up)
+    up = unit(world_up)
     reach = np.asarray(reach_direction, float) - (np.asarray(reach_direction, float) @ up) * up
-    reach = shapes.unit(reach) if np.linalg.norm(reach) > 1e-6 else shapes.perpendicular(up)
+    reach = unit(reach) if np.linalg.norm(reach) > 1e-6 else perpendicular(up)
     side = np.cross(up, reach)
-    towards_camera = shapes.unit(0.85 * side + 0.2 * reach + 0.55 * up)
+    towards_camera = unit(0.85 * side + 0.2 * reach + 0.55 * up)
     forward = -towards_camera
-    right = shapes.unit(np.cross(forward, up))
+    right = unit(np.cross(forward, up))
     return View(forward, right, np.cross(right, forward))
 
 

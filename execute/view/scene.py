@@ -31,6 +31,7 @@ import numpy as np
 
 from execute.view import shapes
 from execute.view.inputs import vector
+from recognize.rotations import perpendicular, unit
 
 HANDLE_LENGTH_M = 0.12
 HANDLE_RADIUS_M = 0.014
@@ -117,7 +118,7 @@ class Constraint:
         if self.base == "planar":
             return self.axis
         across = np.cross(self.axis, up)
-        return shapes.unit(across) if np.linalg.norm(across) > 1e-6 else shapes.perpendicular(self.axis)
+        return unit(across) if np.linalg.norm(across) > 1e-6 else perpendicular(self.axis)
 
     def motion(self, coordinate: np.ndarray) -> np.ndarray:
         """(n, 4, 4) ``world_T_moved``: how the handle's start pose moves to each coordinate.
@@ -148,8 +149,8 @@ def _in_plane(direction, normal, point, reference_point) -> np.ndarray:
         candidate = np.asarray(candidate, float)
         candidate = candidate - (candidate @ normal) * normal
         if np.linalg.norm(candidate) > 1e-9:
-            return shapes.unit(candidate)
-    return shapes.perpendicular(normal)
+            return unit(candidate)
+    return perpendicular(normal)
 
 
 @dataclass
@@ -249,9 +250,9 @@ def draw_handle(node, constraint: Constraint, start_coordinate, up) -> None:
         radial -= (radial @ constraint.axis) * constraint.axis
         width = 0.03 if constraint.radius < 0.15 else min(1.2 * constraint.radius, 0.45)
         length = np.linalg.norm(radial) + 0.04
-        normal = np.cross(constraint.axis, shapes.unit(radial))
-        frame = np.column_stack([shapes.unit(radial), constraint.axis, normal])
-        centre = constraint.point + 0.5 * length * shapes.unit(radial) - 0.025 * normal * np.sign(
+        normal = np.cross(constraint.axis, unit(radial))
+        frame = np.column_stack([unit(radial), constraint.axis, normal])
+        centre = constraint.point + 0.5 * length * unit(radial) - 0.025 * normal * np.sign(
             normal @ (start - constraint.point) + 1e-12)
         node["leaf"].set_object(mg.Box([length, width, 0.012]), shapes.material(PANEL_RGB, opacity=0.45))
         node["leaf"].set_transform(shapes.homogeneous(frame, centre))

@@ -14,6 +14,8 @@ import numpy as np
 
 import meshcat.geometry as mg
 
+from recognize.rotations import perpendicular, unit
+
 TUBE_SIDES = 10
 
 
@@ -35,18 +37,6 @@ def homogeneous(world_R_local: np.ndarray, world_p_local) -> np.ndarray:
     world_T_local[:3, :3] = world_R_local
     world_T_local[:3, 3] = world_p_local
     return world_T_local
-
-
-def unit(vector) -> np.ndarray:
-    vector = np.asarray(vector, dtype=float)
-    return vector / np.linalg.norm(vector)
-
-
-def perpendicular(direction) -> np.ndarray:
-    """A unit vector perpendicular to ``direction`` (deterministic)."""
-    direction = unit(direction)
-    helper = np.eye(3)[int(np.argmin(np.abs(direction)))]
-    return unit(np.cross(direction, helper))
 
 
 def rotation_y_along(direction) -> np.ndarray:

@@ -19,15 +19,7 @@ from functools import cached_property
 import numpy as np
 
 from recognize.models.base_parts import Arc
-from recognize.rotations import align_rotations, cross, orthonormal_basis, rotations_about_axis
-
-
-def _skew_rows(vectors: np.ndarray) -> np.ndarray:
-    """``(N, 3, 3)`` cross-product matrices of ``(N, 3)`` vectors."""
-    K = np.zeros((len(vectors), 3, 3))
-    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -vectors[:, 2], vectors[:, 1], -vectors[:, 0]
-    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = vectors[:, 2], -vectors[:, 1], vectors[:, 0]
-    return K
+from recognize.rotations import align_rotations, cross, orthonormal_basis, rotations_about_axis, skew_rows
 
 
 def best_turn_about_axis(axis: np.ndarray, world_R_target: np.ndarray) -> np.ndarray:
@@ -76,7 +68,7 @@ class RigidAxial:
         n = len(r)
         phi_r = np.zeros((n, 5, 3))
         phi_r[:, :3, :] = np.eye(3)
-        phi_pi = np.concatenate([-_skew_rows(a_l), cross(a_l, self.arc.axis)[:, None, :],
+        phi_pi = np.concatenate([-skew_rows(a_l), cross(a_l, self.arc.axis)[:, None, :],
                                  cross(a_t, self.arc.axis)[:, None, :]], axis=1)
         return phi_r, phi_pi
 

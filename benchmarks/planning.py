@@ -25,38 +25,32 @@ import argparse
 import math
 import os
 import statistics
-import sys
 import time
 
 import numpy as np
 import pinocchio as pin
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-
-from execute.compare import applicable_strategies  # noqa: E402
-from execute.placement import search_placement  # noqa: E402
-from execute.planner import (PlanOptions, base_task, grasp_orientations,  # noqa: E402
-                             handle_axis_candidates, plan_task)
-from execute.task import task_from_result  # noqa: E402
-from recognize.rotations import perpendicular  # noqa: E402
-from robots.arms import load_arm  # noqa: E402
+from execute.compare import applicable_strategies
+from execute.options import PlanOptions
+from execute.placement import search_placement
+from execute.planner import plan_task
+from execute.start_search import grasp_orientations, handle_axis_candidates
+from execute.task import base_task, task_from_result
+from execute.workspace import Workspace
+from robots.arms import load_arm
+from slipkit.core.profiles import minimum_jerk
+from slipkit.core.rotations import perpendicular, unit
 
 DURATION, RATE = 5.0, 100.0
 AXES = {"vertical": (0, 0, 1), "horizontal": (0, 1, 0), "oblique": (1, 1, 1)}
 
 
-def _unit(v):
-    v = np.asarray(v, float)
-    return v / np.linalg.norm(v)
-
-
 def _profile(n):
-    s = np.linspace(0, 1, n)
-    return 10 * s**3 - 15 * s**4 + 6 * s**5
+    return minimum_jerk(np.linspace(0, 1, n))
 
 
 def axial(radius, degrees, axis, interaction="slip"):
-    axis = _unit(axis)
+    axis = unit(axis)
     n = int(DURATION * RATE) + 1
     params = {"axis": axis.tolist(), "center": [0.0, 0.0, 0.5], "radius": radius,
               "zero_direction": perpendicular(axis).tolist(), "slip_axis": axis.tolist()}
@@ -68,13 +62,13 @@ def axial(radius, degrees, axis, interaction="slip"):
 def drawer(travel, direction):
     n = int(DURATION * RATE) + 1
     return {"base": "prismatic", "interaction": "rigid",
-            "parameters": {"direction": _unit(direction).tolist(), "origin": [0.0, 0.0, 0.5]},
+            "parameters": {"direction": unit(direction).tolist(), "origin": [0.0, 0.0, 0.5]},
             "demonstration": {"t": np.linspace(0, DURATION, n).tolist(),
                               "coordinate": (travel * _profile(n)).tolist()}}
 
 
 def wipe(normal, width=0.3, strokes=3):
-    normal = _unit(normal)
+    normal = unit(normal)
     u = perpendicular(normal)
     v = np.cross(normal, u)
     n = int(DURATION * RATE) + 1
@@ -141,7 +135,7 @@ def pink_baseline(arm, task, btask, strategy):
     from robots.arms import TOOL_FRAME_NAME
 
     axes = handle_axis_candidates(task, btask)
-    hint = _unit(btask.positions[0] - arm.shoulder_position)
+    hint = unit(btask.positions[0] - arm.shoulder_position)
     R0 = grasp_orientations(axes, hint)[0]
     R_targets = btask.R_handle @ R0 if strategy == "rigid" else np.broadcast_to(R0, btask.R_handle.shape)
     started = time.perf_counter()
@@ -174,18 +168,19 @@ def run(arm_names, repeat):
     rows = []
     for arm_name in arm_names:
         arm = load_arm(arm_name)
+        workspace = Workspace(arm)  # reused by every plan of this arm, as a user would
         for name, result in tasks():
             task = task_from_result(result, RATE)
             strategies = applicable_strategies(task.interaction)
             started = time.perf_counter()
-            world_T_base, _ = search_placement(task, arm, list(strategies), options)
+            world_T_base, _ = search_placement(task, workspace, list(strategies), options)
             placement_s = time.perf_counter() - started
             btask = base_task(task, world_T_base)
             for strategy in strategies:
                 ours_s = []
                 for _ in range(repeat):
                     began = time.perf_counter()
-                    trajectory = plan_task(task, arm, strategy, world_T_base, options)
+                    trajectory = plan_task(task, workspace, strategy, world_T_base, options)
                     ours_s.append(time.perf_counter() - began)
                 R_t = btask.R_handle @ _base_R_tool(trajectory, world_T_base, arm) \
                     if strategy == "rigid" else None

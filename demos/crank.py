@@ -7,20 +7,24 @@ does. The robot plans both: compare in the table how far its hand turns,
 how long its joint path is and how hard it must squeeze with each grasp.
 """
 
-from _run import main
-
 import numpy as np
+from _common import parse, show
 from scipy.spatial.transform import Rotation
 
+import slipkit
 from recognize.simulate import Scenario
 
 # Crank axis horizontal (+y, pointing away from the person), handle along it.
 AXIS = (0.0, 1.0, 0.0)
 TONGS = Rotation.from_matrix(np.column_stack([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])).as_quat()
-
 CRANK = Scenario("axial", "slip", duration_s=6.0, rate_hz=100.0, hinge_axis=AXIS, center_m=(0.0, 0.5, 1.0),
                  radius_m=0.12, swing_deg=360.0, zero_direction=(0.0, 0.0, 1.0), slip_deg=360.0,
                  tong_quaternion=tuple(TONGS), grip_force_N=(3.0, 6.0))
 
-if __name__ == "__main__":
-    main(__doc__, "crank, a full turn: rigid vs slip", scenario=CRANK)
+args = parse(__doc__)
+recording = slipkit.simulate(CRANK, seed=0).to_recording()
+result = slipkit.recognize(recording).result
+print(f"recognized: {result['base']}, interaction {result['interaction']}, "
+      f"crank radius {result['parameters']['radius'] * 100:.1f} cm")
+comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+show(args, result, comparison, recording, "crank, a full turn: rigid vs slip")

@@ -6,12 +6,19 @@ planar constraint (the plane's normal and a patch of it are drawn), and the
 robot follows the same path over the plane.
 """
 
-from _run import main
+from _common import parse, show
 
+import slipkit
 from recognize.simulate import Scenario
 
 WIPE = Scenario("planar", "rigid", duration_s=5.0, rate_hz=100.0, normal=(0.0, 0.0, 1.0),
                 origin_m=(0.0, 0.5, 0.75), patch_m=0.25, planar_path="wipe")
 
-if __name__ == "__main__":
-    main(__doc__, "table wipe: planar", scenario=WIPE)
+args = parse(__doc__)
+recording = slipkit.simulate(WIPE, seed=0).to_recording()
+result = slipkit.recognize(recording).result
+normal = result["parameters"]["normal"]
+print(f"recognized: {result['base']}, interaction {result['interaction']}, "
+      f"normal ({normal[0]:+.2f}, {normal[1]:+.2f}, {normal[2]:+.2f})")
+comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+show(args, result, comparison, recording, "table wipe: planar")

@@ -11,8 +11,16 @@ same door with a rigid and with a slipping grasp.
 
 import os
 
-from _run import DATA, main
+from _common import DATA, parse, show
 
-if __name__ == "__main__":
-    main(__doc__, "real kitchen door (TUM): rigid vs slip",
-         recording_path=os.path.join(DATA, "kitchen-M2U00389.csv"))
+import slipkit
+
+args = parse(__doc__)
+# The tong geometry comes from the sidecar kitchen-M2U00389.tongs.json (the marker is the grasp point).
+recording = slipkit.read_recording(os.path.join(DATA, "kitchen-M2U00389.csv"))
+result = slipkit.recognize(recording).result
+print(f"recognized: {result['base']}, interaction {result['interaction']}, "
+      f"door radius {result['parameters']['radius'] * 100:.0f} cm; evidence missing: "
+      f"{', '.join(result['evidence']['missing'])}")
+comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+show(args, result, comparison, recording, "real kitchen door (TUM): rigid vs slip")

@@ -7,9 +7,21 @@ the robot then opens the door twice: with a rigid grasp its hand must turn
 the full 80 deg with the door, with a slipping grasp it hardly turns at all.
 """
 
-from _run import main
+from _common import parse, show
 
+import slipkit
 from recognize.simulate import toaster_door_slip
 
-if __name__ == "__main__":
-    main(__doc__, "toaster-oven door: rigid vs slip", scenario=toaster_door_slip())
+args = parse(__doc__)
+recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
+result = slipkit.recognize(recording).result
+print(f"recognized: {result['base']}, interaction {result['interaction']}")
+
+# Both grasps from the same base placement: the rigid hand turns with the door,
+# the slipping hand keeps its orientation about the slip axis.
+arm = slipkit.load_arm("panda")
+comparison = slipkit.compare(result, arm, strategies=("rigid", "slip"))
+for strategy, trajectory in comparison.trajectories.items():
+    print(f"{strategy}: hand turns {trajectory.metrics['hand_turn_deg']:.0f} deg, "
+          f"grip up to {trajectory.grip_force_N.max():.1f} N")
+show(args, result, comparison, recording, "toaster-oven door: rigid vs slip")

@@ -1,10 +1,38 @@
-"""Execution: from a recognition result to a robot joint trajectory, and its views.
+"""Execution: from a recognition result to a robot joint trajectory.
+
+    from execute import Workspace, plan
+    trajectory = plan(result, arm, "slip")          # arm: robots.load_arm("panda")
+    trajectory.write("door.slip.json")
+
+Modules, in the order of the data flow:
 
 - :mod:`execute.task` the tool path and handle turn a result asks for;
 - :mod:`execute.placement` where the arm stands;
-- :mod:`execute.ik_qp`, :mod:`execute.planner` the QP planner (``plan``);
+- :mod:`execute.strategies` rigid, slip, free: what the hand's orientation does;
+- :mod:`execute.start_search` the start configuration, chosen for the whole path;
+- :mod:`execute.ik_qp` one differential-IK QP per knot; :mod:`execute.knots` where;
+- :mod:`execute.planner` the plan (``plan``), its checks and metrics;
+- :mod:`execute.self_collision`, :mod:`execute.diagnose` collisions and why a plan fails;
 - :mod:`execute.grip` grip-force profiles; :mod:`execute.trajectory` the output;
-- :mod:`execute.compare` strategies side by side; :mod:`execute.cli_plan` the commands.
+- :mod:`execute.compare` strategies side by side from one placement;
+- :mod:`execute.workspace` what planning for one arm reuses (one per thread).
 
-Heavy dependencies (Pinocchio) load only when these modules are imported.
+Names load on first use: importing the package alone loads neither numpy nor Pinocchio.
 """
+
+from slipkit.core.lazy import lazy_attributes
+
+_EXPORTS = {
+    "ExecuteError": "execute.exceptions",
+    "PlanOptions": "execute.options",
+    "GripSettings": "execute.grip",
+    "Workspace": "execute.workspace",
+    "plan": "execute.planner",
+    "compare_strategies": "execute.compare",
+    "Comparison": "execute.compare",
+    "Trajectory": "execute.trajectory",
+    "Failure": "execute.trajectory",
+}
+
+
+__getattr__, __dir__ = lazy_attributes(__name__, _EXPORTS)

@@ -15,10 +15,15 @@ made among the applicable ones:
 
 from __future__ import annotations
 
-
+import time
 from dataclasses import dataclass
 
-from execute.ik_qp import STRATEGIES
+from execute.options import PlanOptions
+from execute.placement import search_placement
+from execute.planner import plan_task
+from execute.task import task_from_result
+from execute.workspace import Workspace
+from slipkit.core.vocabulary import STRATEGIES
 
 
 @dataclass
@@ -100,16 +105,12 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     return choice, "; ".join(parts)
 
 
-def compare_strategies(result: dict, arm, options=None, strategies=STRATEGIES,
-                       source: str = "result") -> Comparison:
-    """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement."""
-    import time
-
-    from execute.placement import search_placement
-    from execute.planner import PlanOptions, plan_task
-    from execute.task import task_from_result
-
+def compare_strategies(result: dict, arm, options: PlanOptions | None = None, strategies=STRATEGIES,
+                       source: str = "result", workspace: Workspace | None = None) -> Comparison:
+    """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
+    (``workspace``: the arm's :class:`~execute.workspace.Workspace` to reuse)."""
     options = options or PlanOptions()
+    workspace = workspace or Workspace(arm)
     task = task_from_result(result, options.rate_hz, options.coordinate_range,
                             options.duration, source=source)
     applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
@@ -117,9 +118,9 @@ def compare_strategies(result: dict, arm, options=None, strategies=STRATEGIES,
     world_T_base, report = options.world_T_base, {"source": "given"}
     if world_T_base is None:
         started = time.perf_counter()
-        world_T_base, report = search_placement(task, arm, list(applicable) or list(strategies), options)
+        world_T_base, report = search_placement(task, workspace, list(applicable) or list(strategies), options)
         placement_s = time.perf_counter() - started
-    trajectories = {s: plan_task(task, arm, s, world_T_base, options, placement_s, report)
+    trajectories = {s: plan_task(task, workspace, s, world_T_base, options, placement_s, report)
                     for s in strategies}
     choice, reason = recommend(trajectories, applicable, task.interaction)
     return Comparison(trajectories, applicable, choice, reason, placement_s)

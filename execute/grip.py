@@ -31,10 +31,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slipkit.core.vocabulary import MU_K_MEAN
+
 
 @dataclass(frozen=True)
 class GripSettings:
-    default_mu: float = 0.58
+    default_mu: float = MU_K_MEAN
     handle_radius_m: float = 0.015
     load_force_N: float = 10.0
     handle_mass_kg: float = 0.5

@@ -6,16 +6,11 @@ At each sample k the joint step ``dq`` solves
     subject to max(q_min - q, -v_max dt_max) <= dq <= min(q_max - q, v_max dt_max)
 
 where ``J`` is the tool frame's Jacobian (LOCAL_WORLD_ALIGNED: linear rows are
-the tool point's velocity in the world, angular rows the angular velocity in
-the world), ``e_k`` the pose error to sample k (so the step corrects drift as
+the tool point's velocity, angular rows its angular velocity, both in the
+model's root frame, i.e. the arm's base frame), ``e_k`` the pose error to sample k (so the step corrects drift as
 well as following the path), and ``S`` scales rows by the task tolerances so
-that 2 mm and 1 deg cost alike. The orientation rows depend on the strategy:
-
-- ``rigid``: the full orientation error ``log3(R_k R^T)``;
-- ``slip``: the error that aligns the tool's slip axis ``a = R a_tool`` with
-  the world slip axis ``s`` (``a x s``, scaled to the angle), and a light
-  "keep the wrist still" row on rotation about ``a``;
-- ``free``: only the light "keep the wrist still" rows.
+that 2 mm and 1 deg cost alike. The orientation rows are the strategy's
+(:mod:`execute.strategies`: rigid, slip, free).
 
 Within 10 % of its range (at most 0.3 rad) of a limit, a joint is also pulled
 away from it by a soft barrier term, which the tolerance-scaled task rows
@@ -40,8 +35,7 @@ import daqp
 import numpy as np
 import pinocchio as pin
 
-#: Strategies this module tracks.
-STRATEGIES = ("rigid", "slip", "free")
+from execute.strategies import RIGID, Strategy
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -93,13 +87,15 @@ class DiffIK:
     # -- pose and errors -------------------------------------------------
 
     def tool_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(world_p_tool (3,), world_R_tool (3, 3)) at ``q``."""
+        """(base_p_tool (3,), base_R_tool (3, 3)) at ``q``: the tool in the model's root frame."""
         pin.forwardKinematics(self.model, self.data, q)
         X = pin.updateFramePlacement(self.model, self.data, self.frame_id).homogeneous
         return X[:3, 3].copy(), X[:3, :3].copy()
 
-    def step(self, q, strategy, target_p, target, q_post, dq_low, dq_high, clamp=False):
+    def step(self, q, strategy: Strategy, target_p, target, q_post, dq_low, dq_high, clamp=False):
         """One QP step towards the target, with ``dq_low <= dq <= dq_high``.
+
+        ``strategy`` (:mod:`execute.strategies`) gives the orientation rows.
 
         The cost is expanded into H, f directly (``J^T W J``, W the squared row
         scales) rather than by stacking scaled rows: the same QP in fewer array
@@ -112,24 +108,7 @@ class DiffIK:
         """
         J = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)
         X = self.data.oMf[self.frame_id].homogeneous
-        R = X[:3, :3]
-        if strategy == "rigid":
-            e = np.concatenate((target_p - X[:3, 3], pin.log3(target @ R.T)))
-            weights = self.rigid_weights
-            WJ = weights * J
-            H = J.T @ WJ
-        elif strategy == "slip":
-            a = R @ self.tool_slip_axis
-            e = np.concatenate((target_p - X[:3, 3], _align_error(a, target)))
-            weights = self.rigid_weights
-            WJ = weights * J
-            Ja = a @ J[3:]
-            H = J.T @ WJ + self.slip_about_axis * (Ja[:, None] * Ja)
-        else:
-            e = np.concatenate((target_p - X[:3, 3], self.zero3))
-            weights = self.free_weights
-            WJ = weights * J
-            H = J.T @ WJ
+        e, weights, WJ, H = strategy.qp_rows(self, J, X[:3, :3], target_p - X[:3, 3], target)
         if clamp:
             self.last_error = float(weights[:, 0] @ (e * e))
             e[:3] *= min(1.0, 0.05 / (math.sqrt(e[:3] @ e[:3]) + 1e-300))
@@ -156,7 +135,7 @@ class DiffIK:
         """Full-pose IK by repeated QP steps; returns (q, converged)."""
         q = np.clip(np.array(q_seed, dtype=float), self.q_min, self.q_max)
         for iteration in range(iterations):
-            dq, _, _ = self.step(q, "rigid", target_p, target_R, q_seed,
+            dq, _, _ = self.step(q, RIGID, target_p, target_R, q_seed,
                                  np.maximum(self.q_min - q, -step_max),
                                  np.minimum(self.q_max - q, step_max), clamp=True)
             if self.last_error < 1e-2:  # already within 10 % of the tolerances
@@ -178,8 +157,8 @@ class DiffIK:
     def track(self, q_start, strategy, positions, targets, dt, max_time_scale, q_post=None):
         """Follow ``positions`` (N, 3) from ``q_start``, which meets sample 0: one QP per sample.
 
-        ``targets``: (N, 3, 3) orientations for rigid, the world slip axis (3,)
-        for slip, ignored for free. ``dt`` (N-1,) sample intervals, s.
+        ``strategy``, ``targets``: a :mod:`execute.strategies` strategy and its
+        targets at these samples (``strategy.at(targets, samples)``). ``dt`` (N-1,) sample intervals, s.
         ``q_post``: the posture the light posture cost pulls towards (default
         ``q_start``). Returns a :class:`Tracked`.
         """
@@ -191,7 +170,7 @@ class DiffIK:
         q = np.array(q_start, dtype=float)
         Q[0] = q
         step_max = (self.v_max * max_time_scale) * np.asarray(dt)[:, None]
-        per_sample = strategy == "rigid"
+        per_sample = strategy.turns_with_handle
         q_min, q_max = self.q_min, self.q_max
         for k in range(1, n_samples):
             target = targets[k] if per_sample else targets
@@ -221,12 +200,3 @@ class Tracked:
         JJt = self.jacobians @ self.jacobians.transpose(0, 2, 1)
         return np.sqrt(np.maximum(np.linalg.det(JJt), 0.0))
 
-
-def _align_error(a: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """World rotation vector that turns unit ``a`` onto unit ``s`` (shortest way)."""
-    ax, ay, az = a.tolist()
-    sx, sy, sz = s.tolist()
-    cx, cy, cz = ay * sz - az * sy, az * sx - ax * sz, ax * sy - ay * sx
-    sin_angle = math.sqrt(cx * cx + cy * cy + cz * cz)
-    scale = 1.0 if sin_angle < 1e-12 else math.atan2(sin_angle, ax * sx + ay * sy + az * sz) / sin_angle
-    return np.array((cx * scale, cy * scale, cz * scale))

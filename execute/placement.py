@@ -16,7 +16,7 @@ path's centroid, in direction ``phi`` and at height offset ``h``:
    the spread of distances.
 2. Joint-limit margin and manipulability, for the best few (4): the
    planner's own start search (candidate grasps tracked along the whole path
-   at coarse knots, :func:`execute.planner.choose_start`) for each strategy asked
+   at coarse knots, :func:`execute.start_search.choose_start`) for each strategy asked
    for; a placement where all of them succeed beats one where some fail, then
    the larger sum of (joint-limit margin / pi + 5 x manipulability) wins.
 
@@ -29,6 +29,10 @@ import math
 
 import numpy as np
 import pinocchio as pin
+
+from execute.start_search import choose_start
+from execute.strategies import BY_NAME
+from execute.task import base_task
 
 RHO_FRACTIONS = (0.35, 0.5, 0.65)
 HEIGHT_FRACTIONS = (-0.3, 0.0, 0.3)
@@ -65,10 +69,10 @@ def candidate_placements(task, arm):
     return scored
 
 
-def search_placement(task, arm, strategies, options):
-    """(world_T_base, report): the best placement found for ``strategies``."""
-    from execute.planner import base_task, choose_start, diff_ik
-
+def search_placement(task, workspace, strategies, options):
+    """(world_T_base, report): the best placement found for ``strategies`` (names)
+    with the arm of ``workspace`` (an :class:`execute.workspace.Workspace`)."""
+    arm = workspace.arm
     candidates = candidate_placements(task, arm)
     report = {"source": "search", "candidates": len(candidates)}
     if not candidates:
@@ -78,11 +82,11 @@ def search_placement(task, arm, strategies, options):
         shoulder = centroid - np.array([0.5 * arm.reach_m, 0.0, 0.0])
         report["evaluated"] = 0
         return _base_for_shoulder(arm, shoulder, 0.0), report
-    ik = diff_ik(arm, options)
+    rules = [BY_NAME[name] for name in strategies]
     best, best_key = None, None
     for _, world_T_base in candidates[:EVALUATED]:
         btask = base_task(task, world_T_base)
-        starts = [choose_start(arm, ik, task, btask, s, options) for s in strategies]
+        starts = [choose_start(workspace, task, btask, rule, options) for rule in rules]
         succeeded = sum(1 for s in starts if s is not None and s.coarse_ok)
         quality = sum(s.quality for s in starts if s is not None and s.coarse_ok)
         key = (succeeded, quality)

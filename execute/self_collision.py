@@ -1,8 +1,7 @@
 """Self-collision of an arm along a joint path (coal through Pinocchio).
 
 The arm's pairs are its SRDF-filtered self-collision pairs
-(``robots.arms.Arm.collision_model``). Checks reuse one Pinocchio data and
-broad-phase manager per arm model.
+(``robots.arms.Arm.collision_model``).
 """
 
 from __future__ import annotations
@@ -10,53 +9,48 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-_COLLISION_CACHE: dict = {}
 
-
-def _collision_workspace(arm):
-    """(data, geometry data, broad-phase manager) for ``arm``'s self-collision pairs.
+class SelfCollision:
+    """Self-collision checks for one arm, with their own Pinocchio data and broad phase.
 
     The broad phase (coal's dynamic AABB tree, through Pinocchio) skips pairs
     whose bounding boxes are apart before the exact mesh test: the same
-    answer as testing every pair (tests/test_execute_planner.py checks it on
-    random configurations) in a quarter of the time.
+    answer as testing every pair (tests/test_execute_self_collision.py checks
+    it on random configurations) in a quarter of the time. Not thread safe:
+    one per :class:`execute.workspace.Workspace`.
     """
-    cached = _COLLISION_CACHE.get(id(arm))
-    if cached is None or cached[0] is not arm:  # the arm is kept, so its id is not reused
-        data, geometry_data = arm.model.createData(), arm.collision_model.createData()
-        manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
-            arm.model, arm.collision_model, geometry_data)
-        cached = _COLLISION_CACHE[id(arm)] = (arm, data, geometry_data, manager)
-    return cached[1:]
 
+    def __init__(self, arm):
+        self.arm = arm
+        self.data = arm.model.createData()
+        self.geometry_data = arm.collision_model.createData()
+        self.manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
+            arm.model, arm.collision_model, self.geometry_data)
 
-def in_self_collision(arm, q: np.ndarray) -> bool:
-    """Whether ``q`` puts two bodies of one of the arm's self-collision pairs in contact."""
-    data, _, manager = _collision_workspace(arm)
-    return bool(pin.computeCollisions(arm.model, data, manager, q, True))
+    def in_collision(self, q: np.ndarray) -> bool:
+        """Whether ``q`` puts two bodies of one of the arm's self-collision pairs in contact."""
+        return bool(pin.computeCollisions(self.arm.model, self.data, self.manager, q, True))
 
+    def colliding_pair(self, q: np.ndarray) -> tuple[str, str]:
+        """The first colliding pair at ``q``, by testing the pairs one by one."""
+        geometry_model = self.arm.collision_model
+        pin.computeCollisions(self.arm.model, self.data, geometry_model, self.geometry_data, q, True)
+        for pair, result in zip(geometry_model.collisionPairs, self.geometry_data.collisionResults):
+            if result.isCollision():
+                return (geometry_model.geometryObjects[pair.first].name,
+                        geometry_model.geometryObjects[pair.second].name)
+        return ("?", "?")
 
-def colliding_pair(arm, q: np.ndarray) -> tuple[str, str]:
-    """The first colliding pair at ``q``, by testing the pairs one by one."""
-    data, geometry_data, _ = _collision_workspace(arm)
-    geometry_model = arm.collision_model
-    pin.computeCollisions(arm.model, data, geometry_model, geometry_data, q, True)
-    for pair, result in zip(geometry_model.collisionPairs, geometry_data.collisionResults):
-        if result.isCollision():
-            return (geometry_model.geometryObjects[pair.first].name,
-                    geometry_model.geometryObjects[pair.second].name)
-    return ("?", "?")
-
-
-def first_self_collision(arm, Q: np.ndarray, resolution: float):
-    """First colliding sample and pair, checking the first and last samples and
-    every sample where some joint has moved ``resolution`` (rad) since the last check."""
-    indices = [0]
-    while indices[-1] < len(Q) - 1:
-        c = indices[-1]
-        moved = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
-        indices.append(c + 1 + int(np.argmax(moved)) if moved.any() else len(Q) - 1)
-    for k in indices:
-        if in_self_collision(arm, Q[k]):
-            return int(k), colliding_pair(arm, Q[k]), len(indices)
-    return None, None, len(indices)
+    def first_along(self, Q: np.ndarray, resolution: float):
+        """(first colliding sample or None, its pair or None, checks made): checking the
+        first and last samples and every sample where some joint has moved
+        ``resolution`` (rad) since the last check."""
+        indices = [0]
+        while indices[-1] < len(Q) - 1:
+            c = indices[-1]
+            moved = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
+            indices.append(c + 1 + int(np.argmax(moved)) if moved.any() else len(Q) - 1)
+        for k in indices:
+            if self.in_collision(Q[k]):
+                return int(k), self.colliding_pair(Q[k]), len(indices)
+        return None, None, len(indices)

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from execute.exceptions import ExecuteError
-
-BASES = ("axial", "prismatic", "planar")
-INTERACTIONS = ("rigid", "slip", "free")
+from slipkit.core.profiles import minimum_jerk
+from slipkit.core.rotations import orthonormal_basis, rotations_about_axis
+from slipkit.core.validation import check_demonstration, check_result, number, vector
 
 
 @dataclass(frozen=True)
@@ -65,44 +65,12 @@ class Task:
         return f"sample {k} (t = {self.t[k]:.2f} s demonstrated, {fraction:.0f}% of the path, {where})"
 
 
-def _get(mapping, key: str, where: str, source: str):
-    if not isinstance(mapping, dict) or key not in mapping:
-        raise ExecuteError(f"{source}: key '{where}{key}' is missing")
-    return mapping[key]
-
-
-def _vector(mapping, key: str, where: str, source: str, unit: bool = True) -> np.ndarray:
-    value = _get(mapping, key, where, source)
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ExecuteError(f"{source}: key '{where}{key}' is not a 3-vector: {value!r}") from None
-    if array.shape != (3,) or not np.all(np.isfinite(array)):
-        raise ExecuteError(f"{source}: key '{where}{key}' is not a finite 3-vector: {value!r}")
-    if unit:
-        norm = np.linalg.norm(array)
-        if norm < 1e-9:
-            raise ExecuteError(f"{source}: key '{where}{key}' is a zero vector")
-        array = array / norm
-    return array
-
-
-def axis_rotation(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """Rotations by ``angles`` (rad, (N,)) about the unit ``axis``: (N, 3, 3), Rodrigues."""
-    x, y, z = axis
-    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    s, c = np.sin(angles)[:, None, None], np.cos(angles)[:, None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
-
-
-def minimum_jerk(start, end, duration: float, rate_hz: float):
-    """Times (N,) and a minimum-jerk profile (N, d) from ``start`` to ``end``."""
+def minimum_jerk_motion(start, end, duration: float, rate_hz: float):
+    """Times (N,) s and a minimum-jerk motion (N, d) from ``start`` to ``end`` in ``duration`` s."""
     n = max(int(round(duration * rate_hz)), 1) + 1
     t = np.linspace(0.0, duration, n)
-    s = t / duration
-    blend = 10 * s**3 - 15 * s**4 + 6 * s**5
     start, end = np.atleast_1d(start), np.atleast_1d(end)
-    return t, start + blend[:, None] * (end - start)
+    return t, start + minimum_jerk(t / duration)[:, None] * (end - start)
 
 
 def _resample(t: np.ndarray, coordinate: np.ndarray, rate_hz: float, smooth_s: float):
@@ -117,28 +85,6 @@ def _resample(t: np.ndarray, coordinate: np.ndarray, rate_hz: float, smooth_s: f
     if window >= 5 and n > window:
         out = savgol_filter(out, window, 3, axis=0, mode="interp")
     return t_out, out
-
-
-def _demonstration(result: dict, base: str, source: str):
-    demo = _get(result, "demonstration", "", source)
-    t = np.asarray(_get(demo, "t", "demonstration.", source), dtype=float)
-    coordinate = np.asarray(_get(demo, "coordinate", "demonstration.", source), dtype=float)
-    shape = (len(t), 2) if base == "planar" else (len(t),)
-    if t.ndim != 1 or len(t) < 2 or coordinate.shape != shape:
-        raise ExecuteError(f"{source}: key 'demonstration.coordinate' does not match "
-                           f"'demonstration.t' ({coordinate.shape} vs {len(t)} times)")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(coordinate))):
-        raise ExecuteError(f"{source}: key 'demonstration' has non-finite values")
-    if np.any(np.diff(t) <= 0):
-        raise ExecuteError(f"{source}: key 'demonstration.t' is not strictly increasing")
-    return t, coordinate
-
-
-def _orthonormal_to(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    helper = np.eye(3)[np.argmin(np.abs(normal))]
-    u = np.cross(normal, helper)
-    u /= np.linalg.norm(u)
-    return u, np.cross(normal, u)
 
 
 def _mu_k(result: dict) -> float | None:
@@ -161,67 +107,67 @@ def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None
     """
     if (coordinate_range is None) != (duration is None):
         raise ExecuteError("a range and a duration go together: give both or neither")
-    base = _get(result, "base", "", source)
-    if base not in BASES:
-        raise ExecuteError(f"{source}: key 'base' must be one of {', '.join(BASES)}: {base!r}")
-    interaction = result.get("interaction")
-    if interaction is not None and interaction not in INTERACTIONS:
-        raise ExecuteError(f"{source}: key 'interaction' must be one of "
-                           f"{', '.join(INTERACTIONS)} or null: {interaction!r}")
-    params = _get(result, "parameters", "", source)
-    where = "parameters."
+    check_result(result, source)
+    base, interaction, params = result["base"], result.get("interaction"), result["parameters"]
 
     if coordinate_range is None:
-        t_demo, c_demo = _demonstration(result, base, source)
+        t_demo, c_demo = check_demonstration(result, base, source)
         t, coordinate = _resample(t_demo, c_demo, rate_hz, smooth_s)
     else:
         if not (duration > 0 and math.isfinite(duration)):
             raise ExecuteError(f"duration must be a positive number of seconds: {duration}")
-        t, coordinate = minimum_jerk(coordinate_range[0], coordinate_range[1], duration, rate_hz)
+        t, coordinate = minimum_jerk_motion(coordinate_range[0], coordinate_range[1], duration, rate_hz)
     if base != "planar":
         coordinate = coordinate[:, 0]
+
+    def parameter(key, unit_length=True):
+        return vector(params, key, source, label=f"parameters.{key}", unit_length=unit_length)
 
     n = len(t)
     hinge_axis = None
     world_R_handle = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
     if base == "axial":
-        hinge_axis = _vector(params, "axis", where, source)
-        center = _vector(params, "center", where, source, unit=False)
-        radius = float(_get(params, "radius", where, source))
-        if not (radius > 0 and math.isfinite(radius)):
-            raise ExecuteError(f"{source}: key 'parameters.radius' must be positive: {radius}")
-        e0 = _vector(params, "zero_direction", where, source)
+        hinge_axis = parameter("axis")
+        center = parameter("center", unit_length=False)
+        radius = number(params, "radius", source, "parameters.radius", positive=True)
+        e0 = parameter("zero_direction")
         e0 = e0 - hinge_axis * (e0 @ hinge_axis)
-        if np.linalg.norm(e0) < 1e-6:
-            raise ExecuteError(f"{source}: key 'parameters.zero_direction' is parallel to 'axis'")
         e0 /= np.linalg.norm(e0)
         e1 = np.cross(hinge_axis, e0)
         tool_position = center + radius * (np.cos(coordinate)[:, None] * e0
                                            + np.sin(coordinate)[:, None] * e1)
-        world_R_handle = axis_rotation(hinge_axis, coordinate - coordinate[0])
+        world_R_handle = rotations_about_axis(hinge_axis, coordinate - coordinate[0])
     elif base == "prismatic":
-        direction = _vector(params, "direction", where, source)
-        origin = _vector(params, "origin", where, source, unit=False)
-        tool_position = origin + coordinate[:, None] * direction
+        tool_position = parameter("origin", unit_length=False) + coordinate[:, None] * parameter("direction")
     else:
-        normal = _vector(params, "normal", where, source)
-        origin = _vector(params, "origin", where, source, unit=False)
-        if "plane_axes" in params:
-            axes = np.asarray(params["plane_axes"], dtype=float)
-            if axes.shape != (2, 3):
-                raise ExecuteError(f"{source}: key 'parameters.plane_axes' must be two 3-vectors")
-            u, v = axes
-        else:
-            u, v = _orthonormal_to(normal)
+        normal = parameter("normal")
+        origin = parameter("origin", unit_length=False)
+        u, v = np.asarray(params["plane_axes"], float) if "plane_axes" in params else orthonormal_basis(normal)
         tool_position = origin + coordinate[:, :1] * u + coordinate[:, 1:] * v
 
-    if "slip_axis" in params:
-        handle_axis = _vector(params, "slip_axis", where, source)
-    elif interaction == "slip":
-        raise ExecuteError(f"{source}: key 'parameters.slip_axis' is missing (interaction is slip)")
-    else:
-        handle_axis = hinge_axis
+    handle_axis = parameter("slip_axis") if "slip_axis" in params else hinge_axis
     return Task(source=source, base=base, interaction=interaction, t=t, coordinate=coordinate,
                 tool_position=tool_position, world_R_handle=world_R_handle,
                 hinge_axis=hinge_axis, handle_axis=handle_axis, parameters=params,
                 mu_k=_mu_k(result))
+
+
+@dataclass
+class BaseTask:
+    """The task expressed in the arm's base frame (the model's root frame)."""
+
+    positions: np.ndarray          # (N, 3) base_p_tool to follow, m
+    R_handle: np.ndarray           # (N, 3, 3) handle rotation since sample 0, base frame
+    handle_axis: np.ndarray | None  # (3,) base frame
+    dt: np.ndarray                 # (N-1,) s, demonstrated
+    base_R_world: np.ndarray       # (3, 3)
+
+
+def base_task(task: Task, world_T_base) -> BaseTask:
+    """``task`` seen from an arm whose root frame is at ``world_T_base`` (pin.SE3)."""
+    base_R_world = world_T_base.rotation.T
+    positions = (task.tool_position - world_T_base.translation) @ base_R_world.T
+    R_handle = base_R_world @ task.world_R_handle @ base_R_world.T
+    axis = None if task.handle_axis is None else base_R_world @ task.handle_axis
+    return BaseTask(positions, R_handle, axis, np.diff(task.t), base_R_world)
+

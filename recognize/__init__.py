@@ -3,14 +3,22 @@
     from recognize import read_recording, recognize
     result = recognize(read_recording("door.csv")).result
 
-See ``recognize.recognizer`` for the method (the paper's four steps) and
-``docs/architecture.md`` for the result's keys.
+See :mod:`recognize.recognizer` for the method (the paper's four steps) and
+``docs/architecture.md`` for the result's keys. Names load on first use, so
+``import recognize`` alone is cheap.
 """
 
-from recognize.exceptions import RecognizeError, SlipkitError
-from recognize.recognizer import Recognition, recognize
-from recognize.recording import Recording, read_recording, recording_from_columns
-from recognize.settings import Settings
+from slipkit.core.lazy import lazy_attributes
 
-__all__ = ["Recognition", "RecognizeError", "Recording", "Settings", "SlipkitError", "read_recording",
-           "recognize", "recording_from_columns"]
+_EXPORTS = {
+    "RecognizeError": "recognize.exceptions",
+    "Recognition": "recognize.recognizer",
+    "recognize": "recognize.recognizer",
+    "Recording": "recognize.recording",
+    "read_recording": "recognize.recording",
+    "recording_from_columns": "recognize.recording",
+    "Settings": "recognize.settings",
+}
+
+
+__getattr__, __dir__ = lazy_attributes(__name__, _EXPORTS)

@@ -1,15 +1,11 @@
-"""Exceptions of slipkit.
+"""Exceptions of the recognize package (rooted in :class:`slipkit.core.errors.SlipkitError`)."""
 
-Every error slipkit raises on purpose derives from :class:`SlipkitError`; each
-package has one exception type of its own. The command line turns any of them
-into one line on stderr and exit status 2, so messages must name the file, row
-or key at fault and read well on their own.
-"""
-
-
-class SlipkitError(Exception):
-    """Base class of every error raised by slipkit on purpose."""
+from slipkit.core.errors import SlipkitError
 
 
 class RecognizeError(SlipkitError):
-    """A recording, tong geometry or recognition setting is unusable."""
+    """A recording, tong geometry or recognition setting is unusable.
+
+    ``file``, ``row`` (1-based data row; the header is row 0) and ``key`` (the
+    column, JSON key or setting) say where, when known.
+    """

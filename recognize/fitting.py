@@ -22,7 +22,14 @@ import numpy as np
 
 from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
 from recognize.robust import robust_scale, tukey_weights
-from recognize.rotations import angle_between, chordal_mean, cross, orthonormal_basis, rotations_about_axis, row_norms
+from slipkit.core.rotations import (
+    angle_between,
+    chordal_mean,
+    cross,
+    orthonormal_basis,
+    rotations_about_axis,
+    row_norms,
+)
 
 
 def _principal_axes(r, weights):

@@ -25,8 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
+from slipkit.core.rotations import matrices_from_quaternions
+from slipkit.core.vocabulary import DEFAULT_TONGS_JSON
+
 from .exceptions import RecognizeError
-from .rotations import matrices_from_quaternions
 
 #: Largest magnitude accepted for any number (m, N, N·m, s); keeps every product finite.
 MAX_ABS_VALUE = 1e12
@@ -129,19 +131,9 @@ class TongGeometry:
 #: tong x axis, pads 0.025 m either side of it in y, the right sensor turned 180
 #: degrees about x so that both grip axes point along tong +y.
 DEFAULT_TONGS = TongGeometry(
-    grasp_point=[0.20, 0.0, 0.0],
-    left=PadGeometry(
-        position=[0.20, 0.025, 0.0],
-        quaternion=[0.0, 0.0, 0.0, 1.0],
-        grip_axis=[0.0, 1.0, 0.0],
-        friction_axis=[1.0, 0.0, 0.0],
-    ),
-    right=PadGeometry(
-        position=[0.20, -0.025, 0.0],
-        quaternion=[1.0, 0.0, 0.0, 0.0],
-        grip_axis=[0.0, -1.0, 0.0],
-        friction_axis=[1.0, 0.0, 0.0],
-    ),
+    grasp_point=DEFAULT_TONGS_JSON["grasp_point"],
+    left=PadGeometry(**DEFAULT_TONGS_JSON["left"]),
+    right=PadGeometry(**DEFAULT_TONGS_JSON["right"]),
 )
 
 

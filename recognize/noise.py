@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize.rotations import angle_between
+from slipkit.core.rotations import angle_between
 
 THIRD_DIFFERENCE_GAIN = np.sqrt(20.0)
 

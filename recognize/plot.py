@@ -12,13 +12,12 @@ Matplotlib with the Agg backend; the PNG is written whole or not at all.
 
 from __future__ import annotations
 
-
 import numpy as np
 
-from recognize.output import write_atomically
+from recognize.exceptions import RecognizeError
+from slipkit.core.files import write_atomically
+from slipkit.core.vocabulary import BASES, INTERACTIONS
 
-BASES = ("axial", "prismatic", "planar")
-INTERACTIONS = ("rigid", "slip", "free")
 COLORS = {"rigid": "tab:green", "slip": "tab:blue", "free": "tab:red",
           "axial": "tab:orange", "prismatic": "tab:purple", "planar": "tab:brown"}
 
@@ -128,4 +127,4 @@ def _floored(values: np.ndarray, floor: float = 1e-3) -> np.ndarray:
 
 
 def _save_atomically(figure, png_path: str) -> None:
-    write_atomically(png_path, lambda stream: figure.savefig(stream, format="png", dpi=110))
+    write_atomically(png_path, lambda stream: figure.savefig(stream, format="png", dpi=110), RecognizeError)

@@ -19,9 +19,9 @@ from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
 from recognize.result import build_result
-from recognize.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms, unit
-from recognize.smoothing import evaluation_rows, local_quadratic
 from recognize.settings import Settings
+from recognize.smoothing import evaluation_rows, local_quadratic
+from slipkit.core.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms, unit
 
 
 @dataclass

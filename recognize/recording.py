@@ -38,6 +38,17 @@ from operator import itemgetter
 
 import numpy as np
 
+from slipkit.core.rotations import matrices_from_quaternions
+from slipkit.core.vocabulary import (
+    FORCE_COLUMNS,
+    KNOWN_COLUMNS,
+    MOMENT_COLUMNS,
+    PAD_COLUMNS,
+    POSITION_COLUMNS,
+    QUATERNION_COLUMNS,
+    TIME_COLUMN,
+)
+
 from .exceptions import RecognizeError
 from .geometry import (
     MAX_ABS_VALUE,
@@ -48,19 +59,6 @@ from .geometry import (
     resolve_tongs,
 )
 from .pads import grip_and_friction_forces, net_wrench_at_grasp
-from .rotations import matrices_from_quaternions
-
-TIME_COLUMN = "t"
-POSITION_COLUMNS = ("x", "y", "z")
-QUATERNION_COLUMNS = ("qx", "qy", "qz", "qw")
-PAD_COLUMNS = tuple(
-    f"{side}_{name}" for side in ("left", "right") for name in ("fx", "fy", "fz", "mx", "my", "mz")
-)
-FORCE_COLUMNS = ("fx", "fy", "fz")
-MOMENT_COLUMNS = ("mx", "my", "mz")
-KNOWN_COLUMNS = (
-    (TIME_COLUMN,) + POSITION_COLUMNS + QUATERNION_COLUMNS + PAD_COLUMNS + FORCE_COLUMNS + MOMENT_COLUMNS
-)
 
 #: Fewest rows with a complete pose that a recording must have.
 MIN_POSE_SAMPLES = 10

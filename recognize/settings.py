@@ -15,6 +15,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from recognize.exceptions import RecognizeError
+from slipkit.core.vocabulary import MU_K_MEAN
 
 
 @dataclass(frozen=True)
@@ -53,7 +54,7 @@ class Settings:
     # radius from the base arc's centre is not the rigid model of that base.
     rigid_centre_tolerance_fraction: float = 0.25
     # Kinetic-friction evidence (paper §IV-B).
-    mu_k: float = 0.58
+    mu_k: float = MU_K_MEAN
     prior_rigid: float = 0.625
     prior_slip: float = 1.0
     prior_free: float = 1.0
@@ -95,4 +96,5 @@ class Settings:
         return dataclasses.replace(self, **values)
 
     def to_dict(self) -> dict:
+        """Every setting by name (the result's ``settings``)."""
         return dataclasses.asdict(self)

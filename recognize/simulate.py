@@ -24,33 +24,32 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.output import write_text_atomically
-from recognize.rotations import orthonormal_basis, unit
-from recognize.simulate_motion import (constraint_motion, default_tong_rotation, frame_from,
-                                       random_constraint_fields,
-                                       rotations_about)
+from recognize.simulate_motion import (
+    constraint_motion,
+    default_tong_rotation,
+    frame_from,
+    random_constraint_fields,
+    rotations_about,
+)
 from recognize.simulate_wrench import net_wrench, pad_wrenches
+from slipkit.core.files import write_text_atomically
+from slipkit.core.rotations import orthonormal_basis, unit
+from slipkit.core.vocabulary import (
+    BASES,
+    DEFAULT_TONGS_JSON,
+    INTERACTIONS,
+    MU_K_MEAN,
+    NET_WRENCH_COLUMNS,
+    POSE_COLUMNS,
+)
 
-BASES = ("axial", "prismatic", "planar")
-INTERACTIONS = ("rigid", "slip", "free")
 COLUMN_SETS = ("pads", "net_wrench", "pose_only", "position_only")
 PLANAR_PATHS = ("circle", "figure8", "wipe")
 
-DEFAULT_GEOMETRY = {
-    "grasp_point": [0.2, 0.0, 0.0],
-    "left": {"position": [0.2, 0.025, 0.0], "quaternion": [0.0, 0.0, 0.0, 1.0],
-             "grip_axis": [0.0, 1.0, 0.0], "friction_axis": [1.0, 0.0, 0.0]},
-    "right": {"position": [0.2, -0.025, 0.0], "quaternion": [1.0, 0.0, 0.0, 0.0],
-              "grip_axis": [0.0, -1.0, 0.0], "friction_axis": [1.0, 0.0, 0.0]},
-}
 HANDLE_RADIUS_M = 0.025  # half the pad separation: the pads touch the handle's surface
 # The squeeze people use: firm for a rigid grasp, light enough to let the handle turn for slip.
 DEFAULT_GRIP_FORCE_N = {"rigid": (8.0, 20.0), "slip": (5.0, 12.0), "free": (5.0, 15.0)}
 
-POSE_COLUMNS = ("x", "y", "z", "qx", "qy", "qz", "qw")
-PAD_COLUMNS = tuple(f"{side}_{kind}{axis}" for side in ("left", "right")
-                    for kind in "fm" for axis in "xyz")
-NET_WRENCH_COLUMNS = ("fx", "fy", "fz", "mx", "my", "mz")
 _VECTOR_FIELDS = ("hinge_axis", "center_m", "zero_direction", "direction", "origin_m",
                   "normal", "slip_axis", "tong_quaternion", "grip_force_N")
 
@@ -94,7 +93,7 @@ class Scenario:
     rigid_drift_deg: float = 0.0                # rigid: slow drift of the grasp, total angle
     free_wander_deg: float = 30.0               # free: RMS of the orientation wander per axis
     tong_quaternion: tuple | None = None        # world_q_tong at the start [qx,qy,qz,qw]; None: plausible default
-    mu_k: float = 0.58                          # kinetic friction of pads on handle
+    mu_k: float = MU_K_MEAN                         # kinetic friction of pads on handle
     mu_s: float = 0.8                           # static friction (bounds a rigid grasp's internal force)
     grip_force_N: tuple | None = None           # (low, high) squeeze drawn (raised where the load needs more); None: DEFAULT_GRIP_FORCE_N
     rest_s: float = 0.3                         # hand still at start and end (about)
@@ -189,6 +188,13 @@ class Demonstration:
     truth: dict
     signals: dict
 
+    def to_recording(self, path: str = "<simulated>"):
+        """The demonstration as the reader would give it (a ``recognize.Recording``),
+        without writing a file: the same checks and conversion as a CSV's."""
+        from recognize.recording import recording_from_columns
+
+        return recording_from_columns(self.columns, self.geometry, path=path)
+
 
 def simulate(scenario: Scenario, seed: int) -> Demonstration:
     """One realisation of ``scenario``; the same seed gives the same arrays."""
@@ -200,7 +206,7 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
     world_R_start = start_rotation(scenario)
     plane_axes = _plane_axes(scenario, motion_rng)
     motion = constraint_motion(scenario, t, world_R_start, plane_axes, motion_rng)
-    geometry = json.loads(json.dumps(DEFAULT_GEOMETRY))
+    geometry = json.loads(json.dumps(DEFAULT_TONGS_JSON))
     grip_range = scenario.grip_force_N or DEFAULT_GRIP_FORCE_N[scenario.interaction]
     wrench = net_wrench(scenario, motion, t, wrench_rng, grip_range, 2.0 * HANDLE_RADIUS_M)
 
@@ -440,5 +446,5 @@ def write_demonstration(demo: Demonstration, csv_path) -> tuple[Path, Path, Path
         (stem.with_name(stem.name + ".truth.json"), json.dumps(demo.truth, indent=1) + "\n"),
     )
     for path, text in outputs:
-        write_text_atomically(path, text)
+        write_text_atomically(path, text, RecognizeError)
     return tuple(path for path, _ in outputs)

@@ -18,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from recognize.rotations import orthonormal_basis, unit
+from slipkit.core.profiles import minimum_jerk
+from slipkit.core.rotations import orthonormal_basis, unit
 
 
 @dataclass(frozen=True)
@@ -35,11 +36,6 @@ class Motion:
 def rotations_about(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     """``(N, 3, 3)`` rotations by ``angles`` (rad) about one unit ``axis``."""
     return Rotation.from_rotvec(np.outer(angles, axis)).as_matrix()
-
-
-def minimum_jerk(tau: np.ndarray) -> np.ndarray:
-    tau = np.clip(tau, 0.0, 1.0)
-    return tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
 
 
 def smooth_noise(t: np.ndarray, rng: np.random.Generator, dims: int = 1,

@@ -30,8 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from recognize.rotations import orthonormal_basis, unit
 from recognize.simulate_motion import Motion, smooth_noise
+from slipkit.core.rotations import orthonormal_basis, unit
 
 SPEED_AT_REST_M_S = 0.005        # below this the mechanism's Coulomb friction fades (smoothly)
 SLIP_RATE_AT_REST_RAD_S = np.radians(1.0)  # below this the pads' friction is partly static

@@ -202,8 +202,8 @@ def load_arm(name: str = DEFAULT_ARM) -> Arm:
                                   for n in model.names[1:]]))
     data = model.createData()
     pin.forwardKinematics(model, data, q_reference)
-    # Shoulder: the first joint whose origin is off the base's vertical axis
-    # or raised above the base (joint 2 on all three arms).
+    # Shoulder: the origin of the second joint, the one that lifts the upper arm
+    # (panda_joint2, shoulder_lift_joint, joint2): the centre of the reach sphere.
     shoulder = np.array(data.oMi[2].translation)
     reach = _reach(model, tool_frame_id, shoulder, np.random.default_rng(0))
 

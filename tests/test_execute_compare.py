@@ -1,6 +1,5 @@
 """Comparing strategies from one placement: the table and the recommendation."""
 
-import sys
 
 import numpy as np
 import pinocchio as pin
@@ -10,12 +9,9 @@ from execute.compare import applicable_strategies, compare_strategies
 from execute.planner import PlanOptions
 from robots.arms import load_arm
 
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from test_execute_planner import door_result  # noqa: E402
-
 
 @pytest.fixture(scope="module")
-def comparison():
+def comparison(door_result):
     return compare_strategies(door_result(duration=2.0), load_arm("panda"))
 
 
@@ -38,7 +34,7 @@ def test_recommends_the_demonstrated_slip_when_feasible(comparison):
     assert comparison.recommended == "slip" and "what the person did" in comparison.reason
 
 
-def test_infeasible_everywhere_recommends_nothing():
+def test_infeasible_everywhere_recommends_nothing(door_result):
     options = PlanOptions(world_T_base=pin.SE3(np.eye(3), np.array([5.0, 0, 0])))
     result = compare_strategies(door_result(duration=1.0), load_arm("panda"), options)
     assert result.recommended is None and "no applicable strategy" in result.reason

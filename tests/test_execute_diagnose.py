@@ -7,7 +7,6 @@ from the URDF, not the planner's own numbers.
 import dataclasses
 import math
 import re
-import sys
 
 import numpy as np
 import pinocchio as pin
@@ -16,9 +15,6 @@ import pytest
 from execute.diagnose import explain
 from execute.planner import PlanOptions, plan
 from robots.arms import load_arm
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from test_execute_planner import door_result, drawer_result  # noqa: E402
 
 BASE = pin.SE3(np.eye(3), np.zeros(3))      # the arm's base at the world origin
 DOOR = dict(radius=0.3, degrees=90, center=(0.55, 0.0, 0.45))
@@ -51,22 +47,22 @@ def _joint_index(urdf_model, name):
     return urdf_model.joints[urdf_model.getJointId(name)].idx_q
 
 
-def test_joint_position_limit_names_the_joint_that_is_at_it(panda, urdf_model):
+def test_joint_position_limit_names_the_joint_that_is_at_it(door_result, panda, urdf_model):
     # A rigid full-circle crank: the hand must turn 360 deg with it.
     trajectory = plan(door_result(radius=0.15, degrees=360, interaction="rigid"), panda, "rigid")
     failure = _first_failure(trajectory)
     match = re.match(r"joint (\S+) at its (lower|upper) position limit \((-?\d+\.\d+) rad\)",
-                     failure["why"])
-    assert match, failure["why"]
+                     failure.why)
+    assert match, failure.why
     name, side, value = match.group(1), match.group(2), float(match.group(3))
     idx = _joint_index(urdf_model, name)
     limit = (urdf_model.lowerPositionLimit if side == "lower" else urdf_model.upperPositionLimit)[idx]
     assert value == pytest.approx(limit, abs=1e-3)
-    column = trajectory.q[: failure["sample"] + 1, panda.joint_names.index(name)]
+    column = trajectory.q[: failure.sample + 1, panda.joint_names.index(name)]
     assert np.abs(column - limit).min() < 2e-3
 
 
-def test_speed_that_no_time_scale_allows_names_the_velocity_limit(panda):
+def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, panda):
     options = PlanOptions(world_T_base=BASE)
     result = door_result(**DOOR)
     assert plan(result, panda, "slip", options).feasible  # the path itself is fine
@@ -74,41 +70,41 @@ def test_speed_that_no_time_scale_allows_names_the_velocity_limit(panda):
     trajectory = plan(result, slow, "slip", options)
     failure = _first_failure(trajectory)
     match = re.match(r"joint (\S+) velocity limit \((\d+\.\d+) rad/s\): too slow for the path "
-                     r"even at 10x the demonstrated time", failure["why"])
-    assert match, failure["why"]
+                     r"even at 10x the demonstrated time", failure.why)
+    assert match, failure.why
     i = slow.joint_names.index(match.group(1))
     # The named joint ran at its (slowed) limit on the way to the miss.
     speed = np.abs(np.diff(trajectory.q, axis=0)) / np.diff(trajectory.t)[:, None]
-    assert speed[: failure["sample"], i].max() == pytest.approx(slow.velocity_limits[i], rel=1e-3)
-    assert failure["position_error_mm"] > 2.0 or failure["orientation_error_deg"] > 1.0
+    assert speed[: failure.sample, i].max() == pytest.approx(slow.velocity_limits[i], rel=1e-3)
+    assert failure.position_error_mm > 2.0 or failure.orientation_error_deg > 1.0
 
 
-def test_time_scale_cap_reports_the_factor_the_path_needs(panda):
+def test_time_scale_cap_reports_the_factor_the_path_needs(door_result, panda):
     slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.02)
     trajectory = plan(door_result(**DOOR), slow, "slip", PlanOptions(world_T_base=BASE))
-    failure = next(f for f in trajectory.failures if "the path needs" in f["why"])
+    failure = next(f for f in trajectory.failures if "the path needs" in f.why)
     match = re.search(r"joint (\S+) velocity limit .* needs (\d+\.\d)x the demonstrated time, "
-                      r"more than the 10x allowed", failure["why"])
-    assert match, failure["why"]
+                      r"more than the 10x allowed", failure.why)
+    assert match, failure.why
     demonstrated_dt = np.diff(trajectory.t) / trajectory.time_scale
     needed = np.abs(np.diff(trajectory.q, axis=0)) / (demonstrated_dt[:, None] * slow.velocity_limits)
     assert float(match.group(2)) == pytest.approx(needed.max(), abs=0.06)
     assert slow.joint_names[int(np.argmax(needed.max(axis=0)))] == match.group(1)
 
 
-def test_out_of_reach_midway_gives_the_distance_from_the_shoulder(panda, urdf_model):
+def test_out_of_reach_midway_gives_the_distance_from_the_shoulder(drawer_result, panda, urdf_model):
     # A drawer pulled 0.6 m straight away from the base: reachable at first, not at the end.
     trajectory = plan(drawer_result(travel=0.6, direction=(1, 0, 0), origin=(0.5, 0.0, 0.4)),
                       panda, "rigid", PlanOptions(world_T_base=BASE))
     failure = _first_failure(trajectory)
-    assert failure["sample"] > 0
+    assert failure.sample > 0
     match = re.match(r"out of reach \((\d+\.\d+) m from the shoulder, reach (\d+\.\d+) m\)",
-                     failure["why"])
-    assert match, failure["why"]
+                     failure.why)
+    assert match, failure.why
     data = urdf_model.createData()
     pin.forwardKinematics(urdf_model, data, pin.neutral(urdf_model))
     shoulder = data.oMi[urdf_model.getJointId("panda_joint2")].translation  # on joint 1's axis
-    target = trajectory.tool_position_world[failure["sample"]]  # base frame = world here
+    target = trajectory.tool_position_world[failure.sample]  # base frame = world here
     distance = np.linalg.norm(target - shoulder)
     assert float(match.group(1)) == pytest.approx(distance, abs=1e-3)
     # The reach it quotes is no less than what random configurations reach.
@@ -126,19 +122,19 @@ def test_out_of_reach_midway_gives_the_distance_from_the_shoulder(panda, urdf_mo
     assert distance > 0.97 * float(match.group(2))
 
 
-def test_self_collision_names_a_pair_that_collides(panda):
+def test_self_collision_names_a_pair_that_collides(drawer_result, panda):
     import example_robot_data
 
     # A drawer pulled low towards the base's own column.
     trajectory = plan(drawer_result(travel=0.5, direction=(-1, 0, 0), origin=(0.55, 0.0, 0.15)),
                       panda, "rigid", PlanOptions(world_T_base=BASE))
-    failure = next(f for f in trajectory.failures if f["why"].startswith("self-collision"))
-    first, second = re.match(r"self-collision between (\S+) and (\S+)$", failure["why"]).groups()
+    failure = next(f for f in trajectory.failures if f.why.startswith("self-collision"))
+    first, second = re.match(r"self-collision between (\S+) and (\S+)$", failure.why).groups()
     robot = example_robot_data.load("panda")  # a fresh model, all its geometry
     model, geometry = robot.model, robot.collision_model
     q = pin.neutral(model)
     q[[model.joints[model.getJointId(n)].idx_q for n in panda.joint_names]] = \
-        trajectory.q[failure["sample"]]
+        trajectory.q[failure.sample]
     fingers = ("panda_finger_joint1", "panda_finger_joint2")
     q[[model.joints[model.getJointId(n)].idx_q for n in fingers]] = 0.02
     pair = pin.CollisionPair(geometry.getGeometryId(first), geometry.getGeometryId(second))
@@ -149,7 +145,7 @@ def test_self_collision_names_a_pair_that_collides(panda):
     assert pin.computeCollision(geometry, geometry_data, geometry.findCollisionPair(pair))
 
 
-def test_orientation_rule_alone_is_named_when_the_position_holds(panda):
+def test_orientation_rule_alone_is_named_when_the_position_holds(door_result, panda):
     # The classification on its own: a joint path well inside its limits and
     # speeds, a position within tolerance and a slip axis 2 deg off.
     trajectory = plan(door_result(**DOOR), panda, "slip", PlanOptions(world_T_base=BASE))

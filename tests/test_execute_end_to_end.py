@@ -7,21 +7,16 @@ afresh from the URDF: nothing the planner computed about its own plan is used.
 
 import dataclasses
 import math
-import sys
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from execute.planner import plan
-from execute.trajectory import trajectory_to_dict
 from recognize import recognize, recording_from_columns
 from recognize.geometry import DEFAULT_TONGS
 from recognize.simulate import simulate, toaster_door_slip
 from robots.arms import load_arm
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from test_execute_planner import independent_tool_poses  # noqa: E402
 
 POSITION_TOL = 2e-3
 ORIENTATION_TOL = math.radians(1.0)
@@ -41,7 +36,7 @@ def door():
     result = _recognized(toaster_door_slip(), seed=1)
     assert result["base"] == "axial" and result["interaction"] == "slip"
     panda = load_arm("panda")
-    return result, {s: trajectory_to_dict(plan(result, panda, s)) for s in ("slip", "rigid")}
+    return result, {s: plan(result, panda, s).to_dict() for s in ("slip", "rigid")}
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +44,7 @@ def drawer():
     scenario = dataclasses.replace(toaster_door_slip(), base="prismatic", interaction="rigid")
     result = _recognized(scenario, seed=2)
     assert result["base"] == "prismatic"
-    return result, trajectory_to_dict(plan(result, load_arm("panda"), "rigid"))
+    return result, plan(result, load_arm("panda"), "rigid").to_dict()
 
 
 def _limits_and_speeds_hold(traj, model, index):
@@ -70,7 +65,7 @@ def _door_angles(P, params):
 
 
 @pytest.mark.parametrize("strategy", ["slip", "rigid"])
-def test_door_tool_point_follows_the_recognized_arc(door, strategy):
+def test_door_tool_point_follows_the_recognized_arc(independent_tool_poses, door, strategy):
     result, plans = door
     traj = plans[strategy]
     assert traj["feasible"], traj.get("infeasible")
@@ -90,7 +85,7 @@ def test_door_tool_point_follows_the_recognized_arc(door, strategy):
     _limits_and_speeds_hold(traj, model, index)
 
 
-def test_door_slip_rule_holds_and_the_hand_barely_turns(door):
+def test_door_slip_rule_holds_and_the_hand_barely_turns(independent_tool_poses, door):
     result, plans = door
     _, R, _, _ = independent_tool_poses(plans["slip"])
     slip_world = np.asarray(result["parameters"]["slip_axis"])
@@ -98,7 +93,7 @@ def test_door_slip_rule_holds_and_the_hand_barely_turns(door):
     assert np.arccos(np.clip(np.abs(a @ slip_world), 0, 1)).max() < ORIENTATION_TOL
 
 
-def test_door_rigid_rule_holds(door):
+def test_door_rigid_rule_holds(independent_tool_poses, door):
     result, plans = door
     P, R, _, _ = independent_tool_poses(plans["rigid"])
     angle, _, axis = _door_angles(P, result["parameters"])
@@ -108,7 +103,7 @@ def test_door_rigid_rule_holds(door):
     assert error.max() < ORIENTATION_TOL
 
 
-def test_door_slip_turns_the_hand_much_less_than_rigid(door):
+def test_door_slip_turns_the_hand_much_less_than_rigid(independent_tool_poses, door):
     result, plans = door
     axis = np.asarray(result["parameters"]["slip_axis"])
     turns = {}
@@ -121,7 +116,7 @@ def test_door_slip_turns_the_hand_much_less_than_rigid(door):
     assert turns["slip"] < 0.1 * turns["rigid"]
 
 
-def test_drawer_rigid_follows_the_recognized_line_and_keeps_the_hand_still(drawer):
+def test_drawer_rigid_follows_the_recognized_line_and_keeps_the_hand_still(independent_tool_poses, drawer):
     result, traj = drawer
     assert traj["feasible"], traj.get("infeasible")
     P, R, model, index = independent_tool_poses(traj)

@@ -9,6 +9,7 @@ import qpsolvers
 import scipy.sparse
 
 from execute.ik_qp import DiffIK
+from execute.strategies import BY_NAME, FREE
 from robots.arms import load_arm
 
 
@@ -68,7 +69,7 @@ def test_step_matches_the_stacked_least_squares_qp(ik, strategy):
         step = np.full(arm.nq, 0.05)
         dq_low = np.maximum(ik.q_min - q, -step)
         dq_high = np.minimum(ik.q_max - q, step)
-        dq, J, X = ik.step(q, strategy, target_p, target, q, dq_low, dq_high)
+        dq, J, X = ik.step(q, BY_NAME[strategy], target_p, target, q, dq_low, dq_high)
         expected = _stacked_step(ik, q, strategy, target_p, target, q, dq_low, dq_high)
         assert np.allclose(dq, expected, atol=1e-6)
         assert np.allclose(X[:3, 3], p) and np.allclose(X[:3, :3], R)
@@ -92,7 +93,7 @@ def test_track_keeps_steps_within_the_velocity_bound(ik):
     p0, R0 = ik.tool_pose(q0)
     positions = p0 + np.linspace(0, 1, 21)[:, None] * np.array([0.0, 0.3, 0.0])
     dt = np.full(20, 0.01)  # far too fast: the bound must hold the steps back
-    tracked = ik.track(q0, "free", positions, None, dt, max_time_scale=0.5)
+    tracked = ik.track(q0, FREE, positions, None, dt, max_time_scale=0.5)
     steps = np.abs(np.diff(tracked.Q, axis=0))
     assert np.all(steps <= arm.velocity_limits * 0.5 * 0.01 + 1e-12)
     assert tracked.limited[1:].any() and not tracked.limited[0]

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from execute.exceptions import ExecuteError
-from execute.task import minimum_jerk, task_from_result
+from execute.task import minimum_jerk_motion, task_from_result
+from slipkit.core.errors import ValidationError
 
 
 def axial(**over):
@@ -52,7 +52,7 @@ def test_range_and_duration_give_a_minimum_jerk_profile():
     velocity = np.gradient(task.coordinate, task.t)
     assert abs(velocity[0]) < 1e-2 and abs(velocity[-1]) < 1e-2
     assert velocity.max() == pytest.approx(1.875 * math.pi / 2.0, rel=1e-3)  # 15/8 mean speed
-    t, s = minimum_jerk(0.0, 1.0, 1.0, 100)
+    t, s = minimum_jerk_motion(0.0, 1.0, 1.0, 100)
     assert s[50, 0] == pytest.approx(0.5)
 
 
@@ -66,12 +66,12 @@ def test_range_and_duration_give_a_minimum_jerk_profile():
     ({"interaction": "slip"}, "key 'parameters.slip_axis' is missing"),
 ])
 def test_bad_results_name_the_key(change, message):
-    with pytest.raises(ExecuteError, match=message):
+    with pytest.raises(ValidationError, match=message):
         task_from_result(axial(**change), source="door.json")
 
 
 def test_missing_demonstration_without_range_is_an_error():
     result = axial()
     del result["demonstration"]
-    with pytest.raises(ExecuteError, match="door.json: key 'demonstration' is missing"):
+    with pytest.raises(ValidationError, match="door.json: key 'demonstration' is missing"):
         task_from_result(result, source="door.json")

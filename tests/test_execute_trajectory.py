@@ -9,7 +9,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from execute.exceptions import ExecuteError
-from execute.trajectory import Trajectory, trajectory_to_dict, write_json
+from execute.trajectory import Failure, Trajectory
+from slipkit.core.validation import check_trajectory
 
 
 def sample_trajectory(feasible=True):
@@ -20,14 +21,13 @@ def sample_trajectory(feasible=True):
         world_T_base=pin.SE3(world_R_base, np.array([1.0, 2.0, 3.0])), tool_frame="panda_hand",
         frame_T_tool=pin.SE3(np.eye(3), np.array([0, 0, 0.1034])),
         tool_slip_axis=np.array([1.0, 0, 0]), world_slip_axis=np.array([0, 0, 1.0]),
-        feasible=feasible, failures=[] if feasible else [{"sample": 1, "t": 0.5, "where": "x",
-                                                          "why": "y"}],
+        feasible=feasible, failures=[] if feasible else [Failure(1, 0.5, "x", "y")],
         time_scale=1.0, grip_force_N=np.array([5.0, 5.0]), metrics={"nan": float("nan")},
         tool_position_world=np.zeros((2, 3)), base="axial", interaction="slip")
 
 
 def test_dict_has_contract_keys_and_scalar_last_quaternions():
-    data = trajectory_to_dict(sample_trajectory())
+    data = sample_trajectory().to_dict()
     json.dumps(data, allow_nan=False)  # strictly valid JSON: NaN became null
     assert data["metrics"]["nan"] is None
     quaternion = data["base_placement"]["quaternion"]
@@ -39,17 +39,31 @@ def test_dict_has_contract_keys_and_scalar_last_quaternions():
 
 
 def test_infeasible_trajectory_carries_its_reasons():
-    data = trajectory_to_dict(sample_trajectory(feasible=False))
+    data = sample_trajectory(feasible=False).to_dict()
     assert data["feasible"] is False and data["infeasible"][0]["why"] == "y"
+
+
+def test_dict_round_trips_through_from_dict():
+    for feasible in (True, False):
+        original = sample_trajectory(feasible)
+        data = original.to_dict()
+        check_trajectory(data, "round trip")
+        again = Trajectory.from_dict(json.loads(json.dumps(data)))
+        assert again.to_dict() == data
+        assert again.world_T_base.isApprox(original.world_T_base, 1e-12)
+        assert again.failures == original.failures
 
 
 def test_write_is_whole_or_nothing(tmp_path):
     target = tmp_path / "out.json"
-    write_json({"a": 1}, str(target))
-    assert json.loads(target.read_text()) == {"a": 1}
+    trajectory = sample_trajectory()
+    trajectory.write(target)
+    assert json.loads(target.read_text()) == trajectory.to_dict()
+    broken = sample_trajectory()
+    broken.metrics = {"a": object()}  # fails half-way through serialising
     with pytest.raises(TypeError):
-        write_json({"a": object()}, str(target))  # fails half-way through serialising
-    assert json.loads(target.read_text()) == {"a": 1}
+        broken.write(target)
+    assert json.loads(target.read_text()) == trajectory.to_dict()
     assert os.listdir(tmp_path) == ["out.json"]
     with pytest.raises(ExecuteError, match="cannot write"):
-        write_json({}, str(tmp_path / "missing" / "x.json"))
+        trajectory.write(tmp_path / "missing" / "x.json")

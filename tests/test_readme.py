@@ -4,7 +4,7 @@ verbatim, and the main-job command names a subcommand that exists."""
 import re
 from pathlib import Path
 
-from execute.cli import build_parser
+from slipkit.cli import build_parser
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,3 +29,25 @@ def test_main_job_subcommand_exists():
     subcommand = _readme_commands()[0].split("slipkit ")[-1].split()[0]
     actions = [a for a in build_parser()._actions if a.dest == "command"]
     assert subcommand in actions[0].choices
+
+
+def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    from slipkit.core.validation import check_trajectory
+
+    section = (ROOT / "README.md").read_text().split("## Library use", 1)[1]
+    script = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    (tmp_path / "demos").symlink_to(ROOT / "demos")   # the repository root's files, outputs kept apart
+    (tmp_path / "library_use.py").write_text(script)
+    completed = subprocess.run([sys.executable, "library_use.py"], cwd=tmp_path, capture_output=True,
+                               text=True, timeout=300)
+    assert completed.returncode == 0, completed.stderr[-2000:]
+    first, second = completed.stdout.splitlines()[:2]
+    assert first.startswith("axial rigid radius") and second.startswith("feasible")
+    trajectory = json.loads((tmp_path / "kitchen.rigid.json").read_text())
+    check_trajectory(trajectory, "kitchen.rigid.json")
+    assert trajectory["feasible"] is True and trajectory["strategy"] == "rigid"
+    assert (tmp_path / "kitchen.html").read_text().lstrip().startswith("<!DOCTYPE html>")

@@ -11,7 +11,16 @@ from scipy.linalg import null_space
 from scipy.spatial.transform import Rotation
 
 from recognize import evidence
-from recognize.models import MODEL_KEYS, Arc, ConstraintModel, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
+from recognize.models import (
+    MODEL_KEYS,
+    Arc,
+    ConstraintModel,
+    FixedOrientation,
+    Line,
+    Plane,
+    RigidAxial,
+    SlipAxis,
+)
 
 LENGTH_M = 0.1
 

@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.rotations import matrices_from_quaternions
 from recognize.geometry import (
     DEFAULT_TONGS,
     PadGeometry,
@@ -20,6 +19,7 @@ from recognize.geometry import (
     load_tongs,
     resolve_tongs,
 )
+from slipkit.core.rotations import matrices_from_quaternions
 
 # Contract §2's example, written out by hand.
 CONTRACT_EXAMPLE = {

@@ -11,8 +11,18 @@ import pytest
 from scipy.optimize import minimize, minimize_scalar
 from scipy.spatial.transform import Rotation
 
-from recognize.models import (BASES, INTERACTIONS, MODEL_KEYS, Arc, ConstraintModel, FixedOrientation, Line,
-                              Plane, RigidAxial, SlipAxis)
+from recognize.models import (
+    BASES,
+    INTERACTIONS,
+    MODEL_KEYS,
+    Arc,
+    ConstraintModel,
+    FixedOrientation,
+    Line,
+    Plane,
+    RigidAxial,
+    SlipAxis,
+)
 from recognize.models.orientation_parts import best_turn_about_axis
 
 EXPECTED_DOF = {"axial/rigid": 1, "axial/slip": 2, "axial/free": 4,
@@ -25,7 +35,7 @@ def unit(v):
 
 
 def rot(axis, angle):
-    """Rotation matrix about a unit axis, by scipy (independent of recognize.rotations)."""
+    """Rotation matrix about a unit axis, by scipy (independent of slipkit.core.rotations)."""
     return Rotation.from_rotvec(np.asarray(axis) * angle).as_matrix()
 
 

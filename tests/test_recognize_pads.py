@@ -5,7 +5,11 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from recognize.geometry import DEFAULT_TONGS, PadGeometry, TongGeometry
-from recognize.pads import grip_and_friction_forces, net_wrench_at_grasp, opposite_component
+from recognize.pads import (
+    grip_and_friction_forces,
+    net_wrench_at_grasp,
+    opposite_component,
+)
 
 HALF_GAP = 0.025  # m, pads at +-0.025 in tong y (DEFAULT_TONGS)
 

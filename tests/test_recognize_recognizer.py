@@ -8,7 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from recognize import RecognizeError, Settings, read_recording, recognize, recording_from_columns
+from recognize import (
+    RecognizeError,
+    Settings,
+    read_recording,
+    recognize,
+    recording_from_columns,
+)
 from recognize.geometry import DEFAULT_TONGS
 from recognize.models import MODEL_KEYS
 from recognize.simulate import random_scenario, simulate

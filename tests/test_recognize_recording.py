@@ -421,7 +421,7 @@ def test_bad_geometry_dict_in_memory():
 
 def test_every_real_recording_loads():
     files = sorted(REAL_DATA.glob("*.csv"))
-    assert len(files) == 36
+    assert len(files) == len(json.loads((REAL_DATA / "truth.json").read_text()))
     for path in files:
         recording = read_recording(path)
         lines = [line for line in path.read_text().splitlines()[1:] if line.strip()]

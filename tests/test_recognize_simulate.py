@@ -11,11 +11,20 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from execute.cli import main as slipkit
-from recognize import output as output_module
 from recognize.exceptions import RecognizeError
-from recognize.simulate import (BASES, INTERACTIONS, Noise, Scenario, random_scenario, scenario_from_dict,
-                                simulate, toaster_door_slip, write_demonstration)
+from recognize.simulate import (
+    BASES,
+    INTERACTIONS,
+    Noise,
+    Scenario,
+    random_scenario,
+    scenario_from_dict,
+    simulate,
+    toaster_door_slip,
+    write_demonstration,
+)
+from slipkit.cli import main as slipkit
+from slipkit.core import files as output_module
 
 MODELS = [(b, i) for b in BASES for i in INTERACTIONS]
 QUIET = Noise(position_m=0.0, orientation_deg=0.0, force_N=0.0, moment_Nm=0.0)
@@ -473,7 +482,7 @@ def test_cli_writes_recordings_and_sets_that_parse(tmp_path, capsys):
 
 
 def test_round_trip_through_the_recording_reader(tmp_path):
-    recording = pytest.importorskip("recognize.recording")
+    from recognize import recording
     scenario = nominal("axial", "slip", seed=12, dropout_fraction=0.03)
     demo = simulate(scenario, seed=9)
     write_demonstration(demo, tmp_path / "door.csv")

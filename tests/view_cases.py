@@ -77,7 +77,8 @@ def _ik(model, data, frame_id, frame_T_tool, targets, rotations, q0, iterations=
 def panda_trajectory(result: dict, strategy: str, samples: int = 40, duration_s: float = 4.0) -> dict:
     """A Panda trajectory whose grasp point follows ``result``'s demonstration."""
     import pinocchio as pin
-    from execute.view import arm_view, scene
+
+    from slipkit.viewer import arm_view, scene
 
     model, _ = arm_view.load_model(PANDA_URDF)
     model = pin.buildReducedModel(model, [model.getJointId("panda_finger_joint1"),

@@ -21,7 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
-from recognize.rotations import cross, orthonormal_basis, row_norms
+from slipkit.core.rotations import cross, orthonormal_basis, row_norms
 
 
 def _listed(vector) -> list[float]:

@@ -13,11 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize.models.orientation_parts import RigidAxial
+from slipkit.core.vocabulary import BASES, INTERACTIONS, MODEL_KEYS
 
-BASES = ("axial", "prismatic", "planar")
-INTERACTIONS = ("rigid", "slip", "free")
+__all__ = ["BASES", "INTERACTIONS", "INTERACTION_DOF", "MODEL_KEYS", "ConstraintModel"]
 INTERACTION_DOF = {"rigid": 0, "slip": 1, "free": 3}
-MODEL_KEYS = tuple(f"{b}/{i}" for b in BASES for i in INTERACTIONS)
 
 
 @dataclass(frozen=True)

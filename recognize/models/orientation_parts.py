@@ -19,7 +19,7 @@ from functools import cached_property
 import numpy as np
 
 from recognize.models.base_parts import Arc
-from recognize.rotations import align_rotations, cross, orthonormal_basis, rotations_about_axis, skew_rows
+from slipkit.core.rotations import align_rotations, cross, orthonormal_basis, rotations_about_axis, skew_rows
 
 
 def best_turn_about_axis(axis: np.ndarray, world_R_target: np.ndarray) -> np.ndarray:

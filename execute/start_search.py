@@ -1,0 +1,196 @@
+"""The start of a plan, chosen for the whole path.
+
+Candidate grasp orientations (the tool's slip axis along the handle, turned
+about it in 45 deg steps, both signs) are each solved by IK from the nearest
+seeds of the workspace's seed library, then each tracked over the whole path
+at coarse knots (:mod:`execute.knots`). The candidate whose coarse plan meets
+the tolerances with the largest joint-limit margin and manipulability wins: a
+greedy first step never decides alone. A candidate that can no longer beat
+the best so far is dropped part-way (every term of the score is a running
+minimum). All rotations and positions are in the arm's base frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from execute.knots import knot_indices, progress
+from execute.options import PlanOptions
+from execute.strategies import Strategy
+from execute.task import BaseTask, Task
+from slipkit.core.rotations import cross, perpendicular
+
+
+@dataclass
+class Start:
+    """A start configuration and how its coarse plan of the whole path went."""
+
+    q: np.ndarray
+    base_R_tool: np.ndarray
+    coarse_ok: bool          # the coarse plan met 3x the tolerances everywhere
+    quality: float           # ok: margin / pi + 5 manipulability; else minus the errors
+
+    @property
+    def key(self):
+        return (self.coarse_ok, self.quality)
+
+
+def task_progress(btask: BaseTask, strategy: Strategy, options: PlanOptions) -> np.ndarray:
+    """Progress along the path at each sample (execute.knots): travel, the handle's
+    turn when the hand turns with it, time."""
+    return progress(btask.positions, btask.dt, options.knot_length_m, options.knot_period_s,
+                    btask.R_handle if strategy.turns_with_handle else None,
+                    math.radians(options.knot_angle_deg))
+
+
+def joint_margin(arm, Q: np.ndarray) -> np.ndarray:
+    """Smallest distance to a joint limit per sample, rad."""
+    return np.minimum(Q - arm.lower_limits, arm.upper_limits - Q).min(axis=1)
+
+
+def handle_axis_candidates(task: Task, btask: BaseTask):
+    """Handle axes (base frame) to grasp along: the result's, else a few to choose from.
+
+    Prismatic without a slip axis: the two directions across the travel;
+    planar: the normal and two in-plane directions.
+    """
+    if btask.handle_axis is not None:
+        return [btask.handle_axis]
+    base_R_world = btask.base_R_world
+    if task.base == "prismatic":
+        d = base_R_world @ np.asarray(task.parameters["direction"], float)
+        d /= np.linalg.norm(d)
+        u = perpendicular(d)
+        return [u, cross(d, u)]
+    n = base_R_world @ np.asarray(task.parameters["normal"], float)
+    n /= np.linalg.norm(n)
+    u = perpendicular(n)
+    return [n, u, cross(n, u)]
+
+
+def grasp_orientations(axes, approach_hint: np.ndarray):
+    """Candidate base_R_tool with the tool's x (slip axis) along ± each axis.
+
+    Ordered by how well the approach axis (tool z) points along
+    ``approach_hint`` (unit, shoulder to the first path point): a hand
+    reaching outwards is the comfortable one; with several axes, their
+    candidates alternate.
+    """
+    psi = np.arange(8) * (math.pi / 4)
+    per_axis = []
+    for axis in axes:
+        candidates = []
+        for sign in (1.0, -1.0):
+            x = sign * np.asarray(axis, float)
+            u = perpendicular(x)
+            w = cross(x, u)
+            z = np.cos(psi)[:, None] * u + np.sin(psi)[:, None] * w   # (8, 3)
+            y = cross(z, x)
+            candidates.append(np.stack([np.broadcast_to(x, z.shape), y, z], axis=2))
+        candidates = np.concatenate(candidates)                       # (16, 3, 3)
+        # Rounded so that exact ties (x = +axis and -axis, the same z) keep list order.
+        order = np.argsort(np.round(-(candidates[:, :, 2] @ approach_hint), 9), kind="stable")
+        per_axis.append(candidates[order])
+    # Several axes to choose from: take their best candidates in turn.
+    return [R for group in zip(*per_axis) for R in group]
+
+
+def choose_start(workspace, task: Task, btask: BaseTask, strategy: Strategy,
+                 options: PlanOptions) -> Start | None:
+    """The start configuration whose coarse plan of the whole path scores best."""
+    starts, _ = choose_starts(workspace, task, btask, strategy, options)
+    return starts[0] if starts else None
+
+
+def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
+                  options: PlanOptions, first: int = 0) -> tuple[list[Start], int]:
+    """Candidate starts, best coarse plan first, and the grasp index to go on from.
+
+    Tries grasp orientations from index ``first`` of :func:`grasp_orientations`
+    until ``options.start_candidates`` reach IK. Candidates whose coarse plan
+    was dropped (it could not beat the best) come last, in the order they were
+    tried: fallbacks should the best one's fine pass fail.
+    """
+    arm = workspace.arm
+    ik = workspace.diff_ik(options.position_tol, options.orientation_tol_deg)
+    Q_lib, P_lib, R_lib = workspace.seed_library()
+    p0 = btask.positions[0]
+    hint = p0 - arm.shoulder_position
+    hint /= np.linalg.norm(hint) + 1e-12
+    x = task_progress(btask, strategy, options)
+    coarse = knot_indices(x, options.coarse_spacing)
+    coarse_dt = np.diff(np.r_[0.0, np.cumsum(btask.dt)][coarse])
+    seed_position_error = np.linalg.norm(P_lib - p0, axis=1)
+    R_lib_rows = R_lib.reshape(len(R_lib), 9)  # trace(R_lib^T R0) = R_lib_rows @ R0.ravel()
+    best = None
+    scored, dropped = [], []
+    tried = 0
+    grasps = grasp_orientations(handle_axis_candidates(task, btask), hint)
+    index = first
+    while index < len(grasps) and tried < options.start_candidates:
+        R0 = grasps[index]
+        index += 1
+        angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
+        distance = seed_position_error / 0.2 + angle / 1.0
+        nearest = np.argpartition(distance, 2)[:2]
+        q0 = None
+        for seed in nearest[np.argsort(distance[nearest])]:
+            q, converged = ik.solve_pose(Q_lib[seed], p0, R0)
+            if converged:
+                q0 = q
+                break
+        if q0 is None:
+            continue
+        tried += 1
+        candidate = _coarse_plan(arm, ik, q0, R0, strategy, btask, coarse, coarse_dt, options,
+                                 beat=best.quality if best is not None and best.coarse_ok else None)
+        if candidate is None:
+            dropped.append(Start(q0, R0, False, -math.inf))
+            continue
+        scored.append(candidate)
+        if best is None or candidate.key > best.key:
+            best = candidate
+    scored.sort(key=lambda start: start.key, reverse=True)  # stable: ties keep the first tried
+    return scored + dropped, index
+
+
+def _coarse_plan(arm, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, options,
+                 beat: float | None, chunk: int = 8) -> Start | None:
+    """Track the path from ``q0`` at the ``coarse`` knots and score it (a :class:`Start`).
+
+    ``beat``: the quality of the best coarse plan that met the tolerances so
+    far. Every term of the quality is a running minimum (joint-limit margin,
+    manipulability, minus the peak speed), so once the path so far scores
+    ``beat`` or less, or misses the tolerances, the candidate cannot win and
+    is dropped (None) without tracking the rest.
+    """
+    position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
+    targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
+    q, pos_err, rule_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
+    ok = True
+    for begin in range(0, len(coarse) - 1, chunk):
+        knots = coarse[begin:begin + chunk + 1]
+        chunk_targets = strategy.at(targets, knots)
+        tracked = ik.track(q, strategy, btask.positions[knots], chunk_targets,
+                           coarse_dt[begin:begin + chunk], options.max_time_scale, q_post=q0)
+        q = tracked.Q[-1]
+        pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
+                                                    axis=1).max()))
+        rule_err = max(rule_err, float(strategy.rule_errors(tracked.poses[:, :3, :3], chunk_targets,
+                                                            ik.tool_slip_axis).max()))
+        margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
+        manipulability = min(manipulability, float(tracked.manipulability().min()))
+        speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
+                                  / (coarse_dt[begin:begin + chunk, None] * arm.velocity_limits)).max()))
+        ok = pos_err < 3 * position_tol and rule_err < 3 * orientation_tol
+        quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
+        if beat is not None and (not ok or quality <= beat):
+            return None
+    if len(coarse) == 1:  # a one-sample path: nothing to track
+        ok, quality = True, float(joint_margin(arm, q0[None]).min()) / math.pi
+    if not ok:
+        quality = -pos_err / position_tol - rule_err / orientation_tol
+    return Start(q0, R0, ok, quality)

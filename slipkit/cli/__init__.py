@@ -1,0 +1,60 @@
+"""The ``slipkit`` command line: one dispatcher, one module per subcommand.
+
+Each subcommand module exposes ``register(subparsers)``, which adds its parser
+and sets ``func`` to a function ``run(args) -> int``. Modules import their
+heavy dependencies (Pinocchio, meshcat, matplotlib) inside ``run`` so that
+``slipkit --help`` and ``slipkit recognize`` start quickly.
+
+Any :class:`slipkit.core.errors.SlipkitError` that reaches this level is a
+user error: it is printed as one line and the exit status is 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+from slipkit.core.errors import SlipkitError
+
+# Order is the order of the data flow, and of ``slipkit --help``.
+SUBCOMMAND_MODULES = (
+    "slipkit.cli.recognize",
+    "slipkit.cli.simulate",
+    "slipkit.cli.plan",
+    "slipkit.cli.view",
+    "slipkit.cli.demo",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="slipkit",
+        description="Recognize constraints and orientation slip in tong "
+        "demonstrations, and plan robot motion that does the same.",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for module_name in SUBCOMMAND_MODULES:
+        importlib.import_module(module_name).register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except SlipkitError as error:
+        print(f"slipkit {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:  # output piped into `head` and closed: not an error
+        sys.stdout = open(os.devnull, "w")
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,102 @@
+"""``slipkit demo [--html FILE]``: the whole pipeline on a built-in demonstration.
+
+A simulated toaster-oven door opened with orientation slip
+(``recognize.simulate.toaster_door_slip``) is recognized, planned with a
+rigid and with a slipping grasp on the Panda from the same base placement,
+the comparison table printed, and both plans shown side by side in meshcat:
+live on 127.0.0.1, or as one page with ``--html``.
+
+:func:`run_pipeline` is the same pipeline as a library function, for any
+recording or scenario; the teaching demos in ``demos/`` spell the same steps
+out with the public API (``import slipkit``).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+#: The two ways of holding a handle that the demo compares.
+DEFAULT_STRATEGIES = ("rigid", "slip")
+
+
+def register(subparsers) -> None:
+    from slipkit.cli.view import add_output_arguments
+
+    parser = subparsers.add_parser(
+        "demo", help="recognize, plan and show a built-in demonstration (toaster door, slip)",
+        description="Simulate a toaster-oven door opened with orientation slip, recognize it, plan it "
+                    "with a rigid and a slipping grasp, print the comparison and show both in meshcat.")
+    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda)")
+    parser.add_argument("--seed", type=int, default=0, help="simulation seed (default: 0)")
+    add_output_arguments(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from recognize.simulate import toaster_door_slip
+
+    run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot, html_path=args.html,
+                 seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip")
+    return 0
+
+
+class Progress:
+    """One line per step, with its time when it is done: ``step... 0.8 s``."""
+
+    def __init__(self, stream=None):
+        self.stream = stream or sys.stderr
+
+    def step(self, text: str):
+        return _Step(self.stream, text)
+
+
+class _Step:
+    def __init__(self, stream, text):
+        self.stream, self.text = stream, text
+
+    def __enter__(self):
+        self.started = time.perf_counter()
+        print(f"{self.text}...", end="", file=self.stream, flush=True)
+        return self
+
+    def __exit__(self, exc_type, *_):
+        elapsed = time.perf_counter() - self.started
+        print(f" {elapsed:.1f} s" if exc_type is None else " failed", file=self.stream, flush=True)
+
+
+def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = None, tongs: str | None = None,
+                 robot: str = "panda", strategies=DEFAULT_STRATEGIES, html_path: str | None = None,
+                 seconds: float | None = None, title: str = "slipkit", stream=None) -> dict:
+    """Simulate (``scenario``) or read (``recording_path``), recognize, compare, show.
+
+    Returns ``{"result": ..., "trajectories": {strategy: dict}, "comparison": ...}``.
+    """
+    import slipkit
+    from recognize.recording import recording_from_columns
+    from slipkit.viewer.show import demonstration_of
+
+    stream = stream or sys.stdout
+    progress = Progress()
+    if scenario is not None:
+        with progress.step(f"simulating a demonstration ({scenario.base}, {scenario.interaction})"):
+            demonstration = slipkit.simulate(scenario, seed)
+            recording = recording_from_columns(demonstration.columns, demonstration.geometry, path="<simulated>")
+        source = "<simulated>"
+    else:
+        with progress.step(f"reading {recording_path}"):
+            recording = slipkit.read_recording(recording_path, tongs)
+        source = recording_path
+    with progress.step("recognizing the constraint and the interaction"):
+        result = slipkit.recognize(recording).result
+    print(f"recognized: {result['base']}, interaction {result['interaction']}", file=stream)
+    with progress.step(f"loading the {robot} model"):
+        arm = slipkit.load_arm(robot)
+    with progress.step(f"planning {' and '.join(strategies)} on the {robot}"):
+        comparison = slipkit.compare(result, arm, strategies=tuple(strategies), source=source)
+    print(comparison, file=stream)
+    trajectories = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
+    slipkit.view(result, list(trajectories.values()), html=html_path, seconds=seconds,
+                 demonstration=demonstration_of(recording), title=title, result_source=source,
+                 trajectory_sources=[f"<{s} plan>" for s in trajectories], stream=stream, progress=progress)
+    return {"result": result, "trajectories": trajectories, "comparison": comparison}

@@ -1,0 +1,197 @@
+"""``slipkit plan`` and ``slipkit compare``: a recognition result to a joint trajectory.
+
+``slipkit plan RESULT.json --robot NAME --strategy rigid|slip|free [-o TRAJ.json]``
+(contract section 5). ``--strategy both`` (or ``slipkit compare``) plans every
+strategy from one base placement and prints the comparison table; with ``-o``
+it writes the recommended strategy's trajectory.
+
+Exit status: 0 when the written/printed plan is feasible, 1 when the arm cannot
+follow the path (the trajectory is still written, with ``feasible: false`` and
+``infeasible`` saying where and why), 2 on a user error.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+STRATEGY_CHOICES = ("rigid", "slip", "free", "both")
+
+
+def _add_common(parser) -> None:
+    parser.add_argument("result", metavar="RESULT.json",
+                        help="recognition result (slipkit recognize --json output, one result)")
+    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda; "
+                        "see robots.arms.ARM_NAMES)")
+    parser.add_argument("-o", "--output", metavar="TRAJ.json", help="write the trajectory here")
+    parser.add_argument("--range", nargs=2, metavar=("START", "END"),
+                        help="coordinate range instead of the demonstrated one: degrees for "
+                             "axial, metres for prismatic, U,V metres for planar")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help="duration (s) of the --range motion (minimum-jerk profile)")
+    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                        help="trajectory sample rate (default 100)")
+    parser.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                        help="place the arm's base here (world, m) instead of searching")
+    parser.add_argument("--base-yaw", type=float, default=0.0, metavar="DEG",
+                        help="base rotation about the world z with --base-position (deg)")
+    parser.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
+                        help="slowest allowed, as a multiple of the demonstrated time (default 10)")
+    parser.add_argument("--mu", type=float, metavar="MU",
+                        help="friction coefficient for the grip force (default: recognized "
+                             "mu_k, else 0.58)")
+    parser.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
+                        help="handle radius for the grip force (default 0.015 m)")
+    parser.add_argument("--load-force", type=float, default=10.0, metavar="N",
+                        help="force the grasp passes to the handle (default 10 N)")
+    parser.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
+
+
+def register(subparsers) -> None:
+    plan_parser = subparsers.add_parser(
+        "plan", help="plan a joint trajectory from a recognition result",
+        description="Plan a joint trajectory (rigid grasp, controlled slip, or free "
+                    "orientation) for a recognition result.")
+    _add_common(plan_parser)
+    plan_parser.add_argument("--strategy", choices=STRATEGY_CHOICES,
+                             help="rigid, slip, free, or both (compare); default: the "
+                                  "recognized interaction")
+    plan_parser.set_defaults(func=run)
+    compare_parser = subparsers.add_parser(
+        "compare", help="plan every strategy and compare them",
+        description="Plan rigid, slip and free from one base placement and print a table.")
+    _add_common(compare_parser)
+    compare_parser.set_defaults(func=run, strategy="both")
+
+
+def read_result(path: str) -> dict:
+    """The one result in ``path`` (a JSON object, or JSON Lines with one result), checked."""
+    from execute.exceptions import ExecuteError
+    from slipkit.core.validation import check_result
+
+    try:
+        with open(path, encoding="utf-8") as stream:
+            text = stream.read()
+    except OSError as error:
+        raise ExecuteError(f"{path}: cannot read: {error.strerror}", file=path) from None
+    except UnicodeDecodeError:
+        raise ExecuteError(f"{path}: not a text file (UTF-8 JSON expected)", file=path) from None
+    try:
+        result = json.loads(text)
+    except json.JSONDecodeError as error:
+        lines = [line for line in text.splitlines() if line.strip()]
+        if len(lines) > 1:
+            raise ExecuteError(f"{path}: holds {len(lines)} JSON lines; plan one result at a "
+                               "time", file=path) from None
+        raise ExecuteError(f"{path}: not valid JSON: line {error.lineno}: {error.msg}", file=path) from None
+    except RecursionError:
+        raise ExecuteError(f"{path}: not usable JSON: nested too deeply", file=path) from None
+    if not isinstance(result, dict):
+        raise ExecuteError(f"{path}: not a JSON object", file=path)
+    if "error" in result:
+        raise ExecuteError(f"{path}: the recognition failed: {result['error']}", file=path)
+    return check_result(result, path)
+
+
+def parse_range(values: list[str], base: str):
+    """``--range START END`` in the constraint's coordinate: (rad, rad) for axial
+    (given in degrees), (m, m) for prismatic, two (u, v) pairs in m for planar
+    (given as ``U,V``)."""
+    from execute.exceptions import ExecuteError
+
+    def numbers(text: str) -> tuple[float, ...]:
+        try:
+            parsed = tuple(float(part) for part in text.split(","))
+        except ValueError:
+            raise ExecuteError(f"--range: not a number: {text!r}", key="--range") from None
+        if not all(math.isfinite(value) for value in parsed):
+            raise ExecuteError(f"--range: not a finite number: {text!r}", key="--range")
+        return parsed
+
+    ends = [numbers(text) for text in values]
+    if base == "planar":
+        if any(len(end) != 2 for end in ends):
+            raise ExecuteError(f"--range: a planar range is two U,V pairs in metres, got {' '.join(values)}",
+                               key="--range")
+        return tuple(ends)
+    if any(len(end) != 1 for end in ends):
+        raise ExecuteError(f"--range: an {base} range is two numbers, got {' '.join(values)}", key="--range")
+    start, end = ends[0][0], ends[1][0]
+    return (math.radians(start), math.radians(end)) if base == "axial" else (start, end)
+
+
+def options_from_args(args, result: dict):
+    import numpy as np
+    import pinocchio as pin
+
+    from execute.exceptions import ExecuteError
+    from execute.grip import GripSettings
+    from execute.options import PlanOptions
+
+    if (args.range is None) != (args.duration is None):
+        raise ExecuteError("--range and --duration go together: give both or neither")
+    coordinate_range = None
+    if args.range is not None:
+        coordinate_range = parse_range(args.range, result["base"])
+    world_T_base = None
+    if args.base_position is not None:
+        world_T_base = pin.SE3(pin.utils.rotate("z", math.radians(args.base_yaw)),
+                               np.array(args.base_position, dtype=float))
+    for name in ("rate", "max_time_scale", "handle_radius", "load_force"):
+        value = getattr(args, name)
+        if not (value > 0 and math.isfinite(value)):
+            raise ExecuteError(f"--{name.replace('_', '-')} must be positive: {value}")
+    if args.max_time_scale < 1:
+        raise ExecuteError(f"--max-time-scale must be at least 1: {args.max_time_scale}")
+    if args.mu is not None and not (args.mu > 0 and math.isfinite(args.mu)):
+        raise ExecuteError(f"--mu must be positive: {args.mu}")
+    grip = GripSettings(handle_radius_m=args.handle_radius, load_force_N=args.load_force)
+    return PlanOptions(rate_hz=args.rate, coordinate_range=coordinate_range,
+                       duration=args.duration, world_T_base=world_T_base,
+                       max_time_scale=args.max_time_scale, grip=grip)
+
+
+def _summary(trajectory) -> str:
+    m = trajectory.metrics
+    if not trajectory.feasible:
+        return (f"{trajectory.strategy} on {trajectory.robot}: INFEASIBLE: "
+                f"{trajectory.infeasible_reason}")
+    return (f"{trajectory.strategy} on {trajectory.robot}: feasible; {len(trajectory.t)} samples "
+            f"over {trajectory.t[-1]:.2f} s (time scale {trajectory.time_scale:.2f}); "
+            f"error max {m['position_error_max_mm']:.3f} mm, "
+            f"{m['orientation_rule_error_max_deg']:.3f} deg; hand turn {m['hand_turn_deg']:.1f} deg; "
+            f"planning {m['planning_time_s'] * 1e3:.1f} ms")
+
+
+def run(args) -> int:
+    from execute.compare import compare_strategies
+    from execute.exceptions import ExecuteError
+    from execute.planner import plan
+    from robots.arms import load_arm
+
+    result = read_result(args.result)
+    arm = load_arm(args.robot)
+    options = options_from_args(args, result)
+    strategy = args.strategy or result.get("interaction")
+    if strategy is None:
+        raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
+    if args.mu:  # the grip force uses the result's mu_k: override it
+        result = {**result, "friction": {**(result.get("friction") or {}), "mu_k_median": args.mu}}
+    if strategy == "both":
+        comparison = compare_strategies(result, arm, options, source=args.result)
+        print(comparison)
+        chosen = comparison.trajectories.get(comparison.recommended) if comparison.recommended \
+            else None
+        trajectory = chosen
+    else:
+        trajectory = plan(result, arm, strategy, options, source=args.result)
+        print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
+    if trajectory is None:
+        return 1
+    if args.output:
+        trajectory.write(args.output)
+    if args.json:
+        json.dump(trajectory.to_dict(), sys.stdout)
+        sys.stdout.write("\n")
+    return 0 if trajectory.feasible else 1

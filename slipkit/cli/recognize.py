@@ -1,0 +1,94 @@
+"""``slipkit recognize``: recognize recordings (contract §5).
+
+Each recording is read, recognized and reported on its own: one that cannot
+be read gets its error (a JSON line with ``"error"``, or one line on stderr)
+and the others are still processed; the exit status is then 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from recognize.exceptions import RecognizeError
+from slipkit.core.errors import SlipkitError
+from slipkit.core.files import json_ready, write_json_atomically
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "recognize", help="recognize base articulation, interaction and parameters of recordings",
+        description="Fit the nine constraint models to each recording and select one (paper §IV).")
+    parser.add_argument("recordings", nargs="+", metavar="REC.csv", help="tong recordings (contract §1)")
+    parser.add_argument("--tongs", metavar="FILE", help="tong geometry JSON for every recording "
+                        "(default: STEM.tongs.json beside each recording, else the built-in geometry)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object per line (JSON Lines)")
+    parser.add_argument("-o", "--output", metavar="PATH", help="also write each result as JSON: to PATH for "
+                        "one recording, to PATH/STEM.result.json for several")
+    parser.add_argument("--plot", metavar="FILE.png", help="draw the evidence (one recording), or into "
+                        "PATH/STEM.evidence.png for several")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="change a recognition setting (see recognize/settings.py), repeatable")
+    parser.set_defaults(func=run)
+
+
+def _settings(assignments):
+    from recognize.settings import Settings
+
+    pairs = {}
+    for item in assignments:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise RecognizeError(f"--set {item!r}: expected KEY=VALUE")
+        pairs[key.strip()] = value.strip()
+    return Settings().replaced(pairs)
+
+
+def _destination(option: str | None, csv_path: str, several: bool, suffix: str) -> Path | None:
+    if option is None:
+        return None
+    if not several:
+        return Path(option)
+    Path(option).mkdir(parents=True, exist_ok=True)
+    return Path(option) / f"{Path(csv_path).stem}{suffix}"
+
+
+def _recognize_one(path, args, settings, several):
+    from recognize.recognizer import recognize
+    from recognize.recording import read_recording
+
+    recognition = recognize(read_recording(path, args.tongs), settings)
+    output = _destination(args.output, path, several, ".result.json")
+    if output is not None:
+        write_json_atomically(output, {"file": path, **recognition.result})
+    plot = _destination(args.plot, path, several, ".evidence.png")
+    if plot is not None:
+        from recognize.plot import plot_evidence
+
+        plot_evidence(recognition, plot)
+    return recognition.result
+
+
+def run(args: argparse.Namespace) -> int:
+    from recognize.summary import summary
+
+    settings = _settings(args.set)
+    several = len(args.recordings) > 1
+    failed = False
+    for path in args.recordings:
+        try:
+            result = _recognize_one(path, args, settings, several)
+        except SlipkitError as error:
+            failed = True
+            if args.json:
+                print(json.dumps({"file": path, "error": str(error)}), flush=True)
+            else:
+                print(f"slipkit recognize: error: {error}", file=sys.stderr, flush=True)
+            continue
+        if args.json:
+            print(json.dumps(json_ready({"file": path, **result}), allow_nan=False), flush=True)
+        else:
+            print(summary(path, result) + ("\n" if several else ""), flush=True)
+    return 2 if failed else 0

@@ -1,0 +1,132 @@
+"""Vectorised rotation helpers on stacks of 3x3 matrices.
+
+scipy's ``Rotation`` is the reference, but composing and comparing thousands of
+rotations through it costs milliseconds; the recognizer does this in its inner
+loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
+    """Rotation matrices ``a_R_b`` ``(..., 3, 3)`` of unit quaternions ``a_q_b``
+    ``(..., 4)``, ``[qx, qy, qz, qw]``; NaN entries propagate (missing samples)."""
+    q = np.asarray(quaternions, dtype=float)
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    matrix = np.empty(q.shape[:-1] + (3, 3))
+    matrix[..., 0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    matrix[..., 0, 1] = 2.0 * (x * y - z * w)
+    matrix[..., 0, 2] = 2.0 * (x * z + y * w)
+    matrix[..., 1, 0] = 2.0 * (x * y + z * w)
+    matrix[..., 1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    matrix[..., 1, 2] = 2.0 * (y * z - x * w)
+    matrix[..., 2, 0] = 2.0 * (x * z - y * w)
+    matrix[..., 2, 1] = 2.0 * (y * z + x * w)
+    matrix[..., 2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return matrix
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` over the last axis, broadcasting; ``np.cross`` costs several
+    times more on the small arrays of the inner loops."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def row_norms(vectors: np.ndarray) -> np.ndarray:
+    """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
+    return np.sqrt(np.einsum("ij,ij->i", vectors, vectors))
+
+
+def skew(vector: np.ndarray) -> np.ndarray:
+    """Cross-product matrix ``[v]x`` of a 3-vector, so ``skew(a) @ b == a x b``."""
+    x, y, z = vector
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
+    """Geodesic angle (rad) between rotations, row by row.
+
+    Uses ``||A - B||_F = 2 sqrt(2) sin(angle / 2)``, which stays accurate for
+    small angles where ``arccos`` of the trace does not.
+    """
+    difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
+    return 2.0 * np.arcsin(np.clip(difference / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
+
+
+def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """``(N, 3, 3)`` rotations by ``angles`` (rad) about one unit ``axis`` (Rodrigues)."""
+    K = skew(axis)
+    sine = np.sin(angles)[:, None, None]
+    versine = (1.0 - np.cos(angles))[:, None, None]
+    return np.eye(3) + sine * K + versine * (K @ K)
+
+
+def skew_rows(vectors: np.ndarray) -> np.ndarray:
+    """``(N, 3, 3)`` cross-product matrices of ``(N, 3)`` vectors."""
+    K = np.zeros((len(vectors), 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -vectors[:, 2], vectors[:, 1], -vectors[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = vectors[:, 2], -vectors[:, 1], vectors[:, 0]
+    return K
+
+
+def unit(vector) -> np.ndarray:
+    """``vector`` scaled to unit length (rows, for a 2-D array)."""
+    vector = np.asarray(vector, dtype=float)
+    return vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+
+
+def perpendicular(direction) -> np.ndarray:
+    """A unit vector perpendicular to ``direction``: ``direction x helper``
+    normalised, with ``helper`` the world axis least aligned with it."""
+    direction = unit(direction)
+    helper = np.eye(3)[int(np.argmin(np.abs(direction)))]
+    return unit(cross(direction, helper))
+
+
+def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``.
+
+    Plain floats: this is called on single vectors in inner loops, where
+    numpy's per-call overhead would dominate.
+    """
+    x, y, z = (float(c) for c in axis)
+    if abs(x) <= abs(y) and abs(x) <= abs(z):  # helper (1, 0, 0): e1 = helper x axis
+        e1 = (0.0, -z, y)
+    elif abs(y) <= abs(z):  # helper (0, 1, 0)
+        e1 = (z, 0.0, -x)
+    else:  # helper (0, 0, 1)
+        e1 = (-y, x, 0.0)
+    size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
+    a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
+    return np.array([a, b, c]), np.array([y * c - z * b, z * a - x * c, x * b - y * a])
+
+
+def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarray:
+    """Smallest rotations taking each unit row of ``from_vectors`` onto ``to_vector``.
+
+    Returns ``(N, 3, 3)``. An antiparallel pair (a half turn, any axis) is
+    rotated about an axis perpendicular to ``to_vector``.
+    """
+    normal = cross(from_vectors, to_vector)
+    cosine = np.clip(from_vectors @ to_vector, -1.0, 1.0)
+    sine = np.linalg.norm(normal, axis=1)
+    axes = np.where(sine[:, None] > 1e-12, normal / np.maximum(sine, 1e-300)[:, None],
+                    orthonormal_basis(to_vector)[0])
+    angles = np.arctan2(sine, cosine)
+    K = skew_rows(axes)
+    s = np.sin(angles)[:, None, None]
+    v = (1.0 - np.cos(angles))[:, None, None]
+    return np.eye(3) + s * K + v * (K @ K)
+
+
+def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Weighted chordal L2 mean of ``(N, 3, 3)`` rotations: the rotation closest
+    (in Frobenius norm) to ``sum w_i R_i``, found by SVD."""
+    total = np.einsum("n,nij->ij", weights, world_R_samples)
+    U, _, Vt = np.linalg.svd(total)
+    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt))])
+    return U @ D @ Vt

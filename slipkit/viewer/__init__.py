@@ -1,0 +1,20 @@
+"""The browser view: a recognized task and its trajectories in meshcat.
+
+    from slipkit.viewer import export_html, view
+    export_html("door.html", result, [rigid, slip])      # one page, opens from disk
+    view(result, [rigid, slip], seconds=60)              # live on 127.0.0.1
+
+``result`` is a recognition result dict (contract §3), each trajectory a
+trajectory dict (contract §4, ``Trajectory.to_dict()``); both are checked by
+:mod:`slipkit.core.validation`. Modules: :mod:`~slipkit.viewer.scene` (the task:
+constraint, handle, demonstration), :mod:`~slipkit.viewer.arm_view` (an arm
+along its trajectory), :mod:`~slipkit.viewer.compose` (the whole scene and
+its animation), :mod:`~slipkit.viewer.server` (the loopback meshcat server),
+:mod:`~slipkit.viewer.export` (the static page), :mod:`~slipkit.viewer.show`
+(the entry points). The viewer belongs neither to recognition nor to
+planning: it reads their outputs only.
+"""
+
+from slipkit.viewer.exceptions import ViewerError as ViewerError
+from slipkit.viewer.show import export_html as export_html
+from slipkit.viewer.show import view as view

@@ -1,0 +1,283 @@
+"""The recognized task drawn in meshcat: constraint, handle, demonstration.
+
+:class:`Constraint` turns a recognition result (contract section 3 plus the
+extras of ``docs/architecture.md``) into geometry in the world frame: where
+the grasp point is for a constraint coordinate (axial: angle about ``axis``
+from ``zero_direction``, rad; prismatic: travel along ``direction``, m;
+planar: ``(u, v)`` on ``plane_axes``, m), the inverse (projection of a world
+point), and the handle's pose. The ``draw_*`` functions put it in a meshcat
+node whose frame is the world frame.
+
+What is drawn:
+
+- axial: the hinge axis (a long thin rod), the grasp-point arc over the
+  demonstrated angles, a translucent leaf from the axis to the handle that
+  turns with it;
+- prismatic: the rail over the demonstrated travel, a translucent front that
+  slides with the handle;
+- planar: a translucent patch of the plane covering the demonstrated region;
+- the slip axis (when the interaction is slip) as an arrow at the handle's
+  start, fixed in the world (paper section III);
+- the handle as a cylinder along the slip axis if there is one, otherwise
+  along the hinge axis (axial), across the rail (prismatic) or along the
+  normal (planar).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from slipkit.core.rotations import perpendicular, unit
+from slipkit.core.validation import vector
+from slipkit.viewer import shapes
+
+HANDLE_LENGTH_M = 0.12
+HANDLE_RADIUS_M = 0.014
+ROD_RADIUS_M = 0.006
+PATH_RADIUS_M = 0.004
+
+CONSTRAINT_RGB = (0.95, 0.55, 0.05)   # orange: what was recognized
+HANDLE_RGB = (0.15, 0.15, 0.15)
+PANEL_RGB = (0.55, 0.7, 0.85)
+SLIP_RGB = (0.85, 0.1, 0.6)           # magenta: the slip axis
+DEMO_RGB = (0.2, 0.6, 0.9)            # blue: the human demonstration
+
+
+@dataclass
+class Constraint:
+    """A recognized constraint in the world frame (m, rad)."""
+
+    base: str
+    interaction: str | None
+    point: np.ndarray            # axial: center; prismatic, planar: origin
+    axis: np.ndarray             # axial: axis; prismatic: direction; planar: normal
+    radius: float                # axial only, else 0
+    basis: np.ndarray            # (2, 3): axial (e0, axis x e0); planar plane_axes; prismatic unused
+    slip_axis: np.ndarray | None
+
+    @classmethod
+    def from_result(cls, result: dict, source: str, reference_point=None) -> "Constraint":
+        """From a checked result; ``reference_point`` (world, m) fixes the angle-0
+        direction or plane axes where the result lacks ``zero_direction`` or
+        ``plane_axes``."""
+        base = result["base"]
+        parameters = result["parameters"]
+        slip_axis = None
+        if result.get("interaction") == "slip":
+            slip_axis = vector(parameters, "slip_axis", source, label="parameters.slip_axis", unit_length=True)
+        if base == "axial":
+            axis = vector(parameters, "axis", source, label="parameters.axis", unit_length=True)
+            point = vector(parameters, "center", source, label="parameters.center")
+            e0 = _in_plane(parameters.get("zero_direction"), axis, point, reference_point)
+            return cls(base, result.get("interaction"), point, axis, float(parameters["radius"]),
+                       np.array([e0, np.cross(axis, e0)]), slip_axis)
+        key = "direction" if base == "prismatic" else "normal"
+        axis = vector(parameters, key, source, label=f"parameters.{key}", unit_length=True)
+        point = vector(parameters, "origin", source, label="parameters.origin")
+        axes = parameters.get("plane_axes")
+        if axes is not None and base == "planar":
+            u = _in_plane(axes[0], axis, point, reference_point)
+        else:
+            u = _in_plane(None, axis, point, reference_point)
+        return cls(base, result.get("interaction"), point, axis, 0.0, np.array([u, np.cross(axis, u)]), slip_axis)
+
+    def grasp_points(self, coordinate: np.ndarray) -> np.ndarray:
+        """(n, 3) grasp points for coordinates: (n,) angles or travels, or (n, 2) plane (u, v)."""
+        coordinate = np.asarray(coordinate, float)
+        if self.base == "axial":
+            return self.point + self.radius * (np.outer(np.cos(coordinate), self.basis[0])
+                                               + np.outer(np.sin(coordinate), self.basis[1]))
+        if self.base == "prismatic":
+            return self.point + np.outer(coordinate, self.axis)
+        return self.point + coordinate @ self.basis
+
+    def grasp_point(self, coordinate) -> np.ndarray:
+        """(3,) grasp point for one coordinate: an angle or travel, or a plane (u, v)."""
+        coordinate = np.asarray(coordinate, float)
+        if self.base == "planar":
+            return self.grasp_points(coordinate.reshape(1, 2))[0]
+        return self.grasp_points(coordinate.reshape(1))[0]
+
+    def coordinates(self, points: np.ndarray) -> np.ndarray:
+        """The constraint coordinate of world points (their projection); angles unwrapped."""
+        offset = np.asarray(points, float) - self.point
+        if self.base == "axial":
+            return np.unwrap(np.arctan2(offset @ self.basis[1], offset @ self.basis[0]))
+        if self.base == "prismatic":
+            return offset @ self.axis
+        return offset @ self.basis.T
+
+    def handle_axis(self, up) -> np.ndarray:
+        """Direction of the handle in the world (constant for all three bases)."""
+        if self.slip_axis is not None:
+            return self.slip_axis
+        if self.base == "axial":
+            return self.axis
+        if self.base == "planar":
+            return self.axis
+        across = np.cross(self.axis, up)
+        return unit(across) if np.linalg.norm(across) > 1e-6 else perpendicular(self.axis)
+
+    def motion(self, coordinate: np.ndarray) -> np.ndarray:
+        """(n, 4, 4) ``world_T_moved``: how the handle's start pose moves to each coordinate.
+
+        Axial: rotation about the hinge axis by the angle from the first
+        coordinate; prismatic and planar: translation from the first point.
+        """
+        from slipkit.core.rotations import rotations_about_axis
+
+        coordinate = np.asarray(coordinate, float)
+        points = self.grasp_points(coordinate)
+        moves = np.tile(np.eye(4), (len(points), 1, 1))
+        if self.base == "axial":
+            rotations = rotations_about_axis(self.axis, coordinate - coordinate[0])
+            moves[:, :3, :3] = rotations
+            moves[:, :3, 3] = self.point - rotations @ self.point
+        else:
+            moves[:, :3, 3] = points - points[0]
+        return moves
+
+
+def _in_plane(direction, normal, point, reference_point) -> np.ndarray:
+    """A unit vector perpendicular to ``normal``: ``direction`` if given, else
+    towards ``reference_point``, else any."""
+    for candidate in (direction, None if reference_point is None else np.asarray(reference_point, float) - point):
+        if candidate is None:
+            continue
+        candidate = np.asarray(candidate, float)
+        candidate = candidate - (candidate @ normal) * normal
+        if np.linalg.norm(candidate) > 1e-9:
+            return unit(candidate)
+    return perpendicular(normal)
+
+
+@dataclass
+class Demonstration:
+    """The tong path to draw: grasp points (n, 3) in the world, m; tong
+    orientations (n, 4) ``[qx, qy, qz, qw]`` or None; ``tong_p_grasp``: the
+    grasp point in the tong frame (draws the tongs' stem) or None."""
+
+    positions: np.ndarray
+    quaternions: np.ndarray | None = None
+    tong_p_grasp: np.ndarray | None = None
+
+
+def demonstration_from_result(result: dict, constraint: Constraint) -> Demonstration | None:
+    """The demonstration as the result records it (``demonstration`` extra), or None.
+
+    The result keeps the constraint coordinate per sample and the tong
+    orientation at the first sample only. Later orientations follow the
+    model: with a rigid axial grasp the tongs turn with the door; otherwise
+    (slip, free, prismatic, planar) the start orientation is kept, which is
+    consistent with the model (slip: the tongs may only turn about the fixed
+    slip axis relative to the handle, which does not turn).
+    """
+    from scipy.spatial.transform import Rotation
+
+    demonstration = result.get("demonstration")
+    if not isinstance(demonstration, dict) or "coordinate" not in demonstration:
+        return None
+    coordinate = np.asarray(demonstration["coordinate"], float)
+    if len(coordinate) < 2 or not np.all(np.isfinite(coordinate)):
+        return None
+    positions = constraint.grasp_points(coordinate)
+    start = demonstration.get("start_quaternion")
+    if start is None:
+        return Demonstration(positions)
+    world_R_tong0 = Rotation.from_quat(start).as_matrix()
+    if constraint.base == "axial" and constraint.interaction == "rigid":
+        rotations = constraint.motion(coordinate)[:, :3, :3] @ world_R_tong0
+    else:
+        rotations = np.tile(world_R_tong0, (len(positions), 1, 1))
+    return Demonstration(positions, Rotation.from_matrix(rotations).as_quat())
+
+
+def coordinate_range(coordinates: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest and largest coordinate (each (1,) or (2,)) over several coordinate arrays."""
+    stacked = np.concatenate([np.asarray(c, float).reshape(len(c), -1) for c in coordinates])
+    return stacked.min(axis=0), stacked.max(axis=0)
+
+
+def hinge_half_length(constraint: Constraint) -> float:
+    """Half the length of the hinge rod drawn for an axial constraint, m."""
+    return max(0.6 * constraint.radius, 0.25)
+
+
+def draw_constraint(node, constraint: Constraint, low, high, up) -> None:
+    """The fixed part of the constraint over coordinates ``low``..``high``."""
+    import meshcat.geometry as mg
+
+    if constraint.base == "axial":
+        half = hinge_half_length(constraint)
+        shapes.set_cylinder(node["axis"], constraint.point - half * constraint.axis,
+                            constraint.point + half * constraint.axis, ROD_RADIUS_M, CONSTRAINT_RGB)
+        angles = np.linspace(float(low[0]), float(high[0]), 64)
+        shapes.set_tube(node["arc"], constraint.grasp_points(angles), ROD_RADIUS_M, CONSTRAINT_RGB)
+    elif constraint.base == "prismatic":
+        margin = 0.05
+        ends = constraint.grasp_points(np.array([float(low[0]) - margin, float(high[0]) + margin]))
+        shapes.set_cylinder(node["rail"], ends[0], ends[1], ROD_RADIUS_M, CONSTRAINT_RGB)
+    else:
+        margin = 0.06
+        lo, hi = np.asarray(low, float) - margin, np.asarray(high, float) + margin
+        centre = constraint.grasp_points(0.5 * (lo + hi)[None, :])[0]
+        size = hi - lo
+        frame = np.column_stack([constraint.basis[0], constraint.basis[1], constraint.axis])
+        node["patch"].set_object(mg.Box([size[0], size[1], 0.004]), shapes.material(CONSTRAINT_RGB, opacity=0.35))
+        node["patch"].set_transform(shapes.homogeneous(frame, centre - 0.002 * constraint.axis))
+    if constraint.slip_axis is not None:
+        start = constraint.grasp_point(low)
+        shapes.set_arrow(node["slip_axis"], start - 0.12 * constraint.slip_axis, constraint.slip_axis,
+                         0.24, 0.005, SLIP_RGB)
+
+
+def draw_handle(node, constraint: Constraint, start_coordinate, up) -> None:
+    """The handle (and the leaf or front that carries it) at its start pose.
+
+    ``node`` is then moved by :meth:`Constraint.motion` to follow the task.
+    """
+    import meshcat.geometry as mg
+
+    start = constraint.grasp_point(start_coordinate)
+    along = constraint.handle_axis(up)
+    shapes.set_cylinder(node["handle"], start - 0.5 * HANDLE_LENGTH_M * along,
+                        start + 0.5 * HANDLE_LENGTH_M * along, HANDLE_RADIUS_M, HANDLE_RGB)
+    if constraint.base == "axial":
+        # The leaf: from the hinge line to just past the handle, across the axis.
+        radial = start - constraint.point
+        radial -= (radial @ constraint.axis) * constraint.axis
+        width = 0.03 if constraint.radius < 0.15 else min(1.2 * constraint.radius, 0.45)
+        length = np.linalg.norm(radial) + 0.04
+        normal = np.cross(constraint.axis, unit(radial))
+        frame = np.column_stack([unit(radial), constraint.axis, normal])
+        centre = constraint.point + 0.5 * length * unit(radial) - 0.025 * normal * np.sign(
+            normal @ (start - constraint.point) + 1e-12)
+        node["leaf"].set_object(mg.Box([length, width, 0.012]), shapes.material(PANEL_RGB, opacity=0.45))
+        node["leaf"].set_transform(shapes.homogeneous(frame, centre))
+    elif constraint.base == "prismatic":
+        # The drawer front: behind the handle (opening moves towards +direction).
+        across = constraint.handle_axis(up)
+        frame = np.column_stack([across, np.cross(constraint.axis, across), constraint.axis])
+        node["front"].set_object(mg.Box([0.36, 0.16, 0.012]), shapes.material(PANEL_RGB, opacity=0.45))
+        node["front"].set_transform(shapes.homogeneous(frame, start - 0.045 * constraint.axis))
+
+
+def draw_demonstration(node, demonstration: Demonstration, frames: int = 5) -> None:
+    """The tong path (grasp points) and ``frames`` tong frames along it."""
+    from scipy.spatial.transform import Rotation
+
+    shapes.set_tube(node["path"], demonstration.positions, PATH_RADIUS_M, DEMO_RGB, opacity=0.8)
+    if demonstration.quaternions is None:
+        return
+    valid = np.flatnonzero(np.all(np.isfinite(demonstration.quaternions), axis=1)
+                           & np.all(np.isfinite(demonstration.positions), axis=1))
+    for index, k in enumerate(valid[np.linspace(0, len(valid) - 1, frames).round().astype(int)]):
+        world_R_tong = Rotation.from_quat(demonstration.quaternions[k]).as_matrix()
+        world_T_frame = shapes.homogeneous(world_R_tong, demonstration.positions[k])
+        shapes.set_triad(node[f"tongs_{index}"]["axes"], world_T_frame, 0.06, 0.0025)
+        if demonstration.tong_p_grasp is not None and np.linalg.norm(demonstration.tong_p_grasp) > 1e-6:
+            tong_origin = demonstration.positions[k] - world_R_tong @ demonstration.tong_p_grasp
+            shapes.set_cylinder(node[f"tongs_{index}"]["stem"], tong_origin, demonstration.positions[k],
+                                0.004, DEMO_RGB, opacity=0.7)

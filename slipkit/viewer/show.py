@@ -1,0 +1,94 @@
+"""The viewer's entry points: :func:`view` (live, or a page) and :func:`export_html`.
+
+Live: a meshcat server on 127.0.0.1 only, whose URL is printed, until Ctrl-C
+or ``seconds``; the server is gone when the call returns, however it returns.
+Page: meshcat's static export, one self-contained HTML file that opens from
+disk with no server, written whole or not at all.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import sys
+import time
+
+from slipkit.core.validation import check_result, check_trajectory
+from slipkit.viewer.exceptions import ViewerError
+from slipkit.viewer.scene import Demonstration
+
+
+def view(result: dict, trajectories: list[dict], *, html: str | None = None, seconds: float | None = None,
+         demonstration: Demonstration | None = None, title: str = "slipkit",
+         result_source: str = "result", trajectory_sources: list[str] | None = None,
+         stream=None, progress=None) -> None:
+    """Show ``result`` and each of ``trajectories`` side by side, animated.
+
+    Args:
+        result: recognition result dict (contract §3).
+        trajectories: trajectory dicts (contract §4), drawn side by side.
+        html: write this page instead of serving live.
+        seconds: serve for this long, then stop (default: until Ctrl-C).
+        demonstration: the tong path to draw (default: the result's ``demonstration``).
+        title: the page's title.
+        result_source, trajectory_sources: names for messages (files, or ``<rigid plan>``).
+        stream: where the URL or the written page is reported (default: stdout).
+        progress: reports the slow steps (``progress.step(text)`` is a context
+            manager; ``slipkit.cli.demo.Progress`` prints them).
+    """
+    from slipkit.viewer import compose, export
+    from slipkit.viewer.server import LoopbackServer
+
+    stream = stream or sys.stdout
+    sources = trajectory_sources or [f"<trajectory {k}>" for k in range(len(trajectories))]
+    check_result(result, result_source)
+    for trajectory, source in zip(trajectories, sources):
+        check_trajectory(trajectory, source)
+
+    def step(text):
+        return progress.step(text) if progress is not None else contextlib.nullcontext()
+
+    with LoopbackServer() as server:
+        with step("building the scene (arm meshes, animation)"):
+            layout = compose.build_scene(server.visualizer, result, trajectories, sources, result_source,
+                                         demonstration)
+        if html:
+            with step(f"writing {html}"):
+                export.write_page(html, export.static_page(server.visualizer, title))
+            print(f"wrote {html} ({', '.join(t['strategy'] for t in trajectories)}; "
+                  f"animation {layout.duration_s:.1f} s): open it in a browser", file=stream)
+            return
+        print(f"meshcat: open {server.web_url} (serving on 127.0.0.1 only; Ctrl-C to stop)",
+              file=stream, flush=True)
+        _serve(server, seconds)
+
+
+def export_html(path: str, result: dict, trajectories: list[dict], **options) -> None:
+    """Write the scene of :func:`view` to the page ``path`` (whole or not at all),
+    silently unless ``stream`` is given; ``options`` are :func:`view`'s keyword arguments."""
+    options.setdefault("stream", io.StringIO())
+    view(result, trajectories, html=path, **options)
+
+
+def demonstration_of(recording) -> Demonstration:
+    """The tong path of a ``recognize.Recording``, for drawing (rows a dropout
+    left without a grasp point are not drawn)."""
+    import numpy as np
+
+    rows = np.all(np.isfinite(recording.position), axis=1)
+    quaternions = None if recording.quaternion is None else recording.quaternion[rows]
+    return Demonstration(positions=recording.position[rows], quaternions=quaternions,
+                         tong_p_grasp=None if quaternions is None
+                         else np.asarray(recording.geometry.grasp_point, float))
+
+
+def _serve(server, seconds: float | None) -> None:
+    """Keep the server up until Ctrl-C (or ``seconds``); the caller's ``with`` stops it."""
+    deadline = None if seconds is None else time.monotonic() + seconds
+    try:
+        while deadline is None or time.monotonic() < deadline:
+            if server.process.poll() is not None:
+                raise ViewerError(f"meshcat server: stopped unexpectedly (exit status {server.process.returncode})")
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        pass

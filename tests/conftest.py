@@ -1,0 +1,127 @@
+"""Shared test helpers, as fixtures: recognition results to plan, and an
+independent forward-kinematics check of trajectories (it reads only a
+trajectory's JSON form and the URDF, and shares nothing with the planner)."""
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from scipy.spatial.transform import Rotation
+
+from robots.arms import load_arm
+
+POSITION_TOL = 2e-3
+ORIENTATION_TOL = math.radians(1.0)
+
+
+def make_door_result(radius=0.3, degrees=90.0, duration=5.0, axis=(0, 0, 1), center=(0.6, 0.0, 0.5),
+                interaction="slip", rate=100.0):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    zero = np.cross(axis, [1.0, 0, 0]) if abs(axis[0]) < 0.9 else np.cross(axis, [0, 1.0, 0])
+    zero /= np.linalg.norm(zero)
+    n = int(duration * rate) + 1
+    params = {"axis": axis.tolist(), "center": list(center), "radius": radius,
+              "zero_direction": zero.tolist()}
+    if interaction == "slip":
+        params["slip_axis"] = axis.tolist()
+    return {"base": "axial", "interaction": interaction, "parameters": params,
+            "probabilities": {"rigid": 0.2, "slip": 0.6, "free": 0.2},
+            "demonstration": {"t": np.linspace(0, duration, n).tolist(),
+                              "coordinate": np.linspace(0, math.radians(degrees), n).tolist()}}
+
+
+def make_drawer_result(travel=0.3, duration=4.0, direction=(-1, 0, 0), origin=(0.65, 0.1, 0.4)):
+    n = int(duration * 100) + 1
+    s = travel * (1 - np.cos(np.linspace(0, math.pi, n))) / 2
+    return {"base": "prismatic", "interaction": "rigid",
+            "parameters": {"direction": list(direction), "origin": list(origin)},
+            "demonstration": {"t": np.linspace(0, duration, n).tolist(), "coordinate": s.tolist()}}
+
+
+def compute_independent_tool_poses(traj: dict):
+    """World tool positions (N, 3) and rotations (N, 3, 3) from the JSON alone."""
+    arm = load_arm(traj["robot"])
+    model = pin.buildModelFromUrdf(arm.urdf_path)  # the full URDF model, not the planner's
+    data = model.createData()
+    assert arm.urdf_path.endswith(traj["urdf"])
+    frame = model.getFrameId(traj["tool"]["frame"])
+    frame_T_tool = pin.SE3(Rotation.from_quat(traj["tool"]["quaternion"]).as_matrix(),
+                           np.array(traj["tool"]["position"]))
+    base = traj["base_placement"]
+    world_T_base = pin.SE3(Rotation.from_quat(base["quaternion"]).as_matrix(),
+                           np.array(base["position"]))
+    index = [model.joints[model.getJointId(name)].idx_q for name in traj["joint_names"]]
+    q_full = pin.neutral(model)
+    P, R = [], []
+    for q in np.asarray(traj["q"]):
+        q_full[index] = q
+        pin.framesForwardKinematics(model, data, q_full)
+        world_T_tool = world_T_base * data.oMf[frame] * frame_T_tool
+        P.append(world_T_tool.translation.copy())
+        R.append(world_T_tool.rotation.copy())
+    return np.array(P), np.array(R), model, index
+
+
+def check_planned_trajectory(traj: dict, result: dict):
+    """Path, orientation rule, limits and speeds, from FK; returns the tool rotations."""
+    P, R, model, index = compute_independent_tool_poses(traj)
+    target = np.asarray(traj["task"]["tool_position_world"])
+    assert np.linalg.norm(P - target, axis=1).max() < POSITION_TOL
+    strategy = traj["strategy"]
+    if strategy == "slip":
+        slip_world = np.asarray(result["parameters"].get("slip_axis", traj["world_slip_axis"]))
+        a = R @ np.asarray(traj["tool_slip_axis"])
+        misalignment = np.arccos(np.clip(np.abs(a @ slip_world), 0, 1))
+        assert misalignment.max() < ORIENTATION_TOL
+    if strategy == "rigid" and result["base"] == "axial":
+        axis = np.asarray(result["parameters"]["axis"])
+        # The handle turns with the door: the hand's rotation since the start is
+        # a rotation about the hinge by the door's angle, measured from the path.
+        center = np.asarray(result["parameters"]["center"])
+        radial = target - center
+        radial -= np.outer(radial @ axis, axis)
+        angle = np.unwrap(np.arctan2(np.cross(radial[0], radial) @ axis, radial @ radial[0]))
+        for k in range(0, len(R), 7):
+            expected = Rotation.from_rotvec(axis * angle[k]).as_matrix() @ R[0]
+            error = Rotation.from_matrix(expected.T @ R[k]).magnitude()
+            assert error < ORIENTATION_TOL
+    if strategy == "rigid" and result["base"] != "axial":
+        for k in range(0, len(R), 7):
+            assert Rotation.from_matrix(R[0].T @ R[k]).magnitude() < ORIENTATION_TOL
+    q = np.asarray(traj["q"])
+    t = np.asarray(traj["t"])
+    assert np.all(q >= model.lowerPositionLimit[index] - 1e-9)
+    assert np.all(q <= model.upperPositionLimit[index] + 1e-9)
+    speed = np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None]
+    assert np.all(speed <= model.velocityLimit[index] * (1 + 1e-6))
+    return R
+
+
+@pytest.fixture(scope="session")
+def door_result():
+    """``door_result(radius=0.3, degrees=90, ...)``: an axial result with a demonstration."""
+    return make_door_result
+
+
+@pytest.fixture(scope="session")
+def drawer_result():
+    """``drawer_result(travel=0.3, ...)``: a prismatic rigid result with a demonstration."""
+    return make_drawer_result
+
+
+@pytest.fixture(scope="session")
+def independent_tool_poses():
+    """``independent_tool_poses(traj) -> (P, R, model, index)`` from the JSON and URDF alone."""
+    return compute_independent_tool_poses
+
+
+@pytest.fixture(scope="session")
+def check_planned():
+    """``check_planned(traj, result)``: path, rule, limits and speeds by independent FK."""
+    return check_planned_trajectory
+
+
+@pytest.fixture(scope="session")
+def panda():
+    return load_arm("panda")

@@ -1,0 +1,94 @@
+"""The one check of result and trajectory dictionaries: one-line messages naming file and key."""
+
+import copy
+import json
+
+import pytest
+
+from slipkit.core.errors import SlipkitError, ValidationError
+from slipkit.core.validation import check_result, check_trajectory, read_json
+
+RESULT = {"base": "axial", "interaction": "slip",
+          "parameters": {"axis": [0, 0, 1], "center": [0.5, 0, 0.4], "radius": 0.3,
+                         "zero_direction": [1, 0, 0], "slip_axis": [0, 0, 1]},
+          "demonstration": {"t": [0.0, 0.5, 1.0], "coordinate": [0.0, 0.2, 0.4]}}
+TRAJECTORY = {"robot": "panda", "urdf": "panda_description/urdf/panda.urdf", "strategy": "slip",
+              "joint_names": ["a", "b"], "t": [0.0, 0.1], "q": [[0, 0], [0.1, 0.1]],
+              "base_placement": {"position": [0, 0, 0], "quaternion": [0, 0, 0, 1]},
+              "tool": {"frame": "hand", "position": [0, 0, 0.1], "quaternion": [0, 0, 0, 1]},
+              "feasible": True}
+
+
+def changed(document, key, value):
+    document = copy.deepcopy(document)
+    *path, last = key.split(".")
+    target = document
+    for part in path:
+        target = target[part]
+    if value is KeyError:
+        del target[last]
+    else:
+        target[last] = value
+    return document
+
+
+def test_good_documents_pass_unchanged():
+    assert check_result(copy.deepcopy(RESULT), "r.json") == RESULT
+    assert check_trajectory(copy.deepcopy(TRAJECTORY), "t.json") == TRAJECTORY
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("base", "helical", "key 'base': expected one of axial, prismatic, planar, got 'helical'"),
+    ("interaction", "sticky", "key 'interaction': expected one of rigid, slip, free or null"),
+    ("parameters", KeyError, "key 'parameters' is missing"),
+    ("parameters.axis", [0, 0], "key 'parameters.axis': expected 3 finite numbers, got [0, 0]"),
+    ("parameters.axis", [0, 0, 0], "key 'parameters.axis': is a zero vector"),
+    ("parameters.center", [0, "x", 0], "key 'parameters.center': expected 3 finite numbers"),
+    ("parameters.radius", None, "key 'parameters.radius': expected a finite number, got None"),
+    ("parameters.radius", -0.2, "key 'parameters.radius': must be positive"),
+    ("parameters.radius", True, "key 'parameters.radius': expected a finite number"),
+    ("parameters.slip_axis", KeyError, "key 'parameters.slip_axis' is missing"),
+    ("parameters.zero_direction", [0, 0, 2], "key 'parameters.zero_direction': is parallel to 'parameters.axis'"),
+    ("demonstration.t", [0.0, 1.0, 1.0], "key 'demonstration.t': is not strictly increasing"),
+    ("demonstration.coordinate", [0.0, 0.1], "key 'demonstration.coordinate': does not match"),
+    ("demonstration.t", "abc", "key 'demonstration': expected numbers"),
+])
+def test_bad_results_name_file_and_key(key, value, message):
+    with pytest.raises(ValidationError) as caught:
+        check_result(changed(RESULT, key, value), "r.json")
+    text = str(caught.value)
+    assert text.startswith("r.json: ") and message in text and "\n" not in text
+    assert caught.value.file == "r.json" and caught.value.key.split(".")[0] == key.split(".")[0]
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("q", KeyError, "key 'q' is missing"),
+    ("feasible", KeyError, "key 'feasible' is missing"),
+    ("feasible", "yes", "key 'feasible': expected true or false"),
+    ("strategy", "grab", "key 'strategy': expected one of rigid, slip, free"),
+    ("joint_names", [], "key 'joint_names': expected a list of joint names"),
+    ("t", [0.1, 0.0], "key 't': expected strictly increasing finite times"),
+    ("q", [[0, 0]], "key 'q': expected 2 rows of 2 finite numbers"),
+    ("q", [[0, 0], [0, "x"]], "key 'q': expected rows of numbers"),
+    ("grip_force_N", [1.0], "key 'grip_force_N': expected 2 finite numbers"),
+    ("base_placement.quaternion", [0, 0, 0, 0], "key 'base_placement.quaternion': is a zero vector"),
+    ("tool.frame", 5, "key 'tool.frame': expected a frame name"),
+])
+def test_bad_trajectories_name_file_and_key(key, value, message):
+    with pytest.raises(ValidationError, match="^t.json: ") as caught:
+        check_trajectory(changed(TRAJECTORY, key, value), "t.json")
+    assert message in str(caught.value)
+
+
+@pytest.mark.parametrize("content, message", [
+    (None, "no such file"), ("{", "not JSON"), ("[1, 2]", "expected a JSON object, got list"),
+    ("[" * 100000 + "]" * 100000, "not usable JSON: nested too deeply"),
+])
+def test_read_json_says_what_is_wrong_with_the_file(tmp_path, content, message):
+    path = tmp_path / "x.json"
+    if content is not None:
+        path.write_text(content)
+    with pytest.raises(SlipkitError, match=message):
+        read_json(path)
+    path.write_text(json.dumps(RESULT))
+    assert read_json(path) == RESULT

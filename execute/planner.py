@@ -96,23 +96,22 @@ def plan_task(task: Task, workspace: Workspace, strategy: str, world_T_base, opt
     and the first feasible plan, else the best start's, is returned.
     """
     started = time.perf_counter()
-    rule = strategy_named(strategy)
-    btask = base_task(task, world_T_base)
-    starts, next_grasp = choose_starts(workspace, task, btask, rule, options)
+    problem = _Problem(task, base_task(task, world_T_base), world_T_base, strategy_named(strategy),
+                       workspace, options)
+    starts, next_grasp = choose_starts(workspace, task, problem.btask, problem.rule, options)
     start_s = time.perf_counter() - started
     if not starts:
-        return _unreachable_start(task, workspace.arm, rule, world_T_base, btask,
-                                  time.perf_counter() - started, placement_s, placement_report)
+        return _unreachable_start(problem, time.perf_counter() - started, placement_s, placement_report)
     first, attempts = None, 0
     for round_ in range(options.start_rounds):
         if round_:  # every start so far failed: the next grasps
             began = time.perf_counter()
-            starts, next_grasp = choose_starts(workspace, task, btask, rule, options, next_grasp)
+            starts, next_grasp = choose_starts(workspace, task, problem.btask, problem.rule, options,
+                                               next_grasp)
             start_s += time.perf_counter() - began
         for start in starts[:options.fine_attempts]:
             attempts += 1
-            trajectory = _plan_from(task, workspace, rule, world_T_base, options, btask, start,
-                                    full_rate=attempts == 1)
+            trajectory = _plan_from(problem, start, full_rate=attempts == 1)
             if trajectory.feasible:
                 break
             first = first or trajectory
@@ -128,6 +127,40 @@ def plan_task(task: Task, workspace: Workspace, strategy: str, world_T_base, opt
     trajectory.metrics.update({"planning_time_s": elapsed, "placement": placement_report or {},
                                "start_attempts": attempts})
     return trajectory
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """One plan's givens: the task in the world and in the base frame, where the
+    base stands (pin.SE3), the strategy, the arm's workspace and the options."""
+    task: Task
+    btask: BaseTask
+    world_T_base: object
+    rule: Strategy
+    workspace: Workspace
+    options: PlanOptions
+
+    @property
+    def ik(self):
+        return self.workspace.diff_ik(self.options.position_tol, self.options.orientation_tol_deg)
+
+
+@dataclass(frozen=True)
+class _Timing:
+    """The time scaling of a joint path: how much faster than the arm can the
+    demonstrated timing asks for (``required_scale``), and the times used."""
+    speed_needed: np.ndarray   # (N-1, n) joint speed / velocity limit at the demonstrated timing
+    required_scale: float
+    time_scale: float          # >= 1
+    t: np.ndarray              # (N,) s
+
+
+def _time_scaling(problem: _Problem, Q: np.ndarray) -> _Timing:
+    """The smallest uniform slow-down that keeps every joint within its velocity limit."""
+    speed_needed = np.abs(np.diff(Q, axis=0)) / (problem.btask.dt[:, None] * problem.workspace.arm.velocity_limits)
+    required_scale = float(speed_needed.max()) if problem.task.samples > 1 else 0.0
+    time_scale = max(1.0, required_scale * (1.0 + 1e-6))
+    return _Timing(speed_needed, required_scale, time_scale, problem.task.t * time_scale)
 
 
 @dataclass
@@ -150,41 +183,34 @@ class FinePass:
                                                len(self.knots) - 1)]
 
 
-def _plan_from(task: Task, workspace: Workspace, rule: Strategy, world_T_base, options: PlanOptions,
-               btask: BaseTask, start: Start, full_rate: bool = True) -> Trajectory:
+def _plan_from(problem: _Problem, start: Start, full_rate: bool = True) -> Trajectory:
     """The plan from one start: fine pass, time scaling, checks, grip, metrics (steps 4-7)."""
     started = time.perf_counter()
-    arm = workspace.arm
-    ik = workspace.diff_ik(options.position_tol, options.orientation_tol_deg)
-    targets = rule.targets(btask.R_handle, start.base_R_tool, ik.tool_slip_axis)
-    fine = fine_pass(ik, workspace.kinematics, start.q, rule, btask, targets, options, full_rate)
+    task, arm, world_T_base = problem.task, problem.workspace.arm, problem.world_T_base
+    targets = problem.rule.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
+    fine = fine_pass(problem.ik, problem.workspace.kinematics, start.q, problem.rule, problem.btask, targets,
+                     problem.options, full_rate)
     tracked_s = time.perf_counter() - started
 
-    speed_needed = np.abs(np.diff(fine.Q, axis=0)) / (btask.dt[:, None] * arm.velocity_limits)
-    required_scale = float(speed_needed.max()) if task.samples > 1 else 0.0
-    time_scale = max(1.0, required_scale * (1.0 + 1e-6))
-    t = task.t * time_scale
-
+    timing = _time_scaling(problem, fine.Q)
     world_R_base = world_T_base.rotation
-    world_slip_axis = rule.world_slip_axis(world_R_base, targets)
+    world_slip_axis = problem.rule.world_slip_axis(world_R_base, targets)
     world_positions = fine.P @ world_R_base.T + world_T_base.translation
-    grip = grip_profile(rule.name, t, world_positions, task.mu_k, options.grip)
-    collision = workspace.self_collision.first_along(fine.Q, options.collision_resolution_rad)
-    failures = _failures(task, workspace, rule, options, btask, start, targets, fine, t,
-                         speed_needed, required_scale, collision, grip)
+    grip = grip_profile(problem.rule.name, timing.t, world_positions, task.mu_k, problem.options.grip)
+    collision = problem.workspace.self_collision.first_along(fine.Q, problem.options.collision_resolution_rad)
+    failures = _failures(problem, start, targets, fine, timing, collision, grip)
     checked_s = time.perf_counter() - started
 
     turn_axis = world_slip_axis if world_slip_axis is not None else task.handle_axis
-    metrics = _metrics(fine, arm, options, world_R_base @ fine.R, turn_axis, required_scale,
-                       time_scale, collision[2], grip, start)
+    metrics = _metrics(problem, fine, world_R_base @ fine.R, turn_axis, timing, collision[2], grip, start)
     metrics["timing_s"] = {"tracking": tracked_s, "checks": checked_s - tracked_s}
     return Trajectory(
-        robot=arm.name, urdf=arm.urdf, strategy=rule.name, joint_names=list(arm.joint_names),
-        t=t, q=fine.Q, world_T_base=world_T_base, tool_frame=arm.tool_frame,
+        robot=arm.name, urdf=arm.urdf, strategy=problem.rule.name, joint_names=list(arm.joint_names),
+        t=timing.t, q=fine.Q, world_T_base=world_T_base, tool_frame=arm.tool_frame,
         frame_T_tool=arm.frame_T_tool,
         tool_slip_axis=np.array(arm.tool_slip_axis) if world_slip_axis is not None else None,
         world_slip_axis=world_slip_axis, feasible=not failures, failures=failures,
-        time_scale=time_scale, grip_force_N=grip.force_N, metrics=metrics,
+        time_scale=timing.time_scale, grip_force_N=grip.force_N, metrics=metrics,
         tool_position_world=task.tool_position, base=task.base, interaction=task.interaction)
 
 
@@ -235,11 +261,11 @@ def fine_pass(ik, kinematics, q_start, rule: Strategy, btask: BaseTask, targets,
     return result
 
 
-def _failures(task, workspace, rule, options, btask, start, targets, fine: FinePass, t,
-              speed_needed, required_scale, collision, grip) -> list[Failure]:
+def _failures(problem: _Problem, start: Start, targets, fine: FinePass, timing: _Timing, collision,
+              grip) -> list[Failure]:
     """Every way the plan fails, first sample first: the tolerances (with the cause),
     the time-scale cap, self-collision, the grip."""
-    arm = workspace.arm
+    task, arm, options, t = problem.task, problem.workspace.arm, problem.options, timing.t
     failures = []
     position_error, rule_error = fine.position_error, fine.rule_error
     bad = np.flatnonzero((position_error > options.position_tol)
@@ -249,20 +275,19 @@ def _failures(task, workspace, rule, options, btask, start, targets, fine: FineP
         j = int(np.searchsorted(fine.knots, k))  # the knot at or after k
         window = slice(int(fine.knots[max(j - 2, 0)]), k + 1)
         manipulability = fine.tracked.manipulability()
-        why = explain(arm, rule.name, fine.Q, fine.limited, k, window, btask.positions[k],
+        why = explain(arm, problem.rule.name, fine.Q, fine.limited, k, window, problem.btask.positions[k],
                       float(position_error[k]), options.position_tol, float(rule_error[k]),
                       float(manipulability[min(j, len(manipulability) - 1)]),
-                      float(manipulability[0]), btask.dt, options.max_time_scale,
-                      lambda: _meets_tolerances_without_speed_limit(workspace, start.q, rule, btask,
-                                                                    targets, options, fine.knots, k))
+                      float(manipulability[0]), problem.btask.dt, options.max_time_scale,
+                      lambda: _meets_tolerances_without_speed_limit(problem, start.q, targets, fine.knots, k))
         failures.append(Failure(k, float(t[k]), task.describe_sample(k), why,
                                 float(position_error[k] * 1e3), float(math.degrees(rule_error[k]))))
-    if required_scale > options.max_time_scale * (1 + 1e-9):
-        k, i = np.unravel_index(int(np.argmax(speed_needed)), speed_needed.shape)
+    if timing.required_scale > options.max_time_scale * (1 + 1e-9):
+        k, i = np.unravel_index(int(np.argmax(timing.speed_needed)), timing.speed_needed.shape)
         failures.append(Failure(int(k) + 1, float(t[k + 1]), task.describe_sample(int(k) + 1),
                                 f"joint {arm.joint_names[i]} velocity limit "
                                 f"({arm.velocity_limits[i]:.2f} rad/s): the path needs "
-                                f"{required_scale:.1f}x the demonstrated time, more than the "
+                                f"{timing.required_scale:.1f}x the demonstrated time, more than the "
                                 f"{options.max_time_scale:g}x allowed"))
     collision_k, collision_pair, _ = collision
     if collision_k is not None:
@@ -277,26 +302,27 @@ def _failures(task, workspace, rule, options, btask, start, targets, fine: FineP
     return failures
 
 
-def _meets_tolerances_without_speed_limit(workspace, q_start, rule, btask, targets, options, knots, k):
+def _meets_tolerances_without_speed_limit(problem: _Problem, q_start, targets, knots, k) -> bool:
     """Whether the path up to sample ``k``, tracked again at the same knots with no
     step bound, meets the tolerances (the diagnosis's counterfactual)."""
-    ik = workspace.diff_ik(options.position_tol, options.orientation_tol_deg)
+    rule, btask, options = problem.rule, problem.btask, problem.options
     used = knots[:int(np.searchsorted(knots, k)) + 1]
     t = np.r_[0.0, np.cumsum(btask.dt)]
-    tracked = ik.track(q_start, rule, btask.positions[used], rule.at(targets, used), np.diff(t[used]),
-                       max_time_scale=1e6)
+    tracked = problem.ik.track(q_start, rule, btask.positions[used], rule.at(targets, used), np.diff(t[used]),
+                               max_time_scale=1e6)
     x = task_progress(btask, rule, options)[:used[-1] + 1]
     Q = interpolate(x, used, tracked.Q)[:k + 1]
-    P, R = workspace.kinematics.tool_poses(Q)
+    P, R = problem.workspace.kinematics.tool_poses(Q)
     position_error = np.linalg.norm(P - btask.positions[:k + 1], axis=1)
-    rule_error = rule.rule_errors(R, rule.at(targets, np.arange(k + 1)), ik.tool_slip_axis)
+    rule_error = rule.rule_errors(R, rule.at(targets, np.arange(k + 1)), problem.ik.tool_slip_axis)
     return bool(position_error.max() <= options.position_tol
                 and rule_error.max() <= math.radians(options.orientation_tol_deg))
 
 
-def _metrics(fine: FinePass, arm, options, world_R_tool, turn_axis, required_scale, time_scale,
-             collision_checks, grip, start) -> dict:
+def _metrics(problem: _Problem, fine: FinePass, world_R_tool, turn_axis, timing: _Timing, collision_checks,
+             grip, start: Start) -> dict:
     """What the plan achieved and cost (units in the keys)."""
+    options = problem.options
     total_turn, twist = hand_turn(world_R_tool, turn_axis)
     manipulability = fine.tracked.manipulability()
     return {
@@ -307,15 +333,15 @@ def _metrics(fine: FinePass, arm, options, world_R_tool, turn_axis, required_sca
         "hand_turn_deg": float(math.degrees(total_turn)),
         "hand_turn_about_handle_axis_deg": None if twist is None else float(math.degrees(twist)),
         "joint_path_length_rad": float(np.abs(np.diff(fine.Q, axis=0)).sum()),
-        "peak_speed_fraction": float(required_scale / time_scale),
-        "peak_speed_fraction_demonstrated_timing": required_scale,
-        "joint_limit_margin_min_rad": float(joint_margin(arm, fine.Q).min()),
+        "peak_speed_fraction": float(timing.required_scale / timing.time_scale),
+        "peak_speed_fraction_demonstrated_timing": timing.required_scale,
+        "joint_limit_margin_min_rad": float(joint_margin(problem.workspace.arm, fine.Q).min()),
         "manipulability_min": float(manipulability.min()),
         "self_collision_checks": int(collision_checks),
         "qp_steps": int(fine.qp_steps),
         "knots": int(len(fine.knots)),
         "grip_force_N": grip.summary(),
-        "time_scale": time_scale,
+        "time_scale": timing.time_scale,
         "start_search_coarse_ok": start.coarse_ok,
     }
 
@@ -340,8 +366,8 @@ def hand_turn(R_tool: np.ndarray, axis: np.ndarray | None):
     return total, float(np.unwrap(twist)[-1])
 
 
-def _unreachable_start(task, arm, rule, world_T_base, btask, elapsed,
-                       placement_s, placement_report) -> Trajectory:
+def _unreachable_start(problem: _Problem, elapsed, placement_s, placement_report) -> Trajectory:
+    task, arm, btask = problem.task, problem.workspace.arm, problem.btask
     distance = float(np.linalg.norm(btask.positions[0] - arm.shoulder_position))
     why = (f"out of reach ({distance:.3f} m from the shoulder, reach {arm.reach_m:.3f} m)"
            if distance > 0.97 * arm.reach_m else
@@ -352,10 +378,10 @@ def _unreachable_start(task, arm, rule, world_T_base, btask, elapsed,
                             "placement_search": placement_s},
                "placement": placement_report or {}, "time_scale": 1.0}
     return Trajectory(
-        robot=arm.name, urdf=arm.urdf, strategy=rule.name, joint_names=list(arm.joint_names),
-        t=task.t.copy(), q=np.tile(arm.q_reference, (n, 1)), world_T_base=world_T_base,
+        robot=arm.name, urdf=arm.urdf, strategy=problem.rule.name, joint_names=list(arm.joint_names),
+        t=task.t.copy(), q=np.tile(arm.q_reference, (n, 1)), world_T_base=problem.world_T_base,
         tool_frame=arm.tool_frame, frame_T_tool=arm.frame_T_tool,
-        tool_slip_axis=np.array(arm.tool_slip_axis) if rule.name == "slip" else None,
+        tool_slip_axis=np.array(arm.tool_slip_axis) if problem.rule.name == "slip" else None,
         world_slip_axis=None, feasible=False, failures=[Failure(0, 0.0, task.describe_sample(0), why)],
         time_scale=1.0, grip_force_N=np.zeros(n), metrics=metrics, tool_position_world=task.tool_position,
         base=task.base, interaction=task.interaction)

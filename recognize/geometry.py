@@ -164,7 +164,7 @@ def display_name(path) -> str:
 def _numbers(data: dict, key: str, length: int, name: str, prefix: str = "") -> np.ndarray:
     full_key = prefix + key
     if key not in data:
-        raise RecognizeError(f"{name}: missing key '{full_key}'")
+        raise RecognizeError(f"{name}: missing key '{full_key}'", file=name, key=full_key)
     values = data[key]
     if isinstance(values, np.ndarray):
         values = values.tolist()
@@ -174,11 +174,12 @@ def _numbers(data: dict, key: str, length: int, name: str, prefix: str = "") -> 
         and all(isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in values)
     )
     if not ok:
-        raise RecognizeError(f"{name}: key '{full_key}': expected {length} numbers")
+        raise RecognizeError(f"{name}: key '{full_key}': expected {length} numbers", file=name, key=full_key)
     # abs(v) <= bound is False for NaN and inf, and safe for integers too big for a float.
     if not all(abs(v) <= MAX_ABS_VALUE for v in values):
         raise RecognizeError(
-            f"{name}: key '{full_key}': expected {length} finite numbers of magnitude at most {MAX_ABS_VALUE:g}"
+            f"{name}: key '{full_key}': expected {length} finite numbers of magnitude at most {MAX_ABS_VALUE:g}",
+            file=name
         )
     return np.array(values, dtype=float)
 
@@ -186,23 +187,24 @@ def _numbers(data: dict, key: str, length: int, name: str, prefix: str = "") -> 
 def _direction(data: dict, key: str, length: int, name: str, prefix: str) -> np.ndarray:
     vector = _numbers(data, key, length, name, prefix)
     if np.linalg.norm(vector) < MIN_NORM:
-        raise RecognizeError(f"{name}: key '{prefix}{key}': zero length")
+        raise RecognizeError(f"{name}: key '{prefix}{key}': zero length", file=name, key=prefix + key)
     return _unit(vector)
 
 
 def _pad_from_dict(data: dict, side: str, name: str) -> PadGeometry:
     if side not in data:
-        raise RecognizeError(f"{name}: missing key '{side}'")
+        raise RecognizeError(f"{name}: missing key '{side}'", file=name, key=side)
     pad = data[side]
     if not isinstance(pad, dict):
-        raise RecognizeError(f"{name}: key '{side}': expected an object")
+        raise RecognizeError(f"{name}: key '{side}': expected an object", file=name, key=side)
     prefix = side + "."
     grip_axis = _direction(pad, "grip_axis", 3, name, prefix)
     friction_axis = _direction(pad, "friction_axis", 3, name, prefix)
     if abs(float(grip_axis @ friction_axis)) > MAX_GRIP_FRICTION_COS:
         raise RecognizeError(
             f"{name}: keys '{prefix}grip_axis' and '{prefix}friction_axis': "
-            "the two axes must be at least 45 degrees apart"
+            "the two axes must be at least 45 degrees apart",
+            file=name
         )
     return PadGeometry(
         position=_numbers(pad, "position", 3, name, prefix),
@@ -220,7 +222,8 @@ def _check_same_way(geometry: TongGeometry, axis: str, name: str) -> None:
         angle = math.degrees(math.acos(cos))
         raise RecognizeError(
             f"{name}: keys 'left.{axis}' and 'right.{axis}': the two axes must point the same "
-            f"way in the tong frame (within 45 degrees), they are {angle:.1f} degrees apart"
+            f"way in the tong frame (within 45 degrees), they are {angle:.1f} degrees apart",
+            file=name
         )
 
 
@@ -240,7 +243,7 @@ def geometry_from_dict(data, name: str = "<memory>") -> TongGeometry:
     """
     name = display_name(name)
     if not isinstance(data, dict):
-        raise RecognizeError(f"{name}: expected a JSON object with keys 'grasp_point', 'left', 'right'")
+        raise RecognizeError(f"{name}: expected a JSON object with keys 'grasp_point', 'left', 'right'", file=name)
     geometry = TongGeometry(
         grasp_point=_numbers(data, "grasp_point", 3, name),
         left=_pad_from_dict(data, "left", name),
@@ -265,16 +268,16 @@ def read_text(path, what: str) -> str:
     try:
         raw = Path(os.fsdecode(os.fspath(path))).read_bytes()
     except FileNotFoundError:
-        raise RecognizeError(f"{name}: no such {what} file") from None
+        raise RecognizeError(f"{name}: no such {what} file", file=name) from None
     except IsADirectoryError:
-        raise RecognizeError(f"{name}: is a directory, not a {what} file") from None
+        raise RecognizeError(f"{name}: is a directory, not a {what} file", file=name) from None
     except (OSError, ValueError) as error:
         reason = getattr(error, "strerror", None) or str(error)
-        raise RecognizeError(f"{name}: cannot read {what} file: {reason}") from None
+        raise RecognizeError(f"{name}: cannot read {what} file: {reason}", file=name) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
-        raise RecognizeError(f"{name}: not UTF-8 text (bad byte at offset {error.start})") from None
+        raise RecognizeError(f"{name}: not UTF-8 text (bad byte at offset {error.start})", file=name) from None
     return text[1:] if text.startswith("\ufeff") else text
 
 
@@ -291,10 +294,11 @@ def load_tongs(path) -> TongGeometry:
         data = json.loads(text)
     except json.JSONDecodeError as error:
         raise RecognizeError(
-            f"{name}: not valid JSON: {error.msg} (line {error.lineno}, column {error.colno})"
+            f"{name}: not valid JSON: {error.msg} (line {error.lineno}, column {error.colno})",
+            file=name
         ) from None
     except (RecursionError, ValueError) as error:
-        raise RecognizeError(f"{name}: not valid JSON: {type(error).__name__}") from None
+        raise RecognizeError(f"{name}: not valid JSON: {type(error).__name__}", file=name) from None
     return geometry_from_dict(data, name)
 
 

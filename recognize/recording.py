@@ -145,15 +145,16 @@ def _check_column_set(names, name: str) -> None:
     """Required columns present, optional groups whole."""
     missing = [column for column in (TIME_COLUMN,) + POSITION_COLUMNS if column not in names]
     if missing:
-        raise RecognizeError(f"{name}: missing required column{'s' if len(missing) > 1 else ''} {_quoted(missing)}")
+        raise RecognizeError(f"{name}: missing required column{'s' if len(missing) > 1 else ''} {_quoted(missing)}", file=name)
     for group in (QUATERNION_COLUMNS, PAD_COLUMNS, FORCE_COLUMNS, MOMENT_COLUMNS):
         absent = [column for column in group if column not in names]
         if 0 < len(absent) < len(group):
             raise RecognizeError(
-                f"{name}: column group {', '.join(group)} is incomplete: missing {_quoted(absent)}"
+                f"{name}: column group {', '.join(group)} is incomplete: missing {_quoted(absent)}",
+                file=name
             )
     if MOMENT_COLUMNS[0] in names and FORCE_COLUMNS[0] not in names:
-        raise RecognizeError(f"{name}: columns mx, my, mz need the net force columns fx, fy, fz")
+        raise RecognizeError(f"{name}: columns mx, my, mz need the net force columns fx, fy, fz", file=name)
 
 
 def _check_values(columns: dict, name: str, rows: np.ndarray) -> None:
@@ -169,18 +170,20 @@ def _check_values(columns: dict, name: str, rows: np.ndarray) -> None:
         index, column, value = first_bad
         raise RecognizeError(
             f"{name}: row {rows[index]}: column '{column}' is not a finite number of magnitude "
-            f"at most {MAX_ABS_VALUE:g}: {value:g}"
+            f"at most {MAX_ABS_VALUE:g}: {value:g}",
+            file=name, row=int(rows[index]), key=column
         )
     t = columns[TIME_COLUMN]
     if np.isnan(t).any():
         index = int(np.argmax(np.isnan(t)))
-        raise RecognizeError(f"{name}: row {rows[index]}: column 't' is missing (every row needs a time)")
+        raise RecognizeError(f"{name}: row {rows[index]}: column 't' is missing (every row needs a time)", file=name, row=int(rows[index]))
     not_increasing = ~(np.diff(t) > 0)
     if not_increasing.any():
         index = int(np.argmax(not_increasing)) + 1
         raise RecognizeError(
             f"{name}: row {rows[index]}: t = {t[index]:g} does not come after the previous row's "
-            f"t = {t[index - 1]:g} (t must be strictly increasing)"
+            f"t = {t[index - 1]:g} (t must be strictly increasing)",
+            file=name, row=int(rows[index])
         )
 
 
@@ -260,7 +263,8 @@ def _check_pose_count(position: np.ndarray, quaternion, name: str) -> None:
         what = "position" if quaternion is None else "position and orientation"
         raise RecognizeError(
             f"{name}: only {count} row{'' if count == 1 else 's'} with a complete pose ({what}); "
-            f"at least {MIN_POSE_SAMPLES} are needed"
+            f"at least {MIN_POSE_SAMPLES} are needed",
+            file=name
         )
 
 
@@ -308,17 +312,17 @@ def recording_from_columns(
         try:
             values = np.array(columns[column], dtype=float)
         except (TypeError, ValueError):
-            raise RecognizeError(f"{name}: column '{column}' is not numeric") from None
+            raise RecognizeError(f"{name}: column '{column}' is not numeric", file=name, key=column) from None
         if values.ndim != 1:
-            raise RecognizeError(f"{name}: column '{column}': expected a 1-D array, got shape {values.shape}")
+            raise RecognizeError(f"{name}: column '{column}': expected a 1-D array, got shape {values.shape}", file=name, key=column)
         arrays[column] = values
     lengths = {len(values) for values in arrays.values()}
     if len(lengths) > 1:
         shapes = ", ".join(f"{column}: {len(values)}" for column, values in arrays.items())
-        raise RecognizeError(f"{name}: columns differ in length ({shapes})")
+        raise RecognizeError(f"{name}: columns differ in length ({shapes})", file=name)
     _check_column_set(arrays, name)
     if lengths == {0}:
-        raise RecognizeError(f"{name}: no data rows")
+        raise RecognizeError(f"{name}: no data rows", file=name)
     rows = np.arange(1, len(arrays[TIME_COLUMN]) + 1)
     return _build_recording(arrays, geometry, geometry_source, name, rows)
 
@@ -376,7 +380,8 @@ def _parse_slow(lines: list, indices: list, header: list, rows: list, name: str)
                 shown = cell.strip()
                 shown = shown if len(shown) <= 40 else shown[:37] + "..."
                 raise RecognizeError(
-                    f"{name}: row {rows[i]}: column '{header[indices[k]]}' is not a number: {shown!r}"
+                    f"{name}: row {rows[i]}: column '{header[indices[k]]}' is not a number: {shown!r}",
+                    file=name, row=int(rows[i]), key=header[indices[k]]
                 ) from None
     return values
 
@@ -397,25 +402,26 @@ def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
             incomplete groups, a row of the wrong width, a cell that is not a number.
     """
     if not text.strip():
-        raise RecognizeError(f"{name}: empty file")
+        raise RecognizeError(f"{name}: empty file", file=name)
     lines = text.splitlines()
     header = [column.strip() for column in lines[0].split(",")]
     seen = set()
     for column in header:
         if column and column in seen:
-            raise RecognizeError(f"{name}: duplicate column {column!r} in the header")
+            raise RecognizeError(f"{name}: duplicate column {column!r} in the header", file=name)
         seen.add(column)
     _check_column_set(seen, name)
     numbered = [(row, line) for row, line in enumerate(lines) if row and line.strip()]
     if not numbered:
-        raise RecognizeError(f"{name}: no data rows")
+        raise RecognizeError(f"{name}: no data rows", file=name)
     rows = [row for row, _ in numbered]
     data = [line for _, line in numbered]
     commas = len(header) - 1
     for row, line in numbered:
         if line.count(",") != commas:
             raise RecognizeError(
-                f"{name}: row {row}: {line.count(',') + 1} fields, the header has {len(header)}"
+                f"{name}: row {row}: {line.count(',') + 1} fields, the header has {len(header)}",
+                file=name, row=int(row)
             )
     indices = [index for index, column in enumerate(header) if column in KNOWN_COLUMNS]
     values = _parse_fast(data, indices)

@@ -147,7 +147,7 @@ def _load_full(name: str):
     try:
         return example_robot_data.load(name)
     except Exception as error:  # the loaders raise several types
-        raise RobotsError(f"robot '{name}': cannot load its model: {error}") from error
+        raise RobotsError(f"robot '{name}': cannot load its model: {error}", key=name) from error
 
 
 def _reach(model, tool_frame_id: int, shoulder: np.ndarray, rng) -> float:
@@ -173,7 +173,7 @@ def load_arm(name: str = DEFAULT_ARM) -> Arm:
     import pinocchio as pin
 
     if name not in ARM_SPECS:
-        raise RobotsError(f"unknown robot '{name}' (known: {', '.join(ARM_NAMES)})")
+        raise RobotsError(f"unknown robot '{name}' (known: {', '.join(ARM_NAMES)})", key=name)
     spec = ARM_SPECS[name]
     robot = _load_full(name)
     full = robot.model
@@ -188,7 +188,7 @@ def load_arm(name: str = DEFAULT_ARM) -> Arm:
         full, [robot.visual_model, robot.collision_model], lock_ids, q_lock)
 
     if not model.existFrame(spec.tool_frame):
-        raise RobotsError(f"robot '{name}': no frame '{spec.tool_frame}' in its model")
+        raise RobotsError(f"robot '{name}': no frame '{spec.tool_frame}' in its model", key=name)
     parent_frame_id = model.getFrameId(spec.tool_frame)
     parent = model.frames[parent_frame_id]
     frame_R_tool = np.array(spec.frame_R_tool, dtype=float)

@@ -599,3 +599,15 @@ def test_parse_keeps_only_known_columns():
     np.testing.assert_array_equal(rows, [1, 3])
     np.testing.assert_array_equal(columns["z"], [3.0, 6.0])
     assert not math.isnan(columns["t"][1])
+
+
+def test_errors_carry_the_file_row_and_column_they_are_about(tmp_path):
+    path = tmp_path / "bad.csv"
+    path.write_text(csv_text(rows=good_rows(5) + ["0.5,1,2,3,0,0,0,abc"] + good_rows(6, 6)))
+    with pytest.raises(RecognizeError) as caught:
+        read_recording(path)
+    assert (caught.value.file, caught.value.row, caught.value.key) == (str(path), 6, "qw")
+    path.write_text(csv_text(header="t,x,y", rows=["0,1,2"]))
+    with pytest.raises(RecognizeError) as caught:
+        read_recording(path)
+    assert caught.value.file == str(path) and caught.value.row is None

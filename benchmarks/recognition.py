@@ -6,7 +6,7 @@ Sets (each ``--per-model`` recordings of each of the nine models, seeded):
 - nominal: realistic random constraints at 200 Hz (recognize.simulate.random_scenario);
 - faults: the same kind with 5 % dropouts and 3 marker glitches per recording;
 - envelope: the hard operating envelope (short, slow, noisy, small, subtle slip).
-Then every recording in ../shared/data/real/ against its truth.json, and the
+Then every recording in tests/data/real/ against its truth.json, and the
 time of ``recognize`` (reading excluded) on 5 s, 200 Hz recordings and how it
 grows with length. Run by hand; nothing here is a test.
 """
@@ -28,7 +28,7 @@ from recognize.recognizer import recognize
 from recognize.recording import read_recording, recording_from_columns
 from recognize.simulate import random_scenario, simulate
 
-REAL = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "real"
+REAL = Path(__file__).resolve().parents[1] / "tests" / "data" / "real"
 
 
 def _angle_deg(a, b):

@@ -1,5 +1,5 @@
 """End-to-end recognition on simulated demonstrations (known truth) and on the
-real recordings of ../shared/data/real (labelled by others)."""
+real recordings of tests/data/real (labelled by others)."""
 
 import dataclasses
 import json
@@ -19,7 +19,7 @@ from recognize.geometry import DEFAULT_TONGS
 from recognize.models import MODEL_KEYS
 from recognize.simulate import random_scenario, simulate
 
-REAL = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "real"
+REAL = Path(__file__).resolve().parent / "data" / "real"
 
 
 def _angle_deg(a, b):
@@ -110,7 +110,6 @@ def test_bad_settings_are_refused(bad, message):
         Settings().replaced(bad)
 
 
-@pytest.mark.skipif(not REAL.is_dir(), reason=f"no real recordings at {REAL}")
 def test_real_recordings_get_their_base_articulation_right():
     truth = json.loads((REAL / "truth.json").read_text())
     wrong = []

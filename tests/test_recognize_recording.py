@@ -25,7 +25,7 @@ from recognize.recording import (
     recording_from_columns,
 )
 
-REAL_DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "real"
+REAL_DATA = Path(__file__).resolve().parent / "data" / "real"
 HALF_GAP = 0.025  # m, DEFAULT_TONGS pads at +-0.025 in tong y
 
 
@@ -421,7 +421,9 @@ def test_bad_geometry_dict_in_memory():
 
 def test_every_real_recording_loads():
     files = sorted(REAL_DATA.glob("*.csv"))
-    assert len(files) == len(json.loads((REAL_DATA / "truth.json").read_text()))
+    labels = json.loads((REAL_DATA / "truth.json").read_text())
+    assert sorted(p.stem for p in files) == sorted(labels) and len(files) == 58
+    assert (REAL_DATA / "LICENSE-tum-articulation.txt").is_file()
     for path in files:
         recording = read_recording(path)
         lines = [line for line in path.read_text().splitlines()[1:] if line.strip()]

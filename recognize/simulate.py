@@ -25,13 +25,15 @@ from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
 from recognize.simulate_motion import (
+    Motion,
     constraint_motion,
     default_tong_rotation,
     frame_from,
     random_constraint_fields,
     rotations_about,
 )
-from recognize.simulate_wrench import net_wrench, pad_wrenches
+from recognize.simulate_phases import Phases, approach_and_release, pad_to, tracked_orientation, wobble
+from recognize.simulate_wrench import Wrench, net_wrench, pad_wrenches
 from slipkit.core.files import write_text_atomically
 from slipkit.core.rotations import orthonormal_basis, unit
 from slipkit.core.vocabulary import (
@@ -97,6 +99,14 @@ class Scenario:
     mu_s: float = 0.8                           # static friction (bounds a rigid grasp's internal force)
     grip_force_N: tuple | None = None           # (low, high) squeeze drawn (raised where the load needs more); None: DEFAULT_GRIP_FORCE_N
     rest_s: float = 0.3                         # hand still at start and end (about)
+    # what real recordings have (recognize.simulate_phases); duration_s is the engaged part
+    approach_m: float = 0.0                     # approach onto the handle along the tongs' own axis; 0: none
+    approach_s: float = 1.0
+    release_m: float = 0.0                      # release back along the tongs' axis after; 0: none
+    release_s: float = 1.0
+    wobble_m: float = 0.0                       # RMS slow wobble of the grasp point off the constraint
+    orientation_lag_s: float = 0.0              # tracker reports orientation this late
+    orientation_scale: float = 1.0              # tracker reports rotation from the start scaled by this
     # sensors and file
     noise: Noise = field(default_factory=Noise)
     dropout_fraction: float = 0.0               # rows missing per group (pose; wrench separately)
@@ -128,12 +138,13 @@ def _check_scenario(s: Scenario) -> None:
                                 ("planar_path", s.planar_path, PLANAR_PATHS)):
         if value not in choices:
             fail(key, f"must be one of {', '.join(choices)}, not {value!r}")
-    for key in ("duration_s", "rate_hz", "radius_m", "travel_m", "patch_m", "mu_k", "mu_s"):
+    for key in ("duration_s", "rate_hz", "radius_m", "travel_m", "patch_m", "mu_k", "mu_s", "orientation_scale"):
         if not getattr(s, key) > 0:
             fail(key, f"must be positive, not {getattr(s, key)!r}")
     if s.samples < 20:
         fail("duration_s", f"{s.duration_s} s at {s.rate_hz} Hz gives fewer than 20 samples")
-    for key in ("slip_deg", "rigid_drift_deg", "free_wander_deg", "rest_s"):
+    for key in ("slip_deg", "rigid_drift_deg", "free_wander_deg", "rest_s", "approach_m", "approach_s",
+                "release_m", "release_s", "wobble_m", "orientation_lag_s"):
         if not getattr(s, key) >= 0:
             fail(key, f"must be zero or positive, not {getattr(s, key)!r}")
     for key in ("dropout_fraction", "quaternion_flip_fraction", "quaternion_nonunit_fraction"):
@@ -200,15 +211,19 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
     """One realisation of ``scenario``; the same seed gives the same arrays."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise RecognizeError(f"seed must be a non-negative integer, not {seed!r}")
-    streams = [np.random.default_rng(child) for child in np.random.SeedSequence(seed).spawn(5)]
-    motion_rng, wrench_rng, pose_noise_rng, wrench_noise_rng, event_rng = streams
-    t = np.arange(scenario.samples) / scenario.rate_hz
+    streams = [np.random.default_rng(child) for child in np.random.SeedSequence(seed).spawn(6)]
+    motion_rng, wrench_rng, pose_noise_rng, wrench_noise_rng, event_rng, phase_rng = streams
+    t = np.arange(scenario.samples) / scenario.rate_hz  # the engaged part
     world_R_start = start_rotation(scenario)
     plane_axes = _plane_axes(scenario, motion_rng)
     motion = constraint_motion(scenario, t, world_R_start, plane_axes, motion_rng)
     geometry = json.loads(json.dumps(DEFAULT_TONGS_JSON))
     grip_range = scenario.grip_force_N or DEFAULT_GRIP_FORCE_N[scenario.interaction]
     wrench = net_wrench(scenario, motion, t, wrench_rng, grip_range, 2.0 * HANDLE_RADIUS_M)
+    engaged_start = motion.grasp_position[0]  # on the constraint, before wobble
+    phases = Phases.of(scenario)
+    t = np.arange(phases.total) / scenario.rate_hz
+    motion, wrench = _with_phases(scenario, motion, wrench, phases, t, phase_rng)
 
     pose_missing = _dropout_mask(len(t), scenario.dropout_fraction, event_rng)
     wrench_missing = _dropout_mask(len(t), scenario.dropout_fraction, event_rng)
@@ -233,13 +248,14 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
 
     truth = {
         "base": scenario.base, "interaction": scenario.interaction,
-        "parameters": _true_parameters(scenario, motion, world_R_start, plane_axes),
+        "parameters": _true_parameters(scenario, engaged_start, world_R_start, plane_axes),
         "mu_k": scenario.mu_k, "seed": int(seed), "columns": scenario.columns,
         "samples": len(t), "glitch_indices": [int(i) for i in glitch_rows],
         "dropout_indices": {"pose": np.flatnonzero(pose_missing).tolist(),
                             "wrench": np.flatnonzero(wrench_missing).tolist()},
         "grip_force_median_N": float(np.median(wrench.grip_force)),
         "scenario": scenario_to_dict(scenario),
+        "engaged": {"t_start": float(t[phases.engaged_rows][0]), "t_end": float(t[phases.engaged_rows][-1])},
     }
     signals = {"t": t, "grasp_position": motion.grasp_position, "world_R_tong": motion.world_R_tong,
                "coordinate": motion.coordinate, "handle_slip_rad": motion.handle_slip_rad,
@@ -248,6 +264,25 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
                "moment_Nm": wrench.moment, "motion_direction": wrench.motion_direction,
                "drive_force_N": wrench.drive_force}
     return Demonstration(columns, geometry, truth, signals)
+
+
+def _with_phases(scenario, motion, wrench, phases, t, rng):
+    """Motion and wrench with approach, release and wobble added (no contact
+    outside the engaged rows)."""
+    position, rotation = approach_and_release(motion.grasp_position, motion.world_R_tong, phases,
+                                              scenario.approach_m, scenario.release_m)
+    position = position + wobble(t, rng, scenario.wobble_m)
+
+    def edge(values):
+        return np.concatenate([np.repeat(values[:1], phases.approach, axis=0), values,
+                               np.repeat(values[-1:], phases.release, axis=0)])
+
+    motion = Motion(position, rotation, edge(motion.coordinate), edge(motion.handle_slip_rad),
+                    pad_to(motion.handle_slip_rate, phases))
+    wrench = Wrench(pad_to(wrench.force, phases), pad_to(wrench.moment, phases), pad_to(wrench.grip_force, phases),
+                    pad_to(wrench.internal_friction, phases), edge(wrench.motion_direction),
+                    pad_to(wrench.drive_force, phases))
+    return motion, wrench
 
 
 def _plane_axes(scenario: Scenario, rng) -> np.ndarray | None:
@@ -261,8 +296,7 @@ def _plane_axes(scenario: Scenario, rng) -> np.ndarray | None:
     return np.array([first, np.cross(normal, first)])
 
 
-def _true_parameters(scenario, motion, world_R_start, plane_axes) -> dict:
-    start = motion.grasp_position[0]
+def _true_parameters(scenario, start, world_R_start, plane_axes) -> dict:
     if scenario.base == "axial":
         axis = unit(scenario.hinge_axis)
         zero = unit(start - np.asarray(scenario.center_m, float))
@@ -285,8 +319,10 @@ def _measured_pose(motion, geometry, scenario, glitch_rows, missing, noise_rng, 
     grasp_in_tong = np.asarray(geometry["grasp_point"], float)
     tong_position = motion.grasp_position - motion.world_R_tong @ grasp_in_tong
     tong_position = tong_position + noise_rng.normal(0.0, noise.position_m, (n, 3))
-    wobble = Rotation.from_rotvec(noise_rng.normal(0.0, np.radians(noise.orientation_deg), (n, 3)))
-    world_q_tong = (wobble * Rotation.from_matrix(motion.world_R_tong)).as_quat()
+    jitter = Rotation.from_rotvec(noise_rng.normal(0.0, np.radians(noise.orientation_deg), (n, 3)))
+    tracked = tracked_orientation(np.arange(n) / scenario.rate_hz, motion.world_R_tong,
+                                  scenario.orientation_lag_s, scenario.orientation_scale)
+    world_q_tong = (jitter * Rotation.from_matrix(tracked)).as_quat()
     # Glitches: the tracker mislabels markers for one frame; position, orientation or both jump.
     kinds = event_rng.integers(0, 3, len(glitch_rows))  # 0: position, 1: orientation, 2: both
     jumps = _jumps(len(glitch_rows), event_rng)
@@ -379,7 +415,7 @@ def scenario_from_dict(data: dict) -> Scenario:
 
 
 def random_scenario(base: str, interaction: str, rng: np.random.Generator,
-                    envelope: bool = False) -> Scenario:
+                    envelope: bool = False, realistic: bool = False) -> Scenario:
     """A realistic random scenario of one of the nine models.
 
     Nominal: random constraint geometry (vertical, horizontal and oblique axes;
@@ -388,7 +424,11 @@ def random_scenario(base: str, interaction: str, rng: np.random.Generator,
     30-90 deg on doors. ``envelope=True``: the hard operating envelope instead:
     2.5-5 s, 20-200 Hz, orientation noise up to 1 deg, force noise up to 0.5 N,
     small motions (25-40 deg swing, 6-10 cm travel, 4-10 cm patch), subtle
-    slip (10-20 deg), rigid grasps drifting by 2-4 deg.
+    slip (10-20 deg), rigid grasps drifting by 2-4 deg. ``realistic=True``
+    adds what real recordings have (``recognize.simulate_phases``): an
+    approach and a release of 3-8 cm along the tongs' axis (0.5-1.2 s each),
+    a slow wobble of 1-3 mm, a tracker's orientation lag of 0-80 ms and a
+    rotation scale error of up to 5 %.
     """
     if base not in BASES:
         raise RecognizeError(f"base must be one of {', '.join(BASES)}, not {base!r}")
@@ -403,6 +443,11 @@ def random_scenario(base: str, interaction: str, rng: np.random.Generator,
     else:
         fields.update(duration_s=rng.uniform(4.0, 6.0), rigid_drift_deg=rng.uniform(0.0, 1.0),
                       free_wander_deg=rng.uniform(20.0, 45.0))
+    if realistic:
+        fields.update(approach_m=rng.uniform(0.03, 0.08), approach_s=rng.uniform(0.5, 1.2),
+                      release_m=rng.uniform(0.03, 0.08), release_s=rng.uniform(0.5, 1.2),
+                      wobble_m=rng.uniform(1e-3, 3e-3), orientation_lag_s=rng.uniform(0.0, 0.08),
+                      orientation_scale=rng.uniform(0.95, 1.05))
     return Scenario(base, interaction, **fields)
 
 

@@ -40,7 +40,7 @@ class NoiseLevels:
                            scale(self.force_N, gains["force"]), scale(self.moment_Nm, gains["moment"]))
 
 
-def _third_difference_sigma(values: np.ndarray) -> float | None:
+def third_difference_sigma(values: np.ndarray) -> float | None:
     """Per-axis noise sigma of an ``(N, d)`` signal from its third differences.
 
     Only windows of four consecutive valid rows count, so dropouts do not
@@ -73,7 +73,7 @@ def estimate_noise(position, world_R_tong, force, moment) -> NoiseLevels:
     Orientation noise comes from second differences of the per-sample
     rotation increments (third differences of the orientation itself).
     """
-    position_sigma = _third_difference_sigma(position) or 0.0
+    position_sigma = third_difference_sigma(position) or 0.0
     orientation_sigma = None
     if world_R_tong is not None:
         increments = _orientation_increments(world_R_tong)
@@ -83,8 +83,8 @@ def estimate_noise(position, world_R_tong, force, moment) -> NoiseLevels:
             second = increments[2:] - 2.0 * increments[1:-1] + increments[:-2]
             mad = np.median(np.abs(second[ok]), axis=0)
             orientation_sigma = float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
-    force_sigma = _third_difference_sigma(force) if force is not None else None
-    moment_sigma = _third_difference_sigma(moment) if moment is not None else None
+    force_sigma = third_difference_sigma(force) if force is not None else None
+    moment_sigma = third_difference_sigma(moment) if moment is not None else None
     return NoiseLevels(position_sigma, orientation_sigma, force_sigma, moment_sigma)
 
 

@@ -1,8 +1,12 @@
 """Recognition of one recording: fit the catalogue, weigh the evidence, select.
 
-``recognize(recording)`` runs the paper's four steps (§IV): fit all models,
-choose the base from position and force evidence, weigh rigid / slip / free
-from orientation and moment residuals, weigh them again from kinetic
+``recognize(recording, settings, engaged)`` first finds the engaged part of
+the demonstration (``recognize.engaged``; or takes the caller's interval) and
+uses only that. Then it runs the paper's four steps (§IV) on it: fit all
+models, choose the base (by the tests of ``recognize.base_tests``: a more
+general model only when the recording needs it), measure the tracker's
+orientation against the positions (``recognize.tracker``), weigh rigid / slip
+/ free from orientation and moment residuals, weigh them again from kinetic
 friction, and combine. It returns a ``Recognition`` holding the result
 dictionary (contract §3 plus extras, see ``recognize.result``) and the
 per-sample residuals behind it.
@@ -14,10 +18,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from recognize import evidence, fitting, selection
+from recognize import base_tests, engaged as engaged_part, evidence, fitting, selection, tracker
+from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
-from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
+from recognize.noise import NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.result import build_result
 from recognize.settings import Settings
 from recognize.smoothing import evaluation_rows, local_quadratic
@@ -36,13 +41,14 @@ class ErrorLevels:
 
     @classmethod
     def from_noise(cls, noise: NoiseLevels, extent_m: float, turn_rad: float,
-                   settings: Settings) -> "ErrorLevels":
-        """Levels from the smoothed signals' noise, the motion's extent (m) and
-        how far the tongs turn (rad)."""
+                   settings: Settings, tracker_allowance_rad: float = 0.0) -> "ErrorLevels":
+        """Levels from the smoothed signals' noise, the motion's extent (m),
+        how far the tongs turn (rad) and the orientation error the tracker's
+        scale explains (rad, ``recognize.tracker.scale_allowance``)."""
         orientation = moment = force = None
         if noise.orientation_rad is not None:
             tolerance = max(np.radians(settings.orientation_tolerance_deg),
-                            settings.orientation_tolerance_fraction * turn_rad)
+                            settings.orientation_tolerance_fraction * turn_rad, tracker_allowance_rad)
             orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
         if noise.moment_Nm is not None:
             moment = float(np.hypot(settings.moment_sigmas * noise.moment_Nm, settings.moment_tolerance_Nm))
@@ -97,6 +103,23 @@ class _Samples:
         has_wrench = has_pose & has_force & _rows_finite(moment, n)
         return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
                    quaternion)
+
+    def subset(self, rows: np.ndarray) -> "_Samples":
+        """These samples at the boolean ``rows`` only."""
+        def pick(values):
+            return None if values is None else values[rows]
+
+        return _Samples.build(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
+                              pick(self.moment), pick(self.quaternion))
+
+    def orientation_advanced(self, lag_s: float) -> "_Samples":
+        """These samples with each orientation replaced by the one reported
+        ``lag_s`` later (a lagging tracker's, aligned to the positions)."""
+        rows = self.has_pose
+        q = self.quaternion.copy()
+        times = np.clip(self.t[rows] + lag_s, self.t[rows][0], self.t[rows][-1])
+        q[rows] = unit(np.column_stack([np.interp(times, self.t[rows], q[rows, k]) for k in range(4)]))
+        return _Samples.build(self.t, self.position, matrices_from_quaternions(q), self.force, self.moment, q)
 
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["_Samples", dict[str, float]]:
         """These samples smoothed (``recognize.smoothing``) at the evaluation
@@ -177,24 +200,28 @@ def _rigid_axial(arc, r, A, weights, noise, levels, settings):
     return ConstraintModel(arc, "rigid", door), iterations
 
 
-def _fit_catalogue(samples, noise, levels, initial_weights, settings):
-    """Fit the nine models; returns models, base weights and iteration counts."""
+def _fit_bases(samples, noise, settings):
+    """Fit line, plane and arc; returns parts, weights and iteration counts per base."""
     r = samples.position[samples.has_position]
-    w0 = initial_weights[samples.has_position]
+    w0 = np.ones(len(r))
     floor = max(noise.position_m, 1e-5)
     it = settings.irls_iterations
-    base_fits = {"prismatic": fitting.fit_line(r, w0, floor, it),
-                 "planar": fitting.fit_plane(r, w0, floor, it),
-                 "axial": fitting.fit_arc(r, w0, floor, it)}
-    parts = {b: fit[0] for b, fit in base_fits.items()}
-    weights = {b: fit[1] for b, fit in base_fits.items()}
-    iterations = {f"{b}/free": fit[2] for b, fit in base_fits.items()}
+    fits = {"prismatic": fitting.fit_line(r, w0, floor, it),
+            "planar": fitting.fit_plane(r, w0, floor, it),
+            "axial": fitting.fit_arc(r, w0, floor, it)}
+    return ({b: fit[0] for b, fit in fits.items()}, {b: fit[1] for b, fit in fits.items()},
+            {f"{b}/free": fit[2] for b, fit in fits.items()})
+
+
+def _fit_catalogue(samples, parts, iterations, noise, levels, settings):
+    """The nine models on the fitted base parts: orientation parts fitted to the poses."""
     models = {f"{b}/free": ConstraintModel(parts[b], "free", None) for b in BASES}
     if samples.world_R_tong is None or samples.has_pose.sum() < 4:
-        return models, weights, iterations
+        return models
     pose_rows = samples.has_pose
     A = samples.world_R_tong[pose_rows]
-    wq = initial_weights[pose_rows]
+    wq = np.ones(int(pose_rows.sum()))
+    it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
@@ -206,7 +233,7 @@ def _fit_catalogue(samples, noise, levels, initial_weights, settings):
             iterations[f"{b}/rigid"] = iterations["fixed"]
     models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
         parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings)
-    return models, weights, iterations
+    return models
 
 
 @dataclass
@@ -318,28 +345,68 @@ def _interaction_counts(residuals, models, base, levels, settings):
     return counts
 
 
-def recognize(recording, settings: Settings | None = None) -> Recognition:
-    """Recognize base articulation, interaction and parameters of ``recording``."""
+def _engaged(recording, samples, levels, settings, given):
+    """The engaged part (``recognize.engaged``): given, from grip, from motion."""
+    if given is not None:
+        return engaged_part.given(recording.t, float(given[0]), float(given[1]), recording.path)
+    if recording.grip_force is not None:
+        grip_noise = third_difference_sigma(recording.grip_force[:, None]) or 0.0
+        found = engaged_part.from_grip(recording.t, recording.grip_force, grip_noise, settings)
+        if found is not None:
+            return found
+    return engaged_part.from_motion(samples.t, samples.position, samples.has_position, levels.position_m, settings)
+
+
+def _tracker(samples, arc, settings):
+    """The tracker's orientation against the arc's rotation, or None off a door."""
+    if arc is None or samples.has_pose.sum() < 10:
+        return None
+    rows = samples.has_pose
+    angle = np.unwrap(arc.coordinate(samples.position[rows]))
+    return tracker.measure(samples.t[rows], angle, samples.world_R_tong[rows], arc.axis, settings)
+
+
+def recognize(recording, settings: Settings | None = None, engaged=None) -> Recognition:
+    """Recognize base articulation, interaction and parameters of ``recording``.
+
+    ``engaged``: ``(t_start, t_end)`` in s to use only that part of the
+    recording (``method: "given"``); None finds it (``recognize.engaged``).
+    """
     settings = settings or Settings()
     raw = _Samples.of(recording)
     if raw.has_position.sum() < 10:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
     raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment)
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
-    samples, gains = raw.smoothed(glitches, settings.smoothing_window_s)
+    whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
     noise = raw_noise.scaled(gains)
-    initial_weights = samples.has_position.astype(float)
+    whole_levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
+    part = _engaged(recording, whole, whole_levels, settings, engaged)
+    samples = whole.subset(part.rows(whole.t))
+    if samples.has_position.sum() < 10:
+        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
+                             f"between {part.t_start:g} and {part.t_end:g} s")
     extent = _extent(recording, samples, noise, settings)
     levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
-    models, base_weights, iterations = _fit_catalogue(samples, noise, levels, initial_weights, settings)
+    parts, base_weights, iterations = _fit_bases(samples, noise, settings)
+    decision = base_tests.decide(samples.position[samples.has_position], parts, base_weights,
+                                 noise.position_m, extent, settings)
+    base = decision.base
+    measured = _tracker(samples, parts["axial"] if base == "axial" else None, settings)
+    if measured is not None and measured["lag_s"]:
+        samples = samples.orientation_advanced(measured["lag_s"])
+    if measured is not None:
+        allowance = tracker.scale_allowance(measured, _turn(samples), settings)
+        levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings, allowance)
+    models = _fit_catalogue(samples, parts, iterations, noise, levels, settings)
     motion = _Motion.of(samples, noise, settings)
     residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
 
     base_counts = _base_counts(residuals, samples, levels)
-    base = selection.choose_base({b: c["total"] for b, c in base_counts.items()},
-                                 int(samples.has_position.sum()), settings)
     mu_k = recording.mu_k
+    if mu_k is not None:
+        mu_k = np.where(part.rows(recording.t), mu_k, np.nan)
     interaction = counts = p_residual = p_friction = probabilities = None
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments
@@ -357,5 +424,18 @@ def recognize(recording, settings: Settings | None = None) -> Recognition:
         recording=recording, samples=samples, models=models, base=base, interaction=interaction,
         base_weights=base_weights[base], residuals=residuals, iterations=iterations, noise=noise,
         levels=levels, base_counts=base_counts, interaction_counts=counts,
-        probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings)
+        probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings,
+        engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, noise),
+        confidence=confidence(decision, interaction, probabilities, settings))
     return Recognition(result, residuals, mu_k, settings, models, samples.t)
+
+
+def _tracker_evidence(measured, noise):
+    """``evidence.tracker`` of the result: what ``recognize.tracker`` measured
+    (None entries off a door) and the orientation's own noise (rad)."""
+    if noise.orientation_rad is None:
+        return None
+    entry = dict(measured) if measured is not None else {
+        "lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": None}
+    entry["orientation_noise_rad"] = noise.orientation_rad
+    return entry

@@ -84,7 +84,8 @@ def _rounded(probabilities):
 
 
 def build_result(*, recording, samples, models, base, interaction, base_weights, residuals, iterations,
-                 noise, levels, base_counts, interaction_counts, probabilities, mu_k, settings):
+                 noise, levels, base_counts, interaction_counts, probabilities, mu_k, settings,
+                 engaged, base_tests, tracker, confidence):
     """Assemble the result dictionary (see docs/architecture.md for every key)."""
     final, p_residual, p_friction = probabilities
     available = list(recording.evidence_available)
@@ -92,7 +93,8 @@ def build_result(*, recording, samples, models, base, interaction, base_weights,
     parameters = chosen.base_part.to_parameters()
     if interaction == "slip":
         parameters["slip_axis"] = _listed(chosen.orientation_part.world_axis)
-    result = {"base": base, "interaction": interaction, "parameters": parameters}
+    result = {"base": base, "interaction": interaction, "parameters": parameters,
+              "engaged": engaged.to_dict(), "confidence": confidence}
     if interaction is not None:
         result["probabilities"] = _rounded(final)
         result["probabilities_residual"] = _rounded(p_residual)
@@ -108,6 +110,8 @@ def build_result(*, recording, samples, models, base, interaction, base_weights,
                        "moment_Nm": levels.moment_Nm},
         "base_counts": {b: dict(base_counts[b]) for b in BASES},
         "interaction_counts": interaction_counts,
+        "base_tests": base_tests,
+        "tracker": tracker,
     }
     result["friction"] = _friction(recording, mu_k)
     result["fits"] = _fits(models, residuals, iterations)

@@ -1,7 +1,8 @@
 """Hierarchical model selection (paper §IV): base first, then interaction.
 
 1. Base: count, per base model, the samples whose position residual exceeds
-   r_SE and whose force residual exceeds f_SE; the smallest count wins.
+   r_SE and whose force residual exceeds f_SE (reported; the choice is
+   ``recognize.base_tests``'s).
 2. Interaction: P(D|m) = 1 / (count of E_q > q_SE and E_n > n_SE + 1) for
    rigid, slip and free of the chosen base, normalised (eq. MS).
 3. Kinetic friction: per sample weights of mu_k under half-normal curves
@@ -11,15 +12,10 @@
 
 Decisions where the paper is vague, as its authors would have it:
 
-- "Ties go to the model with fewer degrees of freedom" is read
-  statistically: a more complex base must beat a simpler one by
-  ``base_margin_sigmas`` standard deviations of the count difference
-  (sqrt of the summed counts, as in a sign test) plus
-  ``base_margin_fraction`` of the samples: the larger model must explain a
-  real part of the demonstration, not a moment at its end when the hand let go. Order of simplicity:
-  prismatic (1 DoF, 4 parameters), axial (1 DoF, 6), planar (2 DoF). Without
-  this, a drawer's line is fitted as well by a circle of huge radius, and a
-  door's arc as well by a plane, and noise alone would pick the larger model.
+- The base is not chosen by these counts (they stay in the result's
+  evidence): a count above one threshold fails on shallow arcs and on slow
+  wobble; ``recognize.base_tests`` decides it by tests on the recording's own
+  noise instead.
 - Interaction counts are taken in excess of ``outlier_fraction`` of the
   samples, the exceedances a model may show by chance (tracker bursts,
   outliers); so a model that fits is not penalised for a few, and equal fits
@@ -45,23 +41,10 @@ import numpy as np
 
 from recognize.models import INTERACTIONS
 
-BASE_SIMPLICITY = ("prismatic", "axial", "planar")
-
 
 def excess(count: int, samples: int, settings) -> float:
     """Exceedances beyond those expected by chance in ``samples`` samples."""
     return max(0.0, count - settings.outlier_fraction * samples)
-
-
-def choose_base(totals: dict[str, float], samples: int, settings) -> str:
-    """The simplest base that no more complex base beats significantly."""
-    best = BASE_SIMPLICITY[0]
-    for candidate in BASE_SIMPLICITY[1:]:
-        margin = (settings.base_margin_sigmas * np.sqrt(totals[candidate] + totals[best])
-                  + settings.base_margin_fraction * samples)
-        if totals[candidate] < totals[best] - margin:
-            best = candidate
-    return best
 
 
 def turned_in_grasp(counts: dict[str, dict], settings) -> bool:

@@ -46,10 +46,37 @@ class Settings:
     # Fraction of samples an interaction model may exceed its error levels by
     # chance (tracker bursts, outliers): its counts are taken in excess of it.
     outlier_fraction: float = 0.1
-    # A more complex base must beat a simpler one by this many standard
-    # deviations of the count difference (sign-test like) to be chosen.
+    # An interaction model must miss this many standard deviations of the count
+    # difference (sign-test like) more poses than another to lose to it.
     base_margin_sigmas: float = 2.0
-    base_margin_fraction: float = 0.02
+    # Base tests (recognize.base_tests): the arc beats the line when the line is
+    # rejected at arc_test_alpha and the arc sweeps arc_min_turn_deg; the plane beats the 1-DoF path when the median
+    # in-plane distance from the path exceeds planar_width_ratio times the median
+    # distance off the plane and planar_width_fraction of the motion's extent.
+    arc_test_alpha: float = 1e-3
+    arc_min_turn_deg: float = 12.0
+    planar_width_ratio: float = 3.0
+    planar_width_fraction: float = 0.08
+    # The engaged part (recognize.engaged): gripped while the squeeze exceeds
+    # engaged_grip_fraction of the demonstration's 75th-percentile squeeze,
+    # engaged_grip_sigmas times the grip-force noise and engaged_min_grip_N; on the
+    # path while within engaged_sigmas robust deviations of the fit (at least r_SE);
+    # interruptions shorter than engaged_gap_s do not end it.
+    engaged_grip_fraction: float = 0.25
+    engaged_grip_sigmas: float = 5.0
+    engaged_min_grip_N: float = 0.5
+    engaged_sigmas: float = 4.0
+    engaged_gap_s: float = 0.3
+    # Tracker (recognize.tracker): lags searched up to tracker_max_lag_s; a
+    # rotation scale within tracker_scale_tolerance of one is the tracker's error
+    # (issue 7 reports camera-tracked doors departing 6-10 deg over 54-94 deg of turn,
+    # 11-19 %; the subtlest simulated slip, 10 deg over 40 deg, is a scale of 0.75).
+    tracker_max_lag_s: float = 0.15
+    tracker_scale_tolerance: float = 0.15
+    # Confidence (recognize.confidence): a result is ambiguous when a margin
+    # (log10 of a statistic's distance from its threshold, or of the odds of the
+    # chosen interaction against the runner-up) is below this.
+    ambiguous_margin: float = 0.3
     # A rigid axial model whose hinge centre is farther than this fraction of the
     # radius from the base arc's centre is not the rigid model of that base.
     rigid_centre_tolerance_fraction: float = 0.25

@@ -102,35 +102,6 @@ def test_excess_counts():
     assert selection.excess(30, 100, Settings(outlier_fraction=0.1)) == pytest.approx(20.0)
 
 
-NO_FRACTION = Settings(base_margin_sigmas=2.0, base_margin_fraction=0.0)
-
-
-@pytest.mark.parametrize("totals, expected", [
-    ({"prismatic": 0.0, "axial": 0.0, "planar": 0.0}, "prismatic"),  # ties: the simplest
-    ({"prismatic": 5.0, "axial": 5.0, "planar": 5.0}, "prismatic"),
-    ({"prismatic": 1.0, "axial": 0.0, "planar": 0.0}, "prismatic"),  # 1 < 2 sqrt(1): not significant
-    ({"prismatic": 10.0, "axial": 0.0, "planar": 0.0}, "axial"),  # 10 > 2 sqrt(10) = 6.3
-    ({"prismatic": 10.0, "axial": 5.0, "planar": 5.0}, "prismatic"),  # 5 < 2 sqrt(15) = 7.7
-    ({"prismatic": 100.0, "axial": 20.0, "planar": 0.0}, "planar"),  # 20 > 2 sqrt(20) = 8.9
-    ({"prismatic": 100.0, "axial": 10.0, "planar": 5.0}, "axial"),  # 5 < 2 sqrt(15): keep axial
-    ({"prismatic": 20.0, "axial": 20.0, "planar": 0.0}, "planar"),  # planar beats prismatic directly
-    ({"prismatic": 0.0, "axial": 50.0, "planar": 0.0}, "prismatic"),
-])
-def test_choose_base_margin(totals, expected):
-    assert selection.choose_base(totals, 1000, NO_FRACTION) == expected
-
-
-def test_choose_base_margin_follows_the_settings():
-    totals = {"prismatic": 10.0, "axial": 0.0, "planar": 0.0}
-    assert selection.choose_base(totals, 100, Settings(base_margin_sigmas=3.5, base_margin_fraction=0.0)) \
-        == "prismatic"  # 10 < 3.5 sqrt(10) = 11.1
-    assert selection.choose_base(totals, 100, Settings(base_margin_sigmas=0.0, base_margin_fraction=0.0)) == "axial"
-    # The fraction of the samples adds to the margin: 10 > 2 sqrt(10) + 0.02 * 100 = 8.3, but not + 0.02 * 200.
-    settings = Settings(base_margin_sigmas=2.0, base_margin_fraction=0.02)
-    assert selection.choose_base(totals, 100, settings) == "axial"
-    assert selection.choose_base(totals, 200, settings) == "prismatic"
-
-
 def test_turned_in_grasp():
     settings = Settings(base_margin_sigmas=2.0)
 

@@ -1,0 +1,133 @@
+"""The engaged part of a demonstration: where the tongs held the mechanism.
+
+Real recordings start before the tongs close on the handle and end after they
+let go (the approach and the release). Those parts follow no constraint, so
+fitting, selection and replay use only the engaged part. It is found
+
+- ``"grip"``: from the pads' grip force where there are pads: the longest
+  stretch where the squeeze exceeds what an open pair of tongs reads (the
+  grip-force noise) and a fraction of the demonstration's typical squeeze;
+- ``"motion"``: otherwise from the motion itself: the approach and release
+  leave the constraint, the engaged part follows one. The longest stretch of
+  the smoothed path that stays on the best robust fit of a line or an arc
+  (or, when neither holds half the recording, a plane), fitted again on that
+  stretch;
+- ``"given"``: set by the caller (``slipkit recognize --engaged START END``);
+- ``"whole"``: the motion method found nothing off the constraint, or the
+  recording is too short to trim.
+
+Decisions where the paper is silent (it assumes "an identified section of a
+demonstration", §IV): a stretch may hold short interruptions (dropouts, a
+marker glitch, a wobble peak) of up to ``engaged_gap_s``; the level a sample
+must stay within is ``engaged_sigmas`` robust standard deviations of the fit's
+residuals, never less than the position error level r_SE, so wobble and
+tolerance do not end the engaged part.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from recognize import fitting
+from recognize.exceptions import RecognizeError
+from recognize.robust import robust_scale
+from recognize.rotations import row_norms
+
+METHODS = ("grip", "motion", "given", "whole")
+
+
+@dataclass(frozen=True)
+class Engaged:
+    """An interval of the recording's time (s) and how it was found."""
+
+    t_start: float
+    t_end: float
+    method: str
+
+    def rows(self, t: np.ndarray) -> np.ndarray:
+        """Boolean mask of the samples at times ``t`` inside the interval."""
+        return (t >= self.t_start) & (t <= self.t_end)
+
+    def to_dict(self) -> dict:
+        return {"t_start": float(self.t_start), "t_end": float(self.t_end), "method": self.method}
+
+
+def given(t: np.ndarray, start_s: float, end_s: float, name: str) -> Engaged:
+    """A caller's interval, checked against the recording ``name``."""
+    if not (np.isfinite(start_s) and np.isfinite(end_s) and start_s < end_s):
+        raise RecognizeError(f"{name}: --engaged: START must be less than END, got {start_s} and {end_s}")
+    inside = (t >= start_s) & (t <= end_s)
+    if inside.sum() < 10:
+        raise RecognizeError(f"{name}: --engaged {start_s} {end_s}: fewer than 10 samples lie in it "
+                             f"(the recording runs from {t[0]:g} to {t[-1]:g} s)")
+    return Engaged(float(start_s), float(end_s), "given")
+
+
+def longest_run(t: np.ndarray, inside: np.ndarray, gap_s: float) -> tuple[int, int] | None:
+    """First and last index of the longest-lasting run of ``inside`` samples,
+    where interruptions shorter than ``gap_s`` do not end a run."""
+    rows = np.flatnonzero(inside)
+    if rows.size == 0:
+        return None
+    breaks = np.flatnonzero(np.diff(t[rows]) > gap_s)
+    starts = np.concatenate([[0], breaks + 1])
+    ends = np.concatenate([breaks, [rows.size - 1]])
+    k = int(np.argmax(t[rows[ends]] - t[rows[starts]]))
+    return int(rows[starts[k]]), int(rows[ends[k]])
+
+
+def from_grip(t: np.ndarray, grip_force_N: np.ndarray, grip_noise_N: float, settings) -> Engaged | None:
+    """The longest stretch gripped, or None when the pads never squeeze."""
+    valid = np.isfinite(grip_force_N)
+    if valid.sum() < 10:
+        return None
+    typical = float(np.percentile(grip_force_N[valid], 75))
+    level = max(settings.engaged_grip_fraction * typical, settings.engaged_grip_sigmas * grip_noise_N,
+                settings.engaged_min_grip_N)
+    run = longest_run(t, valid & (grip_force_N > level), settings.engaged_gap_s)
+    if run is None or run[1] - run[0] < 9:
+        return None
+    return Engaged(float(t[run[0]]), float(t[run[1]]), "grip")
+
+
+def _on_path_run(t, r, weights, fit, level_m, settings):
+    """Run of samples within the level of ``fit``'s robust refit, twice: the
+    second fit uses only the first run, so approach and release cannot pull it."""
+    floor = max(0.2 * level_m, 1e-5)
+    run = (0, len(t) - 1)
+    for _ in range(2):
+        w = np.zeros(len(t))
+        w[run[0]:run[1] + 1] = weights[run[0]:run[1] + 1]
+        if w.sum() < 5:
+            return None
+        part, fit_weights, _ = fit(r, w, floor, settings.irls_iterations)
+        residual = row_norms(part.closest_point(r) - r)
+        scale = robust_scale(residual[fit_weights > 0], floor)
+        within = residual <= max(settings.engaged_sigmas * scale, level_m)
+        run = longest_run(t, within & (weights > 0), settings.engaged_gap_s)
+        if run is None:
+            return None
+    return run
+
+
+def from_motion(t: np.ndarray, r: np.ndarray, valid: np.ndarray, level_m: float, settings) -> Engaged:
+    """The stretch that follows one constraint (see the module docstring).
+
+    ``t``, ``r``: the smoothed evaluation rows (s, m); ``level_m``: r_SE.
+    """
+    weights = valid.astype(float)
+    r = np.where(valid[:, None], r, 0.0)
+    duration = t[-1] - t[0]
+    best = None
+    for fit in (fitting.fit_line, fitting.fit_arc):
+        run = _on_path_run(t, r, weights, fit, level_m, settings)
+        if run is not None and (best is None or t[run[1]] - t[run[0]] > t[best[1]] - t[best[0]]):
+            best = run
+    if best is None or t[best[1]] - t[best[0]] < 0.5 * duration:
+        best = _on_path_run(t, r, weights, fitting.fit_plane, level_m, settings) or (0, len(t) - 1)
+    first, last = np.flatnonzero(valid)[[0, -1]]
+    if best[0] <= first and best[1] >= last:
+        return Engaged(float(t[0]), float(t[-1]), "whole")
+    return Engaged(float(t[best[0]]), float(t[best[1]]), "motion")

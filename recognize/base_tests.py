@@ -8,14 +8,19 @@ play, compliance: not white noise) exceeds it for seconds at a time, so a
 line or an arc that lies in a plane reads as planar. Here the base is chosen
 by asking of each more general model whether the demonstration *needs* it:
 
-1. Line against arc (both 1 DoF): an F-test of the arc's reduction of the
-   squared distances against what the arc leaves, with the residuals' own
-   serial correlation counted (a slow wobble is few independent samples, not
-   many). The arc wins when the line is rejected at ``arc_test_alpha`` and
-   the arc sweeps at least ``arc_min_turn_deg`` over the demonstration: a
-   statistically real curvature that turns a few degrees is a drawer's
-   slightly bent rail or a hand's bow, not a hinge (a 46 cm drawer pull on a
-   rail of 5 m radius has a 5 mm sagitta, as much as a small door's).
+1. Line against arc (both 1 DoF). The arc wins when three things hold:
+   its reduction of the squared distances on the raw samples rejects the
+   line at ``arc_test_alpha`` in an F-test against the recording's white
+   noise (third differences, ``recognize.noise``): a 7 mm sagitta under
+   2.5 mm of noise passes on a few dozen samples; its sagitta over the
+   demonstrated span exceeds ``arc_sagitta_ratio`` times the slow part of
+   the arc's residual (wobble, play: what the residual holds beyond white
+   noise), since a slow wobble bends a line by about its own size and an F
+   -test that counts wobble as white noise would call every wobbly drawer a
+   door; and it sweeps at least ``arc_min_turn_deg``: a statistically real
+   curvature that turns a few degrees is a drawer's slightly bent rail or a
+   hand's bow, not a hinge (a 46 cm pull on a rail of 5 m radius has a 5 mm
+   sagitta, as much as a small door's).
 2. The 1-DoF paths against the plane: planar wins only when the motion uses
    the plane's second dimension beyond what wobble and tolerance explain:
    the in-plane distance from the line and from the arc (90th percentile;
@@ -58,32 +63,26 @@ class BaseDecision:
     statistics: dict  # what the tests measured, for the result's evidence
 
 
-def _serial_correlation(e: np.ndarray) -> float:
-    """Lag-one correlation of residual vectors ``(N, 3)``, in [0, 0.98]."""
-    power = float(np.sum(e * e))
-    if power <= 0 or len(e) < 3:
-        return 0.0
-    return float(np.clip(np.sum(e[1:] * e[:-1]) / power, 0.0, 0.98))
-
-
-def arc_test(e_line: np.ndarray, e_arc: np.ndarray, turn_rad: float, settings) -> dict:
-    """F-test of arc (6 parameters) against line (4) on residual vectors, and
-    the arc's swept angle ``turn_rad``."""
+def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: float, turn_rad: float,
+             settings) -> dict:
+    """The three conditions for the arc (see the module docstring) on raw
+    residual vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
+    ``noise_m``, the arc's radius and swept angle."""
     n = len(e_arc)
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
-    rho = _serial_correlation(e_arc)
-    inflation = (1.0 + rho) / (1.0 - rho)  # variance of a mean of AR(1) samples, relative to white
-    independent = n / inflation
-    dof = max(2.0 * independent - 6.0, 2.0)  # two residual components per sample, six parameters
-    variance = max(rss_arc / max(2.0 * n - 6.0, 1.0), 1e-18)
-    statistic = 0.5 * (rss_line - rss_arc) / (variance * inflation)
-    critical = float(fisher.ppf(1.0 - settings.arc_test_alpha, 2, dof))
-    score = np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR
+    white = max(noise_m, 1e-6) ** 2
+    statistic = 0.5 * (rss_line - rss_arc) / white  # two extra parameters
+    critical = float(fisher.ppf(1.0 - settings.arc_test_alpha, 2, max(2 * n - 6, 1)))
+    scores = [np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR]
+    slow = float(np.sqrt(max(rss_arc / max(2 * n, 1) - white, 0.0)))  # per residual component
+    sagitta = radius_m * (1.0 - np.cos(0.5 * min(turn_rad, np.pi)))
+    if slow > 0:
+        scores.append(np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR)
     minimum = np.radians(settings.arc_min_turn_deg)
     if minimum > 0:
-        score = min(score, np.log10(turn_rad / minimum) if turn_rad > 0 else SCORE_FLOOR)
-    return {"F": statistic, "F_critical": critical, "independent_samples": independent,
-            "turn_deg": float(np.degrees(turn_rad)), "score": float(max(score, SCORE_FLOOR))}
+        scores.append(np.log10(turn_rad / minimum) if turn_rad > 0 else SCORE_FLOOR)
+    return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
+            "turn_deg": float(np.degrees(turn_rad)), "score": float(max(min(scores), SCORE_FLOOR))}
 
 
 def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, noise_m: float,
@@ -98,17 +97,22 @@ def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, nois
     return {"width_m": width, "off_plane_m": wobble, "needed_m": needed, "score": float(max(score, SCORE_FLOOR))}
 
 
-def decide(r: np.ndarray, parts: dict, weights: dict, noise_m: float, extent_m: float, settings) -> BaseDecision:
-    """The base of the engaged path ``r`` ``(N, 3)`` (valid rows only) from the
-    fitted ``parts`` and IRLS ``weights`` of each base."""
+def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m: float, raw_noise_m: float,
+           extent_m: float, settings) -> BaseDecision:
+    """The base of the engaged path from its smoothed evaluation rows ``r``
+    ``(N, 3)`` (valid rows only; the fitted ``parts`` and IRLS ``weights`` of
+    each base are theirs), its raw positions ``r_raw`` (valid, no glitches)
+    and the white noise per axis of each (m)."""
     rows = (weights["prismatic"] > 0) | (weights["axial"] > 0)
     if rows.sum() < 8:
         rows = np.ones(len(r), dtype=bool)
-    e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
-    angles = np.unwrap(parts["axial"].coordinate(r[rows]))
+    arc_part = parts["axial"]
+    angles = np.unwrap(arc_part.coordinate(r[rows]))
     turn = float(np.subtract(*np.percentile(angles, [98, 2])))
-    arc = arc_test(e["prismatic"][rows], e["axial"][rows], turn, settings)
+    e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
+    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings)
     path = "axial" if arc["score"] > 0 else "prismatic"
+    e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
     plane = parts["planar"]
     on_plane = weights["planar"] > 0
     if on_plane.sum() < 8:

@@ -11,7 +11,13 @@ fitting, selection and replay use only the engaged part. It is found
   leave the constraint, the engaged part follows one. The longest stretch of
   the smoothed path that stays on the best robust fit of a line or an arc
   (or, when neither holds half the recording, a plane), fitted again on that
-  stretch;
+  stretch. An approach along the tongs' axis onto a drawer runs along the
+  drawer's own line, and one onto a door along the door's tangent, so the
+  path alone cannot see where it ends; the hand can: it stops while the tongs
+  close. So a short stroke (``engaged_stroke_min_m`` to ``engaged_stroke_max_m``
+  of net travel) that ends in a pause (speed below ``engaged_pause_fraction``
+  of the demonstration's 90th-percentile speed) before the main motion is an
+  approach, and one that starts from the last pause after it is a release;
 - ``"given"``: set by the caller (``slipkit recognize --engaged START END``);
 - ``"whole"``: the motion method found nothing off the constraint, or the
   recording is too short to trim.
@@ -127,7 +133,41 @@ def from_motion(t: np.ndarray, r: np.ndarray, valid: np.ndarray, level_m: float,
             best = run
     if best is None or t[best[1]] - t[best[0]] < 0.5 * duration:
         best = _on_path_run(t, r, weights, fitting.fit_plane, level_m, settings) or (0, len(t) - 1)
+    best = _without_strokes(t, r, valid, best, settings)
     first, last = np.flatnonzero(valid)[[0, -1]]
     if best[0] <= first and best[1] >= last:
         return Engaged(float(t[0]), float(t[-1]), "whole")
     return Engaged(float(t[best[0]]), float(t[best[1]]), "motion")
+
+
+def _stroke_end(t, r, valid, order, settings):
+    """Walking ``order`` (row indices from one end inwards): the index where a
+    pause begins after a short stroke from that end, or None."""
+    rows = order[valid[order]]
+    if rows.size < 4:
+        return None
+    step = np.linalg.norm(np.diff(r[rows], axis=0), axis=1) / np.abs(np.diff(t[rows]))
+    slow = np.concatenate([step < settings.engaged_pause_fraction * np.percentile(step, 90), [False]])
+    travel = np.linalg.norm(r[rows] - r[rows[0]], axis=1)
+    moved = False
+    for k in range(1, rows.size):
+        if travel[k] > settings.engaged_stroke_max_m:
+            return None
+        moved |= travel[k] >= settings.engaged_stroke_min_m
+        if moved and slow[k]:
+            pause = np.flatnonzero(~slow[k:])
+            length = pause[0] if pause.size else rows.size - k
+            if abs(t[rows[min(k + length, rows.size - 1)]] - t[rows[k]]) >= settings.engaged_pause_min_s:
+                return int(rows[k])
+    return None
+
+
+def _without_strokes(t, r, valid, run, settings):
+    """``run`` with an approach stroke at its start and a release stroke at its
+    end cut off (see the module docstring)."""
+    inside = np.arange(run[0], run[1] + 1)
+    start = _stroke_end(t, r, valid, inside, settings)
+    end = _stroke_end(t, r, valid, inside[::-1], settings)
+    start = run[0] if start is None else start
+    end = run[1] if end is None or end <= start else end
+    return start, end

@@ -390,8 +390,9 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
-    decision = base_tests.decide(samples.position[samples.has_position], parts, base_weights,
-                                 noise.position_m, extent, settings)
+    raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
+    decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
+                                 base_weights, noise.position_m, raw_noise.position_m, extent, settings)
     base = decision.base
     measured = _tracker(samples, parts["axial"] if base == "axial" else None, settings)
     if measured is not None and measured["lag_s"]:

@@ -50,10 +50,12 @@ class Settings:
     # difference (sign-test like) more poses than another to lose to it.
     base_margin_sigmas: float = 2.0
     # Base tests (recognize.base_tests): the arc beats the line when the line is
-    # rejected at arc_test_alpha and the arc sweeps arc_min_turn_deg; the plane beats the 1-DoF path when the median
+    # rejected at arc_test_alpha against white noise, the arc's sagitta exceeds
+    # arc_sagitta_ratio times its slow residual and it sweeps arc_min_turn_deg; the plane beats the 1-DoF path when the median
     # in-plane distance from the path exceeds planar_width_ratio times the median
     # distance off the plane and planar_width_fraction of the motion's extent.
     arc_test_alpha: float = 1e-3
+    arc_sagitta_ratio: float = 3.0
     arc_min_turn_deg: float = 12.0
     planar_width_ratio: float = 3.0
     planar_width_fraction: float = 0.08
@@ -67,6 +69,13 @@ class Settings:
     engaged_min_grip_N: float = 0.5
     engaged_sigmas: float = 4.0
     engaged_gap_s: float = 0.3
+    # An approach (release) is a stroke of engaged_stroke_min_m to engaged_stroke_max_m
+    # of net travel that ends (starts) in a pause of engaged_pause_min_s at a speed
+    # below engaged_pause_fraction of the 90th-percentile speed: the tongs close (open).
+    engaged_stroke_min_m: float = 0.02
+    engaged_stroke_max_m: float = 0.1
+    engaged_pause_fraction: float = 0.2
+    engaged_pause_min_s: float = 0.1
     # Tracker (recognize.tracker): lags searched up to tracker_max_lag_s; a
     # rotation scale within tracker_scale_tolerance of one is the tracker's error
     # (issue 7 reports camera-tracked doors departing 6-10 deg over 54-94 deg of turn,

@@ -52,7 +52,7 @@ HANDLE_RADIUS_M = 0.025  # half the pad separation: the pads touch the handle's 
 # The squeeze people use: firm for a rigid grasp, light enough to let the handle turn for slip.
 DEFAULT_GRIP_FORCE_N = {"rigid": (8.0, 20.0), "slip": (5.0, 12.0), "free": (5.0, 15.0)}
 
-_VECTOR_FIELDS = ("hinge_axis", "center_m", "zero_direction", "direction", "origin_m",
+_VECTOR_FIELDS = ("grasp_point_m", "hinge_axis", "center_m", "zero_direction", "direction", "origin_m",
                   "normal", "slip_axis", "tong_quaternion", "grip_force_N")
 
 
@@ -107,6 +107,7 @@ class Scenario:
     wobble_m: float = 0.0                       # RMS slow wobble of the grasp point off the constraint
     orientation_lag_s: float = 0.0              # tracker reports orientation this late
     orientation_scale: float = 1.0              # tracker reports rotation from the start scaled by this
+    grasp_point_m: tuple = (0.2, 0.0, 0.0)      # tong frame; (0, 0, 0): the tracked marker is on the handle
     # sensors and file
     noise: Noise = field(default_factory=Noise)
     dropout_fraction: float = 0.0               # rows missing per group (pose; wrench separately)
@@ -218,6 +219,7 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
     plane_axes = _plane_axes(scenario, motion_rng)
     motion = constraint_motion(scenario, t, world_R_start, plane_axes, motion_rng)
     geometry = json.loads(json.dumps(DEFAULT_TONGS_JSON))
+    geometry["grasp_point"] = list(scenario.grasp_point_m)
     grip_range = scenario.grip_force_N or DEFAULT_GRIP_FORCE_N[scenario.interaction]
     wrench = net_wrench(scenario, motion, t, wrench_rng, grip_range, 2.0 * HANDLE_RADIUS_M)
     engaged_start = motion.grasp_position[0]  # on the constraint, before wobble
@@ -427,8 +429,9 @@ def random_scenario(base: str, interaction: str, rng: np.random.Generator,
     slip (10-20 deg), rigid grasps drifting by 2-4 deg. ``realistic=True``
     adds what real recordings have (``recognize.simulate_phases``): an
     approach and a release of 3-8 cm along the tongs' axis (0.5-1.2 s each),
-    a slow wobble of 1-3 mm, a tracker's orientation lag of 0-80 ms and a
-    rotation scale error of up to 5 %.
+    and a slow wobble of 1-3 mm. (A camera tracker's orientation lag and
+    scale, ``orientation_lag_s`` and ``orientation_scale``, are set apart: they
+    belong to marker-tracked recordings, ``grasp_point_m`` zero.)
     """
     if base not in BASES:
         raise RecognizeError(f"base must be one of {', '.join(BASES)}, not {base!r}")
@@ -446,8 +449,7 @@ def random_scenario(base: str, interaction: str, rng: np.random.Generator,
     if realistic:
         fields.update(approach_m=rng.uniform(0.03, 0.08), approach_s=rng.uniform(0.5, 1.2),
                       release_m=rng.uniform(0.03, 0.08), release_s=rng.uniform(0.5, 1.2),
-                      wobble_m=rng.uniform(1e-3, 3e-3), orientation_lag_s=rng.uniform(0.0, 0.08),
-                      orientation_scale=rng.uniform(0.95, 1.05))
+                      wobble_m=rng.uniform(1e-3, 3e-3))
     return Scenario(base, interaction, **fields)
 
 

@@ -14,7 +14,8 @@ constraint, and a camera tracker's orientation error.
 - Tracker orientation error: the tracker reports the orientation
   ``orientation_lag_s`` late and its rotation away from the first sample
   scaled by ``orientation_scale`` (a camera's depth error on a small marker);
-  the position stays true.
+  the tracked position stays true (so a grasp point away from the tracked
+  marker, placed with the reported orientation, does not).
 
 Units: m, s, rad; world frame.
 """

@@ -114,5 +114,5 @@ def test_realistic_scenarios_have_every_phenomenon_in_range():
     for _ in range(20):
         s = random_scenario("axial", "slip", rng, realistic=True)
         assert 0.03 <= s.approach_m <= 0.08 and 0.03 <= s.release_m <= 0.08
-        assert 1e-3 <= s.wobble_m <= 3e-3 and 0.0 <= s.orientation_lag_s <= 0.08
-        assert 0.95 <= s.orientation_scale <= 1.05
+        assert 1e-3 <= s.wobble_m <= 3e-3
+        assert s.orientation_lag_s == 0.0 and s.orientation_scale == 1.0

@@ -158,7 +158,14 @@ def _stroke_end(t, r, valid, order, settings):
             pause = np.flatnonzero(~slow[k:])
             length = pause[0] if pause.size else rows.size - k
             if abs(t[rows[min(k + length, rows.size - 1)]] - t[rows[k]]) >= settings.engaged_pause_min_s:
-                return int(rows[k])
+                # The stroke's own deceleration ends where the hand is stiller still.
+                stiller = np.flatnonzero(step[k:k + length] < 0.5 * settings.engaged_pause_fraction
+                                         * np.percentile(step, 90))
+                k += int(stiller[0]) if stiller.size else 0
+                # An approach is followed by more motion than itself; a small door's
+                # whole swing ending in the final rest is not an approach.
+                rest_of_motion = np.linalg.norm(r[rows[k:]] - r[rows[k]], axis=1).max()
+                return int(rows[k]) if rest_of_motion > travel[k] else None
     return None
 
 
@@ -170,4 +177,6 @@ def _without_strokes(t, r, valid, run, settings):
     end = _stroke_end(t, r, valid, inside[::-1], settings)
     start = run[0] if start is None else start
     end = run[1] if end is None or end <= start else end
+    if t[end] - t[start] < 0.5 * (t[run[1]] - t[run[0]]):  # strokes are the short ends of a demonstration
+        return run
     return start, end

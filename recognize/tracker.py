@@ -10,7 +10,7 @@ tongs' turn ``φ(t)`` about the hinge axis and fits
 
     φ(t) = scale · θ(t - lag) + bias
 
-over lags within ±``tracker_max_lag_s`` (one sample apart), by least squares.
+over lags within ±``tracker_max_lag_s`` (5 ms apart), by least squares.
 
 The recognizer then aligns the orientation stream by ``lag`` before it weighs
 rigid, slip and free, and, when the scale is within
@@ -27,6 +27,8 @@ from __future__ import annotations
 import numpy as np
 
 from recognize.rotations import orthonormal_basis
+
+LAG_STEP_S = 0.005
 
 
 def turn_about(world_R_tong: np.ndarray, axis: np.ndarray) -> np.ndarray:
@@ -48,8 +50,9 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     theta = door_angle - door_angle[0]
     departure = phi - theta
     raw = float(np.percentile(np.abs(departure - np.median(departure)), 95))
-    step = float(np.median(np.diff(t)))
-    lags = step * np.arange(-np.floor(settings.tracker_max_lag_s / step), np.floor(settings.tracker_max_lag_s / step) + 1)
+    step = min(float(np.median(np.diff(t))), LAG_STEP_S)  # θ is interpolated between rows
+    reach = np.floor(settings.tracker_max_lag_s / step)
+    lags = step * np.arange(-reach, reach + 1)
     best = None
     for lag in lags:
         inside = (t - lag >= t[0]) & (t - lag <= t[-1])

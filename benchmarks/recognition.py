@@ -2,13 +2,29 @@
 
     python benchmarks/recognition.py [--per-model 20] [--seed 2026] [--plot confusion.png]
 
-Sets (each ``--per-model`` recordings of each of the nine models, seeded):
+Simulated sets (each ``--per-model`` recordings of each of the nine models, seeded):
 - nominal: realistic random constraints at 200 Hz (recognize.simulate.random_scenario);
 - faults: the same kind with 5 % dropouts and 3 marker glitches per recording;
-- envelope: the hard operating envelope (short, slow, noisy, small, subtle slip).
-Then every recording in tests/data/real/ against its truth.json, and the
-time of ``recognize`` (reading excluded) on 5 s, 200 Hz recordings and how it
-grows with length. Run by hand; nothing here is a test.
+- envelope: the hard operating envelope (short, slow, noisy, small, subtle slip);
+- realistic: approach and release of 3-8 cm along the tongs' axis, 1-3 mm of slow
+  wobble (``random_scenario(realistic=True)``), full pose and pads at 200 Hz;
+- realistic position-only: the same at 10 Hz with only the tracked grasp point;
+- camera: rigid doors and drawers seen by a marker on the front (pose only, 30 Hz)
+  whose orientation lags by 0-100 ms and is scaled by 0.88-1.12.
+For the realistic sets also the engaged interval against the simulator's truth.
+
+Real recordings (tests/data/real/, labelled by others), per source, and a
+leave-one-source-out figure for the settings that were chosen after looking at
+real data (``arc_min_turn_deg``, ``tracker_scale_tolerance``): for each source
+held out, each is chosen on a grid by the accuracy on the other sources (ties:
+the value nearest the default, which physics set) and the held-out source is
+scored with that choice. ``second_set-*`` files are byte-identical copies of
+``mechanisms_iros_2010-*`` ones, so sources are the objects (dishwasher,
+drawer, left door, right door, kitchen fronts), both sets of one object in one fold.
+
+Then the time of ``recognize`` (reading excluded) on 5 s, 200 Hz recordings and
+how it grows with length, with the machine's load average. Run by hand;
+nothing here is a test.
 """
 
 from __future__ import annotations
@@ -22,11 +38,12 @@ from pathlib import Path
 
 import numpy as np
 
-from recognize.geometry import DEFAULT_TONGS
+from recognize.geometry import DEFAULT_TONGS, geometry_from_dict
 from recognize.models import MODEL_KEYS
 from recognize.recognizer import recognize
 from recognize.recording import read_recording, recording_from_columns
-from recognize.simulate import random_scenario, simulate
+from recognize.settings import Settings
+from recognize.simulate import Noise, random_scenario, simulate
 
 REAL = Path(__file__).resolve().parents[1] / "tests" / "data" / "real"
 
@@ -46,28 +63,48 @@ def _errors(truth, result):
     return _angle_deg(truth[key], p[key]), None
 
 
-def run_set(name, per_model, seed, faults=False, envelope=False):
+def _camera(scenario, rng):
+    """A marker on the front tracked by a camera: pose only, 30 Hz, orientation lag and scale."""
+    return dataclasses.replace(scenario, columns="pose_only", rate_hz=30.0, grasp_point_m=(0.0, 0.0, 0.0),
+                               orientation_lag_s=rng.uniform(0.0, 0.1), orientation_scale=rng.uniform(0.88, 1.12),
+                               noise=Noise(position_m=rng.uniform(0.3e-3, 1e-3), orientation_deg=rng.uniform(0.3, 1.0)))
+
+
+def run_set(name, per_model, seed, faults=False, envelope=False, realistic=False, position_only=False,
+            camera=False):
     rng = np.random.default_rng(seed)
-    confusion, axis_errors, centre_errors, times = Counter(), [], [], []
-    for key in MODEL_KEYS:
+    confusion, axis_errors, centre_errors, times, engaged_errors = Counter(), [], [], [], []
+    keys = MODEL_KEYS
+    if position_only or camera:  # one interaction per base: nothing else differs in positions
+        keys = [k for k in MODEL_KEYS if k.endswith("/rigid") and (not camera or not k.startswith("planar"))]
+    for key in keys:
         base, interaction = key.split("/")
-        for _ in range(per_model):
-            scenario = random_scenario(base, interaction, rng, envelope=envelope)
+        for _ in range(per_model * (3 if position_only else 1)):
+            scenario = random_scenario(base, interaction, rng, envelope=envelope, realistic=realistic)
             if faults:
                 scenario = dataclasses.replace(scenario, dropout_fraction=0.05, glitches=3)
+            if position_only:
+                scenario = dataclasses.replace(scenario, columns="position_only", rate_hz=10.0)
+            if camera:
+                scenario = _camera(scenario, rng)
             demo = simulate(scenario, seed=int(rng.integers(2**31)))
-            recording = recording_from_columns(demo.columns, DEFAULT_TONGS)
+            recording = recording_from_columns(demo.columns, geometry_from_dict(demo.geometry, "simulated"))
             start = time.perf_counter()
             result = recognize(recording).result
             times.append(time.perf_counter() - start)
-            confusion[(key, f"{result['base']}/{result['interaction']}")] += 1
+            got = f"{result['base']}/{result['interaction'] if not position_only else interaction}"
+            confusion[(key, got)] += 1
             axis_error, centre_error = _errors(demo.truth, result)
             if axis_error is not None:
                 axis_errors.append(axis_error)
             if centre_error is not None:
                 centre_errors.append(centre_error)
+            truth_engaged, found = demo.truth["engaged"], result["engaged"]
+            engaged_errors.append(max(abs(found["t_start"] - truth_engaged["t_start"]),
+                                      abs(found["t_end"] - truth_engaged["t_end"])))
     return {"name": name, "confusion": confusion, "axis_deg": axis_errors, "centre_m": centre_errors,
-            "times_s": times, "n": per_model * len(MODEL_KEYS)}
+            "times_s": times, "n": sum(confusion.values()), "engaged_s": engaged_errors if realistic else None,
+            "position_only": position_only}
 
 
 def scores(confusion):
@@ -89,32 +126,96 @@ def print_set(report):
         other = sum(n for (t, g), n in confusion.items() if t == truth and g not in MODEL_KEYS)
         print(f"{truth:<20}" + " ".join(f"{n:>9}" for n in row) + f" {other:>8}")
     t = np.array(report["times_s"]) * 1e3
-    print(f"base accuracy {base:.3f}   overall accuracy {overall:.3f}   slip true-positive rate {slip:.3f}")
+    if report["position_only"]:
+        print(f"base accuracy {base:.3f}   (position only: no interaction to recognize)")
+    else:
+        print(f"base accuracy {base:.3f}   overall accuracy {overall:.3f}   slip true-positive rate {slip:.3f}")
+    if report["engaged_s"]:
+        e = np.array(report["engaged_s"])
+        print(f"engaged interval error (larger of start and end): median {np.median(e):.2f} s, "
+              f"p75 {np.percentile(e, 75):.2f} s, p90 {np.percentile(e, 90):.2f} s")
     print(f"median axis error {np.median(report['axis_deg']):.2f} deg   median centre error "
           f"{np.median(report['centre_m']) * 1e3:.1f} mm   recognize: median {np.median(t):.1f} ms "
           f"(p10 {np.percentile(t, 10):.1f}, p90 {np.percentile(t, 90):.1f})")
 
 
+def source_of(stem):
+    """The object a real recording shows: identical copies in two sets are one source."""
+    if stem.startswith("kitchen-"):
+        return "kitchen"
+    return stem.split("-")[-2]  # mechanisms_iros_2010-left_door-003 -> left_door
+
+
+LOSO_GRID = {"arc_min_turn_deg": (0.0, 6.0, 9.0, 12.0, 15.0, 20.0),
+             "tracker_scale_tolerance": (0.0, 0.05, 0.1, 0.15, 0.2)}
+
+
+def _real_outcomes(truth, settings):
+    """Per stem: (base right, base and interaction right or None without orientation)."""
+    outcomes = {}
+    for stem, label in truth.items():
+        result = recognize(read_recording(REAL / f"{stem}.csv"), settings).result
+        base_ok = result["base"] == label["base"]
+        both = None if label["interaction"] is None else base_ok and result["interaction"] == label["interaction"]
+        outcomes[stem] = (base_ok, both, f"{result['base']}/{result['interaction']}")
+    return outcomes
+
+
+def _accuracy(outcomes, stems):
+    """Right answers (base, and interaction where labelled) over the stems."""
+    right = sum(outcomes[s][0] + (outcomes[s][1] or 0) for s in stems)
+    total = sum(1 + (outcomes[s][1] is not None) for s in stems)
+    return right / total
+
+
 def run_real():
     truth = json.loads((REAL / "truth.json").read_text())
-    rows, base_ok, both_ok, labelled = [], 0, 0, 0
-    for stem, label in sorted(truth.items()):
-        result = recognize(read_recording(REAL / f"{stem}.csv")).result
-        base_ok += result["base"] == label["base"]
-        if label["interaction"] is not None:
-            labelled += 1
-            both_ok += result["base"] == label["base"] and result["interaction"] == label["interaction"]
-        if result["base"] != label["base"] or result["interaction"] != label["interaction"]:
-            rows.append(f"  {stem}: truth {label['base']}/{label['interaction']}, "
-                        f"got {result['base']}/{result['interaction']}")
-    print(f"\n## real recordings ({len(truth)} in {REAL})")
-    print(f"base right on {base_ok}/{len(truth)}; base and interaction right on {both_ok}/{labelled} "
-          f"of those with orientation")
-    print("\n".join(rows) if rows else "  every recording right")
+    sources = sorted({source_of(stem) for stem in truth})
+    default = _real_outcomes(truth, Settings())
+    print(f"\n## real recordings ({len(truth)} in tests/data/real), default settings, per source")
+    print(f"{'source':<12}{'files':>6}{'base':>9}{'base+interaction':>18}")
+    for source in sources:
+        stems = [s for s in truth if source_of(s) == source]
+        base = sum(default[s][0] for s in stems)
+        labelled = [s for s in stems if default[s][1] is not None]
+        both = f"{sum(default[s][1] for s in labelled)}/{len(labelled)}" if labelled else "-"
+        print(f"{source:<12}{len(stems):>6}{f'{base}/{len(stems)}':>9}{both:>18}")
+    wrong = [f"  {s}: truth {truth[s]['base']}/{truth[s]['interaction']}, got {default[s][2]}"
+             for s in sorted(truth) if not default[s][0] or default[s][1] is False]
+    print("\n".join(wrong) if wrong else "  every recording right")
+
+    print("\n## leave one source out (settings chosen on the other sources, scored on the held one)")
+    defaults = Settings()
+    grid = [dict(zip(LOSO_GRID, values)) for values in
+            np.array(np.meshgrid(*LOSO_GRID.values(), indexing="ij")).reshape(len(LOSO_GRID), -1).T]
+    outcomes = [_real_outcomes(truth, dataclasses.replace(defaults, **choice)) for choice in grid]
+
+    def distance_to_default(choice):
+        return sum(abs(v - getattr(defaults, k)) / (max(LOSO_GRID[k]) or 1) for k, v in choice.items())
+
+    held_base, held_both, held_n, held_labelled = 0, 0, 0, 0
+    for source in sources:
+        held = [s for s in truth if source_of(s) == source]
+        train = [s for s in truth if source_of(s) != source]
+        best = max(range(len(grid)), key=lambda i: (round(_accuracy(outcomes[i], train), 9),
+                                                    -distance_to_default(grid[i])))
+        chosen = outcomes[best]
+        base = sum(chosen[s][0] for s in held)
+        labelled = [s for s in held if chosen[s][1] is not None]
+        both = sum(chosen[s][1] for s in labelled)
+        held_base, held_n = held_base + base, held_n + len(held)
+        held_both, held_labelled = held_both + both, held_labelled + len(labelled)
+        setting = ", ".join(f"{k} {v:g}" for k, v in grid[best].items())
+        print(f"  held out {source:<11} chosen on the rest: {setting}; held-out base {base}/{len(held)}"
+              + (f", base+interaction {both}/{len(labelled)}" if labelled else ""))
+    print(f"held-out base accuracy {held_base}/{held_n} = {held_base / held_n:.3f}; base+interaction of the "
+          f"rigid-marker (kitchen) recordings {held_both}/{held_labelled}")
 
 
 def run_timing(seed):
-    print("\n## time of recognize() on one core (reading excluded), axial/slip with pads, 200 Hz")
+    load = Path("/proc/loadavg").read_text().split()[:3] if Path("/proc/loadavg").exists() else ["?"]
+    print("\n## time of recognize() on one core (reading excluded), axial/slip with pads, 200 Hz, "
+          f"full catalogue (load average {' '.join(load)} at the start)")
     rng = np.random.default_rng(seed)
     for duration in (2.5, 5.0, 10.0, 20.0):
         samples = []
@@ -167,13 +268,19 @@ def main():
     args = parser.parse_args()
     reports = [run_set("nominal", args.per_model, args.seed),
                run_set("faults (5 % dropouts, 3 glitches)", args.per_model, args.seed + 1, faults=True),
-               run_set("envelope", args.per_model, args.seed + 2, envelope=True)]
+               run_set("envelope", args.per_model, args.seed + 2, envelope=True),
+               run_set("realistic (approach, release, wobble; pose and pads, 200 Hz)", args.per_model,
+                       args.seed + 4, realistic=True),
+               run_set("realistic position-only (10 Hz)", args.per_model, args.seed + 5, realistic=True,
+                       position_only=True),
+               run_set("camera-tracked fronts (orientation lag 0-100 ms, scale 0.88-1.12)", args.per_model,
+                       args.seed + 6, realistic=True, camera=True)]
     for report in reports:
         print_set(report)
     run_real()
     run_timing(args.seed + 3)
     if args.plot:
-        plot_confusion(reports, args.plot)
+        plot_confusion(reports[:4], args.plot)
 
 
 if __name__ == "__main__":

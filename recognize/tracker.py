@@ -51,23 +51,22 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     departure = phi - theta
     raw = float(np.percentile(np.abs(departure - np.median(departure)), 95))
     step = min(float(np.median(np.diff(t))), LAG_STEP_S)  # θ is interpolated between rows
-    reach = np.floor(settings.tracker_max_lag_s / step)
+    reach = np.floor(min(settings.tracker_max_lag_s, 0.25 * (t[-1] - t[0])) / step)
     lags = step * np.arange(-reach, reach + 1)
-    best = None
-    for lag in lags:
-        inside = (t - lag >= t[0]) & (t - lag <= t[-1])
-        if inside.sum() < 10:
-            continue
-        shifted = np.interp(t[inside] - lag, t, theta)
-        design = np.column_stack([shifted, np.ones(inside.sum())])
-        (scale, bias), *_ = np.linalg.lstsq(design, phi[inside], rcond=None)
-        rms = float(np.sqrt(np.mean((phi[inside] - design @ [scale, bias]) ** 2)))
-        if best is None or rms < best[3] - 1e-12:
-            best = (float(lag), float(scale), float(bias), rms)
-    if best is None:
+    # Rows that every lag can use, so that all lags are judged on the same samples.
+    common = (t >= t[0] + lags[-1]) & (t <= t[-1] + lags[0])
+    if common.sum() < 10:
         return {"lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": raw}
-    lag, scale, bias, rms = best
-    return {"lag_s": lag, "scale": scale, "bias_rad": bias, "residual_rad": rms, "departure_p95_rad": raw}
+    x = np.interp(t[common][None, :] - lags[:, None], t, theta)  # (lags, rows): θ(t - lag)
+    y = phi[common]
+    x_mean, y_mean = x.mean(axis=1), y.mean()
+    variance = np.maximum(((x - x_mean[:, None]) ** 2).mean(axis=1), 1e-18)
+    scale = ((x - x_mean[:, None]) * (y - y_mean)).mean(axis=1) / variance
+    bias = y_mean - scale * x_mean
+    rms = np.sqrt((((y[None, :] - scale[:, None] * x - bias[:, None])) ** 2).mean(axis=1))
+    best = int(np.argmin(rms))
+    return {"lag_s": float(lags[best]), "scale": float(scale[best]), "bias_rad": float(bias[best]),
+            "residual_rad": float(rms[best]), "departure_p95_rad": raw}
 
 
 def scale_allowance(measured: dict, turn_rad: float, settings) -> float:

@@ -50,6 +50,28 @@ def _probabilities(result) -> list[str]:
     return out
 
 
+def _engaged_and_confidence(result) -> list[str]:
+    engaged, c = result["engaged"], result["confidence"]
+    how = {"grip": "from the grip force", "motion": "from the motion", "given": "as given",
+           "whole": "the whole recording"}[engaged["method"]]
+    out = [f"  engaged: {engaged['t_start']:.2f} to {engaged['t_end']:.2f} s ({how})"]
+    parts = [f"base margin {c['base_margin']:.2f} over {c['base_runner_up']}"]
+    if c["interaction_margin"] is not None:
+        parts.append(f"interaction margin {c['interaction_margin']:.2f} over {c['interaction_runner_up']}")
+    out.append(f"  confidence: {'AMBIGUOUS' if c['ambiguous'] else 'clear'}; " + "; ".join(parts)
+               + " (log10 factors; < 0.3 is ambiguous)")
+    return out
+
+
+def _tracker(result) -> list[str]:
+    tracker = result["evidence"].get("tracker")
+    if not tracker or tracker.get("lag_s") is None:
+        return []
+    return [f"  tracker: orientation lags the positions by {tracker['lag_s'] * 1e3:.0f} ms, turns "
+            f"{tracker['scale']:.3f} times the door; departs {np.degrees(tracker['departure_p95_rad']):.1f} deg "
+            f"(95th percentile), {np.degrees(tracker['residual_rad']):.1f} deg RMS after lag and scale"]
+
+
 def _evidence(result) -> list[str]:
     e = result["evidence"]
     noise, levels = e["noise"], e["thresholds"]
@@ -66,6 +88,13 @@ def _evidence(result) -> list[str]:
         c = e["base_counts"][b]
         mark = "  <- chosen" if b == result["base"] else ""
         out.append(f"  {b:<12}{c['position']:>10}{c['force']:>10}{c['total']:>9.1f}{mark}")
+    tests = e.get("base_tests")
+    if tests:
+        arc, plane = tests["line_vs_arc"], tests["path_vs_plane"]
+        out.append(f"  base tests (they choose; the counts above are the paper's, for reference): arc over line "
+                   f"F {arc['F']:.3g} (needs {arc['F_critical']:.3g}), sagitta {arc['sagitta_m'] * 1e3:.1f} mm "
+                   f"vs slow residual {arc['slow_residual_m'] * 1e3:.1f} mm, turn {arc['turn_deg']:.0f} deg; "
+                   f"plane's second dimension {plane['width_m'] * 1e3:.1f} mm (needs {plane['needed_m'] * 1e3:.1f})")
     if e["interaction_counts"]:
         out.append(f"  {'interaction':<12}{'E_r>r_SE':>10}{'E_q>q_SE':>10}{'E_n>n_SE':>10}{'excess':>9}")
         for m in INTERACTIONS:
@@ -82,4 +111,5 @@ def _evidence(result) -> list[str]:
 def summary(name: str, result: dict) -> str:
     """Several lines: model, parameters, probabilities, evidence table."""
     title = f"{name}: {result['base']}" + (f" / {result['interaction']}" if result["interaction"] else "")
-    return "\n".join([title, *_parameters(result), *_probabilities(result), *_evidence(result)])
+    return "\n".join([title, *_parameters(result), *_engaged_and_confidence(result), *_probabilities(result),
+                      *_evidence(result), *_tracker(result)])

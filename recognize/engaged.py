@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize import fitting
+from recognize import base_tests, fitting
 from recognize.exceptions import RecognizeError
 from recognize.robust import robust_scale
 from recognize.rotations import row_norms
@@ -131,18 +131,38 @@ def from_motion(t: np.ndarray, r: np.ndarray, valid: np.ndarray, level_m: float,
         run = _on_path_run(t, r, weights, fit, level_m, settings)
         if run is not None and (best is None or t[run[1]] - t[run[0]] > t[best[1]] - t[best[0]]):
             best = run
-    if best is None or t[best[1]] - t[best[0]] < 0.5 * duration:
-        best = _on_path_run(t, r, weights, fitting.fit_plane, level_m, settings) or (0, len(t) - 1)
-    best = _without_strokes(t, r, valid, best, settings)
+    plane = _on_path_run(t, r, weights, fitting.fit_plane, level_m, settings) or (0, len(t) - 1)
+    if best is None or t[best[1]] - t[best[0]] < 0.5 * duration or (
+            t[plane[1]] - t[plane[0]] > t[best[1]] - t[best[0]] + settings.engaged_gap_s
+            and _needs_plane(r[plane[0]:plane[1] + 1], valid[plane[0]:plane[1] + 1], settings)):
+        best = plane
     first, last = np.flatnonzero(valid)[[0, -1]]
+    best = _without_strokes(t, r, valid, best, (best[0] > first, best[1] < last), settings)
     if best[0] <= first and best[1] >= last:
         return Engaged(float(t[0]), float(t[-1]), "whole")
     return Engaged(float(t[best[0]]), float(t[best[1]]), "motion")
 
 
-def _stroke_end(t, r, valid, order, settings):
+def _needs_plane(r, valid, settings) -> bool:
+    """Whether the path ``r`` uses a plane's second dimension (``recognize.base_tests``):
+    then the plane's longer run is a planar task's, not a 1-DoF one's with its approach."""
+    r = r[valid]
+    if len(r) < 10:
+        return False
+    weights = np.ones(len(r))
+    fits = [fit(r, weights, 1e-5, settings.irls_iterations)[0] for fit in (fitting.fit_line, fitting.fit_arc)]
+    plane = fitting.fit_plane(r, weights, 1e-5, settings.irls_iterations)[0]
+    extent = float(np.linalg.norm(np.subtract(*np.percentile(r, [99, 1], axis=0))))
+    test = base_tests.planar_test([part.closest_point(r) - r for part in fits], (r - plane.origin) @ plane.normal,
+                                  plane.normal, 0.0, extent, settings)
+    return test["score"] > 0
+
+
+def _stroke_end(t, r, valid, order, trimmed, settings):
     """Walking ``order`` (row indices from one end inwards): the index where a
-    pause begins after a short stroke from that end, or None."""
+    pause begins after a short stroke from that end, or None. ``trimmed``: the
+    path test already cut this end, so what is left of the approach may be
+    shorter than ``engaged_stroke_min_m``."""
     rows = order[valid[order]]
     if rows.size < 4:
         return None
@@ -153,7 +173,7 @@ def _stroke_end(t, r, valid, order, settings):
     for k in range(1, rows.size):
         if travel[k] > settings.engaged_stroke_max_m:
             return None
-        moved |= travel[k] >= settings.engaged_stroke_min_m
+        moved |= trimmed or travel[k] >= settings.engaged_stroke_min_m
         if moved and slow[k]:
             pause = np.flatnonzero(~slow[k:])
             length = pause[0] if pause.size else rows.size - k
@@ -169,12 +189,12 @@ def _stroke_end(t, r, valid, order, settings):
     return None
 
 
-def _without_strokes(t, r, valid, run, settings):
+def _without_strokes(t, r, valid, run, trimmed, settings):
     """``run`` with an approach stroke at its start and a release stroke at its
-    end cut off (see the module docstring)."""
+    end cut off (see the module docstring); ``trimmed``: (start, end) already cut."""
     inside = np.arange(run[0], run[1] + 1)
-    start = _stroke_end(t, r, valid, inside, settings)
-    end = _stroke_end(t, r, valid, inside[::-1], settings)
+    start = _stroke_end(t, r, valid, inside, trimmed[0], settings)
+    end = _stroke_end(t, r, valid, inside[::-1], trimmed[1], settings)
     start = run[0] if start is None else start
     end = run[1] if end is None or end <= start else end
     if t[end] - t[start] < 0.5 * (t[run[1]] - t[run[0]]):  # strokes are the short ends of a demonstration

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from recognize.models import INTERACTIONS
+from slipkit.core.vocabulary import INTERACTIONS
 
 PROBABILITY_FLOOR = 1e-9  # odds against an impossible runner-up stay finite
 

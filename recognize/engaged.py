@@ -39,7 +39,7 @@ import numpy as np
 from recognize import base_tests, fitting
 from recognize.exceptions import RecognizeError
 from recognize.robust import robust_scale
-from recognize.rotations import row_norms
+from slipkit.core.rotations import row_norms
 
 METHODS = ("grip", "motion", "given", "whole")
 

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from recognize import base_tests, engaged as engaged_part, evidence, fitting, selection, tracker
+from recognize import base_tests, evidence, fitting, selection, tracker
+from recognize import engaged as engaged_part
 from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel

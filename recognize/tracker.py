@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from recognize.rotations import orthonormal_basis
+from slipkit.core.rotations import orthonormal_basis
 
 LAG_STEP_S = 0.005
 

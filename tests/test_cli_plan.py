@@ -94,3 +94,21 @@ def test_planar_range_needs_two_pairs(values, message):
         parse_range(values, "planar")
     assert parse_range(["0.1,0.2", "0.3,-0.4"], "planar") == ((0.1, 0.2), (0.3, -0.4))
     assert parse_range(["0", "90"], "axial") == pytest.approx((0.0, math.pi / 2))
+
+
+def test_plan_warns_in_one_line_on_an_ambiguous_result(door_result, tmp_path, capsys):
+    result = door_result(duration=2.0)
+    result["confidence"] = {"ambiguous": True, "base_runner_up": "prismatic", "interaction_runner_up": "rigid",
+                            "base_margin": 0.1, "interaction_margin": 1.5}
+    path = tmp_path / "ambiguous.json"
+    path.write_text(json.dumps(result))
+    assert main(["plan", str(path), "--robot", "panda", "--strategy", "slip"]) == 0
+    warnings = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
+    assert len(warnings) == 1
+    assert "ambiguous" in warnings[0] and "over prismatic by a factor 1.3" in warnings[0]
+    assert "interaction" not in warnings[0]  # its margin is clear
+
+
+def test_plan_is_silent_on_a_clear_result(door_file, capsys):
+    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "slip"]) == 0
+    assert "warning" not in capsys.readouterr().err

@@ -68,3 +68,26 @@ def test_unreadable_recording_has_no_traceback(tmp_path):
     assert completed.returncode == 2
     assert "Traceback" not in completed.stderr
     assert "bad.csv" in completed.stderr and "row" in completed.stderr
+
+
+def test_summary_prints_the_engaged_part_and_the_confidence(door_csv, capsys):
+    assert main(["recognize", str(door_csv)]) == 0
+    text = capsys.readouterr().out
+    assert "engaged: " in text and "(from the grip force)" in text
+    assert "confidence: " in text and "base margin" in text and "interaction margin" in text
+
+
+def test_engaged_interval_given_by_hand(door_csv, tmp_path, capsys):
+    out = tmp_path / "door.result.json"
+    assert main(["recognize", str(door_csv), "--engaged", "1.0", "3.5", "-o", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["engaged"] == {"t_start": 1.0, "t_end": 3.5, "method": "given"}
+    t = np.asarray(result["demonstration"]["t"])
+    assert t.min() >= 1.0 and t.max() <= 3.5
+    assert "1.00 to 3.50 s (as given)" in capsys.readouterr().out
+
+
+def test_engaged_interval_outside_the_recording_is_one_line_and_status_2(door_csv, capsys):
+    assert main(["recognize", str(door_csv), "--engaged", "50", "60"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "door.csv" in err[0] and "--engaged 50.0 60.0" in err[0]

@@ -75,3 +75,24 @@ def test_missing_demonstration_without_range_is_an_error():
     del result["demonstration"]
     with pytest.raises(ValidationError, match="door.json: key 'demonstration' is missing"):
         task_from_result(result, source="door.json")
+
+
+def test_the_task_replays_only_the_engaged_part_of_a_demonstration():
+    """A drawer pulled after a 6 cm approach along the tongs' axis and released
+    5 cm back: the recognizer hands the planner only the engaged part, so the task
+    lasts as long as it and travels the drawer's travel, not the approach's."""
+    import dataclasses
+
+    from recognize import recognize, recording_from_columns
+    from recognize.geometry import DEFAULT_TONGS
+    from recognize.simulate import random_scenario, simulate
+
+    scenario = dataclasses.replace(random_scenario("prismatic", "rigid", np.random.default_rng(2)),
+                                   approach_m=0.06, approach_s=1.0, release_m=0.05, release_s=1.0, travel_m=0.2)
+    demo = simulate(scenario, seed=2)
+    result = recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result
+    truth = demo.truth["engaged"]
+    task = task_from_result(result)
+    assert task.t[-1] == pytest.approx(truth["t_end"] - truth["t_start"], abs=0.06)
+    assert np.ptp(task.coordinate) == pytest.approx(0.2, abs=0.01)
+    assert demo.columns["t"][-1] - task.t[-1] > 1.9  # approach and release are not replayed

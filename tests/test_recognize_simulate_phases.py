@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from recognize.pads import grip_and_friction_forces
 from recognize.geometry import DEFAULT_TONGS
+from recognize.pads import grip_and_friction_forces
 from recognize.simulate import Noise, random_scenario, simulate
 
 QUIET = Noise(position_m=0.0, orientation_deg=0.0, force_N=0.0, moment_Nm=0.0)

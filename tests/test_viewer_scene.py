@@ -11,7 +11,7 @@ import view_cases
 
 from slipkit.cli import main
 from slipkit.core.validation import check_result
-from slipkit.viewer import arm_view, camera, compose, export, scene
+from slipkit.viewer import arm_view, camera, compose, export, scene, shapes
 from slipkit.viewer.exceptions import ViewerError
 from slipkit.viewer.server import LoopbackServer
 
@@ -168,3 +168,37 @@ def test_view_html_is_one_self_contained_page(tmp_path):
     # No server needed: no websocket connection, no external scripts.
     assert "viewer.connect()" not in text and "src=\"http" not in text
     assert "set_animation" in text or "animations" in text
+
+
+class _Recorded:
+    """A stand-in for a meshcat node that records what is set on each path."""
+
+    def __init__(self, store, path=()):
+        self.store, self.path = store, path
+
+    def __getitem__(self, name):
+        return _Recorded(self.store, self.path + (name,))
+
+    def set_object(self, geometry, material=None):
+        self.store["/".join(self.path)] = (geometry, material)
+
+    def set_transform(self, matrix):
+        pass
+
+
+def test_approach_and_release_are_grey_and_the_engaged_part_blue():
+    t = np.linspace(0.0, 6.0, 61)
+    positions = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
+    demonstration = scene.Demonstration(positions, t=t)
+    engaged = {"t_start": 1.0, "t_end": 5.0, "method": "motion"}
+    assert scene.engaged_rows(demonstration, engaged).sum() == 41
+    assert scene.engaged_rows(demonstration, None).all()
+    store = {}
+    scene.draw_demonstration(_Recorded(store), demonstration, engaged=engaged)
+    assert set(store) == {"path", "approach", "release"}
+    colours = {name: material.color for name, (_, material) in store.items()}
+    assert colours["approach"] == colours["release"] == shapes.color_int(scene.APPROACH_RGB)
+    assert colours["path"] == shapes.color_int(scene.DEMO_RGB)
+    # The blue path spans only the engaged part: 1 to 5 m along x here.
+    vertices = np.asarray(store["path"][0].vertices).reshape(-1, 3)
+    assert vertices[:, 0].min() > 0.95 and vertices[:, 0].max() < 5.05

@@ -94,6 +94,22 @@ def read_result(path: str) -> dict:
     return check_result(result, path)
 
 
+def ambiguity_warning(result: dict, path: str) -> str | None:
+    """One line when the result says its recognition is ambiguous (``confidence``), else None."""
+    confidence = result.get("confidence")
+    if not isinstance(confidence, dict) or confidence.get("ambiguous") is not True:
+        return None
+    settings = result.get("settings")
+    threshold = settings.get("ambiguous_margin", 0.3) if isinstance(settings, dict) else 0.3
+    parts = []
+    for kind in ("base", "interaction"):
+        runner_up, margin = confidence.get(f"{kind}_runner_up"), confidence.get(f"{kind}_margin")
+        if runner_up is not None and isinstance(margin, (int, float)) and margin < threshold:
+            parts.append(f"{kind} {result.get(kind)} over {runner_up} by a factor {10 ** margin:.2g}")
+    return (f"slipkit plan: warning: {path}: the recognition is ambiguous ({'; '.join(parts)}): "
+            "planning it anyway; check the recording, or give --strategy")
+
+
 def parse_range(values: list[str], base: str):
     """``--range START END`` in the constraint's coordinate: (rad, rad) for axial
     (given in degrees), (m, m) for prismatic, two (u, v) pairs in m for planar
@@ -171,6 +187,9 @@ def run(args) -> int:
     from robots.arms import load_arm
 
     result = read_result(args.result)
+    warning = ambiguity_warning(result, args.result)
+    if warning:
+        print(warning, file=sys.stderr, flush=True)
     arm = load_arm(args.robot)
     options = options_from_args(args, result)
     strategy = args.strategy or result.get("interaction")

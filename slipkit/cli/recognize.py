@@ -31,6 +31,9 @@ def register(subparsers) -> None:
                         "PATH/STEM.evidence.png for several")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="change a recognition setting (see recognize/settings.py), repeatable")
+    parser.add_argument("--engaged", nargs=2, type=float, metavar=("START", "END"),
+                        help="use only this part of each recording (s, the recording's own time); "
+                        "default: found from the grip force or the motion")
     parser.set_defaults(func=run)
 
 
@@ -59,7 +62,7 @@ def _recognize_one(path, args, settings, several):
     from recognize.recognizer import recognize
     from recognize.recording import read_recording
 
-    recognition = recognize(read_recording(path, args.tongs), settings)
+    recognition = recognize(read_recording(path, args.tongs), settings, engaged=args.engaged)
     output = _destination(args.output, path, several, ".result.json")
     if output is not None:
         write_json_atomically(output, {"file": path, **recognition.result})

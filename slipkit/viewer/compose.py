@@ -72,7 +72,8 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
     for index, (path, placement, coordinates, offset) in enumerate(zip(paths, placements, path_coordinates, offsets)):
         node = root[f"{index}_{path.strategy}"]
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
-        _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration)
+        _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
+                   result.get("engaged"))
         top = copy_points[index] @ up
         label_centre = (copy_points[index].mean(axis=0) - (copy_points[index].mean(axis=0) @ up) * up
                         + (top.max() + 0.2) * up)
@@ -124,12 +125,13 @@ def _side_by_side(copy_points: list[np.ndarray], right: np.ndarray) -> list[np.n
 
 
 def _draw_copy(node, animation, path: arm_view.ArmPath, placement, constraint, coordinates,
-               low, high, up, demonstration) -> None:
-    """One trajectory's copy of the task and its arm, with their motion."""
+               low, high, up, demonstration, engaged) -> None:
+    """One trajectory's copy of the task and its arm, with their motion;
+    ``engaged``: the result's engaged interval (approach and release drawn grey)."""
     scene.draw_constraint(node["task"]["constraint"], constraint, low, high, up)
     scene.draw_handle(node["task"]["moving"], constraint, coordinates[0], up)
     if demonstration is not None:
-        scene.draw_demonstration(node["task"]["demonstration"], demonstration)
+        scene.draw_demonstration(node["task"]["demonstration"], demonstration, engaged=engaged)
     visuals = arm_view.load_meshes(node, path)
     node["arm"].set_transform(path.world_T_base)
     for name, stack in placement.items():

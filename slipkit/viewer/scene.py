@@ -43,6 +43,7 @@ HANDLE_RGB = (0.15, 0.15, 0.15)
 PANEL_RGB = (0.55, 0.7, 0.85)
 SLIP_RGB = (0.85, 0.1, 0.6)           # magenta: the slip axis
 DEMO_RGB = (0.2, 0.6, 0.9)            # blue: the human demonstration
+APPROACH_RGB = (0.6, 0.6, 0.6)        # grey: approach and release, outside the engaged part
 
 
 @dataclass
@@ -157,11 +158,13 @@ def _in_plane(direction, normal, point, reference_point) -> np.ndarray:
 class Demonstration:
     """The tong path to draw: grasp points (n, 3) in the world, m; tong
     orientations (n, 4) ``[qx, qy, qz, qw]`` or None; ``tong_p_grasp``: the
-    grasp point in the tong frame (draws the tongs' stem) or None."""
+    grasp point in the tong frame (draws the tongs' stem) or None; ``t``: the
+    recording's time of each point (s), which places approach and release, or None."""
 
     positions: np.ndarray
     quaternions: np.ndarray | None = None
     tong_p_grasp: np.ndarray | None = None
+    t: np.ndarray | None = None
 
 
 def demonstration_from_result(result: dict, constraint: Constraint) -> Demonstration | None:
@@ -264,15 +267,32 @@ def draw_handle(node, constraint: Constraint, start_coordinate, up) -> None:
         node["front"].set_transform(shapes.homogeneous(frame, start - 0.045 * constraint.axis))
 
 
-def draw_demonstration(node, demonstration: Demonstration, frames: int = 5) -> None:
-    """The tong path (grasp points) and ``frames`` tong frames along it."""
+def engaged_rows(demonstration: Demonstration, engaged: dict | None) -> np.ndarray:
+    """Which points lie in the result's ``engaged`` interval (all, without times or interval)."""
+    n = len(demonstration.positions)
+    if demonstration.t is None or not isinstance(engaged, dict):
+        return np.ones(n, dtype=bool)
+    return (demonstration.t >= engaged["t_start"]) & (demonstration.t <= engaged["t_end"])
+
+
+def draw_demonstration(node, demonstration: Demonstration, frames: int = 5, engaged: dict | None = None) -> None:
+    """The tong path (grasp points) and ``frames`` tong frames along its engaged
+    part; approach and release (outside the result's ``engaged`` interval) grey."""
     from scipy.spatial.transform import Rotation
 
-    shapes.set_tube(node["path"], demonstration.positions, PATH_RADIUS_M, DEMO_RGB, opacity=0.8)
+    inside = engaged_rows(demonstration, engaged)
+    rows = np.flatnonzero(inside)
+    if rows.size < 2:
+        inside, rows = np.ones(len(inside), dtype=bool), np.arange(len(inside))
+    shapes.set_tube(node["path"], demonstration.positions[rows[0]:rows[-1] + 1], PATH_RADIUS_M, DEMO_RGB,
+                    opacity=0.8)
+    for name, part in (("approach", slice(0, rows[0] + 1)), ("release", slice(rows[-1], None))):
+        if len(demonstration.positions[part]) >= 2:
+            shapes.set_tube(node[name], demonstration.positions[part], PATH_RADIUS_M, APPROACH_RGB, opacity=0.5)
     if demonstration.quaternions is None:
         return
     valid = np.flatnonzero(np.all(np.isfinite(demonstration.quaternions), axis=1)
-                           & np.all(np.isfinite(demonstration.positions), axis=1))
+                           & np.all(np.isfinite(demonstration.positions), axis=1) & inside)
     for index, k in enumerate(valid[np.linspace(0, len(valid) - 1, frames).round().astype(int)]):
         world_R_tong = Rotation.from_quat(demonstration.quaternions[k]).as_matrix()
         world_T_frame = shapes.homogeneous(world_R_tong, demonstration.positions[k])

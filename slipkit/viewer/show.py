@@ -79,7 +79,7 @@ def demonstration_of(recording) -> Demonstration:
     quaternions = None if recording.quaternion is None else recording.quaternion[rows]
     return Demonstration(positions=recording.position[rows], quaternions=quaternions,
                          tong_p_grasp=None if quaternions is None
-                         else np.asarray(recording.geometry.grasp_point, float))
+                         else np.asarray(recording.geometry.grasp_point, float), t=recording.t[rows])
 
 
 def _serve(server, seconds: float | None) -> None:

@@ -396,7 +396,9 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
                                  base_weights, noise.position_m, raw_noise.position_m, extent, settings)
     base = decision.base
     measured = _tracker(samples, parts["axial"] if base == "axial" else None, settings)
-    if measured is not None and measured["lag_s"]:
+    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
+    if measured is not None and measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
+        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
         samples = samples.orientation_advanced(measured["lag_s"])
     if measured is not None:
         allowance = tracker.scale_allowance(measured, _turn(samples), settings)

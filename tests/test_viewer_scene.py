@@ -193,6 +193,7 @@ def test_approach_and_release_are_grey_and_the_engaged_part_blue():
     engaged = {"t_start": 1.0, "t_end": 5.0, "method": "motion"}
     assert scene.engaged_rows(demonstration, engaged).sum() == 41
     assert scene.engaged_rows(demonstration, None).all()
+    assert scene.engaged_rows(demonstration, {"t_start": "soon"}).all()  # a hand-edited result: nothing grey
     store = {}
     scene.draw_demonstration(_Recorded(store), demonstration, engaged=engaged)
     assert set(store) == {"path", "approach", "release"}

@@ -270,9 +270,10 @@ def draw_handle(node, constraint: Constraint, start_coordinate, up) -> None:
 def engaged_rows(demonstration: Demonstration, engaged: dict | None) -> np.ndarray:
     """Which points lie in the result's ``engaged`` interval (all, without times or interval)."""
     n = len(demonstration.positions)
-    if demonstration.t is None or not isinstance(engaged, dict):
-        return np.ones(n, dtype=bool)
-    return (demonstration.t >= engaged["t_start"]) & (demonstration.t <= engaged["t_end"])
+    bounds = [engaged.get(key) for key in ("t_start", "t_end")] if isinstance(engaged, dict) else []
+    if demonstration.t is None or not all(isinstance(b, (int, float)) for b in bounds) or len(bounds) != 2:
+        return np.ones(n, dtype=bool)  # no times, or no usable interval: nothing to grey
+    return (demonstration.t >= bounds[0]) & (demonstration.t <= bounds[1])
 
 
 def draw_demonstration(node, demonstration: Demonstration, frames: int = 5, engaged: dict | None = None) -> None:

@@ -210,6 +210,18 @@ def run_real():
               + (f", base+interaction {both}/{len(labelled)}" if labelled else ""))
     print(f"held-out base accuracy {held_base}/{held_n} = {held_base / held_n:.3f}; base+interaction of the "
           f"rigid-marker (kitchen) recordings {held_both}/{held_labelled}")
+    print("sensitivity (each setting on its grid, the other at its default): right answers per source")
+    print(f"  {'setting':<28}" + "".join(f"{source:>12}" for source in sources))
+    for key, values in LOSO_GRID.items():
+        for value in values:
+            index = next(i for i, choice in enumerate(grid) if choice[key] == value and all(
+                choice[k] == getattr(defaults, k) for k in LOSO_GRID if k != key))
+            cells = []
+            for source in sources:
+                stems = [s for s in truth if source_of(s) == source]
+                right = sum(outcomes[index][s][0] + (outcomes[index][s][1] or 0) for s in stems)
+                cells.append(f"{right}/{sum(1 + (outcomes[index][s][1] is not None) for s in stems)}")
+            print(f"  {f'{key} {value:g}':<28}" + "".join(f"{c:>12}" for c in cells))
 
 
 def run_timing(seed):

@@ -358,6 +358,15 @@ def _engaged(recording, samples, levels, settings, given):
     return engaged_part.from_motion(samples.t, samples.position, samples.has_position, levels.position_m, settings)
 
 
+def _enough(samples, noise, settings) -> bool:
+    """Whether ``samples`` hold at least 10 positions and more motion than ``_extent`` needs."""
+    r = samples.position[samples.has_position]
+    if len(r) < 10:
+        return False
+    low, high = np.percentile(r, [1, 99], axis=0)
+    return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
+
+
 def _tracker(samples, arc, settings):
     """The tracker's orientation against the arc's rotation, or None off a door."""
     if arc is None or samples.has_pose.sum() < 10:
@@ -384,6 +393,10 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     whole_levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
     part = _engaged(recording, whole, whole_levels, settings, engaged)
     samples = whole.subset(part.rows(whole.t))
+    if part.method != "given" and not _enough(samples, noise, settings):
+        # A found part too short or too still to recognize is no engaged part: use everything.
+        part = engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole")
+        samples = whole
     if samples.has_position.sum() < 10:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
                              f"between {part.t_start:g} and {part.t_end:g} s")

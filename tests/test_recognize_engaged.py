@@ -88,3 +88,17 @@ def test_engaged_rows_and_dictionary():
     assert part == Engaged(1.0, 2.0, "given")
     assert part.rows(np.array([0.5, 1.0, 1.5, 2.0, 2.5])).tolist() == [False, True, True, True, False]
     assert part.to_dict() == {"t_start": 1.0, "t_end": 2.0, "method": "given"}
+
+
+def test_a_grip_too_brief_to_recognize_falls_back_to_the_whole_recording():
+    """Pads that squeeze only for a moment while the hand rests (the rest of the
+    grip lost to the sensor, say) leave nothing moving to recognize: the whole
+    recording is used rather than failing with "nothing moved"."""
+    demo, _ = _realistic("axial/rigid", seed=6, approach_m=0.0, release_m=0.0)
+    columns = dict(demo.columns)
+    t = columns["t"]
+    for name in [c for c in columns if c.startswith(("left_", "right_"))]:
+        columns[name] = np.where(t < 0.12, columns[name], 0.0)  # pads read only in the first 0.12 s
+    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    assert result["engaged"]["method"] == "whole"
+    assert result["base"] == "axial"

@@ -367,6 +367,32 @@ def _enough(samples, noise, settings) -> bool:
     return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
 
 
+def _engaged_samples(recording, whole, noise, settings, given):
+    """The engaged part and the smoothed samples in it."""
+    levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
+    part = _engaged(recording, whole, levels, settings, given)
+    samples = whole.subset(part.rows(whole.t))
+    if part.method != "given" and not _enough(samples, noise, settings):
+        # A found part too short or too still to recognize is no engaged part: use everything.
+        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole
+    if samples.has_position.sum() < 10:
+        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
+                             f"between {part.t_start:g} and {part.t_end:g} s")
+    return part, samples
+
+
+def _allow_for_tracker(samples, measured, noise, extent, settings):
+    """Samples with the orientation aligned by the tracker's lag, and error
+    levels that allow for its scale (``recognize.tracker``)."""
+    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
+    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
+        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
+        samples = samples.orientation_advanced(measured["lag_s"])
+    turn = _turn(samples)
+    allowance = tracker.scale_allowance(measured, turn, settings)
+    return samples, ErrorLevels.from_noise(noise, extent, turn, settings, allowance)
+
+
 def _tracker(samples, arc, settings):
     """The tracker's orientation against the arc's rotation, or None off a door."""
     if arc is None or samples.has_pose.sum() < 10:
@@ -390,16 +416,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
     whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
     noise = raw_noise.scaled(gains)
-    whole_levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
-    part = _engaged(recording, whole, whole_levels, settings, engaged)
-    samples = whole.subset(part.rows(whole.t))
-    if part.method != "given" and not _enough(samples, noise, settings):
-        # A found part too short or too still to recognize is no engaged part: use everything.
-        part = engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole")
-        samples = whole
-    if samples.has_position.sum() < 10:
-        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
-                             f"between {part.t_start:g} and {part.t_end:g} s")
+    part, samples = _engaged_samples(recording, whole, noise, settings, engaged)
     extent = _extent(recording, samples, noise, settings)
     levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
@@ -409,13 +426,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
                                  base_weights, noise.position_m, raw_noise.position_m, extent, settings)
     base = decision.base
     measured = _tracker(samples, parts["axial"] if base == "axial" else None, settings)
-    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
-    if measured is not None and measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
-        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
-        samples = samples.orientation_advanced(measured["lag_s"])
     if measured is not None:
-        allowance = tracker.scale_allowance(measured, _turn(samples), settings)
-        levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings, allowance)
+        samples, levels = _allow_for_tracker(samples, measured, noise, extent, settings)
     models = _fit_catalogue(samples, parts, iterations, noise, levels, settings)
     motion = _Motion.of(samples, noise, settings)
     residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}

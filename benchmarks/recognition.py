@@ -74,6 +74,7 @@ def run_set(name, per_model, seed, faults=False, envelope=False, realistic=False
             camera=False):
     rng = np.random.default_rng(seed)
     confusion, axis_errors, centre_errors, times, engaged_errors = Counter(), [], [], [], []
+    flagged = Counter()  # (ambiguous, right) -> recordings
     keys = MODEL_KEYS
     if position_only or camera:  # one interaction per base: nothing else differs in positions
         keys = [k for k in MODEL_KEYS if k.endswith("/rigid") and (not camera or not k.startswith("planar"))]
@@ -94,6 +95,7 @@ def run_set(name, per_model, seed, faults=False, envelope=False, realistic=False
             times.append(time.perf_counter() - start)
             got = f"{result['base']}/{result['interaction'] if not position_only else interaction}"
             confusion[(key, got)] += 1
+            flagged[(result["confidence"]["ambiguous"], got == key)] += 1
             axis_error, centre_error = _errors(demo.truth, result)
             if axis_error is not None:
                 axis_errors.append(axis_error)
@@ -104,7 +106,7 @@ def run_set(name, per_model, seed, faults=False, envelope=False, realistic=False
                                       abs(found["t_end"] - truth_engaged["t_end"])))
     return {"name": name, "confusion": confusion, "axis_deg": axis_errors, "centre_m": centre_errors,
             "times_s": times, "n": sum(confusion.values()), "engaged_s": engaged_errors if realistic else None,
-            "position_only": position_only}
+            "position_only": position_only, "flagged": flagged}
 
 
 def scores(confusion):
@@ -130,6 +132,10 @@ def print_set(report):
         print(f"base accuracy {base:.3f}   (position only: no interaction to recognize)")
     else:
         print(f"base accuracy {base:.3f}   overall accuracy {overall:.3f}   slip true-positive rate {slip:.3f}")
+    flagged = report["flagged"]
+    wrong = flagged[(True, False)] + flagged[(False, False)]
+    print(f"ambiguous: {flagged[(True, True)] + flagged[(True, False)]} recordings, of them wrong "
+          f"{flagged[(True, False)]}; of the {wrong} wrong, {flagged[(True, False)]} flagged ambiguous")
     if report["engaged_s"]:
         e = np.array(report["engaged_s"])
         print(f"engaged interval error (larger of start and end): median {np.median(e):.2f} s, "
@@ -157,7 +163,8 @@ def _real_outcomes(truth, settings):
         result = recognize(read_recording(REAL / f"{stem}.csv"), settings).result
         base_ok = result["base"] == label["base"]
         both = None if label["interaction"] is None else base_ok and result["interaction"] == label["interaction"]
-        outcomes[stem] = (base_ok, both, f"{result['base']}/{result['interaction']}")
+        outcomes[stem] = (base_ok, both, f"{result['base']}/{result['interaction']}",
+                          result["confidence"]["ambiguous"])
     return outcomes
 
 
@@ -183,6 +190,8 @@ def run_real():
     wrong = [f"  {s}: truth {truth[s]['base']}/{truth[s]['interaction']}, got {default[s][2]}"
              for s in sorted(truth) if not default[s][0] or default[s][1] is False]
     print("\n".join(wrong) if wrong else "  every recording right")
+    ambiguous = sorted(s for s in truth if default[s][3])
+    print(f"  flagged ambiguous: {len(ambiguous)}" + (f" ({', '.join(ambiguous)})" if ambiguous else ""))
 
     print("\n## leave one source out (settings chosen on the other sources, scored on the held one)")
     defaults = Settings()

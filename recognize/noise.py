@@ -40,19 +40,60 @@ class NoiseLevels:
                            scale(self.force_N, gains["force"]), scale(self.moment_Nm, gains["moment"]))
 
 
-def _third_difference_sigma(values: np.ndarray) -> float | None:
+#: Fewer windows of four consecutive valid rows than this, and the noise is
+#: measured over windows of four consecutive valid samples across dropouts too.
+MIN_NOISE_WINDOWS = 50
+
+#: Longest such window, in median sample intervals: across longer gaps the
+#: motion itself (its jerk) would pass for noise.
+MAX_WINDOW_SPAN_SAMPLES = 8
+
+
+def _third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> float | None:
     """Per-axis noise sigma of an ``(N, d)`` signal from its third differences.
 
     Only windows of four consecutive valid rows count, so dropouts do not
-    masquerade as noise.
+    masquerade as noise; when dropouts leave fewer than
+    :data:`MIN_NOISE_WINDOWS` of those (a blank every 2nd or 3rd row),
+    :func:`_gapped_third_difference_sigma` measures across them.
     """
     valid = np.all(np.isfinite(values), axis=1)
     window_ok = valid[:-3] & valid[1:-2] & valid[2:-1] & valid[3:]
-    if window_ok.sum() < 4:
-        return None
+    if window_ok.sum() < MIN_NOISE_WINDOWS:
+        gapped = _gapped_third_difference_sigma(values, valid, t)
+        if gapped is not None or window_ok.sum() < 4:
+            return gapped
     third = values[3:] - 3.0 * values[2:-1] + 3.0 * values[1:-2] - values[:-3]
     mad = np.median(np.abs(third[window_ok]), axis=0)
     return float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
+
+
+def _gapped_third_difference_sigma(values, valid, t) -> float | None:
+    """Per-axis noise sigma from the third divided differences of consecutive
+    valid samples, times ``t`` (default: the row index) unevenly spaced.
+
+    The weights w_i = 1 / prod_(j != i) (t_i - t_j) cancel any quadratic in
+    time, so the combination sum w_i x_i is noise alone, of standard deviation
+    sigma * |w|; on even spacing they are (-1, 3, -3, 1) / 6, the plain third
+    difference.
+    """
+    rows = np.flatnonzero(valid)
+    if len(rows) < 7:
+        return None
+    times = (np.arange(len(values), dtype=float) if t is None else np.asarray(t, dtype=float))[rows]
+    x = values[rows]
+    windows = np.arange(len(rows) - 3)[:, None] + np.arange(4)
+    tau = times[windows]  # (M, 4)
+    spacing = float(np.median(np.diff(times)))
+    short = tau[:, 3] - tau[:, 0] <= MAX_WINDOW_SPAN_SAMPLES * spacing
+    if short.sum() < 4:
+        return None
+    tau, windows = tau[short], windows[short]
+    differences = tau[:, :, None] - tau[:, None, :] + np.eye(4)  # diagonal 1: left out of the product
+    w = 1.0 / np.prod(differences, axis=2)
+    combination = np.einsum("mk,mkd->md", w, x[windows]) / np.linalg.norm(w, axis=1)[:, None]
+    mad = np.median(np.abs(combination), axis=0)
+    return float(np.sqrt(np.mean((1.4826 * mad) ** 2)))
 
 
 def _orientation_increments(world_R_tong: np.ndarray) -> np.ndarray:
@@ -67,24 +108,34 @@ def _orientation_increments(world_R_tong: np.ndarray) -> np.ndarray:
                            relative[:, 1, 0] - relative[:, 0, 1]], axis=1)
 
 
-def estimate_noise(position, world_R_tong, force, moment) -> NoiseLevels:
+def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels:
     """Noise levels of a recording; ``None`` for a channel it lacks.
 
     Orientation noise comes from second differences of the per-sample
-    rotation increments (third differences of the orientation itself).
+    rotation increments (third differences of the orientation itself). Where
+    dropouts leave too few runs of consecutive samples, it comes from the
+    third divided differences of the rotation-matrix entries across the gaps
+    (``t``: (N,) s, the sample times; default evenly spaced): a small
+    rotation noise of sigma per axis moves the nine entries by 6 sigma^2 in
+    all (|[d theta]x R|^2 = 2 |d theta|^2), so sigma^2 = 1.5 times their
+    mean variance.
     """
-    position_sigma = _third_difference_sigma(position) or 0.0
+    position_sigma = _third_difference_sigma(position, t) or 0.0
     orientation_sigma = None
     if world_R_tong is not None:
         increments = _orientation_increments(world_R_tong)
         valid = np.all(np.isfinite(increments), axis=1)
         ok = valid[:-2] & valid[1:-1] & valid[2:]
-        if ok.sum() >= 4:
+        if ok.sum() >= MIN_NOISE_WINDOWS:
             second = increments[2:] - 2.0 * increments[1:-1] + increments[:-2]
             mad = np.median(np.abs(second[ok]), axis=0)
             orientation_sigma = float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
-    force_sigma = _third_difference_sigma(force) if force is not None else None
-    moment_sigma = _third_difference_sigma(moment) if moment is not None else None
+        else:
+            entries = world_R_tong.reshape(len(world_R_tong), 9)
+            entry_sigma = _gapped_third_difference_sigma(entries, np.all(np.isfinite(entries), axis=1), t)
+            orientation_sigma = None if entry_sigma is None else float(np.sqrt(1.5) * entry_sigma)
+    force_sigma = _third_difference_sigma(force, t) if force is not None else None
+    moment_sigma = _third_difference_sigma(moment, t) if moment is not None else None
     return NoiseLevels(position_sigma, orientation_sigma, force_sigma, moment_sigma)
 
 

@@ -101,7 +101,7 @@ class _Samples:
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["_Samples", dict[str, float]]:
         """These samples smoothed (``recognize.smoothing``) at the evaluation
         rows, glitches left out, and the median noise gain of each channel."""
-        at = evaluation_rows(self.t, window_s)
+        at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
 
         def smooth(values, rows):
             if values is None:
@@ -324,7 +324,7 @@ def recognize(recording, settings: Settings | None = None) -> Recognition:
     raw = _Samples.of(recording)
     if raw.has_position.sum() < 10:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
-    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment)
+    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment, raw.t)
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
     samples, gains = raw.smoothed(glitches, settings.smoothing_window_s)
     noise = raw_noise.scaled(gains)

@@ -74,6 +74,29 @@ class Settings:
     min_motion_m: float = 0.005
     min_motion_sigmas: float = 10.0
 
+    def __post_init__(self):
+        """Refuse settings that leave recognition nothing to decide by (one line each)."""
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value < float("inf"):
+                raise RecognizeError(f"setting '{f.name}': must be a finite number >= 0, got {value!r}",
+                                     key=f.name)
+        for name in ("mu_k", "smoothing_window_s", "velocity_window_s", "wrench_length_m"):
+            if not getattr(self, name) > 0:
+                raise RecognizeError(f"setting '{name}': must be positive, got {getattr(self, name)!r}", key=name)
+        if not self.prior_rigid + self.prior_slip + self.prior_free > 0:
+            raise RecognizeError("settings 'prior_rigid', 'prior_slip', 'prior_free': at least one must be "
+                                 "positive (all zero leave nothing to choose)", key="prior_rigid")
+        # An error level of zero counts every sample as a misfit: each level needs
+        # a noise multiple or a tolerance.
+        for level, names in (("position", ("position_sigmas", "position_floor_m", "position_tolerance_fraction")),
+                             ("orientation", ("orientation_sigmas", "orientation_tolerance_deg",
+                                              "orientation_tolerance_fraction")),
+                             ("moment", ("moment_sigmas", "moment_tolerance_Nm"))):
+            if not any(getattr(self, name) > 0 for name in names):
+                raise RecognizeError(f"settings {', '.join(repr(n) for n in names)}: all zero make the {level} "
+                                     "error level zero; give at least one a positive value", key=names[0])
+
     @property
     def mu_k_sigma(self) -> float:
         """Spread of the slip and free friction curves: the paper's mu_k / 6."""
@@ -90,9 +113,8 @@ class Settings:
             try:
                 values[name] = kind(text)
             except ValueError:
-                raise RecognizeError(f"setting '{name}': not a number: {text!r}") from None
-            if not values[name] >= 0:
-                raise RecognizeError(f"setting '{name}': must be >= 0, got {text!r}")
+                raise RecognizeError(f"setting '{name}': not a {'whole ' if kind is int else ''}number: {text!r}",
+                                     key=name) from None
         return dataclasses.replace(self, **values)
 
     def to_dict(self) -> dict:

@@ -19,20 +19,28 @@ from __future__ import annotations
 import numpy as np
 
 
-def evaluation_rows(t: np.ndarray, window_s: float) -> np.ndarray:
+def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = None) -> np.ndarray:
     """Rows at which to evaluate the smoothed recording: one every quarter
-    window (or every sample, when sampled slower than that).
+    window (or every sample, when sampled slower than that), each the
+    ``valid`` row (default: every row) nearest its grid time.
 
     Smoothed samples closer than that are nearly the same measurement; counting
     them all would make evidence grow with the sampling rate, not the data.
+    Only rows that have the data are candidates: dropouts that fall on the
+    grid (every 10th row at 200 Hz, every 2nd row) are normal in real
+    tracking, and a grid of missing rows would leave nothing to evaluate.
     """
+    candidates = np.arange(len(t)) if valid is None else np.flatnonzero(valid)
+    if len(candidates) < 2:
+        return candidates
     step = max(float(np.median(np.diff(t))), 0.25 * window_s)
-    grid = np.arange(t[0], t[-1] + 0.5 * step, step)
+    t_valid = t[candidates]
+    grid = np.arange(t_valid[0], t_valid[-1] + 0.5 * step, step)
     # The sample nearest each grid time: the first one at or after it would skip
     # samples whenever rounding puts a grid time a hair past its sample.
-    after = np.clip(np.searchsorted(t, grid), 1, len(t) - 1)
-    nearer_before = grid - t[after - 1] < t[after] - grid
-    return np.unique(np.where(nearer_before, after - 1, after))
+    after = np.clip(np.searchsorted(t_valid, grid), 1, len(t_valid) - 1)
+    nearer_before = grid - t_valid[after - 1] < t_valid[after] - grid
+    return candidates[np.unique(np.where(nearer_before, after - 1, after))]
 
 
 def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window_s: float,

@@ -51,8 +51,37 @@ def _destination(option: str | None, csv_path: str, several: bool, suffix: str) 
         return None
     if not several:
         return Path(option)
-    Path(option).mkdir(parents=True, exist_ok=True)
     return Path(option) / f"{Path(csv_path).stem}{suffix}"
+
+
+def _check_destinations(args) -> None:
+    """Refuse, before anything is recognized, outputs that cannot all be written:
+    an empty path, a file where several recordings need a folder, and two
+    recordings with one stem (they would write one file, the second replacing
+    the first)."""
+    several = len(args.recordings) > 1
+    for flag, option, suffix in (("-o", args.output, ".result.json"), ("--plot", args.plot, ".evidence.png")):
+        if option is None:
+            continue
+        if not option.strip():
+            raise RecognizeError(f"{flag}: empty path", key=flag)
+        if not several:
+            continue
+        folder = Path(option)
+        if folder.exists() and not folder.is_dir():
+            raise RecognizeError(f"{flag} {option}: is not a folder: with several recordings {flag} names the "
+                                 f"folder that gets one STEM{suffix} each", key=flag)
+        by_stem = {}
+        for path in args.recordings:
+            first = by_stem.setdefault(Path(path).stem, path)
+            if first != path:
+                raise RecognizeError(f"{first} and {path} would both write {folder / (Path(path).stem + suffix)}: "
+                                     "rename one, or recognize them separately", key=flag)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise RecognizeError(f"{flag} {option}: cannot create folder: {error.strerror or error}",
+                                 key=flag) from None
 
 
 def _recognize_one(path, args, settings, several):
@@ -71,10 +100,18 @@ def _recognize_one(path, args, settings, several):
     return recognition.result
 
 
+def _report_error(path, message: str, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps({"file": path, "error": message}), flush=True)
+    else:
+        print(f"slipkit recognize: error: {message}", file=sys.stderr, flush=True)
+
+
 def run(args: argparse.Namespace) -> int:
     from recognize.summary import summary
 
     settings = _settings(args.set)
+    _check_destinations(args)
     several = len(args.recordings) > 1
     failed = False
     for path in args.recordings:
@@ -82,10 +119,14 @@ def run(args: argparse.Namespace) -> int:
             result = _recognize_one(path, args, settings, several)
         except SlipkitError as error:
             failed = True
-            if args.json:
-                print(json.dumps({"file": path, "error": str(error)}), flush=True)
-            else:
-                print(f"slipkit recognize: error: {error}", file=sys.stderr, flush=True)
+            _report_error(path, str(error), args.json)
+            continue
+        except (KeyboardInterrupt, MemoryError):
+            raise
+        except Exception as error:  # a bug: this file's answer says so, the batch goes on
+            failed = True
+            _report_error(path, f"{path}: unexpected {type(error).__name__} in recognition: {error} "
+                          f"(a bug in slipkit: please report it with this recording)", args.json)
             continue
         if args.json:
             print(json.dumps(json_ready({"file": path, **result}), allow_nan=False), flush=True)

@@ -3,16 +3,34 @@
 All of slipkit's output files (results, trajectories, recordings, pictures,
 pages) go through :func:`write_atomically`, so a reader sees the old file or
 the whole new one, never a part, even when writing fails half-way.
+
+The temporary file is ``.slipkit-PID-XXXX.part`` beside the target. It is
+removed when the write fails, on Ctrl-C, and on SIGTERM or SIGHUP during the
+write; one left by a writer that was killed outright (SIGKILL, power loss) is
+removed by the next write into that folder, once no process of that PID runs.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
+import re
+import signal
+import stat
 import tempfile
+import threading
 
 from slipkit.core.errors import SlipkitError
+
+#: The temporary files of :func:`write_atomically`: ``.slipkit-PID-XXXX.part``.
+PART_PREFIX = ".slipkit-"
+PART_SUFFIX = ".part"
+_PART_NAME = re.compile(re.escape(PART_PREFIX) + r"(\d+)-[A-Za-z0-9_]+" + re.escape(PART_SUFFIX))
+
+#: Signals that end a writer and after which its temporary file is removed.
+_ENDING_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
 
 
 def json_ready(value):
@@ -35,32 +53,128 @@ def _umask() -> int:
     return mask
 
 
+def _process_runs(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True  # someone else's, or not a PID we can ask about: leave its file alone
+    return True
+
+
+def remove_stale_parts(folder: str) -> list[str]:
+    """Remove the temporary files in ``folder`` that a killed writer left:
+    named as :func:`write_atomically` names them, owned by this user, and whose
+    writer PID no longer runs. Returns the paths removed."""
+    removed = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    for entry in entries:
+        match = _PART_NAME.fullmatch(entry.name)
+        if match is None or _process_runs(int(match.group(1))):
+            continue
+        try:
+            if not entry.is_file(follow_symlinks=False) or entry.stat(follow_symlinks=False).st_uid != os.geteuid():
+                continue
+            os.unlink(entry.path)
+        except OSError:
+            continue  # gone already, or not ours to remove
+        removed.append(entry.path)
+    return removed
+
+
+def _target(path: str, error) -> str:
+    """The file to replace: ``path``, or the file a symbolic link at ``path``
+    points to; an error for anything that exists and is not a regular file."""
+    if not path or not path.strip():
+        raise error("cannot write: empty path")
+    target = os.path.realpath(path) if os.path.islink(path) else path
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        return target
+    except OSError as failure:
+        raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+    if stat.S_ISDIR(mode):
+        raise error(f"{path}: cannot write: is a folder")
+    if not stat.S_ISREG(mode):
+        kind = "device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else \
+            "FIFO" if stat.S_ISFIFO(mode) else "socket" if stat.S_ISSOCK(mode) else "special file"
+        raise error(f"{path}: cannot write: is a {kind}, not a regular file (refusing to replace it)")
+    return target
+
+
+class _Ended(BaseException):
+    """A signal ended the write (raised from the handler, so that cleanup runs)."""
+
+
+@contextlib.contextmanager
+def _signals_end_the_write():
+    """While writing, SIGTERM and SIGHUP raise (so the temporary file is removed)
+    and then end the process as they would have; handlers a program set itself
+    are left in place. Only the main thread can set handlers."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+
+    def end(signum, frame):
+        raise _Ended(signum)
+
+    for signum in _ENDING_SIGNALS:
+        if signal.getsignal(signum) is signal.SIG_DFL:
+            previous[signum] = signal.signal(signum, end)
+    try:
+        yield
+    except _Ended as ended:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        previous.clear()
+        os.kill(os.getpid(), ended.args[0])  # the default action, now that the part is gone
+        raise SystemExit(128 + ended.args[0]) from None
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
 def write_atomically(path, write, error=SlipkitError) -> None:
     """Write ``path`` whole or not at all.
 
     ``write(stream)`` fills a binary temporary file in the same folder, which
     then replaces ``path``; on any failure the temporary file is removed and
-    ``path`` is untouched. OS errors become ``error`` (the caller's package
-    exception, :class:`SlipkitError` by default) with a one-line message naming the file.
+    ``path`` is untouched. A symbolic link is written through (its target is
+    replaced, the link stays); a device, FIFO, socket or folder at ``path`` is
+    refused. OS errors become ``error`` (the caller's package exception,
+    :class:`SlipkitError` by default) with a one-line message naming the file.
     """
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise error(f"cannot write: expected a file path, got {type(path).__name__}")
+    path = os.fsdecode(os.fspath(path))
+    target = _target(path, error)
+    folder = os.path.dirname(os.path.abspath(target))
     if not os.path.isdir(folder):
         raise error(f"{path}: cannot write: folder {folder} does not exist")
-    try:
-        descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=".slipkit-", suffix=".part")
-    except OSError as failure:
-        raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
-    try:
-        with os.fdopen(descriptor, "wb") as stream:
-            write(stream)
-        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private
-        os.replace(temporary, path)
-    except BaseException as failure:
-        os.unlink(temporary)
-        if isinstance(failure, OSError):
+    remove_stale_parts(folder)
+    with _signals_end_the_write():
+        try:
+            descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=f"{PART_PREFIX}{os.getpid()}-",
+                                                     suffix=PART_SUFFIX)
+        except OSError as failure:
             raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
-        raise
+        try:
+            with os.fdopen(descriptor, "wb") as stream:
+                write(stream)
+            os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private
+            os.replace(temporary, target)
+        except BaseException as failure:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(temporary)
+            if isinstance(failure, OSError):
+                raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+            raise
 
 
 def write_text_atomically(path, text: str, error=SlipkitError) -> None:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from execute.constraint_check import checked_against_result
 from execute.options import PlanOptions
 from execute.placement import search_placement
 from execute.planner import plan_task
@@ -120,7 +121,8 @@ def compare_strategies(result: dict, arm, options: PlanOptions | None = None, st
         started = time.perf_counter()
         world_T_base, report = search_placement(task, workspace, list(applicable) or list(strategies), options)
         placement_s = time.perf_counter() - started
-    trajectories = {s: plan_task(task, workspace, s, world_T_base, options, placement_s, report)
+    trajectories = {s: checked_against_result(plan_task(task, workspace, s, world_T_base, options, placement_s,
+                                                        report), result, arm, options)
                     for s in strategies}
     choice, reason = recommend(trajectories, applicable, task.interaction)
     return Comparison(trajectories, applicable, choice, reason, placement_s)

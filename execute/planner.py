@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from execute.constraint_check import checked_against_result
 from execute.diagnose import explain
 from execute.exceptions import ExecuteError
 from execute.grip import grip_profile
@@ -83,8 +84,9 @@ def plan(result: dict, arm, strategy: str, options: PlanOptions | None = None,
         started = time.perf_counter()
         world_T_base, placement_report = search_placement(task, workspace, [strategy], options)
         placement_s = time.perf_counter() - started
-    return plan_task(task, workspace, strategy, world_T_base, options,
-                     placement_s=placement_s, placement_report=placement_report)
+    trajectory = plan_task(task, workspace, strategy, world_T_base, options,
+                           placement_s=placement_s, placement_report=placement_report)
+    return checked_against_result(trajectory, result, workspace.arm, options)
 
 
 def plan_task(task: Task, workspace: Workspace, strategy: str, world_T_base, options: PlanOptions,

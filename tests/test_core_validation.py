@@ -3,10 +3,11 @@
 import copy
 import json
 
+import numpy as np
 import pytest
 
 from slipkit.core.errors import SlipkitError, ValidationError
-from slipkit.core.validation import check_result, check_trajectory, read_json
+from slipkit.core.validation import check_result, check_trajectory, constraint_distance, read_json
 
 RESULT = {"base": "axial", "interaction": "slip",
           "parameters": {"axis": [0, 0, 1], "center": [0.5, 0, 0.4], "radius": 0.3,
@@ -48,10 +49,22 @@ def test_good_documents_pass_unchanged():
     ("parameters.radius", -0.2, "key 'parameters.radius': must be positive"),
     ("parameters.radius", True, "key 'parameters.radius': expected a finite number"),
     ("parameters.slip_axis", KeyError, "key 'parameters.slip_axis' is missing"),
-    ("parameters.zero_direction", [0, 0, 2], "key 'parameters.zero_direction': is parallel to 'parameters.axis'"),
+    ("parameters.radius", "big", "key 'parameters.radius': expected a finite number, got 'big'"),
+    ("parameters.radius", [0.5], "key 'parameters.radius': expected a finite number, got [0.5]"),
+    ("parameters.radius", 2e9, "key 'parameters.radius': beyond 1000 m"),
+    ("parameters.center", [5e8, 0, 4e8], "key 'parameters.center': coordinates beyond 1000 m"),
+    ("parameters.axis", [0, 0, 2], "key 'parameters.axis': expected a unit vector, got length 2"),
+    ("parameters.slip_axis", [0, 0.5, 0.5], "key 'parameters.slip_axis': expected a unit vector"),
+    ("parameters.zero_direction", [0, 0, 1], "key 'parameters.zero_direction': is not perpendicular to "
+     "'parameters.axis' (angle 0.000 deg)"),
+    ("parameters.zero_direction", [0.7071068, 0, 0.7071068], "key 'parameters.zero_direction': is not "
+     "perpendicular to 'parameters.axis' (angle 45.000 deg)"),
     ("demonstration.t", [0.0, 1.0, 1.0], "key 'demonstration.t': is not strictly increasing"),
     ("demonstration.coordinate", [0.0, 0.1], "key 'demonstration.coordinate': does not match"),
-    ("demonstration.t", "abc", "key 'demonstration': expected numbers"),
+    ("demonstration.t", "abc", "key 'demonstration.t': expected numbers"),
+    ("demonstration.t", ["0", "0.5", "1"], "key 'demonstration.t': expected numbers"),
+    ("demonstration.t", [True, False, True], "key 'demonstration.t': expected numbers"),
+    ("demonstration.coordinate", [[0.0], 0.1, 0.2], "key 'demonstration.coordinate': expected rows of numbers"),
 ])
 def test_bad_results_name_file_and_key(key, value, message):
     with pytest.raises(ValidationError) as caught:
@@ -59,6 +72,34 @@ def test_bad_results_name_file_and_key(key, value, message):
     text = str(caught.value)
     assert text.startswith("r.json: ") and message in text and "\n" not in text
     assert caught.value.file == "r.json" and caught.value.key.split(".")[0] == key.split(".")[0]
+
+
+PLANE = {"base": "planar", "interaction": "rigid",
+         "parameters": {"normal": [0, 0, 1], "origin": [0.5, 0, 0.4], "plane_axes": [[1, 0, 0], [0, 1, 0]]}}
+
+
+@pytest.mark.parametrize("axes, message", [
+    ([[1, 0, 0], [0, 0.6, 0.8]], "key 'parameters.plane_axes[1]': is not perpendicular to 'parameters.normal' "
+     "(angle 36.870 deg)"),
+    ([[1, 0, 0], [1, 0, 0]], "key 'parameters.plane_axes[0]': is not perpendicular to 'parameters.plane_axes[1]'"),
+    ([[1, 0, 0], [0, 2, 0]], "key 'parameters.plane_axes[1]': expected a unit vector, got length 2"),
+    ([[1, 0, 0]], "key 'parameters.plane_axes': expected two 3-vectors"),
+])
+def test_plane_axes_must_be_orthonormal_and_in_the_plane(axes, message):
+    assert check_result(copy.deepcopy(PLANE), "p.json") == PLANE
+    with pytest.raises(ValidationError, match="^p.json: ") as caught:
+        check_result(changed(PLANE, "parameters.plane_axes", axes), "p.json")
+    assert message in str(caught.value)
+
+
+def test_constraint_distance_of_points_off_each_constraint():
+    """Points placed by hand at known distances from a circle, a line and a plane."""
+    axial = {"base": "axial", "parameters": {"axis": [0, 0, 1], "center": [1, 2, 3], "radius": 0.5}}
+    points = [[1.5, 2, 3], [1, 2.5, 3.03], [1.54, 2, 2.97], [1, 2, 3]]
+    np.testing.assert_allclose(constraint_distance(axial, points), [0, 0.03, 0.05, 0.5], atol=1e-12)
+    line = {"base": "prismatic", "parameters": {"direction": [0, 1, 0], "origin": [1, 0, 0]}}
+    np.testing.assert_allclose(constraint_distance(line, [[1, 7, 0], [1.03, -2, 0.04]]), [0, 0.05], atol=1e-12)
+    np.testing.assert_allclose(constraint_distance(PLANE, [[3, -1, 0.45], [0, 0, 0.4]]), [0.05, 0], atol=1e-12)
 
 
 @pytest.mark.parametrize("key, value, message", [
@@ -72,6 +113,7 @@ def test_bad_results_name_file_and_key(key, value, message):
     ("q", [[0, 0], [0, "x"]], "key 'q': expected rows of numbers"),
     ("grip_force_N", [1.0], "key 'grip_force_N': expected 2 finite numbers"),
     ("base_placement.quaternion", [0, 0, 0, 0], "key 'base_placement.quaternion': is a zero vector"),
+    ("base_placement.position", [1e9, 0, 0], "key 'base_placement.position': coordinates beyond 1000 m"),
     ("tool.frame", 5, "key 'tool.frame': expected a frame name"),
 ])
 def test_bad_trajectories_name_file_and_key(key, value, message):

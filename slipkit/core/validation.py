@@ -37,6 +37,18 @@ TRAJECTORY_KEYS = ("robot", "urdf", "strategy", "joint_names", "t", "q", "base_p
 #: Shortest vector that still has a direction.
 MIN_NORM = 1e-9
 
+#: How far from unit length an axis-like vector, and from 0 the cosine between
+#: vectors that must be perpendicular, may be: a direction typed by hand to
+#: three decimals passes, two directions 0.06 degrees off perpendicular pass.
+UNIT_TOLERANCE = 1e-3
+
+#: Largest coordinate (m) and radius a result may hold: a task a kilometre
+#: away is a unit mistake (mm for m), not a task.
+MAX_COORDINATE_M = 1e3
+
+#: Most samples a result's demonstration, or a trajectory, may hold (an hour at 1 kHz).
+MAX_SAMPLES = 3_600_000
+
 
 def read_json(path) -> dict:
     """The JSON object in the file ``path``; a one-line error (file named) otherwise."""
@@ -86,7 +98,11 @@ def vector(document, key: str, source: str, size: int = 3, label: str | None = N
         norm = float(np.linalg.norm(array))
         if norm < MIN_NORM:
             _fail(source, label, "is a zero vector")
+        if abs(norm - 1.0) > UNIT_TOLERANCE:
+            _fail(source, label, f"expected a unit vector, got length {norm:.6g}")
         array = array / norm
+    elif size == 3 and not np.all(np.abs(array) <= MAX_COORDINATE_M):
+        _fail(source, label, f"coordinates beyond {MAX_COORDINATE_M:g} m: {value!r}")
     return array
 
 
@@ -99,6 +115,13 @@ def number(document, key: str, source: str, label: str | None = None, positive: 
     if positive and not value > 0:
         _fail(source, label, f"must be positive, got {value!r}")
     return float(value)
+
+
+def _perpendicular(first: np.ndarray, second: np.ndarray, source: str, label: str, other: str) -> None:
+    cosine = float(first @ second)
+    if abs(cosine) > UNIT_TOLERANCE:
+        _fail(source, label, f"is not perpendicular to '{other}' (angle {np.degrees(np.arccos(np.clip(cosine, -1, 1))):.3f}"
+              " deg)")
 
 
 def check_result(result: dict, source: str) -> dict:
@@ -123,7 +146,8 @@ def check_result(result: dict, source: str) -> dict:
     for key in PARAMETER_KEYS[base]:
         label = f"parameters.{key}"
         if key == "radius":
-            number(parameters, key, source, label, positive=True)
+            if number(parameters, key, source, label, positive=True) > MAX_COORDINATE_M:
+                _fail(source, label, f"beyond {MAX_COORDINATE_M:g} m: {parameters[key]!r}")
         else:
             vector(parameters, key, source, label=label, unit_length=key in AXIS_KEYS)
     if interaction == "slip" or "slip_axis" in parameters:
@@ -131,28 +155,74 @@ def check_result(result: dict, source: str) -> dict:
     if base == "axial" and "zero_direction" in parameters:
         axis = vector(parameters, "axis", source, unit_length=True)
         e0 = vector(parameters, "zero_direction", source, label="parameters.zero_direction", unit_length=True)
-        if np.linalg.norm(e0 - axis * (e0 @ axis)) < 1e-6:
-            _fail(source, "parameters.zero_direction", "is parallel to 'parameters.axis'")
+        _perpendicular(e0, axis, source, "parameters.zero_direction", "parameters.axis")
     if base == "planar" and "plane_axes" in parameters:
-        axes = np.asarray(parameters["plane_axes"], dtype=float) \
-            if isinstance(parameters["plane_axes"], list) else None
-        if axes is None or axes.shape != (2, 3) or not np.all(np.isfinite(axes)):
-            _fail(source, "parameters.plane_axes", "expected two 3-vectors")
+        _check_plane_axes(parameters, source)
     if "demonstration" in result:
         check_demonstration(result, base, source)
     return result
+
+
+def _check_plane_axes(parameters: dict, source: str) -> None:
+    """``plane_axes``: two unit vectors, perpendicular to each other and to ``normal``."""
+    value = parameters["plane_axes"]
+    if not isinstance(value, list) or len(value) != 2:
+        _fail(source, "parameters.plane_axes", f"expected two 3-vectors, got {value!r}")
+    normal = vector(parameters, "normal", source, label="parameters.normal", unit_length=True)
+    rows = dict(enumerate(value))
+    axes = [vector(rows, k, source, label=f"parameters.plane_axes[{k}]", unit_length=True) for k in (0, 1)]
+    _perpendicular(axes[0], axes[1], source, "parameters.plane_axes[0]", "parameters.plane_axes[1]")
+    for k in (0, 1):
+        _perpendicular(axes[k], normal, source, f"parameters.plane_axes[{k}]", "parameters.normal")
+
+
+def constraint_distance(result: dict, world_points: np.ndarray) -> np.ndarray:
+    """(N,) distance (m) of each of ``world_points`` (N, 3) from the constraint
+    of a checked ``result``: the circle (axial), the line (prismatic) or the
+    plane (planar) its parameters describe. Independent of how a planner
+    turned the result into a path."""
+    parameters = result["parameters"]
+    points = np.asarray(world_points, dtype=float).reshape(-1, 3)
+    if result["base"] == "axial":
+        axis = _unit(parameters["axis"])
+        offset = points - np.asarray(parameters["center"], float)
+        along = offset @ axis
+        radial = np.linalg.norm(offset - np.outer(along, axis), axis=1)
+        return np.hypot(along, radial - float(parameters["radius"]))
+    if result["base"] == "prismatic":
+        direction = _unit(parameters["direction"])
+        offset = points - np.asarray(parameters["origin"], float)
+        return np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
+    normal = _unit(parameters["normal"])
+    return np.abs((points - np.asarray(parameters["origin"], float)) @ normal)
+
+
+def _unit(values) -> np.ndarray:
+    array = np.asarray(values, dtype=float)
+    return array / np.linalg.norm(array)
+
+
+def _numbers(value, source: str, label: str) -> np.ndarray:
+    """``value`` (nested lists of JSON numbers) as a float array; strings and
+    booleans are not numbers here, though numpy would convert them."""
+    try:
+        array = np.asarray(value)
+    except (ValueError, RecursionError):  # ragged rows, or nested too deeply
+        _fail(source, label, "expected rows of numbers")
+    if array.dtype.kind not in "fiu":
+        _fail(source, label, "expected numbers")
+    return array.astype(float)
 
 
 def check_demonstration(result: dict, base: str, source: str) -> tuple[np.ndarray, np.ndarray]:
     """``(t, coordinate)`` of the result's ``demonstration``: t (N,) s, strictly
     increasing; coordinate (N,) rad or m, or (N, 2) m for planar."""
     demonstration = field(result, "demonstration", source)
-    try:
-        t = np.asarray(field(demonstration, "t", source, "demonstration.t"), dtype=float)
-        coordinate = np.asarray(field(demonstration, "coordinate", source, "demonstration.coordinate"),
-                                dtype=float)
-    except (TypeError, ValueError):
-        _fail(source, "demonstration", "expected numbers in 't' and 'coordinate'")
+    t = _numbers(field(demonstration, "t", source, "demonstration.t"), source, "demonstration.t")
+    coordinate = _numbers(field(demonstration, "coordinate", source, "demonstration.coordinate"), source,
+                          "demonstration.coordinate")
+    if len(t) > MAX_SAMPLES:
+        _fail(source, "demonstration.t", f"{len(t)} samples, more than the {MAX_SAMPLES} allowed")
     shape = (len(t), 2) if base == "planar" else (len(t),)
     if t.ndim != 1 or len(t) < 2 or coordinate.shape != shape:
         _fail(source, "demonstration.coordinate",

@@ -1,0 +1,51 @@
+"""The last check before a plan is called feasible: the written trajectory, by
+forward kinematics, against the constraint its result describes."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from execute.constraint_check import checked_against_result, constraint_failures, world_tool_poses
+from execute.options import PlanOptions
+from execute.planner import plan
+
+
+@pytest.fixture(scope="module")
+def door_slip_plan(door_result, panda):
+    result = door_result(degrees=60.0, duration=3.0)
+    return result, plan(result, panda, "slip")
+
+
+def test_a_feasible_plan_keeps_to_its_result(door_slip_plan, panda, independent_tool_poses):
+    result, trajectory = door_slip_plan
+    assert trajectory.feasible, trajectory.infeasible_reason
+    positions, rotations = world_tool_poses(trajectory, panda.model)
+    P, R, _, _ = independent_tool_poses(trajectory.to_dict())  # the full URDF model, from the JSON
+    np.testing.assert_allclose(positions, P, atol=1e-9)
+    np.testing.assert_allclose(rotations, R, atol=1e-9)
+    assert constraint_failures(trajectory, result, panda.model, 2e-3, 1.0) == []
+
+
+def test_a_plan_off_its_result_by_50_mm_is_infeasible(door_slip_plan, panda):
+    result, trajectory = door_slip_plan
+    moved = copy.deepcopy(result)
+    moved["parameters"]["center"] = list(np.asarray(result["parameters"]["center"]) + [0.0, 0.0, 0.05])
+    failures = constraint_failures(trajectory, moved, panda.model, 2e-3, 1.0)
+    assert len(failures) == 1 and failures[0].sample == 0
+    assert "leaves the recognized axial constraint by 50.0 mm" in failures[0].why
+    judged = checked_against_result(copy.copy(trajectory), moved, panda, PlanOptions())
+    assert not judged.feasible and "50.0 mm" in judged.infeasible_reason
+    assert judged.to_dict()["feasible"] is False
+
+
+def test_a_slip_axis_turned_by_5_degrees_is_infeasible(door_slip_plan, panda):
+    result, trajectory = door_slip_plan
+    tilted = copy.deepcopy(result)
+    axis = np.asarray(result["parameters"]["slip_axis"])
+    turned = math.cos(math.radians(5)) * axis + math.sin(math.radians(5)) * np.cross(axis, [1.0, 0, 0])
+    tilted["parameters"]["slip_axis"] = list(turned / np.linalg.norm(turned))
+    failures = constraint_failures(trajectory, tilted, panda.model, 2e-3, 1.0)
+    assert [f.why.split(" (")[0] for f in failures] == ["the tool's slip axis turns 5.00 deg from the recognized "
+                                                         "slip axis"]

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from execute.constraint_check import checked_against_result
 from execute.options import PlanOptions
 from execute.placement import search_placement
-from execute.planner import plan_task
+from execute.planner import check_arguments, plan_task
 from execute.task import task_from_result
 from execute.workspace import Workspace
 from slipkit.core.vocabulary import STRATEGIES
@@ -110,10 +110,11 @@ def compare_strategies(result: dict, arm, options: PlanOptions | None = None, st
                        source: str = "result", workspace: Workspace | None = None) -> Comparison:
     """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
     (``workspace``: the arm's :class:`~execute.workspace.Workspace` to reuse)."""
+    check_arguments(arm, options, workspace)
     options = options or PlanOptions()
     workspace = workspace or Workspace(arm)
     task = task_from_result(result, options.rate_hz, options.coordinate_range,
-                            options.duration, source=source)
+                            options.duration, source=source, max_time_scale=options.max_time_scale)
     applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
     placement_s = 0.0
     world_T_base, report = options.world_T_base, {"source": "given"}

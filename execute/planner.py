@@ -54,6 +54,19 @@ def strategy_named(name: str) -> Strategy:
     return BY_NAME[name]
 
 
+def check_arguments(arm, options, workspace) -> None:
+    """The project's own error for a library call with the wrong kind of argument."""
+    from robots.arms import Arm
+
+    if not isinstance(arm, Arm):
+        raise ExecuteError(f"expected an arm from robots.arms.load_arm(NAME), got {type(arm).__name__} "
+                           f"{str(arm)[:40]!r}", key="arm")
+    if options is not None and not isinstance(options, PlanOptions):
+        raise ExecuteError(f"expected PlanOptions, got {type(options).__name__}", key="options")
+    if workspace is not None and not isinstance(workspace, Workspace):
+        raise ExecuteError(f"expected a Workspace, got {type(workspace).__name__}", key="workspace")
+
+
 # -- the plan -------------------------------------------------------------
 
 def plan(result: dict, arm, strategy: str, options: PlanOptions | None = None,
@@ -72,11 +85,12 @@ def plan(result: dict, arm, strategy: str, options: PlanOptions | None = None,
     Always returns a :class:`Trajectory`; one the arm cannot follow has
     ``feasible`` False and ``failures`` saying where and why.
     """
+    check_arguments(arm, options, workspace)
     options = options or PlanOptions()
     strategy_named(strategy)
     workspace = workspace or Workspace(arm)
     task = task_from_result(result, options.rate_hz, options.coordinate_range,
-                            options.duration, source=source)
+                            options.duration, source=source, max_time_scale=options.max_time_scale)
     placement_s = 0.0
     world_T_base = options.world_T_base
     placement_report = {"source": "given"}

@@ -96,14 +96,59 @@ def _mu_k(result: dict) -> float | None:
     return None
 
 
+#: Sample rates (Hz) a plan may ask for: below 1 Hz a door swing is a few
+#: samples; above 1 kHz no arm controller takes the points.
+RATE_RANGE_HZ = (1.0, 1000.0)
+
+#: Longest motion (s) and most samples a plan may have.
+MAX_DURATION_S = 3600.0
+MAX_SAMPLES = 200_000
+
+#: Fastest tool motion (m/s) that a --range motion may ask for, after the
+#: slowest allowed time stretch: above any arm slipkit models (the Panda's
+#: end effector is rated 1.7 m/s), so that such a motion is refused as too
+#: fast rather than planned and blamed on the arm.
+MAX_TOOL_SPEED_M_S = 2.0
+
+
+def _check_size(rate_hz: float, duration: float, source: str) -> None:
+    """Rate, duration and sample count within bounds; one line otherwise."""
+    low, high = RATE_RANGE_HZ
+    if not low <= rate_hz <= high:
+        raise ExecuteError(f"{source}: rate {rate_hz:g} Hz: expected {low:g} to {high:g} Hz", key="rate")
+    if not duration <= MAX_DURATION_S:
+        raise ExecuteError(f"{source}: a {duration:g} s motion is longer than the {MAX_DURATION_S:g} s "
+                           "a plan may last", key="duration")
+    if duration * rate_hz > MAX_SAMPLES:
+        raise ExecuteError(f"{source}: {duration:g} s at {rate_hz:g} Hz is {duration * rate_hz:.0f} samples, "
+                           f"more than the {MAX_SAMPLES} a plan may have: lower the rate", key="rate")
+
+
+def _check_speed(tool_position: np.ndarray, t: np.ndarray, max_time_scale: float, source: str) -> None:
+    """A --range motion the arm could follow at some time stretch: peak tool speed
+    at most :data:`MAX_TOOL_SPEED_M_S` once slowed by ``max_time_scale``."""
+    if len(t) < 2:
+        return
+    speed = float(np.max(np.linalg.norm(np.diff(tool_position, axis=0), axis=1) / np.diff(t)))
+    if speed / max_time_scale > MAX_TOOL_SPEED_M_S:
+        raise ExecuteError(f"{source}: the motion is too fast: a {t[-1]:g} s motion moves the tool at up to "
+                           f"{speed:.3g} m/s, {speed / max_time_scale:.3g} m/s even {max_time_scale:g}x slower; "
+                           f"no arm goes faster than {MAX_TOOL_SPEED_M_S:g} m/s: give a longer --duration",
+                           key="duration")
+
+
 def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None,
                      duration: float | None = None, smooth_s: float = 0.15,
-                     source: str = "result") -> Task:
+                     source: str = "result", max_time_scale: float | None = None) -> Task:
     """The :class:`Task` that ``result`` (contract section 3) describes.
 
     ``coordinate_range`` (start, end) in the constraint's coordinate (rad for
     axial, m for prismatic, (u, v) pairs in m for planar) and ``duration`` (s)
-    replace the demonstrated range and timing when given (both or neither).
+    replace the demonstrated range and timing when given (both or neither);
+    with ``max_time_scale`` (the slowest allowed stretch), a range motion too
+    fast for any arm even that much slower is refused. Rate, duration and
+    samples are bounded (:data:`RATE_RANGE_HZ`, :data:`MAX_DURATION_S`,
+    :data:`MAX_SAMPLES`).
     """
     if (coordinate_range is None) != (duration is None):
         raise ExecuteError("a range and a duration go together: give both or neither")
@@ -112,10 +157,12 @@ def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None
 
     if coordinate_range is None:
         t_demo, c_demo = check_demonstration(result, base, source)
+        _check_size(rate_hz, float(t_demo[-1] - t_demo[0]), source)
         t, coordinate = _resample(t_demo, c_demo, rate_hz, smooth_s)
     else:
         if not (duration > 0 and math.isfinite(duration)):
             raise ExecuteError(f"duration must be a positive number of seconds: {duration}")
+        _check_size(rate_hz, duration, source)
         t, coordinate = minimum_jerk_motion(coordinate_range[0], coordinate_range[1], duration, rate_hz)
     if base != "planar":
         coordinate = coordinate[:, 0]
@@ -145,6 +192,8 @@ def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None
         u, v = np.asarray(params["plane_axes"], float) if "plane_axes" in params else orthonormal_basis(normal)
         tool_position = origin + coordinate[:, :1] * u + coordinate[:, 1:] * v
 
+    if coordinate_range is not None and max_time_scale is not None:
+        _check_speed(tool_position, t, max_time_scale, source)
     handle_axis = parameter("slip_axis") if "slip_axis" in params else hinge_axis
     return Task(source=source, base=base, interaction=interaction, t=t, coordinate=coordinate,
                 tool_position=tool_position, world_R_handle=world_R_handle,

@@ -264,7 +264,11 @@ def read_text(path, what: str) -> str:
     Raises:
         RecognizeError: the file cannot be read or is not UTF-8.
     """
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise RecognizeError(f"expected the path of a {what} file, got {type(path).__name__} {display_name(path)[:60]}")
     name = display_name(path)
+    if not name.strip():  # Path("") is the current folder
+        raise RecognizeError(f"empty path: name a {what} file")
     try:
         raw = Path(os.fsdecode(os.fspath(path))).read_bytes()
     except FileNotFoundError:

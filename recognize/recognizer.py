@@ -18,6 +18,7 @@ from recognize import evidence, fitting, selection
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
+from recognize.recording import Recording
 from recognize.result import build_result
 from recognize.settings import Settings
 from recognize.smoothing import evaluation_rows, local_quadratic
@@ -320,7 +321,13 @@ def _interaction_counts(residuals, models, base, levels, settings):
 
 def recognize(recording, settings: Settings | None = None) -> Recognition:
     """Recognize base articulation, interaction and parameters of ``recording``."""
-    settings = settings or Settings()
+    if not isinstance(recording, Recording):
+        raise RecognizeError(f"recognize() takes a Recording (from read_recording or recording_from_columns), "
+                             f"got {type(recording).__name__} {str(recording)[:60]!r}")
+    settings = Settings() if settings is None else settings
+    if not isinstance(settings, Settings):
+        raise RecognizeError(f"recognize(): settings must be a recognize.settings.Settings, got "
+                             f"{type(settings).__name__}")
     raw = _Samples.of(recording)
     if raw.has_position.sum() < 10:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")

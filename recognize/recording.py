@@ -17,6 +17,7 @@ Reading rules, beyond the contract:
   moment) is missing in a row when any of its cells there is missing; its other cells
   are then ignored in that row, never filled in.
 - ``t`` is present in every row and strictly increasing.
+- ``x``, ``y``, ``z`` are within 1000 m of the origin (``MAX_COORDINATE_M``).
 - Quaternions are renormalised; one shorter than :data:`MIN_QUATERNION_NORM` is missing;
   signs are flipped so that ``q·q_prev >= 0`` along the rows that have one.
 - Without orientation columns the tracked point (``x, y, z``) is the grasp point and the
@@ -39,6 +40,7 @@ from operator import itemgetter
 import numpy as np
 
 from slipkit.core.rotations import matrices_from_quaternions
+from slipkit.core.validation import MAX_COORDINATE_M
 from slipkit.core.vocabulary import (
     FORCE_COLUMNS,
     KNOWN_COLUMNS,
@@ -187,6 +189,17 @@ def _check_values(columns: dict, name: str, rows: np.ndarray) -> None:
         )
 
 
+def _check_positions(columns: dict, name: str, rows: np.ndarray) -> None:
+    """Positions within :data:`~slipkit.core.validation.MAX_COORDINATE_M` of the
+    origin: farther is a unit mistake (mm for m), and would only be refused later."""
+    for column in POSITION_COLUMNS:
+        far = np.abs(columns[column]) > MAX_COORDINATE_M
+        if far.any():
+            index = int(np.argmax(far))
+            raise RecognizeError(f"{name}: row {rows[index]}: column '{column}' = {columns[column][index]:g} m is "
+                                 f"farther than {MAX_COORDINATE_M:g} m from the origin (positions are in metres)")
+
+
 def _group(columns: dict, names) -> np.ndarray:
     """(N, k) stack of a column group; a row with any missing cell is all NaN."""
     values = np.stack([columns[column] for column in names], axis=1)
@@ -272,6 +285,7 @@ def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str
     """The checks and conversion shared by the CSV reader and in-memory columns."""
     _check_column_set(columns, name)
     _check_values(columns, name, rows)
+    _check_positions(columns, name, rows)
     notes = []
     position, quaternion, world_R_tong = _grasp_pose(columns, geometry, notes)
     _check_pose_count(position, quaternion, name)

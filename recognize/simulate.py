@@ -46,6 +46,11 @@ from slipkit.core.vocabulary import (
 COLUMN_SETS = ("pads", "net_wrench", "pose_only", "position_only")
 PLANAR_PATHS = ("circle", "figure8", "wipe")
 
+#: Largest simulated recording: an hour, 10 kHz, a million samples (about 200 MB of CSV).
+MAX_DURATION_S = 3600.0
+MAX_RATE_HZ = 10_000.0
+MAX_SAMPLES = 1_000_000
+
 HANDLE_RADIUS_M = 0.025  # half the pad separation: the pads touch the handle's surface
 # The squeeze people use: firm for a rigid grasp, light enough to let the handle turn for slip.
 DEFAULT_GRIP_FORCE_N = {"rigid": (8.0, 20.0), "slip": (5.0, 12.0), "free": (5.0, 15.0)}
@@ -129,10 +134,14 @@ def _check_scenario(s: Scenario) -> None:
         if value not in choices:
             fail(key, f"must be one of {', '.join(choices)}, not {value!r}")
     for key in ("duration_s", "rate_hz", "radius_m", "travel_m", "patch_m", "mu_k", "mu_s"):
-        if not getattr(s, key) > 0:
-            fail(key, f"must be positive, not {getattr(s, key)!r}")
+        if not 0 < getattr(s, key) < float("inf"):
+            fail(key, f"must be positive and finite, not {getattr(s, key)!r}")
     if s.samples < 20:
         fail("duration_s", f"{s.duration_s} s at {s.rate_hz} Hz gives fewer than 20 samples")
+    if not (s.duration_s <= MAX_DURATION_S and s.rate_hz <= MAX_RATE_HZ and s.samples <= MAX_SAMPLES):
+        fail("duration_s" if s.duration_s > MAX_DURATION_S else "rate_hz",
+             f"{s.duration_s:g} s at {s.rate_hz:g} Hz: at most {MAX_DURATION_S:g} s, {MAX_RATE_HZ:g} Hz and "
+             f"{MAX_SAMPLES} samples")
     for key in ("slip_deg", "rigid_drift_deg", "free_wander_deg", "rest_s"):
         if not getattr(s, key) >= 0:
             fail(key, f"must be zero or positive, not {getattr(s, key)!r}")

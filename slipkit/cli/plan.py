@@ -3,7 +3,8 @@
 ``slipkit plan RESULT.json --robot NAME --strategy rigid|slip|free [-o TRAJ.json]``
 (contract section 5). ``--strategy both`` (or ``slipkit compare``) plans every
 strategy from one base placement and prints the comparison table; with ``-o``
-it writes the recommended strategy's trajectory.
+it writes the recommended strategy's trajectory; when none is feasible, the
+recognized interaction's (else the first applicable one's), with ``feasible: false``.
 
 Exit status: 0 when the written/printed plan is feasible, 1 when the arm cannot
 follow the path (the trajectory is still written, with ``feasible: false`` and
@@ -34,8 +35,8 @@ def _add_common(parser) -> None:
                         help="trajectory sample rate (default 100)")
     parser.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
                         help="place the arm's base here (world, m) instead of searching")
-    parser.add_argument("--base-yaw", type=float, default=0.0, metavar="DEG",
-                        help="base rotation about the world z with --base-position (deg)")
+    parser.add_argument("--base-yaw", type=float, metavar="DEG",
+                        help="base rotation about the world z with --base-position (deg, default 0)")
     parser.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
                         help="slowest allowed, as a multiple of the demonstrated time (default 10)")
     parser.add_argument("--mu", type=float, metavar="MU",
@@ -135,9 +136,17 @@ def options_from_args(args, result: dict):
     if args.range is not None:
         coordinate_range = parse_range(args.range, result["base"])
     world_T_base = None
+    if args.base_yaw is not None and args.base_position is None:
+        raise ExecuteError("--base-yaw goes with --base-position X Y Z (without it the placement is searched)",
+                           key="--base-yaw")
     if args.base_position is not None:
-        world_T_base = pin.SE3(pin.utils.rotate("z", math.radians(args.base_yaw)),
-                               np.array(args.base_position, dtype=float))
+        yaw = 0.0 if args.base_yaw is None else args.base_yaw
+        if not all(math.isfinite(value) for value in [*args.base_position, yaw]):
+            raise ExecuteError(f"--base-position/--base-yaw: not finite numbers: {args.base_position} {yaw}",
+                               key="--base-position")
+        if not all(abs(value) <= 1e3 for value in args.base_position):
+            raise ExecuteError(f"--base-position {args.base_position}: beyond 1000 m", key="--base-position")
+        world_T_base = pin.SE3(pin.utils.rotate("z", math.radians(yaw)), np.array(args.base_position, dtype=float))
     for name in ("rate", "max_time_scale", "handle_radius", "load_force"):
         value = getattr(args, name)
         if not (value > 0 and math.isfinite(value)):
@@ -164,12 +173,22 @@ def _summary(trajectory) -> str:
             f"planning {m['planning_time_s'] * 1e3:.1f} ms")
 
 
+def strategy_written_when_none_feasible(comparison, interaction) -> str:
+    """The strategy whose (infeasible) trajectory ``--strategy both -o`` writes when
+    none is feasible: the recognized interaction, else the first applicable one."""
+    if interaction in comparison.trajectories:
+        return interaction
+    return next(iter(comparison.applicable or comparison.trajectories))
+
+
 def run(args) -> int:
     from execute.compare import compare_strategies
     from execute.exceptions import ExecuteError
     from execute.planner import plan
     from robots.arms import load_arm
 
+    if args.output is not None and not args.output.strip():
+        raise ExecuteError("-o: empty path", key="-o")
     result = read_result(args.result)
     arm = load_arm(args.robot)
     options = options_from_args(args, result)
@@ -181,15 +200,14 @@ def run(args) -> int:
     if strategy == "both":
         comparison = compare_strategies(result, arm, options, source=args.result)
         print(comparison)
-        chosen = comparison.trajectories.get(comparison.recommended) if comparison.recommended \
-            else None
-        trajectory = chosen
+        # The recommended strategy; when none is feasible, the recognized one (else the
+        # first applicable), written with feasible false and why.
+        fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
+        trajectory = comparison.trajectories[comparison.recommended or fallback]
     else:
         trajectory = plan(result, arm, strategy, options, source=args.result)
         print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
-    if trajectory is None:
-        return 1
-    if args.output:
+    if args.output is not None:
         trajectory.write(args.output)
     if args.json:
         json.dump(trajectory.to_dict(), sys.stdout)

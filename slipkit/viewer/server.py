@@ -2,7 +2,9 @@
 
 :class:`LoopbackServer` starts :mod:`slipkit.viewer.meshcat_loopback` as a
 subprocess (in its own session, so a Ctrl-C in the terminal reaches only the
-parent, which then stops it) and connects a ``meshcat.Visualizer`` to it.
+parent, which then stops it) and connects a ``meshcat.Visualizer`` to it. The
+server watches its parent and ends with it, whatever signal ends the parent
+(SIGTERM, SIGHUP, SIGKILL), so no server outlives the command that started it.
 Use it as a context manager: the server is gone when the block ends, whether
 it ends normally, by an error or by Ctrl-C.
 """
@@ -12,13 +14,14 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import select
 import subprocess
 import sys
 import tempfile
 
 from slipkit.viewer.exceptions import ViewerError
 
-STARTUP_TIMEOUT_S = 20.0
+STARTUP_TIMEOUT_S = 60.0
 SHUTDOWN_TIMEOUT_S = 5.0
 
 
@@ -50,9 +53,9 @@ class LoopbackServer:
         # as the server runs, and a full pipe would block it.
         self._stderr = tempfile.TemporaryFile()
         self.process = subprocess.Popen(
-            [sys.executable, "-u", "-m", "slipkit.viewer.meshcat_loopback"],
+            [sys.executable, "-u", "-m", "slipkit.viewer.meshcat_loopback", str(os.getpid())],
             stdout=subprocess.PIPE, stderr=self._stderr, env=_child_env(),
-            start_new_session=True)
+            start_new_session=True, bufsize=0)  # unbuffered: select() sees every line
         try:
             self.zmq_url = self._read_value("zmq_url")
             self.web_url = self._read_value("web_url")
@@ -65,7 +68,11 @@ class LoopbackServer:
             raise
 
     def _read_value(self, key: str) -> str:
-        # Lines arrive within a second or two; a dead child gives EOF at once.
+        # Lines arrive within a second or two (more on a busy machine); a dead
+        # child gives EOF at once, a hung one the timeout.
+        ready, _, _ = select.select([self.process.stdout], [], [], STARTUP_TIMEOUT_S)
+        if not ready:
+            raise ViewerError(f"meshcat server: did not start within {STARTUP_TIMEOUT_S:g} s")
         line = self.process.stdout.readline().decode("utf-8", "replace").strip()
         if not line.startswith(key + "="):
             self._stderr.seek(0)

@@ -3,7 +3,8 @@
 Live: a meshcat server on 127.0.0.1 only, whose URL is printed, until Ctrl-C
 or ``seconds``; the server is gone when the call returns, however it returns.
 Page: meshcat's static export, one self-contained HTML file that opens from
-disk with no server, written whole or not at all.
+disk with no server, written whole or not at all; making it starts no server
+either (:mod:`slipkit.viewer.recorder`).
 """
 
 from __future__ import annotations
@@ -48,16 +49,20 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
     def step(text):
         return progress.step(text) if progress is not None else contextlib.nullcontext()
 
+    if html:
+        from slipkit.viewer.recorder import recording_visualizer
+
+        visualizer = recording_visualizer()  # the page needs no server
+        with step("building the scene (arm meshes, animation)"):
+            layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration)
+        with step(f"writing {html}"):
+            export.write_page(html, export.static_page(visualizer, title))
+        print(f"wrote {html} ({', '.join(t['strategy'] for t in trajectories)}; "
+              f"animation {layout.duration_s:.1f} s): open it in a browser", file=stream)
+        return
     with LoopbackServer() as server:
         with step("building the scene (arm meshes, animation)"):
-            layout = compose.build_scene(server.visualizer, result, trajectories, sources, result_source,
-                                         demonstration)
-        if html:
-            with step(f"writing {html}"):
-                export.write_page(html, export.static_page(server.visualizer, title))
-            print(f"wrote {html} ({', '.join(t['strategy'] for t in trajectories)}; "
-                  f"animation {layout.duration_s:.1f} s): open it in a browser", file=stream)
-            return
+            compose.build_scene(server.visualizer, result, trajectories, sources, result_source, demonstration)
         print(f"meshcat: open {server.web_url} (serving on 127.0.0.1 only; Ctrl-C to stop)",
               file=stream, flush=True)
         _serve(server, seconds)

@@ -125,3 +125,19 @@ def check_planned():
 @pytest.fixture(scope="session")
 def panda():
     return load_arm("panda")
+
+
+def blank_rows(columns: dict, names, every: int, offset: int = 0, value: float = np.nan) -> dict:
+    """A copy of recording ``columns`` with ``names`` set to ``value`` (NaN:
+    blank, 0: a zero quaternion) on every ``every``-th row from ``offset``: the
+    regular dropouts of real tracking."""
+    mangled = {name: np.array(values, dtype=float) for name, values in columns.items()}
+    for name in names:
+        mangled[name][offset::every] = value
+    return mangled
+
+
+@pytest.fixture(scope="session")
+def with_gaps():
+    """``with_gaps(columns, names, every, offset=0, value=nan)``: see :func:`blank_rows`."""
+    return blank_rows

@@ -2,6 +2,8 @@
 
 import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -59,12 +61,41 @@ def test_range_and_duration_replace_the_demonstration(door_result, door_file, tm
     ("DOOR", ["--range", "0,1", "10", "--duration", "2"], "an axial range is two numbers"),
     ("DOOR", ["--range", "nan", "10", "--duration", "2"], "--range: not a finite number"),
     ("DOOR", ["--range", "zero", "10", "--duration", "2"], "--range: not a number: 'zero'"),
+    ("DOOR", ["--base-position", "nan", "0", "0"], "--base-position/--base-yaw: not finite numbers"),
+    ("DOOR", ["--base-position", "0.5", "0", "0", "--base-yaw", "nan"], "not finite numbers"),
+    ("DOOR", ["--base-position", "1e9", "0", "0"], "--base-position [1000000000.0, 0.0, 0.0]: beyond 1000 m"),
+    ("DOOR", ["--base-yaw", "30"], "--base-yaw goes with --base-position"),
+    ("DOOR", ["--rate", "1e12"], "rate 1e+12 Hz: expected 1 to 1000 Hz"),
+    ("DOOR", ["--rate", "1e-6"], "rate 1e-06 Hz: expected 1 to 1000 Hz"),
+    ("DOOR", ["--range", "0", "30", "--duration", "1e9"], "a 1e+09 s motion is longer than the 3600 s"),
+    ("DOOR", ["--range", "0", "30", "--duration", "3000", "--rate", "100"], "300000 samples, more than the 200000"),
+    ("DOOR", ["--range", "0", "30", "--duration", "1e-9"], "the motion is too fast"),
+    ("DOOR", ["--mu", "nan"], "--mu must be positive"),
+    (bytes(range(256)) * 8, [], "not a text file"),
+    ("[" * 100000 + "]" * 100000, [], "not usable JSON: nested too deeply"),
+    ("RADIUS", None, "key 'parameters.radius': expected a finite number, got None"),
+    ("RADIUS", "big", "key 'parameters.radius': expected a finite number, got 'big'"),
+    ("RADIUS", [0.5], "key 'parameters.radius': expected a finite number, got [0.5]"),
+    ("TIMES", None, "key 'demonstration.t': expected numbers"),
+    ("HUGE", None, "key 'parameters.center': coordinates beyond 1000 m"),
 ])
 def test_user_errors_exit_2_with_one_line_naming_the_fault(door_result, tmp_path, capsys, content, args, message):
     path = tmp_path / "bad.json"
-    if content == "DOOR":
-        content = json.dumps(door_result(duration=1.0))
-    if content is not None:
+    door = door_result(duration=1.0)
+    if content == "RADIUS":
+        content, args = json.dumps({**door, "parameters": {**door["parameters"], "radius": args}}), []
+    elif content == "TIMES":
+        content, args = json.dumps({**door, "demonstration": {**door["demonstration"], "t": [
+            str(t) for t in door["demonstration"]["t"]]}}), []
+    elif content == "HUGE":
+        scaled = {**door["parameters"], "center": [1e9 * c for c in door["parameters"]["center"]],
+                  "radius": 1e9 * door["parameters"]["radius"]}
+        content, args = json.dumps({**door, "parameters": scaled}), []
+    elif content == "DOOR":
+        content = json.dumps(door)
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    elif content is not None:
         path.write_text(content)
     out = tmp_path / "traj.json"
     assert main(["plan", str(path), "--strategy", "slip", "-o", str(out), *args]) == 2
@@ -94,3 +125,30 @@ def test_planar_range_needs_two_pairs(values, message):
         parse_range(values, "planar")
     assert parse_range(["0.1,0.2", "0.3,-0.4"], "planar") == ((0.1, 0.2), (0.3, -0.4))
     assert parse_range(["0", "90"], "axial") == pytest.approx((0.0, math.pi / 2))
+
+
+def test_an_empty_output_path_is_an_error(door_file, capsys):
+    assert main(["plan", str(door_file), "--strategy", "slip", "-o", ""]) == 2
+    assert capsys.readouterr().err.strip() == "slipkit plan: error: -o: empty path"
+
+
+def test_both_writes_the_recognized_strategy_when_none_is_feasible(door_file, tmp_path, capsys):
+    out = tmp_path / "traj.json"
+    code = main(["plan", str(door_file), "--strategy", "both", "--base-position", "4", "0", "0", "-o", str(out)])
+    traj = json.loads(out.read_text())
+    assert code == 1 and traj["feasible"] is False and traj["strategy"] == "slip"
+    assert "reach" in traj["infeasible"][0]["why"]
+    assert "no applicable strategy is feasible" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args, message", [
+    (["plan", "r.json", "--strategy", "bogus"], "slipkit plan: error: argument --strategy: invalid choice: 'bogus'"),
+    (["plan", "r.json", "--rate", "x"], "slipkit plan: error: argument --rate: invalid float value: 'x'"),
+    (["plan"], "slipkit plan: error: the following arguments are required: RESULT.json"),
+    (["frobnicate"], "slipkit: error: argument COMMAND: invalid choice: 'frobnicate'"),
+])
+def test_usage_errors_are_one_line_with_status_2(args, message):
+    completed = subprocess.run([sys.executable, "-m", "slipkit.cli", *args], capture_output=True, text=True)
+    assert completed.returncode == 2
+    assert completed.stderr.startswith(message) and completed.stderr.count("\n") == 1, completed.stderr
+    assert completed.stderr.rstrip().endswith("--help)")

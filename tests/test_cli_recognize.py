@@ -68,3 +68,106 @@ def test_unreadable_recording_has_no_traceback(tmp_path):
     assert completed.returncode == 2
     assert "Traceback" not in completed.stderr
     assert "bad.csv" in completed.stderr and "row" in completed.stderr
+
+
+def _with_blank_rows(source, target, columns, every):
+    lines = source.read_text().splitlines()
+    header = lines[0].split(",")
+    indices = [header.index(column) for column in columns]
+    for row in range(1, len(lines), every):
+        fields = lines[row].split(",")
+        for index in indices:
+            fields[index] = ""
+        lines[row] = ",".join(fields)
+    target.write_text("\n".join(lines) + "\n")
+    return target
+
+
+def test_a_batch_with_regular_gaps_answers_every_file(door_csv, tmp_path, capsys):
+    """Gaps on the evaluation grid (every 10th position at 200 Hz) and dense ones
+    (every 2nd quaternion) used to crash the batch at the first of them."""
+    x10 = _with_blank_rows(door_csv, tmp_path / "x10.csv", ("x", "y", "z"), 10)
+    q2 = _with_blank_rows(door_csv, tmp_path / "q2.csv", ("qx", "qy", "qz", "qw"), 2)
+    assert main(["recognize", "--json", str(x10), str(q2), str(door_csv)]) == 0
+    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [(line["file"], line["base"], line["interaction"]) for line in lines] == [
+        (str(x10), "axial", "slip"), (str(q2), "axial", "slip"), (str(door_csv), "axial", "slip")]
+
+
+def test_an_unexpected_error_becomes_that_files_line(door_csv, tmp_path, capsys, monkeypatch):
+    import recognize.recognizer as recognizer
+
+    real = recognizer.recognize
+
+    def fails_on_the_second(recording, settings=None):
+        if recording.path.endswith("second.csv"):
+            raise IndexError("index -1 is out of bounds")
+        return real(recording, settings)
+
+    monkeypatch.setattr(recognizer, "recognize", fails_on_the_second)
+    second = tmp_path / "second.csv"
+    second.write_text(door_csv.read_text())
+    assert main(["recognize", "--json", str(door_csv), str(second), str(door_csv)]) == 2
+    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert len(lines) == 3 and lines[0]["base"] == lines[2]["base"] == "axial"
+    assert lines[1] == {"file": str(second), "error": f"{second}: unexpected IndexError in recognition: index -1 "
+                        "is out of bounds (a bug in slipkit: please report it with this recording)"}
+
+
+@pytest.mark.parametrize("layout, message", [
+    ("file", "-o {out}: is not a folder: with several recordings -o names the folder"),
+    ("one stem", "{d1} and {d2} would both write {out}/door.result.json: rename one"),
+])
+def test_several_outputs_never_replace_each_other(door_csv, tmp_path, capsys, layout, message):
+    out = tmp_path / "out"
+    d1, d2 = tmp_path / "d1" / "door.csv", tmp_path / "d2" / "door.csv"
+    for path in (d1, d2):
+        path.parent.mkdir()
+        path.write_text(door_csv.read_text())
+    if layout == "file":
+        out.write_text("keep me")
+        inputs = [door_csv, d1.with_name("other.csv")]
+        inputs[1].write_text(door_csv.read_text())
+    else:
+        inputs = [d1, d2]
+    assert main(["recognize", *map(str, inputs), "-o", str(out)]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.startswith("slipkit recognize: error: " + message.format(out=out, d1=d1, d2=d2))
+    assert "\n" not in error
+    assert (out.read_text() == "keep me") if layout == "file" else not out.exists()
+
+
+def test_an_empty_output_path_is_an_error(door_csv, capsys):
+    assert main(["recognize", str(door_csv), "-o", ""]) == 2
+    assert capsys.readouterr().err.strip() == "slipkit recognize: error: -o: empty path"
+
+
+@pytest.mark.parametrize("assignments, message", [
+    (["mu_k=0"], "setting 'mu_k': must be positive, got 0.0"),
+    (["mu_k=inf"], "setting 'mu_k': must be a finite number >= 0, got inf"),
+    (["prior_rigid=0", "prior_slip=0", "prior_free=0"], "at least one must be positive"),
+    (["orientation_sigmas=0", "orientation_tolerance_deg=0", "orientation_tolerance_fraction=0"],
+     "all zero make the orientation error level zero"),
+    (["irls_iterations=2.5"], "setting 'irls_iterations': not a whole number: '2.5'"),
+])
+def test_settings_that_leave_nothing_to_decide_are_refused(door_csv, capsys, assignments, message):
+    args = [part for item in assignments for part in ("--set", item)]
+    assert main(["recognize", str(door_csv), *args]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.startswith("slipkit recognize: error: ") and message in error and "\n" not in error
+
+
+def test_coordinates_in_the_wrong_unit_are_refused(door_csv, tmp_path, capsys):
+    lines = door_csv.read_text().splitlines()
+    header = lines[0].split(",")
+    scaled = [lines[0]]
+    for line in lines[1:]:
+        fields = line.split(",")
+        for column in ("x", "y", "z"):
+            index = header.index(column)
+            fields[index] = repr(float(fields[index]) * 1e9) if fields[index] else ""
+        scaled.append(",".join(fields))
+    big = tmp_path / "big.csv"
+    big.write_text("\n".join(scaled) + "\n")
+    assert main(["recognize", str(big)]) == 2
+    assert "m is farther than 1000 m from the origin" in capsys.readouterr().err

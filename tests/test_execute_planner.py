@@ -113,3 +113,18 @@ def test_hand_turn_counts_a_full_circle():
     total, twist = hand_turn(R_tool, np.array([0.0, 0.0, 1.0]))
     assert np.degrees(total) == pytest.approx(360.0, abs=0.1)
     assert np.degrees(twist) == pytest.approx(360.0, abs=0.1)
+
+
+def test_library_calls_with_the_wrong_kind_of_argument_raise_the_projects_error(door_result, panda):
+    from execute.compare import compare_strategies
+    from slipkit.core.errors import SlipkitError
+
+    result = door_result(duration=1.0)
+    with pytest.raises(SlipkitError, match="expected an arm from robots.arms.load_arm"):
+        plan(result, "panda", "slip")
+    with pytest.raises(SlipkitError, match="expected an arm from robots.arms.load_arm"):
+        compare_strategies(result, "panda")
+    with pytest.raises(SlipkitError, match="expected PlanOptions, got dict"):
+        plan(result, panda, "slip", {"rate_hz": 50})
+    with pytest.raises(SlipkitError, match="result: expected a JSON object"):
+        plan("door.result.json", panda, "slip")

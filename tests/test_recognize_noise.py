@@ -120,3 +120,29 @@ def test_glitch_mask_leaves_steps_alone():
     assert not glitch_mask(position, None, noise, Settings()).any()
     position[10] += [0.0, 0.05, 0.0]
     np.testing.assert_array_equal(np.flatnonzero(glitch_mask(position, None, noise, Settings())), [10])
+
+
+@pytest.mark.parametrize("every", [2, 3, 5])
+def test_estimate_noise_across_regular_dropouts(every):
+    """Blank every 2nd or 3rd row leaves no run of four consecutive samples: the
+    noise is then measured by divided differences across the gaps, and still
+    comes out right (and a smooth motion alone still gives ~0)."""
+    t, position, world_R_tong, force, moment = recording(np.random.default_rng(5))
+    for values in (position, world_R_tong, force):
+        values[::every] = np.nan
+    noise = estimate_noise(position, world_R_tong, force, None, t)
+    assert noise.position_m == pytest.approx(1e-3, rel=0.1)
+    assert noise.orientation_rad == pytest.approx(np.radians(0.5), rel=0.1)
+    assert noise.force_N == pytest.approx(0.2, rel=0.1)
+    clean_position, clean_R = smooth_path(t), smooth_rotations(t).as_matrix()
+    clean_position[::every], clean_R[::every] = np.nan, np.nan
+    clean = estimate_noise(clean_position, clean_R, None, None, t)
+    assert clean.position_m < 1e-6 and clean.orientation_rad < 1e-5
+
+
+def test_estimate_noise_across_gaps_needs_times_when_uneven():
+    """Uneven gaps with the times given: the divided differences cancel the motion."""
+    t = np.arange(N) / RATE_HZ
+    position = smooth_path(t)
+    position[np.r_[1:N:3, 2:N:7]] = np.nan
+    assert estimate_noise(position, None, None, None, t).position_m < 1e-6

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from recognize import (
     RecognizeError,
@@ -142,3 +144,68 @@ def test_subtle_slip_on_a_small_door_is_slip(seed):
 def test_drifting_rigid_grasp_on_a_small_door_is_rigid(seed):
     result = _envelope("axial/rigid", seed, swing_deg=30.0, rigid_drift_deg=3.0)
     assert (result["base"], result["interaction"]) == ("axial", "rigid")
+
+
+POSITION = ("x", "y", "z")
+QUATERNION = ("qx", "qy", "qz", "qw")
+
+
+@pytest.fixture(scope="module")
+def door_demo():
+    """An axial/slip door at 200 Hz, the same door at 100 Hz."""
+    scenario = random_scenario("axial", "slip", np.random.default_rng(3))
+    return {rate: simulate(dataclasses.replace(scenario, rate_hz=rate), seed=3) for rate in (200.0, 100.0)}
+
+
+@pytest.mark.parametrize("rate, names, every, value", [
+    (200.0, POSITION, 10, np.nan),   # on the evaluation grid (a quarter window = 10 rows)
+    (100.0, POSITION, 5, np.nan),    # the same at 100 Hz
+    (200.0, QUATERNION, 2, np.nan),  # dense: every other orientation missing
+    (200.0, QUATERNION, 3, np.nan),  # no four consecutive rows with orientation
+    (200.0, QUATERNION, 5, np.nan),
+    (200.0, QUATERNION, 2, 0.0),     # zero quaternions are missing samples too
+    (200.0, QUATERNION, 3, 0.0),
+    (200.0, QUATERNION, 5, 0.0),
+])
+def test_regular_and_dense_gaps_are_recognized(door_demo, with_gaps, rate, names, every, value):
+    demo = door_demo[rate]
+    columns = with_gaps(demo.columns, names, every, value=value)
+    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    assert (result["base"], result["interaction"]) == ("axial", "slip")
+    assert _angle_deg(result["parameters"]["axis"], demo.truth["parameters"]["axis"]) < 3.0
+    assert result["evidence"]["noise"]["orientation_rad"] > 0  # measured across the gaps
+
+
+def test_too_few_poses_left_is_refused_in_one_line(door_demo, with_gaps):
+    columns = with_gaps(door_demo[200.0].columns, POSITION, 1)
+    keep = np.arange(0, len(columns["t"]), 150)[:9]  # nine rows keep their position
+    for name in POSITION:
+        columns[name][keep] = door_demo[200.0].columns[name][keep]
+    with pytest.raises(RecognizeError, match=r"^door: only \d rows with a complete pose .*at least 10") as caught:
+        recognize(recording_from_columns(columns, DEFAULT_TONGS, path="door"))
+    assert "\n" not in str(caught.value)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(names=st.sampled_from([POSITION, QUATERNION, POSITION + QUATERNION]),
+       every=st.integers(1, 12), offset=st.integers(0, 11), zero=st.booleans(),
+       rate=st.sampled_from([200.0, 100.0]))
+def test_any_gap_pattern_is_recognized_or_refused_in_one_line(door_demo, with_gaps, names, every, offset,
+                                                               zero, rate):
+    """The mangler: every regular pattern of blanks (or zero quaternions) in any group."""
+    value = 0.0 if zero and names == QUATERNION else np.nan
+    columns = with_gaps(door_demo[rate].columns, names, every, offset % every, value)
+    try:
+        result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    except RecognizeError as error:
+        assert "\n" not in str(error) and every == 1, str(error)  # only when nothing is left
+        return
+    assert result["base"] in ("axial", "prismatic", "planar")
+    assert result["parameters"] and all(np.isfinite(v).all() for v in map(np.asarray, result["parameters"].values()))
+
+
+def test_a_wrong_argument_is_the_projects_own_error():
+    with pytest.raises(RecognizeError, match="recognize\\(\\) takes a Recording .* got str 'a.csv'"):
+        recognize("a.csv")
+    with pytest.raises(RecognizeError, match="settings must be a recognize.settings.Settings"):
+        recognize(recording_from_columns(_simulated("axial/slip", 1)[0].columns, DEFAULT_TONGS), {"mu_k": 1})

@@ -611,3 +611,13 @@ def test_errors_carry_the_file_row_and_column_they_are_about(tmp_path):
     with pytest.raises(RecognizeError) as caught:
         read_recording(path)
     assert caught.value.file == str(path) and caught.value.row is None
+
+
+@pytest.mark.parametrize("path, message", [
+    ("", "empty path: name a recording file"),
+    (np.array([1.0]), "expected the path of a recording file, got ndarray"),
+    (5, "expected the path of a recording file, got int"),
+])
+def test_a_path_that_is_no_path_says_so(path, message):
+    with pytest.raises(RecognizeError, match=message):
+        read_recording(path)

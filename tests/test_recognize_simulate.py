@@ -458,6 +458,20 @@ def test_bad_scenarios_are_refused_with_the_key_named():
         simulate(Scenario("axial", "rigid"), seed=-1)
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--duration", "1e9"], "duration_s: 1e+09 s at 200 Hz: at most 3600 s, 10000 Hz and 1000000 samples"),
+    (["--rate", "1e9"], "rate_hz: "),
+    (["--duration", "inf"], "duration_s: must be positive and finite, not inf"),
+    (["--duration", "nan"], "duration_s: must be positive and finite, not nan"),
+])
+def test_cli_sizes_are_bounded_in_one_line(tmp_path, capsys, args, message):
+    out = tmp_path / "door.csv"
+    assert slipkit(["simulate", "axial", "slip", "-o", str(out), *args]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.startswith("slipkit simulate: error: scenario: ") and message in error and "\n" not in error
+    assert not out.exists()
+
+
 def test_cli_writes_recordings_and_sets_that_parse(tmp_path, capsys):
     out = tmp_path / "door.csv"
     assert slipkit(["simulate", "axial", "slip", "-o", str(out), "--seed", "4", "--glitches", "2",

@@ -142,3 +142,22 @@ def test_evaluation_rows_irregular_times_are_spread():
     spacing = np.diff(t[rows])
     assert np.median(spacing) == pytest.approx(0.05, rel=0.1)
     assert spacing.max() < 0.1
+
+
+@pytest.mark.parametrize("every, offset", [(10, 0), (10, 5), (2, 0), (3, 1)])
+def test_evaluation_rows_are_rows_with_data_even_when_gaps_fall_on_the_grid(every, offset):
+    """Blanks on every 10th row at 200 Hz are the grid itself: the nearest rows with
+    data are taken instead, still one every quarter window."""
+    t = np.arange(0.0, 5.0, 0.005)
+    valid = np.ones(len(t), dtype=bool)
+    valid[offset::every] = False
+    rows = evaluation_rows(t, WINDOW_S, valid)
+    assert valid[rows].all() and np.all(np.diff(rows) > 0)
+    spacing = np.diff(t[rows])
+    assert np.median(spacing) == pytest.approx(0.05, rel=0.11) and spacing.max() < 0.06
+    assert len(rows) == pytest.approx(len(evaluation_rows(t, WINDOW_S)), abs=2)
+
+
+def test_evaluation_rows_without_rows_with_data():
+    t = np.arange(0.0, 1.0, 0.005)
+    assert len(evaluation_rows(t, WINDOW_S, np.zeros(len(t), dtype=bool))) == 0

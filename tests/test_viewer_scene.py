@@ -122,6 +122,8 @@ def write(tmp_path, name, document):
     (lambda t: t["base_placement"].update(quaternion=[0, 0, 0]), "base_placement.quaternion"),
     (lambda t: t["tool"].update(frame="no_such_frame"), "tool.frame"),
     (lambda t: t.update(urdf="nothing/here.urdf"), "key 'urdf'"),
+    (lambda t: t.update(urdf=5), "key 'urdf': expected a name, got 5"),
+    (lambda t: t.update(t=t["t"][:1], q=t["q"][:1], grip_force_N=None), "key 't': expected 2 to"),
 ])
 def test_bad_trajectory_is_one_line_naming_file_and_key(tmp_path, capsys, edit, message):
     trajectory = json.loads(json.dumps(view_cases.cached_trajectory("toaster", "slip")))

@@ -243,18 +243,20 @@ def check_trajectory(trajectory: dict, source: str) -> dict:
         raise ValidationError(f"{source}: expected a JSON object", file=source)
     for key in TRAJECTORY_KEYS:
         field(trajectory, key, source)
+    for key in ("robot", "urdf"):
+        if not isinstance(trajectory[key], str) or not trajectory[key].strip():
+            _fail(source, key, f"expected a name, got {trajectory[key]!r}")
     if trajectory["strategy"] not in STRATEGIES:
         _fail(source, "strategy", f"expected one of {', '.join(STRATEGIES)}, got {trajectory['strategy']!r}")
     names = trajectory["joint_names"]
     if not isinstance(names, list) or not names or not all(isinstance(name, str) for name in names):
         _fail(source, "joint_names", "expected a list of joint names")
-    try:
-        t = np.asarray(trajectory["t"], dtype=float)
-        q = np.asarray(trajectory["q"], dtype=float)
-    except (TypeError, ValueError):
-        _fail(source, "q", "expected rows of numbers in 't' and 'q'")
-    if t.ndim != 1 or len(t) < 1 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+    t = _numbers(trajectory["t"], source, "t")
+    q = _numbers(trajectory["q"], source, "q")
+    if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         _fail(source, "t", "expected strictly increasing finite times")
+    if not 2 <= len(t) <= MAX_SAMPLES:
+        _fail(source, "t", f"expected 2 to {MAX_SAMPLES} samples, got {len(t)}")
     if q.shape != (len(t), len(names)) or not np.all(np.isfinite(q)):
         _fail(source, "q", f"expected {len(t)} rows of {len(names)} finite numbers")
     grip = trajectory.get("grip_force_N")

@@ -11,7 +11,7 @@ from slipkit.core.errors import ValidationError
 
 def axial(**over):
     result = {"base": "axial", "interaction": "rigid",
-              "parameters": {"axis": [0, 0, 2.0], "center": [1, 2, 3], "radius": 0.4,
+              "parameters": {"axis": [0, 0, 1.0], "center": [1, 2, 3], "radius": 0.4,
                              "zero_direction": [1, 0, 0]},
               "demonstration": {"t": [0.0, 1.0, 2.0], "coordinate": [0.0, 0.5, 1.0]}}
     result.update(over)
@@ -33,7 +33,7 @@ def test_axial_path_lies_on_the_arc_and_handle_turns_with_the_door():
 
 def test_prismatic_and_planar_paths():
     pris = task_from_result({"base": "prismatic", "interaction": "free",
-                             "parameters": {"direction": [0, 3.0, 0], "origin": [0, 0, 1]},
+                             "parameters": {"direction": [0, 1.0, 0], "origin": [0, 0, 1]},
                              "demonstration": {"t": [0, 1], "coordinate": [0, 0.2]}}, smooth_s=0)
     assert np.allclose(pris.tool_position[-1], [0, 0.2, 1])
     assert np.allclose(pris.world_R_handle, np.eye(3)) and pris.handle_axis is None

@@ -268,7 +268,7 @@ def read_text(path, what: str) -> str:
         raise RecognizeError(f"expected the path of a {what} file, got {type(path).__name__} {display_name(path)[:60]}")
     name = display_name(path)
     if not name.strip():  # Path("") is the current folder
-        raise RecognizeError(f"empty path: name a {what} file")
+        raise RecognizeError(f"empty path: name a {what} file", file=name)
     try:
         raw = Path(os.fsdecode(os.fspath(path))).read_bytes()
     except FileNotFoundError:

@@ -197,7 +197,8 @@ def _check_positions(columns: dict, name: str, rows: np.ndarray) -> None:
         if far.any():
             index = int(np.argmax(far))
             raise RecognizeError(f"{name}: row {rows[index]}: column '{column}' = {columns[column][index]:g} m is "
-                                 f"farther than {MAX_COORDINATE_M:g} m from the origin (positions are in metres)")
+                                 f"farther than {MAX_COORDINATE_M:g} m from the origin (positions are in metres)",
+                                 file=name, row=int(rows[index]), key=column)
 
 
 def _group(columns: dict, names) -> np.ndarray:

@@ -10,10 +10,13 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from execute.planner import PlanOptions, plan
 from robots.arms import load_arm
+from slipkit.core.validation import constraint_distance
 
 POSITION_TOL = 2e-3
 ORIENTATION_TOL = math.radians(1.0)
@@ -128,3 +131,23 @@ def test_library_calls_with_the_wrong_kind_of_argument_raise_the_projects_error(
         plan(result, panda, "slip", {"rate_hz": 50})
     with pytest.raises(SlipkitError, match="result: expected a JSON object"):
         plan("door.result.json", panda, "slip")
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(radius=st.floats(0.15, 0.45), degrees=st.floats(20.0, 90.0), tilt_deg=st.floats(0.0, 20.0),
+       x=st.floats(0.45, 0.7), z=st.floats(0.3, 0.6), strategy=st.sampled_from(["rigid", "slip"]))
+def test_random_plans_called_feasible_are_on_the_constraint_by_independent_fk(
+        door_result, panda, check_planned, independent_tool_poses, radius, degrees, tilt_deg, x, z, strategy):
+    """Random doors: a plan called feasible passes the forward-kinematics check on a
+    model built afresh from the URDF (path, rule, limits, speeds), and its tool stays
+    on the result's own circle; one called infeasible says why."""
+    tilt = math.radians(tilt_deg)
+    result = door_result(radius=radius, degrees=degrees, duration=2.0, axis=(math.sin(tilt), 0.0, math.cos(tilt)),
+                         center=(x, 0.0, z), interaction=strategy)
+    traj = plan(result, panda, strategy).to_dict()
+    if not traj["feasible"]:
+        assert traj["infeasible"] and traj["infeasible"][0]["why"]
+        return
+    check_planned(traj, result)
+    P, _, _, _ = independent_tool_poses(traj)
+    assert constraint_distance(result, P).max() < POSITION_TOL

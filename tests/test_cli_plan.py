@@ -152,3 +152,24 @@ def test_usage_errors_are_one_line_with_status_2(args, message):
     assert completed.returncode == 2
     assert completed.stderr.startswith(message) and completed.stderr.count("\n") == 1, completed.stderr
     assert completed.stderr.rstrip().endswith("--help)")
+
+
+def test_a_planar_result_whose_axes_leave_the_plane_is_refused(tmp_path, capsys):
+    """The plan used to follow plane_axes 50 mm off the plane its normal gives, and call it feasible."""
+    n = 201
+    u = np.linspace(0.0, 0.2, n)
+    result = {"base": "planar", "interaction": "rigid",
+              "parameters": {"normal": [0.0, 0.0, 1.0], "origin": [0.55, 0.0, 0.4],
+                             "plane_axes": [[1.0, 0.0, 0.0], [0.0, 0.6, 0.8]]},
+              "demonstration": {"t": np.linspace(0, 2, n).tolist(), "coordinate": np.column_stack(
+                  [u, 0.3 * u]).tolist()}}
+    path, out = tmp_path / "plane.json", tmp_path / "traj.json"
+    path.write_text(json.dumps(result))
+    assert main(["plan", str(path), "--strategy", "rigid", "-o", str(out)]) == 2
+    assert "key 'parameters.plane_axes[1]': is not perpendicular to 'parameters.normal'" in capsys.readouterr().err
+    assert not out.exists()
+    result["parameters"]["plane_axes"][1] = [0.0, 1.0, 0.0]
+    path.write_text(json.dumps(result))
+    assert main(["plan", str(path), "--strategy", "rigid", "-o", str(out)]) == 0
+    traj = json.loads(out.read_text())
+    assert traj["feasible"] and "constraint" not in json.dumps(traj.get("infeasible", []))

@@ -102,6 +102,9 @@ class _Samples:
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["_Samples", dict[str, float]]:
         """These samples smoothed (``recognize.smoothing``) at the evaluation
         rows, glitches left out, and the median noise gain of each channel."""
+        # Evaluated at rows with a whole pose (with orientation columns) or a position:
+        # every channel is then measured at the same rows, and dropouts that fall on
+        # the grid move the row to the nearest one with data instead of losing it.
         at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
 
         def smooth(values, rows):

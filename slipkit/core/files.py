@@ -73,6 +73,8 @@ def remove_stale_parts(folder: str) -> list[str]:
     except OSError:
         return removed
     for entry in entries:
+        if not entry.name.startswith(PART_PREFIX):  # cheap: most folders hold none
+            continue
         match = _PART_NAME.fullmatch(entry.name)
         if match is None or _process_runs(int(match.group(1))):
             continue

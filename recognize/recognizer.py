@@ -24,6 +24,7 @@ from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
+from recognize.recording import Recording
 from recognize.result import build_result
 from recognize.settings import Settings
 from recognize.smoothing import evaluation_rows, local_quadratic
@@ -125,7 +126,10 @@ class _Samples:
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["_Samples", dict[str, float]]:
         """These samples smoothed (``recognize.smoothing``) at the evaluation
         rows, glitches left out, and the median noise gain of each channel."""
-        at = evaluation_rows(self.t, window_s)
+        # Evaluated at rows with a whole pose (with orientation columns) or a position:
+        # every channel is then measured at the same rows, and dropouts that fall on
+        # the grid move the row to the nearest one with data instead of losing it.
+        at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
 
         def smooth(values, rows):
             if values is None:
@@ -408,11 +412,17 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     ``engaged``: ``(t_start, t_end)`` in s to use only that part of the
     recording (``method: "given"``); None finds it (``recognize.engaged``).
     """
-    settings = settings or Settings()
+    if not isinstance(recording, Recording):
+        raise RecognizeError(f"recognize() takes a Recording (from read_recording or recording_from_columns), "
+                             f"got {type(recording).__name__} {str(recording)[:60]!r}")
+    settings = Settings() if settings is None else settings
+    if not isinstance(settings, Settings):
+        raise RecognizeError(f"recognize(): settings must be a recognize.settings.Settings, got "
+                             f"{type(settings).__name__}")
     raw = _Samples.of(recording)
     if raw.has_position.sum() < 10:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
-    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment)
+    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment, raw.t)
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
     whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
     noise = raw_noise.scaled(gains)

@@ -1,6 +1,6 @@
 """Grip force for a cylindrical handle held across two flat pads.
 
-Contact model (../shared/STACK.md): each pad holds with Coulomb friction, so
+Contact model (Coulomb pads, soft-finger torsion): each pad holds with Coulomb friction, so
 the two pads together carry a tangential force up to ``2 mu N`` and, about the
 handle's axis, a friction couple up to ``2 mu N r`` (``r``: handle radius),
 coupled by the limit surface ``(f_t / 2 mu N)^2 + (tau / 2 mu N r)^2 <= 1``.

@@ -467,3 +467,14 @@ def read_recording(path, tongs=None) -> Recording:
         geometry, source = resolve_tongs(path, tongs)
     columns, rows = parse_csv_columns(text, name)
     return _build_recording(columns, geometry, source, name, rows)
+
+
+def columns_csv_text(columns: dict) -> str:
+    """Recording CSV text (contract §1) of ``columns``, the known ones in contract order.
+
+    Every value is written with 17 significant digits, so reading the text back gives
+    the same floats; missing values are written ``nan``.
+    """
+    names = [column for column in KNOWN_COLUMNS if column in columns]
+    table = np.char.mod("%.17g", np.column_stack([np.asarray(columns[name], dtype=float) for name in names]))
+    return "\n".join([",".join(names)] + [",".join(row) for row in table]) + "\n"

@@ -21,6 +21,7 @@ from slipkit.core.errors import SlipkitError
 # Order is the order of the data flow, and of ``slipkit --help``.
 SUBCOMMAND_MODULES = (
     "slipkit.cli.recognize",
+    "slipkit.cli.convert",
     "slipkit.cli.simulate",
     "slipkit.cli.plan",
     "slipkit.cli.view",

@@ -1,8 +1,10 @@
-"""``slipkit recognize``: recognize recordings (contract §5).
+"""``slipkit recognize``: recognize recordings and ROS bags (contract §5).
 
 Each recording is read, recognized and reported on its own: one that cannot
 be read gets its error (a JSON line with ``"error"``, or one line on stderr)
-and the others are still processed; the exit status is then 2.
+and the others are still processed; the exit status is then 2. With
+``--workers N`` or ``--dask ADDRESS`` the files are shared out
+(``recognize.batch``) and reported in input order, exactly as one worker would.
 """
 
 from __future__ import annotations
@@ -10,18 +12,19 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
-from slipkit.core.errors import SlipkitError
-from slipkit.core.files import json_ready, write_json_atomically
+from slipkit.core.files import json_ready
 
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "recognize", help="recognize base articulation, interaction and parameters of recordings",
         description="Fit the nine constraint models to each recording and select one (paper §IV).")
-    parser.add_argument("recordings", nargs="+", metavar="REC.csv", help="tong recordings (contract §1)")
+    parser.add_argument("recordings", nargs="+", metavar="REC.csv|BAG", help="tong recordings (contract §1), "
+                        "or ROS bags (.bag, .mcap, .db3, or a ROS 2 bag folder) with --pose-topic")
     parser.add_argument("--tongs", metavar="FILE", help="tong geometry JSON for every recording "
                         "(default: STEM.tongs.json beside each recording, else the built-in geometry)")
     parser.add_argument("--json", action="store_true", help="print one JSON object per line (JSON Lines)")
@@ -34,10 +37,48 @@ def register(subparsers) -> None:
     parser.add_argument("--engaged", nargs=2, type=float, metavar=("START", "END"),
                         help="use only this part of each recording (s, the recording's own time); "
                         "default: found from the grip force or the motion")
+    add_bag_arguments(parser)
+    add_batch_arguments(parser)
     parser.set_defaults(func=run)
 
 
-def _settings(assignments):
+def add_bag_arguments(parser) -> None:
+    """The flags that say which topics of a ROS bag hold the pose and the wrenches."""
+    group = parser.add_argument_group("ROS bags (ROS 1, ROS 2 sqlite3 or MCAP)")
+    group.add_argument("--pose-topic", metavar="TOPIC", help="tong pose: geometry_msgs PoseStamped or "
+                       "TransformStamped, or tf2_msgs TFMessage (with --pose-frame)")
+    group.add_argument("--pose-frame", metavar="FRAME", help="on a TFMessage topic, the tongs' child_frame_id")
+    group.add_argument("--left-wrench", metavar="TOPIC", help="left pad sensor, geometry_msgs WrenchStamped")
+    group.add_argument("--right-wrench", metavar="TOPIC", help="right pad sensor, geometry_msgs WrenchStamped")
+    group.add_argument("--wrench", metavar="TOPIC", help="net wrench on the object at the grasp point, world "
+                       "frame (WrenchStamped), instead of the pads")
+
+
+def bag_topics(args):
+    """The ``recognize.rosbag.BagTopics`` the flags name; None without --pose-topic (a wrench
+    flag alone is an error)."""
+    from recognize.rosbag import BagTopics
+
+    if args.pose_topic is None:
+        given = [flag for flag, value in (("--pose-frame", args.pose_frame), ("--left-wrench", args.left_wrench),
+                                          ("--right-wrench", args.right_wrench), ("--wrench", args.wrench)) if value]
+        if given:
+            raise RecognizeError(f"{given[0]} needs --pose-topic")
+        return None
+    return BagTopics(args.pose_topic, args.pose_frame, args.left_wrench, args.right_wrench, args.wrench)
+
+
+def add_batch_arguments(parser) -> None:
+    """The flags that share a batch out to worker processes or a Dask cluster."""
+    group = parser.add_argument_group("batches")
+    group.add_argument("--workers", type=int, default=1, metavar="N",
+                       help="recognize on N local processes (default 1); output as with one")
+    group.add_argument("--dask", metavar="ADDRESS", help="recognize on the Dask cluster whose scheduler is "
+                       "ADDRESS (tcp://host:port; needs slipkit[dask], and the files on every worker)")
+
+
+def parse_settings(assignments):
+    """Settings with the ``--set KEY=VALUE`` changes."""
     from recognize.settings import Settings
 
     pairs = {}
@@ -47,14 +88,6 @@ def _settings(assignments):
             raise RecognizeError(f"--set {item!r}: expected KEY=VALUE")
         pairs[key.strip()] = value.strip()
     return Settings().replaced(pairs)
-
-
-def _destination(option: str | None, csv_path: str, several: bool, suffix: str) -> Path | None:
-    if option is None:
-        return None
-    if not several:
-        return Path(option)
-    return Path(option) / f"{Path(csv_path).stem}{suffix}"
 
 
 def _check_destinations(args) -> None:
@@ -87,52 +120,52 @@ def _check_destinations(args) -> None:
                                  key=flag) from None
 
 
-def _recognize_one(path, args, settings, several):
-    from recognize.recognizer import recognize
-    from recognize.recording import read_recording
+@dataclass(frozen=True)
+class PrintedRecognition:
+    """A recording recognized and rendered as its output line(s), in the worker: ``(ok, text)``."""
 
-    recognition = recognize(read_recording(path, args.tongs), settings, engaged=args.engaged)
-    output = _destination(args.output, path, several, ".result.json")
-    if output is not None:
-        write_json_atomically(output, {"file": path, **recognition.result})
-    plot = _destination(args.plot, path, several, ".evidence.png")
-    if plot is not None:
-        from recognize.plot import plot_evidence
+    job: object  # recognize.batch.RecognitionJob
+    as_json: bool
 
-        plot_evidence(recognition, plot)
-    return recognition.result
+    def __call__(self, path: str) -> tuple[bool, str]:
+        answer = self.job(path)
+        if "error" in answer:
+            text = json.dumps(answer) if self.as_json else f"slipkit recognize: error: {answer['error']}"
+            return False, text
+        if self.as_json:
+            return True, json.dumps(json_ready(answer), allow_nan=False)
+        from recognize.summary import summary
+
+        result = {key: value for key, value in answer.items() if key != "file"}
+        return True, summary(path, result) + ("\n" if self.job.several else "")
 
 
-def _report_error(path, message: str, as_json: bool) -> None:
-    if as_json:
-        print(json.dumps({"file": path, "error": message}), flush=True)
-    else:
-        print(f"slipkit recognize: error: {message}", file=sys.stderr, flush=True)
+def progress_wanted(count: int) -> bool:
+    """A progress bar only for a batch, and only where someone watches (stderr a terminal)."""
+    return count > 1 and sys.stderr.isatty()
 
 
 def run(args: argparse.Namespace) -> int:
-    from recognize.summary import summary
+    from recognize.batch import RecognitionJob, ordered_map
 
-    settings = _settings(args.set)
-    _check_destinations(args)
     several = len(args.recordings) > 1
+    job = RecognitionJob(tongs=args.tongs, topics=bag_topics(args), settings=parse_settings(args.set),
+                         engaged=None if args.engaged is None else tuple(args.engaged),
+                         output=args.output, plot=args.plot, several=several)
+    _check_destinations(args)
+    progress = progress_wanted(len(args.recordings))
     failed = False
-    for path in args.recordings:
-        try:
-            result = _recognize_one(path, args, settings, several)
-        except SlipkitError as error:
-            failed = True
-            _report_error(path, str(error), args.json)
-            continue
-        except (KeyboardInterrupt, MemoryError):
-            raise
-        except Exception as error:  # a bug: this file's answer says so, the batch goes on
-            failed = True
-            _report_error(path, f"{path}: unexpected {type(error).__name__} in recognition: {error} "
-                          f"(a bug in slipkit: please report it with this recording)", args.json)
-            continue
-        if args.json:
-            print(json.dumps(json_ready({"file": path, **result}), allow_nan=False), flush=True)
+    answers = ordered_map(PrintedRecognition(job, args.json), args.recordings, workers=args.workers,
+                          dask_address=args.dask, progress=progress)
+    for ok, text in answers:
+        failed |= not ok
+        stream = sys.stdout if ok or args.json else sys.stderr
+        if progress:
+            from tqdm import tqdm
+
+            tqdm.write(text, file=stream)
         else:
-            print(summary(path, result) + ("\n" if several else ""), flush=True)
+            print(text, file=stream, flush=True)
     return 2 if failed else 0
+
+

@@ -1,0 +1,74 @@
+"""``slipkit convert``: a bag becomes the contract CSV whose recognition is the bag's, with
+its tongs file beside it; bad bags are refused in one line and the others still converted."""
+
+import json
+
+import numpy as np
+import pytest
+from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, bag_path, write_recording_bag
+
+from slipkit.cli import main
+from recognize.recording import parse_csv_columns, read_recording
+from recognize.rosbag import BagTopics, bag_columns
+from recognize.simulate import random_scenario, simulate, write_demonstration
+
+BAG_FLAGS = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-wrench", RIGHT_TOPIC]
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory):
+    """A drawer pulled with slip: its tongs file, and an MCAP bag of its CSV's values."""
+    folder = tmp_path_factory.mktemp("drawer")
+    demo = simulate(random_scenario("prismatic", "slip", np.random.default_rng(4)), seed=4)
+    csv_path, tongs_path, _ = write_demonstration(demo, folder / "drawer.csv")
+    columns, _ = parse_csv_columns(csv_path.read_text(), "drawer.csv")
+    return write_recording_bag(bag_path(folder, "mcap", "drawer"), "mcap", columns), tongs_path
+
+
+def test_converted_csv_holds_the_bag_and_recognizes_like_it(bag, tmp_path, capsys):
+    bag_folder, tongs = bag
+    out = tmp_path / "drawer.csv"
+    assert main(["convert", str(bag_folder), "-o", str(out), "--tongs", str(tongs), *BAG_FLAGS]) == 0
+    assert (tmp_path / "drawer.tongs.json").read_text() == tongs.read_text()
+    header = out.read_text().splitlines()[0]
+    assert header == "t,x,y,z,qx,qy,qz,qw," + ",".join(
+        f"{side}_{kind}{axis}" for side in ("left", "right") for kind in "fm" for axis in "xyz")
+    columns, _ = parse_csv_columns(out.read_text(), str(out))
+    for name, values in bag_columns(bag_folder, BagTopics(POSE_TOPIC, None, LEFT_TOPIC, RIGHT_TOPIC)).items():
+        np.testing.assert_array_equal(columns[name], values, err_msg=name)
+    assert read_recording(out).geometry_source == "sidecar"
+    capsys.readouterr()
+    assert main(["recognize", "--json", str(bag_folder), "--tongs", str(tongs), *BAG_FLAGS]) == 0
+    from_bag = json.loads(capsys.readouterr().out)
+    assert main(["recognize", "--json", str(out)]) == 0
+    from_csv = json.loads(capsys.readouterr().out)
+    assert from_bag.pop("file") == str(bag_folder) and from_csv.pop("file") == str(out)
+    assert (from_bag["base"], from_bag["interaction"]) == ("prismatic", "slip")
+    assert from_bag == from_csv
+
+
+def test_bad_bags_refused_in_one_line_others_converted(bag, tmp_path, capsys):
+    bag_folder, _ = bag
+    damaged = tmp_path / "cut.bag"
+    damaged.write_bytes(b"#ROSBAG V2.0\n" + bytes(40))
+    outputs = tmp_path / "out"
+    status = main(["convert", str(damaged), str(bag_folder), str(tmp_path / "nothing.mcap"), "-o", str(outputs),
+                   *BAG_FLAGS])
+    err = capsys.readouterr().err.splitlines()
+    assert status == 2
+    assert len(err) == 2 and err[0].startswith(f"slipkit convert: error: {damaged}: cannot read the bag")
+    assert err[1] == f"slipkit convert: error: {tmp_path / 'nothing.mcap'}: cannot read: no such bag"
+    assert sorted(p.name for p in outputs.iterdir()) == ["drawer_mcap.csv"]
+
+
+def test_wrong_topic_and_missing_pose_topic(bag, tmp_path, capsys):
+    bag_folder, _ = bag
+    out = tmp_path / "x.csv"
+    assert main(["convert", str(bag_folder), "-o", str(out), "--pose-topic", LEFT_TOPIC]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"topic '{LEFT_TOPIC}' has message type geometry_msgs/msg/WrenchStamped" in err
+    assert main(["convert", str(bag_folder), "-o", str(out)]) == 2
+    assert "convert needs --pose-topic" in capsys.readouterr().err
+    assert main(["convert", str(bag_folder), "-o", str(out), "--wrench", LEFT_TOPIC]) == 2
+    assert "--wrench needs --pose-topic" in capsys.readouterr().err
+    assert not out.exists()

@@ -1,0 +1,125 @@
+"""Batches of recordings: a process pool and a real Dask cluster give, in input order,
+exactly what one worker gives; bad files get their error line and the others go on."""
+
+import json
+import time
+
+import numpy as np
+import pytest
+from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, write_recording_bag
+
+from slipkit.cli import main
+from recognize import batch
+from recognize.batch import RecognitionJob, ordered_map
+from recognize.exceptions import RecognizeError
+from recognize.recording import parse_csv_columns
+from recognize.simulate import random_scenario, simulate, write_demonstration
+
+BAG_FLAGS = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-wrench", RIGHT_TOPIC]
+
+
+@pytest.fixture(scope="module")
+def corpus(tmp_path_factory):
+    """Six simulated recordings (one a ROS 1 bag) and two bad files, in a fixed order."""
+    folder = tmp_path_factory.mktemp("corpus")
+    rng = np.random.default_rng(11)
+    paths = []
+    for k, (base, interaction) in enumerate([("axial", "slip"), ("prismatic", "rigid"), ("planar", "free"),
+                                             ("axial", "rigid"), ("prismatic", "slip"), ("axial", "free")]):
+        demo = simulate(random_scenario(base, interaction, rng), seed=k)
+        csv_path = write_demonstration(demo, folder / f"rec{k}.csv")[0]
+        paths.append(str(csv_path))
+    columns, _ = parse_csv_columns((folder / "rec4.csv").read_text(), "rec4.csv")
+    paths[4] = str(write_recording_bag(folder / "rec4.bag", "ros1", columns))
+    broken = folder / "broken.csv"
+    broken.write_text("t,x,y,z\n0,1,2\n")
+    paths.insert(2, str(broken))
+    paths.append(str(folder / "absent.csv"))
+    return paths
+
+
+def _output(argv, capsys):
+    status = main(argv)
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def test_two_workers_print_what_one_worker_prints(corpus, capsys):
+    one = _output(["recognize", "--json", *corpus, *BAG_FLAGS], capsys)
+    two = _output(["recognize", "--json", *corpus, *BAG_FLAGS, "--workers", "2"], capsys)
+    assert one == two
+    status, out, err = one
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert status == 2 and err == ""  # JSON Lines: errors are lines too, no progress bar off a terminal
+    assert [line["file"] for line in lines] == corpus
+    errors = [k for k, line in enumerate(lines) if "error" in line]
+    assert errors == [2, len(corpus) - 1]
+    assert "broken.csv: row 1" in lines[2]["error"] and "absent.csv" in lines[-1]["error"]
+    assert (lines[5]["base"], lines[5]["interaction"]) == ("prismatic", "slip")  # the bag
+
+
+def test_summaries_in_order_and_errors_on_stderr_with_workers(corpus, capsys):
+    status, out, err = _output(["recognize", *corpus[:4], "--workers", "2"], capsys)
+    assert status == 2
+    positions = [out.index(f"{path}: ") for path in (corpus[0], corpus[1], corpus[3])]
+    assert positions == sorted(positions)
+    assert err.count("\n") == 1 and err.startswith(f"slipkit recognize: error: {corpus[2]}: row 1")
+
+
+class SlowEcho:
+    """A job whose earlier items take longer, so a pool finishes them out of order."""
+
+    def __call__(self, item):
+        time.sleep(0.02 * (6 - item))
+        return item * item
+
+
+def test_answers_come_in_input_order():
+    assert list(ordered_map(SlowEcho(), range(6), workers=3)) == [0, 1, 4, 9, 16, 25]
+
+
+def test_progress_bar_counts_every_file(capsys):
+    assert list(ordered_map(SlowEcho(), range(6), workers=1, progress=True)) == [0, 1, 4, 9, 16, 25]
+    err = capsys.readouterr().err
+    assert "6/6" in err and "100%" in err
+
+
+def test_progress_bar_only_on_a_terminal(monkeypatch):
+    from slipkit.cli import recognize as cli_recognize
+
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True, raising=False)
+    assert cli_recognize.progress_wanted(3) and not cli_recognize.progress_wanted(1)
+    monkeypatch.setattr("sys.stderr.isatty", lambda: False, raising=False)
+    assert not cli_recognize.progress_wanted(3)
+
+
+def test_workers_must_be_positive(corpus):
+    with pytest.raises(RecognizeError, match="--workers 0: must be 1 or more"):
+        list(ordered_map(RecognitionJob(), corpus, workers=0))
+
+
+def test_bag_without_pose_topic_is_its_own_error_line(corpus, capsys):
+    status, out, _ = _output(["recognize", "--json", corpus[0], corpus[5]], capsys)
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert status == 2 and "base" in lines[0]
+    assert lines[1] == {"file": corpus[5], "error": f"{corpus[5]}: a ROS bag needs --pose-topic "
+                                                    "(and the wrench topics it has)"}
+
+
+def test_dask_cluster_answers_like_local(corpus, capsys):
+    import distributed
+    local = _output(["recognize", "--json", *corpus, *BAG_FLAGS], capsys)
+    with distributed.LocalCluster(host="127.0.0.1", n_workers=1, threads_per_worker=2, processes=True,
+                                  dashboard_address=None, worker_dashboard_address=None) as cluster:
+        remote = _output(["recognize", "--json", *corpus, *BAG_FLAGS, "--dask", cluster.scheduler_address],
+                         capsys)
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+    assert remote == local
+
+
+def test_unreachable_dask_scheduler_is_one_line(corpus, capsys, monkeypatch):
+    monkeypatch.setattr(batch, "DASK_CONNECT_TIMEOUT_S", 1)
+    status, out, err = _output(["recognize", "--json", corpus[0], "--dask", "tcp://127.0.0.1:9"], capsys)
+    assert status == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("slipkit recognize: error: --dask tcp://127.0.0.1:9: "
+                                                   "cannot reach the Dask scheduler")

@@ -7,8 +7,7 @@ import json
 
 import numpy as np
 import pytest
-from bags import (EPOCH_NS, FORMATS, LEFT_TOPIC, NET_TOPIC, POSE_TOPIC, RIGHT_TOPIC, BagWriter, bag_path,
-                  stamps_ns, write_recording_bag)
+from bags import EPOCH_NS, FORMATS, LEFT_TOPIC, NET_TOPIC, POSE_TOPIC, RIGHT_TOPIC, BagWriter, bag_path, stamps_ns, write_recording_bag
 
 from recognize.exceptions import RecognizeError
 from recognize.recognizer import recognize

@@ -22,6 +22,7 @@ from slipkit.core.errors import SlipkitError
 SUBCOMMAND_MODULES = (
     "slipkit.cli.recognize",
     "slipkit.cli.convert",
+    "slipkit.cli.evaluate",
     "slipkit.cli.simulate",
     "slipkit.cli.plan",
     "slipkit.cli.view",

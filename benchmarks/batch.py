@@ -77,12 +77,17 @@ def main():
                   f"{len(paths) / elapsed:6.1f} recordings/s, load {os.getloadavg()[0]:.2f}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print("output identical across all runs" if len(digests) == 1 else f"OUTPUT DIFFERS: {len(digests)} versions")
-    reference = np.median(times[args.workers[0]])
+    first = args.workers[0]
     for workers in args.workers:
         median = np.median(times[workers])
+        # Paired: each run against the run of `first` workers just before it, which saw
+        # about the same load from the machine's other users.
+        ratios = np.array(times[first]) / np.array(times[workers])
         print(f"{workers} worker(s): median {median:.2f} s (min {min(times[workers]):.2f}, "
-              f"max {max(times[workers]):.2f}), {len(paths) / median:.1f} recordings/s, "
-              f"speed-up {reference / median:.2f}x over {args.workers[0]}")
+              f"max {max(times[workers]):.2f}), {len(paths) / median:.1f} recordings/s; speed-up over "
+              f"{first}: {np.median(times[first]) / median:.2f}x of the medians, {min(times[first]) / min(times[workers]):.2f}x "
+              f"of the best runs, paired runs median {np.median(ratios):.2f}x "
+              f"(min {ratios.min():.2f}, max {ratios.max():.2f})")
 
 
 if __name__ == "__main__":

@@ -87,6 +87,9 @@ class BagTopics:
             raise RecognizeError("--left-wrench and --right-wrench go together")
         if self.wrench is not None and self.left_wrench is not None:
             raise RecognizeError("--wrench (net wrench) and --left-wrench/--right-wrench (pads) exclude each other")
+        named = [topic for topic in (self.pose, self.left_wrench, self.right_wrench, self.wrench) if topic]
+        if len(set(named)) < len(named):
+            raise RecognizeError(f"topics {', '.join(named)}: each stream needs a topic of its own")
 
     def wrench_columns(self) -> dict[str, tuple[str, ...]]:
         """Wrench topic -> the six contract columns its force and torque fill."""
@@ -133,7 +136,6 @@ def _connections(reader, topics: BagTopics, name: str) -> dict:
     present = {}
     for connection in reader.connections:
         present.setdefault(connection.topic, []).append(connection)
-    chosen = {}
     for topic, types in wanted.items():
         if topic not in present:
             listed = ", ".join(f"{t} ({present[t][0].msgtype})" for t in sorted(present)) or "none"
@@ -143,8 +145,7 @@ def _connections(reader, topics: BagTopics, name: str) -> dict:
                 expected = " or ".join(types)
                 raise RecognizeError(f"{name}: topic '{topic}' has message type {connection.msgtype}, "
                                      f"expected {expected}")
-        chosen[topic] = present[topic]
-    return chosen
+    return {topic: present[topic] for topic in wanted}
 
 
 def _read_messages(path: Path, topics: BagTopics, name: str) -> dict[str, list]:

@@ -147,9 +147,18 @@ def test_missing_topic_and_wrong_type_name_file_and_topic(door):
     assert _one_line(error) == (f"{bag}: topic '{LEFT_TOPIC}' has message type geometry_msgs/msg/WrenchStamped, "
                                 "expected geometry_msgs/msg/PoseStamped or geometry_msgs/msg/TransformStamped "
                                 "or tf2_msgs/msg/TFMessage")
-    with pytest.raises(RecognizeError, match=f"topic '{POSE_TOPIC}' has message type .*PoseStamped, expected "
-                                             "geometry_msgs/msg/WrenchStamped"):
-        bag_columns(bag, BagTopics(POSE_TOPIC, wrench=POSE_TOPIC))
+
+
+def test_wrench_topic_of_the_wrong_type(tmp_path):
+    path = tmp_path / "two_poses.bag"
+    with BagWriter(path, "ros1") as bag:
+        for k in range(12):
+            for topic in (POSE_TOPIC, "/camera/pose"):
+                bag.write(topic, bag.pose_stamped(EPOCH_NS + k, [k, 0, 0, 0, 0, 0, 1]), EPOCH_NS + k)
+    with pytest.raises(RecognizeError) as error:
+        bag_columns(path, BagTopics(POSE_TOPIC, wrench="/camera/pose"))
+    assert _one_line(error) == (f"{path}: topic '/camera/pose' has message type geometry_msgs/msg/PoseStamped, "
+                                "expected geometry_msgs/msg/WrenchStamped")
 
 
 @pytest.mark.parametrize("kind", FORMATS)
@@ -208,3 +217,5 @@ def test_topic_options_must_fit_together():
         BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC)
     with pytest.raises(RecognizeError, match="exclude each other"):
         BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC, right_wrench=RIGHT_TOPIC, wrench=NET_TOPIC)
+    with pytest.raises(RecognizeError, match="each stream needs a topic of its own"):
+        BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC, right_wrench=LEFT_TOPIC)

@@ -21,6 +21,7 @@ Decisions:
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -163,11 +164,17 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
             bar.update()
 
 
+def _leave_interrupts_to_the_parent() -> None:
+    """Ctrl-C reaches the whole process group: the parent stops the pool, workers stay quiet."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _pool_answers(job, items: list, workers: int):
     """The pool's answers; the workers are forked now, before any progress-bar thread exists."""
     from . import recognizer  # noqa: F401  (imported once here, inherited by every forked worker)
 
-    pool = ProcessPoolExecutor(min(workers, len(items)), mp_context=_pool_context())
+    pool = ProcessPoolExecutor(min(workers, len(items)), mp_context=_pool_context(),
+                               initializer=_leave_interrupts_to_the_parent)
     answers = pool.map(job, items, chunksize=_chunk_size(len(items), workers))
 
     def drain():

@@ -7,7 +7,6 @@ import io
 import json
 import re
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -214,9 +213,13 @@ def test_report_is_one_page_with_matrix_and_evidence_links(corpus, tmp_path, cap
     import matplotlib.image
 
     folder, truth = corpus
+    # Three recordings (a hit and both kinds of miss): each evidence plot takes a while to draw.
+    truth = {stem: truth[stem] for stem in ("labA-door-001", "labA-door-003", "labB-drawer-002")}
+    (tmp_path / "truth.json").write_text(json.dumps(truth))
     page = tmp_path / "report" / "corpus.html"
     page.parent.mkdir()
-    assert main(["evaluate", str(folder), "--report", str(page), "--workers", "2"]) == 0
+    assert main(["evaluate", str(folder), "--truth", str(tmp_path / "truth.json"), "--report", str(page),
+                 "--workers", "2"]) == 0
     text = page.read_text()
     (picture,) = re.findall(r'<img alt="confusion matrix" src="data:image/png;base64,([A-Za-z0-9+/=]+)">', text)
     image = matplotlib.image.imread(io.BytesIO(base64.b64decode(picture)), format="png")
@@ -226,4 +229,4 @@ def test_report_is_one_page_with_matrix_and_evidence_links(corpus, tmp_path, cap
     for stem, href in links:
         assert href == f"corpus.evidence/{stem}.evidence.png"
         assert (page.parent / href).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert Path(page.parent / "corpus.evidence").is_dir() and text.count('class="miss"') >= 2
+    assert text.count('<span class="miss">') == 2 and text.count('<span class="ok">') == 1

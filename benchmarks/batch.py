@@ -46,7 +46,7 @@ def write_corpus(folder: Path, count: int, seed: int) -> list[str]:
 
 def run_once(paths: list[str], workers: int) -> tuple[float, str, int]:
     """(wall seconds, sha256 of stdout, exit status) of one batch."""
-    command = [sys.executable, "-m", "execute.cli", "recognize", "--json", "--workers", str(workers), *paths]
+    command = [sys.executable, "-m", "slipkit.cli", "recognize", "--json", "--workers", str(workers), *paths]
     start = time.perf_counter()
     completed = subprocess.run(command, capture_output=True, check=False)
     elapsed = time.perf_counter() - start

@@ -44,7 +44,7 @@ def read_source(path, tongs=None, topics: BagTopics | None = None):
 
     if is_bag(path):
         if topics is None:
-            raise RecognizeError(f"{path}: a ROS bag needs --pose-topic (and the wrench topics it has)")
+            raise RecognizeError(f"{path}: a ROS bag needs --pose-topic (and the wrench topics it has)", file=str(path), key="--pose-topic")
         return read_bag(path, topics, tongs)
     return read_recording(path, tongs)
 
@@ -118,12 +118,12 @@ def _dask_answers(job, items: list, address: str):
     try:
         from distributed import Client
     except ImportError:
-        raise RecognizeError("--dask needs the optional extra: pip install 'slipkit[dask]'") from None
+        raise RecognizeError("--dask needs the optional extra: pip install 'slipkit[dask]'", key="--dask") from None
     try:
         client = Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as error:
         reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise RecognizeError(f"--dask {address}: cannot reach the Dask scheduler: {reason}") from None
+        raise RecognizeError(f"--dask {address}: cannot reach the Dask scheduler: {reason}", key="--dask") from None
     with client:
         # pure=False: two equal paths are still two files to answer.
         for future in client.map(job, items, pure=False):
@@ -146,7 +146,7 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
     """
     items = list(items)
     if workers < 1:
-        raise RecognizeError(f"--workers {workers}: must be 1 or more")
+        raise RecognizeError(f"--workers {workers}: must be 1 or more", key="--workers")
     if dask_address is not None:
         answers = _dask_answers(job, items, dask_address)
     elif workers == 1 or len(items) < 2:

@@ -51,32 +51,33 @@ def read_truth(path) -> dict[str, dict]:
         with open(path, encoding="utf-8") as stream:
             truth = json.load(stream)
     except OSError as error:
-        raise RecognizeError(f"{name}: cannot read: {error.strerror or error}") from None
+        raise RecognizeError(f"{name}: cannot read: {error.strerror or error}", file=name) from None
     except (ValueError, UnicodeDecodeError) as error:
-        raise RecognizeError(f"{name}: not JSON: {error}") from None
+        raise RecognizeError(f"{name}: not JSON: {error}", file=name) from None
     if not isinstance(truth, dict):
-        raise RecognizeError(f"{name}: expected an object of file stems")
+        raise RecognizeError(f"{name}: expected an object of file stems", file=name)
     for stem, label in truth.items():
-        _check_label(label, f"{name}: {stem!r}")
+        _check_label(label, name, stem)
     return truth
 
 
-def _check_label(label, where: str) -> None:
+def _check_label(label, name: str, stem: str) -> None:
+    where = f"{name}: {stem!r}"
     if not isinstance(label, dict):
-        raise RecognizeError(f"{where}: expected an object with 'base' and 'interaction'")
+        raise RecognizeError(f"{where}: expected an object with 'base' and 'interaction'", file=name, key=stem)
     for key, choices in (("base", BASES), ("interaction", INTERACTIONS)):
         if key not in label:
-            raise RecognizeError(f"{where}: missing key '{key}' (null where unknown)")
+            raise RecognizeError(f"{where}: missing key '{key}' (null where unknown)", file=name, key=stem)
         if label[key] is not None and label[key] not in choices:
-            raise RecognizeError(f"{where}: '{key}' must be one of {', '.join(choices)} or null, not {label[key]!r}")
+            raise RecognizeError(f"{where}: '{key}' must be one of {', '.join(choices)} or null, not {label[key]!r}", file=name, key=stem)
     parameters = label.get("parameters", {})
     if not isinstance(parameters, dict):
-        raise RecognizeError(f"{where}: 'parameters' must be an object")
+        raise RecognizeError(f"{where}: 'parameters' must be an object", file=name, key=stem)
     for key in ("axis", "direction", "normal", "center", "slip_axis"):
         value = parameters.get(key)
         if value is not None and (not isinstance(value, list) or len(value) != 3
                                   or not all(isinstance(v, (int, float)) for v in value)):
-            raise RecognizeError(f"{where}: parameters '{key}' must be three numbers")
+            raise RecognizeError(f"{where}: parameters '{key}' must be three numbers", file=name, key=stem)
 
 
 def source_of(stem: str) -> str:

@@ -139,12 +139,12 @@ def _connections(reader, topics: BagTopics, name: str) -> dict:
     for topic, types in wanted.items():
         if topic not in present:
             listed = ", ".join(f"{t} ({present[t][0].msgtype})" for t in sorted(present)) or "none"
-            raise RecognizeError(f"{name}: no topic '{topic}' in the bag (topics: {listed})")
+            raise RecognizeError(f"{name}: no topic '{topic}' in the bag (topics: {listed})", file=name, key=topic)
         for connection in present[topic]:
             if connection.msgtype not in types:
                 expected = " or ".join(types)
                 raise RecognizeError(f"{name}: topic '{topic}' has message type {connection.msgtype}, "
-                                     f"expected {expected}")
+                                     f"expected {expected}", file=name, key=topic)
     return {topic: present[topic] for topic in wanted}
 
 
@@ -170,13 +170,13 @@ def _read_messages(path: Path, topics: BagTopics, name: str) -> dict[str, list]:
     except RecognizeError:
         raise
     except FileNotFoundError:
-        raise RecognizeError(f"{name}: cannot read: no such bag") from None
+        raise RecognizeError(f"{name}: cannot read: no such bag", file=name) from None
     except Exception as failure:  # noqa: BLE001
         # rosbags and its storage back-ends (sqlite via apsw, MCAP, the ROS 1 index and
         # the CDR/ROS 1 decoders) raise many types for a damaged or truncated file; each is
         # the bag's fault, and the user needs one line naming it, not a traceback.
         reason = str(failure).splitlines()[0] if str(failure) else type(failure).__name__
-        raise RecognizeError(f"{name}: cannot read the bag (truncated or damaged?): {reason}") from None
+        raise RecognizeError(f"{name}: cannot read the bag (truncated or damaged?): {reason}", file=name) from None
     return samples
 
 
@@ -187,18 +187,18 @@ def _pose_frame_samples(samples: list, topics: BagTopics, name: str) -> list:
         return [(stamp, values) for stamp, values, _ in samples]
     if topics.pose_frame is None and len(frames) > 1:
         raise RecognizeError(f"{name}: topic '{topics.pose}' carries frames {', '.join(frames)}: "
-                             "choose the tongs' with --pose-frame")
+                             "choose the tongs' with --pose-frame", file=name, key=topics.pose)
     frame = topics.pose_frame or frames[0]
     if frame not in frames:
         raise RecognizeError(f"{name}: topic '{topics.pose}' has no transform to frame '{frame}' "
-                             f"(frames: {', '.join(frames)})")
+                             f"(frames: {', '.join(frames)})", file=name, key=topics.pose)
     return [(stamp, values) for stamp, values, child in samples if child == frame]
 
 
 def _sorted_stream(samples: list, topic: str, name: str, what: str) -> tuple[np.ndarray, np.ndarray]:
     """(stamps_ns, values) sorted by stamp; an error when empty or a stamp repeats."""
     if not samples:
-        raise RecognizeError(f"{name}: topic '{topic}' has no {what} messages")
+        raise RecognizeError(f"{name}: topic '{topic}' has no {what} messages", file=name, key=topic)
     stamps = np.array([stamp for stamp, _ in samples], dtype=np.int64)
     values = np.array([value for _, value in samples], dtype=float)
     order = np.argsort(stamps, kind="stable")
@@ -208,7 +208,7 @@ def _sorted_stream(samples: list, topic: str, name: str, what: str) -> tuple[np.
         stamp = stamps[repeated[0]]
         raise RecognizeError(f"{name}: topic '{topic}': two messages have the header stamp "
                              f"{stamp // 1_000_000_000}.{stamp % 1_000_000_000:09d} s "
-                             "(header stamps unset?)")
+                             "(header stamps unset?)", file=name, key=topic)
     return stamps, values
 
 

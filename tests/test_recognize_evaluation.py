@@ -230,3 +230,11 @@ def test_report_is_one_page_with_matrix_and_evidence_links(corpus, tmp_path, cap
         assert href == f"corpus.evidence/{stem}.evidence.png"
         assert (page.parent / href).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert text.count('<span class="miss">') == 2 and text.count('<span class="ok">') == 1
+
+
+def test_truth_error_carries_file_and_stem(tmp_path):
+    path = tmp_path / "truth.json"
+    path.write_text('{"a-1": {"base": "axial", "interaction": "slippy"}}')
+    with pytest.raises(RecognizeError) as error:
+        read_truth(path)
+    assert (error.value.file, error.value.key) == (str(path), "a-1")

@@ -141,6 +141,7 @@ def test_missing_topic_and_wrong_type_name_file_and_topic(door):
     with pytest.raises(RecognizeError) as error:
         bag_columns(bag, BagTopics("/mocap/tongs", left_wrench=LEFT_TOPIC, right_wrench=RIGHT_TOPIC))
     text = _one_line(error)
+    assert (error.value.file, error.value.key) == (str(bag), "/mocap/tongs")
     assert text.startswith(f"{bag}: no topic '/mocap/tongs'") and f"{POSE_TOPIC} (geometry_msgs/msg/PoseStamped)" in text
     with pytest.raises(RecognizeError) as error:
         bag_columns(bag, BagTopics(LEFT_TOPIC))

@@ -6,9 +6,10 @@ Writes ``--count`` simulated recordings (the nine models in turn, nominal scenar
 seeded; kept in ``--folder`` for the next run), then runs the real command line in a
 subprocess (start-up, reading, recognition and JSON output included) with each number
 of workers, ``--repeats`` times in alternation, and checks that every run printed
-exactly the same bytes. Prints the wall time and throughput of each run, the speed-up
-of the medians over one worker, and the load average before and after: other work on
-the machine slows the parallel runs most. Run by hand; nothing here is a test.
+exactly the same bytes. Prints the wall time, throughput and CPU time of each run (CPU
+over wall: the cores the run actually got), the speed-up over one worker (of the
+medians, of the best runs, and of each run against the one just before it), and the
+load average: other work on the machine slows the parallel runs most. Run by hand; nothing here is a test.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -44,13 +46,19 @@ def write_corpus(folder: Path, count: int, seed: int) -> list[str]:
     return paths
 
 
-def run_once(paths: list[str], workers: int) -> tuple[float, str, int]:
-    """(wall seconds, sha256 of stdout, exit status) of one batch."""
+def _children_cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def run_once(paths: list[str], workers: int) -> tuple[float, float, str, int]:
+    """(wall seconds, CPU seconds of the command and its workers, sha256 of stdout, exit status)."""
     command = [sys.executable, "-m", "slipkit.cli", "recognize", "--json", "--workers", str(workers), *paths]
+    cpu = _children_cpu_s()
     start = time.perf_counter()
     completed = subprocess.run(command, capture_output=True, check=False)
     elapsed = time.perf_counter() - start
-    return elapsed, hashlib.sha256(completed.stdout).hexdigest(), completed.returncode
+    return elapsed, _children_cpu_s() - cpu, hashlib.sha256(completed.stdout).hexdigest(), completed.returncode
 
 
 def main():
@@ -68,13 +76,15 @@ def main():
     digests = set()
     for repeat in range(args.repeats):
         for workers in args.workers:
-            elapsed, digest, status = run_once(paths, workers)
+            elapsed, cpu, digest, status = run_once(paths, workers)
             if status != 0:
                 raise SystemExit(f"--workers {workers}: exit status {status}")
             digests.add(digest)
             times[workers].append(elapsed)
+            # CPU / wall: how many cores the run got; below `workers`, other users had the rest.
             print(f"  run {repeat + 1}, {workers} worker(s): {elapsed:6.2f} s, "
-                  f"{len(paths) / elapsed:6.1f} recordings/s, load {os.getloadavg()[0]:.2f}")
+                  f"{len(paths) / elapsed:6.1f} recordings/s, CPU {cpu:6.2f} s ({cpu / elapsed:.2f} cores), "
+                  f"load {os.getloadavg()[0]:.2f}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print("output identical across all runs" if len(digests) == 1 else f"OUTPUT DIFFERS: {len(digests)} versions")
     first = args.workers[0]

@@ -170,7 +170,8 @@ def _read_messages(path: Path, topics: BagTopics, name: str) -> dict[str, list]:
     except RecognizeError:
         raise
     except FileNotFoundError:
-        raise RecognizeError(f"{name}: cannot read: no such bag", file=name) from None
+        what = "not a ROS 2 bag folder (no metadata.yaml)" if path.is_dir() else "no such bag"
+        raise RecognizeError(f"{name}: cannot read: {what}", file=name) from None
     except Exception as failure:  # noqa: BLE001
         # rosbags and its storage back-ends (sqlite via apsw, MCAP, the ROS 1 index and
         # the CDR/ROS 1 decoders) raise many types for a damaged or truncated file; each is

@@ -192,6 +192,9 @@ def test_not_a_bag_and_no_such_bag(tmp_path):
         bag_columns(text, PADS)
     with pytest.raises(RecognizeError, match=r"gone.bag: cannot read: no such bag"):
         bag_columns(tmp_path / "gone.bag", PADS)
+    (tmp_path / "recordings").mkdir()
+    with pytest.raises(RecognizeError, match=r"recordings: cannot read: not a ROS 2 bag folder \(no metadata.yaml\)"):
+        bag_columns(tmp_path / "recordings", PADS)
 
 
 def test_repeated_stamps_are_refused(tmp_path):

@@ -3,6 +3,7 @@ exactly what one worker gives; bad files get their error line and the others go 
 
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,7 +21,7 @@ BAG_FLAGS = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-w
 
 @pytest.fixture(scope="module")
 def corpus(tmp_path_factory):
-    """Six simulated recordings (one a ROS 1 bag) and two bad files, in a fixed order."""
+    """Six simulated recordings (one a ROS 1 bag) and three bad files (one a truncated bag)."""
     folder = tmp_path_factory.mktemp("corpus")
     rng = np.random.default_rng(11)
     paths = []
@@ -33,7 +34,10 @@ def corpus(tmp_path_factory):
     paths[4] = str(write_recording_bag(folder / "rec4.bag", "ros1", columns))
     broken = folder / "broken.csv"
     broken.write_text("t,x,y,z\n0,1,2\n")
+    cut = folder / "cut.bag"
+    cut.write_bytes(Path(paths[4]).read_bytes()[:5000])
     paths.insert(2, str(broken))
+    paths.insert(4, str(cut))
     paths.append(str(folder / "absent.csv"))
     return paths
 
@@ -53,9 +57,10 @@ def test_two_workers_print_what_one_worker_prints(corpus, capsys):
     assert status == 2 and err == ""  # JSON Lines: errors are lines too, no progress bar off a terminal
     assert [line["file"] for line in lines] == corpus
     errors = [k for k, line in enumerate(lines) if "error" in line]
-    assert errors == [2, len(corpus) - 1]
+    assert errors == [2, 4, len(corpus) - 1]
     assert "broken.csv: row 1" in lines[2]["error"] and "absent.csv" in lines[-1]["error"]
-    assert (lines[5]["base"], lines[5]["interaction"]) == ("prismatic", "slip")  # the bag
+    assert lines[4]["error"].startswith(f"{corpus[4]}: cannot read the bag")
+    assert (lines[6]["base"], lines[6]["interaction"]) == ("prismatic", "slip")  # the bag
 
 
 def test_summaries_in_order_and_errors_on_stderr_with_workers(corpus, capsys):
@@ -99,10 +104,10 @@ def test_workers_must_be_positive(corpus):
 
 
 def test_bag_without_pose_topic_is_its_own_error_line(corpus, capsys):
-    status, out, _ = _output(["recognize", "--json", corpus[0], corpus[5]], capsys)
+    status, out, _ = _output(["recognize", "--json", corpus[0], corpus[6]], capsys)
     lines = [json.loads(line) for line in out.splitlines()]
     assert status == 2 and "base" in lines[0]
-    assert lines[1] == {"file": corpus[5], "error": f"{corpus[5]}: a ROS bag needs --pose-topic "
+    assert lines[1] == {"file": corpus[6], "error": f"{corpus[6]}: a ROS bag needs --pose-topic "
                                                     "(and the wrench topics it has)"}
 
 

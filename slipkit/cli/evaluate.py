@@ -88,6 +88,12 @@ def run(args: argparse.Namespace) -> int:
     stems = sorted(truth)
     paths = [str(corpus / f"{stem}.csv") for stem in stems]
     evidence_folder = None if args.report is None else Path(args.report).with_suffix(".evidence")
+    if evidence_folder is not None:
+        try:
+            evidence_folder.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise RecognizeError(f"--report {args.report}: cannot create {evidence_folder}: "
+                                 f"{error.strerror or error}", key="--report") from None
     job = RecognitionJob(tongs=args.tongs, settings=parse_settings(args.set),
                          plot=None if evidence_folder is None else str(evidence_folder), several=True)
     results, errors = {}, []

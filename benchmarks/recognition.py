@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from recognize.evaluation import evaluate
 from recognize.geometry import DEFAULT_TONGS, geometry_from_dict
 from recognize.models import MODEL_KEYS
 from recognize.recognizer import recognize
@@ -156,16 +157,16 @@ LOSO_GRID = {"arc_min_turn_deg": (0.0, 6.0, 9.0, 12.0, 15.0, 20.0),
              "tracker_scale_tolerance": (0.0, 0.05, 0.1, 0.15, 0.2)}
 
 
-def _real_outcomes(truth, settings):
-    """Per stem: (base right, base and interaction right or None without orientation)."""
-    outcomes = {}
-    for stem, label in truth.items():
-        result = recognize(read_recording(REAL / f"{stem}.csv"), settings).result
-        base_ok = result["base"] == label["base"]
-        both = None if label["interaction"] is None else base_ok and result["interaction"] == label["interaction"]
-        outcomes[stem] = (base_ok, both, f"{result['base']}/{result['interaction']}",
-                          result["confidence"]["ambiguous"])
-    return outcomes
+def _real_outcomes(truth, settings, figures=None):
+    """Per stem: (base right, base and interaction right or None without orientation, recognized,
+    ambiguous), scored by ``recognize.evaluation`` as ``slipkit evaluate`` scores them; ``figures``
+    (a dict) receives the whole evaluation."""
+    results = {stem: recognize(read_recording(REAL / f"{stem}.csv"), settings).result for stem in truth}
+    evaluation = evaluate(truth, results)
+    if figures is not None:
+        figures.update(evaluation)
+    return {row["stem"]: (row["base_ok"], row["overall_ok"], row["recognized"],
+                          results[row["stem"]]["confidence"]["ambiguous"]) for row in evaluation["recordings"]}
 
 
 def _accuracy(outcomes, stems):
@@ -178,7 +179,8 @@ def _accuracy(outcomes, stems):
 def run_real():
     truth = json.loads((REAL / "truth.json").read_text())
     sources = sorted({source_of(stem) for stem in truth})
-    default = _real_outcomes(truth, Settings())
+    figures = {}
+    default = _real_outcomes(truth, Settings(), figures)
     print(f"\n## real recordings ({len(truth)} in tests/data/real), default settings, per source")
     print(f"{'source':<12}{'files':>6}{'base':>9}{'base+interaction':>18}")
     for source in sources:
@@ -192,6 +194,13 @@ def run_real():
     print("\n".join(wrong) if wrong else "  every recording right")
     ambiguous = sorted(s for s in truth if default[s][3])
     print(f"  flagged ambiguous: {len(ambiguous)}" + (f" ({', '.join(ambiguous)})" if ambiguous else ""))
+    print(f"as `slipkit evaluate tests/data/real` reports it: base accuracy {figures['base_accuracy']:.3f} "
+          f"({figures['n']} recordings), overall accuracy {figures['overall_accuracy']:.3f} (of "
+          f"{figures['interaction_labelled']} with interaction labelled)")
+    for miss in figures["misses"]:
+        second = miss["runner_up"] or {}
+        print(f"  miss {miss['stem']}: truth {miss['truth']}, recognized {miss['recognized']}"
+              + (f", runner-up {second['label']}" if second else ""))
 
     print("\n## leave one source out (settings chosen on the other sources, scored on the held one)")
     defaults = Settings()

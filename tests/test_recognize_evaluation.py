@@ -7,6 +7,7 @@ import io
 import json
 import re
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -238,3 +239,23 @@ def test_truth_error_carries_file_and_stem(tmp_path):
     with pytest.raises(RecognizeError) as error:
         read_truth(path)
     assert (error.value.file, error.value.key) == (str(path), "a-1")
+
+
+def test_real_corpus_scored_like_its_recognitions(capsys):
+    real = Path(__file__).parent / "data" / "real"
+    truth = json.loads((real / "truth.json").read_text())
+    status, figures = _evaluate_json([str(real), "--workers", "2"], capsys)
+    assert status == 0 and figures["n"] == len(truth) == 58
+    assert main(["recognize", "--json", "--workers", "2", *(str(real / f"{stem}.csv") for stem in truth)]) == 0
+    results = {Path(r["file"]).stem: r for r in map(json.loads, capsys.readouterr().out.splitlines())}
+    base = [results[s]["base"] == t["base"] for s, t in truth.items()]
+    labelled = [s for s, t in truth.items() if t["interaction"] is not None]
+    overall = [(results[s]["base"], results[s]["interaction"]) == (truth[s]["base"], truth[s]["interaction"])
+               for s in labelled]
+    assert figures["base_accuracy"] == pytest.approx(np.mean(base))
+    assert figures["interaction_labelled"] == len(labelled) and figures["overall_accuracy"] == pytest.approx(
+        np.mean(overall))
+    assert len(figures["misses"]) == base.count(False) + overall.count(False) - sum(
+        1 for s in labelled if results[s]["base"] != truth[s]["base"])
+    assert set(figures["per_source"]) == {s.rsplit("-", 1)[0] for s in truth}
+    assert sum(scores["n"] for scores in figures["per_source"].values()) == 58

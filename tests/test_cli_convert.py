@@ -72,3 +72,15 @@ def test_wrong_topic_and_missing_pose_topic(bag, tmp_path, capsys):
     assert main(["convert", str(bag_folder), "-o", str(out), "--wrench", LEFT_TOPIC]) == 2
     assert "--wrench needs --pose-topic" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_two_bags_of_one_stem_are_refused_before_writing(bag, tmp_path, capsys):
+    bag_folder, _ = bag
+    other = tmp_path / "elsewhere" / bag_folder.name
+    other.parent.mkdir()
+    other.symlink_to(bag_folder, target_is_directory=True)
+    outputs = tmp_path / "out"
+    assert main(["convert", str(bag_folder), str(other), "-o", str(outputs), *BAG_FLAGS]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{bag_folder} and {other} would both write" in err
+    assert not outputs.exists()

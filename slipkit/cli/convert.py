@@ -68,6 +68,14 @@ def run(args: argparse.Namespace) -> int:
     if topics is None:
         raise RecognizeError("convert needs --pose-topic (and the wrench topics the bags have)")
     several = len(args.bags) > 1
+    if not args.output.strip():
+        raise RecognizeError("-o: empty path", key="-o")
+    stems = {}
+    for bag in args.bags:
+        first = stems.setdefault(Path(bag).stem, bag)
+        if several and first != bag:  # one CSV for both: the second would replace the first
+            raise RecognizeError(f"{first} and {bag} would both write {Path(args.output) / (Path(bag).stem + '.csv')}: "
+                                 "rename one, or convert them separately", key="-o")
     if several:
         try:
             Path(args.output).mkdir(parents=True, exist_ok=True)

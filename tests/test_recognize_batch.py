@@ -112,14 +112,22 @@ def test_bag_without_pose_topic_is_its_own_error_line(corpus, capsys):
 
 
 def test_dask_cluster_answers_like_local(corpus, capsys):
+    import multiprocessing
+
+    import dask
     import distributed
+
     local = _output(["recognize", "--json", *corpus, *BAG_FLAGS], capsys)
-    with distributed.LocalCluster(host="127.0.0.1", n_workers=1, threads_per_worker=2, processes=True,
-                                  dashboard_address=None, worker_dashboard_address=None) as cluster:
+    # A scheduler here and one worker in its own process, on the loopback only; bounded
+    # waits, so a cluster that cannot start fails the test instead of hanging it.
+    with dask.config.set({"distributed.comm.timeouts.connect": "20s"}), \
+            distributed.LocalCluster(host="127.0.0.1", n_workers=1, threads_per_worker=2, processes=True,
+                                     dashboard_address=None, worker_dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         remote = _output(["recognize", "--json", *corpus, *BAG_FLAGS, "--dask", cluster.scheduler_address],
                          capsys)
-        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
     assert remote == local
+    assert multiprocessing.active_children() == []  # the worker's process is gone
 
 
 def test_unreachable_dask_scheduler_is_one_line(corpus, capsys, monkeypatch):

@@ -19,7 +19,8 @@ Topics and message types (``geometry_msgs``, ``tf2_msgs``):
 Decisions, beyond the contract:
 
 - Time is the header stamp (the sensor's clock), not the time the bag logged the
-  message. ``t`` counts from the first pose stamp, computed in integer nanoseconds so
+  message; all streams must stamp on one clock (a wrench stream that never overlaps
+  the poses is refused, naming both spans). ``t`` counts from the first pose stamp, computed in integer nanoseconds so
   that no precision is lost to epoch-sized numbers. Each stream is sorted by stamp; two
   messages of one stream with the same stamp are an error (unset stamps look like that).
 - The pose clock is the recording's clock: one row per pose message. A missing pose
@@ -208,7 +209,7 @@ def _sorted_stream(samples: list, topic: str, name: str, what: str) -> tuple[np.
     if repeated.size:
         stamp = stamps[repeated[0]]
         raise RecognizeError(f"{name}: topic '{topic}': two messages have the header stamp "
-                             f"{stamp // 1_000_000_000}.{stamp % 1_000_000_000:09d} s "
+                             f"{_seconds(stamp)} s "
                              "(header stamps unset?)", file=name, key=topic)
     return stamps, values
 
@@ -266,8 +267,18 @@ def bag_columns(path, topics: BagTopics) -> dict[str, np.ndarray]:
     columns.update(zip(POSITION_COLUMNS + QUATERNION_COLUMNS, pose_values.T))
     for topic, names in topics.wrench_columns().items():
         stamps_ns, values = _sorted_stream(samples[topic], topic, name, "wrench")
-        columns.update(zip(names, resample_onto_clock(stamps_ns, values, clock_ns).T))
+        resampled = resample_onto_clock(stamps_ns, values, clock_ns)
+        if not np.isfinite(resampled).all(axis=1).any():
+            raise RecognizeError(f"{name}: topic '{topic}': no wrench sample falls among the pose messages "
+                                 f"(pose stamps {_seconds(clock_ns[0])} to {_seconds(clock_ns[-1])} s, wrench "
+                                 f"{_seconds(stamps_ns[0])} to {_seconds(stamps_ns[-1])} s: different clocks?)",
+                                 file=name, key=topic)
+        columns.update(zip(names, resampled.T))
     return columns
+
+
+def _seconds(stamp_ns) -> str:
+    return f"{stamp_ns // 1_000_000_000}.{stamp_ns % 1_000_000_000:09d}"
 
 
 def read_bag(path, topics: BagTopics, tongs=None) -> Recording:

@@ -223,3 +223,19 @@ def test_topic_options_must_fit_together():
         BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC, right_wrench=RIGHT_TOPIC, wrench=NET_TOPIC)
     with pytest.raises(RecognizeError, match="each stream needs a topic of its own"):
         BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC, right_wrench=LEFT_TOPIC)
+
+
+def test_wrench_on_another_clock_is_refused(tmp_path):
+    path = tmp_path / "clocks.bag"
+    with BagWriter(path, "ros1") as bag:
+        for k in range(20):
+            stamp = EPOCH_NS + k * 10_000_000
+            bag.write(POSE_TOPIC, bag.pose_stamped(stamp, [k, 0, 0, 0, 0, 0, 1]), stamp)
+            for topic in (LEFT_TOPIC, RIGHT_TOPIC):  # stamped from the sensor's boot, not the epoch
+                bag.write(topic, bag.wrench_stamped(5_000_000_000 + k * 10_000_000, [0, 5, 0, 0, 0, 0]), stamp)
+    with pytest.raises(RecognizeError) as error:
+        bag_columns(path, PADS)
+    assert _one_line(error).startswith(f"{path}: topic '{LEFT_TOPIC}': no wrench sample falls among the pose "
+                                       "messages (pose stamps 1765850000.123456789 to 1765850000.313456789 s, "
+                                       "wrench 5.000000000 to 5.190000000 s: different clocks?)")
+    assert error.value.key == LEFT_TOPIC

@@ -112,16 +112,17 @@ def test_stamps_not_log_order_and_net_wrench_topic(tmp_path):
         np.testing.assert_array_equal(columns[name], demo.columns[name], err_msg=name)
 
 
-def test_tf_topic_picks_the_tongs_frame(tmp_path):
-    path = tmp_path / "tf_sqlite3"
+@pytest.mark.parametrize("kind", ("ros1", "sqlite3"))
+def test_tf_topic_picks_the_tongs_frame(tmp_path, kind):
+    path = bag_path(tmp_path, kind, "tf")
     tf_type = "tf2_msgs/msg/TFMessage"
-    with BagWriter(path, "sqlite3") as bag:
+    with BagWriter(path, kind) as bag:
         for k in range(12):
             stamp = EPOCH_NS + k * 10_000_000
             tongs = bag.transform_stamped(stamp, [0.1 * k, 0, 0, 0, 0, 0, 1], child="tongs")
             camera = bag.transform_stamped(stamp, [5, 5, 5, 0, 0, 0, 1], child="camera")
             bag.write("/tf", bag.type(tf_type)(transforms=[camera, tongs]), stamp)
-    with pytest.raises(RecognizeError, match=r"tf_sqlite3: topic '/tf' carries frames camera, tongs: .*--pose-frame"):
+    with pytest.raises(RecognizeError, match=rf"{path.name}: topic '/tf' carries frames camera, tongs: .*--pose-frame"):
         bag_columns(path, BagTopics("/tf"))
     with pytest.raises(RecognizeError, match=r"no transform to frame 'gripper' \(frames: camera, tongs\)"):
         bag_columns(path, BagTopics("/tf", pose_frame="gripper"))

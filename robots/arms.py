@@ -50,6 +50,7 @@ class ArmSpec:
     locked_values: tuple = ()      # their positions (m or rad)
     reference_posture: tuple | None = None  # rad; None: the SRDF's reference
     gripper: str = ""              # what the gripper is, for the docs
+    gripper_in_urdf: bool = True   # False: execute.environment models it as a cylinder
     self_collision_pairs_note: str = "SRDF"
 
 
@@ -76,6 +77,7 @@ ARM_SPECS: dict[str, ArmSpec] = {
         frame_R_tool=_IDENTITY,
         reference_posture=(0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0),
         gripper="modelled parallel gripper, TCP 0.15 m from tool0 (no mesh)",
+        gripper_in_urdf=False,
     ),
     # xArm7 flange link_eef: z out of the flange. The xArm Gripper's TCP is
     # 0.172 m out; fingers travelling along link_eef's y.
@@ -85,6 +87,7 @@ ARM_SPECS: dict[str, ArmSpec] = {
         tool_offset_m=0.172,
         frame_R_tool=_IDENTITY,
         gripper="modelled xArm Gripper, TCP 0.172 m from link_eef (no mesh)",
+        gripper_in_urdf=False,
     ),
 }
 

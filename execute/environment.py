@@ -181,7 +181,7 @@ def _crank(task, settings, tongs):
     radial = task.tool_position - centre
     radial -= np.outer(radial @ a, a)
     e = radial / np.linalg.norm(radial, axis=1, keepdims=True)
-    fallback = -1.0 if a[2] > 0.3 else (1.0 if a[2] < -0.3 else 1.0)  # machine below, else +axis
+    fallback = -1.0 if a[2] > 0.3 else 1.0  # the machine below, else along +axis
     sign, source = _object_sign(a, tongs, fallback)
     into = sign * a
     arm_offset = s.handle_standoff_m + s.crank_arm_m / 2

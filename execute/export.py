@@ -69,7 +69,7 @@ def to_csv(data: dict) -> str:
 
 def _duration(seconds: float) -> tuple[int, int]:
     """(sec, nanosec) of a non-negative duration, as builtin_interfaces/Duration holds it."""
-    nanoseconds = int(round(seconds * 1e9))
+    nanoseconds = round(seconds * 1e9)
     return nanoseconds // 1_000_000_000, nanoseconds % 1_000_000_000
 
 

@@ -81,8 +81,7 @@ def uniform_scale(dq: np.ndarray, ddq: np.ndarray, velocity_limit, acceleration_
 def _toppra_speed(t_demo, Q, grid, velocity_limit, acceleration_limit):
     """s'^2 at the grid points, or None when TOPP-RA fails."""
     import toppra
-    import toppra.algorithm as algorithm
-    import toppra.constraint as constraint
+    from toppra import algorithm, constraint
 
     toppra.setup_logging("WARNING")
     augmented = toppra.SplineInterpolator(t_demo, np.column_stack([Q, t_demo]))

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robots.exceptions import RobotsError
+from robots.limits import ArmLimits, default_limits, limits_for
 
 #: Name of the frame added to every reduced model at the tool point.
 TOOL_FRAME_NAME = "slipkit_tool"
@@ -126,6 +127,17 @@ class Arm:
     reach_m: float                # largest shoulder-to-tool distance, m
     gripper: str
     spec: ArmSpec = field(repr=False)
+    limits: ArmLimits = field(default_factory=default_limits)  # robots.limits
+
+    @property
+    def acceleration_limits(self) -> np.ndarray:
+        """(nv,) rad/s^2, from :mod:`robots.limits`."""
+        return self.limits.acceleration_array(self.model.nv)
+
+    @property
+    def jerk_limits(self) -> np.ndarray | None:
+        """(nv,) rad/s^3 where documented, else None."""
+        return self.limits.jerk_array(self.model.nv)
 
     @property
     def nq(self) -> int:
@@ -166,29 +178,163 @@ def _reach(model, tool_frame_id: int, shoulder: np.ndarray, rng) -> float:
     return best
 
 
-@functools.lru_cache(maxsize=None)
-def load_arm(name: str = DEFAULT_ARM) -> Arm:
-    """The arm ``name`` (one of :data:`ARM_NAMES`), reduced and with its tool.
+@dataclass
+class _Loaded:
+    """A full model as loaded (from example-robot-data or a user's URDF)."""
+    model: object
+    visual_model: object
+    collision_model: object
+    q0: np.ndarray
+    urdf_path: str
+    urdf: str               # as a trajectory names it
+    package_dirs: list
 
-    Cached: every call with the same name returns the same object, which must
-    therefore be treated as read-only.
+
+def _example_robot(name: str) -> _Loaded:
+    robot = _load_full(name)
+    urdf_path = os.path.realpath(robot.urdf)
+    return _Loaded(robot.model, robot.visual_model, robot.collision_model,
+                   np.array(robot.q0, dtype=float), urdf_path, _robots_folder(urdf_path),
+                   [os.path.realpath(os.path.join(os.path.dirname(urdf_path), "..", "..", "..", ".."))])
+
+
+def _generic_spec(name: str, model, tool_frame: str | None, slip_axis=None) -> ArmSpec:
+    """A spec for an arm slipkit has no tuned data for.
+
+    Tool frame: ``tool_frame`` if given, else the first of ``tool0``, a frame
+    whose name says tcp/eef/ee/tool, or the last body frame; the held point at
+    that frame's origin. Slip axis: ``slip_axis`` (in that frame), else the
+    frame's x; approach: the frame's z made perpendicular to it. Finger and
+    gripper joints (by name) are locked at their neutral value.
+    """
+    names = [frame.name for frame in model.frames]
+    if tool_frame is None:
+        hints = ("tcp", "eef", "ee_link", "end_effector", "tool", "hand", "flange")
+        tool_frame = next((n for n in ["tool0"] + [n for h in hints for n in names if h in n.lower()]
+                           if n in names), None)
+        if tool_frame is None:
+            bodies = [f.name for f in model.frames if f.type == __import__("pinocchio").FrameType.BODY]
+            tool_frame = bodies[-1]
+    elif tool_frame not in names:
+        raise RobotsError(f"robot '{name}': no frame '{tool_frame}' in its model "
+                          f"(frames: {', '.join(names[1:])})", key=name)
+    x = np.array([1.0, 0.0, 0.0]) if slip_axis is None else np.asarray(slip_axis, dtype=float)
+    if x.shape != (3,) or not np.all(np.isfinite(x)) or np.linalg.norm(x) < 1e-9:
+        raise RobotsError(f"robot '{name}': --slip-axis must be a non-zero 3-vector: {slip_axis}",
+                          key="slip_axis")
+    x = x / np.linalg.norm(x)
+    z = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    z = z - (z @ x) * x
+    z /= np.linalg.norm(z)
+    frame_R_tool = np.column_stack([x, np.cross(z, x), z])
+    locked = [n for n in model.names[1:] if "finger" in n.lower() or "gripper" in n.lower()]
+    return ArmSpec(name=name, tool_frame=tool_frame, tool_offset_m=0.0,
+                   frame_R_tool=tuple(map(tuple, frame_R_tool)), locked_joints=tuple(locked),
+                   locked_values=tuple(0.0 for _ in locked),
+                   gripper="the URDF's own (or none), held point at the tool frame")
+
+
+@functools.lru_cache(maxsize=None)
+def load_arm(name: str = DEFAULT_ARM, tool_frame: str | None = None) -> Arm:
+    """The arm ``name``, reduced and with its tool.
+
+    ``name``: one of :data:`ARM_NAMES` (tuned: tool, gripper, posture), or any
+    other robot that ``example_robot_data.load`` knows (see
+    :func:`_generic_spec`; ``tool_frame`` then picks the tool frame).
+
+    Cached: every call with the same arguments returns the same object, which
+    must therefore be treated as read-only.
+    """
+    if name in ARM_SPECS and tool_frame is None:
+        return _build(name, _example_robot(name), ARM_SPECS[name])
+    from example_robot_data.robots_loader import ROBOTS
+
+    if name not in ROBOTS:
+        raise RobotsError(f"unknown robot '{name}' (tuned: {', '.join(ARM_NAMES)}; or any "
+                          f"example-robot-data model: {', '.join(sorted(ROBOTS))})", key=name)
+    loaded = _example_robot(name)
+    if not len(loaded.collision_model.collisionPairs):  # a model without an SRDF
+        loaded.collision_model.addAllCollisionPairs()
+        _remove_touching_pairs(loaded.model, loaded.collision_model, loaded.q0)
+    return _build(name, loaded, _generic_spec(name, loaded.model, tool_frame))
+
+
+def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
+                  package_dirs: tuple = (), slip_axis=None) -> Arm:
+    """A user's arm from its URDF (and optional SRDF), the held point at ``tool_frame``.
+
+    Its limits are :func:`robots.limits.default_limits` (nothing documented),
+    whatever the file is called. Self-collision pairs: every pair, less the
+    SRDF's disabled ones; without
+    an SRDF, less the pairs on the same or adjacent joints and those already
+    in contact at the reference posture (the SRDF's, else the middle of the
+    joint ranges).
     """
     import pinocchio as pin
 
-    if name not in ARM_SPECS:
-        raise RobotsError(f"unknown robot '{name}' (known: {', '.join(ARM_NAMES)})", key=name)
-    spec = ARM_SPECS[name]
-    robot = _load_full(name)
-    full = robot.model
+    path = os.path.realpath(urdf_path)
+    if not os.path.isfile(path):
+        raise RobotsError(f"{urdf_path}: no such URDF file", file=urdf_path)
+    dirs = [os.path.realpath(d) for d in package_dirs] or [os.path.dirname(path)]
+    try:
+        model, collision_model, visual_model = pin.buildModelsFromUrdf(path, dirs)
+    except Exception as error:  # Pinocchio raises ValueError/RuntimeError for bad files
+        raise RobotsError(f"{urdf_path}: cannot build a model: {error}", file=urdf_path) from error
+    q0 = np.clip((model.lowerPositionLimit + model.upperPositionLimit) / 2, -np.pi, np.pi)
+    collision_model.addAllCollisionPairs()
+    if srdf_path is not None:
+        if not os.path.isfile(srdf_path):
+            raise RobotsError(f"{srdf_path}: no such SRDF file", file=srdf_path)
+        pin.removeCollisionPairs(model, collision_model, srdf_path, False)
+        try:
+            q0 = pin.loadReferenceConfigurations(model, srdf_path, False) or q0
+            q0 = np.array(model.referenceConfigurations[next(iter(model.referenceConfigurations)).key()])
+        except (StopIteration, RuntimeError, ValueError):
+            pass
+    else:
+        _remove_touching_pairs(model, collision_model, q0)
+    name = os.path.splitext(os.path.basename(path))[0]
+    loaded = _Loaded(model, visual_model, collision_model, np.array(q0, dtype=float), path, path, dirs)
+    return _build(name, loaded, _generic_spec(name, model, tool_frame, slip_axis), default_limits())
 
-    q_lock = np.array(robot.q0, dtype=float)
+
+def _remove_touching_pairs(model, collision_model, q) -> None:
+    import pinocchio as pin
+
+    geometries = collision_model.geometryObjects
+    data, geometry_data = model.createData(), collision_model.createData()
+    pin.computeCollisions(model, data, collision_model, geometry_data, q, False)
+    for index in reversed(range(len(collision_model.collisionPairs))):
+        pair = collision_model.collisionPairs[index]
+        a, b = geometries[pair.first].parentJoint, geometries[pair.second].parentJoint
+        adjacent = a == b or model.parents[a] == b or model.parents[b] == a
+        if adjacent or geometry_data.collisionResults[index].isCollision():
+            collision_model.removeCollisionPair(pair)
+
+
+def _build(name: str, loaded: _Loaded, spec: ArmSpec, limits: ArmLimits | None = None) -> Arm:
+    """The reduced arm: locked joints fixed, the tool frame added, reach measured."""
+    import pinocchio as pin
+
+    full = loaded.model
+    if any(full.joints[j].nq != full.joints[j].nv for j in range(1, full.njoints)
+           if full.names[j] not in spec.locked_joints):
+        raise RobotsError(f"robot '{name}': has joints that are not 1-DoF revolute or prismatic "
+                          "(continuous, spherical or free): not supported", key=name)
+    q_lock = loaded.q0.copy()
     lock_ids = []
     for joint, value in zip(spec.locked_joints, spec.locked_values):
         joint_id = full.getJointId(joint)
         lock_ids.append(joint_id)
         q_lock[full.joints[joint_id].idx_q] = value
     model, (visual_model, collision_model) = pin.buildReducedModel(
-        full, [robot.visual_model, robot.collision_model], lock_ids, q_lock)
+        full, [loaded.visual_model, loaded.collision_model], lock_ids, q_lock)
+    if model.nq == 0:
+        raise RobotsError(f"robot '{name}': no joints left to plan with", key=name)
+    if np.any(model.velocityLimit <= 0):
+        slow = model.names[1 + int(np.argmin(model.velocityLimit))]
+        raise RobotsError(f"robot '{name}': joint '{slow}' has no velocity limit in its URDF",
+                          key=name, joint=slow)
 
     if not model.existFrame(spec.tool_frame):
         raise RobotsError(f"robot '{name}': no frame '{spec.tool_frame}' in its model", key=name)
@@ -207,15 +353,14 @@ def load_arm(name: str = DEFAULT_ARM) -> Arm:
     pin.forwardKinematics(model, data, q_reference)
     # Shoulder: the origin of the second joint, the one that lifts the upper arm
     # (panda_joint2, shoulder_lift_joint, joint2): the centre of the reach sphere.
-    shoulder = np.array(data.oMi[2].translation)
+    shoulder = np.array(data.oMi[min(2, model.njoints - 1)].translation)
     reach = _reach(model, tool_frame_id, shoulder, np.random.default_rng(0))
 
-    urdf_path = os.path.realpath(robot.urdf)
     return Arm(
         name=name,
-        urdf=_robots_folder(urdf_path),
-        urdf_path=urdf_path,
-        package_dirs=[os.path.realpath(os.path.join(os.path.dirname(urdf_path), "..", "..", "..", ".."))],
+        urdf=loaded.urdf,
+        urdf_path=loaded.urdf_path,
+        package_dirs=loaded.package_dirs,
         model=model,
         visual_model=visual_model,
         collision_model=collision_model,
@@ -234,4 +379,5 @@ def load_arm(name: str = DEFAULT_ARM) -> Arm:
         reach_m=reach,
         gripper=spec.gripper,
         spec=spec,
+        limits=limits or limits_for(name),
     )

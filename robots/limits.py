@@ -71,7 +71,7 @@ class ArmLimits:
 def _per_joint(values, nv: int, what: str) -> np.ndarray:
     array = np.asarray(values, dtype=float)
     if array.size == 1:
-        array = np.full(nv, float(array))
+        array = np.full(nv, float(array.reshape(-1)[0]))
     if array.shape != (nv,) or not np.all(array > 0):
         raise RobotsError(f"{what} limits: need {nv} positive values, got {list(values)}")
     return array

@@ -87,3 +87,70 @@ def test_load_arm_is_cached_and_rejects_unknown_names():
     assert load_arm("panda") is load_arm("panda")
     with pytest.raises(RobotsError, match="unknown robot 'kuka'"):
         load_arm("kuka")
+
+
+# -- any arm: other example-robot-data models and a user's URDF ---------------
+
+def test_another_example_robot_data_arm_gets_a_tool_frame_and_default_limits():
+    from robots.limits import DEFAULT_ACCELERATION
+
+    arm = load_arm("ur10")
+    assert arm.tool_frame == "tool0" and arm.nq == 6
+    assert np.all(arm.acceleration_limits == DEFAULT_ACCELERATION)
+    assert "defaults" in arm.limits.source
+    # ur10 ships no SRDF: pairs were added, minus adjacent ones and those touching at q0.
+    pairs = arm.self_collision_pairs
+    assert pairs and not in_self_collision_at(arm, arm.q_reference)
+
+
+def in_self_collision_at(arm, q):
+    data, geometry_data = arm.model.createData(), arm.collision_model.createData()
+    return pin.computeCollisions(arm.model, data, arm.collision_model, geometry_data, q, True)
+
+
+def test_user_urdf_matches_the_tuned_model_and_takes_the_slip_axis():
+    from robots.arms import load_urdf_arm
+
+    panda = load_arm("panda")
+    srdf = os.path.join(os.path.dirname(os.path.dirname(panda.urdf_path)), "srdf", "panda.srdf")
+    axis = np.array([0.0, 1.0, 1.0]) / np.sqrt(2)
+    user = load_urdf_arm(panda.urdf_path, "panda_hand", srdf if os.path.isfile(srdf) else None,
+                         tuple(panda.package_dirs), slip_axis=axis)
+    assert user.joint_names == panda.joint_names
+    rng = np.random.default_rng(5)
+    data_user, data_panda = user.model.createData(), panda.model.createData()
+    hand_user, hand_panda = user.model.getFrameId("panda_hand"), panda.model.getFrameId("panda_hand")
+    for q in rng.uniform(panda.lower_limits, panda.upper_limits, (5, 7)):
+        pin.framesForwardKinematics(user.model, data_user, q)
+        pin.framesForwardKinematics(panda.model, data_panda, q)
+        assert np.allclose(data_user.oMf[hand_user].homogeneous,
+                           data_panda.oMf[hand_panda].homogeneous, atol=1e-9)
+        tool = data_user.oMf[user.tool_frame_id]
+        # Held point at the frame; the tool's slip axis (x) along the given axis.
+        assert np.allclose(tool.translation, data_user.oMf[hand_user].translation)
+        assert np.allclose(tool.rotation @ user.tool_slip_axis,
+                           data_user.oMf[hand_user].rotation @ axis, atol=1e-9)
+    assert "defaults" in user.limits.source   # whatever the file is called
+
+
+def test_user_urdf_errors_name_the_file(tmp_path):
+    from robots.arms import load_urdf_arm
+
+    with pytest.raises(RobotsError, match="no such URDF"):
+        load_urdf_arm(str(tmp_path / "none.urdf"), "tool0")
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot name='x'><link name='a'/></robot>")
+    with pytest.raises(RobotsError, match="bad.urdf|no joints"):
+        load_urdf_arm(str(bad), "a")
+
+
+def test_documented_limits_name_their_source():
+    from robots.limits import ARM_LIMITS
+
+    panda = load_arm("panda")
+    assert panda.acceleration_limits.tolist() == [15, 7.5, 10, 12.5, 15, 20, 20]
+    assert panda.jerk_limits.tolist() == [7500, 3750, 5000, 6250, 7500, 10000, 10000]
+    assert (panda.limits.grip_continuous_N, panda.limits.grip_peak_N) == (70.0, 140.0)
+    for name, limits in ARM_LIMITS.items():
+        assert load_arm(name).acceleration_limits.shape == (load_arm(name).nq,)
+        assert limits.source and limits.grip_continuous_N <= limits.grip_peak_N

@@ -53,7 +53,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from recognize.rotations import perpendicular
+from slipkit.core.rotations import perpendicular
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """A trajectory for robots: CSV, the ROS ``trajectory_msgs/JointTrajectory`` layout as YAML, a ROS 2 bag.
 
-All three read the trajectory's JSON form (:func:`execute.trajectory.trajectory_to_dict`)
-and write whole files or nothing (``recognize.output``'s atomic writers; a bag
+All three read the trajectory's JSON form (:meth:`execute.trajectory.Trajectory.to_dict`)
+and write whole files or nothing (``slipkit.core.files``' atomic writers; a bag
 is written into a temporary folder beside the target and renamed).
 
 - **CSV**: one row per sample: ``t``, then ``q_<joint>``, ``qd_<joint>``,
@@ -26,7 +26,7 @@ import tempfile
 import numpy as np
 
 from execute.exceptions import ExecuteError
-from recognize.output import write_text_atomically
+from slipkit.core.files import write_json_atomically, write_text_atomically
 
 BAG_TOPIC = "/slipkit/joint_trajectory"
 FORMATS = ("json", "csv", "ros")
@@ -134,10 +134,8 @@ def write_bag(data: dict, path: str) -> None:
 
 def write(data: dict, path: str, fmt: str) -> None:
     """Write ``data`` to ``path`` as ``fmt`` (one of :data:`FORMATS`), whole or not at all."""
-    from execute.trajectory import write_json
-
     if fmt == "json":
-        write_json(data, path)
+        write_json_atomically(path, data, ExecuteError, indent=None)
     elif fmt == "csv":
         write_text_atomically(path, to_csv(data), ExecuteError)
     elif fmt == "ros":

@@ -15,23 +15,34 @@ Pham and Pham 2018) finds the fastest ``s'(s)`` with
 
 starting and ending at rest. The last row is an extra path coordinate equal to
 ``s`` itself, given velocity limit 1 and no acceleration limit, so that the
-library's own joint constraints express it. ``q(s)`` is toppra's cubic spline
-through the samples. The parametrization is piecewise constant in ``s''``
+library's own joint constraints express it. ``q'(s)`` and ``q''(s)`` are
+central differences of the samples. The parametrization is piecewise constant in ``s''``
 (``ParametrizeConstAccel``): ``s'^2`` is linear in ``s`` between grid points,
 so each sample's time and ``s'`` follow in closed form. The grid is every
-``grid_stride``-th sample; should a sample between grid points exceed a
-limit, the timing is redone on the grid of every sample.
+``grid_stride``-th sample. The result is checked at every sample, both
+ways: the acceleration on either side of the sample, and the central second
+difference of the samples at their new times (what a controller that
+differentiates the samples sees; where the path's pace changes fast the two
+differ by a few percent). Should either exceed a limit, the timing is redone
+with every sample near the excess a grid point (a coarse grid can miss a
+sharp bend of the joint path between its points), and then with the limits
+tightened by the excess.
+
+The robot starts and ends at rest: at an end where the demonstration is at
+rest already (every joint slower than :data:`REST_SPEED` at the demonstrated
+pace), at the demonstrated pace, ``s' = 1``; elsewhere ``s' = 0``.
 
 Because ``s' = 1 / c`` everywhere (uniform scaling by the smallest ``c`` that
 fits) is one of the timings TOPP-RA chooses from, the result is never longer
 than uniform scaling, up to the rest-to-rest ends and the grid (both reported:
 ``duration_s`` and ``uniform_scaling_duration_s``). The limits are applied
-with a ``margin`` below the arm's (default 3 %, then 9 %), for the
-controller's interpolation between samples.
+with a ``margin`` below the arm's (default 3 %), for the controller's
+interpolation between samples.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +51,10 @@ from execute.exceptions import ExecuteError
 
 #: Acceleration bound of the extra "s" coordinate: no bound in practice.
 _UNBOUNDED = 1e9
+#: TOPP-RA runs before falling back to uniform scaling (docstring of retime).
+TIMING_ATTEMPTS = 6
+#: Joint speed (rad/s) below which the demonstration counts as at rest at an end.
+REST_SPEED = 1e-3
 
 
 @dataclass(frozen=True)
@@ -64,12 +79,47 @@ class Timing:
 
 
 def _derivatives(t_demo: np.ndarray, Q: np.ndarray):
-    """q'(s), q''(s) at the samples (s = demonstrated time), from toppra's cubic spline."""
-    import toppra
+    """q'(s), q''(s) at the samples (s = demonstrated time), by central differences.
 
-    spline = toppra.SplineInterpolator(t_demo, Q)
-    return spline(t_demo, 1), spline(t_demo, 2)
+    Differences, not a spline: they are what the retimed samples' own
+    differences (the check) see, so the two agree to first order in the
+    step, also where the planner's joint path bends sharply between knots.
+    """
+    dq = np.gradient(Q, t_demo, axis=0, edge_order=2) if len(t_demo) > 2 else \
+        np.repeat(np.diff(Q, axis=0) / np.diff(t_demo)[:, None], 2, axis=0)
+    ddq = np.zeros_like(Q)
+    if len(t_demo) > 2:
+        ddq[1:-1] = finite_difference_acceleration(t_demo, Q)
+        ddq[0], ddq[-1] = ddq[1], ddq[-2]
+    return dq, ddq
 
+
+class _SampledPath:
+    """The joint path at its samples with given derivatives, for toppra's constraints.
+
+    toppra evaluates a path only at the grid points, which are samples here;
+    between samples the values are interpolated linearly.
+    """
+
+    def __init__(self, s, Q, dQ, ddQ):
+        self.s, self.values = s, (Q, dQ, ddQ)
+
+    @property
+    def dof(self) -> int:
+        return self.values[0].shape[1]
+
+    @property
+    def path_interval(self) -> np.ndarray:
+        return np.array([self.s[0], self.s[-1]])
+
+    @property
+    def waypoints(self):
+        return self.s, self.values[0]
+
+    def __call__(self, positions, order: int = 0):
+        values = self.values[order]
+        positions = np.atleast_1d(positions)
+        return np.column_stack([np.interp(positions, self.s, column) for column in values.T])
 
 def uniform_scale(dq: np.ndarray, ddq: np.ndarray, velocity_limit, acceleration_limit) -> float:
     """The smallest c >= 1 with |dq|/c <= v and |ddq|/c^2 <= a at every sample."""
@@ -78,20 +128,30 @@ def uniform_scale(dq: np.ndarray, ddq: np.ndarray, velocity_limit, acceleration_
     return float(max(1.0, speed, np.sqrt(acceleration)))
 
 
-def _toppra_speed(t_demo, Q, grid, velocity_limit, acceleration_limit):
-    """s'^2 at the grid points, or None when TOPP-RA fails."""
+@functools.lru_cache(maxsize=64)
+def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
+    """toppra's joint constraints on the augmented path, kept: building one formats its limits
+    into a description string, which costs more than a TOPP-RA pass on a coarse grid."""
+    from toppra import constraint
+
+    return [constraint.JointVelocityConstraint(np.r_[velocity_limit, 1.0]),
+            constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED])]
+
+
+def _toppra_speed(t_demo, Q, dq, ddq, grid, velocity_limit, acceleration_limit,
+                  start_speed=0.0, end_speed=0.0):
+    """s'^2 at the grid points, or None when TOPP-RA fails (or the end speeds are not reachable)."""
     import toppra
-    from toppra import algorithm, constraint
+    from toppra import algorithm
 
     toppra.setup_logging("WARNING")
-    augmented = toppra.SplineInterpolator(t_demo, np.column_stack([Q, t_demo]))
-    constraints = [
-        constraint.JointVelocityConstraint(np.r_[velocity_limit, 1.0]),
-        constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED]),
-    ]
+    n = len(t_demo)
+    augmented = _SampledPath(t_demo, np.column_stack([Q, t_demo]),
+                             np.column_stack([dq, np.ones(n)]), np.column_stack([ddq, np.zeros(n)]))
+    constraints = _constraints(tuple(velocity_limit), tuple(acceleration_limit))
     instance = algorithm.TOPPRA(constraints, augmented, gridpoints=grid,
                                 parametrizer="ParametrizeConstAccel", solver_wrapper="seidel")
-    _, sd, _ = instance.compute_parameterization(0.0, 0.0)
+    _, sd, _ = instance.compute_parameterization(start_speed, end_speed)
     if sd is None or not np.all(np.isfinite(sd)):
         return None
     return np.minimum(np.square(sd), 1.0)
@@ -123,17 +183,31 @@ def _joint_motion(dq, ddq, x, u):
             ddq * x[:, None] + dq * after[:, None])
 
 
-def _within(values, limit) -> bool:
-    return bool(np.all(np.abs(values) <= limit * (1 + 1e-9)))
+def _sample_excess(qd, qdd_before, qdd_after, fd_acceleration, velocity_limit,
+                   acceleration_limit) -> np.ndarray:
+    """(N,) the largest |value| / limit at each sample, over joints and measures."""
+    excess = np.maximum.reduce([np.abs(qd) / velocity_limit, np.abs(qdd_before) / acceleration_limit,
+                                np.abs(qdd_after) / acceleration_limit]).max(axis=1)
+    excess[1:-1] = np.maximum(excess[1:-1], (np.abs(fd_acceleration) / acceleration_limit).max(axis=1))
+    return excess
+
+
+def finite_difference_acceleration(t: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """(N-2, n) central second differences of ``Q`` over uneven times ``t``, rad/s^2."""
+    h = np.diff(t)
+    velocity = np.diff(Q, axis=0) / h[:, None]
+    return 2 * np.diff(velocity, axis=0) / (h[1:] + h[:-1])[:, None]
 
 
 def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
            acceleration_limit: np.ndarray, margin: float = 0.03, grid_stride: int = 5) -> Timing:
     """Time-optimal timing of the samples ``Q`` (N, n), demonstrated at ``t_demo`` (N,).
 
-    Limits (n,) in rad/s and rad/s^2, applied ``margin`` below. Rest to rest.
-    Should TOPP-RA fail (numerically; a velocity- and acceleration-limited
-    path always has a timing), uniform scaling is used (``method`` "uniform").
+    Limits (n,) in rad/s and rad/s^2, applied ``margin`` below. Rest to rest
+    (module docstring).
+    Should TOPP-RA fail :data:`TIMING_ATTEMPTS` times (numerically; a
+    velocity- and acceleration-limited path always has a timing), uniform
+    scaling is used (``method`` "uniform").
     """
     t_demo = np.asarray(t_demo, float) - float(t_demo[0])
     Q = np.asarray(Q, float)
@@ -146,20 +220,37 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
     uniform_duration = scale * float(t_demo[-1])
 
     n = len(t_demo)
-    coarse = np.unique(np.r_[np.arange(0, n, grid_stride), n - 1])
-    # Coarse grid; then a wider margin on it; last, every sample a grid point.
-    for grid, below in ((coarse, margin), (coarse, 3 * margin), (np.arange(n), margin)):
-        x_grid = _toppra_speed(t_demo, Q, t_demo[grid], velocity_limit * (1 - below),
-                               acceleration_limit * (1 - below))
-        if x_grid is None:
+    # The robot starts and ends at rest: where the demonstration itself does
+    # (joints slower than REST_SPEED), at the demonstrated pace; else s' = 0.
+    ends = [1.0 if np.max(np.abs(dq[k])) <= REST_SPEED else 0.0 for k in (0, -1)]
+    grid = np.unique(np.r_[np.arange(0, n, grid_stride), n - 1])
+    below = margin
+    for _ in range(TIMING_ATTEMPTS):
+        x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid], velocity_limit * (1 - below),
+                               acceleration_limit * (1 - below), *ends)
+        if x_grid is None and any(ends):
+            ends = [0.0, 0.0]
             continue
+        if x_grid is None:
+            break
         x, u = _at_samples(t_demo, t_demo[grid], x_grid)
         qd, qdd_before, qdd_after = _joint_motion(dq, ddq, x, u)
-        if _within(qd, velocity_limit) and _within(qdd_before, acceleration_limit) \
-                and _within(qdd_after, acceleration_limit):
-            t = _times(t_demo, x)
-            return Timing(t, qd, (qdd_before + qdd_after) / 2, np.sqrt(x), float(t[-1]), float(t_demo[-1]),
-                          uniform_duration, "toppra")
+        t = _times(t_demo, x)
+        excess = _sample_excess(qd, qdd_before, qdd_after, finite_difference_acceleration(t, Q),
+                                velocity_limit, acceleration_limit)
+        if excess.max() <= 1 + 1e-9:
+            return Timing(t, qd, (qdd_before + qdd_after) / 2, np.sqrt(x), float(t[-1]),
+                          float(t_demo[-1]), uniform_duration, "toppra")
+        # Where a limit is exceeded, every sample within a stride becomes a grid
+        # point (the coarse grid missed a sharp bend of the joint path there);
+        # where they all are already, what is left is the samples' differences
+        # against the derivatives: tighten the limits by it.
+        bad = np.flatnonzero(excess > 1 + 1e-9)
+        near = np.clip((bad[:, None] + np.arange(-grid_stride, grid_stride + 1)).ravel(), 0, n - 1)
+        finer = np.union1d(grid, near)
+        if len(finer) == len(grid):
+            below = 1 - (1 - below) / (excess.max() * 1.005)
+        grid = finer
     # Uniform scaling: s' = 1 / scale, s'' = 0 (the ends as demonstrated).
     x = np.full(n, 1.0 / scale**2)
     qd, qdd, _ = _joint_motion(dq, ddq, x, np.zeros(n - 1))

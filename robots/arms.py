@@ -48,7 +48,7 @@ class ArmSpec:
     tool_offset_m: float           # held point along the approach axis, m
     frame_R_tool: tuple            # 3x3 rows: tool axes in tool_frame
     locked_joints: tuple = ()      # joint names locked in the reduced model
-    locked_values: tuple = ()      # their positions (m or rad)
+    locked_values: tuple = ()      # their positions (m or rad); None: the reference posture's
     reference_posture: tuple | None = None  # rad; None: the SRDF's reference
     gripper: str = ""              # what the gripper is, for the docs
     gripper_in_urdf: bool = True   # False: execute.environment models it as a cylinder
@@ -205,7 +205,7 @@ def _generic_spec(name: str, model, tool_frame: str | None, slip_axis=None) -> A
     whose name says tcp/eef/ee/tool, or the last body frame; the held point at
     that frame's origin. Slip axis: ``slip_axis`` (in that frame), else the
     frame's x; approach: the frame's z made perpendicular to it. Finger and
-    gripper joints (by name) are locked at their neutral value.
+    gripper joints (by name) are locked where the reference posture has them.
     """
     names = [frame.name for frame in model.frames]
     if tool_frame is None:
@@ -230,7 +230,7 @@ def _generic_spec(name: str, model, tool_frame: str | None, slip_axis=None) -> A
     locked = [n for n in model.names[1:] if "finger" in n.lower() or "gripper" in n.lower()]
     return ArmSpec(name=name, tool_frame=tool_frame, tool_offset_m=0.0,
                    frame_R_tool=tuple(map(tuple, frame_R_tool)), locked_joints=tuple(locked),
-                   locked_values=tuple(0.0 for _ in locked),
+                   locked_values=tuple(None for _ in locked),
                    gripper="the URDF's own (or none), held point at the tool frame")
 
 
@@ -298,17 +298,29 @@ def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
     return _build(name, loaded, _generic_spec(name, model, tool_frame, slip_axis), default_limits())
 
 
-def _remove_touching_pairs(model, collision_model, q) -> None:
+def _remove_touching_pairs(model, collision_model, q, samples: int = 200) -> None:
+    """Drop the pairs an SRDF would disable: on the same or adjacent joints, in
+    contact at ``q``, or in contact in most random configurations (as MoveIt's
+    setup assistant does: such pairs touch by design, like a wrist's links)."""
     import pinocchio as pin
 
     geometries = collision_model.geometryObjects
     data, geometry_data = model.createData(), collision_model.createData()
+    pairs = collision_model.collisionPairs
+    touching = np.zeros(len(pairs))
+    rng = np.random.default_rng(0)
+    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    for q_random in rng.uniform(np.maximum(lower, -np.pi), np.minimum(upper, np.pi),
+                                (samples, model.nq)):
+        pin.computeCollisions(model, data, collision_model, geometry_data, q_random, False)
+        touching += [result.isCollision() for result in geometry_data.collisionResults]
     pin.computeCollisions(model, data, collision_model, geometry_data, q, False)
-    for index in reversed(range(len(collision_model.collisionPairs))):
-        pair = collision_model.collisionPairs[index]
+    at_reference = [result.isCollision() for result in geometry_data.collisionResults]
+    for index in reversed(range(len(pairs))):
+        pair = pairs[index]
         a, b = geometries[pair.first].parentJoint, geometries[pair.second].parentJoint
         adjacent = a == b or model.parents[a] == b or model.parents[b] == a
-        if adjacent or geometry_data.collisionResults[index].isCollision():
+        if adjacent or at_reference[index] or touching[index] > samples / 2:
             collision_model.removeCollisionPair(pair)
 
 
@@ -326,7 +338,8 @@ def _build(name: str, loaded: _Loaded, spec: ArmSpec, limits: ArmLimits | None =
     for joint, value in zip(spec.locked_joints, spec.locked_values):
         joint_id = full.getJointId(joint)
         lock_ids.append(joint_id)
-        q_lock[full.joints[joint_id].idx_q] = value
+        if value is not None:
+            q_lock[full.joints[joint_id].idx_q] = value
     model, (visual_model, collision_model) = pin.buildReducedModel(
         full, [loaded.visual_model, loaded.collision_model], lock_ids, q_lock)
     if model.nq == 0:

@@ -14,7 +14,10 @@ force than it can hold. Each figure below names its source.
   Robots' own ``ur_moveit_config`` (``config/joint_limits.yaml``, ROS 2
   driver) sets for time parametrization "chosen conservatively". No jerk
   limit documented. Gripper: the modelled 2F-85-like parallel gripper is given
-  the Robotiq 2F-85's datasheet range, 20-235 N.
+  the Robotiq 2F-85's datasheet maximum, 235 N. Its 20 N minimum is not
+  applied to the modelled gripper: with it, slip at the default handle torque
+  (0.3 N m on a 15 mm handle, 10 N load) would have no grip window (it needs
+  less than 19.3 N), so a real 2F-85 needs a stiffer handle or a lighter grip.
 - **xarm7** (UFACTORY xArm 7): joint acceleration up to 20 rad/s^2 (the
   ceiling of the controller's ``set_joint_maxacc`` in UFACTORY's xArm SDK and
   xArm Studio, 1145 deg/s^2); no jerk limit used. xArm Gripper: 30 N
@@ -86,9 +89,10 @@ ARM_LIMITS: dict[str, ArmLimits] = {
                "continuous, 140 N peak)"),
     "ur5": ArmLimits(
         acceleration=(5.0,) * 6, jerk=None,
-        grip_min_N=20.0, grip_continuous_N=235.0, grip_peak_N=235.0,
+        grip_min_N=0.0, grip_continuous_N=235.0, grip_peak_N=235.0,
         source="Universal Robots ur_moveit_config joint_limits.yaml (5 rad/s^2, UR documents "
-               "no joint acceleration limit); Robotiq 2F-85 datasheet grip force 20-235 N"),
+               "no joint acceleration limit); Robotiq 2F-85 datasheet grip force up to 235 N "
+               "(its 20 N minimum not applied to the modelled gripper)"),
     "xarm7": ArmLimits(
         acceleration=(20.0,) * 7, jerk=None,
         grip_min_N=0.0, grip_continuous_N=30.0, grip_peak_N=30.0,

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from execute.timing import retime, uniform_scale
+from execute.timing import REST_SPEED, retime, uniform_scale
 
 
 def _min_jerk(n, duration):
@@ -35,11 +35,20 @@ def test_slow_demonstration_keeps_its_timing():
     t_demo, b = _min_jerk(501, 5.0)
     Q = np.column_stack([0.3 * b, -0.2 * b])
     timing = retime(t_demo, Q, np.array([2.0, 2.0]), np.array([10.0, 10.0]))
-    # Only the ends change: the robot starts and stops at rest (s' = 0), which
-    # costs at most one grid interval (5 samples) at each end.
-    assert 5.0 < timing.duration_s <= 5.0 + 2 * 5 * (t_demo[1] - t_demo[0]) + 1e-6
-    assert np.all(timing.path_speed[5:-5] > 0.999)
-    assert timing.kept_fraction > 0.95
+    # The demonstration starts and ends at rest: its timing is kept throughout.
+    assert timing.duration_s == pytest.approx(5.0, abs=1e-6)
+    assert np.allclose(timing.t, t_demo, atol=1e-6) and np.all(timing.path_speed > 0.99999)
+    assert timing.kept_fraction == pytest.approx(1.0)
+
+
+def test_a_demonstration_ending_in_motion_is_brought_to_rest():
+    t_demo = np.linspace(0.0, 2.0, 201)
+    Q = np.column_stack([0.2 * t_demo])          # 0.2 rad/s from start to end
+    timing = retime(t_demo, Q, np.array([1.0]), np.array([1.0]))
+    assert timing.qd[0, 0] == 0.0 and timing.qd[-1, 0] == 0.0
+    # Accelerating to 0.2 rad/s at up to 0.97 rad/s^2 and braking again: at
+    # least 2 x 0.2 / 0.97 / 2 = 0.21 s longer than the demonstration.
+    assert timing.duration_s >= 2.0 + 0.2 / 0.97 - 1e-3
 
 
 @pytest.mark.parametrize("acceleration", [30.0, 3.0, 0.5])
@@ -69,7 +78,7 @@ def test_reported_velocity_and_acceleration_match_finite_differences():
     midpoint_qd = (timing.qd[1:] + timing.qd[:-1]) / 2
     assert np.allclose(velocity, midpoint_qd, atol=0.01 * 1.0)
     assert np.allclose(accel, timing.qdd[1:-1], atol=0.1 * 2.0)
-    assert np.allclose(timing.qd[[0, -1]], 0.0)  # rest to rest
+    assert np.abs(timing.qd[[0, -1]]).max() <= REST_SPEED  # rest to rest
 
 
 def test_uniform_scale_closed_form():

@@ -19,8 +19,9 @@ import time
 from dataclasses import dataclass
 
 from execute.constraint_check import checked_against_result
+from execute.environment import environment_for
 from execute.options import PlanOptions
-from execute.placement import search_placement
+from execute.placement import placements
 from execute.planner import check_arguments, plan_task
 from execute.task import task_from_result
 from execute.workspace import Workspace
@@ -115,18 +116,31 @@ def compare_strategies(result: dict, arm, options: PlanOptions | None = None, st
     workspace = workspace or Workspace(arm)
     task = task_from_result(result, options.rate_hz, options.coordinate_range,
                             options.duration, source=source, max_time_scale=options.max_time_scale)
+    environment = (environment_for(task, result, options.environment_settings)
+                   if options.environment else None)
     applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
-    placement_s = 0.0
-    world_T_base, report = options.world_T_base, {"source": "given"}
-    if world_T_base is None:
+    if options.world_T_base is not None:
+        ranked = iter([(options.world_T_base, {"source": "given"})])
+    else:
+        ranked = placements(task, workspace, list(applicable) or list(strategies), options,
+                            environment)
+    # One placement for all strategies: the first from which every applicable
+    # one is feasible (up to options.placement_attempts), else the best one.
+    first, placement_s = None, 0.0
+    for _ in range(options.placement_attempts):
         started = time.perf_counter()
-        world_T_base, report = search_placement(task, workspace, list(applicable) or list(strategies), options)
-        placement_s = time.perf_counter() - started
-    trajectories = {s: checked_against_result(plan_task(task, workspace, s, world_T_base, options, placement_s,
-                                                        report), result, arm, options)
-                    for s in strategies}
+        placed = next(ranked, None)
+        placement_s += time.perf_counter() - started
+        if placed is None:
+            break
+        world_T_base, report = placed
+        trajectories = {s: checked_against_result(
+            plan_task(task, workspace, s, world_T_base, options, placement_s, report,
+                      environment=environment), result, arm, options) for s in strategies}
+        first = first or trajectories
+        if all(trajectories[s].feasible for s in applicable):
+            break
+    if not all(trajectories[s].feasible for s in applicable):
+        trajectories = first
     choice, reason = recommend(trajectories, applicable, task.interaction)
     return Comparison(trajectories, applicable, choice, reason, placement_s)
-
-
-

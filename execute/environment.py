@@ -15,8 +15,8 @@ off the object, which lies on the side away from the person:
   ``demonstration.start_quaternion``): the tongs' grasp end points from the
   hand to the handle (tong frame x), so the object lies along it;
 - without it, the obvious side: a door or drawer opens towards the person
-  (the leaf swings, the front slides, towards the person during the
-  demonstration, taken to start closed); a crank's machine lies below it (or
+  (the leaf swings, the front slides, towards the person from the start to
+  the end of the demonstration); a crank's machine lies below it (or
   along the axis as given, for a horizontal axis).
 - a surface within 45 deg of horizontal always lies below the wiped patch
   (a table); a wall or slope: from the tongs as above, else on the side of the
@@ -27,8 +27,8 @@ Obstacles (world frame; "moving" ones have one placement per sample):
 - axial, turned at most ``crank_min_deg``: the **door leaf** (moving), from
   the hinge to ``leaf_beyond_m`` past the handle, ``leaf_half_height_m`` above
   and below the handle along the hinge, ``leaf_thickness_m`` thick; and the
-  **frame** it closes into (fixed): a box behind the closed leaf, as tall and
-  wide, ``frame_depth_m`` deep.
+  **frame** it closes into (fixed): a box behind the leaf where it is most
+  closed along the demonstration, as tall and wide, ``frame_depth_m`` deep.
 - axial, turned more (a **crank**): the crank arm from the axis to the handle
   (moving), and the **machine** behind it (fixed), ``crank_body_depth_m`` deep.
 - prismatic: the **drawer front** (moving), ``front_half_m`` around the rail;
@@ -158,8 +158,10 @@ def _door(task, settings, tongs):
     # The leaf swings towards the person: the object side is -swing n (module docstring).
     sign, source = _object_sign(n[0], tongs, -swing)
     into = sign * n                                                 # (N, 3) handle -> object
-    opening = sign * swing < 0                                      # moves away from its frame
-    closed = 0 if opening else -1
+    # The leaf moves into the object side where sign * d(angle) > 0: the
+    # closed position is the angle furthest that way (a demonstration may
+    # start part-open, or push the door shut past where it began).
+    closed = int(np.argmax(sign * task.coordinate))
     depth = s.handle_standoff_m + s.leaf_thickness_m / 2
     width = radius + s.leaf_beyond_m
     # The arc's centre lies on the hinge at the handle's height.

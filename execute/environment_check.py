@@ -79,7 +79,7 @@ class EnvironmentCheck:
                 return geometries[pair.first].name, geometries[pair.second].name
         return None
 
-    def first_contact(self, Q: np.ndarray, resolution: float, step_m: float = 0.01):
+    def first_along(self, Q: np.ndarray, resolution: float, step_m: float = 0.01):
         """(sample, pair, checks) of the first contact along ``Q``, or (None, None, checks).
 
         Checked at the first and last samples and wherever some joint moved

@@ -20,9 +20,15 @@ the hand (rigid) involves (``handle_torque_Nm``).
 - rigid: keep the handle from turning as well:
   ``N_rigid = s sqrt(f_t^2 + (tau / r)^2) / (2 mu)``.
 
-``mu`` is the recognized kinetic friction coefficient ``mu_k`` (result key
-``friction.mu_k_median``) when the result has one, else ``default_mu``
-(0.58, the paper's expected sliding friction of the tong pads).
+``mu`` is the one given by hand (``GripSettings.mu``, ``slipkit plan --mu``;
+labelled "given"), else the recognized kinetic friction coefficient ``mu_k``
+(result key ``friction.mu_k_median``; "recognized"), else ``default_mu``
+(0.58, the paper's expected sliding friction of the tong pads; "default").
+
+The gripper has a force range (``robots.limits``: the Panda hand 70 N
+continuous, 140 N peak, ...): the commanded force is at least its minimum,
+and a plan that needs more than its continuous rating (the force is held for
+the whole motion) is infeasible (``within_rating`` False).
 """
 
 from __future__ import annotations
@@ -42,6 +48,9 @@ class GripSettings:
     handle_mass_kg: float = 0.5
     handle_torque_Nm: float = 0.3
     safety_factor: float = 1.5
+    mu: float | None = None              # given by hand: overrides the recognized mu_k
+    min_force_N: float = 0.0             # the gripper's range (robots.limits)
+    max_force_N: float = float("inf")    #   continuous rating
 
 
 @dataclass(frozen=True)
@@ -49,12 +58,15 @@ class GripProfile:
     force_N: np.ndarray        # (N,) commanded grip force per sample
     turn_limit_N: np.ndarray   # (N,) slip/free: grip above which the handle stops turning
     mu: float
-    mu_source: str             # "recognized" or "default"
+    mu_source: str             # "given", "recognized" or "default"
     window_ok: bool            # slip/free: force < turn_limit at every sample
+    max_force_N: float         # the gripper's continuous rating
+    within_rating: bool        # force <= max_force_N at every sample
 
     def summary(self) -> dict:
         return {"min_N": float(self.force_N.min()), "max_N": float(self.force_N.max()),
-                "mu": self.mu, "mu_source": self.mu_source, "window_ok": self.window_ok}
+                "mu": self.mu, "mu_source": self.mu_source, "window_ok": self.window_ok,
+                "gripper_max_N": self.max_force_N, "within_rating": self.within_rating}
 
 
 def path_acceleration(t: np.ndarray, positions: np.ndarray) -> np.ndarray:
@@ -68,14 +80,18 @@ def path_acceleration(t: np.ndarray, positions: np.ndarray) -> np.ndarray:
 def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
                  mu_k: float | None, settings: GripSettings = GripSettings()) -> GripProfile:
     """Grip force (N) per sample for ``strategy`` along the time-scaled path."""
-    mu, source = (mu_k, "recognized") if mu_k else (settings.default_mu, "default")
+    if settings.mu is not None:
+        mu, source = settings.mu, "given"
+    else:
+        mu, source = (mu_k, "recognized") if mu_k else (settings.default_mu, "default")
     f_t = settings.load_force_N + settings.handle_mass_kg * path_acceleration(t, positions)
     turn_limit = np.hypot(f_t, settings.handle_torque_Nm / settings.handle_radius_m) / (2 * mu)
     if strategy == "rigid":
-        force = settings.safety_factor * turn_limit
+        force = np.maximum(settings.safety_factor * turn_limit, settings.min_force_N)
         window_ok = True
     else:
-        force = settings.safety_factor * f_t / (2 * mu)
+        force = np.maximum(settings.safety_factor * f_t / (2 * mu), settings.min_force_N)
         window_ok = bool(np.all(force < turn_limit))
     return GripProfile(force_N=force, turn_limit_N=turn_limit, mu=float(mu), mu_source=source,
-                       window_ok=window_ok)
+                       window_ok=window_ok, max_force_N=float(settings.max_force_N),
+                       within_rating=bool(np.all(force <= settings.max_force_N)))

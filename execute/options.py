@@ -1,9 +1,10 @@
-"""What a plan may do: tolerances, sampling, time scaling, search effort, grip."""
+"""What a plan may do: tolerances, sampling, timing, search effort, grip, environment."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from execute.environment import EnvironmentSettings
 from execute.grip import GripSettings
 
 
@@ -15,7 +16,9 @@ class PlanOptions:
     minimum-jerk one of ``duration`` s: rad for axial, m for prismatic, two
     (u, v) pairs in m for planar. ``world_T_base`` (a ``pin.SE3``: the arm's
     root frame in the world) places the arm by hand; None searches
-    (:mod:`execute.placement`).
+    (:mod:`execute.placement`). ``environment``: check the obstacles the
+    constraint implies (:mod:`execute.environment`, sized by
+    ``environment_settings``).
     """
 
     rate_hz: float = 100.0
@@ -35,3 +38,7 @@ class PlanOptions:
     start_rounds: int = 2                    #   in rounds of start_candidates grasps
     collision_resolution_rad: float = 0.05   # self-collision checked at this joint motion
     grip: GripSettings = field(default_factory=GripSettings)
+    environment: bool = True                 # check the environment the constraint implies
+    environment_settings: EnvironmentSettings = field(default_factory=EnvironmentSettings)
+    timing_margin: float = 0.03              # limits applied this far below (execute.timing)
+    placement_attempts: int = 3              # searched placements planned in turn until feasible

@@ -5,22 +5,34 @@ up) and faces the task (its x towards the path's centroid, horizontally).
 Candidates put the arm's shoulder at a horizontal distance ``rho`` from the
 path's centroid, in direction ``phi`` and at height offset ``h``:
 
-    rho in {0.35, 0.5, 0.65} reach,  phi in 12 directions,  h in {-0.3, 0, 0.3} reach
+    rho in {0.35, 0.5, 0.65} reach,  phi in 12 directions,  h in {-0.3, 0, 0.3, 0.6} reach
 
-(108 candidates). Two stages:
+(144 candidates; h = 0.6 puts the base above a low surface or flap, whose
+person's side is up). Two stages:
 
 1. Reach, for all: every path point between 0.2 and 0.85 reach from the
    shoulder and at least 0.25 m from the base's origin (the arm does not stand
    on the path); ranked by how close the mean distance is to 0.55 reach (the
    middle of the workspace, where arms have their best manipulability) and by
    the spread of distances.
-2. Joint-limit margin and manipulability, for the best few (4): the
-   planner's own start search (candidate grasps tracked along the whole path
-   at coarse knots, :func:`execute.start_search.choose_start`) for each strategy asked
-   for; a placement where all of them succeed beats one where some fail, then
-   the larger sum of (joint-limit margin / pi + 5 x manipulability) wins.
+2. Joint-limit margin and manipulability, in batches of the best few (4):
+   the planner's own start search (candidate grasps tracked along the whole
+   path at coarse knots, clear of the arm itself and of the environment,
+   :func:`execute.start_search.choose_start`) for each strategy asked for; a
+   placement where all of them succeed beats one where some fail, then the
+   larger sum of (joint-limit margin / pi + 5 x manipulability) wins. While no
+   placement evaluated and not yet used succeeds for every strategy, the next
+   batch is evaluated, until no candidates remain.
 
-Obstacles other than the arm itself are not modelled.
+With an environment (:mod:`execute.environment`), stage 1 keeps only
+placements whose shoulder is on the person's side of the object (at least
+:data:`PERSON_SIDE_M` in front of the path's point deepest into it), and the
+arm's own links, its base included, must be clear of the obstacles (stage
+2's start check).
+
+:func:`placements` yields the evaluated placements best first, so that the
+planner can go on to the next should the plan from one fail;
+:func:`search_placement` is its first.
 """
 
 from __future__ import annotations
@@ -30,14 +42,16 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from execute.environment_check import EnvironmentCheck
 from execute.start_search import choose_start
 from execute.strategies import BY_NAME
 from execute.task import base_task
 
 RHO_FRACTIONS = (0.35, 0.5, 0.65)
-HEIGHT_FRACTIONS = (-0.3, 0.0, 0.3)
+HEIGHT_FRACTIONS = (-0.3, 0.0, 0.3, 0.6)
 DIRECTIONS = 12
 EVALUATED = 4
+PERSON_SIDE_M = 0.1
 
 
 def _base_for_shoulder(arm, shoulder_world: np.ndarray, yaw: float):
@@ -45,7 +59,7 @@ def _base_for_shoulder(arm, shoulder_world: np.ndarray, yaw: float):
     return pin.SE3(R, shoulder_world - R @ arm.shoulder_position)
 
 
-def candidate_placements(task, arm):
+def candidate_placements(task, arm, environment=None):
     """All (world_T_base, reach score) that pass stage 1, best first."""
     path = task.tool_position[:: max(len(task.tool_position) // 40, 1)]
     centroid = path.mean(axis=0)
@@ -63,35 +77,68 @@ def candidate_placements(task, arm):
                 clearance = np.linalg.norm(path - world_T_base.translation, axis=1).min()
                 if distance.max() > 0.85 or distance.min() < 0.2 or clearance < 0.25:
                     continue
+                if environment is not None and not _on_person_side(task, environment, shoulder):
+                    continue
                 score = -abs(distance.mean() - 0.55) - (distance.max() - distance.min())
                 scored.append((score, world_T_base))
     scored.sort(key=lambda item: -item[0])
     return scored
 
 
-def search_placement(task, workspace, strategies, options):
-    """(world_T_base, report): the best placement found for ``strategies`` (names)
-    with the arm of ``workspace`` (an :class:`execute.workspace.Workspace`)."""
+def _on_person_side(task, environment, shoulder: np.ndarray) -> bool:
+    """The shoulder in front of the path's point deepest into the object. (The base
+    itself may stand lower, beside a table or a machine: the start check keeps
+    its links clear of the obstacles.)"""
+    side = environment.person_side
+    deepest = float((task.tool_position @ side).min())
+    return float(shoulder @ side) - deepest >= PERSON_SIDE_M
+
+
+def placements(task, workspace, strategies, options, environment=None):
+    """Yield (world_T_base, report) for the candidate placements, best first.
+
+    ``strategies``: names; ``workspace``: the arm's
+    :class:`execute.workspace.Workspace`; ``environment``: an
+    :class:`execute.environment.Environment` or None. Batches of
+    :data:`EVALUATED` candidates are evaluated (stage 2) until one placement
+    not yet yielded succeeds for every strategy, or none remain; then the best
+    evaluated placement not yet yielded is yielded. Nothing passes stage 1:
+    one fallback placement, facing the path from the person's side.
+    """
     arm = workspace.arm
-    candidates = candidate_placements(task, arm)
+    candidates = candidate_placements(task, arm, environment)
     report = {"source": "search", "candidates": len(candidates)}
     if not candidates:
         # Nothing passes the reach test: face the centroid from 0.5 reach at
         # its height, and let the planner say what fails.
         centroid = task.tool_position.mean(axis=0)
-        shoulder = centroid - np.array([0.5 * arm.reach_m, 0.0, 0.0])
-        report["evaluated"] = 0
-        return _base_for_shoulder(arm, shoulder, 0.0), report
+        side = np.array([-1.0, 0.0, 0.0]) if environment is None else environment.person_side.copy()
+        side[2] = 0.0
+        side = side / np.linalg.norm(side) if np.linalg.norm(side) > 1e-6 else np.array([-1.0, 0, 0])
+        yield (_base_for_shoulder(arm, centroid + 0.5 * arm.reach_m * side,
+                                  math.atan2(-side[1], -side[0])), {**report, "evaluated": 0})
+        return
     rules = [BY_NAME[name] for name in strategies]
-    best, best_key = None, None
-    for _, world_T_base in candidates[:EVALUATED]:
-        btask = base_task(task, world_T_base)
-        starts = [choose_start(workspace, task, btask, rule, options) for rule in rules]
-        succeeded = sum(1 for s in starts if s is not None and s.coarse_ok)
-        quality = sum(s.quality for s in starts if s is not None and s.coarse_ok)
-        key = (succeeded, quality)
-        if best_key is None or key > best_key:
-            best, best_key = world_T_base, key
-    report.update({"evaluated": min(EVALUATED, len(candidates)),
-                   "strategies_ok": best_key[0], "quality": best_key[1]})
-    return best, report
+    evaluated, pending = 0, []   # pending: evaluated, not yet yielded: ((ok count, quality), pose)
+    while pending or evaluated < len(candidates):
+        if evaluated < len(candidates) and not any(key[0] == len(rules) for key, _ in pending):
+            for _, world_T_base in candidates[evaluated:evaluated + EVALUATED]:
+                btask = base_task(task, world_T_base)
+                contact = (EnvironmentCheck(arm, environment, world_T_base)
+                           if environment is not None else None)
+                starts = [choose_start(workspace, task, btask, rule, options, contact)
+                          for rule in rules]
+                good = [s for s in starts if s is not None and s.coarse_ok]
+                pending.append(((len(good), sum(s.quality for s in good)), world_T_base))
+                evaluated += 1
+            continue
+        pending.sort(key=lambda item: item[0], reverse=True)
+        (succeeded, quality), world_T_base = pending.pop(0)
+        yield world_T_base, {**report, "evaluated": evaluated, "strategies_ok": succeeded,
+                             "quality": quality}
+
+
+def search_placement(task, workspace, strategies, options, environment=None):
+    """(world_T_base, report): the best placement found for ``strategies`` (names)
+    with the arm of ``workspace`` (an :class:`execute.workspace.Workspace`)."""
+    return next(placements(task, workspace, strategies, options, environment))

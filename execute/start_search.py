@@ -7,7 +7,10 @@ at coarse knots (:mod:`execute.knots`). The candidate whose coarse plan meets
 the tolerances with the largest joint-limit margin and manipulability wins: a
 greedy first step never decides alone. A candidate that can no longer beat
 the best so far is dropped part-way (every term of the score is a running
-minimum). All rotations and positions are in the arm's base frame.
+minimum). Every start, and the configuration at the end of each chunk of the
+coarse plan, must be clear of the arm itself and of the environment
+(:class:`execute.environment_check.EnvironmentCheck`). All rotations and
+positions are in the arm's base frame.
 """
 
 from __future__ import annotations
@@ -99,18 +102,20 @@ def grasp_orientations(axes, approach_hint: np.ndarray):
 
 
 def choose_start(workspace, task: Task, btask: BaseTask, strategy: Strategy,
-                 options: PlanOptions) -> Start | None:
+                 options: PlanOptions, contact=None) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
-    starts, _ = choose_starts(workspace, task, btask, strategy, options)
+    starts, _ = choose_starts(workspace, task, btask, strategy, options, contact=contact)
     return starts[0] if starts else None
 
 
 def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
-                  options: PlanOptions, first: int = 0) -> tuple[list[Start], int]:
+                  options: PlanOptions, first: int = 0, contact=None) -> tuple[list[Start], int]:
     """Candidate starts, best coarse plan first, and the grasp index to go on from.
 
     Tries grasp orientations from index ``first`` of :func:`grasp_orientations`
-    until ``options.start_candidates`` reach IK. Candidates whose coarse plan
+    until ``options.start_candidates`` reach IK clear of the arm itself and
+    of the environment (``contact``: an :class:`execute.environment_check.EnvironmentCheck`
+    or None). Candidates whose coarse plan
     was dropped (it could not beat the best) come last, in the order they were
     tried: fallbacks should the best one's fine pass fail.
     """
@@ -142,11 +147,12 @@ def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
             if converged:
                 q0 = q
                 break
-        if q0 is None:
+        if q0 is None or not _clear(workspace, contact, q0, 0):
             continue
         tried += 1
-        candidate = _coarse_plan(arm, ik, q0, R0, strategy, btask, coarse, coarse_dt, options,
-                                 beat=best.quality if best is not None and best.coarse_ok else None)
+        candidate = _coarse_plan(workspace, ik, q0, R0, strategy, btask, coarse, coarse_dt, options,
+                                 beat=best.quality if best is not None and best.coarse_ok else None,
+                                 contact=contact)
         if candidate is None:
             dropped.append(Start(q0, R0, False, -math.inf))
             continue
@@ -157,26 +163,35 @@ def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
     return scored + dropped, index
 
 
-def _coarse_plan(arm, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, options,
-                 beat: float | None, chunk: int = 8) -> Start | None:
+def _clear(workspace, contact, q, k: int) -> bool:
+    """Whether ``q`` at sample ``k`` touches neither the arm itself nor the environment."""
+    return not workspace.self_collision.in_collision(q) and not (
+        contact is not None and contact.in_contact(q, k))
+
+
+def _coarse_plan(workspace, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, options,
+                 beat: float | None, chunk: int = 8, contact=None) -> Start | None:
     """Track the path from ``q0`` at the ``coarse`` knots and score it (a :class:`Start`).
 
     ``beat``: the quality of the best coarse plan that met the tolerances so
     far. Every term of the quality is a running minimum (joint-limit margin,
     manipulability, minus the peak speed), so once the path so far scores
     ``beat`` or less, or misses the tolerances, the candidate cannot win and
-    is dropped (None) without tracking the rest.
+    is dropped (None) without tracking the rest. A plan whose configuration
+    at the end of a chunk is not :func:`_clear` never meets the tolerances.
     """
+    arm = workspace.arm
     position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
     targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
     q, pos_err, rule_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
-    ok = True
+    ok, clear = True, True
     for begin in range(0, len(coarse) - 1, chunk):
         knots = coarse[begin:begin + chunk + 1]
         chunk_targets = strategy.at(targets, knots)
         tracked = ik.track(q, strategy, btask.positions[knots], chunk_targets,
                            coarse_dt[begin:begin + chunk], options.max_time_scale, q_post=q0)
         q = tracked.Q[-1]
+        clear = clear and _clear(workspace, contact, q, int(knots[-1]))
         pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
                                                     axis=1).max()))
         rule_err = max(rule_err, float(strategy.rule_errors(tracked.poses[:, :3, :3], chunk_targets,
@@ -185,12 +200,12 @@ def _coarse_plan(arm, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, 
         manipulability = min(manipulability, float(tracked.manipulability().min()))
         speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
                                   / (coarse_dt[begin:begin + chunk, None] * arm.velocity_limits)).max()))
-        ok = pos_err < 3 * position_tol and rule_err < 3 * orientation_tol
+        ok = clear and pos_err < 3 * position_tol and rule_err < 3 * orientation_tol
         quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
         if beat is not None and (not ok or quality <= beat):
             return None
     if len(coarse) == 1:  # a one-sample path: nothing to track
         ok, quality = True, float(joint_margin(arm, q0[None]).min()) / math.pi
     if not ok:
-        quality = -pos_err / position_tol - rule_err / orientation_tol
+        quality = -pos_err / position_tol - rule_err / orientation_tol - (0.0 if clear else 1e3)
     return Start(q0, R0, ok, quality)

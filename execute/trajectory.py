@@ -1,6 +1,10 @@
 """A planned joint trajectory and its JSON form (contract section 4, plus extras).
 
-Extras beyond the contract: ``grip_force_N`` (one per time sample, N),
+Extras beyond the contract: ``qd`` and ``qdd`` (joint velocities, rad/s, and
+accelerations, rad/s^2, one row per time: the timing of :mod:`execute.timing`),
+``limits`` (the position, velocity, acceleration and jerk limits and the
+grip-force range it was timed and checked with, and their source),
+``grip_force_N`` (one per time sample, N),
 ``time_scale`` (>= 1: how much slower than the demonstration), ``metrics``,
 ``task`` (``tool_position_world``: the path the tool point must follow, and
 the constraint), ``world_slip_axis`` (slip), and ``infeasible`` (a list of :class:`Failure`
@@ -77,6 +81,9 @@ class Trajectory:
     tool_position_world: np.ndarray  # (N, 3) the path the tool point must follow
     base: str
     interaction: str | None
+    qd: np.ndarray | None = None   # (N, n) rad/s
+    qdd: np.ndarray | None = None  # (N, n) rad/s^2
+    limits: dict | None = None     # the limits it was timed and checked with
 
     @property
     def infeasible_reason(self) -> str | None:
@@ -99,6 +106,10 @@ class Trajectory:
             "tool": {"frame": self.tool_frame, **_pose(self.frame_T_tool)},
             "feasible": bool(self.feasible),
         }
+        if self.qd is not None:
+            out["qd"], out["qdd"] = self.qd, self.qdd
+        if self.limits is not None:
+            out["limits"] = self.limits
         if self.strategy == "slip":
             out["tool_slip_axis"] = self.tool_slip_axis
             out["world_slip_axis"] = self.world_slip_axis
@@ -133,7 +144,10 @@ class Trajectory:
             grip_force_N=np.asarray(data.get("grip_force_N", np.zeros(len(t))), float),
             metrics=dict(data.get("metrics", {})),
             tool_position_world=np.asarray(task.get("tool_position_world", np.zeros((0, 3))), float),
-            base=task.get("base"), interaction=task.get("interaction"))
+            base=task.get("base"), interaction=task.get("interaction"),
+            qd=np.asarray(data["qd"], float) if "qd" in data else None,
+            qdd=np.asarray(data["qdd"], float) if "qdd" in data else None,
+            limits=data.get("limits"))
 
     def write(self, path) -> None:
         """Write :meth:`to_dict` as JSON to ``path``, whole or not at all."""

@@ -95,7 +95,44 @@ def check_planned_trajectory(traj: dict, result: dict):
     assert np.all(q <= model.upperPositionLimit[index] + 1e-9)
     speed = np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None]
     assert np.all(speed <= model.velocityLimit[index] * (1 + 1e-6))
+    # Accelerations, by finite differences, within the maker's limits (robots.limits).
+    from robots.limits import limits_for
+
+    h = np.diff(t)
+    acceleration = 2 * np.diff(np.diff(q, axis=0) / h[:, None], axis=0) / (h[1:] + h[:-1])[:, None]
+    documented = limits_for(traj["robot"]).acceleration_array(q.shape[1])
+    assert np.allclose(traj["limits"]["acceleration"], documented)
+    assert np.all(np.abs(acceleration) <= documented * (1 + 1e-6))
     return R
+
+
+def assert_clear_of_the_environment(traj: dict, result: dict, every: int = 5):
+    """coal distances from every arm geometry to every obstacle, on a freshly built model."""
+    import coal
+
+    from execute.environment import environment_for
+    from execute.task import task_from_result
+
+    arm = load_arm(traj["robot"])
+    environment = environment_for(task_from_result(result, 100.0), result)
+    placement = traj["base_placement"]
+    world_T_base = pin.SE3(Rotation.from_quat(placement["quaternion"]).as_matrix(),
+                           np.asarray(placement["position"]))
+    model, data = arm.model, arm.model.createData()
+    geometry_data = arm.collision_model.createData()
+    q = np.asarray(traj["q"])
+    for k in range(0, len(q), every):
+        pin.updateGeometryPlacements(model, data, arm.collision_model, geometry_data, q[k])
+        for i, geometry in enumerate(arm.collision_model.geometryObjects):
+            world_T_geometry = world_T_base * geometry_data.oMg[i]
+            for obstacle in environment.obstacles:
+                box_T = obstacle.at(k)
+                distance = coal.distance(
+                    geometry.geometry, coal.Transform3s(world_T_geometry.rotation,
+                                                        world_T_geometry.translation),
+                    obstacle.shape(), coal.Transform3s(box_T[:3, :3], box_T[:3, 3]),
+                    coal.DistanceRequest(), coal.DistanceResult())
+                assert distance > 0, (k, geometry.name, obstacle.name)
 
 
 @pytest.fixture(scope="session")
@@ -114,6 +151,12 @@ def drawer_result():
 def independent_tool_poses():
     """``independent_tool_poses(traj) -> (P, R, model, index)`` from the JSON and URDF alone."""
     return compute_independent_tool_poses
+
+
+@pytest.fixture(scope="session")
+def clear_of_the_environment():
+    """``clear_of_the_environment(traj, result)``: no arm geometry touches the environment."""
+    return assert_clear_of_the_environment
 
 
 @pytest.fixture(scope="session")

@@ -78,6 +78,11 @@ def test_range_and_duration_replace_the_demonstration(door_result, door_file, tm
     ("RADIUS", [0.5], "key 'parameters.radius': expected a finite number, got [0.5]"),
     ("TIMES", None, "key 'demonstration.t': expected numbers"),
     ("HUGE", None, "key 'parameters.center': coordinates beyond 1000 m"),
+    ("DOOR", ["--urdf", "arm.urdf"], "--urdf needs --tool-frame"),
+    ("DOOR", ["--urdf", "none.urdf", "--tool-frame", "x"], "none.urdf: no such URDF file"),
+    ("DOOR", ["--max-acceleration", "1", "2"], "--max-acceleration: give 1 or 7"),
+    ("DOOR", ["--leaf-height", "-1"], "--leaf-height must be a non-negative length"),
+    ("DOOR", ["--srdf", "x.srdf"], "--srdf goes with --urdf"),
 ])
 def test_user_errors_exit_2_with_one_line_naming_the_fault(door_result, tmp_path, capsys, content, args, message):
     path = tmp_path / "bad.json"
@@ -191,3 +196,58 @@ def test_a_planar_result_whose_axes_leave_the_plane_is_refused(tmp_path, capsys)
     assert main(["plan", str(path), "--strategy", "rigid", "-o", str(out)]) == 0
     traj = json.loads(out.read_text())
     assert traj["feasible"] and "constraint" not in json.dumps(traj.get("infeasible", []))
+
+
+def test_ros_yaml_csv_and_bag_exports(door_file, tmp_path):
+    from ruamel.yaml import YAML
+
+    yaml_path, csv_path, bag = tmp_path / "plan.yaml", tmp_path / "plan.csv", tmp_path / "bag"
+    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "ros",
+                 "-o", str(yaml_path), "--bag", str(bag)]) == 0
+    document = YAML(typ="safe").load(yaml_path.read_text())
+    (segment,) = document["segments"]
+    points = segment["trajectory"]["points"]
+    assert segment["strategy"] == "slip" and len(points[0]["velocities"]) == 7
+    assert points[0]["velocities"] == pytest.approx([0.0] * 7)   # starts at rest
+    assert (bag / "metadata.yaml").exists()
+    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "csv",
+                 "-o", str(csv_path)]) == 0
+    header = csv_path.read_text().splitlines()[0].split(",")
+    assert header[0] == "t" and "qdd_panda_joint7" in header and len(points) == len(
+        csv_path.read_text().splitlines()) - 1
+
+
+def test_given_mu_is_labelled_and_a_grip_beyond_the_hand_is_infeasible(door_file, tmp_path):
+    out = tmp_path / "traj.json"
+    assert main(["plan", str(door_file), "--strategy", "rigid", "--mu", "1e-9", "-o", str(out)]) == 1
+    traj = json.loads(out.read_text())
+    grip = traj["metrics"]["grip_force_N"]
+    assert grip["mu_source"] == "given" and grip["mu"] == 1e-9 and not grip["within_rating"]
+    why = " ".join(f["why"] for f in traj["infeasible"])
+    assert "more than the gripper's 70 N continuous rating" in why
+
+
+def test_a_user_urdf_plans_and_no_environment_drops_the_obstacles(door_file, tmp_path):
+    from robots.arms import load_arm
+
+    panda = load_arm("panda")
+    out = tmp_path / "traj.json"
+    args = ["plan", str(door_file), "--strategy", "slip", "--urdf", panda.urdf_path,
+            "--tool-frame", "panda_hand_tcp", "--slip-axis", "1", "0", "0",
+            "--no-environment", "-o", str(out)]
+    for directory in panda.package_dirs:
+        args += ["--package-dir", directory]
+    assert main(args) == 0
+    traj = json.loads(out.read_text())
+    assert traj["robot"] == "panda" and traj["urdf"] == panda.urdf_path
+    assert traj["tool"]["frame"] == "panda_hand_tcp" and traj["metrics"]["environment"] is None
+    assert "defaults" in traj["limits"]["source"]
+
+
+def test_environment_flags_state_the_settings_defaults():
+    from execute.environment import EnvironmentSettings
+    from slipkit.cli.plan import ENVIRONMENT_FLAGS
+
+    settings = EnvironmentSettings()
+    for _, key, _, default in ENVIRONMENT_FLAGS:
+        assert getattr(settings, key) == default

@@ -48,8 +48,9 @@ def _joint_index(urdf_model, name):
 
 
 def test_joint_position_limit_names_the_joint_that_is_at_it(door_result, panda, urdf_model):
-    # A rigid full-circle crank: the hand must turn 360 deg with it.
-    trajectory = plan(door_result(radius=0.15, degrees=360, interaction="rigid"), panda, "rigid")
+    # A rigid full-circle crank, the base at the origin: the hand must turn 360 deg with it.
+    trajectory = plan(door_result(radius=0.15, degrees=360, interaction="rigid", center=(0.5, 0, 0.5)),
+                      panda, "rigid", PlanOptions(world_T_base=BASE, environment=False))
     failure = _first_failure(trajectory)
     match = re.match(r"joint (\S+) at its (lower|upper) position limit \((-?\d+\.\d+) rad\)",
                      failure.why)
@@ -73,8 +74,11 @@ def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, p
                      r"even at 10x the demonstrated time", failure.why)
     assert match, failure.why
     i = slow.joint_names.index(match.group(1))
-    # The named joint ran at its (slowed) limit on the way to the miss.
-    speed = np.abs(np.diff(trajectory.q, axis=0)) / np.diff(trajectory.t)[:, None]
+    # On the way to the miss the named joint ran at its (slowed) limit at 10x the
+    # demonstrated time (the demonstration: uniform samples over its duration).
+    demonstrated_dt = (trajectory.metrics["timing"]["demonstrated_duration_s"]
+                       / (len(trajectory.t) - 1))
+    speed = np.abs(np.diff(trajectory.q, axis=0)) / (10 * demonstrated_dt)
     assert speed[: failure.sample, i].max() == pytest.approx(slow.velocity_limits[i], rel=1e-3)
     assert failure.position_error_mm > 2.0 or failure.orientation_error_deg > 1.0
 
@@ -86,16 +90,19 @@ def test_time_scale_cap_reports_the_factor_the_path_needs(door_result, panda):
     match = re.search(r"joint (\S+) velocity limit .* needs (\d+\.\d)x the demonstrated time, "
                       r"more than the 10x allowed", failure.why)
     assert match, failure.why
-    demonstrated_dt = np.diff(trajectory.t) / trajectory.time_scale
-    needed = np.abs(np.diff(trajectory.q, axis=0)) / (demonstrated_dt[:, None] * slow.velocity_limits)
+    # The demonstration: uniform samples over its duration.
+    demonstrated_dt = (trajectory.metrics["timing"]["demonstrated_duration_s"]
+                       / (len(trajectory.t) - 1))
+    needed = np.abs(np.diff(trajectory.q, axis=0)) / (demonstrated_dt * slow.velocity_limits)
     assert float(match.group(2)) == pytest.approx(needed.max(), abs=0.06)
     assert slow.joint_names[int(np.argmax(needed.max(axis=0)))] == match.group(1)
 
 
 def test_out_of_reach_midway_gives_the_distance_from_the_shoulder(drawer_result, panda, urdf_model):
-    # A drawer pulled 0.6 m straight away from the base: reachable at first, not at the end.
+    # A drawer pulled 0.6 m straight away from the base: reachable at first, not at the end
+    # (no environment: the base would stand inside the cabinet).
     trajectory = plan(drawer_result(travel=0.6, direction=(1, 0, 0), origin=(0.5, 0.0, 0.4)),
-                      panda, "rigid", PlanOptions(world_T_base=BASE))
+                      panda, "rigid", PlanOptions(world_T_base=BASE, environment=False))
     failure = _first_failure(trajectory)
     assert failure.sample > 0
     match = re.match(r"out of reach \((\d+\.\d+) m from the shoulder, reach (\d+\.\d+) m\)",

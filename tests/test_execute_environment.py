@@ -198,3 +198,26 @@ def test_modelled_gripper_reaches_from_the_flange_towards_the_held_point():
     gripper = check.geometry_model.geometryObjects[names.index("slipkit_gripper")]
     assert gripper.geometry.halfLength * 2 == pytest.approx(
         arm.spec.tool_offset_m - SETTINGS.gripper_tip_clearance_m)
+
+
+def test_frame_lies_behind_the_most_closed_leaf_of_a_demonstration_that_starts_part_open():
+    # Pushed 10 deg shut from where it starts, then opened 60 deg.
+    n = 301
+    angle = np.radians(np.r_[np.linspace(0, -10, 100), np.linspace(-10, 50, n - 100)])
+    result = _door_result()
+    result["demonstration"]["t"] = np.linspace(0, 3, n).tolist()
+    result["demonstration"]["coordinate"] = angle.tolist()
+    task = task_from_result(result, 100.0)
+    environment = environment_for(task, result)
+    frame = _by_name(environment, "door frame")
+    most_closed = int(np.argmin(task.coordinate))
+    depth = SETTINGS.handle_standoff_m + SETTINGS.leaf_thickness_m + SETTINGS.gap_m
+    assert _distance_to_point(frame, 0, task.tool_position[most_closed]) == pytest.approx(depth, abs=1e-6)
+    # The leaf never enters its frame.
+    leaf = _by_name(environment, "door leaf")
+    for k in range(0, n, 10):
+        leaf_T, frame_T = leaf.at(k), frame.at(0)
+        gap = coal.distance(leaf.shape(), coal.Transform3s(leaf_T[:3, :3], leaf_T[:3, 3]),
+                            frame.shape(), coal.Transform3s(frame_T[:3, :3], frame_T[:3, 3]),
+                            coal.DistanceRequest(), coal.DistanceResult())
+        assert gap > 0

@@ -44,3 +44,24 @@ def test_heavy_load_with_a_weak_handle_torque_has_no_slip_window():
     s = GripSettings(load_force_N=200.0, handle_torque_Nm=0.05)
     t, p = path()
     assert not grip_profile("slip", t, p, mu_k=0.5, settings=s).window_ok
+
+
+def test_given_mu_is_labelled_given_and_overrides_the_recognized_one():
+    t, p = path()
+    grip = grip_profile("rigid", t, p, mu_k=0.4, settings=GripSettings(mu=0.8))
+    assert grip.mu == 0.8 and grip.mu_source == "given"
+    recognized = grip_profile("rigid", t, p, mu_k=0.4)
+    assert grip.force_N == pytest.approx(recognized.force_N * 0.4 / 0.8)
+
+
+def test_the_gripper_rating_bounds_the_force():
+    t, p = path()
+    # A vanishing mu needs an enormous grip: beyond the Panda hand's 70 N continuous.
+    weak = grip_profile("rigid", t, p, mu_k=None, settings=GripSettings(mu=1e-9, max_force_N=70.0))
+    assert weak.force_N.max() > 1e9 and not weak.within_rating
+    ok = grip_profile("rigid", t, p, mu_k=0.5, settings=GripSettings(max_force_N=70.0))
+    assert ok.within_rating and ok.force_N.max() <= 70.0
+    # A gripper that cannot grip gently: the commanded force is its minimum.
+    floor = grip_profile("slip", t, p, mu_k=0.5, settings=GripSettings(min_force_N=20.0))
+    assert np.all(floor.force_N >= 20.0)
+    assert floor.window_ok == bool(np.all(floor.force_N < floor.turn_limit_N))

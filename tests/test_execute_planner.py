@@ -69,17 +69,47 @@ def test_fast_demonstration_is_slowed_down_not_made_inaccurate(door_result, chec
     assert traj["t"][-1] == pytest.approx(0.3 * traj["time_scale"])
     check_planned(traj, result)
     q, t = np.asarray(traj["q"]), np.asarray(traj["t"])
-    peak = (np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None] / panda.velocity_limits).max()
-    assert peak == pytest.approx(1.0, abs=1e-3)  # scaled just enough, not more
+    speed = np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None] / panda.velocity_limits
+    h = np.diff(t)
+    acceleration = 2 * np.diff(np.diff(q, axis=0) / h[:, None], axis=0) / (h[1:] + h[:-1])[:, None]
+    # Time-optimal: in most sample intervals some limit is nearly reached (within
+    # the timing margin), never a uniformly slow path.
+    busiest = np.maximum(speed[1:], np.abs(acceleration) / panda.acceleration_limits).max(axis=1)
+    assert np.median(busiest) > 0.9
+    timing = traj["metrics"]["timing"]
+    assert timing["method"] == "toppra"
+    assert t[-1] <= timing["uniform_scaling_duration_s"] + 1e-9
 
 
-def test_rigid_vertical_crank_is_reported_infeasible_with_where_and_why(door_result, panda):
+def test_rigid_vertical_crank_plans_from_a_later_placement(door_result, check_planned, panda,
+                                                           clear_of_the_environment):
+    # The placement search goes on past its first batch while no placement's
+    # coarse plan succeeds: the rigid full-circle crank plans, and passes the
+    # independent checks (it was infeasible when only the first 4 were tried).
     result = door_result(radius=0.15, degrees=360, interaction="rigid")
     traj = plan(result, panda, "rigid").to_dict()
+    assert traj["feasible"], traj.get("infeasible")
+    assert traj["metrics"]["placement"]["evaluated"] > 4
+    check_planned(traj, result)
+    clear_of_the_environment(traj, result)
+
+
+def test_door_plans_keep_clear_of_the_leaf_and_frame(door_plans, clear_of_the_environment):
+    result, plans = door_plans
+    for traj in plans.values():
+        names = [o["name"] for o in traj["metrics"]["environment"]["obstacles"]]
+        assert names == ["door leaf", "door frame"]
+        clear_of_the_environment(traj, result)
+
+
+def test_an_arm_placed_behind_the_door_is_infeasible_saying_what_it_touches(door_result, panda):
+    # The door swings towards -x (the person's side); a base at +x must reach
+    # through the leaf or its frame.
+    options = PlanOptions(world_T_base=pin.SE3(pin.utils.rotate("z", math.pi),
+                                               np.array([1.1, 0.3, 0.2])))
+    traj = plan(door_result(), panda, "slip", options).to_dict()
     assert not traj["feasible"]
-    failure = traj["infeasible"][0]
-    assert failure["why"] and "angle" in failure["where"]
-    assert 0 <= failure["sample"] < len(traj["t"])
+    assert any("door" in failure["why"] for failure in traj["infeasible"]), traj["infeasible"]
 
 
 def test_drawer_rigid_keeps_orientation(drawer_result, check_planned, panda):

@@ -6,6 +6,13 @@ strategy from one base placement and prints the comparison table; with ``-o``
 it writes the recommended strategy's trajectory; when none is feasible, the
 recognized interaction's (else the first applicable one's), with ``feasible: false``.
 
+Robots: ``--robot NAME`` takes the tuned arms (panda, ur5, xarm7) and any
+other example-robot-data model; ``--urdf FILE --tool-frame NAME [--srdf FILE]
+[--package-dir DIR] [--slip-axis X Y Z]`` the user's own. Output:
+``--format json|csv|ros`` for ``-o`` (:mod:`execute.export`) and ``--bag OUT``
+for a ROS 2 bag. Environment: ``--no-environment`` and the size flags of
+:class:`execute.environment.EnvironmentSettings`.
+
 Exit status: 0 when the written/printed plan is feasible, 1 when the arm cannot
 follow the path (the trajectory is still written, with ``feasible: false`` and
 ``infeasible`` saying where and why), 2 on a user error.
@@ -23,9 +30,33 @@ STRATEGY_CHOICES = ("rigid", "slip", "free", "both")
 def _add_common(parser) -> None:
     parser.add_argument("result", metavar="RESULT.json",
                         help="recognition result (slipkit recognize --json output, one result)")
-    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda; "
-                        "see robots.arms.ARM_NAMES)")
+    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda): "
+                        "panda, ur5, xarm7 (tuned) or any example-robot-data model")
+    parser.add_argument("--urdf", metavar="FILE", help="plan for this URDF instead of --robot "
+                        "(with --tool-frame)")
+    parser.add_argument("--tool-frame", metavar="NAME", help="frame of the held point (--urdf; "
+                        "or another frame of an example-robot-data model)")
+    parser.add_argument("--srdf", metavar="FILE", help="the URDF's SRDF (self-collision pairs, "
+                        "reference posture)")
+    parser.add_argument("--package-dir", action="append", default=[], metavar="DIR",
+                        help="where package:// paths of the URDF resolve (repeatable)")
+    parser.add_argument("--slip-axis", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                        help="the gripper's slip axis in the tool frame (--urdf; default x)")
+    parser.add_argument("--max-acceleration", nargs="+", type=float, metavar="A",
+                        help="joint acceleration limits, rad/s^2 (one for all joints, or one "
+                             "per joint) instead of the arm's documented ones")
+    parser.add_argument("--max-grip-force", type=float, metavar="N",
+                        help="the gripper's continuous grip-force rating instead of the arm's")
     parser.add_argument("-o", "--output", metavar="TRAJ.json", help="write the trajectory here")
+    parser.add_argument("--format", choices=("json", "csv", "ros"), default="json",
+                        help="-o format: json (contract), csv, or ros (trajectory_msgs/"
+                             "JointTrajectory as YAML)")
+    parser.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
+    parser.add_argument("--no-environment", action="store_true",
+                        help="do not model the door, drawer, cabinet or surface")
+    for flag, key, text, default in ENVIRONMENT_FLAGS:
+        parser.add_argument(flag, type=float, metavar="M", dest=key,
+                            help=f"{text} (default {default:g} m)")
     parser.add_argument("--range", nargs=2, metavar=("START", "END"),
                         help="coordinate range instead of the demonstrated one: degrees for "
                              "axial, metres for prismatic, U,V metres for planar")
@@ -47,6 +78,19 @@ def _add_common(parser) -> None:
     parser.add_argument("--load-force", type=float, default=10.0, metavar="N",
                         help="force the grasp passes to the handle (default 10 N)")
     parser.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
+
+
+#: (flag, execute.environment.EnvironmentSettings field, help, its default): the
+#: defaults are written out so that ``slipkit --help`` loads no numpy
+#: (tests/test_cli_plan.py checks them against the settings).
+ENVIRONMENT_FLAGS = (
+    ("--leaf-height", "leaf_half_height_m", "door leaf above and below the handle", 0.3),
+    ("--handle-standoff", "handle_standoff_m", "handle axis to the door, drawer front or surface",
+     0.05),
+    ("--cabinet-size", "cabinet_half_m", "cabinet face around the rail", 0.4),
+    ("--surface-margin", "surface_margin_m", "surface beyond the demonstrated patch", 0.15),
+    ("--clearance", "clearance_m", "least distance from the arm to the environment", 0.01),
+)
 
 
 def register(subparsers) -> None:
@@ -139,9 +183,12 @@ def parse_range(values: list[str], base: str):
 
 
 def options_from_args(args, result: dict):
+    import dataclasses
+
     import numpy as np
     import pinocchio as pin
 
+    from execute.environment import EnvironmentSettings
     from execute.exceptions import ExecuteError
     from execute.grip import GripSettings
     from execute.options import PlanOptions
@@ -171,10 +218,57 @@ def options_from_args(args, result: dict):
         raise ExecuteError(f"--max-time-scale must be at least 1: {args.max_time_scale}")
     if args.mu is not None and not (args.mu > 0 and math.isfinite(args.mu)):
         raise ExecuteError(f"--mu must be positive: {args.mu}")
-    grip = GripSettings(handle_radius_m=args.handle_radius, load_force_N=args.load_force)
+    grip = GripSettings(handle_radius_m=args.handle_radius, load_force_N=args.load_force,
+                        mu=args.mu)
+    sizes = {}
+    for flag, key, _, _ in ENVIRONMENT_FLAGS:
+        value = getattr(args, key)
+        if value is not None:
+            if not (value >= 0 and math.isfinite(value)):
+                raise ExecuteError(f"{flag} must be a non-negative length in m: {value}", key=flag)
+            sizes[key] = value
     return PlanOptions(rate_hz=args.rate, coordinate_range=coordinate_range,
                        duration=args.duration, world_T_base=world_T_base,
-                       max_time_scale=args.max_time_scale, grip=grip)
+                       max_time_scale=args.max_time_scale, grip=grip,
+                       environment=not args.no_environment,
+                       environment_settings=dataclasses.replace(EnvironmentSettings(), **sizes))
+
+
+def arm_from_args(args):
+    """The arm ``args`` name: --urdf (with --tool-frame), else --robot; with the limit overrides."""
+    import dataclasses
+
+    from execute.exceptions import ExecuteError
+    from robots.arms import load_arm, load_urdf_arm
+
+    if args.urdf is not None:
+        if args.tool_frame is None:
+            raise ExecuteError("--urdf needs --tool-frame NAME (the frame of the held point)",
+                               key="--tool-frame")
+        arm = load_urdf_arm(args.urdf, args.tool_frame, args.srdf, tuple(args.package_dir),
+                            args.slip_axis)
+    else:
+        for flag in ("srdf", "slip_axis"):
+            if getattr(args, flag) is not None:
+                raise ExecuteError(f"--{flag.replace('_', '-')} goes with --urdf",
+                                   key=f"--{flag.replace('_', '-')}")
+        arm = load_arm(args.robot, args.tool_frame)
+    limits = arm.limits
+    if args.max_acceleration is not None:
+        values = args.max_acceleration
+        if len(values) not in (1, arm.nq) or not all(v > 0 and math.isfinite(v) for v in values):
+            raise ExecuteError(f"--max-acceleration: give 1 or {arm.nq} positive values, got "
+                               f"{' '.join(map(str, values))}", key="--max-acceleration")
+        limits = dataclasses.replace(limits, acceleration=tuple(values), jerk=None,
+                                     source=f"{limits.source}; acceleration given by hand")
+    if args.max_grip_force is not None:
+        if not (args.max_grip_force > 0 and math.isfinite(args.max_grip_force)):
+            raise ExecuteError(f"--max-grip-force must be positive: {args.max_grip_force}",
+                               key="--max-grip-force")
+        limits = dataclasses.replace(limits, grip_continuous_N=args.max_grip_force,
+                                     grip_peak_N=max(args.max_grip_force, limits.grip_peak_N),
+                                     source=f"{limits.source}; grip force given by hand")
+    return arm if limits is arm.limits else dataclasses.replace(arm, limits=limits)
 
 
 def _summary(trajectory) -> str:
@@ -200,8 +294,8 @@ def strategy_written_when_none_feasible(comparison, interaction) -> str:
 def run(args) -> int:
     from execute.compare import compare_strategies
     from execute.exceptions import ExecuteError
+    from execute.export import write, write_bag
     from execute.planner import plan
-    from robots.arms import load_arm
 
     if args.output is not None and not args.output.strip():
         raise ExecuteError("-o: empty path", key="-o")
@@ -209,13 +303,11 @@ def run(args) -> int:
     warning = ambiguity_warning(result, args.result)
     if warning:
         print(warning, file=sys.stderr, flush=True)
-    arm = load_arm(args.robot)
+    arm = arm_from_args(args)
     options = options_from_args(args, result)
     strategy = args.strategy or result.get("interaction")
     if strategy is None:
         raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
-    if args.mu:  # the grip force uses the result's mu_k: override it
-        result = {**result, "friction": {**(result.get("friction") or {}), "mu_k_median": args.mu}}
     if strategy == "both":
         comparison = compare_strategies(result, arm, options, source=args.result)
         print(comparison)
@@ -227,7 +319,9 @@ def run(args) -> int:
         trajectory = plan(result, arm, strategy, options, source=args.result)
         print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
     if args.output is not None:
-        trajectory.write(args.output)
+        write(trajectory.to_dict(), args.output, args.format)
+    if args.bag:
+        write_bag(trajectory.to_dict(), args.bag)
     if args.json:
         json.dump(trajectory.to_dict(), sys.stdout)
         sys.stdout.write("\n")

@@ -5,10 +5,21 @@
 30 tasks (doors of radius 0.2-0.5 m opening 45-110 deg, cranks turned a full
 circle, drawers of 0.15-0.4 m, planar wipes; axes vertical, horizontal and
 oblique), each 5 s at 100 Hz (501 samples), every applicable strategy, for
-each arm. Both planners get the same task and the same base placement (the
-placement search is timed on its own); both are judged by the same check
-(forward kinematics at every sample: 2 mm, 1 deg for the strategy's
-orientation rule, joint limits, joint speeds, self-collision).
+each arm, each with the environment its constraint implies (door leaf and
+frame, crank and machine, drawer front, body and cabinet, surface:
+execute.environment, default sizes). Both planners get the same task and the
+same base placement (the placement search is timed on its own; should
+slipkit's plan from the best placement fail, it plans from the next ones, as
+``slipkit plan`` does, and that time counts as planning time); both joint
+paths are timed by the same time-optimal timing (execute.timing, the arm's
+velocity and acceleration limits) and judged by the same independent check:
+forward kinematics at every sample (2 mm, 1 deg for the strategy's orientation
+rule), joint limits, joint speeds and accelerations by finite differences of
+the written samples, self-collision, and coal collision tests of every arm
+geometry against every obstacle at every sample, with fresh Pinocchio data and
+coal calls of its own (not the planner's GeometryModel or margins).
+The time-optimal duration is compared with uniform scaling's under the same
+limits.
 
 Baseline (pin-pink 4.4): FrameTask on the tool frame + PostureTask (cost
 1e-3, towards the arm's reference posture), daqp, pink's configuration and
@@ -31,11 +42,13 @@ import numpy as np
 import pinocchio as pin
 
 from execute.compare import applicable_strategies
+from execute.environment import environment_for
 from execute.options import PlanOptions
-from execute.placement import search_placement
+from execute.placement import placements
 from execute.planner import plan_task
 from execute.start_search import grasp_orientations, handle_axis_candidates
 from execute.task import base_task, task_from_result
+from execute.timing import retime
 from execute.workspace import Workspace
 from robots.arms import load_arm
 from slipkit.core.profiles import minimum_jerk
@@ -104,27 +117,49 @@ def tasks():
 
 # -- one check for both planners ---------------------------------------------
 
-def check(arm, Q, t, btask, strategy, R_targets, slip_axis):
-    """True when the joint path meets the task (2 mm, 1 deg), limits, speeds, no collision."""
+def check(arm, Q, t, btask, strategy, R_targets, slip_axis, environment, world_T_base):
+    """None when the joint path meets the task (2 mm, 1 deg), limits, speeds, accelerations,
+    and touches neither the arm itself nor the environment; else what it misses."""
+    import coal
+
     model, data = arm.model, arm.model.createData()
-    geometry_data = arm.collision_model.createData()
+    collision_model = arm.collision_model
+    geometry_data = collision_model.createData()
+    request = coal.CollisionRequest()
+    boxes = [(o, o.shape()) for o in environment.obstacles]
     for k, q in enumerate(Q):
         pin.framesForwardKinematics(model, data, q)
         placement = data.oMf[arm.tool_frame_id]
         if np.linalg.norm(placement.translation - btask.positions[k]) > 2e-3:
-            return False
+            return f"position at sample {k}"
         R = placement.rotation
         if strategy == "rigid" and np.linalg.norm(pin.log3(R_targets[k].T @ R)) > math.radians(1):
-            return False
+            return f"orientation at sample {k}"
         if strategy == "slip" and math.acos(min(1.0, abs(float((R @ arm.tool_slip_axis) @ slip_axis)))) \
                 > math.radians(1):
-            return False
-        if k % 5 == 0 and pin.computeCollisions(model, data, arm.collision_model, geometry_data, q, True):
-            return False
+            return f"slip axis at sample {k}"
+        if pin.computeCollisions(model, data, collision_model, geometry_data, q, True):
+            return f"self-collision at sample {k}"
+        pin.updateGeometryPlacements(model, data, collision_model, geometry_data, q)
+        for i, geometry in enumerate(collision_model.geometryObjects):
+            world_T_geometry = world_T_base * geometry_data.oMg[i]
+            pose = coal.Transform3s(world_T_geometry.rotation, world_T_geometry.translation)
+            for obstacle, box in boxes:
+                box_T = obstacle.at(k)
+                result = coal.CollisionResult()
+                if coal.collide(geometry.geometry, pose, box,
+                                coal.Transform3s(box_T[:3, :3], box_T[:3, 3]), request, result):
+                    return f"{geometry.name} in the {obstacle.name} at sample {k}"
     if np.any(Q < arm.lower_limits - 1e-9) or np.any(Q > arm.upper_limits + 1e-9):
-        return False
-    speed = np.abs(np.diff(Q, axis=0)) / np.diff(t)[:, None]
-    return bool(np.all(speed <= arm.velocity_limits * (1 + 1e-6)))
+        return "position limit"
+    h = np.diff(t)
+    velocity = np.diff(Q, axis=0) / h[:, None]
+    if np.any(np.abs(velocity) > arm.velocity_limits * (1 + 1e-6)):
+        return "velocity limit"
+    acceleration = 2 * np.diff(velocity, axis=0) / (h[1:] + h[:-1])[:, None]
+    if np.any(np.abs(acceleration) > arm.acceleration_limits * (1 + 1e-6)):
+        return "acceleration limit"
+    return None
 
 
 def pink_baseline(arm, task, btask, strategy):
@@ -171,35 +206,64 @@ def run(arm_names, repeat):
         workspace = Workspace(arm)  # reused by every plan of this arm, as a user would
         for name, result in tasks():
             task = task_from_result(result, RATE)
+            environment = environment_for(task, result)
             strategies = applicable_strategies(task.interaction)
             started = time.perf_counter()
-            world_T_base, _ = search_placement(task, workspace, list(strategies), options)
+            ranked = placements(task, workspace, list(strategies), options, environment)
+            tried = [next(ranked)]
             placement_s = time.perf_counter() - started
-            btask = base_task(task, world_T_base)
             for strategy in strategies:
+                retries_s, index = 0.0, 0
+                while True:  # the next placements while the plan fails, as slipkit plan does
+                    world_T_base = tried[index][0]
+                    began = time.perf_counter()
+                    trajectory = plan_task(task, workspace, strategy, world_T_base, options,
+                                           environment=environment)
+                    elapsed = time.perf_counter() - began
+                    if trajectory.feasible or index + 1 >= options.placement_attempts:
+                        break
+                    retries_s += elapsed
+                    if index + 1 == len(tried):
+                        began = time.perf_counter()
+                        following = next(ranked, None)
+                        placement_s += time.perf_counter() - began
+                        if following is None:
+                            break
+                        tried.append(following)
+                    index += 1
                 ours_s = []
                 for _ in range(repeat):
                     began = time.perf_counter()
-                    trajectory = plan_task(task, workspace, strategy, world_T_base, options)
+                    trajectory = plan_task(task, workspace, strategy, world_T_base, options,
+                                           environment=environment)
                     ours_s.append(time.perf_counter() - began)
+                btask = base_task(task, world_T_base)
                 R_t = btask.R_handle @ _base_R_tool(trajectory, world_T_base, arm) \
                     if strategy == "rigid" else None
                 slip = world_T_base.rotation.T @ trajectory.world_slip_axis \
                     if strategy == "slip" and trajectory.world_slip_axis is not None else None
-                ours_ok = trajectory.feasible and check(arm, trajectory.q, trajectory.t, btask,
-                                                        strategy, R_t, slip)
+                ours_miss = check(arm, trajectory.q, trajectory.t, btask, strategy, R_t, slip,
+                                  environment, world_T_base) if trajectory.feasible else "infeasible"
+                timing = trajectory.metrics.get("timing", {})
                 Qb, base_s, Rb, slip_b = pink_baseline(arm, task, btask, strategy)
-                base_ok = check(arm, Qb, task.t, btask, strategy, Rb, slip_b)
+                timed = retime(task.t, Qb, arm.velocity_limits, arm.acceleration_limits)
+                base_miss = check(arm, Qb, timed.t, btask, strategy, Rb, slip_b, environment,
+                                  world_T_base)
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy,
-                             "ours_ok": ours_ok, "ours_claims": trajectory.feasible,
-                             "ours_s": statistics.median(ours_s), "baseline_ok": base_ok,
+                             "ours_ok": ours_miss is None, "ours_claims": trajectory.feasible,
+                             "ours_s": retries_s + statistics.median(ours_s),
+                             "baseline_ok": base_miss is None,
                              "start_s": trajectory.metrics["timing_s"]["start_search"],
                              "baseline_s": base_s, "placement_s": placement_s,
-                             "why": trajectory.infeasible_reason})
-                print(f"{arm_name:6s} {name:32s} {strategy:5s} ours {'ok ' if ours_ok else 'NO '}"
-                      f"{rows[-1]['ours_s'] * 1e3:6.1f} ms  pink {'ok ' if base_ok else 'NO '}"
+                             "placements_planned": index + 1,
+                             "duration_s": timing.get("duration_s"),
+                             "uniform_s": timing.get("uniform_scaling_duration_s"),
+                             "why": trajectory.infeasible_reason or ours_miss})
+                print(f"{arm_name:6s} {name:32s} {strategy:5s} ours {'ok ' if ours_miss is None else 'NO '}"
+                      f"{rows[-1]['ours_s'] * 1e3:6.1f} ms  pink {'ok ' if base_miss is None else 'NO '}"
                       f"{base_s * 1e3:6.1f} ms  placement {placement_s * 1e3:5.0f} ms"
-                      + ("" if ours_ok else f"  ({trajectory.infeasible_reason})"), flush=True)
+                      f"  T {timing.get('duration_s', 0):5.2f} s (uniform {timing.get('uniform_scaling_duration_s', 0):5.2f})"
+                      + ("" if ours_miss is None else f"  ({rows[-1]['why']})"), flush=True)
     return rows
 
 
@@ -226,6 +290,12 @@ def summarize(rows):
               f"{stats('start_s'):>22s} {stats('baseline_s'):>24s} {placements:13.0f}")
     claims = sum(r["ours_claims"] and not r["ours_ok"] for r in rows)
     print(f"plans claimed feasible that the independent check rejects: {claims}")
+    timed = [r for r in rows if r["duration_s"] is not None]
+    longer = sum(r["duration_s"] > r["uniform_s"] + 1e-9 for r in timed)
+    ratios = np.array([r["duration_s"] / r["uniform_s"] for r in timed])
+    print(f"time-optimal duration longer than uniform scaling's: {longer} of {len(timed)}; "
+          f"ratio median {np.median(ratios):.3f}, max {ratios.max():.3f}")
+    print(f"plans needing a later placement: {sum(r['placements_planned'] > 1 for r in rows)}")
 
 
 def main():

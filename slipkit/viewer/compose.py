@@ -1,7 +1,7 @@
 """One meshcat scene: the recognized task and each trajectory's arm, side by side.
 
 Every trajectory gets its own copy of the task (constraint, handle,
-demonstration) and its arm, shifted sideways on the screen so that copies do
+demonstration, the environment it was planned against) and its arm, shifted sideways on the screen so that copies do
 not overlap, with a label above it (``rigid grasp``, ``slip grasp``) and a
 grip-force gauge beside the label. The tool path is drawn coloured by grip
 force (blue: none, red: the largest of all trajectories). All arms move in one
@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import meshcat.geometry as mg
 import numpy as np
 
-from slipkit.viewer import arm_view, camera, scene, shapes
+from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
@@ -74,6 +74,10 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
                    result.get("engaged"))
+        environment = environment_view.environment_of(result, trajectories[index])
+        if environment is not None:
+            environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
+                                              environment)
         top = copy_points[index] @ up
         label_centre = (copy_points[index].mean(axis=0) - (copy_points[index].mean(axis=0) @ up) * up
                         + (top.max() + 0.2) * up)

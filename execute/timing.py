@@ -223,7 +223,11 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
     # The robot starts and ends at rest: where the demonstration itself does
     # (joints slower than REST_SPEED), at the demonstrated pace; else s' = 0.
     ends = [1.0 if np.max(np.abs(dq[k])) <= REST_SPEED else 0.0 for k in (0, -1)]
-    grid = np.unique(np.r_[np.arange(0, n, grid_stride), n - 1])
+    # Every sample near the ends a grid point: a start or stop from rest then
+    # takes a sample interval or two, not a coarse grid interval.
+    ends_width = min(2 * grid_stride, n)
+    grid = np.unique(np.r_[np.arange(0, n, grid_stride), np.arange(ends_width),
+                           np.arange(n - ends_width, n)])
     below = margin
     for _ in range(TIMING_ATTEMPTS):
         x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid], velocity_limit * (1 - below),

@@ -1,6 +1,6 @@
 """Planning benchmark: slipkit's planner against a pin-pink step-by-step baseline.
 
-    .venv/bin/python benchmarks/planning.py [--arms panda ur5] [--repeat 3]
+    .venv/bin/python benchmarks/planning.py [--arms panda ur5] [--repeat 3] [--no-environment]
 
 30 tasks (doors of radius 0.2-0.5 m opening 45-110 deg, cranks turned a full
 circle, drawers of 0.15-0.4 m, planar wipes; axes vertical, horizontal and
@@ -126,7 +126,7 @@ def check(arm, Q, t, btask, strategy, R_targets, slip_axis, environment, world_T
     collision_model = arm.collision_model
     geometry_data = collision_model.createData()
     request = coal.CollisionRequest()
-    boxes = [(o, o.shape()) for o in environment.obstacles]
+    boxes = [(o, o.shape()) for o in environment.obstacles] if environment is not None else []
     for k, q in enumerate(Q):
         pin.framesForwardKinematics(model, data, q)
         placement = data.oMf[arm.tool_frame_id]
@@ -198,15 +198,15 @@ def pink_baseline(arm, task, btask, strategy):
     return np.array(Q), time.perf_counter() - started, R_targets, R0 @ arm.tool_slip_axis
 
 
-def run(arm_names, repeat):
-    options = PlanOptions()
+def run(arm_names, repeat, with_environment=True):
+    options = PlanOptions(environment=with_environment)
     rows = []
     for arm_name in arm_names:
         arm = load_arm(arm_name)
         workspace = Workspace(arm)  # reused by every plan of this arm, as a user would
         for name, result in tasks():
             task = task_from_result(result, RATE)
-            environment = environment_for(task, result)
+            environment = environment_for(task, result) if with_environment else None
             strategies = applicable_strategies(task.interaction)
             started = time.perf_counter()
             ranked = placements(task, workspace, list(strategies), options, environment)
@@ -302,10 +302,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--arms", nargs="+", default=["panda", "ur5"])
     parser.add_argument("--repeat", type=int, default=3, help="timing repeats of our planner")
+    parser.add_argument("--no-environment", action="store_true",
+                        help="plan and check without the environment (as before it was modelled)")
     args = parser.parse_args()
     print(f"{len(tasks())} tasks, {DURATION:g} s at {RATE:g} Hz; os.cpu_count() = {os.cpu_count()}; "
           f"load average at start {os.getloadavg()[0]:.2f}")
-    summarize(run(args.arms, args.repeat))
+    summarize(run(args.arms, args.repeat, not args.no_environment))
     print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 

@@ -145,14 +145,19 @@ def _object_sign(axis: np.ndarray, tongs: np.ndarray | None, fallback: float):
 
 # -- the environments -----------------------------------------------------
 
-def _door(task, settings, tongs):
-    s = settings
+def _hinge(task):
+    """(axis, centre, radius, (N, 3) unit directions from the axis to the handle)."""
     a = task.hinge_axis
     centre = np.asarray(task.parameters["center"], float)
-    radius = float(task.parameters["radius"])
     radial = task.tool_position - centre
     radial -= np.outer(radial @ a, a)
-    e = radial / np.linalg.norm(radial, axis=1, keepdims=True)      # hinge -> handle
+    return a, centre, float(task.parameters["radius"]), radial / np.linalg.norm(
+        radial, axis=1, keepdims=True)
+
+
+def _door(task, settings, tongs):
+    s = settings
+    a, centre, radius, e = _hinge(task)                             # e: hinge -> handle
     n = np.cross(a, e)                                              # the leaf's swing direction
     swing = np.sign(task.coordinate[-1] - task.coordinate[0]) or 1.0
     # The leaf swings towards the person: the object side is -swing n (module docstring).
@@ -177,12 +182,7 @@ def _door(task, settings, tongs):
 
 def _crank(task, settings, tongs):
     s = settings
-    a = task.hinge_axis
-    centre = np.asarray(task.parameters["center"], float)
-    radius = float(task.parameters["radius"])
-    radial = task.tool_position - centre
-    radial -= np.outer(radial @ a, a)
-    e = radial / np.linalg.norm(radial, axis=1, keepdims=True)
+    a, centre, radius, e = _hinge(task)
     fallback = -1.0 if a[2] > 0.3 else 1.0  # the machine below, else along +axis
     sign, source = _object_sign(a, tongs, fallback)
     into = sign * a

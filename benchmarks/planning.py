@@ -15,9 +15,10 @@ paths are timed by the same time-optimal timing (execute.timing, the arm's
 velocity and acceleration limits) and judged by the same independent check:
 forward kinematics at every sample (2 mm, 1 deg for the strategy's orientation
 rule), joint limits, joint speeds and accelerations by finite differences of
-the written samples, self-collision, and coal collision tests of every arm
-geometry against every obstacle at every sample, with fresh Pinocchio data and
-coal calls of its own (not the planner's GeometryModel or margins).
+the written samples, self-collision, and coal distances from every collision
+geometry to every obstacle at every sample (> 0), on a model built afresh by
+``example_robot_data.load`` (fingers at the planner's opening), with coal
+calls of its own (not the planner's GeometryModel or margins).
 The time-optimal duration is compared with uniform scaling's under the same
 limits.
 
@@ -117,19 +118,43 @@ def tasks():
 
 # -- one check for both planners ---------------------------------------------
 
-def check(arm, Q, t, btask, strategy, R_targets, slip_axis, environment, world_T_base):
+class FreshModel:
+    """The arm built afresh for the check: ``example_robot_data.load`` again (its own model,
+    collision model with the SRDF's pairs, data), not the planner's reduced model."""
+
+    def __init__(self, arm):
+        import example_robot_data
+
+        robot = example_robot_data.load(arm.name)
+        self.model, self.collision_model = robot.model, robot.collision_model
+        self.data, self.geometry_data = self.model.createData(), self.collision_model.createData()
+        self.q_full = np.array(robot.q0, dtype=float)
+        for joint, value in zip(arm.spec.locked_joints, arm.spec.locked_values):
+            self.q_full[self.model.joints[self.model.getJointId(joint)].idx_q] = value
+        self.index = [self.model.joints[self.model.getJointId(n)].idx_q for n in arm.joint_names]
+        self.tool = self.model.getFrameId(arm.tool_frame)
+        self.frame_T_tool = arm.frame_T_tool
+
+    def configuration(self, q):
+        q_full = self.q_full.copy()
+        q_full[self.index] = q
+        return q_full
+
+
+def check(arm, fresh: FreshModel, Q, t, btask, strategy, R_targets, slip_axis, environment,
+          world_T_base):
     """None when the joint path meets the task (2 mm, 1 deg), limits, speeds, accelerations,
-    and touches neither the arm itself nor the environment; else what it misses."""
+    and touches neither the arm itself nor the environment (coal distances > 0 from every
+    collision geometry of the fresh model to every obstacle); else what it misses."""
     import coal
 
-    model, data = arm.model, arm.model.createData()
-    collision_model = arm.collision_model
-    geometry_data = collision_model.createData()
-    request = coal.CollisionRequest()
+    model, data = fresh.model, fresh.data
+    request = coal.DistanceRequest()
     boxes = [(o, o.shape()) for o in environment.obstacles] if environment is not None else []
     for k, q in enumerate(Q):
-        pin.framesForwardKinematics(model, data, q)
-        placement = data.oMf[arm.tool_frame_id]
+        q_full = fresh.configuration(q)
+        pin.framesForwardKinematics(model, data, q_full)
+        placement = data.oMf[fresh.tool] * fresh.frame_T_tool
         if np.linalg.norm(placement.translation - btask.positions[k]) > 2e-3:
             return f"position at sample {k}"
         R = placement.rotation
@@ -138,17 +163,20 @@ def check(arm, Q, t, btask, strategy, R_targets, slip_axis, environment, world_T
         if strategy == "slip" and math.acos(min(1.0, abs(float((R @ arm.tool_slip_axis) @ slip_axis)))) \
                 > math.radians(1):
             return f"slip axis at sample {k}"
-        if pin.computeCollisions(model, data, collision_model, geometry_data, q, True):
+        if pin.computeCollisions(model, data, fresh.collision_model, fresh.geometry_data, q_full, True):
             return f"self-collision at sample {k}"
-        pin.updateGeometryPlacements(model, data, collision_model, geometry_data, q)
-        for i, geometry in enumerate(collision_model.geometryObjects):
-            world_T_geometry = world_T_base * geometry_data.oMg[i]
+        if not boxes:
+            continue
+        pin.updateGeometryPlacements(model, data, fresh.collision_model, fresh.geometry_data, q_full)
+        for i, geometry in enumerate(fresh.collision_model.geometryObjects):
+            world_T_geometry = world_T_base * fresh.geometry_data.oMg[i]
             pose = coal.Transform3s(world_T_geometry.rotation, world_T_geometry.translation)
             for obstacle, box in boxes:
                 box_T = obstacle.at(k)
-                result = coal.CollisionResult()
-                if coal.collide(geometry.geometry, pose, box,
-                                coal.Transform3s(box_T[:3, :3], box_T[:3, 3]), request, result):
+                distance = coal.distance(geometry.geometry, pose, box,
+                                         coal.Transform3s(box_T[:3, :3], box_T[:3, 3]), request,
+                                         coal.DistanceResult())
+                if distance <= 0:
                     return f"{geometry.name} in the {obstacle.name} at sample {k}"
     if np.any(Q < arm.lower_limits - 1e-9) or np.any(Q > arm.upper_limits + 1e-9):
         return "position limit"
@@ -204,6 +232,7 @@ def run(arm_names, repeat, with_environment=True):
     for arm_name in arm_names:
         arm = load_arm(arm_name)
         workspace = Workspace(arm)  # reused by every plan of this arm, as a user would
+        fresh = FreshModel(arm)
         for name, result in tasks():
             task = task_from_result(result, RATE)
             environment = environment_for(task, result) if with_environment else None
@@ -242,12 +271,12 @@ def run(arm_names, repeat, with_environment=True):
                     if strategy == "rigid" else None
                 slip = world_T_base.rotation.T @ trajectory.world_slip_axis \
                     if strategy == "slip" and trajectory.world_slip_axis is not None else None
-                ours_miss = check(arm, trajectory.q, trajectory.t, btask, strategy, R_t, slip,
+                ours_miss = check(arm, fresh, trajectory.q, trajectory.t, btask, strategy, R_t, slip,
                                   environment, world_T_base) if trajectory.feasible else "infeasible"
                 timing = trajectory.metrics.get("timing", {})
                 Qb, base_s, Rb, slip_b = pink_baseline(arm, task, btask, strategy)
                 timed = retime(task.t, Qb, arm.velocity_limits, arm.acceleration_limits)
-                base_miss = check(arm, Qb, timed.t, btask, strategy, Rb, slip_b, environment,
+                base_miss = check(arm, fresh, Qb, timed.t, btask, strategy, Rb, slip_b, environment,
                                   world_T_base)
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy,
                              "ours_ok": ours_miss is None, "ours_claims": trajectory.feasible,

@@ -12,7 +12,7 @@ The library in one script (every name loads on first use)::
     slipkit.export_html("door.html", result, [slip.to_dict()])
 
 - :func:`read_recording`, :func:`recognize`, :func:`simulate` come from the
-  ``recognize`` package; :func:`load_arm` from ``robots``; :func:`plan`,
+  ``recognize`` package; :func:`load_arm` and :func:`load_urdf_arm` from ``robots``; :func:`plan`,
   :func:`compare` and :class:`Trajectory` from ``execute``; :func:`view` and
   :func:`export_html` from :mod:`slipkit.viewer`.
 - :mod:`slipkit.core` is what every layer shares; :mod:`slipkit.cli` is the
@@ -30,6 +30,7 @@ _EXPORTS = {
     "recognize": "recognize.recognizer",
     "simulate": "recognize.simulate",
     "load_arm": "robots.arms",
+    "load_urdf_arm": "robots.arms",
     "plan": "execute.planner",
     "PlanOptions": "execute.options",
     "Workspace": "execute.workspace",

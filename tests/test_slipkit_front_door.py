@@ -33,11 +33,11 @@ def test_every_public_name_resolves_to_its_definition():
     from recognize.recognizer import recognize
     from recognize.recording import read_recording
     from recognize.simulate import simulate
-    from robots.arms import load_arm
+    from robots.arms import load_arm, load_urdf_arm
     from slipkit.viewer.show import export_html, view
 
     expected = {"read_recording": read_recording, "recognize": recognize, "simulate": simulate,
-                "load_arm": load_arm, "plan": plan, "compare": compare_strategies,
+                "load_arm": load_arm, "load_urdf_arm": load_urdf_arm, "plan": plan, "compare": compare_strategies,
                 "Trajectory": Trajectory, "view": view, "export_html": export_html}
     for name, definition in expected.items():
         assert getattr(slipkit, name) is definition

@@ -320,10 +320,12 @@ def summarize(rows):
     claims = sum(r["ours_claims"] and not r["ours_ok"] for r in rows)
     print(f"plans claimed feasible that the independent check rejects: {claims}")
     timed = [r for r in rows if r["duration_s"] is not None]
-    longer = sum(r["duration_s"] > r["uniform_s"] + 1e-9 for r in timed)
+    excess = np.array([r["duration_s"] - r["uniform_s"] for r in timed])
     ratios = np.array([r["duration_s"] / r["uniform_s"] for r in timed])
-    print(f"time-optimal duration longer than uniform scaling's: {longer} of {len(timed)}; "
-          f"ratio median {np.median(ratios):.3f}, max {ratios.max():.3f}")
+    print(f"time-optimal duration longer than uniform scaling's by more than 1 ms: "
+          f"{int((excess > 1e-3).sum())} of {len(timed)} (at most {excess.max() * 1e3:.0f} ms); "
+          f"duration / uniform scaling's: median {np.median(ratios):.3f}, min {ratios.min():.3f}, "
+          f"max {ratios.max():.3f}")
     print(f"plans needing a later placement: {sum(r['placements_planned'] > 1 for r in rows)}")
 
 

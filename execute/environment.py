@@ -104,8 +104,10 @@ class Environment:
     settings: EnvironmentSettings = field(default_factory=EnvironmentSettings)
 
     def describe(self) -> dict:
-        return {"obstacles": [{"name": o.name, "size_m": o.size.tolist(), "moving": o.moving}
-                              for o in self.obstacles],
+        """JSON form (trajectory key ``metrics.environment``): each obstacle's name, box
+        size, whether it moves, and its pose at the first sample; the rule and settings."""
+        return {"obstacles": [{"name": o.name, "size_m": o.size.tolist(), "moving": o.moving,
+                               "world_T_box_start": o.at(0).tolist()} for o in self.obstacles],
                 "person_side": self.person_side.tolist(), "side_from": self.side_from,
                 "settings": dict(self.settings.__dict__)}
 

@@ -3,7 +3,7 @@
 import numpy as np
 import view_cases
 
-from execute.environment import EnvironmentSettings, environment_for
+from execute.environment import environment_for
 from execute.task import task_from_result
 from slipkit.viewer import environment_view
 
@@ -24,30 +24,22 @@ class RecordingNode:
         self.log.setdefault(self.path, {})["transform"] = np.asarray(matrix)
 
 
-def _planned(trajectory, settings):
-    return {**trajectory, "metrics": {**trajectory.get("metrics", {}),
-                                      "environment": {"settings": settings}}}
-
-
 def test_obstacles_are_boxes_of_their_size_fixed_or_moving_with_the_handle():
     result = view_cases.toaster_result()
-    trajectory = _planned(view_cases.cached_trajectory("toaster", "slip"), {"leaf_half_height_m": 0.2})
-    environment = environment_view.environment_of(result, trajectory)
-    # The sizes the trajectory was planned with, the rest the defaults.
-    assert environment.settings.leaf_half_height_m == 0.2
-    assert environment.settings.clearance_m == EnvironmentSettings().clearance_m
-    expected = environment_for(task_from_result(result, 100.0), result, environment.settings)
+    environment = environment_for(task_from_result(result, 100.0), result)
+    trajectory = {**view_cases.cached_trajectory("toaster", "slip"),
+                  "metrics": {"environment": environment.describe()}}
     log = {}
     environment_view.draw_environment(RecordingNode(log, ("fixed",)), RecordingNode(log, ("moving",)),
-                                      environment)
-    for index, obstacle in enumerate(expected.obstacles):
+                                      environment_view.obstacles_of(trajectory))
+    assert len(log) == len(environment.obstacles) == 2
+    for index, obstacle in enumerate(environment.obstacles):
         drawn = log[("moving" if obstacle.moving else "fixed", f"obstacle_{index}")]
         assert np.allclose(drawn["transform"], obstacle.at(0))
         assert np.allclose(drawn["object"].lengths, obstacle.size)
 
 
 def test_nothing_is_drawn_for_a_plan_without_an_environment():
-    result = view_cases.toaster_result()
     trajectory = view_cases.cached_trajectory("toaster", "slip")
-    assert environment_view.environment_of(result, trajectory) is None
-    assert environment_view.environment_of(result, _planned(trajectory, None) | {"metrics": {}}) is None
+    assert environment_view.obstacles_of(trajectory) == []
+    assert environment_view.obstacles_of({**trajectory, "metrics": {"environment": None}}) == []

@@ -74,10 +74,8 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
                    result.get("engaged"))
-        environment = environment_view.environment_of(result, trajectories[index])
-        if environment is not None:
-            environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
-                                              environment)
+        environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
+                                          environment_view.obstacles_of(trajectories[index]))
         top = copy_points[index] @ up
         label_centre = (copy_points[index].mean(axis=0) - (copy_points[index].mean(axis=0) @ up) * up
                         + (top.max() + 0.2) * up)

@@ -3,6 +3,7 @@ forward kinematics, against the constraint its result describes."""
 
 import copy
 import math
+import re
 
 import numpy as np
 import pytest
@@ -47,5 +48,8 @@ def test_a_slip_axis_turned_by_5_degrees_is_infeasible(door_slip_plan, panda):
     turned = math.cos(math.radians(5)) * axis + math.sin(math.radians(5)) * np.cross(axis, [1.0, 0, 0])
     tilted["parameters"]["slip_axis"] = list(turned / np.linalg.norm(turned))
     failures = constraint_failures(trajectory, tilted, panda.model, 2e-3, 1.0)
-    assert [f.why.split(" (")[0] for f in failures] == ["the tool's slip axis turns 5.00 deg from the recognized "
-                                                         "slip axis"]
+    (why,) = [f.why.split(" (")[0] for f in failures]
+    match = re.fullmatch(r"the tool's slip axis turns (\d+\.\d+) deg from the recognized slip axis", why)
+    # 5 deg, give or take the plan's own misalignment (within its 1 deg tolerance).
+    assert match and abs(float(match.group(1)) - 5.0) <= (
+        trajectory.metrics["orientation_rule_error_max_deg"] + 0.005)

@@ -16,7 +16,7 @@ import numpy as np
 from slipkit.viewer import shapes
 
 ENVIRONMENT_RGB = (0.45, 0.45, 0.5)
-ENVIRONMENT_OPACITY = 0.15
+ENVIRONMENT_OPACITY = 0.08
 
 
 def obstacles_of(trajectory: dict) -> list[dict]:

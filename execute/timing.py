@@ -46,6 +46,8 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
+import toppra  # at import, not in the first plan: it takes about 0.35 s, which is no planning time
+from toppra import algorithm, constraint
 
 from execute.exceptions import ExecuteError
 
@@ -132,8 +134,6 @@ def uniform_scale(dq: np.ndarray, ddq: np.ndarray, velocity_limit, acceleration_
 def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
     """toppra's joint constraints on the augmented path, kept: building one formats its limits
     into a description string, which costs more than a TOPP-RA pass on a coarse grid."""
-    from toppra import constraint
-
     return [constraint.JointVelocityConstraint(np.r_[velocity_limit, 1.0]),
             constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED])]
 
@@ -141,9 +141,6 @@ def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
 def _toppra_speed(t_demo, Q, dq, ddq, grid, velocity_limit, acceleration_limit,
                   start_speed=0.0, end_speed=0.0):
     """s'^2 at the grid points, or None when TOPP-RA fails (or the end speeds are not reachable)."""
-    import toppra
-    from toppra import algorithm
-
     toppra.setup_logging("WARNING")
     n = len(t_demo)
     augmented = _SampledPath(t_demo, np.column_stack([Q, t_demo]),

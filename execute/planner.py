@@ -5,7 +5,7 @@ Read top to bottom, :func:`plan` does (docs/execution.md gives the formulas):
 1. the task (:mod:`execute.task`): the tool-point path and the handle's turn;
 2. the base placement: given, or searched (:mod:`execute.placement`);
 3. the start, chosen for the whole path (:mod:`execute.start_search`);
-4. the fine pass (:func:`fine_pass`): one QP (:mod:`execute.ik_qp`) per knot,
+4. the fine pass (:mod:`execute.fine_pass`): one QP (:mod:`execute.ik_qp`) per knot,
    knots spaced by task progress, PCHIP between them, refined where a sample
    misses, a QP per sample as the last resort; hard joint limits. Should the
    best start fail, the next ones are planned;
@@ -42,9 +42,9 @@ from execute.diagnose import explain
 from execute.environment import Environment, environment_for
 from execute.environment_check import EnvironmentCheck
 from execute.exceptions import ExecuteError
+from execute.fine_pass import FinePass, fine_pass
 from execute.grip import grip_profile
-from execute.ik_qp import Tracked
-from execute.knots import interpolate, knot_indices, refine
+from execute.knots import interpolate
 from execute.options import PlanOptions
 from execute.placement import placements
 from execute.start_search import Start, choose_starts, grasp_orientations, handle_axis_candidates, joint_margin, task_progress
@@ -55,7 +55,7 @@ from execute.trajectory import Failure, Trajectory
 from execute.workspace import Workspace
 from slipkit.core.rotations import perpendicular
 
-__all__ = ["PlanOptions", "Workspace", "plan", "plan_searched", "plan_task", "fine_pass", "hand_turn",
+__all__ = ["PlanOptions", "Workspace", "plan", "plan_searched", "plan_task", "hand_turn",
            "strategy_named"]
 
 
@@ -243,26 +243,6 @@ def _time_scaling(problem: _Problem, Q: np.ndarray) -> _Timing:
                    retimed.t, retimed)
 
 
-@dataclass
-class FinePass:
-    """The joint path at every sample and what the QP steps at its knots computed."""
-    knots: np.ndarray          # sample indices of the QP steps
-    tracked: Tracked           # at the knots
-    Q: np.ndarray              # (N, n) every sample
-    P: np.ndarray              # (N, 3) tool positions, base frame (batched FK)
-    R: np.ndarray              # (N, 3, 3) tool rotations, base frame
-    position_error: np.ndarray  # (N,) m
-    rule_error: np.ndarray     # (N,) rad
-    qp_steps: int
-
-    @property
-    def limited(self) -> np.ndarray:
-        """(N,) the step bound was active in the QP step into this sample's knot interval."""
-        n = len(self.Q)
-        return self.tracked.limited[np.minimum(np.searchsorted(self.knots, np.arange(n)),
-                                               len(self.knots) - 1)]
-
-
 def _plan_from(problem: _Problem, start: Start, full_rate: bool = True) -> Trajectory:
     """The plan from one start: fine pass, time scaling, checks, grip, metrics (steps 4-7)."""
     started = time.perf_counter()
@@ -319,53 +299,6 @@ def _limits(arm, options: PlanOptions) -> dict:
 def _jerk(t: np.ndarray, qdd: np.ndarray) -> np.ndarray:
     """(N-1, n) joint jerk between samples, rad/s^3 (differences of the accelerations)."""
     return np.diff(qdd, axis=0) / np.maximum(np.diff(t), 1e-12)[:, None]
-
-
-def fine_pass(ik, kinematics, q_start, rule: Strategy, btask: BaseTask, targets, options,
-              full_rate: bool = True) -> FinePass:
-    """Track the path at progress-spaced knots, refine where samples miss, last a QP per sample.
-
-    A refinement re-tracks only from the knot before the first interval it
-    splits. ``full_rate`` False: no QP-per-sample pass at the end (for
-    fallback starts, after the best start's plan had one).
-    """
-    n = len(btask.positions)
-    t = np.r_[0.0, np.cumsum(btask.dt)]
-    x = task_progress(btask, rule, options)
-    position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
-
-    def follow(q, knots, q_post):
-        return ik.track(q, rule, btask.positions[knots], rule.at(targets, knots), np.diff(t[knots]),
-                        options.max_time_scale, q_post=q_post)
-
-    def evaluate(knots, tracked, steps):
-        Q = interpolate(x, knots, tracked.Q)
-        P, R = kinematics.tool_poses(Q)
-        position_error = np.linalg.norm(P - btask.positions, axis=1)
-        rule_error = rule.rule_errors(R, targets, ik.tool_slip_axis)
-        return FinePass(knots, tracked, Q, P, R, position_error, rule_error, steps)
-
-    knots = knot_indices(x)
-    result = evaluate(knots, follow(q_start, knots, q_start), len(knots) - 1)
-    for attempt in range(options.refinements + 1):
-        bad = np.flatnonzero((result.position_error > position_tol)
-                             | (result.rule_error > orientation_tol))
-        if not len(bad) or len(result.knots) == n:
-            return result
-        finer = refine(result.knots, x, bad) if attempt < options.refinements else np.arange(n)
-        if len(finer) == len(result.knots):
-            finer = np.arange(n)
-        if len(finer) == n and not full_rate:
-            return result
-        # Knots before the first new one are unchanged, and so is the path up to them.
-        first_new = int(np.argmax(~np.isin(finer, result.knots)))
-        keep = first_new - 1
-        suffix = follow(result.tracked.Q[keep], finer[keep:], q_start)
-        old = result.tracked
-        tracked = Tracked(*(np.concatenate((getattr(old, name)[:keep + 1], getattr(suffix, name)[1:]))
-                            for name in ("Q", "limited", "jacobians", "poses")))
-        result = evaluate(finer, tracked, result.qp_steps + len(finer) - 1 - keep)
-    return result
 
 
 def _failures(problem: _Problem, start: Start, targets, fine: FinePass, timing: _Timing, collision,

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from slipkit.core.rotations import matrices_from_quaternions
+from slipkit.core.rotations import matrices_from_quaternions, unit
 from slipkit.core.vocabulary import DEFAULT_TONGS_JSON
 
 from .exceptions import RecognizeError
@@ -53,10 +53,6 @@ def _vector(values, length: int) -> np.ndarray:
     return vector
 
 
-def _unit(vector: np.ndarray) -> np.ndarray:
-    return vector / np.linalg.norm(vector)
-
-
 @dataclass(frozen=True, eq=False)
 class PadGeometry:
     """One pad's force-torque sensor on the tongs.
@@ -76,10 +72,10 @@ class PadGeometry:
     def __post_init__(self):
         # Normalised here so that hand-built geometries obey the same invariants.
         object.__setattr__(self, "position", _vector(self.position, 3))
-        object.__setattr__(self, "quaternion", _vector(_unit(np.asarray(self.quaternion, float)), 4))
-        object.__setattr__(self, "grip_axis", _vector(_unit(np.asarray(self.grip_axis, float)), 3))
+        object.__setattr__(self, "quaternion", _vector(unit(self.quaternion), 4))
+        object.__setattr__(self, "grip_axis", _vector(unit(self.grip_axis), 3))
         object.__setattr__(
-            self, "friction_axis", _vector(_unit(np.asarray(self.friction_axis, float)), 3)
+            self, "friction_axis", _vector(unit(self.friction_axis), 3)
         )
 
     @property
@@ -188,7 +184,7 @@ def _direction(data: dict, key: str, length: int, name: str, prefix: str) -> np.
     vector = _numbers(data, key, length, name, prefix)
     if np.linalg.norm(vector) < MIN_NORM:
         raise RecognizeError(f"{name}: key '{prefix}{key}': zero length", file=name, key=prefix + key)
-    return _unit(vector)
+    return unit(vector)
 
 
 def _pad_from_dict(data: dict, side: str, name: str) -> PadGeometry:

@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from slipkit.core.errors import SlipkitError, ValidationError
+from slipkit.core.rotations import unit
 from slipkit.core.vocabulary import BASES, INTERACTIONS, STRATEGIES
 
 #: The parameters each base needs (contract §3).
@@ -184,22 +185,17 @@ def constraint_distance(result: dict, world_points: np.ndarray) -> np.ndarray:
     parameters = result["parameters"]
     points = np.asarray(world_points, dtype=float).reshape(-1, 3)
     if result["base"] == "axial":
-        axis = _unit(parameters["axis"])
+        axis = unit(parameters["axis"])
         offset = points - np.asarray(parameters["center"], float)
         along = offset @ axis
         radial = np.linalg.norm(offset - np.outer(along, axis), axis=1)
         return np.hypot(along, radial - float(parameters["radius"]))
     if result["base"] == "prismatic":
-        direction = _unit(parameters["direction"])
+        direction = unit(parameters["direction"])
         offset = points - np.asarray(parameters["origin"], float)
         return np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
-    normal = _unit(parameters["normal"])
+    normal = unit(parameters["normal"])
     return np.abs((points - np.asarray(parameters["origin"], float)) @ normal)
-
-
-def _unit(values) -> np.ndarray:
-    array = np.asarray(values, dtype=float)
-    return array / np.linalg.norm(array)
 
 
 def _numbers(value, source: str, label: str) -> np.ndarray:

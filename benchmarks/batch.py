@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from recognize.models import MODEL_KEYS
-from recognize.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
 
 
 def write_corpus(folder: Path, count: int, seed: int) -> list[str]:

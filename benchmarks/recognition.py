@@ -3,7 +3,7 @@
     python benchmarks/recognition.py [--per-model 20] [--seed 2026] [--plot confusion.png]
 
 Simulated sets (each ``--per-model`` recordings of each of the nine models, seeded):
-- nominal: realistic random constraints at 200 Hz (recognize.simulate.random_scenario);
+- nominal: realistic random constraints at 200 Hz (recognize.simulation.simulate.random_scenario);
 - faults: the same kind with 5 % dropouts and 3 marker glitches per recording;
 - envelope: the hard operating envelope (short, slow, noisy, small, subtle slip);
 - realistic: approach and release of 3-8 cm along the tongs' axis, 1-3 mm of slow
@@ -38,13 +38,13 @@ from pathlib import Path
 
 import numpy as np
 
-from recognize.evaluation import evaluate
-from recognize.geometry import DEFAULT_TONGS, geometry_from_dict
+from recognize.corpus.evaluation import evaluate
 from recognize.models import MODEL_KEYS
+from recognize.readers.recording import read_recording, recording_from_columns
+from recognize.readers.tongs import DEFAULT_TONGS, geometry_from_dict
 from recognize.recognizer import recognize
-from recognize.recording import read_recording, recording_from_columns
 from recognize.settings import Settings
-from recognize.simulate import Noise, random_scenario, simulate
+from recognize.simulation.simulate import Noise, random_scenario, simulate
 
 REAL = Path(__file__).resolve().parents[1] / "tests" / "data" / "real"
 
@@ -159,7 +159,7 @@ LOSO_GRID = {"arc_min_turn_deg": (0.0, 6.0, 9.0, 12.0, 15.0, 20.0),
 
 def _real_outcomes(truth, settings, figures=None):
     """Per stem: (base right, base and interaction right or None without orientation, recognized,
-    ambiguous), scored by ``recognize.evaluation`` as ``slipkit evaluate`` scores them; ``figures``
+    ambiguous), scored by ``recognize.corpus.evaluation`` as ``slipkit evaluate`` scores them; ``figures``
     (a dict) receives the whole evaluation."""
     results = {stem: recognize(read_recording(REAL / f"{stem}.csv"), settings).result for stem in truth}
     evaluation = evaluate(truth, results)

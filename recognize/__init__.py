@@ -14,9 +14,9 @@ _EXPORTS = {
     "RecognizeError": "recognize.exceptions",
     "Recognition": "recognize.recognizer",
     "recognize": "recognize.recognizer",
-    "Recording": "recognize.recording",
-    "read_recording": "recognize.recording",
-    "recording_from_columns": "recognize.recording",
+    "Recording": "recognize.readers.recording",
+    "read_recording": "recognize.readers.recording",
+    "recording_from_columns": "recognize.readers.recording",
     "Settings": "recognize.settings",
 }
 

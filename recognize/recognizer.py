@@ -24,7 +24,7 @@ from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
-from recognize.recording import Recording
+from recognize.readers.recording import Recording
 from recognize.result import build_result
 from recognize.settings import Settings
 from recognize.smoothing import evaluation_rows, local_quadratic

@@ -26,9 +26,9 @@ __version__ = "0.1.0"
 
 _EXPORTS = {
     "SlipkitError": "slipkit.core.errors",
-    "read_recording": "recognize.recording",
+    "read_recording": "recognize.readers.recording",
     "recognize": "recognize.recognizer",
-    "simulate": "recognize.simulate",
+    "simulate": "recognize.simulation.simulate",
     "load_arm": "robots.arms",
     "load_urdf_arm": "robots.arms",
     "plan": "execute.planner",

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from recognize.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
 from slipkit.cli import main
 
 

@@ -14,8 +14,8 @@ from scipy.spatial.transform import Rotation
 
 from execute.planner import plan
 from recognize import recognize, recording_from_columns
-from recognize.geometry import DEFAULT_TONGS
-from recognize.simulate import simulate, toaster_door_slip
+from recognize.readers.tongs import DEFAULT_TONGS
+from recognize.simulation.simulate import simulate, toaster_door_slip
 from robots.arms import load_arm
 
 POSITION_TOL = 2e-3

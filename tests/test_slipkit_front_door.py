@@ -30,9 +30,9 @@ def test_every_public_name_resolves_to_its_definition():
     from execute.compare import compare_strategies
     from execute.planner import plan
     from execute.trajectory import Trajectory
+    from recognize.readers.recording import read_recording
     from recognize.recognizer import recognize
-    from recognize.recording import read_recording
-    from recognize.simulate import simulate
+    from recognize.simulation.simulate import simulate
     from robots.arms import load_arm, load_urdf_arm
     from slipkit.viewer.show import export_html, view
 

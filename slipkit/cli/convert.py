@@ -1,6 +1,6 @@
 """``slipkit convert``: ROS bags to recording CSV files (contract §1).
 
-Each bag is read as ``slipkit recognize`` reads it (``recognize.rosbag``), with the
+Each bag is read as ``slipkit recognize`` reads it (``recognize.readers.rosbag``), with the
 same checks, and written as ``REC.csv`` whole or not at all. The tong geometry that
 applies to the bag (``--tongs``, or ``STEM.tongs.json`` beside it) is written beside
 the CSV as ``REC.tongs.json``, so that the CSV is recognized like the bag. A bag that
@@ -34,7 +34,7 @@ def register(subparsers) -> None:
 
 
 def _geometry_file(bag: str, tongs: str | None) -> Path | None:
-    from recognize.geometry import sidecar_path
+    from recognize.readers.tongs import sidecar_path
 
     if tongs is not None:
         return Path(tongs)
@@ -44,9 +44,9 @@ def _geometry_file(bag: str, tongs: str | None) -> Path | None:
 
 def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
     """Write ``csv_path`` (and its tongs file) from ``bag``; RecognizeError when unusable."""
-    from recognize.geometry import resolve_tongs
-    from recognize.recording import columns_csv_text, recording_from_columns
-    from recognize.rosbag import bag_columns, is_bag
+    from recognize.readers.recording import columns_csv_text, recording_from_columns
+    from recognize.readers.rosbag import bag_columns, is_bag
+    from recognize.readers.tongs import resolve_tongs
     from slipkit.core.files import write_text_atomically
 
     if not is_bag(bag):
@@ -62,7 +62,7 @@ def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from recognize.batch import destination
+    from recognize.corpus.batch import destination
 
     topics = bag_topics(args)
     if topics is None:

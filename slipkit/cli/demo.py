@@ -1,7 +1,7 @@
 """``slipkit demo [--html FILE]``: the whole pipeline on a built-in demonstration.
 
 A simulated toaster-oven door opened with orientation slip
-(``recognize.simulate.toaster_door_slip``) is recognized, planned with a
+(``recognize.simulation.simulate.toaster_door_slip``) is recognized, planned with a
 rigid and with a slipping grasp on the Panda from the same base placement,
 the comparison table printed, and both plans shown side by side in meshcat:
 live on 127.0.0.1, or as one page with ``--html``.
@@ -34,7 +34,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from recognize.simulate import toaster_door_slip
+    from recognize.simulation.simulate import toaster_door_slip
 
     run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot, html_path=args.html,
                  seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip")
@@ -73,7 +73,7 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
     Returns ``{"result": ..., "trajectories": {strategy: dict}, "comparison": ...}``.
     """
     import slipkit
-    from recognize.recording import recording_from_columns
+    from recognize.readers.recording import recording_from_columns
     from slipkit.viewer.show import demonstration_of
 
     stream = stream or sys.stdout

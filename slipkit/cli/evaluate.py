@@ -1,4 +1,4 @@
-"""``slipkit evaluate``: recognize a labelled corpus and score it (``recognize.evaluation``).
+"""``slipkit evaluate``: recognize a labelled corpus and score it (``recognize.corpus.evaluation``).
 
 The corpus is a folder of ``STEM.csv`` recordings and a truth file (default
 ``DIR/truth.json``) labelling them by stem; every labelled stem is recognized
@@ -78,8 +78,8 @@ def evaluation_text(figures: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from recognize.batch import RecognitionJob, ordered_map
-    from recognize.evaluation import evaluate, read_truth
+    from recognize.corpus.batch import RecognitionJob, ordered_map
+    from recognize.corpus.evaluation import evaluate, read_truth
 
     corpus = Path(args.corpus)
     if not corpus.is_dir():
@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
     figures = evaluate(truth, results)
     figures["errors"] = errors
     if args.report is not None:
-        from recognize.evaluation_report import write_report
+        from recognize.corpus.report import write_report
 
         evidence = {stem: f"{evidence_folder.name}/{stem}.evidence.png" for stem in results}
         write_report(args.report, figures, f"slipkit evaluate {corpus}", evidence)

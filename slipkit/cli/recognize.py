@@ -4,7 +4,7 @@ Each recording is read, recognized and reported on its own: one that cannot
 be read gets its error (a JSON line with ``"error"``, or one line on stderr)
 and the others are still processed; the exit status is then 2. With
 ``--workers N`` or ``--dask ADDRESS`` the files are shared out
-(``recognize.batch``) and reported in input order, exactly as one worker would.
+(``recognize.corpus.batch``) and reported in input order, exactly as one worker would.
 """
 
 from __future__ import annotations
@@ -55,9 +55,9 @@ def add_bag_arguments(parser) -> None:
 
 
 def bag_topics(args):
-    """The ``recognize.rosbag.BagTopics`` the flags name; None without --pose-topic (a wrench
+    """The ``recognize.readers.rosbag.BagTopics`` the flags name; None without --pose-topic (a wrench
     flag alone is an error)."""
-    from recognize.rosbag import BagTopics
+    from recognize.readers.rosbag import BagTopics
 
     if args.pose_topic is None:
         given = [flag for flag, value in (("--pose-frame", args.pose_frame), ("--left-wrench", args.left_wrench),
@@ -124,7 +124,7 @@ def _check_destinations(args) -> None:
 class PrintedRecognition:
     """A recording recognized and rendered as its output line(s), in the worker: ``(ok, text)``."""
 
-    job: object  # recognize.batch.RecognitionJob
+    job: object  # recognize.corpus.batch.RecognitionJob
     as_json: bool
 
     def __call__(self, path: str) -> tuple[bool, str]:
@@ -134,7 +134,7 @@ class PrintedRecognition:
             return False, text
         if self.as_json:
             return True, json.dumps(json_ready(answer), allow_nan=False)
-        from recognize.summary import summary
+        from recognize.corpus.summary import summary
 
         result = {key: value for key, value in answer.items() if key != "file"}
         return True, summary(path, result) + ("\n" if self.job.several else "")
@@ -146,7 +146,7 @@ def progress_wanted(count: int) -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
-    from recognize.batch import RecognitionJob, ordered_map
+    from recognize.corpus.batch import RecognitionJob, ordered_map
 
     several = len(args.recordings) > 1
     job = RecognitionJob(tongs=args.tongs, topics=bag_topics(args), settings=parse_settings(args.set),

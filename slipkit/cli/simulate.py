@@ -107,7 +107,7 @@ def _run_set(args) -> int:
 def _simulate_one(args, base, interaction, seed):
     import numpy as np
 
-    from recognize.simulate import random_scenario, simulate, toaster_door_slip
+    from recognize.simulation.simulate import random_scenario, simulate, toaster_door_slip
 
     if base == "toaster":
         if interaction is not None:
@@ -133,6 +133,6 @@ def _overridden(scenario, args):
 
 
 def _write(demo, path):
-    from recognize.simulate import write_demonstration
+    from recognize.simulation.simulate import write_demonstration
 
     return write_demonstration(demo, path)

@@ -40,7 +40,7 @@ def run(args) -> int:
 
     demonstration = None
     if args.recording:
-        from recognize.recording import read_recording
+        from recognize.readers.recording import read_recording
 
         demonstration = demonstration_of(read_recording(args.recording, args.tongs))
     view(read_json(args.result), [read_json(path) for path in args.trajectories], html=args.html,

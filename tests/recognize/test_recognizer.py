@@ -17,11 +17,11 @@ from recognize import (
     recognize,
     recording_from_columns,
 )
-from recognize.geometry import DEFAULT_TONGS
 from recognize.models import MODEL_KEYS
-from recognize.simulate import random_scenario, simulate
+from recognize.readers.tongs import DEFAULT_TONGS
+from recognize.simulation.simulate import random_scenario, simulate
 
-REAL = Path(__file__).resolve().parent / "data" / "real"
+REAL = Path(__file__).resolve().parents[1] / "data" / "real"
 
 
 def _angle_deg(a, b):

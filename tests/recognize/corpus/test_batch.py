@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, write_recording_bag
 
-from recognize import batch
-from recognize.batch import RecognitionJob, ordered_map
+from recognize.corpus import batch
+from recognize.corpus.batch import RecognitionJob, ordered_map
 from recognize.exceptions import RecognizeError
-from recognize.recording import parse_csv_columns
-from recognize.simulate import random_scenario, simulate, write_demonstration
+from recognize.readers.recording import parse_csv_columns
+from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
 from slipkit.cli import main
 
 BAG_FLAGS = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-wrench", RIGHT_TOPIC]

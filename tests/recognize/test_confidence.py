@@ -11,9 +11,9 @@ import pytest
 from recognize import recognize, recording_from_columns
 from recognize.base_tests import BaseDecision
 from recognize.confidence import confidence
-from recognize.geometry import DEFAULT_TONGS
+from recognize.readers.tongs import DEFAULT_TONGS
 from recognize.settings import Settings
-from recognize.simulate import random_scenario, simulate
+from recognize.simulation.simulate import random_scenario, simulate
 
 SETTINGS = Settings(ambiguous_margin=0.3)
 CLEAR_BASE = BaseDecision("axial", "prismatic", 1.2, {})

@@ -25,10 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
+from recognize.exceptions import RecognizeError
 from slipkit.core.rotations import matrices_from_quaternions, unit
 from slipkit.core.vocabulary import DEFAULT_TONGS_JSON
-
-from .exceptions import RecognizeError
 
 #: Largest magnitude accepted for any number (m, N, N·m, s); keeps every product finite.
 MAX_ABS_VALUE = 1e12

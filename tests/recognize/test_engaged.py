@@ -11,8 +11,8 @@ import pytest
 
 from recognize import RecognizeError, recognize, recording_from_columns
 from recognize.engaged import Engaged, given, longest_run
-from recognize.geometry import DEFAULT_TONGS
-from recognize.simulate import random_scenario, simulate
+from recognize.readers.tongs import DEFAULT_TONGS
+from recognize.simulation.simulate import random_scenario, simulate
 
 
 def _realistic(key, seed, **changes):

@@ -36,10 +36,9 @@ import json
 
 import numpy as np
 
+from recognize.exceptions import RecognizeError
+from recognize.readers.tongs import display_name
 from slipkit.core.vocabulary import BASES, INTERACTIONS
-
-from .exceptions import RecognizeError
-from .geometry import display_name
 
 AXIS_KEYS = {"axial": "axis", "prismatic": "direction", "planar": "normal"}
 

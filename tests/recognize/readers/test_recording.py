@@ -1,4 +1,4 @@
-"""Tests of recognize.recording: the recording CSV (contract §1) and in-memory columns."""
+"""Tests of recognize.readers.recording: the recording CSV (contract §1) and in-memory columns."""
 
 import json
 import math
@@ -12,8 +12,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.geometry import DEFAULT_TONGS, geometry_to_dict
-from recognize.recording import (
+from recognize.readers.recording import (
     KNOWN_COLUMNS,
     MIN_GRIP_FORCE_N,
     MIN_POSE_SAMPLES,
@@ -24,8 +23,9 @@ from recognize.recording import (
     read_recording,
     recording_from_columns,
 )
+from recognize.readers.tongs import DEFAULT_TONGS, geometry_to_dict
 
-REAL_DATA = Path(__file__).resolve().parent / "data" / "real"
+REAL_DATA = Path(__file__).resolve().parents[2] / "data" / "real"
 HALF_GAP = 0.025  # m, DEFAULT_TONGS pads at +-0.025 in tong y
 
 

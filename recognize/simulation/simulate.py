@@ -3,8 +3,8 @@
 A :class:`Scenario` says what is demonstrated (constraint, interaction, timing,
 noise, file quirks); :func:`simulate` makes one realisation of it from a seed;
 :func:`write_demonstration` writes ``STEM.csv`` (contract §1), ``STEM.tongs.json``
-(§2) and ``STEM.truth.json``. Kinematics live in :mod:`recognize.simulate_motion`,
-forces in :mod:`recognize.simulate_wrench`; this module adds what the sensors do
+(§2) and ``STEM.truth.json``. Kinematics live in :mod:`recognize.simulation.motion`,
+forces in :mod:`recognize.simulation.wrench`; this module adds what the sensors do
 to them (noise, dropouts, glitches, quaternion sign flips and scaling).
 
 Units are SI; angles in names ending ``_deg`` are degrees. Vectors are in the
@@ -24,7 +24,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.simulate_motion import (
+from recognize.simulation.motion import (
     Motion,
     constraint_motion,
     default_tong_rotation,
@@ -32,8 +32,8 @@ from recognize.simulate_motion import (
     random_constraint_fields,
     rotations_about,
 )
-from recognize.simulate_phases import Phases, approach_and_release, pad_to, tracked_orientation, wobble
-from recognize.simulate_wrench import Wrench, net_wrench, pad_wrenches
+from recognize.simulation.phases import Phases, approach_and_release, pad_to, tracked_orientation, wobble
+from recognize.simulation.wrench import Wrench, net_wrench, pad_wrenches
 from slipkit.core.files import write_text_atomically
 from slipkit.core.rotations import orthonormal_basis, unit
 from slipkit.core.vocabulary import (
@@ -104,7 +104,7 @@ class Scenario:
     mu_s: float = 0.8                           # static friction (bounds a rigid grasp's internal force)
     grip_force_N: tuple | None = None           # (low, high) squeeze drawn (raised where the load needs more); None: DEFAULT_GRIP_FORCE_N
     rest_s: float = 0.3                         # hand still at start and end (about)
-    # what real recordings have (recognize.simulate_phases); duration_s is the engaged part
+    # what real recordings have (recognize.simulation.phases); duration_s is the engaged part
     approach_m: float = 0.0                     # approach onto the handle along the tongs' own axis; 0: none
     approach_s: float = 1.0
     release_m: float = 0.0                      # release back along the tongs' axis after; 0: none
@@ -212,7 +212,7 @@ class Demonstration:
     def to_recording(self, path: str = "<simulated>"):
         """The demonstration as the reader would give it (a ``recognize.Recording``),
         without writing a file: the same checks and conversion as a CSV's."""
-        from recognize.recording import recording_from_columns
+        from recognize.readers.recording import recording_from_columns
 
         return recording_from_columns(self.columns, self.geometry, path=path)
 
@@ -436,7 +436,7 @@ def random_scenario(base: str, interaction: str, rng: np.random.Generator,
     2.5-5 s, 20-200 Hz, orientation noise up to 1 deg, force noise up to 0.5 N,
     small motions (25-40 deg swing, 6-10 cm travel, 4-10 cm patch), subtle
     slip (10-20 deg), rigid grasps drifting by 2-4 deg. ``realistic=True``
-    adds what real recordings have (``recognize.simulate_phases``): an
+    adds what real recordings have (``recognize.simulation.phases``): an
     approach and a release of 3-8 cm along the tongs' axis (0.5-1.2 s each),
     and a slow wobble of 1-3 mm. (A camera tracker's orientation lag and
     scale, ``orientation_lag_s`` and ``orientation_scale``, are set apart: they

@@ -9,9 +9,9 @@ import pytest
 
 from recognize import plot
 from recognize.exceptions import RecognizeError
+from recognize.readers.recording import recording_from_columns
 from recognize.recognizer import recognize
-from recognize.recording import recording_from_columns
-from recognize.simulate import simulate, toaster_door_slip
+from recognize.simulation.simulate import simulate, toaster_door_slip
 
 
 @pytest.fixture(scope="module")

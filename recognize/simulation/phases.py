@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
-from recognize.simulate_motion import smooth_noise
+from recognize.simulation.motion import smooth_noise
 from slipkit.core.profiles import minimum_jerk
 
 WOBBLE_MAX_FREQUENCY_HZ = 1.0

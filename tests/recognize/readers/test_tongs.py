@@ -1,4 +1,4 @@
-"""Tests of recognize.geometry: the tong geometry file (contract §2)."""
+"""Tests of recognize.readers.tongs: the tong geometry file (contract §2)."""
 
 import json
 import math
@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.geometry import (
+from recognize.readers.tongs import (
     DEFAULT_TONGS,
     PadGeometry,
     TongGeometry,

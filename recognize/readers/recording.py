@@ -1,7 +1,7 @@
 """A tong recording (contract §1) turned into world-frame grasp poses and wrenches.
 
 Frames and units: world = the motion-capture frame; tong frame and pad sensor frames as
-in :mod:`recognize.geometry`. SI units throughout (s, m, N, N·m).
+in :mod:`recognize.readers.tongs`. SI units throughout (s, m, N, N·m).
 
 Reading rules, beyond the contract:
 
@@ -12,7 +12,7 @@ Reading rules, beyond the contract:
   only once (empty names are ignored like unknown ones).
 - A cell is a decimal number (``1``, ``-2.5e-3``, ``nan``; surrounding whitespace
   allowed), or empty / ``nan``: missing. A number must be finite and of magnitude at
-  most :data:`~recognize.geometry.MAX_ABS_VALUE`.
+  most :data:`~recognize.readers.tongs.MAX_ABS_VALUE`.
 - A group of columns (position, orientation, the twelve pad columns, net force, net
   moment) is missing in a row when any of its cells there is missing; its other cells
   are then ignored in that row, never filled in.
@@ -39,6 +39,16 @@ from operator import itemgetter
 
 import numpy as np
 
+from recognize.exceptions import RecognizeError
+from recognize.readers.pads import grip_and_friction_forces, net_wrench_at_grasp
+from recognize.readers.tongs import (
+    MAX_ABS_VALUE,
+    TongGeometry,
+    display_name,
+    geometry_from_dict,
+    read_text,
+    resolve_tongs,
+)
 from slipkit.core.rotations import matrices_from_quaternions
 from slipkit.core.validation import MAX_COORDINATE_M
 from slipkit.core.vocabulary import (
@@ -50,17 +60,6 @@ from slipkit.core.vocabulary import (
     QUATERNION_COLUMNS,
     TIME_COLUMN,
 )
-
-from .exceptions import RecognizeError
-from .geometry import (
-    MAX_ABS_VALUE,
-    TongGeometry,
-    display_name,
-    geometry_from_dict,
-    read_text,
-    resolve_tongs,
-)
-from .pads import grip_and_friction_forces, net_wrench_at_grasp
 
 #: Fewest rows with a complete pose that a recording must have.
 MIN_POSE_SAMPLES = 10
@@ -452,7 +451,7 @@ def read_recording(path, tongs=None) -> Recording:
     Args:
         path: the CSV file.
         tongs: None (use ``STEM.tongs.json`` beside the file when present, else
-            :data:`~recognize.geometry.DEFAULT_TONGS`), a geometry file (``--tongs``), or
+            :data:`~recognize.readers.tongs.DEFAULT_TONGS`), a geometry file (``--tongs``), or
             a :class:`TongGeometry`; the last two are recorded as source ``"flag"``.
 
     Raises:

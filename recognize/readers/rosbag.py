@@ -3,7 +3,7 @@
 A bag holds the tongs' pose on one topic and the pad wrenches (or one net wrench) on
 others, each message with its own header stamp. :func:`bag_columns` turns them into the
 columns of a recording CSV (contract §1) on the pose clock, and :func:`read_bag` passes
-those through :func:`recognize.recording.recording_from_columns`, so a bag meets exactly
+those through :func:`recognize.readers.recording.recording_from_columns`, so a bag meets exactly
 the checks and conversions of a CSV file.
 
 Topics and message types (``geometry_msgs``, ``tf2_msgs``):
@@ -39,15 +39,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .exceptions import RecognizeError
-from .geometry import TongGeometry, display_name, resolve_tongs
-from .recording import (
+from recognize.exceptions import RecognizeError
+from recognize.readers.recording import (
     POSITION_COLUMNS,
     QUATERNION_COLUMNS,
     TIME_COLUMN,
     Recording,
     recording_from_columns,
 )
+from recognize.readers.tongs import TongGeometry, display_name, resolve_tongs
 
 #: Suffixes of a single-file bag (a ROS 2 bag may also be its folder with metadata.yaml).
 BAG_SUFFIXES = (".bag", ".mcap", ".db3")
@@ -287,7 +287,7 @@ def read_bag(path, topics: BagTopics, tongs=None) -> Recording:
     Args:
         path: the bag (see :func:`bag_columns`).
         topics: which topics to read.
-        tongs: as :func:`recognize.recording.read_recording`: None (``STEM.tongs.json``
+        tongs: as :func:`recognize.readers.recording.read_recording`: None (``STEM.tongs.json``
             beside the bag, else the default geometry), a geometry file, or a
             :class:`TongGeometry`.
     """

@@ -12,7 +12,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.simulate import (
+from recognize.simulation.simulate import (
     BASES,
     INTERACTIONS,
     Noise,
@@ -496,7 +496,7 @@ def test_cli_writes_recordings_and_sets_that_parse(tmp_path, capsys):
 
 
 def test_round_trip_through_the_recording_reader(tmp_path):
-    from recognize import recording
+    from recognize.readers import recording
     scenario = nominal("axial", "slip", seed=12, dropout_fraction=0.03)
     demo = simulate(scenario, seed=9)
     write_demonstration(demo, tmp_path / "door.csv")

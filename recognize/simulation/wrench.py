@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from recognize.simulate_motion import Motion, smooth_noise
+from recognize.simulation.motion import Motion, smooth_noise
 from slipkit.core.rotations import orthonormal_basis, unit
 
 SPEED_AT_REST_M_S = 0.005        # below this the mechanism's Coulomb friction fades (smoothly)

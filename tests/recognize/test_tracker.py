@@ -10,9 +10,9 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from recognize import recognize, recording_from_columns
-from recognize.geometry import geometry_from_dict
+from recognize.readers.tongs import geometry_from_dict
 from recognize.settings import Settings
-from recognize.simulate import Noise, random_scenario, simulate
+from recognize.simulation.simulate import Noise, random_scenario, simulate
 from recognize.tracker import measure, scale_allowance, turn_about
 
 

@@ -1,15 +1,15 @@
-"""Tests of recognize.pads: eq. kinetic1 and the net wrench at the grasp point."""
+"""Tests of recognize.readers.pads: eq. kinetic1 and the net wrench at the grasp point."""
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from recognize.geometry import DEFAULT_TONGS, PadGeometry, TongGeometry
-from recognize.pads import (
+from recognize.readers.pads import (
     grip_and_friction_forces,
     net_wrench_at_grasp,
     opposite_component,
 )
+from recognize.readers.tongs import DEFAULT_TONGS, PadGeometry, TongGeometry
 
 HALF_GAP = 0.025  # m, pads at +-0.025 in tong y (DEFAULT_TONGS)
 

@@ -10,10 +10,10 @@ import pytest
 from bags import EPOCH_NS, FORMATS, LEFT_TOPIC, NET_TOPIC, POSE_TOPIC, RIGHT_TOPIC, BagWriter, bag_path, stamps_ns, write_recording_bag
 
 from recognize.exceptions import RecognizeError
+from recognize.readers.recording import parse_csv_columns, read_recording
+from recognize.readers.rosbag import BagTopics, bag_columns, is_bag, read_bag, resample_onto_clock
 from recognize.recognizer import recognize
-from recognize.recording import parse_csv_columns, read_recording
-from recognize.rosbag import BagTopics, bag_columns, is_bag, read_bag, resample_onto_clock
-from recognize.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
 
 PADS = BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC, right_wrench=RIGHT_TOPIC)
 

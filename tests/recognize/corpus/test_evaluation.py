@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from recognize.evaluation import confusion_labels, parameter_errors, read_truth, source_of
+from recognize.corpus.evaluation import confusion_labels, parameter_errors, read_truth, source_of
 from recognize.exceptions import RecognizeError
-from recognize.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
 from slipkit.cli import main
 
 # stem: (simulated base, interaction, columns, label written in the truth file).
@@ -242,7 +242,7 @@ def test_truth_error_carries_file_and_stem(tmp_path):
 
 
 def test_real_corpus_scored_like_its_recognitions(capsys):
-    real = Path(__file__).parent / "data" / "real"
+    real = Path(__file__).resolve().parents[2] / "data" / "real"
     truth = json.loads((real / "truth.json").read_text())
     status, figures = _evaluate_json([str(real), "--workers", "2"], capsys)
     assert status == 0 and figures["n"] == len(truth) == 58

@@ -27,20 +27,19 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from recognize.exceptions import RecognizeError
+from recognize.readers.rosbag import BagTopics, is_bag, read_bag
+from recognize.settings import Settings
 from slipkit.core.errors import SlipkitError
 from slipkit.core.files import write_json_atomically
-
-from .exceptions import RecognizeError
-from .rosbag import BagTopics, is_bag, read_bag
-from .settings import Settings
 
 #: Seconds to wait for a Dask scheduler before giving up with a one-line error.
 DASK_CONNECT_TIMEOUT_S = 10
 
 
 def read_source(path, tongs=None, topics: BagTopics | None = None):
-    """A :class:`~recognize.recording.Recording` from a CSV file or a ROS bag (by its name)."""
-    from .recording import read_recording
+    """A :class:`~recognize.readers.recording.Recording` from a CSV file or a ROS bag (by its name)."""
+    from recognize.readers.recording import read_recording
 
     if is_bag(path):
         if topics is None:
@@ -83,7 +82,7 @@ class RecognitionJob:
 
     def __call__(self, path: str) -> dict:
         """``{"file": path, **result}``, or ``{"file": path, "error": one line}``."""
-        from . import recognizer
+        from recognize import recognizer
 
         try:
             recognition = recognizer.recognize(read_source(path, self.tongs, self.topics), self.settings,
@@ -93,7 +92,7 @@ class RecognitionJob:
                 write_json_atomically(output, {"file": path, **recognition.result})
             plot = destination(self.plot, path, self.several, ".evidence.png")
             if plot is not None:
-                from .plot import plot_evidence
+                from recognize.plot import plot_evidence
 
                 plot_evidence(recognition, plot)
         except SlipkitError as error:
@@ -171,7 +170,7 @@ def _leave_interrupts_to_the_parent() -> None:
 
 def _pool_answers(job, items: list, workers: int):
     """The pool's answers; the workers are forked now, before any progress-bar thread exists."""
-    from . import recognizer  # noqa: F401  (imported once here, inherited by every forked worker)
+    from recognize import recognizer  # noqa: F401  (imported once here, inherited by every forked worker)
 
     pool = ProcessPoolExecutor(min(workers, len(items)), mp_context=_pool_context(),
                                initializer=_leave_interrupts_to_the_parent)

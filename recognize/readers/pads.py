@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import PadGeometry, TongGeometry
+from recognize.readers.tongs import PadGeometry, TongGeometry
 
 
 def opposite_component(

@@ -1,4 +1,4 @@
-"""Tests of recognize.simulate_phases through the simulator: approach and release
+"""Tests of recognize.simulation.phases through the simulator: approach and release
 along the tongs' own axis, slow wobble, and a tracker's orientation lag and scale,
 each checked against geometry computed here."""
 
@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from recognize.geometry import DEFAULT_TONGS
-from recognize.pads import grip_and_friction_forces
-from recognize.simulate import Noise, random_scenario, simulate
+from recognize.readers.pads import grip_and_friction_forces
+from recognize.readers.tongs import DEFAULT_TONGS
+from recognize.simulation.simulate import Noise, random_scenario, simulate
 
 QUIET = Noise(position_m=0.0, orientation_deg=0.0, force_N=0.0, moment_Nm=0.0)
 GRASP_IN_TONG = np.array([0.2, 0.0, 0.0])

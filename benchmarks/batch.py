@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from recognize.models import MODEL_KEYS
-from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate, write_demonstration
 
 
 def write_corpus(folder: Path, count: int, seed: int) -> list[str]:

@@ -44,7 +44,8 @@ from recognize.readers.recording import read_recording, recording_from_columns
 from recognize.readers.tongs import DEFAULT_TONGS, geometry_from_dict
 from recognize.recognizer import recognize
 from recognize.settings import Settings
-from recognize.simulation.simulate import Noise, random_scenario, simulate
+from recognize.simulation.scenario import Noise, random_scenario
+from recognize.simulation.simulate import simulate
 
 REAL = Path(__file__).resolve().parents[1] / "tests" / "data" / "real"
 

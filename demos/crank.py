@@ -12,7 +12,7 @@ from _common import parse, show
 from scipy.spatial.transform import Rotation
 
 import slipkit
-from recognize.simulation.simulate import Scenario
+from recognize.simulation.scenario import Scenario
 
 # Crank axis horizontal (+y, pointing away from the person), handle along it.
 AXIS = (0.0, 1.0, 0.0)

@@ -10,7 +10,7 @@ import numpy as np
 from _common import parse, show
 
 import slipkit
-from recognize.simulation.simulate import Scenario
+from recognize.simulation.scenario import Scenario
 
 DRAWER = Scenario("prismatic", "rigid", duration_s=4.0, rate_hz=100.0, direction=(0.0, -1.0, 0.0),
                   travel_m=0.3, origin_m=(0.0, 0.55, 0.75))

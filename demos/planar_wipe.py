@@ -9,7 +9,7 @@ robot follows the same path over the plane.
 from _common import parse, show
 
 import slipkit
-from recognize.simulation.simulate import Scenario
+from recognize.simulation.scenario import Scenario
 
 WIPE = Scenario("planar", "rigid", duration_s=5.0, rate_hz=100.0, normal=(0.0, 0.0, 1.0),
                 origin_m=(0.0, 0.5, 0.75), patch_m=0.25, planar_path="wipe")

@@ -10,7 +10,7 @@ the full 80 deg with the door, with a slipping grasp it hardly turns at all.
 from _common import parse, show
 
 import slipkit
-from recognize.simulation.simulate import toaster_door_slip
+from recognize.simulation.scenario import toaster_door_slip
 
 args = parse(__doc__)
 recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()

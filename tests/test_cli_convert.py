@@ -9,7 +9,8 @@ from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, bag_path, write_recording_
 
 from recognize.readers.recording import parse_csv_columns, read_recording
 from recognize.readers.rosbag import BagTopics, bag_columns
-from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate, write_demonstration
 from slipkit.cli import main
 
 BAG_FLAGS = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-wrench", RIGHT_TOPIC]

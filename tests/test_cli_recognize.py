@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate, write_demonstration
 from slipkit.cli import main
 
 

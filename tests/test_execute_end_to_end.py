@@ -15,7 +15,8 @@ from scipy.spatial.transform import Rotation
 from execute.planner import plan
 from recognize import recognize, recording_from_columns
 from recognize.readers.tongs import DEFAULT_TONGS
-from recognize.simulation.simulate import simulate, toaster_door_slip
+from recognize.simulation.scenario import toaster_door_slip
+from recognize.simulation.simulate import simulate
 from robots.arms import load_arm
 
 POSITION_TOL = 2e-3

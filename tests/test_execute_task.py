@@ -85,7 +85,8 @@ def test_the_task_replays_only_the_engaged_part_of_a_demonstration():
 
     from recognize import recognize, recording_from_columns
     from recognize.readers.tongs import DEFAULT_TONGS
-    from recognize.simulation.simulate import random_scenario, simulate
+    from recognize.simulation.scenario import random_scenario
+    from recognize.simulation.simulate import simulate
 
     scenario = dataclasses.replace(random_scenario("prismatic", "rigid", np.random.default_rng(2)),
                                    approach_m=0.06, approach_s=1.0, release_m=0.05, release_s=1.0, travel_m=0.2)

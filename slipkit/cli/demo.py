@@ -34,7 +34,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from recognize.simulation.simulate import toaster_door_slip
+    from recognize.simulation.scenario import toaster_door_slip
 
     run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot, html_path=args.html,
                  seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip")

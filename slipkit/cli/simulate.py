@@ -107,7 +107,8 @@ def _run_set(args) -> int:
 def _simulate_one(args, base, interaction, seed):
     import numpy as np
 
-    from recognize.simulation.simulate import random_scenario, simulate, toaster_door_slip
+    from recognize.simulation.scenario import random_scenario, toaster_door_slip
+    from recognize.simulation.simulate import simulate
 
     if base == "toaster":
         if interaction is not None:

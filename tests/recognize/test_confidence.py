@@ -13,7 +13,8 @@ from recognize.base_tests import BaseDecision
 from recognize.confidence import confidence
 from recognize.readers.tongs import DEFAULT_TONGS
 from recognize.settings import Settings
-from recognize.simulation.simulate import random_scenario, simulate
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate
 
 SETTINGS = Settings(ambiguous_margin=0.3)
 CLEAR_BASE = BaseDecision("axial", "prismatic", 1.2, {})

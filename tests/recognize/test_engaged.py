@@ -12,7 +12,8 @@ import pytest
 from recognize import RecognizeError, recognize, recording_from_columns
 from recognize.engaged import Engaged, given, longest_run
 from recognize.readers.tongs import DEFAULT_TONGS
-from recognize.simulation.simulate import random_scenario, simulate
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate
 
 
 def _realistic(key, seed, **changes):

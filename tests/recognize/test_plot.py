@@ -11,7 +11,8 @@ from recognize import plot
 from recognize.exceptions import RecognizeError
 from recognize.readers.recording import recording_from_columns
 from recognize.recognizer import recognize
-from recognize.simulation.simulate import simulate, toaster_door_slip
+from recognize.simulation.scenario import toaster_door_slip
+from recognize.simulation.simulate import simulate
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,8 @@ from recognize import (
 )
 from recognize.models import MODEL_KEYS
 from recognize.readers.tongs import DEFAULT_TONGS
-from recognize.simulation.simulate import random_scenario, simulate
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate
 
 REAL = Path(__file__).resolve().parents[1] / "data" / "real"
 

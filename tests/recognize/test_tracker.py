@@ -12,7 +12,8 @@ from scipy.spatial.transform import Rotation
 from recognize import recognize, recording_from_columns
 from recognize.readers.tongs import geometry_from_dict
 from recognize.settings import Settings
-from recognize.simulation.simulate import Noise, random_scenario, simulate
+from recognize.simulation.scenario import Noise, random_scenario
+from recognize.simulation.simulate import simulate
 from recognize.tracker import measure, scale_allowance, turn_about
 
 

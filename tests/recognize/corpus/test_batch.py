@@ -13,7 +13,8 @@ from recognize.corpus import batch
 from recognize.corpus.batch import RecognitionJob, ordered_map
 from recognize.exceptions import RecognizeError
 from recognize.readers.recording import parse_csv_columns
-from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate, write_demonstration
 from slipkit.cli import main
 
 BAG_FLAGS = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-wrench", RIGHT_TOPIC]

@@ -15,7 +15,8 @@ from scipy.spatial.transform import Rotation
 
 from recognize.corpus.evaluation import confusion_labels, parameter_errors, read_truth, source_of
 from recognize.exceptions import RecognizeError
-from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate, write_demonstration
 from slipkit.cli import main
 
 # stem: (simulated base, interaction, columns, label written in the truth file).

@@ -13,7 +13,8 @@ from recognize.exceptions import RecognizeError
 from recognize.readers.recording import parse_csv_columns, read_recording
 from recognize.readers.rosbag import BagTopics, bag_columns, is_bag, read_bag, resample_onto_clock
 from recognize.recognizer import recognize
-from recognize.simulation.simulate import random_scenario, simulate, write_demonstration
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate, write_demonstration
 
 PADS = BagTopics(POSE_TOPIC, left_wrench=LEFT_TOPIC, right_wrench=RIGHT_TOPIC)
 

@@ -12,7 +12,8 @@ from scipy.spatial.transform import Rotation
 
 from recognize.readers.pads import grip_and_friction_forces
 from recognize.readers.tongs import DEFAULT_TONGS
-from recognize.simulation.simulate import Noise, random_scenario, simulate
+from recognize.simulation.scenario import Noise, random_scenario
+from recognize.simulation.simulate import simulate
 
 QUIET = Noise(position_m=0.0, orientation_deg=0.0, force_N=0.0, moment_Nm=0.0)
 GRASP_IN_TONG = np.array([0.2, 0.0, 0.0])

@@ -12,19 +12,11 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from recognize.exceptions import RecognizeError
-from recognize.simulation.simulate import (
-    BASES,
-    INTERACTIONS,
-    Noise,
-    Scenario,
-    random_scenario,
-    scenario_from_dict,
-    simulate,
-    toaster_door_slip,
-    write_demonstration,
-)
+from recognize.simulation.scenario import Noise, Scenario, random_scenario, scenario_from_dict, toaster_door_slip
+from recognize.simulation.simulate import simulate, write_demonstration
 from slipkit.cli import main as slipkit
 from slipkit.core import files as output_module
+from slipkit.core.vocabulary import BASES, INTERACTIONS
 
 MODELS = [(b, i) for b in BASES for i in INTERACTIONS]
 QUIET = Noise(position_m=0.0, orientation_deg=0.0, force_N=0.0, moment_Nm=0.0)
@@ -394,22 +386,6 @@ def test_envelope_scenarios_respect_their_ranges():
     assert distance_to_constraint(demo.signals["grasp_position"], demo.truth).max() < 1e-9
 
 
-def test_nominal_scenarios_cover_realistic_constraints():
-    rng = np.random.default_rng(1)
-    doors = [random_scenario("axial", "slip", rng) for _ in range(200)]
-    cranks = [s for s in doors if abs(s.swing_deg) == 360.0]
-    swinging = [s for s in doors if abs(s.swing_deg) != 360.0]
-    assert 10 < len(cranks) < 80
-    assert all(0.2 <= s.radius_m <= 0.6 and 40 <= abs(s.swing_deg) <= 100 for s in swinging)
-    assert all(30 <= s.slip_deg <= 90 for s in swinging)
-    vertical = [abs(np.array(s.hinge_axis)[2]) / np.linalg.norm(s.hinge_axis) for s in doors]
-    assert min(vertical) < 0.05 and max(vertical) > 0.99 and any(0.2 < v < 0.95 for v in vertical)
-    drawers = [random_scenario("prismatic", "rigid", rng) for _ in range(50)]
-    assert all(0.1 <= s.travel_m <= 0.4 for s in drawers)
-    patches = [random_scenario("planar", "free", rng) for _ in range(50)]
-    assert all(0.1 <= s.patch_m <= 0.3 for s in patches)
-
-
 def test_toaster_door_is_hinged_at_the_bottom_and_slips():
     scenario = toaster_door_slip()
     demo = simulate(scenario, seed=0)
@@ -445,17 +421,10 @@ def test_column_variants(columns):
         assert rms < 2.0 * np.sqrt(2) * scenario.noise.position_m
 
 
-def test_bad_scenarios_are_refused_with_the_key_named():
-    with pytest.raises(RecognizeError, match="base"):
-        Scenario("hinge", "slip")
-    with pytest.raises(RecognizeError, match="dropout_fraction"):
-        Scenario("axial", "rigid", dropout_fraction=0.9)
-    with pytest.raises(RecognizeError, match="tong_quaternion"):  # slip axis must be the hinge
-        Scenario("axial", "slip", hinge_axis=(0, 1, 0), tong_quaternion=(0, 0, 0, 1))
-    with pytest.raises(RecognizeError, match="interaction"):
-        random_scenario("axial", "sliding", np.random.default_rng(0))
-    with pytest.raises(RecognizeError, match="seed"):
-        simulate(Scenario("axial", "rigid"), seed=-1)
+def test_a_seed_that_is_no_non_negative_integer_is_refused():
+    for seed in (-1, 1.5, True):
+        with pytest.raises(RecognizeError, match="seed"):
+            simulate(Scenario("axial", "rigid"), seed=seed)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, bag_path, write_recording_bag
 
-from recognize.readers.recording import parse_csv_columns, read_recording
+from recognize.readers.csv_text import parse_csv_columns
+from recognize.readers.recording import read_recording
 from recognize.readers.rosbag import BagTopics, bag_columns
 from recognize.simulation.scenario import random_scenario
 from recognize.simulation.simulate import simulate, write_demonstration

@@ -33,24 +33,16 @@ Reading rules, beyond the contract:
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
-from operator import itemgetter
 
 import numpy as np
 
 from recognize.exceptions import RecognizeError
+from recognize.readers.columns import check_column_set, check_positions, check_values, group
+from recognize.readers.csv_text import parse_csv_columns
 from recognize.readers.pads import grip_and_friction_forces, net_wrench_at_grasp
-from recognize.readers.tongs import (
-    MAX_ABS_VALUE,
-    TongGeometry,
-    display_name,
-    geometry_from_dict,
-    read_text,
-    resolve_tongs,
-)
+from recognize.readers.tongs import TongGeometry, display_name, geometry_from_dict, read_text, resolve_tongs
 from slipkit.core.rotations import matrices_from_quaternions
-from slipkit.core.validation import MAX_COORDINATE_M
 from slipkit.core.vocabulary import (
     FORCE_COLUMNS,
     KNOWN_COLUMNS,
@@ -70,11 +62,6 @@ MIN_GRIP_FORCE_N = 0.5
 
 #: A quaternion shorter than this is a missing sample, not a rotation.
 MIN_QUATERNION_NORM = 1e-6
-
-_NUMBER = re.compile(
-    r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|nan|inf|infinity)",
-    re.IGNORECASE | re.ASCII,
-)
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,75 +125,6 @@ class Recording:
         )
 
 
-def _quoted(names) -> str:
-    return ", ".join(f"'{name}'" for name in names)
-
-
-def _check_column_set(names, name: str) -> None:
-    """Required columns present, optional groups whole."""
-    missing = [column for column in (TIME_COLUMN,) + POSITION_COLUMNS if column not in names]
-    if missing:
-        raise RecognizeError(f"{name}: missing required column{'s' if len(missing) > 1 else ''} {_quoted(missing)}", file=name)
-    for group in (QUATERNION_COLUMNS, PAD_COLUMNS, FORCE_COLUMNS, MOMENT_COLUMNS):
-        absent = [column for column in group if column not in names]
-        if 0 < len(absent) < len(group):
-            raise RecognizeError(
-                f"{name}: column group {', '.join(group)} is incomplete: missing {_quoted(absent)}",
-                file=name
-            )
-    if MOMENT_COLUMNS[0] in names and FORCE_COLUMNS[0] not in names:
-        raise RecognizeError(f"{name}: columns mx, my, mz need the net force columns fx, fy, fz", file=name)
-
-
-def _check_values(columns: dict, name: str, rows: np.ndarray) -> None:
-    """Every value NaN (missing) or finite and within MAX_ABS_VALUE; t never missing."""
-    first_bad = None  # (index, column, value)
-    for column, values in columns.items():
-        bad = ~np.isnan(values) & ~(np.abs(values) <= MAX_ABS_VALUE)
-        if bad.any():
-            index = int(np.argmax(bad))
-            if first_bad is None or index < first_bad[0]:
-                first_bad = (index, column, values[index])
-    if first_bad is not None:
-        index, column, value = first_bad
-        raise RecognizeError(
-            f"{name}: row {rows[index]}: column '{column}' is not a finite number of magnitude "
-            f"at most {MAX_ABS_VALUE:g}: {value:g}",
-            file=name, row=int(rows[index]), key=column
-        )
-    t = columns[TIME_COLUMN]
-    if np.isnan(t).any():
-        index = int(np.argmax(np.isnan(t)))
-        raise RecognizeError(f"{name}: row {rows[index]}: column 't' is missing (every row needs a time)", file=name, row=int(rows[index]))
-    not_increasing = ~(np.diff(t) > 0)
-    if not_increasing.any():
-        index = int(np.argmax(not_increasing)) + 1
-        raise RecognizeError(
-            f"{name}: row {rows[index]}: t = {t[index]:g} does not come after the previous row's "
-            f"t = {t[index - 1]:g} (t must be strictly increasing)",
-            file=name, row=int(rows[index])
-        )
-
-
-def _check_positions(columns: dict, name: str, rows: np.ndarray) -> None:
-    """Positions within :data:`~slipkit.core.validation.MAX_COORDINATE_M` of the
-    origin: farther is a unit mistake (mm for m), and would only be refused later."""
-    for column in POSITION_COLUMNS:
-        far = np.abs(columns[column]) > MAX_COORDINATE_M
-        if far.any():
-            index = int(np.argmax(far))
-            raise RecognizeError(f"{name}: row {rows[index]}: column '{column}' = {columns[column][index]:g} m is "
-                                 f"farther than {MAX_COORDINATE_M:g} m from the origin (positions are in metres)",
-                                 file=name, row=int(rows[index]), key=column)
-
-
-def _group(columns: dict, names) -> np.ndarray:
-    """(N, k) stack of a column group; a row with any missing cell is all NaN."""
-    values = np.stack([columns[column] for column in names], axis=1)
-    values[np.isnan(values).any(axis=1)] = np.nan
-    return values
-
-
 def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
     """Renormalise, mark near-zero ones missing (NaN), flip signs so that q·q_prev >= 0."""
     # Scaled by the largest component first so that huge values cannot overflow.
@@ -228,13 +146,13 @@ def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
 
 def _grasp_pose(columns: dict, geometry: TongGeometry, notes: list):
     """(position, quaternion, world_R_tong) of the grasp point; the last two None without orientation."""
-    tong_position = _group(columns, POSITION_COLUMNS)
+    tong_position = group(columns, POSITION_COLUMNS)
     grasp_point = geometry.grasp_point
     if QUATERNION_COLUMNS[0] not in columns:
         if np.any(grasp_point != 0.0):
             notes.append("no orientation columns: the tracked point is the grasp point (grasp_point ignored)")
         return tong_position, None, None
-    quaternion = _continuous_unit_quaternions(_group(columns, QUATERNION_COLUMNS))
+    quaternion = _continuous_unit_quaternions(group(columns, QUATERNION_COLUMNS))
     world_R_tong = matrices_from_quaternions(quaternion)
     if np.all(grasp_point == 0.0):  # the tracked point itself: placed even without orientation
         return tong_position, quaternion, world_R_tong
@@ -247,7 +165,7 @@ def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) 
     has_pads = PAD_COLUMNS[0] in columns
     has_net = FORCE_COLUMNS[0] in columns
     if has_pads:
-        pads = _group(columns, PAD_COLUMNS)
+        pads = group(columns, PAD_COLUMNS)
         left_wrench, right_wrench = pads[:, :6], pads[:, 6:]
         result["grip_force"], result["friction_force"] = grip_and_friction_forces(left_wrench, right_wrench, geometry)
     if has_pads and world_R_tong is not None:
@@ -256,9 +174,9 @@ def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) 
         if has_net:
             notes.append("net wrench columns fx ... mz ignored: the pad wrenches give the net wrench")
     elif has_net:
-        result["force"] = _group(columns, FORCE_COLUMNS)
+        result["force"] = group(columns, FORCE_COLUMNS)
         if MOMENT_COLUMNS[0] in columns:
-            result["moment"] = _group(columns, MOMENT_COLUMNS)
+            result["moment"] = group(columns, MOMENT_COLUMNS)
         result["wrench_source"] = "net"
         if has_pads:
             notes.append("pad wrenches give grip and friction only (no orientation); net wrench from fx ... mz")
@@ -283,9 +201,9 @@ def _check_pose_count(position: np.ndarray, quaternion, name: str) -> None:
 
 def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str, name: str, rows) -> Recording:
     """The checks and conversion shared by the CSV reader and in-memory columns."""
-    _check_column_set(columns, name)
-    _check_values(columns, name, rows)
-    _check_positions(columns, name, rows)
+    check_column_set(columns, name)
+    check_values(columns, name, rows)
+    check_positions(columns, name, rows)
     notes = []
     position, quaternion, world_R_tong = _grasp_pose(columns, geometry, notes)
     _check_pose_count(position, quaternion, name)
@@ -334,115 +252,11 @@ def recording_from_columns(
     if len(lengths) > 1:
         shapes = ", ".join(f"{column}: {len(values)}" for column, values in arrays.items())
         raise RecognizeError(f"{name}: columns differ in length ({shapes})", file=name)
-    _check_column_set(arrays, name)
+    check_column_set(arrays, name)
     if lengths == {0}:
         raise RecognizeError(f"{name}: no data rows", file=name)
     rows = np.arange(1, len(arrays[TIME_COLUMN]) + 1)
     return _build_recording(arrays, geometry, geometry_source, name, rows)
-
-
-def _parse_cell(cell: str) -> float:
-    """A cell's value: NaN when empty or blank; ValueError when not a number."""
-    text = cell.strip()
-    if not text:
-        return np.nan
-    if not _NUMBER.fullmatch(text):
-        raise ValueError(text)
-    return float(text)
-
-
-def _fill_empty_fields(text: str) -> str:
-    """Text with every empty field written ``nan`` (blank fields are left to the slow path)."""
-    # str.replace is C-fast; a pass over ",," fills every other field of a run of empty ones.
-    text = "\n" + text + "\n"
-    for empty, filled in (("\n,", "\nnan,"), (",\n", ",nan\n")):
-        text = text.replace(empty, filled)
-    while ",," in text:
-        text = text.replace(",,", ",nan,")
-    return text[1:-1]
-
-
-def _loadtxt(lines: list, indices: list) -> np.ndarray | None:
-    try:
-        values = np.loadtxt(lines, delimiter=",", comments=None, usecols=indices, ndmin=2, dtype=float)
-    except ValueError:
-        return None
-    return values if values.shape == (len(lines), len(indices)) else None  # a line it skipped
-
-
-def _parse_fast(lines: list, indices: list) -> np.ndarray | None:
-    """(rows, columns) values through numpy's C parser, or None when it refuses a cell.
-
-    Empty cells are filled in only after a first refusal: scanning for them costs as
-    much as parsing a clean file.
-    """
-    values = _loadtxt(lines, indices)
-    if values is None:
-        values = _loadtxt(_fill_empty_fields("\n".join(lines)).split("\n"), indices)
-    return values
-
-
-def _parse_slow(lines: list, indices: list, header: list, rows: list, name: str) -> np.ndarray:
-    """(rows, columns) values cell by cell, raising on the first bad cell."""
-    values = np.empty((len(lines), len(indices)))
-    pick = itemgetter(*indices) if len(indices) > 1 else (lambda fields: (fields[indices[0]],))
-    for i, line in enumerate(lines):
-        for k, cell in enumerate(pick(line.split(","))):
-            try:
-                values[i, k] = _parse_cell(cell)
-            except ValueError:
-                shown = cell.strip()
-                shown = shown if len(shown) <= 40 else shown[:37] + "..."
-                raise RecognizeError(
-                    f"{name}: row {rows[i]}: column '{header[indices[k]]}' is not a number: {shown!r}",
-                    file=name, row=int(rows[i]), key=header[indices[k]]
-                ) from None
-    return values
-
-
-def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
-    """The known columns of a recording CSV text, and the row number of each value.
-
-    Args:
-        text: the whole file.
-        name: the file, for messages.
-
-    Returns:
-        ``(columns, rows)``: column name -> (N,) float array (NaN = missing), and
-        (N,) the row number (1-based, header = row 0) of each data line.
-
-    Raises:
-        RecognizeError: empty text, no data rows, duplicate or missing columns,
-            incomplete groups, a row of the wrong width, a cell that is not a number.
-    """
-    if not text.strip():
-        raise RecognizeError(f"{name}: empty file", file=name)
-    lines = text.splitlines()
-    header = [column.strip() for column in lines[0].split(",")]
-    seen = set()
-    for column in header:
-        if column and column in seen:
-            raise RecognizeError(f"{name}: duplicate column {column!r} in the header", file=name)
-        seen.add(column)
-    _check_column_set(seen, name)
-    numbered = [(row, line) for row, line in enumerate(lines) if row and line.strip()]
-    if not numbered:
-        raise RecognizeError(f"{name}: no data rows", file=name)
-    rows = [row for row, _ in numbered]
-    data = [line for _, line in numbered]
-    commas = len(header) - 1
-    for row, line in numbered:
-        if line.count(",") != commas:
-            raise RecognizeError(
-                f"{name}: row {row}: {line.count(',') + 1} fields, the header has {len(header)}",
-                file=name, row=int(row)
-            )
-    indices = [index for index, column in enumerate(header) if column in KNOWN_COLUMNS]
-    values = _parse_fast(data, indices)
-    if values is None:
-        values = _parse_slow(data, indices, header, rows, name)
-    columns = {header[index]: values[:, k].copy() for k, index in enumerate(indices)}
-    return columns, np.asarray(rows)
 
 
 def read_recording(path, tongs=None) -> Recording:
@@ -466,14 +280,3 @@ def read_recording(path, tongs=None) -> Recording:
         geometry, source = resolve_tongs(path, tongs)
     columns, rows = parse_csv_columns(text, name)
     return _build_recording(columns, geometry, source, name, rows)
-
-
-def columns_csv_text(columns: dict) -> str:
-    """Recording CSV text (contract §1) of ``columns``, the known ones in contract order.
-
-    Every value is written with 17 significant digits, so reading the text back gives
-    the same floats; missing values are written ``nan``.
-    """
-    names = [column for column in KNOWN_COLUMNS if column in columns]
-    table = np.char.mod("%.17g", np.column_stack([np.asarray(columns[name], dtype=float) for name in names]))
-    return "\n".join([",".join(names)] + [",".join(row) for row in table]) + "\n"

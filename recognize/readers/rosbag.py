@@ -40,14 +40,9 @@ from pathlib import Path
 import numpy as np
 
 from recognize.exceptions import RecognizeError
-from recognize.readers.recording import (
-    POSITION_COLUMNS,
-    QUATERNION_COLUMNS,
-    TIME_COLUMN,
-    Recording,
-    recording_from_columns,
-)
+from recognize.readers.recording import Recording, recording_from_columns
 from recognize.readers.tongs import TongGeometry, display_name, resolve_tongs
+from slipkit.core.vocabulary import POSITION_COLUMNS, QUATERNION_COLUMNS, TIME_COLUMN
 
 #: Suffixes of a single-file bag (a ROS 2 bag may also be its folder with metadata.yaml).
 BAG_SUFFIXES = (".bag", ".mcap", ".db3")

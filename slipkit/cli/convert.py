@@ -44,7 +44,8 @@ def _geometry_file(bag: str, tongs: str | None) -> Path | None:
 
 def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
     """Write ``csv_path`` (and its tongs file) from ``bag``; RecognizeError when unusable."""
-    from recognize.readers.recording import columns_csv_text, recording_from_columns
+    from recognize.readers.csv_text import columns_csv_text
+    from recognize.readers.recording import recording_from_columns
     from recognize.readers.rosbag import bag_columns, is_bag
     from recognize.readers.tongs import resolve_tongs
     from slipkit.core.files import write_text_atomically

@@ -12,7 +12,7 @@ from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, write_recording_bag
 from recognize.corpus import batch
 from recognize.corpus.batch import RecognitionJob, ordered_map
 from recognize.exceptions import RecognizeError
-from recognize.readers.recording import parse_csv_columns
+from recognize.readers.csv_text import parse_csv_columns
 from recognize.simulation.scenario import random_scenario
 from recognize.simulation.simulate import simulate, write_demonstration
 from slipkit.cli import main

@@ -1,7 +1,6 @@
 """Tests of recognize.readers.recording: the recording CSV (contract §1) and in-memory columns."""
 
 import json
-import math
 import string
 from pathlib import Path
 
@@ -17,9 +16,6 @@ from recognize.readers.recording import (
     MIN_GRIP_FORCE_N,
     MIN_POSE_SAMPLES,
     PAD_COLUMNS,
-    _parse_fast,
-    _parse_slow,
-    parse_csv_columns,
     read_recording,
     recording_from_columns,
 )
@@ -558,25 +554,6 @@ def test_mangled_recording_is_read_or_refused_cleanly(tmp_path, text, tongs):
     check_recording_shapes(recording)
 
 
-NUMBER_TEXT = st.one_of(
-    st.floats(allow_nan=True, allow_infinity=True).map(repr),
-    st.integers(-(10**15), 10**15).map(str),
-    st.sampled_from(ODD_CELLS),
-    st.text(alphabet=" \t0123456789eE+-.naifNAIF", max_size=6),
-)
-
-
-@settings(max_examples=200, deadline=None)
-@given(cells=st.lists(st.lists(NUMBER_TEXT, min_size=3, max_size=3), min_size=1, max_size=5))
-def test_fast_and_slow_cell_parsers_agree(cells):
-    lines = [",".join(row) for row in cells]
-    fast = _parse_fast(lines, [0, 2])
-    if fast is None:
-        return
-    slow = _parse_slow(lines, [0, 2], ["a", "b", "c"], list(range(1, len(lines) + 1)), "f")
-    np.testing.assert_array_equal(fast, slow)
-
-
 @settings(max_examples=100, deadline=None)
 @given(
     data=st.dictionaries(
@@ -593,14 +570,6 @@ def test_random_columns_are_read_or_refused_cleanly(data):
         assert "\n" not in str(error) and str(error).startswith("mem: ")
         return
     check_recording_shapes(recording)
-
-
-def test_parse_keeps_only_known_columns():
-    columns, rows = parse_csv_columns("t,x,y,z,extra\n0,1,2,3,hello\n\n1,4,5,6,x\n", "f.csv")
-    assert sorted(columns) == ["t", "x", "y", "z"]
-    np.testing.assert_array_equal(rows, [1, 3])
-    np.testing.assert_array_equal(columns["z"], [3.0, 6.0])
-    assert not math.isnan(columns["t"][1])
 
 
 def test_errors_carry_the_file_row_and_column_they_are_about(tmp_path):

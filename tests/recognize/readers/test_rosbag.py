@@ -10,7 +10,8 @@ import pytest
 from bags import EPOCH_NS, FORMATS, LEFT_TOPIC, NET_TOPIC, POSE_TOPIC, RIGHT_TOPIC, BagWriter, bag_path, stamps_ns, write_recording_bag
 
 from recognize.exceptions import RecognizeError
-from recognize.readers.recording import parse_csv_columns, read_recording
+from recognize.readers.csv_text import parse_csv_columns
+from recognize.readers.recording import read_recording
 from recognize.readers.rosbag import BagTopics, bag_columns, is_bag, read_bag, resample_onto_clock
 from recognize.recognizer import recognize
 from recognize.simulation.scenario import random_scenario

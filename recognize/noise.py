@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.settings import Settings
 from slipkit.core.rotations import angle_between
 
 THIRD_DIFFERENCE_GAIN = np.sqrt(20.0)
@@ -47,6 +48,36 @@ MIN_NOISE_WINDOWS = 50
 #: Longest such window, in median sample intervals: across longer gaps the
 #: motion itself (its jerk) would pass for noise.
 MAX_WINDOW_SPAN_SAMPLES = 8
+
+
+@dataclass
+class ErrorLevels:
+    """The measurement-error levels of the paper (subscript SE), this recording's."""
+
+    position_m: float
+    orientation_rad: float | None
+    force_N: float | None
+    moment_Nm: float | None
+    force_ratio: float
+
+    @classmethod
+    def from_noise(cls, noise: NoiseLevels, extent_m: float, turn_rad: float,
+                   settings: Settings, tracker_allowance_rad: float = 0.0) -> "ErrorLevels":
+        """Levels from the smoothed signals' noise, the motion's extent (m),
+        how far the tongs turn (rad) and the orientation error the tracker's
+        scale explains (rad, ``recognize.tracker.scale_allowance``)."""
+        orientation = moment = force = None
+        if noise.orientation_rad is not None:
+            tolerance = max(np.radians(settings.orientation_tolerance_deg),
+                            settings.orientation_tolerance_fraction * turn_rad, tracker_allowance_rad)
+            orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
+        if noise.moment_Nm is not None:
+            moment = float(np.hypot(settings.moment_sigmas * noise.moment_Nm, settings.moment_tolerance_Nm))
+        if noise.force_N is not None:
+            force = settings.force_sigmas * noise.force_N
+        tolerance = max(settings.position_floor_m, settings.position_tolerance_fraction * extent_m)
+        position = float(np.hypot(settings.position_sigmas * noise.position_m, tolerance))
+        return cls(position, orientation, force, moment, settings.force_ratio)
 
 
 def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> float | None:

@@ -1,8 +1,9 @@
 """Recognition of one recording: fit the catalogue, weigh the evidence, select.
 
-``recognize(recording, settings, engaged)`` first finds the engaged part of
-the demonstration (``recognize.engaged``; or takes the caller's interval) and
-uses only that. Then it runs the paper's four steps (§IV) on it: fit all
+``recognize(recording, settings, engaged)`` first prepares the samples
+(``recognize.samples``: the recording's own noise, glitches left out, smoothing,
+and the engaged part of the demonstration, found by ``recognize.engaged`` or
+the caller's interval) and uses only the engaged part. Then it runs the paper's four steps (§IV) on it: fit all
 models, choose the base (by the tests of ``recognize.base_tests``: a more
 general model only when the recording needs it), measure the tracker's
 orientation against the positions (``recognize.tracker``), weigh rigid / slip
@@ -19,46 +20,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from recognize import base_tests, evidence, fitting, selection, tracker
-from recognize import engaged as engaged_part
 from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
-from recognize.noise import NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
+from recognize.noise import ErrorLevels
 from recognize.readers.recording import Recording
 from recognize.result import build_result
+from recognize.samples import prepare
 from recognize.settings import Settings
-from recognize.smoothing import evaluation_rows, local_quadratic
-from slipkit.core.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms, unit
-
-
-@dataclass
-class ErrorLevels:
-    """The measurement-error levels of the paper (subscript SE), this recording's."""
-
-    position_m: float
-    orientation_rad: float | None
-    force_N: float | None
-    moment_Nm: float | None
-    force_ratio: float
-
-    @classmethod
-    def from_noise(cls, noise: NoiseLevels, extent_m: float, turn_rad: float,
-                   settings: Settings, tracker_allowance_rad: float = 0.0) -> "ErrorLevels":
-        """Levels from the smoothed signals' noise, the motion's extent (m),
-        how far the tongs turn (rad) and the orientation error the tracker's
-        scale explains (rad, ``recognize.tracker.scale_allowance``)."""
-        orientation = moment = force = None
-        if noise.orientation_rad is not None:
-            tolerance = max(np.radians(settings.orientation_tolerance_deg),
-                            settings.orientation_tolerance_fraction * turn_rad, tracker_allowance_rad)
-            orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
-        if noise.moment_Nm is not None:
-            moment = float(np.hypot(settings.moment_sigmas * noise.moment_Nm, settings.moment_tolerance_Nm))
-        if noise.force_N is not None:
-            force = settings.force_sigmas * noise.force_N
-        tolerance = max(settings.position_floor_m, settings.position_tolerance_fraction * extent_m)
-        position = float(np.hypot(settings.position_sigmas * noise.position_m, tolerance))
-        return cls(position, orientation, force, moment, settings.force_ratio)
+from slipkit.core.rotations import angle_between, chordal_mean, row_norms
 
 
 @dataclass
@@ -71,103 +41,6 @@ class Recognition:
     settings: Settings
     models: dict[str, ConstraintModel] = field(repr=False)
     t: np.ndarray = field(repr=False)
-
-
-@dataclass
-class _Samples:
-    """The rows of a recording that each kind of evidence can use."""
-
-    t: np.ndarray
-    position: np.ndarray
-    world_R_tong: np.ndarray | None  # (N, 3, 3), NaN rows where missing
-    force: np.ndarray | None
-    moment: np.ndarray | None
-    has_position: np.ndarray
-    has_pose: np.ndarray
-    has_force: np.ndarray
-    has_wrench: np.ndarray
-    quaternion: np.ndarray | None  # (N, 4), sign-continuous, for smoothing
-
-    @classmethod
-    def of(cls, recording) -> "_Samples":
-        world_R_tong = None if recording.quaternion is None else matrices_from_quaternions(recording.quaternion)
-        return cls.build(recording.t, recording.position, world_R_tong, recording.force, recording.moment,
-                         recording.quaternion)
-
-    @classmethod
-    def build(cls, t, position, world_R_tong, force, moment, quaternion) -> "_Samples":
-        n = len(t)
-        has_position = np.all(np.isfinite(position), axis=1)
-        has_pose = np.zeros(n, dtype=bool)
-        if world_R_tong is not None:
-            has_pose = has_position & np.all(np.isfinite(world_R_tong.reshape(n, 9)), axis=1)
-        has_force = has_position & _rows_finite(force, n)
-        has_wrench = has_pose & has_force & _rows_finite(moment, n)
-        return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
-                   quaternion)
-
-    def subset(self, rows: np.ndarray) -> "_Samples":
-        """These samples at the boolean ``rows`` only."""
-        def pick(values):
-            return None if values is None else values[rows]
-
-        return _Samples.build(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
-                              pick(self.moment), pick(self.quaternion))
-
-    def orientation_advanced(self, lag_s: float) -> "_Samples":
-        """These samples with each orientation replaced by the one reported
-        ``lag_s`` later (a lagging tracker's, aligned to the positions)."""
-        rows = self.has_pose
-        q = self.quaternion.copy()
-        times = np.clip(self.t[rows] + lag_s, self.t[rows][0], self.t[rows][-1])
-        q[rows] = unit(np.column_stack([np.interp(times, self.t[rows], q[rows, k]) for k in range(4)]))
-        return _Samples.build(self.t, self.position, matrices_from_quaternions(q), self.force, self.moment, q)
-
-    def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["_Samples", dict[str, float]]:
-        """These samples smoothed (``recognize.smoothing``) at the evaluation
-        rows, glitches left out, and the median noise gain of each channel."""
-        # Evaluated at rows with a whole pose (with orientation columns) or a position:
-        # every channel is then measured at the same rows, and dropouts that fall on
-        # the grid move the row to the nearest one with data instead of losing it.
-        at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
-
-        def smooth(values, rows):
-            if values is None:
-                return None, 1.0
-            result, gain = local_quadratic(self.t, values, rows & ~glitches, window_s, at)
-            kept = (rows & ~glitches)[at]
-            return result, float(np.median(gain[kept])) if kept.any() else 1.0
-
-        position, g_position = smooth(self.position, self.has_position)
-        world_R_tong, g_orientation = None, 1.0
-        if self.world_R_tong is not None:
-            flat, g_orientation = smooth(self.quaternion, self.has_pose)
-            flat = unit(flat)  # an average of unit quaternions is shorter than one
-            world_R_tong = matrices_from_quaternions(flat)
-        force, g_force = smooth(self.force, self.has_force)
-        moment, g_moment = smooth(self.moment, self.has_wrench)
-        smoothed = _Samples.build(self.t[at], position, world_R_tong, force, moment,
-                                  None if world_R_tong is None else flat)
-        return smoothed, {"position": g_position, "orientation": g_orientation,
-                          "force": g_force, "moment": g_moment}
-
-
-def _rows_finite(values, n):
-    return np.zeros(n, dtype=bool) if values is None else np.all(np.isfinite(values), axis=1)
-
-
-def _extent(recording, samples, noise, settings) -> float:
-    """Size of the motion (m): the diagonal of the box holding 98 % of the
-    grasp positions; an error when it is no more than noise."""
-    r = samples.position[samples.has_position]
-    low, high = np.percentile(r, [1, 99], axis=0)
-    extent = float(np.linalg.norm(high - low))
-    needed = max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
-    if extent < needed:
-        raise RecognizeError(
-            f"{recording.path}: nothing moved: the grasp point stays within {extent * 1e3:.1f} mm "
-            f"(at least {needed * 1e3:.1f} mm of motion is needed)")
-    return extent
 
 
 def _turn(samples) -> float:
@@ -350,40 +223,6 @@ def _interaction_counts(residuals, models, base, levels, settings):
     return counts
 
 
-def _engaged(recording, samples, levels, settings, given):
-    """The engaged part (``recognize.engaged``): given, from grip, from motion."""
-    if given is not None:
-        return engaged_part.given(recording.t, float(given[0]), float(given[1]), recording.path)
-    if recording.grip_force is not None:
-        grip_noise = third_difference_sigma(recording.grip_force[:, None]) or 0.0
-        found = engaged_part.from_grip(recording.t, recording.grip_force, grip_noise, settings)
-        if found is not None:
-            return found
-    return engaged_part.from_motion(samples.t, samples.position, samples.has_position, levels.position_m, settings)
-
-
-def _enough(samples, noise, settings) -> bool:
-    """Whether ``samples`` hold at least 10 positions and more motion than ``_extent`` needs."""
-    r = samples.position[samples.has_position]
-    if len(r) < 10:
-        return False
-    low, high = np.percentile(r, [1, 99], axis=0)
-    return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
-
-
-def _engaged_samples(recording, whole, noise, settings, given):
-    """The engaged part and the smoothed samples in it."""
-    levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
-    part = _engaged(recording, whole, levels, settings, given)
-    samples = whole.subset(part.rows(whole.t))
-    if part.method != "given" and not _enough(samples, noise, settings):
-        # A found part too short or too still to recognize is no engaged part: use everything.
-        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole
-    if samples.has_position.sum() < 10:
-        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
-                             f"between {part.t_start:g} and {part.t_end:g} s")
-    return part, samples
-
 
 def _allow_for_tracker(samples, measured, noise, extent, settings):
     """Samples with the orientation aligned by the tracker's lag, and error
@@ -419,15 +258,9 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     if not isinstance(settings, Settings):
         raise RecognizeError(f"recognize(): settings must be a recognize.settings.Settings, got "
                              f"{type(settings).__name__}")
-    raw = _Samples.of(recording)
-    if raw.has_position.sum() < 10:
-        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
-    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment, raw.t)
-    glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
-    whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
-    noise = raw_noise.scaled(gains)
-    part, samples = _engaged_samples(recording, whole, noise, settings, engaged)
-    extent = _extent(recording, samples, noise, settings)
+    prepared = prepare(recording, settings, engaged)
+    raw, raw_noise, glitches, noise = prepared.raw, prepared.raw_noise, prepared.glitches, prepared.noise
+    part, samples, extent = prepared.part, prepared.samples, prepared.extent
     levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)

@@ -1,0 +1,196 @@
+"""The samples recognition works on, made ready before the paper's four steps.
+
+A recording's rows sorted by the evidence each can give (:class:`Samples`); its
+own noise measured (``recognize.noise``); single-frame glitches left out and
+every channel smoothed onto the evaluation rows (``recognize.smoothing``); then
+the engaged part of the demonstration found (``recognize.engaged``) or taken
+from the caller, and only that kept. :func:`prepare` does all of it and returns
+a :class:`Prepared`. Positions in m, world frame; times in s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from recognize import engaged as engaged_part
+from recognize.exceptions import RecognizeError
+from recognize.noise import ErrorLevels, NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
+from recognize.settings import Settings
+from recognize.smoothing import evaluation_rows, local_quadratic
+from slipkit.core.rotations import matrices_from_quaternions, unit
+
+
+@dataclass
+class Samples:
+    """The rows of a recording that each kind of evidence can use."""
+
+    t: np.ndarray
+    position: np.ndarray
+    world_R_tong: np.ndarray | None  # (N, 3, 3), NaN rows where missing
+    force: np.ndarray | None
+    moment: np.ndarray | None
+    has_position: np.ndarray
+    has_pose: np.ndarray
+    has_force: np.ndarray
+    has_wrench: np.ndarray
+    quaternion: np.ndarray | None  # (N, 4), sign-continuous, for smoothing
+
+    @classmethod
+    def of(cls, recording) -> "Samples":
+        world_R_tong = None if recording.quaternion is None else matrices_from_quaternions(recording.quaternion)
+        return cls.build(recording.t, recording.position, world_R_tong, recording.force, recording.moment,
+                         recording.quaternion)
+
+    @classmethod
+    def build(cls, t, position, world_R_tong, force, moment, quaternion) -> "Samples":
+        n = len(t)
+        has_position = np.all(np.isfinite(position), axis=1)
+        has_pose = np.zeros(n, dtype=bool)
+        if world_R_tong is not None:
+            has_pose = has_position & np.all(np.isfinite(world_R_tong.reshape(n, 9)), axis=1)
+        has_force = has_position & rows_finite(force, n)
+        has_wrench = has_pose & has_force & rows_finite(moment, n)
+        return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
+                   quaternion)
+
+    def subset(self, rows: np.ndarray) -> "Samples":
+        """These samples at the boolean ``rows`` only."""
+        def pick(values):
+            return None if values is None else values[rows]
+
+        return Samples.build(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
+                              pick(self.moment), pick(self.quaternion))
+
+    def orientation_advanced(self, lag_s: float) -> "Samples":
+        """These samples with each orientation replaced by the one reported
+        ``lag_s`` later (a lagging tracker's, aligned to the positions)."""
+        rows = self.has_pose
+        q = self.quaternion.copy()
+        times = np.clip(self.t[rows] + lag_s, self.t[rows][0], self.t[rows][-1])
+        q[rows] = unit(np.column_stack([np.interp(times, self.t[rows], q[rows, k]) for k in range(4)]))
+        return Samples.build(self.t, self.position, matrices_from_quaternions(q), self.force, self.moment, q)
+
+    def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["Samples", dict[str, float]]:
+        """These samples smoothed (``recognize.smoothing``) at the evaluation
+        rows, glitches left out, and the median noise gain of each channel."""
+        # Evaluated at rows with a whole pose (with orientation columns) or a position:
+        # every channel is then measured at the same rows, and dropouts that fall on
+        # the grid move the row to the nearest one with data instead of losing it.
+        at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
+
+        def smooth(values, rows):
+            if values is None:
+                return None, 1.0
+            result, gain = local_quadratic(self.t, values, rows & ~glitches, window_s, at)
+            kept = (rows & ~glitches)[at]
+            return result, float(np.median(gain[kept])) if kept.any() else 1.0
+
+        position, g_position = smooth(self.position, self.has_position)
+        world_R_tong, g_orientation = None, 1.0
+        if self.world_R_tong is not None:
+            flat, g_orientation = smooth(self.quaternion, self.has_pose)
+            flat = unit(flat)  # an average of unit quaternions is shorter than one
+            world_R_tong = matrices_from_quaternions(flat)
+        force, g_force = smooth(self.force, self.has_force)
+        moment, g_moment = smooth(self.moment, self.has_wrench)
+        smoothed = Samples.build(self.t[at], position, world_R_tong, force, moment,
+                                  None if world_R_tong is None else flat)
+        return smoothed, {"position": g_position, "orientation": g_orientation,
+                          "force": g_force, "moment": g_moment}
+
+
+def rows_finite(values, n):
+    """(n,) bool: rows of ``values`` with every entry finite; all False for None."""
+    return np.zeros(n, dtype=bool) if values is None else np.all(np.isfinite(values), axis=1)
+
+
+def _extent(recording, samples, noise, settings) -> float:
+    """Size of the motion (m): the diagonal of the box holding 98 % of the
+    grasp positions; an error when it is no more than noise."""
+    r = samples.position[samples.has_position]
+    low, high = np.percentile(r, [1, 99], axis=0)
+    extent = float(np.linalg.norm(high - low))
+    needed = max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
+    if extent < needed:
+        raise RecognizeError(
+            f"{recording.path}: nothing moved: the grasp point stays within {extent * 1e3:.1f} mm "
+            f"(at least {needed * 1e3:.1f} mm of motion is needed)")
+    return extent
+
+
+
+def _engaged(recording, samples, levels, settings, given):
+    """The engaged part (``recognize.engaged``): given, from grip, from motion."""
+    if given is not None:
+        return engaged_part.given(recording.t, float(given[0]), float(given[1]), recording.path)
+    if recording.grip_force is not None:
+        grip_noise = third_difference_sigma(recording.grip_force[:, None]) or 0.0
+        found = engaged_part.from_grip(recording.t, recording.grip_force, grip_noise, settings)
+        if found is not None:
+            return found
+    return engaged_part.from_motion(samples.t, samples.position, samples.has_position, levels.position_m, settings)
+
+
+def _enough(samples, noise, settings) -> bool:
+    """Whether ``samples`` hold at least 10 positions and more motion than ``_extent`` needs."""
+    r = samples.position[samples.has_position]
+    if len(r) < 10:
+        return False
+    low, high = np.percentile(r, [1, 99], axis=0)
+    return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
+
+
+def _engaged_samples(recording, whole, noise, settings, given):
+    """The engaged part and the smoothed samples in it."""
+    levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
+    part = _engaged(recording, whole, levels, settings, given)
+    samples = whole.subset(part.rows(whole.t))
+    if part.method != "given" and not _enough(samples, noise, settings):
+        # A found part too short or too still to recognize is no engaged part: use everything.
+        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole
+    if samples.has_position.sum() < 10:
+        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
+                             f"between {part.t_start:g} and {part.t_end:g} s")
+    return part, samples
+
+
+
+@dataclass
+class Prepared:
+    """A recording made ready for the four steps.
+
+    ``raw``: every row; ``raw_noise``: the noise measured on them; ``glitches``:
+    (N,) bool, the single-frame glitches among them; ``noise``: the noise left
+    after smoothing; ``part``: the engaged part (``recognize.engaged.Engaged``);
+    ``samples``: the smoothed samples inside it; ``extent``: the size of the
+    motion there, m.
+    """
+
+    raw: Samples
+    raw_noise: NoiseLevels
+    glitches: np.ndarray
+    noise: NoiseLevels
+    part: engaged_part.Engaged
+    samples: Samples
+    extent: float
+
+
+def prepare(recording, settings: Settings, engaged=None) -> Prepared:
+    """The samples of ``recording`` that the four steps use (``engaged``: as
+    ``recognize.recognizer.recognize`` takes it).
+
+    Raises:
+        RecognizeError: fewer than 10 grasp-point positions, in all or in the
+            engaged part, or a motion no larger than the noise.
+    """
+    raw = Samples.of(recording)
+    if raw.has_position.sum() < 10:
+        raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
+    raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment, raw.t)
+    glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
+    whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
+    noise = raw_noise.scaled(gains)
+    part, samples = _engaged_samples(recording, whole, noise, settings, engaged)
+    return Prepared(raw, raw_noise, glitches, noise, part, samples, _extent(recording, samples, noise, settings))

@@ -41,15 +41,6 @@ class NoiseLevels:
                            scale(self.force_N, gains["force"]), scale(self.moment_Nm, gains["moment"]))
 
 
-#: Fewer windows of four consecutive valid rows than this, and the noise is
-#: measured over windows of four consecutive valid samples across dropouts too.
-MIN_NOISE_WINDOWS = 50
-
-#: Longest such window, in median sample intervals: across longer gaps the
-#: motion itself (its jerk) would pass for noise.
-MAX_WINDOW_SPAN_SAMPLES = 8
-
-
 @dataclass
 class ErrorLevels:
     """The measurement-error levels of the paper (subscript SE), this recording's."""
@@ -78,6 +69,15 @@ class ErrorLevels:
         tolerance = max(settings.position_floor_m, settings.position_tolerance_fraction * extent_m)
         position = float(np.hypot(settings.position_sigmas * noise.position_m, tolerance))
         return cls(position, orientation, force, moment, settings.force_ratio)
+
+
+#: Fewer windows of four consecutive valid rows than this, and the noise is
+#: measured over windows of four consecutive valid samples across dropouts too.
+MIN_NOISE_WINDOWS = 50
+
+#: Longest such window, in median sample intervals: across longer gaps the
+#: motion itself (its jerk) would pass for noise.
+MAX_WINDOW_SPAN_SAMPLES = 8
 
 
 def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> float | None:

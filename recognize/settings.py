@@ -94,11 +94,17 @@ class Settings:
     prior_rigid: float = 0.625
     prior_slip: float = 1.0
     prior_free: float = 1.0
-    # Fitting.
+    # Fitting (recognize.fitting): iterations of each IRLS fit; a bounded count keeps
+    # recognition's time per recording bounded.
     irls_iterations: int = 10
+    # Glitches (recognize.noise.glitch_mask): a sample that jumps away from both
+    # neighbours by more than glitch_sigmas noise deviations and the floor is a
+    # single-frame tracker error (the floors keep a quiet recording's real motion in).
     glitch_sigmas: float = 8.0
     glitch_position_floor_m: float = 0.01
     glitch_orientation_floor_deg: float = 8.0
+    # Velocities (recognize.evidence) are differences over this window: longer than
+    # the noise, shorter than the motion's changes.
     velocity_window_s: float = 0.1
     # Force evidence is used only while the grasp point moves faster than
     # min_speed_m_s and speed_sigmas times the velocity noise (direction known).

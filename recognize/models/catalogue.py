@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize.models.orientation_parts import RigidAxial
+from recognize.models.parts import BasePart, OrientationPart
 from slipkit.core.vocabulary import BASES, INTERACTIONS, MODEL_KEYS
 
 __all__ = ["BASES", "INTERACTIONS", "INTERACTION_DOF", "MODEL_KEYS", "ConstraintModel"]
@@ -27,9 +28,9 @@ class ConstraintModel:
     rigid axial has 1, planar free 5.
     """
 
-    base_part: object
+    base_part: BasePart
     interaction: str
-    orientation_part: object | None
+    orientation_part: OrientationPart | None  # None: the free interaction
 
     @property
     def key(self) -> str:

@@ -3,7 +3,7 @@
     python benchmarks/recognition.py [--per-model 20] [--seed 2026] [--plot confusion.png]
 
 Simulated sets (each ``--per-model`` recordings of each of the nine models, seeded):
-- nominal: realistic random constraints at 200 Hz (recognize.simulation.simulate.random_scenario);
+- nominal: realistic random constraints at 200 Hz (recognize.simulation.scenario.random_scenario);
 - faults: the same kind with 5 % dropouts and 3 marker glitches per recording;
 - envelope: the hard operating envelope (short, slow, noisy, small, subtle slip);
 - realistic: approach and release of 3-8 cm along the tongs' axis, 1-3 mm of slow

@@ -1,7 +1,7 @@
 """``slipkit demo [--html FILE]``: the whole pipeline on a built-in demonstration.
 
 A simulated toaster-oven door opened with orientation slip
-(``recognize.simulation.simulate.toaster_door_slip``) is recognized, planned with a
+(``recognize.simulation.scenario.toaster_door_slip``) is recognized, planned with a
 rigid and with a slipping grasp on the Panda from the same base placement,
 the comparison table printed, and both plans shown side by side in meshcat:
 live on 127.0.0.1, or as one page with ``--html``.

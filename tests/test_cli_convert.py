@@ -86,3 +86,38 @@ def test_two_bags_of_one_stem_are_refused_before_writing(bag, tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and f"{bag_folder} and {other} would both write" in err
     assert not outputs.exists()
+
+
+def test_the_tongs_file_beside_the_csv_is_always_its_own(bag, tmp_path, capsys):
+    """Issue 19 (1): a second conversion to the same CSV with the built-in geometry removes
+    the first run's tongs file, so the CSV recognizes as its bag does."""
+    bag_folder, tongs = bag
+    long_tongs = json.loads(tongs.read_text())
+    for part in (long_tongs, long_tongs["left"], long_tongs["right"]):  # 5 cm longer arms
+        key = "grasp_point" if part is long_tongs else "position"
+        part[key][0] += 0.05
+    long_file = tmp_path / "long.tongs.json"
+    long_file.write_text(json.dumps(long_tongs))
+    out = tmp_path / "out.csv"
+    beside = tmp_path / "out.tongs.json"
+    assert main(["convert", str(bag_folder), "-o", str(out), "--tongs", str(long_file), *BAG_FLAGS]) == 0
+    assert json.loads(beside.read_text()) == long_tongs
+    assert main(["convert", str(bag_folder), "-o", str(out), *BAG_FLAGS]) == 0
+    assert not beside.exists()
+    assert read_recording(out).geometry_source == "default"
+    capsys.readouterr()
+    assert main(["recognize", "--json", str(bag_folder), *BAG_FLAGS]) == 0
+    from_bag = json.loads(capsys.readouterr().out)
+    assert main(["recognize", "--json", str(out)]) == 0
+    from_csv = json.loads(capsys.readouterr().out)
+    assert from_bag["parameters"] == from_csv["parameters"]
+
+
+def test_a_folder_at_the_tongs_path_is_refused_before_the_csv_is_written(bag, tmp_path, capsys):
+    bag_folder, tongs = bag
+    out = tmp_path / "out.csv"
+    (tmp_path / "out.tongs.json").mkdir()
+    assert main(["convert", str(bag_folder), "-o", str(out), "--tongs", str(tongs), *BAG_FLAGS]) == 2
+    err = capsys.readouterr().err
+    assert err == f"slipkit convert: error: {tmp_path / 'out.tongs.json'}: cannot write: is a folder\n"
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["out.tongs.json"]

@@ -19,6 +19,7 @@ from slipkit.core.files import (
     remove_stale_parts,
     write_atomically,
     write_json_atomically,
+    write_together,
 )
 
 
@@ -144,3 +145,21 @@ def test_no_part_is_left_when_a_signal_ends_the_write(tmp_path, signum):
         writer.wait()
     assert writer.returncode != 0
     assert os.listdir(tmp_path) == []
+
+
+def test_files_written_together_are_all_written_or_none(tmp_path):
+    """Issue 19 (1): a failure in the second file leaves the first as it was, and a file
+    paired with None is removed only when the others are written."""
+    first, second, stale = tmp_path / "a.csv", tmp_path / "a.tongs.json", tmp_path / "old.json"
+    first.write_text("old")
+    stale.write_text("stale")
+
+    def fail(stream):
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(SlipkitError, match=r"a\.tongs\.json: cannot write: No space left on device"):
+        write_together([(first, lambda stream: stream.write(b"new")), (second, fail), (stale, None)])
+    assert (first.read_text(), second.exists(), stale.read_text()) == ("old", False, "stale")
+    assert sorted(os.listdir(tmp_path)) == ["a.csv", "old.json"]
+    write_together([(first, lambda stream: stream.write(b"new")), (stale, None)])
+    assert first.read_text() == "new" and not stale.exists()

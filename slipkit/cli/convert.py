@@ -43,12 +43,16 @@ def _geometry_file(bag: str, tongs: str | None) -> Path | None:
 
 
 def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
-    """Write ``csv_path`` (and its tongs file) from ``bag``; RecognizeError when unusable."""
+    """Write ``csv_path`` and its tongs file from ``bag``; RecognizeError when unusable.
+
+    The tongs file beside the CSV always belongs to it: the bag's geometry is written
+    there, or, when the built-in geometry applies, a tongs file left there by an earlier
+    conversion is removed, together with writing the CSV (``write_together``)."""
     from recognize.readers.csv_text import columns_csv_text
     from recognize.readers.recording import recording_from_columns
     from recognize.readers.rosbag import bag_columns, is_bag
-    from recognize.readers.tongs import resolve_tongs
-    from slipkit.core.files import write_text_atomically
+    from recognize.readers.tongs import read_text, resolve_tongs
+    from slipkit.core.files import write_together
 
     if not is_bag(bag):
         raise RecognizeError(f"{bag}: not a ROS bag (.bag, .mcap, .db3 or a ROS 2 bag folder)")
@@ -57,9 +61,14 @@ def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
     columns = bag_columns(bag, topics)
     recording_from_columns(columns, resolve_tongs(bag, tongs)[0], bag)  # a recording's checks, before writing
     geometry = _geometry_file(bag, tongs)
-    write_text_atomically(csv_path, columns_csv_text(columns))
-    if geometry is not None:
-        write_text_atomically(csv_path.with_suffix(".tongs.json"), geometry.read_text(encoding="utf-8"))
+    csv = columns_csv_text(columns).encode("utf-8")
+    beside = None if geometry is None else read_text(geometry, "tong geometry").encode("utf-8")
+    write_together([(csv_path.with_suffix(".tongs.json"), None if beside is None else _writer(beside)),
+                    (csv_path, _writer(csv))], RecognizeError)
+
+
+def _writer(data: bytes):
+    return lambda stream: stream.write(data)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -142,6 +142,41 @@ def _signals_end_the_write():
             signal.signal(signum, handler)
 
 
+def _checked_path(path, error) -> tuple[str, str]:
+    """``(path, target)``: ``path`` as text and the file it replaces (see :func:`_target`),
+    whose folder exists."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise error(f"cannot write: expected a file path, got {type(path).__name__}")
+    path = os.fsdecode(os.fspath(path))
+    target = _target(path, error)
+    folder = os.path.dirname(os.path.abspath(target))
+    if not os.path.isdir(folder):
+        raise error(f"{path}: cannot write: folder {folder} does not exist")
+    return path, target
+
+
+def _write_part(path: str, target: str, write, error) -> str:
+    """A temporary file beside ``target`` filled by ``write(stream)``; removed on failure."""
+    folder = os.path.dirname(os.path.abspath(target))
+    remove_stale_parts(folder)
+    try:
+        descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=f"{PART_PREFIX}{os.getpid()}-",
+                                                 suffix=PART_SUFFIX)
+    except OSError as failure:
+        raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+    try:
+        with os.fdopen(descriptor, "wb") as stream:
+            write(stream)
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private
+    except BaseException as failure:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(temporary)
+        if isinstance(failure, OSError):
+            raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+        raise
+    return temporary
+
+
 def write_atomically(path, write, error=SlipkitError) -> None:
     """Write ``path`` whole or not at all.
 
@@ -152,31 +187,38 @@ def write_atomically(path, write, error=SlipkitError) -> None:
     refused. OS errors become ``error`` (the caller's package exception,
     :class:`SlipkitError` by default) with a one-line message naming the file.
     """
-    if not isinstance(path, (str, bytes, os.PathLike)):
-        raise error(f"cannot write: expected a file path, got {type(path).__name__}")
-    path = os.fsdecode(os.fspath(path))
-    target = _target(path, error)
-    folder = os.path.dirname(os.path.abspath(target))
-    if not os.path.isdir(folder):
-        raise error(f"{path}: cannot write: folder {folder} does not exist")
-    remove_stale_parts(folder)
+    write_together([(path, write)], error)
+
+
+def write_together(files, error=SlipkitError) -> None:
+    """Write several files that belong together, all or none, as far as a file system allows.
+
+    ``files`` is pairs ``(path, write)``: ``write(stream)`` as for :func:`write_atomically`,
+    or None: that file is removed (it must not outlive the others). Every path is checked
+    and every temporary file written before the first one replaces its target, so a
+    failure in any of them leaves every target as it was; what remains is the instant
+    between the replacements.
+    """
+    checked = [(*_checked_path(path, error), write) for path, write in files]
     with _signals_end_the_write():
+        parts = []
         try:
-            descriptor, temporary = tempfile.mkstemp(dir=folder, prefix=f"{PART_PREFIX}{os.getpid()}-",
-                                                     suffix=PART_SUFFIX)
-        except OSError as failure:
-            raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
-        try:
-            with os.fdopen(descriptor, "wb") as stream:
-                write(stream)
-            os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private
-            os.replace(temporary, target)
-        except BaseException as failure:
-            with contextlib.suppress(FileNotFoundError):
-                os.unlink(temporary)
-            if isinstance(failure, OSError):
-                raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
-            raise
+            for path, target, write in checked:
+                parts.append(None if write is None else _write_part(path, target, write, error))
+            for (path, target, _), temporary in zip(checked, parts):
+                try:
+                    if temporary is None:  # the path itself: a link goes, not what it points to
+                        with contextlib.suppress(FileNotFoundError):
+                            os.unlink(path)
+                    else:
+                        os.replace(temporary, target)
+                except OSError as failure:
+                    raise error(f"{path}: cannot write: {failure.strerror or failure}") from None
+        finally:
+            for temporary in parts:
+                if temporary is not None:
+                    with contextlib.suppress(FileNotFoundError):
+                        os.unlink(temporary)
 
 
 def write_text_atomically(path, text: str, error=SlipkitError) -> None:

@@ -6,35 +6,24 @@ but returns its error, so a batch goes on and loses nothing. :func:`ordered_map`
 any such picklable job over the files and yields the answers in input order, whatever
 order the workers finish in, so the output of N workers is the output of one.
 
-Decisions:
-
-- On Linux the pool forks (the start method that costs no re-import of numpy and
-  scipy per worker: on a 2-core machine a spawned worker's imports cost as much as
-  dozens of recordings); elsewhere the platform's default.
-- Files are handed to the pool in small chunks: fewer round trips, and still a
-  steady progress bar.
-- With Dask, every worker reads the files itself: the paths must name the same files
-  on every machine of the cluster (a shared file system), and slipkit must be
-  installed there.
+The local pool is :mod:`~recognize.corpus.pool` (workers that die with their parent),
+the cluster :mod:`~recognize.corpus.dask_cluster`. A job may have ``lost(item, reason)``:
+the answer for an item that a dead worker or a lost cluster left unanswered.
 """
 
 from __future__ import annotations
 
-import multiprocessing
-import signal
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from recognize.corpus.dask_cluster import dask_answers
+from recognize.corpus.pool import check_workers, pool_answers
 from recognize.exceptions import RecognizeError
 from recognize.readers.rosbag import BagTopics, is_bag, read_bag
 from recognize.settings import Settings
 from slipkit.core.errors import SlipkitError
 from slipkit.core.files import write_json_atomically
-
-#: Seconds to wait for a Dask scheduler before giving up with a one-line error.
-DASK_CONNECT_TIMEOUT_S = 10
 
 
 def read_source(path, tongs=None, topics: BagTopics | None = None):
@@ -97,36 +86,16 @@ class RecognitionJob:
                 plot_evidence(recognition, plot)
         except SlipkitError as error:
             return {"file": path, "error": str(error)}
-        except MemoryError:
-            raise
+        except MemoryError as error:  # one file too big for this machine: its line, the batch goes on
+            return {"file": path, "error": f"{path}: out of memory in recognition ({error or 'MemoryError'})"}
         except Exception as error:  # a bug: this file's answer says so, the batch goes on
             return {"file": path, "error": f"{path}: unexpected {type(error).__name__} in recognition: {error} "
                                            "(a bug in slipkit: please report it with this recording)"}
         return {"file": path, **recognition.result}
 
-
-def _pool_context():
-    return multiprocessing.get_context("fork") if sys.platform.startswith("linux") else None
-
-
-def _chunk_size(count: int, workers: int) -> int:
-    return max(1, min(8, count // (8 * workers)))
-
-
-def _dask_answers(job, items: list, address: str):
-    try:
-        from distributed import Client
-    except ImportError:
-        raise RecognizeError("--dask needs the optional extra: pip install 'slipkit[dask]'", key="--dask") from None
-    try:
-        client = Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
-    except (OSError, TimeoutError, ValueError) as error:
-        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise RecognizeError(f"--dask {address}: cannot reach the Dask scheduler: {reason}", key="--dask") from None
-    with client:
-        # pure=False: two equal paths are still two files to answer.
-        for future in client.map(job, items, pure=False):
-            yield future.result()
+    def lost(self, path: str, reason: str) -> dict:
+        """The answer for ``path`` when the batch could not run it: ``reason``."""
+        return {"file": path, "error": f"{path}: not recognized: {reason}"}
 
 
 def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None, progress: bool = False):
@@ -141,17 +110,17 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
             stderr is a terminal. Print beside it with ``tqdm.write``.
 
     Raises:
-        RecognizeError: ``workers`` below 1, or the Dask cluster unusable.
+        RecognizeError: ``workers`` out of range (:func:`~recognize.corpus.pool.check_workers`),
+            or the Dask cluster unusable.
     """
     items = list(items)
-    if workers < 1:
-        raise RecognizeError(f"--workers {workers}: must be 1 or more", key="--workers")
+    check_workers(workers)
     if dask_address is not None:
-        answers = _dask_answers(job, items, dask_address)
+        answers = dask_answers(job, items, dask_address)
     elif workers == 1 or len(items) < 2:
         answers = map(job, items)
     else:
-        answers = _pool_answers(job, items, workers)
+        answers = pool_answers(job, items, workers)
     if not progress:
         yield from answers
         return
@@ -161,25 +130,3 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
         for answer in answers:
             yield answer
             bar.update()
-
-
-def _leave_interrupts_to_the_parent() -> None:
-    """Ctrl-C reaches the whole process group: the parent stops the pool, workers stay quiet."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _pool_answers(job, items: list, workers: int):
-    """The pool's answers; the workers are forked now, before any progress-bar thread exists."""
-    from recognize import recognizer  # noqa: F401  (imported once here, inherited by every forked worker)
-
-    pool = ProcessPoolExecutor(min(workers, len(items)), mp_context=_pool_context(),
-                               initializer=_leave_interrupts_to_the_parent)
-    answers = pool.map(job, items, chunksize=_chunk_size(len(items), workers))
-
-    def drain():
-        try:
-            yield from answers
-        finally:
-            pool.shutdown(cancel_futures=True)
-
-    return drain()

@@ -130,14 +130,20 @@ class PrintedRecognition:
     def __call__(self, path: str) -> tuple[bool, str]:
         answer = self.job(path)
         if "error" in answer:
-            text = json.dumps(answer) if self.as_json else f"slipkit recognize: error: {answer['error']}"
-            return False, text
+            return self._error(answer)
         if self.as_json:
             return True, json.dumps(json_ready(answer), allow_nan=False)
         from recognize.corpus.summary import summary
 
         result = {key: value for key, value in answer.items() if key != "file"}
         return True, summary(path, result) + ("\n" if self.job.several else "")
+
+    def lost(self, path: str, reason: str) -> tuple[bool, str]:
+        """The lines for a file the batch could not run (a dead worker, a lost cluster)."""
+        return self._error(self.job.lost(path, reason))
+
+    def _error(self, answer: dict) -> tuple[bool, str]:
+        return False, json.dumps(answer) if self.as_json else f"slipkit recognize: error: {answer['error']}"
 
 
 def progress_wanted(count: int) -> bool:
@@ -147,7 +153,9 @@ def progress_wanted(count: int) -> bool:
 
 def run(args: argparse.Namespace) -> int:
     from recognize.corpus.batch import RecognitionJob, ordered_map
+    from recognize.corpus.pool import check_workers
 
+    check_workers(args.workers)
     several = len(args.recordings) > 1
     job = RecognitionJob(tongs=args.tongs, topics=bag_topics(args), settings=parse_settings(args.set),
                          engaged=None if args.engaged is None else tuple(args.engaged),

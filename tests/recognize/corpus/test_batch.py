@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, write_recording_bag
 
-from recognize.corpus import batch
+from recognize.corpus import dask_cluster
 from recognize.corpus.batch import RecognitionJob, ordered_map
 from recognize.exceptions import RecognizeError
 from recognize.readers.csv_text import parse_csv_columns
@@ -132,7 +132,7 @@ def test_dask_cluster_answers_like_local(corpus, capsys):
 
 
 def test_unreachable_dask_scheduler_is_one_line(corpus, capsys, monkeypatch):
-    monkeypatch.setattr(batch, "DASK_CONNECT_TIMEOUT_S", 1)
+    monkeypatch.setattr(dask_cluster, "DASK_CONNECT_TIMEOUT_S", 1)
     status, out, err = _output(["recognize", "--json", corpus[0], "--dask", "tcp://127.0.0.1:9"], capsys)
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("slipkit recognize: error: --dask tcp://127.0.0.1:9: "

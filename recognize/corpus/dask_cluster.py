@@ -15,12 +15,15 @@ Decisions:
   files on every machine of the cluster (a shared file system), and slipkit must
   be installed there.
 - A scheduler lost mid-batch: the files not yet answered get
-  ``job.lost(file, reason)``, so that each still has its line.
+  ``job.lost(file, reason)``, so that each still has its line. Dask's own log
+  (its reconnection attempts, worker warnings) is kept quiet meanwhile: those
+  lines say what went wrong.
 """
 
 from __future__ import annotations
 
 import contextlib
+import logging
 import socket
 import struct
 from urllib.parse import urlsplit
@@ -90,6 +93,16 @@ def dask_answers(job, items: list, address: str):
     except ImportError:
         raise RecognizeError("--dask needs the optional extra: pip install 'slipkit[dask]'", key="--dask") from None
     probe_scheduler(address, timeout_s)
+    log = logging.getLogger("distributed")
+    level = log.level
+    log.setLevel(logging.CRITICAL)
+    try:
+        yield from _answers(Client, job, items, address, timeout_s)
+    finally:
+        log.setLevel(level)
+
+
+def _answers(Client, job, items: list, address: str, timeout_s: float):
     try:
         client = Client(address, timeout=timeout_s)
     except Exception as error:  # noqa: BLE001  (whatever Dask raises, the answer is one line)

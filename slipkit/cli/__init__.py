@@ -16,6 +16,7 @@ import importlib
 import os
 import sys
 
+from slipkit import __version__
 from slipkit.core.errors import SlipkitError
 
 # Order is the order of the data flow, and of ``slipkit --help``.
@@ -44,6 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Recognize constraints and orientation slip in tong "
         "demonstrations, and plan robot motion that does the same.",
     )
+    parser.add_argument("--version", action="version", version=f"slipkit {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
     for module_name in SUBCOMMAND_MODULES:

@@ -82,7 +82,7 @@ def _add_common(parser) -> None:
 
 #: (flag, execute.environment.EnvironmentSettings field, help, its default): the
 #: defaults are written out so that ``slipkit --help`` loads no numpy
-#: (tests/test_cli_plan.py checks them against the settings).
+#: (tests/cli/test_plan.py checks them against the settings).
 ENVIRONMENT_FLAGS = (
     ("--leaf-height", "leaf_half_height_m", "door leaf above and below the handle", 0.3),
     ("--handle-standoff", "handle_standoff_m", "handle axis to the door, drawer front or surface",

@@ -1,29 +1,31 @@
 """Lazy package attributes (PEP 562): names that load their module on first use.
 
 Keeps ``import slipkit`` and ``slipkit --help`` quick: numpy, scipy and
-Pinocchio load only when a name that needs them is first used. The packages
-define no ``__all__``: the public names are ``dir(package)``, and tools that
-walk a package (pdoc) still find every submodule.
+Pinocchio load only when a name that needs them is first used. A package
+using it also lists its names in ``__all__`` and imports them under
+``typing.TYPE_CHECKING``, so that editors and type checkers follow the public
+API while nothing is imported at run time; tools that walk a package (pdoc)
+still find every submodule.
 """
 
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
+from typing import Any
 
 
-def lazy_attributes(package: str, exports: dict[str, str]):
+def lazy_attributes(package: str, exports: dict[str, str]) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
     """A module's ``__getattr__`` and ``__dir__`` for the public names in ``exports``.
 
-    ``exports`` maps each public name to the module that defines it
-    (``"execute.planner"``), or to ``"module:attribute"`` where the attribute
-    has another name there.
+    ``exports`` maps each public name to the module that defines it under that
+    name (``"plan": "execute.planner"``).
     """
 
-    def __getattr__(name: str):
+    def __getattr__(name: str) -> Any:
         if name not in exports:
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
-        module, _, attribute = exports[name].partition(":")
-        return getattr(importlib.import_module(module), attribute or name)
+        return getattr(importlib.import_module(exports[name]), name)
 
     def __dir__() -> list[str]:
         return sorted(exports)

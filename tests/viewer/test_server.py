@@ -85,7 +85,7 @@ def test_slipkit_view_serves_loopback_and_stops_on_ctrl_c(tmp_path):
     paths["slip"].write_text(json.dumps(view_cases.cached_trajectory("toaster", "slip")))
     command = subprocess.Popen([sys.executable, "-m", "slipkit.cli", "view", str(paths["result"]),
                                 str(paths["slip"])], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True, cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+                               text=True, cwd=os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
     servers = []
     try:
         line = command.stdout.readline()  # the server's own start-up is bounded (server.STARTUP_TIMEOUT_S)

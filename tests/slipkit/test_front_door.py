@@ -9,7 +9,7 @@ import pytest
 
 import slipkit
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("numpy", "scipy", "pinocchio", "meshcat", "matplotlib")
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from slipkit.cli import build_parser
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _readme_commands():

@@ -21,8 +21,16 @@ import signal
 import stat
 import tempfile
 import threading
+from collections.abc import Callable, Iterator
+from types import FrameType
+from typing import Any, BinaryIO, Union
 
 from slipkit.core.errors import SlipkitError
+
+#: A file path as the writers take it.
+StrPath = Union[str, "os.PathLike[str]"]
+#: The exception a writer raises (the caller's package's, rooted in SlipkitError).
+ErrorType = Callable[[str], Exception]
 
 #: The temporary files of :func:`write_atomically`: ``.slipkit-PID-XXXX.part``.
 PART_PREFIX = ".slipkit-"
@@ -33,7 +41,7 @@ _PART_NAME = re.compile(re.escape(PART_PREFIX) + r"(\d+)-[A-Za-z0-9_]+" + re.esc
 _ENDING_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
 
 
-def json_ready(value):
+def json_ready(value: Any) -> Any:
     """``value`` as plain JSON types: numpy arrays and scalars to lists and
     numbers, tuples to lists, every non-finite float to ``None`` (JSON null)."""
     if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
@@ -67,7 +75,7 @@ def remove_stale_parts(folder: str) -> list[str]:
     """Remove the temporary files in ``folder`` that a killed writer left:
     named as :func:`write_atomically` names them, owned by this user, and whose
     writer PID no longer runs. Returns the paths removed."""
-    removed = []
+    removed: list[str] = []
     try:
         entries = list(os.scandir(folder))
     except OSError:
@@ -88,7 +96,7 @@ def remove_stale_parts(folder: str) -> list[str]:
     return removed
 
 
-def _target(path: str, error) -> str:
+def _target(path: str, error: ErrorType) -> str:
     """The file to replace: ``path``, or the file a symbolic link at ``path``
     points to; an error for anything that exists and is not a regular file."""
     if not path or not path.strip():
@@ -114,16 +122,16 @@ class _Ended(BaseException):
 
 
 @contextlib.contextmanager
-def _signals_end_the_write():
+def _signals_end_the_write() -> Iterator[None]:
     """While writing, SIGTERM and SIGHUP raise (so the temporary file is removed)
     and then end the process as they would have; handlers a program set itself
     are left in place. Only the main thread can set handlers."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = {}
+    previous: dict[int, Any] = {}
 
-    def end(signum, frame):
+    def end(signum: int, frame: FrameType | None) -> None:
         raise _Ended(signum)
 
     for signum in _ENDING_SIGNALS:
@@ -142,7 +150,7 @@ def _signals_end_the_write():
             signal.signal(signum, handler)
 
 
-def write_atomically(path, write, error=SlipkitError) -> None:
+def write_atomically(path: StrPath, write: Callable[[BinaryIO], object], error: ErrorType = SlipkitError) -> None:
     """Write ``path`` whole or not at all.
 
     ``write(stream)`` fills a binary temporary file in the same folder, which
@@ -179,13 +187,13 @@ def write_atomically(path, write, error=SlipkitError) -> None:
             raise
 
 
-def write_text_atomically(path, text: str, error=SlipkitError) -> None:
+def write_text_atomically(path: StrPath, text: str, error: ErrorType = SlipkitError) -> None:
     """:func:`write_atomically` for UTF-8 text (newlines as given)."""
     data = text.encode("utf-8")
     write_atomically(path, lambda stream: stream.write(data), error)
 
 
-def write_json_atomically(path, value, error=SlipkitError, indent: int | None = 1) -> None:
+def write_json_atomically(path: StrPath, value: Any, error: ErrorType = SlipkitError, indent: int | None = 1) -> None:
     """``value`` as JSON (non-finite numbers as null), whole or not at all.
 
     The text is made before anything is written, so a value that cannot be

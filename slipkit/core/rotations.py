@@ -8,6 +8,7 @@ loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
@@ -33,12 +34,14 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     times more on the small arrays of the inner loops."""
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+    product: np.ndarray = np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+    return product
 
 
 def row_norms(vectors: np.ndarray) -> np.ndarray:
     """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
-    return np.sqrt(np.einsum("ij,ij->i", vectors, vectors))
+    norms: np.ndarray = np.sqrt(np.einsum("ij,ij->i", vectors, vectors))
+    return norms
 
 
 def skew(vector: np.ndarray) -> np.ndarray:
@@ -54,7 +57,8 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     small angles where ``arccos`` of the trace does not.
     """
     difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
-    return 2.0 * np.arcsin(np.clip(difference / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
+    angle: np.ndarray = 2.0 * np.arcsin(np.clip(difference / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
+    return angle
 
 
 def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -62,7 +66,8 @@ def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     K = skew(axis)
     sine = np.sin(angles)[:, None, None]
     versine = (1.0 - np.cos(angles))[:, None, None]
-    return np.eye(3) + sine * K + versine * (K @ K)
+    world_R_turned: np.ndarray = np.eye(3) + sine * K + versine * (K @ K)
+    return world_R_turned
 
 
 def skew_rows(vectors: np.ndarray) -> np.ndarray:
@@ -73,18 +78,19 @@ def skew_rows(vectors: np.ndarray) -> np.ndarray:
     return K
 
 
-def unit(vector) -> np.ndarray:
+def unit(vector: ArrayLike) -> np.ndarray:
     """``vector`` scaled to unit length (rows, for a 2-D array)."""
-    vector = np.asarray(vector, dtype=float)
-    return vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+    array = np.asarray(vector, dtype=float)
+    scaled: np.ndarray = array / np.linalg.norm(array, axis=-1, keepdims=True)
+    return scaled
 
 
-def perpendicular(direction) -> np.ndarray:
+def perpendicular(direction: ArrayLike) -> np.ndarray:
     """A unit vector perpendicular to ``direction``: ``direction x helper``
     normalised, with ``helper`` the world axis least aligned with it."""
-    direction = unit(direction)
-    helper = np.eye(3)[int(np.argmin(np.abs(direction)))]
-    return unit(cross(direction, helper))
+    along = unit(direction)
+    helper = np.eye(3)[int(np.argmin(np.abs(along)))]
+    return unit(cross(along, helper))
 
 
 def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -120,7 +126,8 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
     K = skew_rows(axes)
     s = np.sin(angles)[:, None, None]
     v = (1.0 - np.cos(angles))[:, None, None]
-    return np.eye(3) + s * K + v * (K @ K)
+    to_R_from: np.ndarray = np.eye(3) + s * K + v * (K @ K)
+    return to_R_from
 
 
 def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -129,4 +136,5 @@ def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray
     total = np.einsum("n,nij->ij", weights, world_R_samples)
     U, _, Vt = np.linalg.svd(total)
     D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt))])
-    return U @ D @ Vt
+    world_R_mean: np.ndarray = U @ D @ Vt
+    return world_R_mean

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -51,7 +53,7 @@ MAX_COORDINATE_M = 1e3
 MAX_SAMPLES = 3_600_000
 
 
-def read_json(path) -> dict:
+def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
     """The JSON object in the file ``path``; a one-line error (file named) otherwise."""
     path = str(path)
     try:
@@ -72,22 +74,22 @@ def read_json(path) -> dict:
     return document
 
 
-def _fail(source: str, key: str, message: str):
+def _fail(source: str, key: str, message: str) -> NoReturn:
     raise ValidationError(f"{source}: key '{key}': {message}", file=source, key=key)
 
 
-def field(document, key: str, source: str, label: str | None = None):
+def field(document: Any, key: str | int, source: str, label: str | None = None) -> Any:
     """``document[key]``; ``label`` is the dotted name used in messages."""
-    label = label or key
+    label = label or str(key)
     if not isinstance(document, dict) or key not in document:
         raise ValidationError(f"{source}: key '{label}' is missing", file=source, key=label)
     return document[key]
 
 
-def vector(document, key: str, source: str, size: int = 3, label: str | None = None,
+def vector(document: Any, key: str | int, source: str, size: int = 3, label: str | None = None,
            unit_length: bool = False) -> np.ndarray:
     """``document[key]`` as a finite float vector of ``size`` (normalised if ``unit_length``)."""
-    label = label or key
+    label = label or str(key)
     value = field(document, key, source, label)
     try:
         array = np.asarray(value, dtype=float)
@@ -107,7 +109,7 @@ def vector(document, key: str, source: str, size: int = 3, label: str | None = N
     return array
 
 
-def number(document, key: str, source: str, label: str | None = None, positive: bool = False) -> float:
+def number(document: Any, key: str, source: str, label: str | None = None, positive: bool = False) -> float:
     """``document[key]`` as a finite float (``positive``: and > 0)."""
     label = label or key
     value = field(document, key, source, label)
@@ -125,7 +127,7 @@ def _perpendicular(first: np.ndarray, second: np.ndarray, source: str, label: st
               " deg)")
 
 
-def check_result(result: dict, source: str) -> dict:
+def check_result(result: dict[str, Any], source: str) -> dict[str, Any]:
     """Check a recognition result (contract §3 and the extras the planner and viewer read).
 
     Returns ``result`` unchanged. Checked: ``base``, ``interaction``, the
@@ -164,7 +166,7 @@ def check_result(result: dict, source: str) -> dict:
     return result
 
 
-def _check_plane_axes(parameters: dict, source: str) -> None:
+def _check_plane_axes(parameters: dict[str, Any], source: str) -> None:
     """``plane_axes``: two unit vectors, perpendicular to each other and to ``normal``."""
     value = parameters["plane_axes"]
     if not isinstance(value, list) or len(value) != 2:
@@ -177,28 +179,32 @@ def _check_plane_axes(parameters: dict, source: str) -> None:
         _perpendicular(axes[k], normal, source, f"parameters.plane_axes[{k}]", "parameters.normal")
 
 
-def constraint_distance(result: dict, world_points: np.ndarray) -> np.ndarray:
+def constraint_distance(result: dict[str, Any], world_points: np.ndarray) -> np.ndarray:
     """(N,) distance (m) of each of ``world_points`` (N, 3) from the constraint
     of a checked ``result``: the circle (axial), the line (prismatic) or the
     plane (planar) its parameters describe. Independent of how a planner
     turned the result into a path."""
     parameters = result["parameters"]
     points = np.asarray(world_points, dtype=float).reshape(-1, 3)
+    distance: np.ndarray  # numpy's stubs type these expressions Any
     if result["base"] == "axial":
         axis = unit(parameters["axis"])
         offset = points - np.asarray(parameters["center"], float)
         along = offset @ axis
         radial = np.linalg.norm(offset - np.outer(along, axis), axis=1)
-        return np.hypot(along, radial - float(parameters["radius"]))
+        distance = np.hypot(along, radial - float(parameters["radius"]))
+        return distance
     if result["base"] == "prismatic":
         direction = unit(parameters["direction"])
         offset = points - np.asarray(parameters["origin"], float)
-        return np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
+        distance = np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
+        return distance
     normal = unit(parameters["normal"])
-    return np.abs((points - np.asarray(parameters["origin"], float)) @ normal)
+    distance = np.abs((points - np.asarray(parameters["origin"], float)) @ normal)
+    return distance
 
 
-def _numbers(value, source: str, label: str) -> np.ndarray:
+def _numbers(value: Any, source: str, label: str) -> np.ndarray:
     """``value`` (nested lists of JSON numbers) as a float array; strings and
     booleans are not numbers here, though numpy would convert them."""
     try:
@@ -210,7 +216,7 @@ def _numbers(value, source: str, label: str) -> np.ndarray:
     return array.astype(float)
 
 
-def check_demonstration(result: dict, base: str, source: str) -> tuple[np.ndarray, np.ndarray]:
+def check_demonstration(result: dict[str, Any], base: str, source: str) -> tuple[np.ndarray, np.ndarray]:
     """``(t, coordinate)`` of the result's ``demonstration``: t (N,) s, strictly
     increasing; coordinate (N,) rad or m, or (N, 2) m for planar."""
     demonstration = field(result, "demonstration", source)
@@ -230,7 +236,7 @@ def check_demonstration(result: dict, base: str, source: str) -> tuple[np.ndarra
     return t, coordinate
 
 
-def check_trajectory(trajectory: dict, source: str) -> dict:
+def check_trajectory(trajectory: dict[str, Any], source: str) -> dict[str, Any]:
     """Check a joint trajectory (contract §4, and ``grip_force_N`` when present).
 
     Returns ``trajectory`` unchanged.

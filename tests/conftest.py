@@ -184,3 +184,23 @@ def blank_rows(columns: dict, names, every: int, offset: int = 0, value: float =
 def with_gaps():
     """``with_gaps(columns, names, every, offset=0, value=nan)``: see :func:`blank_rows`."""
     return blank_rows
+
+
+def _defines(module: str, name: str) -> bool:
+    """Whether ``module`` exists and has ``name`` (an import error inside it still raises)."""
+    import importlib
+
+    try:
+        return hasattr(importlib.import_module(module), name)
+    except ModuleNotFoundError as error:
+        if error.name is not None and module.startswith(error.name):
+            return False
+        raise
+
+
+@pytest.fixture(scope="session")
+def defines():
+    """``defines(module, name)``: whether ``module`` exists and has ``name``. The front
+    door is written against the module paths decided for issue 14, which its other parts
+    create; tests of a name skip, saying so, while its module is not there yet."""
+    return _defines

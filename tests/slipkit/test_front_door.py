@@ -36,16 +36,6 @@ def test_a_name_loads_its_module_on_first_use():
     assert {"slipkit.viewer.show", "meshcat"} <= loaded
 
 
-def _defines(module: str, name: str) -> bool:
-    """Whether ``module`` exists and has ``name``."""
-    try:
-        return hasattr(importlib.import_module(module), name)
-    except ModuleNotFoundError as error:
-        if error.name is not None and module.startswith(error.name):
-            return False
-        raise
-
-
 def _exported(package):
     """(package, name, module) for every lazy name of the lazy packages."""
     return [pytest.param(package, name, module, id=f"{package.__name__}.{name}")
@@ -53,8 +43,8 @@ def _exported(package):
 
 
 @pytest.mark.parametrize("package, name, module", [p for package in LAZY_PACKAGES for p in _exported(package)])
-def test_every_public_name_is_defined_where_the_front_door_says(package, name, module):
-    if not _defines(module, name):  # the other parts of issue 14 add these
+def test_every_public_name_is_defined_where_the_front_door_says(package, name, module, defines):
+    if not defines(module, name):  # the other parts of issue 14 add these
         pytest.skip(f"{module}.{name} is not on this branch yet")
     value = getattr(package, name)
     assert value is getattr(importlib.import_module(module), name)

@@ -204,3 +204,14 @@ def defines():
     door is written against the module paths decided for issue 14, which its other parts
     create; tests of a name skip, saying so, while its module is not there yet."""
     return _defines
+
+
+@pytest.fixture(scope="session")
+def skip_while_front_door_pending():
+    """Skip, saying which, while a name of ``slipkit``'s front door is not on this
+    branch (the other parts of issue 14 add them); a no-op once all are there."""
+    import slipkit
+
+    pending = [f"{module}.{name}" for name, module in slipkit._EXPORTS.items() if not _defines(module, name)]
+    if pending:
+        pytest.skip(f"front door names not on this branch yet (issue 14): {', '.join(pending)}")

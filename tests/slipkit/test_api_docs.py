@@ -28,12 +28,7 @@ def test_every_public_name_has_a_docstring(package, defines):
                     assert inspect.getdoc(method), f"{package}.{name}.{method_name} has no docstring"
 
 
-def test_pdoc_builds_the_reference(tmp_path, defines):
-    import slipkit
-
-    pending = [f"{module}.{name}" for name, module in slipkit._EXPORTS.items() if not defines(module, name)]
-    if pending:  # pdoc resolves every name of __all__
-        pytest.skip(f"front door names not on this branch yet (issue 14): {', '.join(pending)}")
+def test_pdoc_builds_the_reference(tmp_path, skip_while_front_door_pending):  # pdoc resolves all of __all__
     # The README's command. slipkit's __all__ lists the public names, not its subpackages,
     # and pdoc walks only what __all__ lists: the subpackages are named.
     completed = subprocess.run([sys.executable, "-m", "pdoc", *REFERENCE_MODULES, "-o", str(tmp_path)],

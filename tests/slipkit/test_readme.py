@@ -31,7 +31,7 @@ def test_main_job_subcommand_exists():
     assert subcommand in actions[0].choices
 
 
-def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path):
+def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path, skip_while_front_door_pending):
     import json
     import subprocess
     import sys

@@ -11,6 +11,7 @@ still find every submodule.
 from __future__ import annotations
 
 import importlib
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -25,7 +26,11 @@ def lazy_attributes(package: str, exports: dict[str, str]) -> tuple[Callable[[st
     def __getattr__(name: str) -> Any:
         if name not in exports:
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
-        return getattr(importlib.import_module(exports[name]), name)
+        value = getattr(importlib.import_module(exports[name]), name)
+        # Kept in the package, so that the next use, and tools that read the package's
+        # namespace (pdoc, docs/make_api.py), find it without this hook.
+        setattr(sys.modules[package], name, value)
+        return value
 
     def __dir__() -> list[str]:
         return sorted(exports)

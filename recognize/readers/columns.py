@@ -15,6 +15,15 @@ from recognize.readers.tongs import MAX_ABS_VALUE
 from slipkit.core.validation import MAX_COORDINATE_M
 from slipkit.core.vocabulary import FORCE_COLUMNS, MOMENT_COLUMNS, PAD_COLUMNS, POSITION_COLUMNS, QUATERNION_COLUMNS, TIME_COLUMN
 
+#: Longest recording (s) accepted: an hour of one demonstration. Longer is a clock
+#: mistake (an unset first stamp, time in ms), and its evaluation grid would not fit
+#: in memory.
+MAX_DURATION_S = 3600.0
+
+#: Longest gap (s) between two rows: a tracker that lost the tongs for a minute has
+#: not recorded one demonstration.
+MAX_GAP_S = 60.0
+
 
 def _quoted(names) -> str:
     return ", ".join(f"'{name}'" for name in names)
@@ -64,6 +73,21 @@ def check_values(columns: dict, name: str, rows: np.ndarray) -> None:
             f"t = {t[index - 1]:g} (t must be strictly increasing)",
             file=name, row=int(rows[index])
         )
+    _check_time_span(t, name, rows)
+
+
+def _check_time_span(t: np.ndarray, name: str, rows: np.ndarray) -> None:
+    """Gaps within :data:`MAX_GAP_S`, the whole within :data:`MAX_DURATION_S`."""
+    gaps = np.diff(t)
+    if len(gaps) and gaps.max() > MAX_GAP_S:
+        index = int(np.argmax(gaps > MAX_GAP_S)) + 1
+        raise RecognizeError(
+            f"{name}: row {rows[index]}: t = {t[index]:g} s comes {gaps[index - 1]:g} s after the previous row's "
+            f"(at most {MAX_GAP_S:g} s between rows: an unset stamp, a clock reset, or two recordings in one?)",
+            file=name, row=int(rows[index]), key=TIME_COLUMN)
+    if len(t) and t[-1] - t[0] > MAX_DURATION_S:
+        raise RecognizeError(f"{name}: the recording spans {t[-1] - t[0]:g} s; at most {MAX_DURATION_S:g} s "
+                             "(time in ms, or an unset clock?)", file=name, key=TIME_COLUMN)
 
 
 def check_positions(columns: dict, name: str, rows: np.ndarray) -> None:

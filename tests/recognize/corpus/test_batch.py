@@ -137,3 +137,26 @@ def test_unreachable_dask_scheduler_is_one_line(corpus, capsys, monkeypatch):
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("slipkit recognize: error: --dask tcp://127.0.0.1:9: "
                                                    "cannot reach the Dask scheduler")
+
+
+def test_a_file_out_of_bounds_or_out_of_memory_is_its_own_line(corpus, tmp_path, capsys, monkeypatch):
+    """Issue 19 (3): a CSV whose last t is 1e9 and a recognition out of memory are lines of
+    their own; the other files are answered, with workers too."""
+    lines = Path(corpus[0]).read_text().splitlines()
+    last = lines[-1].split(",")
+    far = tmp_path / "far.csv"
+    far.write_text("\n".join(lines[:-1] + [",".join(["1e9", *last[1:]])]) + "\n")
+    paths = [corpus[0], str(far), corpus[1]]
+    status, out, _ = _output(["recognize", "--json", *paths, "--workers", "2"], capsys)
+    answers = [json.loads(line) for line in out.splitlines()]
+    assert status == 2 and [answer["file"] for answer in answers] == paths
+    assert "base" in answers[0] and "base" in answers[2]
+    assert "at most 60 s between rows" in answers[1]["error"]
+    from recognize import recognizer
+
+    def out_of_memory(*args, **kwargs):
+        raise MemoryError("Unable to allocate 263. GiB")
+
+    monkeypatch.setattr(recognizer, "recognize", out_of_memory)
+    assert RecognitionJob()(corpus[0]) == {
+        "file": corpus[0], "error": f"{corpus[0]}: out of memory in recognition (Unable to allocate 263. GiB)"}

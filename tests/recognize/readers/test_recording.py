@@ -392,6 +392,7 @@ def test_bom_and_blank_lines_are_tolerated_and_rows_count_lines(tmp_path):
         (lambda c: c["qx"].__setitem__(4, np.inf), ["row 5: column 'qx'"]),
         (lambda c: c.pop("qz"), ["missing 'qz'"]),
         (lambda c: c.update(t=c["t"][::-1].copy()), ["row 2", "strictly increasing"]),
+        (lambda c: c["t"].__setitem__(-1, 1e9), ["row 20: t = 1e+09 s comes", "at most 60 s between rows"]),
         (lambda c: [c.update({k: v[:0]}) for k, v in list(c.items())], ["no data rows"]),
     ],
 )
@@ -401,6 +402,15 @@ def test_bad_columns_in_memory(change, fragments):
     with pytest.raises(RecognizeError) as caught:
         recording_from_columns(columns, DEFAULT_TONGS, path="sim-7")
     assert_one_line_error(caught.value, "sim-7", *fragments)
+
+
+def test_a_recording_longer_than_an_hour_is_refused():
+    """Issue 19 (3): its evaluation grid would not fit in memory; a clock mistake."""
+    columns, _ = pose_columns(100, seed=19)
+    columns["t"] = np.arange(100) * 59.0
+    with pytest.raises(RecognizeError) as caught:
+        recording_from_columns(columns, DEFAULT_TONGS, path="sim-9")
+    assert_one_line_error(caught.value, "sim-9", "spans 5841 s; at most 3600 s")
 
 
 def test_bad_geometry_dict_in_memory():

@@ -76,6 +76,18 @@ def test_dropouts_are_missing_rows_and_missing_wrenches(tmp_path):
     np.testing.assert_array_equal(columns["right_mz"][kept], demo.columns["right_mz"][pose_rows & wrench_rows])
 
 
+def test_a_first_stamp_left_unset_is_refused_in_one_line(door, tmp_path):
+    """Issue 19 (3): stamp 0, then epoch stamps: a gap of decades, refused by its row."""
+    columns = {name: values.copy() for name, values in door[0].items()}
+    columns["t"][0] = -EPOCH_NS / 1e9
+    bag = write_recording_bag(tmp_path / "unset.bag", "ros1", columns)
+    assert stamps_ns(columns["t"])[0] < 1e9  # within a second of the epoch's start: unset
+    with pytest.raises(RecognizeError) as caught:
+        read_bag(bag, PADS)
+    message = str(caught.value)
+    assert "\n" not in message and message.startswith(f"{bag}: row 2: t = ") and "at most 60 s between rows" in message
+
+
 def test_wrench_resampled_onto_pose_clock():
     # A wrench stream at 500 Hz, linear in time, with a dropout; the pose clock at 120 Hz.
     wrench_ns = np.arange(0, 1_000_000_000, 2_000_000, dtype=np.int64)

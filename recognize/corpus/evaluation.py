@@ -33,11 +33,13 @@ Definitions (as the recognition benchmark counts them):
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 
 from recognize.exceptions import RecognizeError
 from recognize.readers.tongs import display_name
+from slipkit.core import inputs
 from slipkit.core.vocabulary import BASES, INTERACTIONS
 
 AXIS_KEYS = {"axial": "axis", "prismatic": "direction", "planar": "normal"}
@@ -46,13 +48,13 @@ AXIS_KEYS = {"axial": "axis", "prismatic": "direction", "planar": "normal"}
 def read_truth(path) -> dict[str, dict]:
     """The labels of a truth file, checked; one-line errors naming the file and stem."""
     name = display_name(path)
+    text = inputs.read_text(os.fsdecode(os.fspath(path)), "truth", RecognizeError, inputs.MAX_SMALL_BYTES, name)
     try:
-        with open(path, encoding="utf-8") as stream:
-            truth = json.load(stream)
-    except OSError as error:
-        raise RecognizeError(f"{name}: cannot read: {error.strerror or error}", file=name) from None
-    except (ValueError, UnicodeDecodeError) as error:
+        truth = json.loads(text)
+    except ValueError as error:
         raise RecognizeError(f"{name}: not JSON: {error}", file=name) from None
+    except RecursionError:
+        raise RecognizeError(f"{name}: not usable JSON: nested too deeply", file=name) from None
     if not isinstance(truth, dict):
         raise RecognizeError(f"{name}: expected an object of file stems", file=name)
     for stem, label in truth.items():

@@ -42,6 +42,7 @@ import numpy as np
 from recognize.exceptions import RecognizeError
 from recognize.readers.recording import Recording, recording_from_columns
 from recognize.readers.tongs import TongGeometry, display_name, resolve_tongs
+from slipkit.core.inputs import check_regular_file
 from slipkit.core.vocabulary import POSITION_COLUMNS, QUATERNION_COLUMNS, TIME_COLUMN
 
 #: Suffixes of a single-file bag (a ROS 2 bag may also be its folder with metadata.yaml).
@@ -144,11 +145,24 @@ def _connections(reader, topics: BagTopics, name: str) -> dict:
     return {topic: present[topic] for topic in wanted}
 
 
+def _check_bag_files(path: Path, name: str) -> None:
+    """The bag file, or every entry of a ROS 2 bag folder, a regular file (or a folder):
+    a FIFO would block the reader for ever, a device fill memory."""
+    if not path.is_dir():
+        if path.exists() or path.is_symlink():
+            check_regular_file(str(path), "bag", RecognizeError)
+        return  # missing: the reader's own message
+    for entry in path.iterdir():
+        if not entry.is_dir():
+            check_regular_file(str(entry), "bag", RecognizeError)
+
+
 def _read_messages(path: Path, topics: BagTopics, name: str) -> dict[str, list]:
     """Topic -> [(stamp_ns, values)] (pose values carry the child frame too), one pass."""
     from rosbags.highlevel import AnyReader
 
     samples = {topic: [] for topic in (topics.pose, *topics.wrench_columns())}
+    _check_bag_files(path, name)
     try:
         with AnyReader([path]) as reader:
             connections = _connections(reader, topics, name)

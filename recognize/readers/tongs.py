@@ -26,6 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from recognize.exceptions import RecognizeError
+from slipkit.core import inputs
+from slipkit.core.inputs import MAX_DATA_BYTES, MAX_SMALL_BYTES
 from slipkit.core.rotations import matrices_from_quaternions, unit
 from slipkit.core.vocabulary import DEFAULT_TONGS_JSON
 
@@ -257,27 +259,13 @@ def read_text(path, what: str) -> str:
         what: what the file should be, for messages (e.g. "recording").
 
     Raises:
-        RecognizeError: the file cannot be read or is not UTF-8.
+        RecognizeError: the file cannot be read, is not a regular file (a FIFO, a device),
+            is larger than ``slipkit.core.inputs``' bound, or is not UTF-8.
     """
     if not isinstance(path, (str, bytes, os.PathLike)):
         raise RecognizeError(f"expected the path of a {what} file, got {type(path).__name__} {display_name(path)[:60]}")
-    name = display_name(path)
-    if not name.strip():  # Path("") is the current folder
-        raise RecognizeError(f"empty path: name a {what} file", file=name)
-    try:
-        raw = Path(os.fsdecode(os.fspath(path))).read_bytes()
-    except FileNotFoundError:
-        raise RecognizeError(f"{name}: no such {what} file", file=name) from None
-    except IsADirectoryError:
-        raise RecognizeError(f"{name}: is a directory, not a {what} file", file=name) from None
-    except (OSError, ValueError) as error:
-        reason = getattr(error, "strerror", None) or str(error)
-        raise RecognizeError(f"{name}: cannot read {what} file: {reason}", file=name) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise RecognizeError(f"{name}: not UTF-8 text (bad byte at offset {error.start})", file=name) from None
-    return text[1:] if text.startswith("\ufeff") else text
+    limit = MAX_DATA_BYTES if what == "recording" else MAX_SMALL_BYTES
+    return inputs.read_text(os.fsdecode(os.fspath(path)), what, RecognizeError, limit, name=display_name(path))
 
 
 def load_tongs(path) -> TongGeometry:

@@ -113,15 +113,10 @@ def register(subparsers) -> None:
 def read_result(path: str) -> dict:
     """The one result in ``path`` (a JSON object, or JSON Lines with one result), checked."""
     from execute.exceptions import ExecuteError
+    from slipkit.core.inputs import read_text
     from slipkit.core.validation import check_result
 
-    try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read()
-    except OSError as error:
-        raise ExecuteError(f"{path}: cannot read: {error.strerror}", file=path) from None
-    except UnicodeDecodeError:
-        raise ExecuteError(f"{path}: not a text file (UTF-8 JSON expected)", file=path) from None
+    text = read_text(path, "result", ExecuteError)
     try:
         result = json.loads(text)
     except json.JSONDecodeError as error:

@@ -20,6 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from slipkit.core.errors import SlipkitError, ValidationError
+from slipkit.core.inputs import read_text
 from slipkit.core.rotations import unit
 from slipkit.core.vocabulary import BASES, INTERACTIONS, STRATEGIES
 
@@ -56,15 +57,9 @@ MAX_SAMPLES = 3_600_000
 def read_json(path: str | os.PathLike[str]) -> dict[str, Any]:
     """The JSON object in the file ``path``; a one-line error (file named) otherwise."""
     path = str(path)
+    text = read_text(path, "JSON")
     try:
-        with open(path, encoding="utf-8") as stream:
-            document = json.load(stream)
-    except FileNotFoundError:
-        raise SlipkitError(f"{path}: no such file", file=path) from None
-    except IsADirectoryError:
-        raise SlipkitError(f"{path}: is a folder, not a JSON file", file=path) from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise SlipkitError(f"{path}: cannot read: {error}", file=path) from None
+        document = json.loads(text)
     except json.JSONDecodeError as error:
         raise SlipkitError(f"{path}: not JSON: {error.msg} (line {error.lineno})", file=path) from None
     except RecursionError:

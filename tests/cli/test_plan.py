@@ -2,6 +2,7 @@
 
 import json
 import math
+import os
 import subprocess
 import sys
 
@@ -52,7 +53,9 @@ def test_range_and_duration_replace_the_demonstration(door_result, door_file, tm
 
 
 @pytest.mark.parametrize("content, args, message", [
-    (None, [], "cannot read"),
+    (None, [], "no such result file"),
+    ("FIFO", [], "is a FIFO, not a result file"),
+    ("ZERO", [], "is a device, not a result file"),
     ("{not json", [], "not valid JSON: line 1"),
     ('{"base": "axial"}\n{"base": "axial"}\n', [], "holds 2 JSON lines"),
     (json.dumps({"base": "axial", "interaction": "slip"}), [], "key 'parameters' is missing"),
@@ -71,7 +74,7 @@ def test_range_and_duration_replace_the_demonstration(door_result, door_file, tm
     ("DOOR", ["--range", "0", "30", "--duration", "3000", "--rate", "100"], "300000 samples, more than the 200000"),
     ("DOOR", ["--range", "0", "30", "--duration", "1e-9"], "the motion is too fast"),
     ("DOOR", ["--mu", "nan"], "--mu must be positive"),
-    (bytes(range(256)) * 8, [], "not a text file"),
+    (bytes(range(256)) * 8, [], "not UTF-8 text"),
     ("[" * 100000 + "]" * 100000, [], "not usable JSON: nested too deeply"),
     ("RADIUS", None, "key 'parameters.radius': expected a finite number, got None"),
     ("RADIUS", "big", "key 'parameters.radius': expected a finite number, got 'big'"),
@@ -98,6 +101,12 @@ def test_user_errors_exit_2_with_one_line_naming_the_fault(door_result, tmp_path
         content, args = json.dumps({**door, "parameters": scaled}), []
     elif content == "DOOR":
         content = json.dumps(door)
+    elif content in ("FIFO", "ZERO"):  # issue 19 (4): these hung, or filled memory
+        if content == "FIFO":
+            os.mkfifo(path)
+        else:
+            path.symlink_to("/dev/zero")
+        content = None
     if isinstance(content, bytes):
         path.write_bytes(content)
     elif content is not None:

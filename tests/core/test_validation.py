@@ -2,6 +2,7 @@
 
 import copy
 import json
+import os
 
 import numpy as np
 import pytest
@@ -128,14 +129,17 @@ def test_bad_trajectories_name_file_and_key(key, value, message):
 
 
 @pytest.mark.parametrize("content, message", [
-    (None, "no such file"), ("{", "not JSON"), ("[1, 2]", "expected a JSON object, got list"),
+    (None, "no such JSON file"), ("FIFO", "is a FIFO, not a JSON file"), ("{", "not JSON"), ("[1, 2]", "expected a JSON object, got list"),
     ("[" * 100000 + "]" * 100000, "not usable JSON: nested too deeply"),
 ])
 def test_read_json_says_what_is_wrong_with_the_file(tmp_path, content, message):
     path = tmp_path / "x.json"
-    if content is not None:
+    if content == "FIFO":
+        os.mkfifo(path)
+    elif content is not None:
         path.write_text(content)
     with pytest.raises(SlipkitError, match=message):
         read_json(path)
+    path.unlink(missing_ok=True)
     path.write_text(json.dumps(RESULT))
     assert read_json(path) == RESULT

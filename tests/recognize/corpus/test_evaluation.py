@@ -190,6 +190,23 @@ def test_bad_truth_is_one_line(tmp_path, text, message):
     assert "\n" not in str(error.value)
 
 
+@pytest.mark.parametrize("kind", ["FIFO", "device"])
+def test_a_truth_file_that_is_not_a_regular_file_is_refused_unread(tmp_path, capsys, kind):
+    """Issue 19 (4): a FIFO hung, a link to /dev/zero filled memory."""
+    import os
+
+    from slipkit.cli import main
+
+    truth = tmp_path / "truth.json"
+    if kind == "FIFO":
+        os.mkfifo(truth)
+    else:
+        truth.symlink_to("/dev/zero")
+    assert main(["evaluate", str(tmp_path)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == f"slipkit evaluate: error: {truth}: is a {kind}, not a truth file\n"
+
+
 def test_unreadable_recording_is_reported_and_left_out(corpus, tmp_path, capsys):
     folder, truth = corpus
     broken = {**truth, "labD-ghost-001": {"base": "axial", "interaction": None}}

@@ -355,7 +355,7 @@ def test_bad_recording_names_file_and_row(tmp_path, text, fragments):
 def test_unreadable_recordings(tmp_path):
     latin = tmp_path / "latin.csv"
     latin.write_bytes(csv_text().encode() + "0.9,é,0,0,0,0,0,1\n".encode("latin-1"))
-    cases = [(latin, "not UTF-8"), (tmp_path / "absent.csv", "no such recording file"), (tmp_path, "directory")]
+    cases = [(latin, "not UTF-8"), (tmp_path / "absent.csv", "no such recording file"), (tmp_path, "is a folder")]
     for path, fragment in cases:
         with pytest.raises(RecognizeError) as caught:
             read_recording(path)
@@ -411,6 +411,30 @@ def test_a_recording_longer_than_an_hour_is_refused():
     with pytest.raises(RecognizeError) as caught:
         recording_from_columns(columns, DEFAULT_TONGS, path="sim-9")
     assert_one_line_error(caught.value, "sim-9", "spans 5841 s; at most 3600 s")
+
+
+def test_inputs_that_are_not_regular_files_are_refused_unread(tmp_path):
+    """Issue 19 (4): a FIFO (which would block), links to /dev/zero and /dev/urandom (which
+    would fill memory), a file over the size bound: one line each, nothing read."""
+    import os
+
+    from slipkit.core import inputs
+
+    fifo = tmp_path / "fifo.csv"
+    os.mkfifo(fifo)
+    zero, noise = tmp_path / "zero.csv", tmp_path / "noise.csv"
+    zero.symlink_to("/dev/zero")
+    noise.symlink_to("/dev/urandom")
+    for path, kind in ((fifo, "a FIFO"), (zero, "a device"), (noise, "a device")):
+        with pytest.raises(RecognizeError) as caught:
+            read_recording(path)
+        assert_one_line_error(caught.value, str(path), f"is {kind}, not a recording file")
+    big = tmp_path / "big.csv"
+    with open(big, "wb") as stream:  # sparse: no disk used
+        stream.truncate(inputs.MAX_DATA_BYTES + 1)
+    with pytest.raises(RecognizeError) as caught:
+        read_recording(big)
+    assert_one_line_error(caught.value, str(big), "1073741825 bytes, more than a recording file may hold (1 GiB)")
 
 
 def test_bad_geometry_dict_in_memory():

@@ -177,6 +177,22 @@ def test_wrench_topic_of_the_wrong_type(tmp_path):
                                 "expected geometry_msgs/msg/WrenchStamped")
 
 
+def test_bags_that_are_not_regular_files_are_refused_unread(tmp_path):
+    """Issue 19 (4): a FIFO bag hung, a link to /dev/urandom filled memory."""
+    import os
+
+    fifo, noise, folder = tmp_path / "fifo.bag", tmp_path / "noise.mcap", tmp_path / "ros2_bag"
+    os.mkfifo(fifo)
+    noise.symlink_to("/dev/urandom")
+    folder.mkdir()
+    os.mkfifo(folder / "metadata.yaml")
+    for path, culprit, kind in ((fifo, fifo, "a FIFO"), (noise, noise, "a device"),
+                                (folder, folder / "metadata.yaml", "a FIFO")):
+        with pytest.raises(RecognizeError) as caught:
+            read_bag(path, PADS)
+        assert str(caught.value) == f"{culprit}: is {kind}, not a bag file"
+
+
 @pytest.mark.parametrize("kind", FORMATS)
 def test_empty_bag_and_empty_topic(tmp_path, kind):
     with BagWriter(bag_path(tmp_path, kind), kind) as bag:

@@ -182,7 +182,7 @@ def test_unreadable_geometry_files(tmp_path):
     for path, fragment in [
         (not_utf8, "not UTF-8"),
         (tmp_path / "absent.json", "no such"),
-        (tmp_path, "directory"),
+        (tmp_path, "is a folder"),
     ]:
         with pytest.raises(RecognizeError) as caught:
             load_tongs(path)

@@ -17,6 +17,7 @@ from pathlib import Path
 from recognize.exceptions import RecognizeError
 from slipkit.cli.recognize import add_bag_arguments, bag_topics
 from slipkit.core.errors import SlipkitError
+from slipkit.core.files import check_output_folder, check_output_option
 
 
 def register(subparsers) -> None:
@@ -87,11 +88,11 @@ def run(args: argparse.Namespace) -> int:
             raise RecognizeError(f"{first} and {bag} would both write {Path(args.output) / (Path(bag).stem + '.csv')}: "
                                  "rename one, or convert them separately", key="-o")
     if several:
-        try:
-            Path(args.output).mkdir(parents=True, exist_ok=True)
-        except OSError as error:
-            raise RecognizeError(f"-o {args.output}: cannot create folder: {error.strerror or error}",
-                                 key="-o") from None
+        check_output_folder("-o", args.output, RecognizeError)
+    else:
+        check_output_option("-o", args.output, RecognizeError)
+        if Path(args.output).suffix.lower() == ".csv":  # else refused by convert()
+            check_output_option("-o", str(Path(args.output).with_suffix(".tongs.json")), RecognizeError)
     failed = False
     for bag in args.bags:
         try:

@@ -35,7 +35,9 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from recognize.simulation.scenario import toaster_door_slip
+    from slipkit.cli.view import check_output_arguments
 
+    check_output_arguments(args)
     run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot, html_path=args.html,
                  seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip")
     return 0

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from recognize.exceptions import RecognizeError
 from slipkit.cli.recognize import add_batch_arguments, parse_settings, progress_wanted
-from slipkit.core.files import json_ready
+from slipkit.core.files import check_output_folder, check_output_option, json_ready
 
 
 def register(subparsers) -> None:
@@ -77,23 +77,32 @@ def evaluation_text(figures: dict) -> str:
     return "\n".join(lines)
 
 
+def report_folders(report: str) -> Path:
+    """Before any recognition: the ``--report`` page can be written, and its evidence
+    folder ``OUT.evidence`` (made now) is not the page itself; returns the folder."""
+    check_output_option("--report", report, RecognizeError)
+    page = Path(report)
+    if page.suffix.lower() == ".evidence":
+        raise RecognizeError(f"--report {report}: the page would be its own evidence folder: name it OUT.html",
+                             key="--report")
+    evidence_folder = page.with_suffix(".evidence")
+    check_output_folder("--report", str(evidence_folder), RecognizeError)
+    return evidence_folder
+
+
 def run(args: argparse.Namespace) -> int:
     from recognize.corpus.batch import RecognitionJob, ordered_map
     from recognize.corpus.evaluation import evaluate, read_truth
+    from recognize.corpus.pool import check_workers
 
     corpus = Path(args.corpus)
     if not corpus.is_dir():
         raise RecognizeError(f"{corpus}: not a folder")
+    check_workers(args.workers)
     truth = read_truth(args.truth or corpus / "truth.json")
     stems = sorted(truth)
     paths = [str(corpus / f"{stem}.csv") for stem in stems]
-    evidence_folder = None if args.report is None else Path(args.report).with_suffix(".evidence")
-    if evidence_folder is not None:
-        try:
-            evidence_folder.mkdir(parents=True, exist_ok=True)
-        except OSError as error:
-            raise RecognizeError(f"--report {args.report}: cannot create {evidence_folder}: "
-                                 f"{error.strerror or error}", key="--report") from None
+    evidence_folder = None if args.report is None else report_folders(args.report)
     job = RecognitionJob(tongs=args.tongs, settings=parse_settings(args.set),
                          plot=None if evidence_folder is None else str(evidence_folder), several=True)
     results, errors = {}, []

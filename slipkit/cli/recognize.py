@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
-from slipkit.core.files import json_ready
+from slipkit.core.files import check_output_folder, check_output_option, json_ready
 
 
 def register(subparsers) -> None:
@@ -99,10 +99,11 @@ def _check_destinations(args) -> None:
     for flag, option, suffix in (("-o", args.output, ".result.json"), ("--plot", args.plot, ".evidence.png")):
         if option is None:
             continue
+        if not several:
+            check_output_option(flag, option, RecognizeError)
+            continue
         if not option.strip():
             raise RecognizeError(f"{flag}: empty path", key=flag)
-        if not several:
-            continue
         folder = Path(option)
         if folder.exists() and not folder.is_dir():
             raise RecognizeError(f"{flag} {option}: is not a folder: with several recordings {flag} names the "
@@ -113,11 +114,7 @@ def _check_destinations(args) -> None:
             if first != path:
                 raise RecognizeError(f"{first} and {path} would both write {folder / (Path(path).stem + suffix)}: "
                                      "rename one, or recognize them separately", key=flag)
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError as error:
-            raise RecognizeError(f"{flag} {option}: cannot create folder: {error.strerror or error}",
-                                 key=flag) from None
+        check_output_folder(flag, option, RecognizeError)
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
+from slipkit.core.files import check_output_folder, check_output_option
 
 # Flag -> (Scenario field, type); None-valued flags leave the drawn scenario alone.
 _OVERRIDES = {
@@ -67,6 +68,7 @@ def run(args) -> int:
         raise RecognizeError("--dir goes with --set N")
     if args.output is None:
         raise RecognizeError("name the recording to write with -o OUT.csv")
+    check_output_option("-o", args.output, RecognizeError)
     demo = _simulate_one(args, args.base, args.interaction, args.seed)
     written = _write(demo, args.output)
     print(f"wrote {written[0]} ({demo.truth['base']}/{demo.truth['interaction']}, "
@@ -85,11 +87,8 @@ def _run_set(args) -> int:
         raise RecognizeError(f"--set must be at least 1, not {args.set}")
     if args.dir is None:
         raise RecognizeError("--set N needs --dir DIR")
+    check_output_folder("--dir", args.dir, RecognizeError)
     folder = Path(args.dir)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise RecognizeError(f"{folder}: cannot create folder: {error.strerror or error}") from None
     failures = 0
     for model, (base, interaction) in enumerate((b, i) for b in BASES for i in INTERACTIONS):
         for k in range(args.set):

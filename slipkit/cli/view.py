@@ -10,6 +10,7 @@ not at all.
 from __future__ import annotations
 
 import argparse
+import math
 
 
 def register(subparsers) -> None:
@@ -34,10 +35,22 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
                         help="serve for S seconds, then stop (default: until Ctrl-C)")
 
 
+def check_output_arguments(args: argparse.Namespace) -> None:
+    """Before any work: ``--html`` can be written (``--html ''`` is an error, not a live
+    server), ``--seconds`` is a positive number of seconds."""
+    from slipkit.core.errors import SlipkitError
+    from slipkit.core.files import check_output_option
+
+    check_output_option("--html", args.html)
+    if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):
+        raise SlipkitError(f"--seconds {args.seconds:g}: must be a positive number of seconds", key="--seconds")
+
+
 def run(args) -> int:
     from slipkit.core.validation import read_json
     from slipkit.viewer.show import demonstration_of, view
 
+    check_output_arguments(args)
     demonstration = None
     if args.recording:
         from recognize.readers.recording import read_recording

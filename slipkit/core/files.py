@@ -117,6 +117,17 @@ def _target(path: str, error: ErrorType) -> str:
     return target
 
 
+def check_output_path(path: str, error: ErrorType = SlipkitError) -> None:
+    """Raise ``error`` unless ``path`` can be written: its folder exists and it is
+    new, a regular file, or a link to one (for checks before long work)."""
+    target = _target(path, error)
+    folder = os.path.dirname(os.path.abspath(target))
+    if not os.path.isdir(folder):
+        raise error(f"{path}: cannot write: no folder {folder}")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise error(f"{path}: cannot write: the folder {folder} is not writable")
+
+
 class _Ended(BaseException):
     """A signal ended the write (raised from the handler, so that cleanup runs)."""
 
@@ -234,6 +245,30 @@ def write_text_atomically(path: StrPath, text: str, error: ErrorType = SlipkitEr
     """:func:`write_atomically` for UTF-8 text (newlines as given)."""
     data = text.encode("utf-8")
     write_atomically(path, lambda stream: stream.write(data), error)
+
+
+def check_output_option(flag: str, path: str | None, error: ErrorType = SlipkitError) -> None:
+    """:func:`check_output_path` for the command-line option ``flag`` (None: not given),
+    before any work: ``-o ''`` is an error, not "no output"."""
+    if path is None:
+        return
+    if not path.strip():
+        raise error(f"{flag}: empty path")
+    check_output_path(path, error)
+
+
+def check_output_folder(flag: str, path: str, error: ErrorType = SlipkitError) -> None:
+    """Before any work: ``path`` can hold new files (a folder, made now if missing)."""
+    if not path.strip():
+        raise error(f"{flag}: empty path")
+    if os.path.lexists(path) and not os.path.isdir(path):
+        raise error(f"{flag} {path}: is not a folder")
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as failure:
+        raise error(f"{flag} {path}: cannot create folder: {failure.strerror or failure}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise error(f"{flag} {path}: cannot write: the folder is not writable")
 
 
 def write_json_atomically(path: StrPath, value: Any, error: ErrorType = SlipkitError, indent: int | None = 1) -> None:

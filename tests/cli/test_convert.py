@@ -121,3 +121,20 @@ def test_a_folder_at_the_tongs_path_is_refused_before_the_csv_is_written(bag, tm
     err = capsys.readouterr().err
     assert err == f"slipkit convert: error: {tmp_path / 'out.tongs.json'}: cannot write: is a folder\n"
     assert sorted(path.name for path in tmp_path.iterdir()) == ["out.tongs.json"]
+
+
+@pytest.mark.parametrize("output, message", [
+    ("", "-o: empty path"),
+    ("/", "/: cannot write: is a folder"),
+    ("/dev/null", "/dev/null: cannot write: is a device, not a regular file"),
+    ("MISSING/x.csv", "cannot write: no folder"),
+])
+def test_outputs_are_checked_before_the_bag_is_read(bag, tmp_path, capsys, monkeypatch, output, message):
+    """Issue 19 (6)."""
+    from recognize.readers import rosbag
+
+    monkeypatch.setattr(rosbag, "bag_columns", lambda *a, **k: pytest.fail("read before checking"))
+    output = str(tmp_path / output) if output.startswith("MISSING") else output
+    assert main(["convert", str(bag[0]), "-o", output, *BAG_FLAGS]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("slipkit convert: error: ") and message in err

@@ -195,3 +195,30 @@ def test_coordinates_in_the_wrong_unit_are_refused(door_csv, tmp_path, capsys):
     big.write_text("\n".join(scaled) + "\n")
     assert main(["recognize", str(big)]) == 2
     assert "m is farther than 1000 m from the origin" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("flag", ["-o", "--plot"])
+@pytest.mark.parametrize("target, message", [
+    ("/dev/null", "/dev/null: cannot write: is a device, not a regular file"),
+    ("FIFO", "cannot write: is a FIFO, not a regular file"),
+    ("FOLDER", "cannot write: is a folder"),
+    ("MISSING/x", "cannot write: no folder"),
+])
+def test_outputs_are_checked_before_recognition(door_csv, tmp_path, capsys, monkeypatch, flag, target, message):
+    """Issue 19 (6): every output refused in one line before any recording is read."""
+    import os
+
+    from recognize.readers import recording
+
+    monkeypatch.setattr(recording, "read_recording", lambda *a, **k: pytest.fail("recognized before checking"))
+    if target == "FIFO":
+        target = str(tmp_path / "fifo")
+        os.mkfifo(target)
+    elif target == "FOLDER":
+        target = str(tmp_path)
+    elif target.startswith("MISSING"):
+        target = str(tmp_path / target)
+    assert main(["recognize", str(door_csv), flag, target]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1
+    assert captured.err.startswith("slipkit recognize: error: ") and message in captured.err

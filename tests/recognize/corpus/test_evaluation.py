@@ -277,3 +277,31 @@ def test_real_corpus_scored_like_its_recognitions(capsys):
         1 for s in labelled if results[s]["base"] != truth[s]["base"])
     assert set(figures["per_source"]) == {s.rsplit("-", 1)[0] for s in truth}
     assert sum(scores["n"] for scores in figures["per_source"].values()) == 58
+
+
+@pytest.mark.parametrize("report, message", [
+    ("", "--report: empty path"),
+    (".", ".: cannot write: is a folder"),
+    ("/", "/: cannot write: is a folder"),
+    ("/dev/null", "/dev/null: cannot write: is a device, not a regular file"),
+    ("FIFO", "cannot write: is a FIFO, not a regular file"),
+    ("SELF", "the page would be its own evidence folder: name it OUT.html"),
+])
+def test_the_report_is_checked_before_recognition(corpus, tmp_path, capsys, monkeypatch, report, message):
+    """Issue 19 (6): a traceback, or the corpus recognized and the evidence written first."""
+    import os
+
+    from recognize.corpus import batch
+    from slipkit.cli import main
+
+    monkeypatch.setattr(batch, "ordered_map", lambda *a, **k: pytest.fail("recognized before checking"))
+    if report == "FIFO":
+        report = str(tmp_path / "page.html")
+        os.mkfifo(report)
+    elif report == "SELF":
+        report = str(tmp_path / "page.evidence")
+    assert main(["evaluate", str(corpus[0]), "--report", report]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1
+    assert captured.err.startswith("slipkit evaluate: error: ") and message in captured.err
+    assert sorted(path.name for path in tmp_path.iterdir()) == (["page.html"] if report.endswith("page.html") else [])

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 import os
 from typing import Any, NoReturn
 
@@ -86,10 +87,12 @@ def vector(document: Any, key: str | int, source: str, size: int = 3, label: str
     """``document[key]`` as a finite float vector of ``size`` (normalised if ``unit_length``)."""
     label = label or str(key)
     value = field(document, key, source, label)
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    listed = value.tolist() if isinstance(value, np.ndarray) else value
+    # Strings and booleans are not numbers here, though numpy would convert them.
+    if not isinstance(listed, (list, tuple)) or not all(
+            isinstance(v, numbers.Real) and not isinstance(v, bool) for v in listed):
         _fail(source, label, f"expected {size} finite numbers, got {value!r}")
+    array = np.asarray(listed, dtype=float)
     if array.shape != (size,) or not np.all(np.isfinite(array)):
         _fail(source, label, f"expected {size} finite numbers, got {value!r}")
     if unit_length:
@@ -228,6 +231,9 @@ def check_demonstration(result: dict[str, Any], base: str, source: str) -> tuple
         _fail(source, "demonstration", "has non-finite values")
     if np.any(np.diff(t) <= 0):
         _fail(source, "demonstration.t", "is not strictly increasing")
+    if demonstration.get("start_quaternion") is not None:  # world_q_tong at the start, [qx, qy, qz, qw]
+        vector(demonstration, "start_quaternion", source, size=4, label="demonstration.start_quaternion",
+               unit_length=True)
     return t, coordinate
 
 

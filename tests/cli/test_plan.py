@@ -80,6 +80,8 @@ def test_range_and_duration_replace_the_demonstration(door_result, door_file, tm
     ("RADIUS", "big", "key 'parameters.radius': expected a finite number, got 'big'"),
     ("RADIUS", [0.5], "key 'parameters.radius': expected a finite number, got [0.5]"),
     ("TIMES", None, "key 'demonstration.t': expected numbers"),
+    ("QUATERNION", [0, 0, 0, 0], "key 'demonstration.start_quaternion': is a zero vector"),
+    ("QUATERNION", "up", "key 'demonstration.start_quaternion': expected 4 finite numbers, got 'up'"),
     ("HUGE", None, "key 'parameters.center': coordinates beyond 1000 m"),
     ("DOOR", ["--urdf", "arm.urdf"], "--urdf needs --tool-frame"),
     ("DOOR", ["--urdf", "none.urdf", "--tool-frame", "x"], "none.urdf: no such URDF file"),
@@ -95,6 +97,8 @@ def test_user_errors_exit_2_with_one_line_naming_the_fault(door_result, tmp_path
     elif content == "TIMES":
         content, args = json.dumps({**door, "demonstration": {**door["demonstration"], "t": [
             str(t) for t in door["demonstration"]["t"]]}}), []
+    elif content == "QUATERNION":  # issue 19 (7): a traceback in execute/environment.py
+        content, args = json.dumps({**door, "demonstration": {**door["demonstration"], "start_quaternion": args}}), []
     elif content == "HUGE":
         scaled = {**door["parameters"], "center": [1e9 * c for c in door["parameters"]["center"]],
                   "radius": 1e9 * door["parameters"]["radius"]}

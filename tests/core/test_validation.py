@@ -66,6 +66,15 @@ def test_good_documents_pass_unchanged():
     ("demonstration.t", ["0", "0.5", "1"], "key 'demonstration.t': expected numbers"),
     ("demonstration.t", [True, False, True], "key 'demonstration.t': expected numbers"),
     ("demonstration.coordinate", [[0.0], 0.1, 0.2], "key 'demonstration.coordinate': expected rows of numbers"),
+    # Issue 19 (7): tracebacks in the planner, or strings and booleans planned as numbers.
+    ("demonstration.start_quaternion", [0, 0, 0, 0], "key 'demonstration.start_quaternion': is a zero vector"),
+    ("demonstration.start_quaternion", [float("nan"), 0, 0, 1], "key 'demonstration.start_quaternion': expected 4 "
+     "finite numbers"),
+    ("demonstration.start_quaternion", "up", "key 'demonstration.start_quaternion': expected 4 finite numbers"),
+    ("demonstration.start_quaternion", [0, 0, 1], "key 'demonstration.start_quaternion': expected 4 finite numbers"),
+    ("demonstration.start_quaternion", [0, 0, 0.5, 0.5], "key 'demonstration.start_quaternion': expected a unit"),
+    ("parameters.axis", ["1", "0", "0"], "key 'parameters.axis': expected 3 finite numbers, got ['1', '0', '0']"),
+    ("parameters.center", [True, False, True], "key 'parameters.center': expected 3 finite numbers, got [True"),
 ])
 def test_bad_results_name_file_and_key(key, value, message):
     with pytest.raises(ValidationError) as caught:

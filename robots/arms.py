@@ -29,6 +29,7 @@ import numpy as np
 
 from robots.exceptions import RobotsError
 from robots.limits import ArmLimits, default_limits, limits_for
+from robots.urdf_checks import check_file, check_joint_limits, parser_output, what_the_parser_said
 
 #: Name of the frame added to every reduced model at the tool point.
 TOOL_FRAME_NAME = "slipkit_tool"
@@ -272,20 +273,27 @@ def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
     """
     import pinocchio as pin
 
+    check_file(urdf_path, "URDF")
     path = os.path.realpath(urdf_path)
-    if not os.path.isfile(path):
-        raise RobotsError(f"{urdf_path}: no such URDF file", file=urdf_path)
     dirs = [os.path.realpath(d) for d in package_dirs] or [os.path.dirname(path)]
+    said: list[str] = []
     try:
-        model, collision_model, visual_model = pin.buildModelsFromUrdf(path, dirs)
+        with parser_output(said):
+            model, collision_model, visual_model = pin.buildModelsFromUrdf(path, dirs)
     except Exception as error:  # Pinocchio raises ValueError/RuntimeError for bad files
-        raise RobotsError(f"{urdf_path}: cannot build a model: {error}", file=urdf_path) from error
+        raise RobotsError(f"{urdf_path}: cannot build a model: {_first_line(error)}{what_the_parser_said(said)}",
+                          file=urdf_path) from None
+    check_joint_limits(model, urdf_path)
     q0 = np.clip((model.lowerPositionLimit + model.upperPositionLimit) / 2, -np.pi, np.pi)
     collision_model.addAllCollisionPairs()
     if srdf_path is not None:
-        if not os.path.isfile(srdf_path):
-            raise RobotsError(f"{srdf_path}: no such SRDF file", file=srdf_path)
-        pin.removeCollisionPairs(model, collision_model, srdf_path, False)
+        check_file(srdf_path, "SRDF")
+        try:
+            with parser_output(said):
+                pin.removeCollisionPairs(model, collision_model, srdf_path, False)
+        except Exception as error:  # noqa: BLE001  (the SRDF reader's errors are the file's)
+            raise RobotsError(f"{srdf_path}: not a usable SRDF: {_first_line(error)}{what_the_parser_said(said)}",
+                              file=srdf_path) from None
         try:
             q0 = pin.loadReferenceConfigurations(model, srdf_path, False) or q0
             q0 = np.array(model.referenceConfigurations[next(iter(model.referenceConfigurations)).key()])
@@ -296,6 +304,10 @@ def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
     name = os.path.splitext(os.path.basename(path))[0]
     loaded = _Loaded(model, visual_model, collision_model, np.array(q0, dtype=float), path, path, dirs)
     return _build(name, loaded, _generic_spec(name, model, tool_frame, slip_axis), default_limits())
+
+
+def _first_line(error: Exception) -> str:
+    return str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
 
 
 def _remove_touching_pairs(model, collision_model, q, samples: int = 200) -> None:

@@ -26,6 +26,9 @@ import sys
 
 STRATEGY_CHOICES = ("rigid", "slip", "free", "both")
 
+#: ``--max-acceleration`` bounds, rad/s^2: below, a door takes hours; above, no arm.
+ACCELERATION_BOUNDS = (1e-3, 1e4)
+
 
 def _add_common(parser) -> None:
     parser.add_argument("result", metavar="RESULT.json",
@@ -254,6 +257,10 @@ def arm_from_args(args):
         if len(values) not in (1, arm.nq) or not all(v > 0 and math.isfinite(v) for v in values):
             raise ExecuteError(f"--max-acceleration: give 1 or {arm.nq} positive values, got "
                                f"{' '.join(map(str, values))}", key="--max-acceleration")
+        low, high = ACCELERATION_BOUNDS
+        if not all(low <= v <= high for v in values):  # beyond, the time scaling only fails, noisily
+            raise ExecuteError(f"--max-acceleration {' '.join(map(str, values))}: expected {low:g} to {high:g} "
+                               "rad/s^2", key="--max-acceleration")
         limits = dataclasses.replace(limits, acceleration=tuple(values), jerk=None,
                                      source=f"{limits.source}; acceleration given by hand")
     if args.max_grip_force is not None:

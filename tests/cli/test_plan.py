@@ -86,6 +86,7 @@ def test_range_and_duration_replace_the_demonstration(door_result, door_file, tm
     ("DOOR", ["--urdf", "arm.urdf"], "--urdf needs --tool-frame"),
     ("DOOR", ["--urdf", "none.urdf", "--tool-frame", "x"], "none.urdf: no such URDF file"),
     ("DOOR", ["--max-acceleration", "1", "2"], "--max-acceleration: give 1 or 7"),
+    ("DOOR", ["--max-acceleration", "1e-9"], "--max-acceleration 1e-09: expected 0.001 to 10000 rad/s^2"),
     ("DOOR", ["--leaf-height", "-1"], "--leaf-height must be a non-negative length"),
     ("DOOR", ["--srdf", "x.srdf"], "--srdf goes with --urdf"),
 ])

@@ -19,6 +19,24 @@ from slipkit.core.vocabulary import MU_K_MEAN
 
 
 @dataclass(frozen=True)
+class Range:
+    """The values a setting may take: from ``low`` to ``high``, each end in or out."""
+
+    low: float
+    high: float
+    low_open: bool = False
+    high_open: bool = False
+
+    def holds(self, value: float) -> bool:
+        above = value > self.low if self.low_open else value >= self.low
+        below = value < self.high if self.high_open else value <= self.high
+        return above and below and value < float("inf")
+
+    def __str__(self) -> str:
+        return f"{'(' if self.low_open else '['}{self.low:g}, {self.high:g}{')' if self.high_open else ']'}"
+
+
+@dataclass(frozen=True)
 class Settings:
     # Position error level r_SE = hypot(position_sigmas * sigma_r, tolerance), where
     # tolerance = max(position_floor_m, position_tolerance_fraction * extent of the motion):
@@ -117,15 +135,18 @@ class Settings:
     min_motion_sigmas: float = 10.0
 
     def __post_init__(self):
-        """Refuse settings that leave recognition nothing to decide by (one line each)."""
+        """Refuse settings outside their :data:`RANGES`, or that leave recognition nothing
+        to decide by (one line each)."""
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value < float("inf"):
-                raise RecognizeError(f"setting '{f.name}': must be a finite number >= 0, got {value!r}",
+            valid = RANGES.get(f.name, Range(0.0, float("inf"), high_open=True))
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not valid.holds(value):
+                raise RecognizeError(f"setting '{f.name}': must be a finite number in {valid}, got {value!r}",
                                      key=f.name)
-        for name in ("mu_k", "smoothing_window_s", "velocity_window_s", "wrench_length_m"):
-            if not getattr(self, name) > 0:
-                raise RecognizeError(f"setting '{name}': must be positive, got {getattr(self, name)!r}", key=name)
+        if self.engaged_stroke_min_m > self.engaged_stroke_max_m:
+            raise RecognizeError(f"settings 'engaged_stroke_min_m', 'engaged_stroke_max_m': the shortest stroke "
+                                 f"{self.engaged_stroke_min_m:g} m is longer than the longest "
+                                 f"{self.engaged_stroke_max_m:g} m", key="engaged_stroke_min_m")
         if not self.prior_rigid + self.prior_slip + self.prior_free > 0:
             raise RecognizeError("settings 'prior_rigid', 'prior_slip', 'prior_free': at least one must be "
                                  "positive (all zero leave nothing to choose)", key="prior_rigid")
@@ -162,3 +183,42 @@ class Settings:
     def to_dict(self) -> dict:
         """Every setting by name (the result's ``settings``)."""
         return dataclasses.asdict(self)
+
+
+_SIGMAS = Range(0.0, 100.0)  # noise multiples: beyond 100 no sample ever counts
+_FRACTION = Range(0.0, 1.0)
+_RATIO = Range(0.0, 100.0)
+_SECONDS = Range(0.0, 60.0)
+_POSITIVE_SECONDS = Range(0.0, 10.0, low_open=True)
+_METRES = Range(0.0, 10.0)
+
+#: The valid range of every setting (``slipkit recognize --set`` says it when refused).
+RANGES = {
+    "position_sigmas": _SIGMAS, "position_floor_m": Range(0.0, 1.0), "position_tolerance_fraction": _FRACTION,
+    "orientation_sigmas": _SIGMAS, "orientation_tolerance_deg": Range(0.0, 90.0),
+    "orientation_tolerance_fraction": _FRACTION,
+    "force_ratio": Range(0.0, 10.0), "force_sigmas": _SIGMAS,
+    "moment_sigmas": _SIGMAS, "moment_tolerance_Nm": Range(0.0, 100.0),
+    "wrench_length_m": Range(0.0, 10.0, low_open=True),
+    # Counts in excess of every sample would make every model fit.
+    "outlier_fraction": Range(0.0, 1.0, high_open=True),
+    "base_margin_sigmas": _SIGMAS,
+    # A significance level: 0 never rejects the line, 1 always does (and divides by zero).
+    "arc_test_alpha": Range(0.0, 0.5, low_open=True),
+    "arc_sagitta_ratio": _RATIO, "arc_min_turn_deg": Range(0.0, 360.0),
+    "planar_width_ratio": _RATIO, "planar_width_fraction": _FRACTION,
+    "engaged_grip_fraction": _FRACTION, "engaged_grip_sigmas": _SIGMAS, "engaged_min_grip_N": Range(0.0, 1e3),
+    "engaged_sigmas": Range(0.0, 100.0, low_open=True), "engaged_gap_s": _SECONDS,
+    "engaged_stroke_min_m": _METRES, "engaged_stroke_max_m": _METRES,
+    "engaged_pause_fraction": _FRACTION, "engaged_pause_min_s": _SECONDS,
+    "tracker_max_lag_s": Range(0.0, 10.0), "tracker_scale_tolerance": Range(0.0, 1.0, high_open=True),
+    "ambiguous_margin": Range(0.0, 10.0), "rigid_centre_tolerance_fraction": Range(0.0, 10.0),
+    "mu_k": Range(0.0, 10.0, low_open=True),
+    "prior_rigid": Range(0.0, 1e6), "prior_slip": Range(0.0, 1e6), "prior_free": Range(0.0, 1e6),
+    "irls_iterations": Range(1, 1000),
+    "glitch_sigmas": Range(0.0, 1e3, low_open=True), "glitch_position_floor_m": _METRES,
+    "glitch_orientation_floor_deg": Range(0.0, 180.0),
+    "velocity_window_s": _POSITIVE_SECONDS, "min_speed_m_s": _METRES, "speed_sigmas": _SIGMAS,
+    "smoothing_window_s": _POSITIVE_SECONDS,
+    "min_motion_m": _METRES, "min_motion_sigmas": Range(0.0, 1e3),
+}

@@ -167,8 +167,9 @@ def test_an_empty_output_path_is_an_error(door_csv, capsys):
 
 
 @pytest.mark.parametrize("assignments, message", [
-    (["mu_k=0"], "setting 'mu_k': must be positive, got 0.0"),
-    (["mu_k=inf"], "setting 'mu_k': must be a finite number >= 0, got inf"),
+    (["mu_k=0"], "setting 'mu_k': must be a finite number in (0, 10], got 0.0"),
+    (["mu_k=inf"], "setting 'mu_k': must be a finite number in (0, 10], got inf"),
+    (["arc_test_alpha=1"], "setting 'arc_test_alpha': must be a finite number in (0, 0.5], got 1.0"),
     (["prior_rigid=0", "prior_slip=0", "prior_free=0"], "at least one must be positive"),
     (["orientation_sigmas=0", "orientation_tolerance_deg=0", "orientation_tolerance_fraction=0"],
      "all zero make the orientation error level zero"),

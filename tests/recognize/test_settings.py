@@ -83,13 +83,21 @@ def test_set_text_is_parsed_by_the_field_type():
     (["irls_iterations=1.5"], "setting 'irls_iterations': not a whole number: '1.5'"),
     (["mu_k=abc"], "setting 'mu_k': not a number: 'abc'"),
     (["mu_k"], "--set 'mu_k': expected KEY=VALUE"),
-    (["mu_k=0"], "setting 'mu_k': must be positive, got 0.0"),
-    (["glitch_sigmas=-1"], "setting 'glitch_sigmas': must be a finite number >= 0, got -1.0"),
-    (["force_ratio=inf"], "setting 'force_ratio': must be a finite number >= 0, got inf"),
+    (["mu_k=0"], "setting 'mu_k': must be a finite number in (0, 10], got 0.0"),
+    (["glitch_sigmas=-1"], "setting 'glitch_sigmas': must be a finite number in (0, 1000], got -1.0"),
+    (["force_ratio=inf"], "setting 'force_ratio': must be a finite number in [0, 10], got inf"),
+    # Issue 19 (10): a ZeroDivisionError, or a door called prismatic.
+    (["arc_test_alpha=1"], "setting 'arc_test_alpha': must be a finite number in (0, 0.5], got 1.0"),
+    (["arc_test_alpha=0"], "setting 'arc_test_alpha': must be a finite number in (0, 0.5], got 0.0"),
+    (["arc_test_alpha=2"], "setting 'arc_test_alpha': must be a finite number in (0, 0.5], got 2.0"),
+    (["outlier_fraction=2"], "setting 'outlier_fraction': must be a finite number in [0, 1), got 2.0"),
+    (["irls_iterations=0"], "setting 'irls_iterations': must be a finite number in [1, 1000], got 0"),
+    (["engaged_stroke_min_m=0.5"], "the shortest stroke 0.5 m is longer than the longest 0.1 m"),
     (["prior_rigid=0", "prior_slip=0", "prior_free=0"], "at least one must be positive"),
     (["moment_sigmas=0", "moment_tolerance_Nm=0"], "all zero make the moment error level zero"),
 ])
 def test_a_bad_set_is_refused_in_one_line_naming_the_setting(assignments, message):
+    """Every refusal names the setting and its range."""
     with pytest.raises(RecognizeError) as caught:
         parse_settings(assignments)
     assert message in str(caught.value) and "\n" not in str(caught.value)
@@ -141,3 +149,12 @@ def test_a_change_reaches_the_result():
     assert changed["evidence"]["thresholds"]["position_m"] < math.hypot(floor, 3.5 * 5e-3)
     assert (changed["evidence"]["thresholds"]["orientation_rad"]
             == pytest.approx(default["evidence"]["thresholds"]["orientation_rad"]))
+
+
+def test_every_setting_has_a_range_holding_its_default():
+    """Issue 19 (10): a range for each setting, stated in RANGES, that its default is in."""
+    from recognize.settings import RANGES
+
+    assert set(FIELDS) <= set(RANGES), sorted(set(FIELDS) - set(RANGES))
+    for name in FIELDS:
+        assert RANGES[name].holds(getattr(Settings(), name)), name

@@ -37,14 +37,17 @@ def read_source(path, tongs=None, topics: BagTopics | None = None):
     return read_recording(path, tongs)
 
 
-def destination(option: str | None, path: str, several: bool, suffix: str) -> Path | None:
+def destination(option: str | None, path: str, several: bool, suffix: str, root: str | None = None) -> Path | None:
     """Where a file for recording ``path`` goes: ``option`` itself for one recording,
-    ``option/STEM{suffix}`` for several (the caller makes the folder, once)."""
+    ``option/STEM{suffix}`` for several (the caller makes the folder, once). With
+    ``root``, STEM is ``path`` relative to ``root`` less its suffix (``sub/x``), so that
+    ``sub/x.csv`` and ``sub2/x.csv`` keep apart."""
     if option is None:
         return None
     if not several:
         return Path(option)
-    return Path(option) / f"{Path(path).stem}{suffix}"
+    name = Path(path).stem if root is None else Path(path).relative_to(root).with_suffix("").as_posix()
+    return Path(option) / f"{name}{suffix}"
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,8 @@ class RecognitionJob:
             found by recognition (``recognize.recognizer.recognize``'s ``engaged``).
         output, plot: as ``slipkit recognize -o`` and ``--plot`` (see :func:`destination`).
         several: whether ``output`` and ``plot`` are folders.
+        root: name the files in those folders by the path relative to ``root``
+            (:func:`destination`), in subfolders made as needed.
     """
 
     tongs: str | None = None
@@ -68,6 +73,7 @@ class RecognitionJob:
     output: str | None = None
     plot: str | None = None
     several: bool = False
+    root: str | None = None
 
     def __call__(self, path: str) -> dict:
         """``{"file": path, **result}``, or ``{"file": path, "error": one line}``."""
@@ -76,10 +82,10 @@ class RecognitionJob:
         try:
             recognition = recognizer.recognize(read_source(path, self.tongs, self.topics), self.settings,
                                                engaged=self.engaged)
-            output = destination(self.output, path, self.several, ".result.json")
+            output = self._destination(self.output, path, ".result.json")
             if output is not None:
                 write_json_atomically(output, {"file": path, **recognition.result})
-            plot = destination(self.plot, path, self.several, ".evidence.png")
+            plot = self._destination(self.plot, path, ".evidence.png")
             if plot is not None:
                 from recognize.plot import plot_evidence
 
@@ -92,6 +98,15 @@ class RecognitionJob:
             return {"file": path, "error": f"{path}: unexpected {type(error).__name__} in recognition: {error} "
                                            "(a bug in slipkit: please report it with this recording)"}
         return {"file": path, **recognition.result}
+
+    def _destination(self, option: str | None, path: str, suffix: str) -> Path | None:
+        where = destination(option, path, self.several, suffix, self.root)
+        if where is not None and self.root is not None:
+            try:
+                where.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as error:
+                raise RecognizeError(f"{where.parent}: cannot create folder: {error.strerror or error}") from None
+        return where
 
     def lost(self, path: str, reason: str) -> dict:
         """The answer for ``path`` when the batch could not run it: ``reason``."""

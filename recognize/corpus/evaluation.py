@@ -64,6 +64,10 @@ def read_truth(path) -> dict[str, dict]:
 
 def _check_label(label, name: str, stem: str) -> None:
     where = f"{name}: {stem!r}"
+    parts = stem.split("/")
+    if not stem or stem.startswith("/") or any(part in ("", ".", "..") for part in parts):
+        raise RecognizeError(f"{where}: a stem names a recording inside the corpus folder (like 'sub/x' for "
+                             "sub/x.csv): no '..', '.', empty parts or leading '/'", file=name, key=stem)
     if not isinstance(label, dict):
         raise RecognizeError(f"{where}: expected an object with 'base' and 'interaction'", file=name, key=stem)
     for key, choices in (("base", BASES), ("interaction", INTERACTIONS)):

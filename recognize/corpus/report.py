@@ -11,6 +11,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import urllib.parse
 
 import numpy as np
 
@@ -69,7 +70,8 @@ def _error_text(statistics, unit: str, scale: float = 1.0) -> str:
 
 
 def report_html(figures: dict, title: str, evidence: dict[str, str]) -> str:
-    """The page's text. ``evidence``: stem -> the evidence plot's address relative to the page."""
+    """The page's text. ``evidence``: stem -> the evidence plot's path relative to the page
+    (URL-escaped here: a ``#``, ``?`` or ``%`` in a stem is part of the name)."""
     esc = html.escape
     summary = _table(["recordings", "base accuracy", "overall accuracy", "slip TPR", "axis error",
                       "centre error"],
@@ -87,7 +89,7 @@ def report_html(figures: dict, title: str, evidence: dict[str, str]) -> str:
     rows = []
     for row in figures["recordings"]:
         plot = evidence.get(row["stem"])
-        link = f'<a href="{esc(plot, quote=True)}">evidence</a>' if plot else ""
+        link = f'<a href="{esc(urllib.parse.quote(plot), quote=True)}">evidence</a>' if plot else ""
         mark = "miss" if row["miss"] else "ok"
         p = row["probabilities"]
         rows.append([esc(row["stem"]), esc(row["source"]), esc(row["truth"] or "unlabelled"), esc(row["recognized"]),

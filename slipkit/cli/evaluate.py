@@ -104,7 +104,8 @@ def run(args: argparse.Namespace) -> int:
     paths = [str(corpus / f"{stem}.csv") for stem in stems]
     evidence_folder = None if args.report is None else report_folders(args.report)
     job = RecognitionJob(tongs=args.tongs, settings=parse_settings(args.set),
-                         plot=None if evidence_folder is None else str(evidence_folder), several=True)
+                         plot=None if evidence_folder is None else str(evidence_folder), several=True,
+                         root=str(corpus))
     results, errors = {}, []
     for stem, answer in zip(stems, ordered_map(job, paths, workers=args.workers, dask_address=args.dask,
                                                progress=progress_wanted(len(paths)))):

@@ -180,6 +180,8 @@ def test_sources_and_labels():
     ('{"a-1": {"base": "axial", "interaction": null, "parameters": {"axis": [0, 1]}}}',
      "'a-1': parameters 'axis' must be three numbers"),
     ("{", "not JSON"),
+    ('{"../x": {"base": "axial", "interaction": null}}', "'../x': a stem names a recording inside the corpus"),
+    ('{"/etc/x": {"base": "axial", "interaction": null}}', "'/etc/x': a stem names a recording inside the corpus"),
 ])
 def test_bad_truth_is_one_line(tmp_path, text, message):
     path = tmp_path / "truth.json"
@@ -249,6 +251,30 @@ def test_report_is_one_page_with_matrix_and_evidence_links(corpus, tmp_path, cap
         assert href == f"corpus.evidence/{stem}.evidence.png"
         assert (page.parent / href).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert text.count('<span class="miss">') == 2 and text.count('<span class="ok">') == 1
+
+
+def test_evidence_of_stems_in_subfolders_keeps_apart_and_links_escaped(corpus, tmp_path, capsys):
+    """Issue 19 (11): ``sub/x`` and ``sub2/x`` shared one evidence file, and ``#``, ``?`` and
+    ``%`` in a stem broke its link."""
+    import urllib.parse
+
+    folder, truth = corpus
+    stems = ("sub/x", "sub2/x", "odd/a#b?c%d")
+    sources = ("labA-door-001", "labB-drawer-002", "labA-door-003")
+    here = tmp_path / "corpus"
+    for stem, source in zip(stems, sources):
+        (here / stem).parent.mkdir(parents=True, exist_ok=True)
+        (here / f"{stem}.csv").write_text((folder / f"{source}.csv").read_text())
+    (here / "truth.json").write_text(json.dumps({stem: truth[source] for stem, source in zip(stems, sources)}))
+    page = tmp_path / "corpus.html"
+    main(["evaluate", str(here), "--report", str(page)])
+    links = dict(re.findall(r'<tr><td>([^<]+)</td>.*?<a href="([^"]+)">evidence</a>', page.read_text()))
+    assert sorted(links) == sorted(stems)
+    for stem, href in links.items():
+        assert href == "corpus.evidence/" + urllib.parse.quote(f"{stem}.evidence.png")
+        assert (tmp_path / urllib.parse.unquote(href)).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "corpus.evidence/sub/x.evidence.png").read_bytes() != \
+        (tmp_path / "corpus.evidence/sub2/x.evidence.png").read_bytes()
 
 
 def test_truth_error_carries_file_and_stem(tmp_path):

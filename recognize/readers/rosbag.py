@@ -19,9 +19,10 @@ Topics and message types (``geometry_msgs``, ``tf2_msgs``):
 Decisions, beyond the contract:
 
 - Time is the header stamp (the sensor's clock), not the time the bag logged the
-  message; all streams must stamp on one clock (a wrench stream that never overlaps
-  the poses is refused, naming both spans). ``t`` counts from the first pose stamp, computed in integer nanoseconds so
-  that no precision is lost to epoch-sized numbers. Each stream is sorted by stamp; two
+  message; all streams must stamp on one clock (a wrench stream that covers less than
+  :data:`MIN_OVERLAP_FRACTION` of the poses' time is refused, naming both spans).
+  ``t`` counts from the first pose stamp, computed in integer nanoseconds so that no
+  precision is lost to epoch-sized numbers. Each stream is sorted by stamp; two
   messages of one stream with the same stamp are an error (unset stamps look like that).
 - The pose clock is the recording's clock: one row per pose message. A missing pose
   (a tracker dropout) is a missing message, so its row does not exist.
@@ -95,6 +96,12 @@ class BagTopics:
                 for topic, prefix in prefixes.items() if topic is not None}
 
 
+#: Least fraction of the pose messages' time span that each wrench stream must cover:
+#: less is a clock shifted between sensors (its wrenches would land on the wrong poses),
+#: not a sensor that started a moment late.
+MIN_OVERLAP_FRACTION = 0.9
+
+
 def is_bag(path) -> bool:
     """Whether ``path`` names a bag (by suffix, or a folder: a ROS 2 bag) rather than a CSV."""
     path = Path(path)
@@ -110,7 +117,7 @@ def _xyz(vector) -> tuple[float, float, float]:
 
 
 def _pose_samples(message, msgtype: str):
-    """[(stamp_ns, (x, y, z, qx, qy, qz, qw), child_frame or None)] of one pose message."""
+    """[(stamp_ns, (x, y, z, qx, qy, qz, qw), (parent, child) frames or None)] of one pose message."""
     if msgtype == POSE_STAMPED:
         pose = message.pose
         return [(_stamp_ns(message.header), _xyz(pose.position) + _xyz(pose.orientation) + (pose.orientation.w,),
@@ -118,7 +125,7 @@ def _pose_samples(message, msgtype: str):
     transforms = message.transforms if msgtype == TF_MESSAGE else [message]
     return [(_stamp_ns(item.header),
              _xyz(item.transform.translation) + _xyz(item.transform.rotation) + (item.transform.rotation.w,),
-             item.child_frame_id if msgtype == TF_MESSAGE else None)
+             (item.header.frame_id, item.child_frame_id) if msgtype == TF_MESSAGE else None)
             for item in transforms]
 
 
@@ -193,7 +200,7 @@ def _read_messages(path: Path, topics: BagTopics, name: str) -> dict[str, list]:
 
 def _pose_frame_samples(samples: list, topics: BagTopics, name: str) -> list:
     """The pose samples of one child frame (a TFMessage topic may carry several)."""
-    frames = sorted({frame for _, _, frame in samples if frame is not None})
+    frames = sorted({edge[1] for _, _, edge in samples if edge is not None})
     if not frames:
         return [(stamp, values) for stamp, values, _ in samples]
     if topics.pose_frame is None and len(frames) > 1:
@@ -203,7 +210,11 @@ def _pose_frame_samples(samples: list, topics: BagTopics, name: str) -> list:
     if frame not in frames:
         raise RecognizeError(f"{name}: topic '{topics.pose}' has no transform to frame '{frame}' "
                              f"(frames: {', '.join(frames)})", file=name, key=topics.pose)
-    return [(stamp, values) for stamp, values, child in samples if child == frame]
+    parents = sorted({edge[0] for _, _, edge in samples if edge is not None and edge[1] == frame})
+    if len(parents) > 1:  # one pose stream per parent: merged, they would jump between frames
+        raise RecognizeError(f"{name}: topic '{topics.pose}': frame '{frame}' has {len(parents)} parents "
+                             f"({', '.join(parents)}); a TF frame has one", file=name, key=topics.pose)
+    return [(stamp, values) for stamp, values, edge in samples if edge is not None and edge[1] == frame]
 
 
 def _sorted_stream(samples: list, topic: str, name: str, what: str) -> tuple[np.ndarray, np.ndarray]:
@@ -276,14 +287,27 @@ def bag_columns(path, topics: BagTopics) -> dict[str, np.ndarray]:
     columns.update(zip(POSITION_COLUMNS + QUATERNION_COLUMNS, pose_values.T))
     for topic, names in topics.wrench_columns().items():
         stamps_ns, values = _sorted_stream(samples[topic], topic, name, "wrench")
-        resampled = resample_onto_clock(stamps_ns, values, clock_ns)
-        if not np.isfinite(resampled).all(axis=1).any():
-            raise RecognizeError(f"{name}: topic '{topic}': no wrench sample falls among the pose messages "
-                                 f"(pose stamps {_seconds(clock_ns[0])} to {_seconds(clock_ns[-1])} s, wrench "
-                                 f"{_seconds(stamps_ns[0])} to {_seconds(stamps_ns[-1])} s: different clocks?)",
-                                 file=name, key=topic)
-        columns.update(zip(names, resampled.T))
+        if not np.isfinite(values).all(axis=1).any():
+            raise RecognizeError(f"{name}: topic '{topic}': every wrench message holds NaN", file=name, key=topic)
+        _check_overlap(clock_ns, stamps_ns, topic, name)
+        columns.update(zip(names, resample_onto_clock(stamps_ns, values, clock_ns).T))
     return columns
+
+
+def _check_overlap(clock_ns: np.ndarray, stamps_ns: np.ndarray, topic: str, name: str) -> None:
+    """The wrench stream spans at least :data:`MIN_OVERLAP_FRACTION` of the pose messages' time."""
+    overlap = min(clock_ns[-1], stamps_ns[-1]) - max(clock_ns[0], stamps_ns[0])
+    span = clock_ns[-1] - clock_ns[0]
+    if overlap >= MIN_OVERLAP_FRACTION * span:
+        return
+    spans = (f"pose stamps {_seconds(clock_ns[0])} to {_seconds(clock_ns[-1])} s, wrench "
+             f"{_seconds(stamps_ns[0])} to {_seconds(stamps_ns[-1])} s")
+    if overlap <= 0:
+        raise RecognizeError(f"{name}: topic '{topic}': no wrench sample falls among the pose messages ({spans}: "
+                             "different clocks?)", file=name, key=topic)
+    raise RecognizeError(f"{name}: topic '{topic}': the wrenches cover only {100 * overlap / span:.0f}% of the "
+                         f"poses' time ({spans}): clocks shifted? (at least {100 * MIN_OVERLAP_FRACTION:.0f}% "
+                         "needed)", file=name, key=topic)
 
 
 def _seconds(stamp_ns) -> str:

@@ -8,6 +8,7 @@ import json
 import numpy as np
 import pytest
 from bags import EPOCH_NS, FORMATS, LEFT_TOPIC, NET_TOPIC, POSE_TOPIC, RIGHT_TOPIC, BagWriter, bag_path, stamps_ns, write_recording_bag
+from bags import POSE_COLUMNS as POSE_COLUMNS_
 
 from recognize.exceptions import RecognizeError
 from recognize.readers.csv_text import parse_csv_columns
@@ -86,6 +87,54 @@ def test_a_first_stamp_left_unset_is_refused_in_one_line(door, tmp_path):
         read_bag(bag, PADS)
     message = str(caught.value)
     assert "\n" not in message and message.startswith(f"{bag}: row 2: t = ") and "at most 60 s between rows" in message
+
+
+def _bag_with_left_pad(path, columns, shift_s: float, nan: bool):
+    """A bag of ``columns`` whose left pad's stamps are ``shift_s`` late, or all NaN."""
+    stamps = stamps_ns(columns["t"])
+    with BagWriter(path, "ros1") as bag:
+        for stamp, row in zip(stamps, np.column_stack([columns[c] for c in POSE_COLUMNS_])):
+            if np.isfinite(row).all():
+                bag.write(POSE_TOPIC, bag.pose_stamped(stamp, row), stamp)
+        for topic, side in ((LEFT_TOPIC, "left_"), (RIGHT_TOPIC, "right_")):
+            wrench = np.nan_to_num(np.column_stack([columns[f"{side}{k}{a}"] for k in "fm" for a in "xyz"]))
+            left = topic == LEFT_TOPIC
+            for stamp, row in zip(stamps_ns(columns["t"] + shift_s) if left else stamps, wrench):
+                bag.write(topic, bag.wrench_stamped(stamp, np.full(6, np.nan) if left and nan else row), stamp)
+    return path
+
+
+def test_a_wrench_clock_shifted_or_all_nan_is_refused_naming_the_topic(door, tmp_path):
+    """Issue 19 (smaller): a 4 s shift was accepted (and the door came out prismatic), and
+    all-NaN wrenches were called "different clocks?"."""
+    columns = door[0]
+    span = columns["t"][-1] - columns["t"][0]
+    shifted = _bag_with_left_pad(tmp_path / "shifted.bag", columns, 4.0, nan=False)
+    with pytest.raises(RecognizeError) as caught:
+        bag_columns(shifted, PADS)
+    covered = round(100 * (span - 4.0) / span)
+    assert str(caught.value).startswith(f"{shifted}: topic '{LEFT_TOPIC}': the wrenches cover only {covered}% of "
+                                        "the poses' time (pose stamps ")
+    assert "clocks shifted? (at least 90% needed)" in str(caught.value)
+    blank = _bag_with_left_pad(tmp_path / "blank.bag", columns, 0.0, nan=True)
+    with pytest.raises(RecognizeError) as caught:
+        bag_columns(blank, PADS)
+    assert str(caught.value) == f"{blank}: topic '{LEFT_TOPIC}': every wrench message holds NaN"
+    assert np.isfinite(bag_columns(_bag_with_left_pad(tmp_path / "late.bag", columns, 0.3, nan=False), PADS)["left_fx"]).any()
+
+
+def test_a_tf_frame_under_two_parents_is_refused(tmp_path):
+    path = bag_path(tmp_path, "ros1", "parents")
+    with BagWriter(path, "ros1") as bag:
+        for k in range(12):
+            stamp = EPOCH_NS + k * 10_000_000
+            tongs = bag.transform_stamped(stamp, [0.1 * k, 0, 0, 0, 0, 0, 1], child="tongs")
+            if k % 2:
+                tongs.header.frame_id = "camera"
+            bag.write("/tf", bag.type("tf2_msgs/msg/TFMessage")(transforms=[tongs]), stamp)
+    with pytest.raises(RecognizeError) as caught:
+        bag_columns(path, BagTopics("/tf", pose_frame="tongs"))
+    assert str(caught.value) == f"{path}: topic '/tf': frame 'tongs' has 2 parents (camera, world); a TF frame has one"
 
 
 def test_wrench_resampled_onto_pose_clock():

@@ -60,10 +60,19 @@ class Engaged:
         return {"t_start": float(self.t_start), "t_end": float(self.t_end), "method": self.method}
 
 
+def check_interval(start_s: float, end_s: float, where: str = "") -> None:
+    """A one-line error unless ``start_s`` < ``end_s`` are finite times (s)."""
+    if not (np.isfinite(start_s) and np.isfinite(end_s)):
+        raise RecognizeError(f"{where}--engaged {start_s:g} {end_s:g}: START and END must be finite times (s)",
+                             key="--engaged")
+    if not start_s < end_s:
+        raise RecognizeError(f"{where}--engaged: START must be less than END, got {start_s} and {end_s}",
+                             key="--engaged")
+
+
 def given(t: np.ndarray, start_s: float, end_s: float, name: str) -> Engaged:
     """A caller's interval, checked against the recording ``name``."""
-    if not (np.isfinite(start_s) and np.isfinite(end_s) and start_s < end_s):
-        raise RecognizeError(f"{name}: --engaged: START must be less than END, got {start_s} and {end_s}")
+    check_interval(start_s, end_s, f"{name}: ")
     inside = (t >= start_s) & (t <= end_s)
     if inside.sum() < 10:
         raise RecognizeError(f"{name}: --engaged {start_s} {end_s}: fewer than 10 samples lie in it "

@@ -33,6 +33,7 @@ Definitions (as the recognition benchmark counts them):
 from __future__ import annotations
 
 import json
+import math
 import os
 
 import numpy as np
@@ -40,6 +41,7 @@ import numpy as np
 from recognize.exceptions import RecognizeError
 from recognize.readers.tongs import display_name
 from slipkit.core import inputs
+from slipkit.core.validation import MAX_COORDINATE_M
 from slipkit.core.vocabulary import BASES, INTERACTIONS
 
 AXIS_KEYS = {"axial": "axis", "prismatic": "direction", "planar": "normal"}
@@ -80,9 +82,17 @@ def _check_label(label, name: str, stem: str) -> None:
         raise RecognizeError(f"{where}: 'parameters' must be an object", file=name, key=stem)
     for key in ("axis", "direction", "normal", "center", "slip_axis"):
         value = parameters.get(key)
-        if value is not None and (not isinstance(value, list) or len(value) != 3
-                                  or not all(isinstance(v, (int, float)) for v in value)):
+        if value is None:
+            continue
+        if not isinstance(value, list) or len(value) != 3 or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
             raise RecognizeError(f"{where}: parameters '{key}' must be three numbers", file=name, key=stem)
+        if not all(math.isfinite(v) and abs(v) <= MAX_COORDINATE_M for v in value):
+            raise RecognizeError(f"{where}: parameters '{key}' must be finite numbers within "
+                                 f"{MAX_COORDINATE_M:g} of 0, got {value}", file=name, key=stem)
+        if key != "center" and math.hypot(*value) < 1e-9:
+            raise RecognizeError(f"{where}: parameters '{key}' is a zero vector (a direction is needed)",
+                                 file=name, key=stem)
 
 
 def source_of(stem: str) -> str:

@@ -26,7 +26,7 @@ from recognize.simulation.motion import Motion, constraint_motion
 from recognize.simulation.phases import Phases, approach_and_release, pad_to, wobble
 from recognize.simulation.scenario import DEFAULT_GRIP_FORCE_N, Scenario, scenario_to_dict, start_rotation
 from recognize.simulation.wrench import Wrench, net_wrench, pad_wrenches
-from slipkit.core.files import write_text_atomically
+from slipkit.core.files import write_together
 from slipkit.core.rotations import orthonormal_basis, unit
 from slipkit.core.vocabulary import DEFAULT_TONGS_JSON, NET_WRENCH_COLUMNS, POSE_COLUMNS
 
@@ -177,7 +177,13 @@ def demonstration_csv_text(demo: Demonstration) -> str:
 
 
 def write_demonstration(demo: Demonstration, csv_path) -> tuple[Path, Path, Path]:
-    """Write ``STEM.csv``, ``STEM.tongs.json`` and ``STEM.truth.json``, each whole or not at all."""
+    """Write ``STEM.csv``, ``STEM.tongs.json`` and ``STEM.truth.json``, all whole or none.
+
+    Raises:
+        RecognizeError: a name that is not ``STEM.csv``, a recording that ``slipkit
+            recognize`` would refuse (noise that puts positions beyond 1000 m), or
+            an output that cannot be written.
+    """
     csv_path = Path(csv_path)
     if csv_path.suffix.lower() != ".csv":
         raise RecognizeError(f"{csv_path}: the recording must be named STEM.csv")
@@ -187,6 +193,11 @@ def write_demonstration(demo: Demonstration, csv_path) -> tuple[Path, Path, Path
         (stem.with_name(stem.name + ".tongs.json"), json.dumps(demo.geometry, indent=1) + "\n"),
         (stem.with_name(stem.name + ".truth.json"), json.dumps(demo.truth, indent=1) + "\n"),
     )
-    for path, text in outputs:
-        write_text_atomically(path, text, RecognizeError)
+    from recognize.readers.recording import recording_from_columns
+
+    try:  # what is written must read back: recognize refuses what the reader refuses
+        recording_from_columns(demo.columns, demo.geometry, str(csv_path))
+    except RecognizeError as error:
+        raise RecognizeError(f"{error} (not written: recognize would refuse it)", file=str(csv_path)) from None
+    write_together([(path, text.encode("utf-8")) for path, text in outputs], RecognizeError)
     return tuple(path for path, _ in outputs)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 
 from slipkit import __version__
@@ -34,6 +35,13 @@ SUBCOMMAND_MODULES = (
 class OneLineParser(argparse.ArgumentParser):
     """An argument parser whose usage errors are one line (and exit status 2),
     like every other slipkit error: the usage is for ``--help``."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # Anything that starts like a negative number is a value, so that a planar
+        # ``--range -0.1,-0.2 0.1,0.2`` can be given (argparse's own test takes only
+        # plain numbers, and no slipkit option starts with a digit).
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")

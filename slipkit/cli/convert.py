@@ -64,12 +64,8 @@ def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
     geometry = _geometry_file(bag, tongs)
     csv = columns_csv_text(columns).encode("utf-8")
     beside = None if geometry is None else read_text(geometry, "tong geometry").encode("utf-8")
-    write_together([(csv_path.with_suffix(".tongs.json"), None if beside is None else _writer(beside)),
-                    (csv_path, _writer(csv))], RecognizeError)
-
-
-def _writer(data: bytes):
-    return lambda stream: stream.write(data)
+    write_together([(csv_path.with_suffix(".tongs.json"), beside),
+                    (csv_path, csv)], RecognizeError)
 
 
 def run(args: argparse.Namespace) -> int:

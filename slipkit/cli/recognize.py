@@ -153,6 +153,10 @@ def run(args: argparse.Namespace) -> int:
     from recognize.corpus.pool import check_workers
 
     check_workers(args.workers)
+    if args.engaged is not None:
+        from recognize.engaged import check_interval
+
+        check_interval(*args.engaged)
     several = len(args.recordings) > 1
     job = RecognitionJob(tongs=args.tongs, topics=bag_topics(args), settings=parse_settings(args.set),
                          engaged=None if args.engaged is None else tuple(args.engaged),

@@ -209,17 +209,18 @@ def write_atomically(path: StrPath, write: Callable[[BinaryIO], object], error: 
     write_together([(path, write)], error)
 
 
-def write_together(files: Iterable[tuple[StrPath, Callable[[BinaryIO], object] | None]],
+def write_together(files: Iterable[tuple[StrPath, Callable[[BinaryIO], object] | bytes | None]],
                    error: ErrorType = SlipkitError) -> None:
     """Write several files that belong together, all or none, as far as a file system allows.
 
     ``files`` is pairs ``(path, write)``: ``write(stream)`` as for :func:`write_atomically`,
-    or None: that file is removed (it must not outlive the others). Every path is checked
+    the file's bytes, or None: that file is removed (it must not outlive the others). Every path is checked
     and every temporary file written before the first one replaces its target, so a
     failure in any of them leaves every target as it was; what remains is the instant
     between the replacements.
     """
-    checked = [(*_checked_path(path, error), write) for path, write in files]
+    checked = [(*_checked_path(path, error), _bytes_writer(write) if isinstance(write, bytes) else write)
+               for path, write in files]
     with _signals_end_the_write():
         parts = []
         try:
@@ -241,10 +242,13 @@ def write_together(files: Iterable[tuple[StrPath, Callable[[BinaryIO], object] |
                         os.unlink(temporary)
 
 
+def _bytes_writer(data: bytes) -> Callable[[BinaryIO], object]:
+    return lambda stream: stream.write(data)
+
+
 def write_text_atomically(path: StrPath, text: str, error: ErrorType = SlipkitError) -> None:
     """:func:`write_atomically` for UTF-8 text (newlines as given)."""
-    data = text.encode("utf-8")
-    write_atomically(path, lambda stream: stream.write(data), error)
+    write_atomically(path, _bytes_writer(text.encode("utf-8")), error)
 
 
 def check_output_option(flag: str, path: str | None, error: ErrorType = SlipkitError) -> None:

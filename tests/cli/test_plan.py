@@ -265,3 +265,14 @@ def test_environment_flags_state_the_settings_defaults():
     settings = EnvironmentSettings()
     for _, key, _, default in ENVIRONMENT_FLAGS:
         assert getattr(settings, key) == default
+
+
+def test_a_planar_range_may_start_with_a_negative_u():
+    """Issue 19 (smaller): ``-0.1,-0.1`` was read as an option."""
+    from slipkit.cli import build_parser
+    from slipkit.cli.plan import parse_range
+
+    args = build_parser().parse_args(["plan", "r.json", "--range", "-0.1,-0.1", "0.1,0.1", "--duration", "2",
+                                      "-o", "t.json"])
+    assert (args.range, args.duration, args.output) == (["-0.1,-0.1", "0.1,0.1"], 2.0, "t.json")
+    assert parse_range(args.range, "planar") == ((-0.1, -0.1), (0.1, 0.1))

@@ -94,6 +94,17 @@ def test_engaged_interval_outside_the_recording_is_one_line_and_status_2(door_cs
     assert len(err) == 1 and "door.csv" in err[0] and "--engaged 50.0 60.0" in err[0]
 
 
+@pytest.mark.parametrize("start, end, message", [
+    ("0", "inf", "--engaged 0 inf: START and END must be finite times (s)"),
+    ("nan", "1", "--engaged nan 1: START and END must be finite times (s)"),
+    ("3", "2", "--engaged: START must be less than END, got 3.0 and 2.0"),
+])
+def test_an_engaged_interval_that_is_no_interval_is_refused_once(door_csv, capsys, start, end, message):
+    """Issue 19 (smaller): "0 inf" was called START not less than END; once, not per file."""
+    assert main(["recognize", str(door_csv), str(door_csv), "--engaged", start, end]) == 2
+    assert capsys.readouterr().err == f"slipkit recognize: error: {message}\n"
+
+
 def _with_blank_rows(source, target, columns, every):
     lines = source.read_text().splitlines()
     header = lines[0].split(",")

@@ -22,3 +22,16 @@ def test_outputs_are_checked_before_simulating(capsys, monkeypatch, flags, messa
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.count("\n") == 1
     assert captured.err.startswith(f"slipkit simulate: error: {message}")
+
+
+def test_a_recording_recognize_would_refuse_is_not_written(tmp_path, capsys):
+    """Issue 19 (smaller): ``--noise-position 1e6`` wrote positions beyond 1000 m."""
+    out = tmp_path / "far.csv"
+    assert main(["simulate", "axial", "slip", "-o", str(out), "--noise-position", "1e6"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"slipkit simulate: error: {out}: row ")
+    assert "farther than 1000 m from the origin" in err and err.endswith("(not written: recognize would refuse it)\n")
+    assert list(tmp_path.iterdir()) == []
+    assert main(["simulate", "axial", "slip", "-o", str(out)]) == 0
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["far.csv", "far.tongs.json", "far.truth.json"]
+    assert main(["recognize", str(out)]) == 0

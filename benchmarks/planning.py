@@ -44,13 +44,13 @@ import pinocchio as pin
 
 from execute.compare import applicable_strategies
 from execute.environment import environment_for
-from execute.options import PlanOptions
 from execute.placement import placements
 from execute.planner import plan_task
+from execute.planner_cache import PlannerCache
+from execute.settings import PlanSettings
 from execute.start_search import grasp_orientations, handle_axis_candidates
 from execute.task import base_task, task_from_result
 from execute.timing import retime
-from execute.workspace import Workspace
 from robots.arms import load_arm
 from slipkit.core.profiles import minimum_jerk
 from slipkit.core.rotations import perpendicular, unit
@@ -227,18 +227,18 @@ def pink_baseline(arm, task, btask, strategy):
 
 
 def run(arm_names, repeat, with_environment=True):
-    options = PlanOptions(environment=with_environment)
+    settings = PlanSettings(environment=with_environment)
     rows = []
     for arm_name in arm_names:
         arm = load_arm(arm_name)
-        workspace = Workspace(arm)  # reused by every plan of this arm, as a user would
+        cache = PlannerCache(arm)  # reused by every plan of this arm, as a user would
         fresh = FreshModel(arm)
         for name, result in tasks():
             task = task_from_result(result, RATE)
             environment = environment_for(task, result) if with_environment else None
             strategies = applicable_strategies(task.interaction)
             started = time.perf_counter()
-            ranked = placements(task, workspace, list(strategies), options, environment)
+            ranked = placements(task, cache, list(strategies), settings, environment)
             tried = [next(ranked)]
             placement_s = time.perf_counter() - started
             for strategy in strategies:
@@ -246,10 +246,10 @@ def run(arm_names, repeat, with_environment=True):
                 while True:  # the next placements while the plan fails, as slipkit plan does
                     world_T_base = tried[index][0]
                     began = time.perf_counter()
-                    trajectory = plan_task(task, workspace, strategy, world_T_base, options,
+                    trajectory = plan_task(task, cache, strategy, world_T_base, settings,
                                            environment=environment)
                     elapsed = time.perf_counter() - began
-                    if trajectory.feasible or index + 1 >= options.placement_attempts:
+                    if trajectory.feasible or index + 1 >= settings.placement_attempts:
                         break
                     retries_s += elapsed
                     if index + 1 == len(tried):
@@ -263,7 +263,7 @@ def run(arm_names, repeat, with_environment=True):
                 ours_s = []
                 for _ in range(repeat):
                     began = time.perf_counter()
-                    trajectory = plan_task(task, workspace, strategy, world_T_base, options,
+                    trajectory = plan_task(task, cache, strategy, world_T_base, settings,
                                            environment=environment)
                     ours_s.append(time.perf_counter() - began)
                 btask = base_task(task, world_T_base)

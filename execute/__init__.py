@@ -1,6 +1,6 @@
 """Execution: from a recognition result to a robot joint trajectory.
 
-    from execute import Workspace, plan
+    from execute import PlannerCache, plan
     trajectory = plan(result, arm, "slip")          # arm: robots.load_arm("panda")
     trajectory.write("door.slip.json")
 
@@ -16,7 +16,7 @@ Modules, in the order of the data flow:
 - :mod:`execute.self_collision`, :mod:`execute.diagnose` collisions and why a plan fails;
 - :mod:`execute.grip` grip-force profiles; :mod:`execute.trajectory` the output;
 - :mod:`execute.compare` strategies side by side from one placement;
-- :mod:`execute.workspace` what planning for one arm reuses (one per thread).
+- :mod:`execute.planner_cache` what planning for one arm reuses (one per thread).
 
 Names load on first use: importing the package alone loads neither numpy nor Pinocchio.
 """
@@ -25,11 +25,10 @@ from slipkit.core.lazy import lazy_attributes
 
 _EXPORTS = {
     "ExecuteError": "execute.exceptions",
-    "PlanOptions": "execute.options",
+    "PlanSettings": "execute.settings",
     "GripSettings": "execute.grip",
-    "Workspace": "execute.workspace",
+    "PlannerCache": "execute.planner_cache",
     "plan": "execute.planner",
-    "compare_strategies": "execute.compare",
     "Comparison": "execute.compare",
     "Trajectory": "execute.trajectory",
     "Failure": "execute.trajectory",

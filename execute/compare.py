@@ -20,11 +20,11 @@ from dataclasses import dataclass
 
 from execute.constraint_check import checked_against_result
 from execute.environment import environment_for
-from execute.options import PlanOptions
 from execute.placement import placements
 from execute.planner import check_arguments, plan_task
+from execute.planner_cache import PlannerCache
+from execute.settings import PlanSettings
 from execute.task import task_from_result
-from execute.workspace import Workspace
 from slipkit.core.vocabulary import STRATEGIES
 
 
@@ -107,27 +107,27 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     return choice, "; ".join(parts)
 
 
-def compare_strategies(result: dict, arm, options: PlanOptions | None = None, strategies=STRATEGIES,
-                       source: str = "result", workspace: Workspace | None = None) -> Comparison:
+def compare(result: dict, arm, settings: PlanSettings | None = None, strategies=STRATEGIES,
+            source: str = "result", cache: PlannerCache | None = None) -> Comparison:
     """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
-    (``workspace``: the arm's :class:`~execute.workspace.Workspace` to reuse)."""
-    check_arguments(arm, options, workspace)
-    options = options or PlanOptions()
-    workspace = workspace or Workspace(arm)
-    task = task_from_result(result, options.rate_hz, options.coordinate_range,
-                            options.duration, source=source, max_time_scale=options.max_time_scale)
-    environment = (environment_for(task, result, options.environment_settings)
-                   if options.environment else None)
+    (``cache``: the arm's :class:`~execute.planner_cache.PlannerCache` to reuse)."""
+    check_arguments(arm, settings, cache)
+    settings = settings or PlanSettings()
+    cache = cache or PlannerCache(arm)
+    task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
+                            settings.duration, source=source, max_time_scale=settings.max_time_scale)
+    environment = (environment_for(task, result, settings.environment_settings)
+                   if settings.environment else None)
     applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
-    if options.world_T_base is not None:
-        ranked = iter([(options.world_T_base, {"source": "given"})])
+    if settings.world_T_base is not None:
+        ranked = iter([(settings.world_T_base, {"source": "given"})])
     else:
-        ranked = placements(task, workspace, list(applicable) or list(strategies), options,
+        ranked = placements(task, cache, list(applicable) or list(strategies), settings,
                             environment)
     # One placement for all strategies: the first from which every applicable
-    # one is feasible (up to options.placement_attempts), else the best one.
+    # one is feasible (up to settings.placement_attempts), else the best one.
     first, placement_s = None, 0.0
-    for _ in range(options.placement_attempts):
+    for _ in range(settings.placement_attempts):
         started = time.perf_counter()
         placed = next(ranked, None)
         placement_s += time.perf_counter() - started
@@ -135,8 +135,8 @@ def compare_strategies(result: dict, arm, options: PlanOptions | None = None, st
             break
         world_T_base, report = placed
         trajectories = {s: checked_against_result(
-            plan_task(task, workspace, s, world_T_base, options, placement_s, report,
-                      environment=environment), result, arm, options) for s in strategies}
+            plan_task(task, cache, s, world_T_base, settings, placement_s, report,
+                      environment=environment), result, arm, settings) for s in strategies}
         first = first or trajectories
         if all(trajectories[s].feasible for s in applicable):
             break

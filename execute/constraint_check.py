@@ -76,13 +76,13 @@ def constraint_failures(trajectory, result: dict, model, position_tol_m: float,
     return failures
 
 
-def checked_against_result(trajectory, result: dict, arm, options):
+def checked_against_result(trajectory, result: dict, arm, settings):
     """``trajectory``, made infeasible (with the failure said) when a feasible one
     leaves its result's constraint (:func:`constraint_failures`)."""
     if not trajectory.feasible:
         return trajectory
-    failures = constraint_failures(trajectory, result, arm.model, options.position_tol,
-                                   options.orientation_tol_deg)
+    failures = constraint_failures(trajectory, result, arm.model, settings.position_tol,
+                                   settings.orientation_tol_deg)
     if failures:
         trajectory.feasible = False
         trajectory.failures = sorted(trajectory.failures + failures, key=lambda failure: failure.sample)

@@ -22,6 +22,7 @@ Self-collisions, the time-scale cap and the grip are checked separately.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -32,26 +33,43 @@ _RULES = {"rigid": "the hand turning with the handle",
           "slip": "the tool's slip axis parallel to the world slip axis"}
 
 
-def explain(arm, strategy: str, Q: np.ndarray, limited: np.ndarray, k: int, window: slice,
-            target_position: np.ndarray, position_error: float, position_tol: float,
-            rule_error: float, manipulability: float, manipulability_start: float,
-            dt: np.ndarray, max_time_scale: float, without_speed_limit=None) -> str:
-    """The cause of the miss at sample ``k`` (one line).
+@dataclass(frozen=True)
+class Miss:
+    """The first sample ``k`` where the path misses the tolerances, and the path that led there.
 
-    ``Q`` (N, n) joint rows; ``limited`` (N,) whether the step bound was
+    ``Q`` (N, n) joint rows, rad; ``limited`` (N,) whether the step bound was
     active into each sample; ``window`` the samples that led to the miss;
-    ``target_position`` (3,) base frame; errors in m and rad; ``dt`` (N-1,)
-    demonstrated sample intervals, s. ``without_speed_limit()``: whether the
-    path up to sample k, tracked again with no step bound, meets the
-    tolerances (None: no such check).
+    ``target_position`` (3,) base frame, m; errors in m and rad; the
+    manipulability at the knot of the miss and at the start; ``dt`` (N-1,)
+    demonstrated sample intervals, s.
     """
-    distance = float(np.linalg.norm(target_position - arm.shoulder_position))
+    k: int
+    window: slice
+    Q: np.ndarray
+    limited: np.ndarray
+    target_position: np.ndarray
+    position_error: float
+    position_tol: float
+    orientation_error: float
+    manipulability: float
+    manipulability_start: float
+    dt: np.ndarray
+    max_time_scale: float
+
+
+def explain(arm, strategy: str, miss: Miss, without_speed_limit=None) -> str:
+    """The cause of ``miss`` on ``arm`` (a ``robots.arms.Arm``) under ``strategy`` (a name), in one line.
+
+    ``without_speed_limit()``: whether the path up to the miss, tracked again
+    with no step bound, meets the tolerances (None: no such check).
+    """
+    distance = float(np.linalg.norm(miss.target_position - arm.shoulder_position))
     if distance > 0.97 * arm.reach_m:
         return f"out of reach ({distance:.3f} m from the shoulder, reach {arm.reach_m:.3f} m)"
-    if limited[window].any() and without_speed_limit is not None:
+    if miss.limited[miss.window].any() and without_speed_limit is not None:
         if without_speed_limit():
-            return _speed(arm, Q, limited, window, dt, max_time_scale)
-    stretch = Q[window]
+            return _speed(arm, miss)
+    stretch = miss.Q[miss.window]
     low_gap = (stretch - arm.lower_limits).min(axis=0)
     high_gap = (arm.upper_limits - stretch).min(axis=0)
     i = int(np.argmin(np.minimum(low_gap, high_gap)))
@@ -59,16 +77,18 @@ def explain(arm, strategy: str, Q: np.ndarray, limited: np.ndarray, k: int, wind
         side, value = ("lower", arm.lower_limits[i]) if low_gap[i] < high_gap[i] \
             else ("upper", arm.upper_limits[i])
         return f"joint {arm.joint_names[i]} at its {side} position limit ({value:.3f} rad)"
-    if position_error <= position_tol and strategy in _RULES:
+    if miss.position_error <= miss.position_tol and strategy in _RULES:
         return (f"the orientation rule ({_RULES[strategy]}) cannot be held here: "
-                f"{math.degrees(rule_error):.2f} deg off with the position within tolerance")
+                f"{math.degrees(miss.orientation_error):.2f} deg off with the position within tolerance")
+    ratio = miss.manipulability / max(miss.manipulability_start, 1e-12)
     return (f"the arm cannot follow the path here (near a singularity: manipulability "
-            f"{manipulability:.4f}, {manipulability / max(manipulability_start, 1e-12):.0%} of the start's)")
+            f"{miss.manipulability:.4f}, {ratio:.0%} of the start's)")
 
 
-def _speed(arm, Q, limited, window, dt, max_time_scale) -> str:
+def _speed(arm, miss: Miss) -> str:
     """The joint whose step bound held the path back."""
-    samples = np.arange(len(Q))[window]
+    Q, limited, dt, max_time_scale = miss.Q, miss.limited, miss.dt, miss.max_time_scale
+    samples = np.arange(len(Q))[miss.window]
     samples = samples[(samples > 0) & limited[samples]]
     k = int(samples[0])
     # The bound binds |dq| at v_max * scale * dt; the joint at it is the one held back.

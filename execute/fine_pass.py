@@ -29,7 +29,7 @@ class FinePass:
     P: np.ndarray              # (N, 3) tool positions, base frame (batched FK)
     R: np.ndarray              # (N, 3, 3) tool rotations, base frame
     position_error: np.ndarray  # (N,) m
-    rule_error: np.ndarray     # (N,) rad
+    orientation_error: np.ndarray     # (N,) rad
     qp_steps: int
 
     @property
@@ -40,7 +40,7 @@ class FinePass:
                                                len(self.knots) - 1)]
 
 
-def fine_pass(ik, kinematics, q_start, rule: Strategy, btask: BaseTask, targets, options,
+def fine_pass(ik, kinematics, q_start, strategy: Strategy, btask: BaseTask, targets, settings,
               full_rate: bool = True) -> FinePass:
     """Track the path at progress-spaced knots, refine where samples miss, last a QP per sample.
 
@@ -50,28 +50,28 @@ def fine_pass(ik, kinematics, q_start, rule: Strategy, btask: BaseTask, targets,
     """
     n = len(btask.positions)
     t = np.r_[0.0, np.cumsum(btask.dt)]
-    x = task_progress(btask, rule, options)
-    position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
+    x = task_progress(btask, strategy, settings)
+    position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
 
     def follow(q, knots, q_post):
-        return ik.track(q, rule, btask.positions[knots], rule.at(targets, knots), np.diff(t[knots]),
-                        options.max_time_scale, q_post=q_post)
+        return ik.track(q, strategy, btask.positions[knots], strategy.at(targets, knots), np.diff(t[knots]),
+                        settings.max_time_scale, q_post=q_post)
 
     def evaluate(knots, tracked, steps):
         Q = interpolate(x, knots, tracked.Q)
         P, R = kinematics.tool_poses(Q)
         position_error = np.linalg.norm(P - btask.positions, axis=1)
-        rule_error = rule.rule_errors(R, targets, ik.tool_slip_axis)
-        return FinePass(knots, tracked, Q, P, R, position_error, rule_error, steps)
+        orientation_error = strategy.orientation_errors(R, targets, ik.tool_slip_axis)
+        return FinePass(knots, tracked, Q, P, R, position_error, orientation_error, steps)
 
     knots = knot_indices(x)
     result = evaluate(knots, follow(q_start, knots, q_start), len(knots) - 1)
-    for attempt in range(options.refinements + 1):
+    for attempt in range(settings.refinements + 1):
         bad = np.flatnonzero((result.position_error > position_tol)
-                             | (result.rule_error > orientation_tol))
+                             | (result.orientation_error > orientation_tol))
         if not len(bad) or len(result.knots) == n:
             return result
-        finer = refine(result.knots, x, bad) if attempt < options.refinements else np.arange(n)
+        finer = refine(result.knots, x, bad) if attempt < settings.refinements else np.arange(n)
         if len(finer) == len(result.knots):
             finer = np.arange(n)
         if len(finer) == n and not full_rate:

@@ -20,9 +20,9 @@ Bounds make joint position limits hard at every sample; the step bound
 ``v_max dt_max`` (``dt_max`` = the sample interval times the largest time scale
 allowed) keeps the joint path one that time scaling can make meet the velocity
 limits. The QP has box constraints only; one ``daqp.Model`` (a dual active-set
-solver) per workspace is updated in place and solved, warm-started from the
+solver) per cache is updated in place and solved, warm-started from the
 last step's active set: about 6 us per update and solve for 7 joints, the
-whole step 25-45 us in Python. tests/test_execute_ik_qp.py solves the same
+whole step 25-45 us in Python. tests/execute/test_ik_qp.py solves the same
 QP in its stacked-rows form with OSQP and compares.
 """
 
@@ -35,13 +35,23 @@ import daqp
 import numpy as np
 import pinocchio as pin
 
+from execute.qp.configuration_limit import ConfigurationLimit
+from execute.qp.damping import Damping
+from execute.qp.limit_barrier import LimitBarrier
+from execute.qp.posture import Posture
+from execute.qp.step_limit import StepLimit
+from execute.qp.tool_position import ToolPosition
 from execute.strategies import RIGID, Strategy
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class DiffIK:
-    """Per-arm workspace for differential-IK steps; not thread safe (one ``data``, one QP)."""
+    """Differential-IK steps on one arm: the :mod:`execute.qp` terms in one daqp model.
+
+    Not thread safe (one Pinocchio ``data``, one QP); one per
+    :class:`~execute.planner_cache.PlannerCache`.
+    """
 
     def __init__(self, arm, position_tol: float = 2e-3, orientation_tol: float = math.radians(1.0),
                  still_weight: float = 0.05, posture_weight: float = 1e-3,
@@ -52,37 +62,28 @@ class DiffIK:
         self.frame_id = arm.tool_frame_id
         self.tool_slip_axis = np.asarray(arm.tool_slip_axis, dtype=float)
         self.n = arm.model.nq
-        self.q_min = arm.lower_limits + limit_guard
-        self.q_max = arm.upper_limits - limit_guard
-        self.v_max = arm.velocity_limits.copy()
-        self.position_scale = 1.0 / position_tol
+        self.orientation_tol, self.still_weight = orientation_tol, still_weight
         self.orientation_scale = 1.0 / orientation_tol
-        still_scale = math.sqrt(still_weight) * self.orientation_scale
-        # Posture weight per joint: normalised by the joint range so that
-        # clearing a narrow joint's limits weighs as much as a wide one's.
-        joint_range = np.minimum(arm.upper_limits - arm.lower_limits, 2 * math.pi)
-        posture_diag = posture_weight * (math.pi / joint_range) ** 2
-        self.regularization = np.diag(posture_diag + damping)
-        self.posture_pull = posture_diag * posture_gain
-        # Barrier zone: 10 % of a joint's range (at most 0.3 rad) from each limit;
-        # push = clip(q, zone_low, zone_high) - q is the barrier's pull.
-        limit_zone = np.minimum(0.1 * joint_range, 0.3)
-        self.zone_low = self.q_min + limit_zone
-        self.zone_high = self.q_max - limit_zone
-        self.barrier_weight = 0.1
-        self.barrier_gain = 0.2
-        # Squared row scales (1 / tolerance^2) of the task rows: position, then
-        # rotation (rigid and slip) or the light "keep still" rows (free).
-        p2, o2, s2 = self.position_scale ** 2, self.orientation_scale ** 2, still_scale ** 2
-        self.rigid_weights = np.r_[[p2] * 3, [o2] * 3][:, None]
-        self.free_weights = np.r_[[p2] * 3, [s2] * 3][:, None]
-        # Slip: rotation about the tool's slip axis weighs as a "still" row.
-        self.slip_about_axis = s2 - o2
-        self.zero3 = np.zeros(3)
+        self.configuration_limit = ConfigurationLimit(arm, limit_guard)
+        self.q_min, self.q_max = self.configuration_limit.q_min, self.configuration_limit.q_max
+        self.step_limit = StepLimit(arm.velocity_limits)
+        self.position = ToolPosition(position_tol)
+        self.posture = Posture(arm, posture_weight, posture_gain)
+        # The terms whose Hessian does not change, summed once.
+        self.constant_hessian = np.diag(self.posture.diagonal + Damping(self.n, damping).diagonal)
+        self.barrier = LimitBarrier(self.q_min, self.q_max, arm.lower_limits, arm.upper_limits)
+        self._orientation: dict = {}   # strategy -> (its rotation term, the six rows' weights (6, 1))
         self.last_error = math.inf
         self.qp = daqp.Model()
         self.qp.setup(np.eye(self.n), np.zeros(self.n), np.zeros((0, self.n)),
                       np.ones(self.n), -np.ones(self.n), np.zeros(self.n, dtype=np.int32))
+
+    def orientation_term(self, strategy: Strategy):
+        """(the strategy's rotation cost term, the weights (6, 1) of position and rotation rows)."""
+        if strategy not in self._orientation:
+            term = strategy.orientation_cost(self.orientation_tol, self.still_weight, self.tool_slip_axis)
+            self._orientation[strategy] = term, np.r_[self.position.weights, term.weights][:, None]
+        return self._orientation[strategy]
 
     # -- pose and errors -------------------------------------------------
 
@@ -95,7 +96,7 @@ class DiffIK:
     def step(self, q, strategy: Strategy, target_p, target, q_post, dq_low, dq_high, clamp=False):
         """One QP step towards the target, with ``dq_low <= dq <= dq_high``.
 
-        ``strategy`` (:mod:`execute.strategies`) gives the orientation rows.
+        ``strategy`` (:mod:`execute.strategies`) gives the rotation term.
 
         The cost is expanded into H, f directly (``J^T W J``, W the squared row
         scales) rather than by stacking scaled rows: the same QP in fewer array
@@ -108,20 +109,19 @@ class DiffIK:
         """
         J = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)
         X = self.data.oMf[self.frame_id].homogeneous
-        e, weights, WJ, H = strategy.qp_rows(self, J, X[:3, :3], target_p - X[:3, 3], target)
+        rotation, weights = self.orientation_term(strategy)
+        base_R_tool = X[:3, :3]
+        e = np.concatenate((self.position.error(X[:3, 3], target_p), rotation.error(base_R_tool, target)))
+        WJ = weights * J
+        H = J.T @ WJ
+        rotation.add_curvature(H, J, base_R_tool)
         if clamp:
             self.last_error = float(weights[:, 0] @ (e * e))
             e[:3] *= min(1.0, 0.05 / (math.sqrt(e[:3] @ e[:3]) + 1e-300))
             e[3:] *= min(1.0, 0.3 / (math.sqrt(e[3:] @ e[3:]) + 1e-300))
-        H += self.regularization
-        f = self.posture_pull * (q - q_post) - e @ WJ
-        # Soft barrier: within the zone near a limit, pull away (null space mostly).
-        push = np.minimum(np.maximum(q, self.zone_low), self.zone_high) - q
-        if push @ push > 0.0:
-            weight = self.barrier_weight * (push != 0.0)
-            diagonal = H.reshape(-1)[::self.n + 1]  # a view: H is C-contiguous
-            diagonal += weight
-            f -= weight * (self.barrier_gain * push)
+        H += self.constant_hessian
+        f = self.posture.gradient(q, q_post) - e @ WJ
+        self.barrier.add_to(H, f, q)
         self.qp.update(H=H, f=f, bupper=dq_high, blower=dq_low)
         dq, _, exitflag, _ = self.qp.solve()
         if exitflag < 1:  # bounds cross only if q lies outside the limits already
@@ -150,7 +150,7 @@ class DiffIK:
             if float(dq @ dq) < tol * tol:
                 break
         p, R = self.tool_pose(q)
-        converged = (np.linalg.norm(p - target_p) < 0.2 / self.position_scale
+        converged = (np.linalg.norm(p - target_p) < 0.2 / self.position.scale
                      and np.linalg.norm(pin.log3(target_R @ R.T)) < 0.2 / self.orientation_scale)
         return q, converged
 
@@ -169,15 +169,14 @@ class DiffIK:
         poses = np.empty((n_samples, 4, 4))
         q = np.array(q_start, dtype=float)
         Q[0] = q
-        step_max = (self.v_max * max_time_scale) * np.asarray(dt)[:, None]
+        step_max = self.step_limit.bounds_along(dt, max_time_scale)
         per_sample = strategy.turns_with_handle
-        q_min, q_max = self.q_min, self.q_max
         for k in range(1, n_samples):
             target = targets[k] if per_sample else targets
             bound = step_max[k - 1]
+            low, high = self.configuration_limit.bounds(q)
             dq, jacobians[k - 1], poses[k - 1] = self.step(
-                q, strategy, positions[k], target, q_post,
-                np.maximum(q_min - q, -bound), np.minimum(q_max - q, bound))
+                q, strategy, positions[k], target, q_post, np.maximum(low, -bound), np.minimum(high, bound))
             q = q + dq
             Q[k] = q
         jacobians[-1] = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)

@@ -6,7 +6,7 @@ have only revolute joints about a joint-frame axis (Pinocchio's ``RX``, ``RY``,
 ``RZ``), so the same recursion, ``oMi = oMparent * jointPlacement * Rot(axis,
 q_i)``, runs here on arrays of all samples at once, with the model's own joint
 placements. A model with other joint types falls back to Pinocchio, one
-sample at a time. tests/test_execute_kinematics.py checks both against
+sample at a time. tests/execute/test_kinematics.py checks both against
 ``pin.framesForwardKinematics``.
 """
 

@@ -13,7 +13,7 @@ person's side is up). Two stages:
 1. Reach, for all: every path point between 0.2 and 0.85 reach from the
    shoulder and at least 0.25 m from the base's origin (the arm does not stand
    on the path); ranked by how close the mean distance is to 0.55 reach (the
-   middle of the workspace, where arms have their best manipulability) and by
+   middle of the cache, where arms have their best manipulability) and by
    the spread of distances.
 2. Joint-limit margin and manipulability, in batches of the best few (4):
    the planner's own start search (candidate grasps tracked along the whole
@@ -94,18 +94,18 @@ def _on_person_side(task, environment, shoulder: np.ndarray) -> bool:
     return float(shoulder @ side) - deepest >= PERSON_SIDE_M
 
 
-def placements(task, workspace, strategies, options, environment=None):
+def placements(task, cache, strategies, settings, environment=None):
     """Yield (world_T_base, report) for the candidate placements, best first.
 
-    ``strategies``: names; ``workspace``: the arm's
-    :class:`execute.workspace.Workspace`; ``environment``: an
+    ``strategies``: names; ``cache``: the arm's
+    :class:`execute.planner_cache.PlannerCache`; ``environment``: an
     :class:`execute.environment.Environment` or None. Batches of
     :data:`EVALUATED` candidates are evaluated (stage 2) until one placement
     not yet yielded succeeds for every strategy, or none remain; then the best
     evaluated placement not yet yielded is yielded. Nothing passes stage 1:
     one fallback placement, facing the path from the person's side.
     """
-    arm = workspace.arm
+    arm = cache.arm
     candidates = candidate_placements(task, arm, environment)
     report = {"source": "search", "candidates": len(candidates)}
     if not candidates:
@@ -118,16 +118,16 @@ def placements(task, workspace, strategies, options, environment=None):
         yield (_base_for_shoulder(arm, centroid + 0.5 * arm.reach_m * side,
                                   math.atan2(-side[1], -side[0])), {**report, "evaluated": 0})
         return
-    rules = [BY_NAME[name] for name in strategies]
+    chosen = [BY_NAME[name] for name in strategies]
     evaluated, pending = 0, []   # pending: evaluated, not yet yielded: ((ok count, quality), pose)
     while pending or evaluated < len(candidates):
-        if evaluated < len(candidates) and not any(key[0] == len(rules) for key, _ in pending):
+        if evaluated < len(candidates) and not any(key[0] == len(chosen) for key, _ in pending):
             for _, world_T_base in candidates[evaluated:evaluated + EVALUATED]:
                 btask = base_task(task, world_T_base)
                 contact = (EnvironmentCheck(arm, environment, world_T_base)
                            if environment is not None else None)
-                starts = [choose_start(workspace, task, btask, rule, options, contact)
-                          for rule in rules]
+                starts = [choose_start(cache, task, btask, strategy, settings, contact)
+                          for strategy in chosen]
                 good = [s for s in starts if s is not None and s.coarse_ok]
                 pending.append(((len(good), sum(s.quality for s in good)), world_T_base))
                 evaluated += 1
@@ -138,7 +138,7 @@ def placements(task, workspace, strategies, options, environment=None):
                              "quality": quality}
 
 
-def search_placement(task, workspace, strategies, options, environment=None):
+def search_placement(task, cache, strategies, settings, environment=None):
     """(world_T_base, report): the best placement found for ``strategies`` (names)
-    with the arm of ``workspace`` (an :class:`execute.workspace.Workspace`)."""
-    return next(placements(task, workspace, strategies, options, environment))
+    with the arm of ``cache`` (an :class:`execute.planner_cache.PlannerCache`)."""
+    return next(placements(task, cache, strategies, settings, environment))

@@ -15,9 +15,9 @@ class SelfCollision:
 
     The broad phase (coal's dynamic AABB tree, through Pinocchio) skips pairs
     whose bounding boxes are apart before the exact mesh test: the same
-    answer as testing every pair (tests/test_execute_self_collision.py checks
+    answer as testing every pair (tests/execute/test_self_collision.py checks
     it on random configurations) in a quarter of the time. Not thread safe:
-    one per :class:`execute.workspace.Workspace`.
+    one per :class:`execute.planner_cache.PlannerCache`.
     """
 
     def __init__(self, arm):

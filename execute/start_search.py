@@ -2,7 +2,7 @@
 
 Candidate grasp orientations (the tool's slip axis along the handle, turned
 about it in 45 deg steps, both signs) are each solved by IK from the nearest
-seeds of the workspace's seed library, then each tracked over the whole path
+seeds of the cache's seed library, then each tracked over the whole path
 at coarse knots (:mod:`execute.knots`). The candidate whose coarse plan meets
 the tolerances with the largest joint-limit margin and manipulability wins: a
 greedy first step never decides alone. A candidate that can no longer beat
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from execute.knots import knot_indices, progress
-from execute.options import PlanOptions
+from execute.settings import PlanSettings
 from execute.strategies import Strategy
 from execute.task import BaseTask, Task
 from slipkit.core.rotations import cross, perpendicular
@@ -41,12 +41,12 @@ class Start:
         return (self.coarse_ok, self.quality)
 
 
-def task_progress(btask: BaseTask, strategy: Strategy, options: PlanOptions) -> np.ndarray:
+def task_progress(btask: BaseTask, strategy: Strategy, settings: PlanSettings) -> np.ndarray:
     """Progress along the path at each sample (execute.knots): travel, the handle's
     turn when the hand turns with it, time."""
-    return progress(btask.positions, btask.dt, options.knot_length_m, options.knot_period_s,
+    return progress(btask.positions, btask.dt, settings.knot_length_m, settings.knot_period_s,
                     btask.R_handle if strategy.turns_with_handle else None,
-                    math.radians(options.knot_angle_deg))
+                    math.radians(settings.knot_angle_deg))
 
 
 def joint_margin(arm, Q: np.ndarray) -> np.ndarray:
@@ -101,32 +101,32 @@ def grasp_orientations(axes, approach_hint: np.ndarray):
     return [R for group in zip(*per_axis) for R in group]
 
 
-def choose_start(workspace, task: Task, btask: BaseTask, strategy: Strategy,
-                 options: PlanOptions, contact=None) -> Start | None:
+def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,
+                 settings: PlanSettings, contact=None) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
-    starts, _ = choose_starts(workspace, task, btask, strategy, options, contact=contact)
+    starts, _ = choose_starts(cache, task, btask, strategy, settings, contact=contact)
     return starts[0] if starts else None
 
 
-def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
-                  options: PlanOptions, first: int = 0, contact=None) -> tuple[list[Start], int]:
+def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
+                  settings: PlanSettings, first: int = 0, contact=None) -> tuple[list[Start], int]:
     """Candidate starts, best coarse plan first, and the grasp index to go on from.
 
     Tries grasp orientations from index ``first`` of :func:`grasp_orientations`
-    until ``options.start_candidates`` reach IK clear of the arm itself and
+    until ``settings.start_candidates`` reach IK clear of the arm itself and
     of the environment (``contact``: an :class:`execute.environment_check.EnvironmentCheck`
     or None). Candidates whose coarse plan
     was dropped (it could not beat the best) come last, in the order they were
     tried: fallbacks should the best one's fine pass fail.
     """
-    arm = workspace.arm
-    ik = workspace.diff_ik(options.position_tol, options.orientation_tol_deg)
-    Q_lib, P_lib, R_lib = workspace.seed_library()
+    arm = cache.arm
+    ik = cache.diff_ik(settings.position_tol, settings.orientation_tol_deg)
+    Q_lib, P_lib, R_lib = cache.seed_library()
     p0 = btask.positions[0]
     hint = p0 - arm.shoulder_position
     hint /= np.linalg.norm(hint) + 1e-12
-    x = task_progress(btask, strategy, options)
-    coarse = knot_indices(x, options.coarse_spacing)
+    x = task_progress(btask, strategy, settings)
+    coarse = knot_indices(x, settings.coarse_spacing)
     coarse_dt = np.diff(np.r_[0.0, np.cumsum(btask.dt)][coarse])
     seed_position_error = np.linalg.norm(P_lib - p0, axis=1)
     R_lib_rows = R_lib.reshape(len(R_lib), 9)  # trace(R_lib^T R0) = R_lib_rows @ R0.ravel()
@@ -135,7 +135,7 @@ def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
     tried = 0
     grasps = grasp_orientations(handle_axis_candidates(task, btask), hint)
     index = first
-    while index < len(grasps) and tried < options.start_candidates:
+    while index < len(grasps) and tried < settings.start_candidates:
         R0 = grasps[index]
         index += 1
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
@@ -147,10 +147,10 @@ def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
             if converged:
                 q0 = q
                 break
-        if q0 is None or not _clear(workspace, contact, q0, 0):
+        if q0 is None or not _clear(cache, contact, q0, 0):
             continue
         tried += 1
-        candidate = _coarse_plan(workspace, ik, q0, R0, strategy, btask, coarse, coarse_dt, options,
+        candidate = _coarse_plan(cache, ik, q0, R0, strategy, btask, coarse, coarse_dt, settings,
                                  beat=best.quality if best is not None and best.coarse_ok else None,
                                  contact=contact)
         if candidate is None:
@@ -163,13 +163,13 @@ def choose_starts(workspace, task: Task, btask: BaseTask, strategy: Strategy,
     return scored + dropped, index
 
 
-def _clear(workspace, contact, q, k: int) -> bool:
+def _clear(cache, contact, q, k: int) -> bool:
     """Whether ``q`` at sample ``k`` touches neither the arm itself nor the environment."""
-    return not workspace.self_collision.in_collision(q) and not (
+    return not cache.self_collision.in_collision(q) and not (
         contact is not None and contact.in_contact(q, k))
 
 
-def _coarse_plan(workspace, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, options,
+def _coarse_plan(cache, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, settings,
                  beat: float | None, chunk: int = 8, contact=None) -> Start | None:
     """Track the path from ``q0`` at the ``coarse`` knots and score it (a :class:`Start`).
 
@@ -180,32 +180,32 @@ def _coarse_plan(workspace, ik, q0, R0, strategy: Strategy, btask, coarse, coars
     is dropped (None) without tracking the rest. A plan whose configuration
     at the end of a chunk is not :func:`_clear` never meets the tolerances.
     """
-    arm = workspace.arm
-    position_tol, orientation_tol = options.position_tol, math.radians(options.orientation_tol_deg)
+    arm = cache.arm
+    position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
     targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
-    q, pos_err, rule_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
+    q, pos_err, orientation_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
     ok, clear = True, True
     for begin in range(0, len(coarse) - 1, chunk):
         knots = coarse[begin:begin + chunk + 1]
         chunk_targets = strategy.at(targets, knots)
         tracked = ik.track(q, strategy, btask.positions[knots], chunk_targets,
-                           coarse_dt[begin:begin + chunk], options.max_time_scale, q_post=q0)
+                           coarse_dt[begin:begin + chunk], settings.max_time_scale, q_post=q0)
         q = tracked.Q[-1]
-        clear = clear and _clear(workspace, contact, q, int(knots[-1]))
+        clear = clear and _clear(cache, contact, q, int(knots[-1]))
         pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
                                                     axis=1).max()))
-        rule_err = max(rule_err, float(strategy.rule_errors(tracked.poses[:, :3, :3], chunk_targets,
+        orientation_err = max(orientation_err, float(strategy.orientation_errors(tracked.poses[:, :3, :3], chunk_targets,
                                                             ik.tool_slip_axis).max()))
         margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
         manipulability = min(manipulability, float(tracked.manipulability().min()))
         speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
                                   / (coarse_dt[begin:begin + chunk, None] * arm.velocity_limits)).max()))
-        ok = clear and pos_err < 3 * position_tol and rule_err < 3 * orientation_tol
+        ok = clear and pos_err < 3 * position_tol and orientation_err < 3 * orientation_tol
         quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
         if beat is not None and (not ok or quality <= beat):
             return None
     if len(coarse) == 1:  # a one-sample path: nothing to track
         ok, quality = True, float(joint_margin(arm, q0[None]).min()) / math.pi
     if not ok:
-        quality = -pos_err / position_tol - rule_err / orientation_tol - (0.0 if clear else 1e3)
+        quality = -pos_err / position_tol - orientation_err / orientation_tol - (0.0 if clear else 1e3)
     return Start(q0, R0, ok, quality)

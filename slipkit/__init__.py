@@ -32,12 +32,12 @@ _EXPORTS = {
     "load_arm": "robots.arms",
     "load_urdf_arm": "robots.arms",
     "plan": "execute.planner",
-    "PlanOptions": "execute.options",
-    "Workspace": "execute.workspace",
+    "PlanSettings": "execute.settings",
+    "PlannerCache": "execute.planner_cache",
     "Trajectory": "execute.trajectory",
     "view": "slipkit.viewer.show",
     "export_html": "slipkit.viewer.show",
-    "compare": "execute.compare:compare_strategies",
+    "compare": "execute.compare:compare",
 }
 
 

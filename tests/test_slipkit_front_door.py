@@ -27,7 +27,7 @@ def test_import_and_help_load_no_heavy_dependency(code):
 
 
 def test_every_public_name_resolves_to_its_definition():
-    from execute.compare import compare_strategies
+    from execute.compare import compare
     from execute.planner import plan
     from execute.trajectory import Trajectory
     from recognize.recognizer import recognize
@@ -37,7 +37,7 @@ def test_every_public_name_resolves_to_its_definition():
     from slipkit.viewer.show import export_html, view
 
     expected = {"read_recording": read_recording, "recognize": recognize, "simulate": simulate,
-                "load_arm": load_arm, "load_urdf_arm": load_urdf_arm, "plan": plan, "compare": compare_strategies,
+                "load_arm": load_arm, "load_urdf_arm": load_urdf_arm, "plan": plan, "compare": compare,
                 "Trajectory": Trajectory, "view": view, "export_html": export_html}
     for name, definition in expected.items():
         assert getattr(slipkit, name) is definition

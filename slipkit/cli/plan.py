@@ -182,7 +182,7 @@ def parse_range(values: list[str], base: str):
     return (math.radians(start), math.radians(end)) if base == "axial" else (start, end)
 
 
-def options_from_args(args, result: dict):
+def settings_from_args(args, result: dict):
     import dataclasses
 
     import numpy as np
@@ -191,7 +191,7 @@ def options_from_args(args, result: dict):
     from execute.environment import EnvironmentSettings
     from execute.exceptions import ExecuteError
     from execute.grip import GripSettings
-    from execute.options import PlanOptions
+    from execute.settings import PlanSettings
 
     if (args.range is None) != (args.duration is None):
         raise ExecuteError("--range and --duration go together: give both or neither")
@@ -227,7 +227,7 @@ def options_from_args(args, result: dict):
             if not (value >= 0 and math.isfinite(value)):
                 raise ExecuteError(f"{flag} must be a non-negative length in m: {value}", key=flag)
             sizes[key] = value
-    return PlanOptions(rate_hz=args.rate, coordinate_range=coordinate_range,
+    return PlanSettings(rate_hz=args.rate, coordinate_range=coordinate_range,
                        duration=args.duration, world_T_base=world_T_base,
                        max_time_scale=args.max_time_scale, grip=grip,
                        environment=not args.no_environment,
@@ -292,7 +292,7 @@ def strategy_written_when_none_feasible(comparison, interaction) -> str:
 
 
 def run(args) -> int:
-    from execute.compare import compare_strategies
+    from execute.compare import compare
     from execute.exceptions import ExecuteError
     from execute.export import write, write_bag
     from execute.planner import plan
@@ -304,19 +304,19 @@ def run(args) -> int:
     if warning:
         print(warning, file=sys.stderr, flush=True)
     arm = arm_from_args(args)
-    options = options_from_args(args, result)
+    plan_settings = settings_from_args(args, result)
     strategy = args.strategy or result.get("interaction")
     if strategy is None:
         raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
     if strategy == "both":
-        comparison = compare_strategies(result, arm, options, source=args.result)
+        comparison = compare(result, arm, plan_settings, source=args.result)
         print(comparison)
         # The recommended strategy; when none is feasible, the recognized one (else the
         # first applicable), written with feasible false and why.
         fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
         trajectory = comparison.trajectories[comparison.recommended or fallback]
     else:
-        trajectory = plan(result, arm, strategy, options, source=args.result)
+        trajectory = plan(result, arm, strategy, plan_settings, source=args.result)
         print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
     if args.output is not None:
         write(trajectory.to_dict(), args.output, args.format)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from execute.constraint_check import checked_against_result, constraint_failures, world_tool_poses
-from execute.options import PlanOptions
 from execute.planner import plan
+from execute.settings import PlanSettings
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +36,7 @@ def test_a_plan_off_its_result_by_50_mm_is_infeasible(door_slip_plan, panda):
     failures = constraint_failures(trajectory, moved, panda.model, 2e-3, 1.0)
     assert len(failures) == 1 and failures[0].sample == 0
     assert "leaves the recognized axial constraint by 50.0 mm" in failures[0].why
-    judged = checked_against_result(copy.copy(trajectory), moved, panda, PlanOptions())
+    judged = checked_against_result(copy.copy(trajectory), moved, panda, PlanSettings())
     assert not judged.feasible and "50.0 mm" in judged.infeasible_reason
     assert judged.to_dict()["feasible"] is False
 

@@ -9,7 +9,7 @@ from execute.grip import GripSettings
 
 
 @dataclass(frozen=True)
-class PlanOptions:
+class PlanSettings:
     """Settings of one plan (units in the names; defaults as the planning benchmark uses them).
 
     ``coordinate_range`` (start, end) replaces the demonstrated motion with a

@@ -28,7 +28,7 @@ def test_rigid_targets_turn_with_the_handle_and_errors_are_the_angle_to_them():
     targets = RIGID.targets(handle, R0, TOOL_SLIP_AXIS)
     np.testing.assert_allclose(targets[7], handle[7] @ R0, atol=1e-12)
     off = Rotation.from_rotvec(RNG.normal(scale=0.1, size=(20, 3)))
-    errors = RIGID.rule_errors(targets @ off.as_matrix(), targets, TOOL_SLIP_AXIS)
+    errors = RIGID.orientation_errors(targets @ off.as_matrix(), targets, TOOL_SLIP_AXIS)
     np.testing.assert_allclose(errors, off.magnitude(), atol=1e-7)
     assert np.array_equal(RIGID.at(targets, [2, 5]), targets[[2, 5]])
 
@@ -37,12 +37,12 @@ def test_slip_target_is_the_start_slip_axis_and_turning_about_it_costs_nothing()
     target = SLIP.targets(None, R0, TOOL_SLIP_AXIS)
     np.testing.assert_allclose(target, R0[:, 0], atol=1e-12)
     about = Rotation.from_rotvec(np.outer(np.linspace(-3, 3, 15), target)).as_matrix() @ R0
-    assert SLIP.rule_errors(about, target, TOOL_SLIP_AXIS).max() < 1e-7
+    assert SLIP.orientation_errors(about, target, TOOL_SLIP_AXIS).max() < 1e-7
     tilted = Rotation.from_rotvec(0.3 * R0[:, 1]).as_matrix() @ R0   # tilt about the tool's y
-    assert SLIP.rule_errors(tilted[None], target, TOOL_SLIP_AXIS)[0] == pytest.approx(0.3, abs=1e-9)
+    assert SLIP.orientation_errors(tilted[None], target, TOOL_SLIP_AXIS)[0] == pytest.approx(0.3, abs=1e-9)
     # Sign carries no meaning: the axis flipped end over end is still parallel.
     flipped = Rotation.from_rotvec(math.pi * R0[:, 2]).as_matrix() @ R0
-    assert SLIP.rule_errors(flipped[None], target, TOOL_SLIP_AXIS)[0] < 1e-7
+    assert SLIP.orientation_errors(flipped[None], target, TOOL_SLIP_AXIS)[0] < 1e-7
     world_R_base = Rotation.random(random_state=2).as_matrix()
     np.testing.assert_allclose(SLIP.world_slip_axis(world_R_base, target), world_R_base @ target)
 
@@ -50,5 +50,5 @@ def test_slip_target_is_the_start_slip_axis_and_turning_about_it_costs_nothing()
 def test_free_has_no_rule():
     rotations = Rotation.random(10, random_state=3).as_matrix()
     assert FREE.targets(None, R0, TOOL_SLIP_AXIS) is None
-    assert np.all(FREE.rule_errors(rotations, None, TOOL_SLIP_AXIS) == 0.0)
+    assert np.all(FREE.orientation_errors(rotations, None, TOOL_SLIP_AXIS) == 0.0)
     assert FREE.world_slip_axis(np.eye(3), None) is None and RIGID.world_slip_axis(np.eye(3), None) is None

@@ -1,14 +1,14 @@
-"""A per-arm workspace: what it caches is what a fresh one computes, and plans do not depend on reuse."""
+"""A per-arm planner cache: what it caches is what a fresh one computes, and plans do not depend on reuse."""
 
 import numpy as np
 import pinocchio as pin
 
 from execute.planner import plan
-from execute.workspace import Workspace
+from execute.planner_cache import PlannerCache
 
 
 def test_seed_library_is_deterministic_and_its_poses_are_forward_kinematics(panda):
-    first, second = Workspace(panda, seed_count=64), Workspace(panda, seed_count=64)
+    first, second = PlannerCache(panda, seed_count=64), PlannerCache(panda, seed_count=64)
     Q, P, R = first.seed_library()
     assert np.array_equal(Q, second.seed_library()[0]) and first.seed_library()[0] is Q
     np.testing.assert_array_equal(Q[0], panda.q_reference)
@@ -24,16 +24,16 @@ def test_seed_library_is_deterministic_and_its_poses_are_forward_kinematics(pand
 def test_diff_ik_is_kept_per_tolerance():
     from robots.arms import load_arm
 
-    workspace = Workspace(load_arm("panda"), seed_count=8)
-    assert workspace.diff_ik(2e-3, 1.0) is workspace.diff_ik(2e-3, 1.0)
-    assert workspace.diff_ik(1e-3, 1.0) is not workspace.diff_ik(2e-3, 1.0)
+    cache = PlannerCache(load_arm("panda"), seed_count=8)
+    assert cache.diff_ik(2e-3, 1.0) is cache.diff_ik(2e-3, 1.0)
+    assert cache.diff_ik(1e-3, 1.0) is not cache.diff_ik(2e-3, 1.0)
 
 
-def test_a_reused_workspace_plans_what_a_fresh_one_plans(panda, door_result, drawer_result):
-    shared = Workspace(panda)
+def test_a_reused_cache_plans_what_a_fresh_one_plans(panda, door_result, drawer_result):
+    shared = PlannerCache(panda)
     door, drawer = door_result(degrees=60), drawer_result()
-    plan(drawer, panda, "rigid", workspace=shared)          # something else first
-    reused = plan(door, panda, "slip", workspace=shared).to_dict()
-    fresh = plan(door, panda, "slip", workspace=Workspace(panda)).to_dict()
+    plan(drawer, panda, "rigid", cache=shared)          # something else first
+    reused = plan(door, panda, "slip", cache=shared).to_dict()
+    fresh = plan(door, panda, "slip", cache=PlannerCache(panda)).to_dict()
     assert reused["feasible"] and fresh["feasible"]
     np.testing.assert_array_equal(np.asarray(reused["q"]), np.asarray(fresh["q"]))

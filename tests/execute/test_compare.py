@@ -5,14 +5,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from execute.compare import applicable_strategies, compare_strategies
-from execute.planner import PlanOptions
+from execute.compare import applicable_strategies, compare
+from execute.planner import PlanSettings
 from robots.arms import load_arm
 
 
 @pytest.fixture(scope="module")
 def comparison(door_result):
-    return compare_strategies(door_result(duration=2.0), load_arm("panda"))
+    return compare(door_result(duration=2.0), load_arm("panda"))
 
 
 def test_all_strategies_share_one_base_placement(comparison):
@@ -35,7 +35,7 @@ def test_recommends_the_demonstrated_slip_when_feasible(comparison):
 
 
 def test_infeasible_everywhere_recommends_nothing(door_result):
-    options = PlanOptions(world_T_base=pin.SE3(np.eye(3), np.array([5.0, 0, 0])))
-    result = compare_strategies(door_result(duration=1.0), load_arm("panda"), options)
+    settings = PlanSettings(world_T_base=pin.SE3(np.eye(3), np.array([5.0, 0, 0])))
+    result = compare(door_result(duration=1.0), load_arm("panda"), settings)
     assert result.recommended is None and "no applicable strategy" in result.reason
     assert applicable_strategies(None) == ("rigid", "slip", "free")

@@ -12,8 +12,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from execute.diagnose import explain
-from execute.planner import PlanOptions, plan
+from execute.diagnose import Miss, explain
+from execute.planner import PlanSettings, plan
 from robots.arms import load_arm
 
 BASE = pin.SE3(np.eye(3), np.zeros(3))      # the arm's base at the world origin
@@ -50,7 +50,7 @@ def _joint_index(urdf_model, name):
 def test_joint_position_limit_names_the_joint_that_is_at_it(door_result, panda, urdf_model):
     # A rigid full-circle crank, the base at the origin: the hand must turn 360 deg with it.
     trajectory = plan(door_result(radius=0.15, degrees=360, interaction="rigid", center=(0.5, 0, 0.5)),
-                      panda, "rigid", PlanOptions(world_T_base=BASE, environment=False))
+                      panda, "rigid", PlanSettings(world_T_base=BASE, environment=False))
     failure = _first_failure(trajectory)
     match = re.match(r"joint (\S+) at its (lower|upper) position limit \((-?\d+\.\d+) rad\)",
                      failure.why)
@@ -64,11 +64,11 @@ def test_joint_position_limit_names_the_joint_that_is_at_it(door_result, panda, 
 
 
 def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, panda):
-    options = PlanOptions(world_T_base=BASE)
+    settings = PlanSettings(world_T_base=BASE)
     result = door_result(**DOOR)
-    assert plan(result, panda, "slip", options).feasible  # the path itself is fine
+    assert plan(result, panda, "slip", settings).feasible  # the path itself is fine
     slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.004)
-    trajectory = plan(result, slow, "slip", options)
+    trajectory = plan(result, slow, "slip", settings)
     failure = _first_failure(trajectory)
     match = re.match(r"joint (\S+) velocity limit \((\d+\.\d+) rad/s\): too slow for the path "
                      r"even at 10x the demonstrated time", failure.why)
@@ -85,7 +85,7 @@ def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, p
 
 def test_time_scale_cap_reports_the_factor_the_path_needs(door_result, panda):
     slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.02)
-    trajectory = plan(door_result(**DOOR), slow, "slip", PlanOptions(world_T_base=BASE))
+    trajectory = plan(door_result(**DOOR), slow, "slip", PlanSettings(world_T_base=BASE))
     failure = next(f for f in trajectory.failures if "the path needs" in f.why)
     match = re.search(r"joint (\S+) velocity limit .* needs (\d+\.\d)x the demonstrated time, "
                       r"more than the 10x allowed", failure.why)
@@ -102,7 +102,7 @@ def test_out_of_reach_midway_gives_the_distance_from_the_shoulder(drawer_result,
     # A drawer pulled 0.6 m straight away from the base: reachable at first, not at the end
     # (no environment: the base would stand inside the cabinet).
     trajectory = plan(drawer_result(travel=0.6, direction=(1, 0, 0), origin=(0.5, 0.0, 0.4)),
-                      panda, "rigid", PlanOptions(world_T_base=BASE, environment=False))
+                      panda, "rigid", PlanSettings(world_T_base=BASE, environment=False))
     failure = _first_failure(trajectory)
     assert failure.sample > 0
     match = re.match(r"out of reach \((\d+\.\d+) m from the shoulder, reach (\d+\.\d+) m\)",
@@ -134,7 +134,7 @@ def test_self_collision_names_a_pair_that_collides(drawer_result, panda):
 
     # A drawer pulled low towards the base's own column.
     trajectory = plan(drawer_result(travel=0.5, direction=(-1, 0, 0), origin=(0.55, 0.0, 0.15)),
-                      panda, "rigid", PlanOptions(world_T_base=BASE))
+                      panda, "rigid", PlanSettings(world_T_base=BASE))
     failure = next(f for f in trajectory.failures if f.why.startswith("self-collision"))
     first, second = re.match(r"self-collision between (\S+) and (\S+)$", failure.why).groups()
     robot = example_robot_data.load("panda")  # a fresh model, all its geometry
@@ -155,10 +155,12 @@ def test_self_collision_names_a_pair_that_collides(drawer_result, panda):
 def test_orientation_rule_alone_is_named_when_the_position_holds(door_result, panda):
     # The classification on its own: a joint path well inside its limits and
     # speeds, a position within tolerance and a slip axis 2 deg off.
-    trajectory = plan(door_result(**DOOR), panda, "slip", PlanOptions(world_T_base=BASE))
+    trajectory = plan(door_result(**DOOR), panda, "slip", PlanSettings(world_T_base=BASE))
     Q = trajectory.q
-    why = explain(panda, "slip", Q, np.zeros(len(Q), bool), 100, slice(90, 101),
-                  trajectory.tool_position_world[100], 0.5e-3, 2e-3, math.radians(2.0),
-                  0.05, 0.06, np.diff(trajectory.t), 10.0)
+    miss = Miss(k=100, window=slice(90, 101), Q=Q, limited=np.zeros(len(Q), bool),
+                target_position=trajectory.tool_position_world[100], position_error=0.5e-3,
+                position_tol=2e-3, orientation_error=math.radians(2.0), manipulability=0.05,
+                manipulability_start=0.06, dt=np.diff(trajectory.t), max_time_scale=10.0)
+    why = explain(panda, "slip", miss)
     assert why.startswith("the orientation rule (the tool's slip axis parallel to the world slip axis)")
     assert "2.00 deg off" in why

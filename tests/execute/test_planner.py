@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from execute.planner import PlanOptions, plan
+from execute.planner import PlanSettings, plan
 from robots.arms import load_arm
 from slipkit.core.validation import constraint_distance
 
@@ -105,9 +105,9 @@ def test_door_plans_keep_clear_of_the_leaf_and_frame(door_plans, clear_of_the_en
 def test_an_arm_placed_behind_the_door_is_infeasible_saying_what_it_touches(door_result, panda):
     # The door swings towards -x (the person's side); a base at +x must reach
     # through the leaf or its frame.
-    options = PlanOptions(world_T_base=pin.SE3(pin.utils.rotate("z", math.pi),
+    plan_settings = PlanSettings(world_T_base=pin.SE3(pin.utils.rotate("z", math.pi),
                                                np.array([1.1, 0.3, 0.2])))
-    traj = plan(door_result(), panda, "slip", options).to_dict()
+    traj = plan(door_result(), panda, "slip", plan_settings).to_dict()
     assert not traj["feasible"]
     assert any("door" in failure["why"] for failure in traj["infeasible"]), traj["infeasible"]
 
@@ -121,8 +121,8 @@ def test_drawer_rigid_keeps_orientation(drawer_result, check_planned, panda):
 
 def test_unreachable_task_is_infeasible(door_result, panda):
     result = door_result(center=(0.0, 0.0, 0.5))
-    options = PlanOptions(world_T_base=pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.0])))
-    traj = plan(result, panda, "slip", options)
+    plan_settings = PlanSettings(world_T_base=pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.0])))
+    traj = plan(result, panda, "slip", plan_settings)
     assert not traj.feasible
     assert "reach" in traj.infeasible_reason
 
@@ -139,7 +139,7 @@ def test_hand_turn_counts_a_full_circle():
     """A hand that turns a crank once ends where it began but has turned 360 deg."""
     from scipy.spatial.transform import Rotation
 
-    from execute.planner import hand_turn
+    from execute.metrics import hand_turn
 
     angles = np.linspace(0.0, 2.0 * np.pi, 721)
     R_tool = Rotation.from_rotvec(np.outer(angles, [0.0, 0.0, 1.0])).as_matrix()
@@ -149,15 +149,15 @@ def test_hand_turn_counts_a_full_circle():
 
 
 def test_library_calls_with_the_wrong_kind_of_argument_raise_the_projects_error(door_result, panda):
-    from execute.compare import compare_strategies
+    from execute.compare import compare
     from slipkit.core.errors import SlipkitError
 
     result = door_result(duration=1.0)
     with pytest.raises(SlipkitError, match="expected an arm from robots.arms.load_arm"):
         plan(result, "panda", "slip")
     with pytest.raises(SlipkitError, match="expected an arm from robots.arms.load_arm"):
-        compare_strategies(result, "panda")
-    with pytest.raises(SlipkitError, match="expected PlanOptions, got dict"):
+        compare(result, "panda")
+    with pytest.raises(SlipkitError, match="expected PlanSettings, got dict"):
         plan(result, panda, "slip", {"rate_hz": 50})
     with pytest.raises(SlipkitError, match="result: expected a JSON object"):
         plan("door.result.json", panda, "slip")

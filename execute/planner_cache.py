@@ -1,6 +1,6 @@
-"""What planning for one arm computes once and reuses: the per-arm workspace.
+"""What planning for one arm computes once and reuses: the per-arm cache.
 
-A :class:`Workspace` holds the differential-IK solvers (one Pinocchio
+A :class:`PlannerCache` holds the differential-IK solvers (one Pinocchio
 ``data`` and one QP each), the batched forward kinematics, the self-collision
 checker and the IK seed library of one arm. It is mutable scratch space: use one per thread (or per
 process), and pass it to :func:`execute.planner.plan` to plan many tasks for
@@ -21,7 +21,7 @@ from execute.self_collision import SelfCollision
 SEED_COUNT = 4096
 
 
-class Workspace:
+class PlannerCache:
     """Scratch space for planning on ``arm`` (a ``robots.arms.Arm``); not thread safe."""
 
     def __init__(self, arm, seed_count: int = SEED_COUNT):
@@ -43,7 +43,7 @@ class Workspace:
         """Fixed random configurations in the inner 80 % of each joint's range, with tool poses.
 
         Returns (Q (count, n), base_p_tool (count, 3), base_R_tool (count, 3, 3)),
-        ``arm.q_reference`` first; the same for every workspace of the arm (seeded).
+        ``arm.q_reference`` first; the same for every cache of the arm (seeded).
         """
         if self._seeds is None:
             arm = self.arm

@@ -1,0 +1,58 @@
+"""The plan when no start holds the handle: infeasible, with the reason.
+
+The reason, in the order that explains most: the start out of the arm's
+reach; every grasp IK reaches against the environment or in self-collision;
+otherwise no configuration within the joint limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from execute.problem import PlanProblem
+from execute.start_search import grasp_orientations, handle_axis_candidates
+from execute.trajectory import Failure, Trajectory
+
+
+def start_blocker(problem: PlanProblem) -> str | None:
+    """Why the grasps that IK reaches at the start were all refused, or None if none reached."""
+    cache, btask, arm = problem.cache, problem.btask, problem.arm
+    Q_lib, P_lib, _ = cache.seed_library()
+    hint = btask.positions[0] - arm.shoulder_position
+    hint /= np.linalg.norm(hint) + 1e-12
+    seeds = np.argsort(np.linalg.norm(P_lib - btask.positions[0], axis=1))[:2]
+    for R0 in grasp_orientations(handle_axis_candidates(problem.task, btask), hint):
+        for seed in seeds:
+            q, converged = problem.ik.solve_pose(Q_lib[seed], btask.positions[0], R0)
+            if not converged:
+                continue
+            pair = problem.contact.contact(q, 0) if problem.contact is not None else None
+            if pair is not None:
+                return f"every grasp that holds the handle puts {pair[0]} against the {pair[1]}"
+            if cache.self_collision.in_collision(q):
+                first, second = cache.self_collision.colliding_pair(q)
+                return f"every grasp that holds the handle is in self-collision ({first} and {second})"
+    return None
+
+
+def unreachable_start(problem: PlanProblem, elapsed: float, placement_s: float,
+                      placement_report: dict | None) -> Trajectory:
+    """The infeasible trajectory (the arm held at its reference) when no start was found."""
+    task, arm, btask = problem.task, problem.arm, problem.btask
+    distance = float(np.linalg.norm(btask.positions[0] - arm.shoulder_position))
+    why = (f"out of reach ({distance:.3f} m from the shoulder, reach {arm.reach_m:.3f} m)"
+           if distance > 0.97 * arm.reach_m else start_blocker(problem)
+           or "no joint configuration holds the handle at the start within the joint limits")
+    n = task.samples
+    metrics = {"planning_time_s": elapsed,
+               "timing_s": {"start_search": elapsed, "tracking": 0.0, "checks": 0.0,
+                            "placement_search": placement_s},
+               "placement": placement_report or {}, "time_scale": 1.0}
+    return Trajectory(
+        robot=arm.name, urdf=arm.urdf, strategy=problem.strategy.name, joint_names=list(arm.joint_names),
+        t=task.t.copy(), q=np.tile(arm.q_reference, (n, 1)), world_T_base=problem.world_T_base,
+        tool_frame=arm.tool_frame, frame_T_tool=arm.frame_T_tool,
+        tool_slip_axis=np.array(arm.tool_slip_axis) if problem.strategy.name == "slip" else None,
+        world_slip_axis=None, feasible=False, failures=[Failure(0, 0.0, task.describe_sample(0), why)],
+        time_scale=1.0, grip_force_N=np.zeros(n), metrics=metrics, tool_position_world=task.tool_position,
+        base=task.base, interaction=task.interaction)

@@ -1,0 +1,55 @@
+"""One plan's givens, and the plan from one start while it is being judged."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from execute.environment_check import EnvironmentCheck
+from execute.fine_pass import FinePass
+from execute.grip import GripProfile
+from execute.planner_cache import PlannerCache
+from execute.settings import PlanSettings
+from execute.start_search import Start
+from execute.strategies import Strategy
+from execute.task import BaseTask, Task
+from execute.time_scaling import TimeScaling
+
+
+@dataclass(frozen=True)
+class PlanProblem:
+    """The task in the world and in the base frame, where the base stands
+    (``world_T_base``, pin.SE3), the strategy, the arm's cache, the settings and
+    the environment's check at this placement (``contact``; None: no environment)."""
+    task: Task
+    btask: BaseTask
+    world_T_base: object
+    strategy: Strategy
+    cache: PlannerCache
+    settings: PlanSettings
+    contact: EnvironmentCheck | None = None
+
+    @property
+    def arm(self):
+        return self.cache.arm
+
+    @property
+    def ik(self):
+        return self.cache.diff_ik(self.settings.position_tol, self.settings.orientation_tol_deg)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """The plan from one start, as the checks (:mod:`execute.checks`) judge it:
+    the strategy's ``targets`` from that start, the fine pass, its timing and grip."""
+    problem: PlanProblem
+    start: Start
+    targets: object
+    fine: FinePass
+    timing: TimeScaling
+    grip: GripProfile
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.timing.t

@@ -128,6 +128,7 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     x = task_progress(btask, strategy, settings)
     coarse = knot_indices(x, settings.coarse_spacing)
     coarse_dt = np.diff(np.r_[0.0, np.cumsum(btask.dt)][coarse])
+    path = _CoarsePath(cache, ik, strategy, btask, coarse, coarse_dt, settings, contact)
     seed_position_error = np.linalg.norm(P_lib - p0, axis=1)
     R_lib_rows = R_lib.reshape(len(R_lib), 9)  # trace(R_lib^T R0) = R_lib_rows @ R0.ravel()
     best = None
@@ -150,9 +151,8 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
         if q0 is None or not _clear(cache, contact, q0, 0):
             continue
         tried += 1
-        candidate = _coarse_plan(cache, ik, q0, R0, strategy, btask, coarse, coarse_dt, settings,
-                                 beat=best.quality if best is not None and best.coarse_ok else None,
-                                 contact=contact)
+        candidate = _coarse_plan(path, q0, R0, beat=best.quality if best is not None and best.coarse_ok
+                                 else None)
         if candidate is None:
             dropped.append(Start(q0, R0, False, -math.inf))
             continue
@@ -169,9 +169,23 @@ def _clear(cache, contact, q, k: int) -> bool:
         contact is not None and contact.in_contact(q, k))
 
 
-def _coarse_plan(cache, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt, settings,
-                 beat: float | None, chunk: int = 8, contact=None) -> Start | None:
-    """Track the path from ``q0`` at the ``coarse`` knots and score it (a :class:`Start`).
+@dataclass(frozen=True)
+class _CoarsePath:
+    """What every candidate's coarse plan shares: the cache and its IK, the
+    strategy, the task in the base frame, the coarse knots (sample indices)
+    and their intervals (s), the settings, the environment's check (or None)."""
+    cache: object
+    ik: object
+    strategy: Strategy
+    btask: BaseTask
+    coarse: np.ndarray
+    coarse_dt: np.ndarray
+    settings: PlanSettings
+    contact: object = None
+
+
+def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) -> Start | None:
+    """Track the path from ``q0`` at the coarse knots and score it (a :class:`Start`).
 
     ``beat``: the quality of the best coarse plan that met the tolerances so
     far. Every term of the quality is a running minimum (joint-limit margin,
@@ -180,6 +194,8 @@ def _coarse_plan(cache, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt
     is dropped (None) without tracking the rest. A plan whose configuration
     at the end of a chunk is not :func:`_clear` never meets the tolerances.
     """
+    cache, ik, strategy, btask, settings = path.cache, path.ik, path.strategy, path.btask, path.settings
+    coarse, coarse_dt, contact = path.coarse, path.coarse_dt, path.contact
     arm = cache.arm
     position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
     targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
@@ -194,8 +210,8 @@ def _coarse_plan(cache, ik, q0, R0, strategy: Strategy, btask, coarse, coarse_dt
         clear = clear and _clear(cache, contact, q, int(knots[-1]))
         pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
                                                     axis=1).max()))
-        orientation_err = max(orientation_err, float(strategy.orientation_errors(tracked.poses[:, :3, :3], chunk_targets,
-                                                            ik.tool_slip_axis).max()))
+        orientation_err = max(orientation_err, float(strategy.orientation_errors(
+            tracked.poses[:, :3, :3], chunk_targets, ik.tool_slip_axis).max()))
         margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
         manipulability = min(manipulability, float(tracked.manipulability().min()))
         speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))

@@ -138,9 +138,9 @@ def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
             constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED])]
 
 
-def _toppra_speed(t_demo, Q, dq, ddq, grid, velocity_limit, acceleration_limit,
-                  start_speed=0.0, end_speed=0.0):
-    """s'^2 at the grid points, or None when TOPP-RA fails (or the end speeds are not reachable)."""
+def _toppra_speed(t_demo, Q, dq, ddq, grid, velocity_limit, acceleration_limit, ends=(0.0, 0.0)):
+    """s'^2 at the grid points, or None when TOPP-RA fails (or the ``ends`` speeds
+    (start, end) are not reachable)."""
     toppra.setup_logging("WARNING")
     n = len(t_demo)
     augmented = _SampledPath(t_demo, np.column_stack([Q, t_demo]),
@@ -148,7 +148,7 @@ def _toppra_speed(t_demo, Q, dq, ddq, grid, velocity_limit, acceleration_limit,
     constraints = _constraints(tuple(velocity_limit), tuple(acceleration_limit))
     instance = algorithm.TOPPRA(constraints, augmented, gridpoints=grid,
                                 parametrizer="ParametrizeConstAccel", solver_wrapper="seidel")
-    _, sd, _ = instance.compute_parameterization(start_speed, end_speed)
+    _, sd, _ = instance.compute_parameterization(*ends)
     if sd is None or not np.all(np.isfinite(sd)):
         return None
     return np.minimum(np.square(sd), 1.0)
@@ -228,7 +228,7 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
     below = margin
     for _ in range(TIMING_ATTEMPTS):
         x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid], velocity_limit * (1 - below),
-                               acceleration_limit * (1 - below), *ends)
+                               acceleration_limit * (1 - below), tuple(ends))
         if x_grid is None and any(ends):
             ends = [0.0, 0.0]
             continue

@@ -27,74 +27,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robots.collision_pairs import remove_touching_pairs
 from robots.exceptions import RobotsError
 from robots.limits import ArmLimits, default_limits, limits_for
+from robots.specs import ARM_NAMES, ARM_SPECS, DEFAULT_ARM, ArmSpec, generic_spec
 
 #: Name of the frame added to every reduced model at the tool point.
 TOOL_FRAME_NAME = "slipkit_tool"
-
-
-@dataclass(frozen=True)
-class ArmSpec:
-    """What slipkit knows about an arm beyond its URDF.
-
-    ``frame_R_tool`` maps tool axes (approach z, finger travel y, slip axis x)
-    to the URDF frame ``tool_frame``; ``tool_offset_m`` is the distance from
-    that frame to the held point along the tool's approach axis.
-    """
-
-    name: str                      # the example_robot_data name
-    tool_frame: str                # frame of the URDF the tool is given in
-    tool_offset_m: float           # held point along the approach axis, m
-    frame_R_tool: tuple            # 3x3 rows: tool axes in tool_frame
-    locked_joints: tuple = ()      # joint names locked in the reduced model
-    locked_values: tuple = ()      # their positions (m or rad); None: the reference posture's
-    reference_posture: tuple | None = None  # rad; None: the SRDF's reference
-    gripper: str = ""              # what the gripper is, for the docs
-    gripper_in_urdf: bool = True   # False: execute.environment models it as a cylinder
-    self_collision_pairs_note: str = "SRDF"
-
-
-_IDENTITY = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-
-ARM_SPECS: dict[str, ArmSpec] = {
-    # Franka Hand: fingers travel along panda_hand's y; panda_hand_tcp lies
-    # 0.1034 m along its z, between the fingertips.
-    "panda": ArmSpec(
-        name="panda",
-        tool_frame="panda_hand",
-        tool_offset_m=0.1034,
-        frame_R_tool=_IDENTITY,
-        locked_joints=("panda_finger_joint1", "panda_finger_joint2"),
-        locked_values=(0.02, 0.02),
-        gripper="Franka Hand (from the URDF), fingers locked 0.02 m open",
-    ),
-    # UR5 flange tool0: z out of the flange. A modelled 2F-85-like parallel
-    # gripper, held point 0.15 m out, fingers travelling along tool0's y.
-    "ur5": ArmSpec(
-        name="ur5",
-        tool_frame="tool0",
-        tool_offset_m=0.15,
-        frame_R_tool=_IDENTITY,
-        reference_posture=(0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0),
-        gripper="modelled parallel gripper, TCP 0.15 m from tool0 (no mesh)",
-        gripper_in_urdf=False,
-    ),
-    # xArm7 flange link_eef: z out of the flange. The xArm Gripper's TCP is
-    # 0.172 m out; fingers travelling along link_eef's y.
-    "xarm7": ArmSpec(
-        name="xarm7",
-        tool_frame="link_eef",
-        tool_offset_m=0.172,
-        frame_R_tool=_IDENTITY,
-        gripper="modelled xArm Gripper, TCP 0.172 m from link_eef (no mesh)",
-        gripper_in_urdf=False,
-    ),
-}
-
-#: Names :func:`load_arm` accepts, the default first.
-ARM_NAMES: tuple[str, ...] = tuple(ARM_SPECS)
-DEFAULT_ARM = "panda"
 
 
 @dataclass
@@ -198,42 +137,6 @@ def _example_robot(name: str) -> _Loaded:
                    [os.path.realpath(os.path.join(os.path.dirname(urdf_path), "..", "..", "..", ".."))])
 
 
-def _generic_spec(name: str, model, tool_frame: str | None, slip_axis=None) -> ArmSpec:
-    """A spec for an arm slipkit has no tuned data for.
-
-    Tool frame: ``tool_frame`` if given, else the first of ``tool0``, a frame
-    whose name says tcp/eef/ee/tool, or the last body frame; the held point at
-    that frame's origin. Slip axis: ``slip_axis`` (in that frame), else the
-    frame's x; approach: the frame's z made perpendicular to it. Finger and
-    gripper joints (by name) are locked where the reference posture has them.
-    """
-    names = [frame.name for frame in model.frames]
-    if tool_frame is None:
-        hints = ("tcp", "eef", "ee_link", "end_effector", "tool", "hand", "flange")
-        tool_frame = next((n for n in ["tool0"] + [n for h in hints for n in names if h in n.lower()]
-                           if n in names), None)
-        if tool_frame is None:
-            bodies = [f.name for f in model.frames if f.type == __import__("pinocchio").FrameType.BODY]
-            tool_frame = bodies[-1]
-    elif tool_frame not in names:
-        raise RobotsError(f"robot '{name}': no frame '{tool_frame}' in its model "
-                          f"(frames: {', '.join(names[1:])})", key=name)
-    x = np.array([1.0, 0.0, 0.0]) if slip_axis is None else np.asarray(slip_axis, dtype=float)
-    if x.shape != (3,) or not np.all(np.isfinite(x)) or np.linalg.norm(x) < 1e-9:
-        raise RobotsError(f"robot '{name}': --slip-axis must be a non-zero 3-vector: {slip_axis}",
-                          key="slip_axis")
-    x = x / np.linalg.norm(x)
-    z = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    z = z - (z @ x) * x
-    z /= np.linalg.norm(z)
-    frame_R_tool = np.column_stack([x, np.cross(z, x), z])
-    locked = [n for n in model.names[1:] if "finger" in n.lower() or "gripper" in n.lower()]
-    return ArmSpec(name=name, tool_frame=tool_frame, tool_offset_m=0.0,
-                   frame_R_tool=tuple(map(tuple, frame_R_tool)), locked_joints=tuple(locked),
-                   locked_values=tuple(None for _ in locked),
-                   gripper="the URDF's own (or none), held point at the tool frame")
-
-
 @functools.lru_cache(maxsize=None)
 def load_arm(name: str = DEFAULT_ARM, tool_frame: str | None = None) -> Arm:
     """The arm ``name``, reduced and with its tool.
@@ -255,8 +158,8 @@ def load_arm(name: str = DEFAULT_ARM, tool_frame: str | None = None) -> Arm:
     loaded = _example_robot(name)
     if not len(loaded.collision_model.collisionPairs):  # a model without an SRDF
         loaded.collision_model.addAllCollisionPairs()
-        _remove_touching_pairs(loaded.model, loaded.collision_model, loaded.q0)
-    return _build(name, loaded, _generic_spec(name, loaded.model, tool_frame))
+        remove_touching_pairs(loaded.model, loaded.collision_model, loaded.q0)
+    return _build(name, loaded, generic_spec(name, loaded.model, tool_frame))
 
 
 def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
@@ -292,36 +195,10 @@ def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
         except (StopIteration, RuntimeError, ValueError):
             pass
     else:
-        _remove_touching_pairs(model, collision_model, q0)
+        remove_touching_pairs(model, collision_model, q0)
     name = os.path.splitext(os.path.basename(path))[0]
     loaded = _Loaded(model, visual_model, collision_model, np.array(q0, dtype=float), path, path, dirs)
-    return _build(name, loaded, _generic_spec(name, model, tool_frame, slip_axis), default_limits())
-
-
-def _remove_touching_pairs(model, collision_model, q, samples: int = 200) -> None:
-    """Drop the pairs an SRDF would disable: on the same or adjacent joints, in
-    contact at ``q``, or in contact in most random configurations (as MoveIt's
-    setup assistant does: such pairs touch by design, like a wrist's links)."""
-    import pinocchio as pin
-
-    geometries = collision_model.geometryObjects
-    data, geometry_data = model.createData(), collision_model.createData()
-    pairs = collision_model.collisionPairs
-    touching = np.zeros(len(pairs))
-    rng = np.random.default_rng(0)
-    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
-    for q_random in rng.uniform(np.maximum(lower, -np.pi), np.minimum(upper, np.pi),
-                                (samples, model.nq)):
-        pin.computeCollisions(model, data, collision_model, geometry_data, q_random, False)
-        touching += [result.isCollision() for result in geometry_data.collisionResults]
-    pin.computeCollisions(model, data, collision_model, geometry_data, q, False)
-    at_reference = [result.isCollision() for result in geometry_data.collisionResults]
-    for index in reversed(range(len(pairs))):
-        pair = pairs[index]
-        a, b = geometries[pair.first].parentJoint, geometries[pair.second].parentJoint
-        adjacent = a == b or model.parents[a] == b or model.parents[b] == a
-        if adjacent or at_reference[index] or touching[index] > samples / 2:
-            collision_model.removeCollisionPair(pair)
+    return _build(name, loaded, generic_spec(name, model, tool_frame, slip_axis), default_limits())
 
 
 def _build(name: str, loaded: _Loaded, spec: ArmSpec, limits: ArmLimits | None = None) -> Arm:

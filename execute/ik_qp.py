@@ -9,8 +9,9 @@ where ``J`` is the tool frame's Jacobian (LOCAL_WORLD_ALIGNED: linear rows are
 the tool point's velocity, angular rows its angular velocity, both in the
 model's root frame, i.e. the arm's base frame), ``e_k`` the pose error to sample k (so the step corrects drift as
 well as following the path), and ``S`` scales rows by the task tolerances so
-that 2 mm and 1 deg cost alike. The orientation rows are the strategy's
-(:mod:`execute.strategies`: rigid, slip, free).
+that 2 mm and 1 deg cost alike. Each term and limit is a class of
+:mod:`execute.qp` (one per file, each tested on its own); the orientation
+rows are the strategy's term (:mod:`execute.strategies`: rigid, slip, free).
 
 Within 10 % of its range (at most 0.3 rad) of a limit, a joint is also pulled
 away from it by a soft barrier term, which the tolerance-scaled task rows
@@ -20,7 +21,7 @@ Bounds make joint position limits hard at every sample; the step bound
 ``v_max dt_max`` (``dt_max`` = the sample interval times the largest time scale
 allowed) keeps the joint path one that time scaling can make meet the velocity
 limits. The QP has box constraints only; one ``daqp.Model`` (a dual active-set
-solver) per cache is updated in place and solved, warm-started from the
+solver) per tolerance pair in the :class:`~execute.planner_cache.PlannerCache` is updated in place and solved, warm-started from the
 last step's active set: about 6 us per update and solve for 7 joints, the
 whole step 25-45 us in Python. tests/execute/test_ik_qp.py solves the same
 QP in its stacked-rows form with OSQP and compares.

@@ -13,7 +13,7 @@ person's side is up). Two stages:
 1. Reach, for all: every path point between 0.2 and 0.85 reach from the
    shoulder and at least 0.25 m from the base's origin (the arm does not stand
    on the path); ranked by how close the mean distance is to 0.55 reach (the
-   middle of the cache, where arms have their best manipulability) and by
+   middle of the workspace, where arms have their best manipulability) and by
    the spread of distances.
 2. Joint-limit margin and manipulability, in batches of the best few (4):
    the planner's own start search (candidate grasps tracked along the whole

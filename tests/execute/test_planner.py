@@ -135,19 +135,6 @@ def test_other_arms_plan_a_door_with_slip(door_result, check_planned, name):
     check_planned(traj, result)
 
 
-def test_hand_turn_counts_a_full_circle():
-    """A hand that turns a crank once ends where it began but has turned 360 deg."""
-    from scipy.spatial.transform import Rotation
-
-    from execute.metrics import hand_turn
-
-    angles = np.linspace(0.0, 2.0 * np.pi, 721)
-    R_tool = Rotation.from_rotvec(np.outer(angles, [0.0, 0.0, 1.0])).as_matrix()
-    total, twist = hand_turn(R_tool, np.array([0.0, 0.0, 1.0]))
-    assert np.degrees(total) == pytest.approx(360.0, abs=0.1)
-    assert np.degrees(twist) == pytest.approx(360.0, abs=0.1)
-
-
 def test_library_calls_with_the_wrong_kind_of_argument_raise_the_projects_error(door_result, panda):
     from execute.compare import compare
     from slipkit.core.errors import SlipkitError

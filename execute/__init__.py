@@ -10,9 +10,11 @@ Modules, in the order of the data flow:
 - :mod:`execute.placement` where the arm stands;
 - :mod:`execute.strategies` rigid, slip, free: what the hand's orientation does;
 - :mod:`execute.start_search` the start configuration, chosen for the whole path;
-- :mod:`execute.ik_qp` one differential-IK QP per knot; :mod:`execute.knots` where;
+- :mod:`execute.ik_qp` one differential-IK QP per knot, its terms and limits in
+  :mod:`execute.qp`; :mod:`execute.knots` where;
 - :mod:`execute.fine_pass` the joint path at every sample from one start;
-- :mod:`execute.planner` the plan (``plan``), its checks and metrics;
+- :mod:`execute.planner` the plan (``plan``); its checks in :mod:`execute.checks`,
+  its metrics in :mod:`execute.metrics`;
 - :mod:`execute.self_collision`, :mod:`execute.diagnose` collisions and why a plan fails;
 - :mod:`execute.grip` grip-force profiles; :mod:`execute.trajectory` the output;
 - :mod:`execute.compare` strategies side by side from one placement;

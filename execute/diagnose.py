@@ -11,7 +11,7 @@ are tried in the order in which they explain one another (docs/execution.md):
    the cause is the speed (the joint held back is named);
 3. a joint at a position limit (named, with the limit) in the stretch of path
    that led to the miss: the QP holds limits hard, so the task gives way;
-4. the orientation rule alone missed (the position holds): which rule and by
+4. the strategy's orientation alone missed (the position holds): which strategy and by
    how much;
 5. otherwise the arm near a singularity (manipulability at the sample against
    the path's start).
@@ -29,7 +29,7 @@ import numpy as np
 #: A joint this close to a limit (rad) counts as at it (the QP keeps 1e-4 inside).
 AT_LIMIT_RAD = 2e-3
 
-_RULES = {"rigid": "the hand turning with the handle",
+_WHAT_THE_STRATEGY_HOLDS = {"rigid": "the hand turning with the handle",
           "slip": "the tool's slip axis parallel to the world slip axis"}
 
 
@@ -77,8 +77,8 @@ def explain(arm, strategy: str, miss: Miss, without_speed_limit=None) -> str:
         side, value = ("lower", arm.lower_limits[i]) if low_gap[i] < high_gap[i] \
             else ("upper", arm.upper_limits[i])
         return f"joint {arm.joint_names[i]} at its {side} position limit ({value:.3f} rad)"
-    if miss.position_error <= miss.position_tol and strategy in _RULES:
-        return (f"the orientation rule ({_RULES[strategy]}) cannot be held here: "
+    if miss.position_error <= miss.position_tol and strategy in _WHAT_THE_STRATEGY_HOLDS:
+        return (f"the orientation rule ({_WHAT_THE_STRATEGY_HOLDS[strategy]}) cannot be held here: "
                 f"{math.degrees(miss.orientation_error):.2f} deg off with the position within tolerance")
     ratio = miss.manipulability / max(miss.manipulability_start, 1e-12)
     return (f"the arm cannot follow the path here (near a singularity: manipulability "

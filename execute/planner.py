@@ -163,7 +163,7 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
     contact = (EnvironmentCheck(cache.arm, environment, world_T_base)
                if environment is not None else None)
     problem = PlanProblem(task, base_task(task, world_T_base), world_T_base, strategy_named(strategy),
-                       cache, settings, contact)
+                          cache, settings, contact)
     starts, next_grasp = choose_starts(cache, task, problem.btask, problem.strategy, settings,
                                        contact=contact)
     start_s = time.perf_counter() - started

@@ -59,11 +59,25 @@ def _wait_until(condition, timeout_s: float) -> bool:
     return condition()
 
 
+@pytest.fixture(scope="module")
+def corpus(recording, tmp_path_factory):
+    """A labelled corpus of 200 links to one recording, for ``slipkit evaluate``."""
+    folder = tmp_path_factory.mktemp("corpus")
+    for k in range(200):
+        (folder / f"door-{k:03d}.csv").symlink_to(recording)
+    (folder / "truth.json").write_text(json.dumps({f"door-{k:03d}": {"base": "axial", "interaction": "slip"}
+                                                   for k in range(200)}))
+    return str(folder)
+
+
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-@pytest.mark.parametrize("ending", [signal.SIGTERM, signal.SIGHUP, signal.SIGKILL], ids=lambda s: s.name)
-def test_no_worker_outlives_a_killed_parent(recording, ending):
+@pytest.mark.parametrize("command, ending", [
+    ("recognize", signal.SIGTERM), ("recognize", signal.SIGHUP), ("recognize", signal.SIGKILL),
+    ("evaluate", signal.SIGTERM)], ids=lambda value: getattr(value, "name", value))
+def test_no_worker_outlives_a_killed_parent(recording, corpus, command, ending):
     """Issue 19 (2): the parent killed mid-batch; within seconds no worker runs."""
-    command = [sys.executable, "-m", "slipkit.cli", "recognize", "--json", "--workers", "2", *[recording] * 400]
+    inputs = [recording] * 400 if command == "recognize" else [corpus]
+    command = [sys.executable, "-m", "slipkit.cli", command, "--json", "--workers", "2", *inputs]
     parent = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     workers = set()
     try:

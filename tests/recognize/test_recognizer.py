@@ -107,7 +107,7 @@ def test_settings_change_the_error_levels():
 
 @pytest.mark.parametrize("bad, message", [({"nonsense": "1"}, "unknown setting"),
                                           ({"mu_k": "abc"}, "not a number"),
-                                          ({"mu_k": "-1"}, ">= 0")])
+                                          ({"mu_k": "-1"}, r"in \(0, 10\], got -1.0")])
 def test_bad_settings_are_refused(bad, message):
     with pytest.raises(RecognizeError, match=message):
         Settings().replaced(bad)

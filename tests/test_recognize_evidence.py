@@ -132,7 +132,7 @@ def test_one_dof_base_explains_every_force_while_moving():
     rng = np.random.default_rng(3)
     arc = Arc(np.zeros(3), np.array([0.0, 0.0, 1.0]), 0.4, np.array([1.0, 0.0, 0.0]))
     r = arc.point_at(np.linspace(0, 1, 5))
-    v = 0.3 * arc.tangent(r) + rng.normal(scale=0.01, size=r.shape)  # noisy measured velocity
+    v = 0.3 * arc.tangent_at(np.linspace(0, 1, 5)) + rng.normal(scale=0.01, size=r.shape)  # noisy measured velocity
     force = rng.normal(scale=10, size=(5, 3))
     left = evidence.force_residual(ConstraintModel(arc, "free", None), r, force, v)
     np.testing.assert_allclose(left, 0.0, atol=1e-9)

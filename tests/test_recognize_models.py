@@ -182,7 +182,7 @@ def test_rigid_axial_jacobian_annihilates_the_door_motion():
     arc = model.base_part
     r, A = consistent_poses(model, 8, rng)
     phi_r, phi_pi = model.jacobians(r, A)
-    twist_r = arc.radius * arc.tangent(r)
+    twist_r = arc.radius * arc.tangent_at(arc.coordinate(r))
     residual = np.einsum("nkj,nj->nk", phi_r, twist_r) + phi_pi @ arc.axis
     np.testing.assert_allclose(residual, 0.0, atol=1e-12)
 
@@ -241,7 +241,7 @@ def test_arc_tangent_is_the_derivative_of_point_at():
     angles = rng.uniform(-3, 3, 8)
     h = 1e-6
     fd = (arc.point_at(angles + h) - arc.point_at(angles - h)) / (2 * h)
-    np.testing.assert_allclose(arc.tangent(arc.point_at(angles)), fd / arc.radius, atol=1e-8)
+    np.testing.assert_allclose(arc.tangent_at(angles), fd / arc.radius, atol=1e-8)
 
 
 def test_line_closest_point_coordinate_and_constraints():
@@ -257,7 +257,7 @@ def test_line_closest_point_coordinate_and_constraints():
                                np.linalg.norm(np.cross(r - line.origin, line.direction), axis=1), rtol=1e-12)
     travel = rng.uniform(-1, 1, 9)
     np.testing.assert_allclose(line.coordinate(line.point_at(travel)), travel, atol=1e-12)
-    np.testing.assert_allclose(line.tangent(r_star), np.broadcast_to(line.direction, r.shape))
+    np.testing.assert_allclose(line.tangent_at(line.coordinate(r_star)), np.broadcast_to(line.direction, r.shape))
 
 
 def test_plane_closest_point_coordinate_and_axes():

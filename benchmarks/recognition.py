@@ -92,7 +92,7 @@ def run_set(name, per_model, seed, faults=False, envelope=False, realistic=False
             demo = simulate(scenario, seed=int(rng.integers(2**31)))
             recording = recording_from_columns(demo.columns, geometry_from_dict(demo.geometry, "simulated"))
             start = time.perf_counter()
-            result = recognize(recording).result
+            result = recognize(recording).result.to_dict()
             times.append(time.perf_counter() - start)
             got = f"{result['base']}/{result['interaction'] if not position_only else interaction}"
             confusion[(key, got)] += 1
@@ -161,7 +161,7 @@ def _real_outcomes(truth, settings, figures=None):
     """Per stem: (base right, base and interaction right or None without orientation, recognized,
     ambiguous), scored by ``recognize.evaluation`` as ``slipkit evaluate`` scores them; ``figures``
     (a dict) receives the whole evaluation."""
-    results = {stem: recognize(read_recording(REAL / f"{stem}.csv"), settings).result for stem in truth}
+    results = {stem: recognize(read_recording(REAL / f"{stem}.csv"), settings).result.to_dict() for stem in truth}
     evaluation = evaluate(truth, results)
     if figures is not None:
         figures.update(evaluation)

@@ -26,7 +26,7 @@ def parse(explanation: str) -> argparse.Namespace:
     return args
 
 
-def show(args, result: dict, comparison, recording, title: str) -> None:
+def show(args, result, comparison, recording, title: str) -> None:
     """Print the comparison table and show both plans side by side."""
     print(comparison, flush=True)
     trajectories = [trajectory.to_dict() for trajectory in comparison.trajectories.values()]

@@ -17,8 +17,8 @@ WIPE = Scenario("planar", "rigid", duration_s=5.0, rate_hz=100.0, normal=(0.0, 0
 args = parse(__doc__)
 recording = slipkit.simulate(WIPE, seed=0).to_recording()
 result = slipkit.recognize(recording).result
-normal = result["parameters"]["normal"]
-print(f"recognized: {result['base']}, interaction {result['interaction']}, "
+normal = result.constraint.normal
+print(f"recognized: {result.base}, interaction {result.interaction}, "
       f"normal ({normal[0]:+.2f}, {normal[1]:+.2f}, {normal[2]:+.2f})")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
 show(args, result, comparison, recording, "table wipe: planar")

@@ -15,7 +15,7 @@ from recognize.simulate import toaster_door_slip
 args = parse(__doc__)
 recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
 result = slipkit.recognize(recording).result
-print(f"recognized: {result['base']}, interaction {result['interaction']}")
+print(f"recognized: {result.base}, interaction {result.interaction}")
 
 # Both grasps from the same base placement: the rigid hand turns with the door,
 # the slipping hand keeps its orientation about the slip axis.

@@ -25,6 +25,7 @@ from execute.placement import placements
 from execute.planner import check_arguments, plan_task
 from execute.task import task_from_result
 from execute.workspace import Workspace
+from slipkit.core.result import Result, as_result
 from slipkit.core.vocabulary import STRATEGIES
 
 
@@ -107,13 +108,14 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     return choice, "; ".join(parts)
 
 
-def compare_strategies(result: dict, arm, options: PlanOptions | None = None, strategies=STRATEGIES,
+def compare_strategies(result: Result | dict, arm, options: PlanOptions | None = None, strategies=STRATEGIES,
                        source: str = "result", workspace: Workspace | None = None) -> Comparison:
     """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
     (``workspace``: the arm's :class:`~execute.workspace.Workspace` to reuse)."""
     check_arguments(arm, options, workspace)
     options = options or PlanOptions()
     workspace = workspace or Workspace(arm)
+    result = as_result(result, source)
     task = task_from_result(result, options.rate_hz, options.coordinate_range,
                             options.duration, source=source, max_time_scale=options.max_time_scale)
     environment = (environment_for(task, result, options.environment_settings)

@@ -7,8 +7,8 @@ disagree, a range mapped wrong) would pass those checks unseen. Here the
 tool positions come from forward kinematics of the trajectory as written
 (its ``q``, ``base_placement`` and ``tool``), and their distance from the
 circle, line or plane comes from the result's own parameters
-(:func:`slipkit.core.validation.constraint_distance`), sharing nothing with
-the task path. For slip, the tool's slip axis must also stay parallel to the
+(:func:`constraint_distance`), sharing nothing with the task path (nor with
+:mod:`slipkit.core.constraints`, which made it). For slip, the tool's slip axis must also stay parallel to the
 result's ``slip_axis``.
 """
 
@@ -20,7 +20,8 @@ import numpy as np
 import pinocchio as pin
 
 from execute.trajectory import Failure
-from slipkit.core.validation import constraint_distance
+from slipkit.core.result import Result, as_result
+from slipkit.core.rotations import unit
 
 #: Rounding between the planner's check and this one (m): both use the same
 #: tolerance, and this one must not fail a path the planner passed by a hair.
@@ -44,11 +45,34 @@ def world_tool_poses(trajectory, model) -> tuple[np.ndarray, np.ndarray]:
     return np.array(positions), np.array(rotations)
 
 
-def constraint_failures(trajectory, result: dict, model, position_tol_m: float,
+def constraint_distance(result: Result | dict, world_points: np.ndarray) -> np.ndarray:
+    """(N,) distance (m) of each of ``world_points`` (N, 3) from the constraint
+    of ``result``: the circle (axial), the line (prismatic) or the plane
+    (planar) its parameters describe. Independent of how a planner turned the
+    result into a path."""
+    result = as_result(result)
+    constraint = result.constraint
+    points = np.asarray(world_points, dtype=float).reshape(-1, 3)
+    if result.base == "axial":
+        axis = unit(constraint.axis)
+        offset = points - np.asarray(constraint.center, float)
+        along = offset @ axis
+        radial = np.linalg.norm(offset - np.outer(along, axis), axis=1)
+        return np.hypot(along, radial - float(constraint.radius))
+    if result.base == "prismatic":
+        direction = unit(constraint.direction)
+        offset = points - np.asarray(constraint.origin, float)
+        return np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
+    normal = unit(constraint.normal)
+    return np.abs((points - np.asarray(constraint.origin, float)) @ normal)
+
+
+def constraint_failures(trajectory, result: Result | dict, model, position_tol_m: float,
                         orientation_tol_deg: float) -> list[Failure]:
     """The first sample where the tool leaves the result's constraint by more than
     ``position_tol_m``, and (slip) where its slip axis turns from the result's by
     more than ``orientation_tol_deg``; empty when it keeps to both."""
+    result = as_result(result)
     positions, rotations = world_tool_poses(trajectory, model)
     failures = []
     distance = constraint_distance(result, positions)
@@ -56,13 +80,13 @@ def constraint_failures(trajectory, result: dict, model, position_tol_m: float,
     if len(off):
         k = int(off[0])
         failures.append(Failure(k, float(trajectory.t[k]), f"sample {k}",
-                                f"the tool leaves the recognized {result['base']} constraint by "
+                                f"the tool leaves the recognized {result.base} constraint by "
                                 f"{distance[k] * 1e3:.1f} mm (tolerance {position_tol_m * 1e3:.1f} mm; "
                                 "checked by forward kinematics against the result's parameters)",
                                 position_error_mm=float(distance[k] * 1e3)))
     if trajectory.strategy == "slip" and trajectory.tool_slip_axis is not None \
-            and "slip_axis" in result["parameters"]:
-        axis = np.asarray(result["parameters"]["slip_axis"], float)
+            and result.slip_axis is not None:
+        axis = np.asarray(result.slip_axis, float)
         axis = axis / np.linalg.norm(axis)
         tool_axis = rotations @ np.asarray(trajectory.tool_slip_axis, float)
         angle = np.arccos(np.clip(np.abs(tool_axis @ axis) / np.linalg.norm(tool_axis, axis=1), -1.0, 1.0))
@@ -76,7 +100,7 @@ def constraint_failures(trajectory, result: dict, model, position_tol_m: float,
     return failures
 
 
-def checked_against_result(trajectory, result: dict, arm, options):
+def checked_against_result(trajectory, result: Result | dict, arm, options):
     """``trajectory``, made infeasible (with the failure said) when a feasible one
     leaves its result's constraint (:func:`constraint_failures`)."""
     if not trajectory.feasible:

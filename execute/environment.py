@@ -53,6 +53,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from slipkit.core.result import as_result
 from slipkit.core.rotations import perpendicular
 
 
@@ -128,14 +129,14 @@ def _frames(x: np.ndarray, y: np.ndarray, centres: np.ndarray) -> np.ndarray:
     return T
 
 
-def _tong_direction(result: dict) -> np.ndarray | None:
+def _tong_direction(result) -> np.ndarray | None:
     """World direction from the hand to the handle at the start (tong frame x), if recorded."""
     from scipy.spatial.transform import Rotation
 
-    quaternion = (result.get("demonstration") or {}).get("start_quaternion")
-    if quaternion is None:
+    demonstration = as_result(result).demonstration
+    if demonstration is None or demonstration.start_quaternion is None:
         return None
-    return Rotation.from_quat(quaternion).as_matrix()[:, 0]
+    return Rotation.from_quat(demonstration.start_quaternion).as_matrix()[:, 0]
 
 
 def _object_sign(axis: np.ndarray, tongs: np.ndarray | None, fallback: float):
@@ -150,10 +151,10 @@ def _object_sign(axis: np.ndarray, tongs: np.ndarray | None, fallback: float):
 def _hinge(task):
     """(axis, centre, radius, (N, 3) unit directions from the axis to the handle)."""
     a = task.hinge_axis
-    centre = np.asarray(task.parameters["center"], float)
+    centre = np.asarray(task.constraint.center, float)
     radial = task.tool_position - centre
     radial -= np.outer(radial @ a, a)
-    return a, centre, float(task.parameters["radius"]), radial / np.linalg.norm(
+    return a, centre, float(task.constraint.radius), radial / np.linalg.norm(
         radial, axis=1, keepdims=True)
 
 
@@ -202,7 +203,7 @@ def _crank(task, settings, tongs):
 
 def _drawer(task, settings, tongs):
     s = settings
-    d = np.asarray(task.parameters["direction"], float)
+    d = np.array(task.constraint.direction, float)
     d /= np.linalg.norm(d)
     pull = np.sign(task.coordinate[-1] - task.coordinate[0]) or 1.0
     sign, source = _object_sign(d, tongs, -pull)                  # pulled towards the person
@@ -233,7 +234,7 @@ def _drawer(task, settings, tongs):
 
 def _surface(task, settings, tongs):
     s = settings
-    normal = np.asarray(task.parameters["normal"], float)
+    normal = np.array(task.constraint.normal, float)
     normal /= np.linalg.norm(normal)
     if abs(normal[2]) >= math.cos(math.radians(45)):
         sign, source = (-1.0 if normal[2] > 0 else 1.0), "table: below a horizontal surface"
@@ -254,8 +255,8 @@ def _surface(task, settings, tongs):
     return [surface], -into, source
 
 
-def environment_for(task, result: dict, settings: EnvironmentSettings | None = None) -> Environment:
-    """The obstacles ``task`` (from ``result``) implies, in the world frame (module docstring)."""
+def environment_for(task, result, settings: EnvironmentSettings | None = None) -> Environment:
+    """The obstacles ``task`` (from ``result``, a Result or its dictionary) implies, in the world frame (module docstring)."""
     settings = settings or EnvironmentSettings()
     tongs = _tong_direction(result)
     if task.base == "axial":

@@ -53,6 +53,7 @@ from execute.task import BaseTask, Task, base_task, task_from_result
 from execute.timing import Timing, finite_difference_acceleration, retime
 from execute.trajectory import Failure, Trajectory
 from execute.workspace import Workspace
+from slipkit.core.result import Result, as_result
 from slipkit.core.rotations import perpendicular
 
 __all__ = ["PlanOptions", "Workspace", "plan", "plan_searched", "plan_task", "hand_turn",
@@ -81,12 +82,13 @@ def check_arguments(arm, options, workspace) -> None:
 
 # -- the plan -------------------------------------------------------------
 
-def plan(result: dict, arm, strategy: str, options: PlanOptions | None = None,
+def plan(result: Result | dict, arm, strategy: str, options: PlanOptions | None = None,
          source: str = "result", workspace: Workspace | None = None) -> Trajectory:
     """Plan ``strategy`` ("rigid", "slip" or "free") for ``result`` on ``arm``.
 
     Args:
-        result: a recognition result (contract §3 with its ``demonstration``).
+        result: a recognition :class:`~slipkit.core.result.Result`, or its
+            dictionary (contract §3 with its ``demonstration``).
         arm: a ``robots.arms.Arm``.
         strategy: how the hand holds the handle (:mod:`execute.strategies`).
         options: tolerances, timing, placement (:class:`PlanOptions`).
@@ -101,6 +103,7 @@ def plan(result: dict, arm, strategy: str, options: PlanOptions | None = None,
     options = options or PlanOptions()
     strategy_named(strategy)
     workspace = workspace or Workspace(arm)
+    result = as_result(result, source)
     task = task_from_result(result, options.rate_hz, options.coordinate_range,
                             options.duration, source=source, max_time_scale=options.max_time_scale)
     environment = (environment_for(task, result, options.environment_settings)

@@ -64,11 +64,11 @@ def handle_axis_candidates(task: Task, btask: BaseTask):
         return [btask.handle_axis]
     base_R_world = btask.base_R_world
     if task.base == "prismatic":
-        d = base_R_world @ np.asarray(task.parameters["direction"], float)
+        d = base_R_world @ np.asarray(task.constraint.direction, float)
         d /= np.linalg.norm(d)
         u = perpendicular(d)
         return [u, cross(d, u)]
-    n = base_R_world @ np.asarray(task.parameters["normal"], float)
+    n = base_R_world @ np.asarray(task.constraint.normal, float)
     n /= np.linalg.norm(n)
     u = perpendicular(n)
     return [n, u, cross(n, u)]

@@ -20,9 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from execute.exceptions import ExecuteError
+from slipkit.core.constraints import Hinge, Plane, Rail, as_unit
+from slipkit.core.errors import ValidationError
 from slipkit.core.profiles import minimum_jerk
-from slipkit.core.rotations import orthonormal_basis, rotations_about_axis
-from slipkit.core.validation import check_demonstration, check_result, number, vector
+from slipkit.core.result import Result, as_result
 
 
 @dataclass(frozen=True)
@@ -33,7 +34,8 @@ class Task:
     sample 0 (identity for prismatic and planar). ``handle_axis`` is the world
     direction of the handle's axis at sample 0 when the result fixes it (the
     recognized slip axis, else the hinge axis for axial); ``None`` leaves it to
-    the planner (prismatic and planar without a slip axis).
+    the planner (prismatic and planar without a slip axis). ``constraint`` is
+    the result's constraint as recognized (world frame, m).
     """
 
     source: str                    # for messages
@@ -45,7 +47,7 @@ class Task:
     world_R_handle: np.ndarray     # (N, 3, 3)
     hinge_axis: np.ndarray | None  # (3,) world, axial only
     handle_axis: np.ndarray | None  # (3,) world
-    parameters: dict
+    constraint: Hinge | Rail | Plane
     mu_k: float | None             # recognized kinetic friction coefficient
 
     @property
@@ -85,15 +87,6 @@ def _resample(t: np.ndarray, coordinate: np.ndarray, rate_hz: float, smooth_s: f
     if window >= 5 and n > window:
         out = savgol_filter(out, window, 3, axis=0, mode="interp")
     return t_out, out
-
-
-def _mu_k(result: dict) -> float | None:
-    friction = result.get("friction")
-    if isinstance(friction, dict):
-        value = friction.get("mu_k_median")
-        if isinstance(value, (int, float)) and math.isfinite(value) and value > 0:
-            return float(value)
-    return None
 
 
 #: Sample rates (Hz) a plan may ask for: below 1 Hz a door swing is a few
@@ -137,10 +130,11 @@ def _check_speed(tool_position: np.ndarray, t: np.ndarray, max_time_scale: float
                            key="duration")
 
 
-def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None,
+def task_from_result(result: Result | dict, rate_hz: float = 100.0, coordinate_range=None,
                      duration: float | None = None, smooth_s: float = 0.15,
                      source: str = "result", max_time_scale: float | None = None) -> Task:
-    """The :class:`Task` that ``result`` (contract section 3) describes.
+    """The :class:`Task` that ``result`` (a :class:`~slipkit.core.result.Result`,
+    or its contract section 3 dictionary) describes.
 
     ``coordinate_range`` (start, end) in the constraint's coordinate (rad for
     axial, m for prismatic, (u, v) pairs in m for planar) and ``duration`` (s)
@@ -152,11 +146,13 @@ def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None
     """
     if (coordinate_range is None) != (duration is None):
         raise ExecuteError("a range and a duration go together: give both or neither")
-    check_result(result, source)
-    base, interaction, params = result["base"], result.get("interaction"), result["parameters"]
+    result = as_result(result, source)
+    base = result.base
 
     if coordinate_range is None:
-        t_demo, c_demo = check_demonstration(result, base, source)
+        if result.demonstration is None:
+            raise ValidationError(f"{source}: key 'demonstration' is missing", file=source, key="demonstration")
+        t_demo, c_demo = result.demonstration.t, result.demonstration.coordinate
         _check_size(rate_hz, float(t_demo[-1] - t_demo[0]), source)
         t, coordinate = _resample(t_demo, c_demo, rate_hz, smooth_s)
     else:
@@ -167,38 +163,22 @@ def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None
     if base != "planar":
         coordinate = coordinate[:, 0]
 
-    def parameter(key, unit_length=True):
-        return vector(params, key, source, label=f"parameters.{key}", unit_length=unit_length)
-
-    n = len(t)
-    hinge_axis = None
-    world_R_handle = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-    if base == "axial":
-        hinge_axis = parameter("axis")
-        center = parameter("center", unit_length=False)
-        radius = number(params, "radius", source, "parameters.radius", positive=True)
-        e0 = parameter("zero_direction")
-        e0 = e0 - hinge_axis * (e0 @ hinge_axis)
-        e0 /= np.linalg.norm(e0)
-        e1 = np.cross(hinge_axis, e0)
-        tool_position = center + radius * (np.cos(coordinate)[:, None] * e0
-                                           + np.sin(coordinate)[:, None] * e1)
-        world_R_handle = rotations_about_axis(hinge_axis, coordinate - coordinate[0])
-    elif base == "prismatic":
-        tool_position = parameter("origin", unit_length=False) + coordinate[:, None] * parameter("direction")
-    else:
-        normal = parameter("normal")
-        origin = parameter("origin", unit_length=False)
-        u, v = np.asarray(params["plane_axes"], float) if "plane_axes" in params else orthonormal_basis(normal)
-        tool_position = origin + coordinate[:, :1] * u + coordinate[:, 1:] * v
+    if base == "axial" and result.constraint.zero_direction is None:
+        # Angles, demonstrated or given, count from the recognized zero direction.
+        raise ValidationError(f"{source}: key 'parameters.zero_direction' is missing", file=source,
+                              key="parameters.zero_direction")
+    geometry = result.constraint.orthonormal()
+    tool_position = geometry.point_at(coordinate)
+    world_R_handle = geometry.turn(coordinate)
+    hinge_axis = geometry.axis if base == "axial" else None
 
     if coordinate_range is not None and max_time_scale is not None:
         _check_speed(tool_position, t, max_time_scale, source)
-    handle_axis = parameter("slip_axis") if "slip_axis" in params else hinge_axis
-    return Task(source=source, base=base, interaction=interaction, t=t, coordinate=coordinate,
+    handle_axis = as_unit(result.slip_axis) if result.slip_axis is not None else hinge_axis
+    return Task(source=source, base=base, interaction=result.interaction, t=t, coordinate=coordinate,
                 tool_position=tool_position, world_R_handle=world_R_handle,
-                hinge_axis=hinge_axis, handle_axis=handle_axis, parameters=params,
-                mu_k=_mu_k(result))
+                hinge_axis=hinge_axis, handle_axis=handle_axis, constraint=result.constraint,
+                mu_k=result.mu_k)
 
 
 @dataclass

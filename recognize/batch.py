@@ -90,7 +90,7 @@ class RecognitionJob:
                                                engaged=self.engaged)
             output = destination(self.output, path, self.several, ".result.json")
             if output is not None:
-                write_json_atomically(output, {"file": path, **recognition.result})
+                write_json_atomically(output, {"file": path, **recognition.result.to_dict()})
             plot = destination(self.plot, path, self.several, ".evidence.png")
             if plot is not None:
                 from .plot import plot_evidence
@@ -103,7 +103,7 @@ class RecognitionJob:
         except Exception as error:  # a bug: this file's answer says so, the batch goes on
             return {"file": path, "error": f"{path}: unexpected {type(error).__name__} in recognition: {error} "
                                            "(a bug in slipkit: please report it with this recording)"}
-        return {"file": path, **recognition.result}
+        return {"file": path, **recognition.result.to_dict()}
 
 
 def _pool_context():

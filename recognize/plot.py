@@ -6,7 +6,7 @@ curves (slip: Gaussian at the expected mu_k; free: Gaussian at 0; rigid:
 uniform, each times its prior) and the probabilities they give. Right: the
 residuals over time, per model: the position residual (mm) of the three bases,
 and the orientation residual (deg) of the chosen base's three interactions,
-each with its error level (dashed) from ``result["evidence"]["thresholds"]``.
+each with its error level (dashed) from the result's ``evidence.thresholds``.
 Matplotlib with the Agg backend; the PNG is written whole or not at all.
 """
 
@@ -47,8 +47,8 @@ def plot_evidence(recognition, png_path: str) -> None:
     _friction_panel(left.subplots(), recognition)
     top, bottom = right.subplots(2, 1, sharex=True)
     _residual_panels(top, bottom, recognition)
-    figure.suptitle(f"recognized: {result['base']}, interaction {result.get('interaction')}"
-                    + _probability_text(result.get("probabilities")))
+    figure.suptitle(f"recognized: {result.base}, interaction {result.interaction}"
+                    + _probability_text(result.probabilities))
     _save_atomically(figure, png_path)
 
 
@@ -74,7 +74,7 @@ def _friction_panel(axes, recognition) -> None:
     axes.set_ylabel("density of samples")
     curves = axes.twinx()
     grid = np.linspace(0.0, upper, 300)
-    friction = recognition.result.get("probabilities_friction") or {}
+    friction = recognition.result.extras.get("probabilities_friction") or {}
     for model, weight in friction_weight_curves(grid, settings).items():
         label = f"{model}" + (f": P = {friction[model]:.2f}" if model in friction else "")
         curves.plot(grid, weight, color=COLORS[model], linewidth=2, label=label)
@@ -89,12 +89,12 @@ def _friction_panel(axes, recognition) -> None:
 def _residual_panels(top, bottom, recognition) -> None:
     result = recognition.result
     t = np.asarray(recognition.t, float)
-    thresholds = (result.get("evidence") or {}).get("thresholds") or {}
+    thresholds = (result.evidence or {}).get("thresholds") or {}
     for base in BASES:
         key = f"{base}/free"
         if key in recognition.residuals:
             top.plot(t, _floored(1e3 * np.asarray(recognition.residuals[key]["position"], float)),
-                     color=COLORS[base], label=base, linewidth=1.5 if base == result["base"] else 1.0)
+                     color=COLORS[base], label=base, linewidth=1.5 if base == result.base else 1.0)
     if "position_m" in thresholds:
         top.axhline(1e3 * thresholds["position_m"], color="k", linestyle="--", linewidth=1, label="error level")
     top.set_ylabel("position residual (mm)")
@@ -103,10 +103,10 @@ def _residual_panels(top, bottom, recognition) -> None:
     top.set_title("residuals per model")
     plotted = False
     for interaction in INTERACTIONS:
-        values = recognition.residuals.get(f"{result['base']}/{interaction}", {}).get("orientation")
+        values = recognition.residuals.get(f"{result.base}/{interaction}", {}).get("orientation")
         if values is not None and np.any(np.isfinite(values)):
             bottom.plot(t, _floored(np.degrees(np.asarray(values, float))), color=COLORS[interaction],
-                        label=f"{result['base']}/{interaction}")
+                        label=f"{result.base}/{interaction}")
             plotted = True
     if not plotted:
         bottom.text(0.5, 0.5, "no orientation in this recording", ha="center", va="center",

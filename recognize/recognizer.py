@@ -7,9 +7,9 @@ models, choose the base (by the tests of ``recognize.base_tests``: a more
 general model only when the recording needs it), measure the tracker's
 orientation against the positions (``recognize.tracker``), weigh rigid / slip
 / free from orientation and moment residuals, weigh them again from kinetic
-friction, and combine. It returns a ``Recognition`` holding the result
-dictionary (contract §3 plus extras, see ``recognize.result``) and the
-per-sample residuals behind it.
+friction, and combine. It returns a ``Recognition`` holding the result (a
+:class:`slipkit.core.result.Result`; contract §3 plus extras, see
+``recognize.result``) and the per-sample residuals behind it.
 """
 
 from __future__ import annotations
@@ -25,9 +25,10 @@ from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.recording import Recording
-from recognize.result import build_result
+from recognize.result import Decision, Fitted, Measured, build_result
 from recognize.settings import Settings
 from recognize.smoothing import evaluation_rows, local_quadratic
+from slipkit.core.result import Result
 from slipkit.core.rotations import angle_between, chordal_mean, matrices_from_quaternions, row_norms, unit
 
 
@@ -65,7 +66,7 @@ class ErrorLevels:
 class Recognition:
     """What recognition found, and why."""
 
-    result: dict
+    result: Result                 # slipkit.core.result.Result; .to_dict() is the JSON
     residuals: dict[str, dict[str, np.ndarray]]  # model key -> channel -> (N,), NaN = not evaluated
     mu_k: np.ndarray | None
     settings: Settings
@@ -460,12 +461,12 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         interaction = selection.choose_interaction(probabilities)
 
     result = build_result(
-        recording=recording, samples=samples, models=models, base=base, interaction=interaction,
-        base_weights=base_weights[base], residuals=residuals, iterations=iterations, noise=noise,
-        levels=levels, base_counts=base_counts, interaction_counts=counts,
-        probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings,
-        engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, noise),
-        confidence=confidence(decision, interaction, probabilities, settings))
+        recording=recording, samples=samples,
+        fitted=Fitted(models, base_weights[base], residuals, iterations),
+        decision=Decision(base, interaction, (probabilities, p_residual, p_friction),
+                          confidence(decision, interaction, probabilities, settings), decision.statistics),
+        measured=Measured(noise, levels, base_counts, counts, _tracker_evidence(measured, noise), mu_k),
+        engaged=part, settings=settings)
     return Recognition(result, residuals, mu_k, settings, models, samples.t)
 
 

@@ -1,17 +1,23 @@
-"""The recognition result: contract §3 plus the extras of docs/architecture.md.
+"""The recognition result assembled: a :class:`slipkit.core.result.Result`
+(contract §3 plus the extras of docs/architecture.md).
 
-Every number is a plain float or list so the dictionary goes straight to JSON.
+Every number of the extras is a plain float or list, so that ``to_dict()``
+goes straight to JSON.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, RigidAxial, SlipAxis
 from recognize.models.orientation_parts import FixedOrientation
+from slipkit.core.constraints import CONSTRAINTS
+from slipkit.core.demonstration import Demonstration
+from slipkit.core.result import Result
 
-COORDINATE_KIND = {"axial": "angle_rad", "prismatic": "travel_m", "planar": "plane_m"}
 EVIDENCE_CHANNELS = ("position", "orientation", "force", "moment", "pads")
 
 
@@ -53,18 +59,17 @@ def _fits(models, residuals, iterations):
     return fits
 
 
-def _demonstration(base_part, samples, weights):
+def _demonstration(base_part, samples, weights) -> Demonstration:
     """The demonstration on the chosen constraint: time and coordinate of the inliers."""
     rows = np.flatnonzero(samples.has_position)[weights > 0]
     coordinate = base_part.coordinate(base_part.closest_point(samples.position[rows]))
     if base_part.base == "axial":
         coordinate = np.unwrap(coordinate)
-    demonstration = {"t": _listed(samples.t[rows]), "coordinate_kind": COORDINATE_KIND[base_part.base],
-                     "coordinate": coordinate.tolist()}
+    start = None
     if samples.world_R_tong is not None and samples.has_pose.any():
         first = np.flatnonzero(samples.has_pose)[0]
-        demonstration["start_quaternion"] = _quaternion(samples.world_R_tong[first])
-    return demonstration
+        start = Rotation.from_matrix(samples.world_R_tong[first]).as_quat()
+    return Demonstration(samples.t[rows], coordinate, base_part.coordinate_kind, start)
 
 
 def _friction(recording, mu_k):
@@ -83,23 +88,48 @@ def _rounded(probabilities):
     return None if probabilities is None else {m: float(probabilities[m]) for m in INTERACTIONS}
 
 
-def build_result(*, recording, samples, models, base, interaction, base_weights, residuals, iterations,
-                 noise, levels, base_counts, interaction_counts, probabilities, mu_k, settings,
-                 engaged, base_tests, tracker, confidence):
-    """Assemble the result dictionary (see docs/architecture.md for every key)."""
-    final, p_residual, p_friction = probabilities
+@dataclass(frozen=True)
+class Fitted:
+    """What fitting gave: the models by key, the chosen base's IRLS weights per
+    sample, the residuals by model key and channel, the iterations by model key."""
+
+    models: dict
+    base_weights: np.ndarray
+    residuals: dict
+    iterations: dict
+
+
+@dataclass(frozen=True)
+class Decision:
+    """What selection decided: base, interaction (None without orientation),
+    ``probabilities`` (final, residual, friction; each None without an
+    interaction, friction None without pads), the confidence entry and the
+    base tests' statistics."""
+
+    base: str
+    interaction: str | None
+    probabilities: tuple
+    confidence: dict
+    base_tests: dict
+
+
+@dataclass(frozen=True)
+class Measured:
+    """The evidence measured on the recording: noise and error levels, the
+    paper's counts, the tracker entry and μ̂_k per raw sample (None without pads)."""
+
+    noise: object
+    levels: object
+    base_counts: dict
+    interaction_counts: dict | None
+    tracker: dict | None
+    mu_k: np.ndarray | None
+
+
+def _evidence(recording, samples, measured: Measured, base_tests) -> dict:
     available = list(recording.evidence_available)
-    chosen = models[f"{base}/{interaction}" if interaction else f"{base}/free"]
-    parameters = chosen.base_part.to_parameters()
-    if interaction == "slip":
-        parameters["slip_axis"] = _listed(chosen.orientation_part.world_axis)
-    result = {"base": base, "interaction": interaction, "parameters": parameters,
-              "engaged": engaged.to_dict(), "confidence": confidence}
-    if interaction is not None:
-        result["probabilities"] = _rounded(final)
-        result["probabilities_residual"] = _rounded(p_residual)
-        result["probabilities_friction"] = _rounded(p_friction)
-    result["evidence"] = {
+    noise, levels = measured.noise, measured.levels
+    return {
         "available": available,
         "missing": [c for c in EVIDENCE_CHANNELS if c not in available],
         "samples": int(len(samples.t)),
@@ -108,13 +138,29 @@ def build_result(*, recording, samples, models, base, interaction, base_weights,
         "thresholds": {"position_m": levels.position_m, "force_ratio": levels.force_ratio,
                        "force_N": levels.force_N, "orientation_rad": levels.orientation_rad,
                        "moment_Nm": levels.moment_Nm},
-        "base_counts": {b: dict(base_counts[b]) for b in BASES},
-        "interaction_counts": interaction_counts,
+        "base_counts": {b: dict(measured.base_counts[b]) for b in BASES},
+        "interaction_counts": measured.interaction_counts,
         "base_tests": base_tests,
-        "tracker": tracker,
+        "tracker": measured.tracker,
     }
-    result["friction"] = _friction(recording, mu_k)
-    result["fits"] = _fits(models, residuals, iterations)
-    result["demonstration"] = _demonstration(chosen.base_part, samples, base_weights)
-    result["settings"] = settings.to_dict()
-    return result
+
+
+def build_result(*, recording, samples, fitted: Fitted, decision: Decision, measured: Measured, engaged,
+                 settings) -> Result:
+    """The :class:`~slipkit.core.result.Result` (see docs/architecture.md for every key)."""
+    base, interaction = decision.base, decision.interaction
+    final, p_residual, p_friction = decision.probabilities
+    chosen = fitted.models[f"{base}/{interaction}" if interaction else f"{base}/free"]
+    constraint = CONSTRAINTS[base].from_parameters(chosen.base_part.to_parameters())
+    slip_axis = np.asarray(_listed(chosen.orientation_part.world_axis)) if interaction == "slip" else None
+    extras = {"engaged": engaged.to_dict(), "confidence": decision.confidence}
+    if interaction is not None:
+        extras["probabilities_residual"] = _rounded(p_residual)
+        extras["probabilities_friction"] = _rounded(p_friction)
+    extras["evidence"] = _evidence(recording, samples, measured, decision.base_tests)
+    extras["friction"] = _friction(recording, measured.mu_k)
+    extras["fits"] = _fits(fitted.models, fitted.residuals, fitted.iterations)
+    extras["settings"] = settings.to_dict()
+    return Result(base, interaction, constraint, slip_axis,
+                  _rounded(final) if interaction is not None else None,
+                  _demonstration(chosen.base_part, samples, fitted.base_weights), extras=extras)

@@ -3,11 +3,10 @@
 import copy
 import json
 
-import numpy as np
 import pytest
 
 from slipkit.core.errors import SlipkitError, ValidationError
-from slipkit.core.validation import check_result, check_trajectory, constraint_distance, read_json
+from slipkit.core.validation import check_result, check_trajectory, read_json
 
 RESULT = {"base": "axial", "interaction": "slip",
           "parameters": {"axis": [0, 0, 1], "center": [0.5, 0, 0.4], "radius": 0.3,
@@ -90,16 +89,6 @@ def test_plane_axes_must_be_orthonormal_and_in_the_plane(axes, message):
     with pytest.raises(ValidationError, match="^p.json: ") as caught:
         check_result(changed(PLANE, "parameters.plane_axes", axes), "p.json")
     assert message in str(caught.value)
-
-
-def test_constraint_distance_of_points_off_each_constraint():
-    """Points placed by hand at known distances from a circle, a line and a plane."""
-    axial = {"base": "axial", "parameters": {"axis": [0, 0, 1], "center": [1, 2, 3], "radius": 0.5}}
-    points = [[1.5, 2, 3], [1, 2.5, 3.03], [1.54, 2, 2.97], [1, 2, 3]]
-    np.testing.assert_allclose(constraint_distance(axial, points), [0, 0.03, 0.05, 0.5], atol=1e-12)
-    line = {"base": "prismatic", "parameters": {"direction": [0, 1, 0], "origin": [1, 0, 0]}}
-    np.testing.assert_allclose(constraint_distance(line, [[1, 7, 0], [1.03, -2, 0.04]]), [0, 0.05], atol=1e-12)
-    np.testing.assert_allclose(constraint_distance(PLANE, [[3, -1, 0.45], [0, 0, 0.4]]), [0.05, 0], atol=1e-12)
 
 
 @pytest.mark.parametrize("key, value, message", [

@@ -8,7 +8,7 @@ import re
 import numpy as np
 import pytest
 
-from execute.constraint_check import checked_against_result, constraint_failures, world_tool_poses
+from execute.constraint_check import checked_against_result, constraint_distance, constraint_failures, world_tool_poses
 from execute.options import PlanOptions
 from execute.planner import plan
 
@@ -53,3 +53,14 @@ def test_a_slip_axis_turned_by_5_degrees_is_infeasible(door_slip_plan, panda):
     # 5 deg, give or take the plan's own misalignment (within its 1 deg tolerance).
     assert match and abs(float(match.group(1)) - 5.0) <= (
         trajectory.metrics["orientation_rule_error_max_deg"] + 0.005)
+
+
+def test_constraint_distance_of_points_off_each_constraint():
+    """Points placed by hand at known distances from a circle, a line and a plane."""
+    axial = {"base": "axial", "parameters": {"axis": [0, 0, 1], "center": [1, 2, 3], "radius": 0.5}}
+    points = [[1.5, 2, 3], [1, 2.5, 3.03], [1.54, 2, 2.97], [1, 2, 3]]
+    np.testing.assert_allclose(constraint_distance(axial, points), [0, 0.03, 0.05, 0.5], atol=1e-12)
+    line = {"base": "prismatic", "parameters": {"direction": [0, 1, 0], "origin": [1, 0, 0]}}
+    np.testing.assert_allclose(constraint_distance(line, [[1, 7, 0], [1.03, -2, 0.04]]), [0, 0.05], atol=1e-12)
+    plane = {"base": "planar", "parameters": {"normal": [0, 0, 1], "origin": [0.5, 0, 0.4]}}
+    np.testing.assert_allclose(constraint_distance(plane, [[3, -1, 0.45], [0, 0, 0.4]]), [0.05, 0], atol=1e-12)

@@ -14,9 +14,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from execute.constraint_check import constraint_distance
 from execute.planner import PlanOptions, plan
 from robots.arms import load_arm
-from slipkit.core.validation import constraint_distance
 
 POSITION_TOL = 2e-3
 ORIENTATION_TOL = math.radians(1.0)

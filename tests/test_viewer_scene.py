@@ -17,7 +17,7 @@ from slipkit.viewer.server import LoopbackServer
 
 
 def constraint(result):
-    return scene.Constraint.from_result(check_result(result, "r.json"), "r.json")
+    return scene.SceneConstraint.from_result(check_result(result, "r.json"), "r.json")
 
 
 def test_axial_grasp_points_follow_the_architecture_formula_and_project_back():
@@ -52,7 +52,7 @@ def test_rigid_axial_demonstration_turns_the_tongs_with_the_door_and_slip_does_n
 
     for interaction, expected_deg in (("rigid", 80.0), ("slip", 0.0)):
         result = view_cases.toaster_result(interaction)
-        demo = scene.demonstration_from_result(result, constraint(result))
+        demo = scene.tong_path_from_result(result, constraint(result))
         turn = Rotation.from_quat(demo.quaternions[-1]) * Rotation.from_quat(demo.quaternions[0]).inv()
         assert np.degrees(turn.magnitude()) == pytest.approx(expected_deg, abs=1e-6)
 
@@ -191,7 +191,7 @@ class _Recorded:
 def test_approach_and_release_are_grey_and_the_engaged_part_blue():
     t = np.linspace(0.0, 6.0, 61)
     positions = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
-    demonstration = scene.Demonstration(positions, t=t)
+    demonstration = scene.TongPath(positions, t=t)
     engaged = {"t_start": 1.0, "t_end": 5.0, "method": "motion"}
     assert scene.engaged_rows(demonstration, engaged).sum() == 41
     assert scene.engaged_rows(demonstration, None).all()

@@ -86,7 +86,7 @@ def panda_trajectory(result: dict, strategy: str, samples: int = 40, duration_s:
     data = model.createData()
     frame_id = model.getFrameId("panda_hand")
     frame_T_tool = pin.SE3(np.eye(3), np.array(TOOL["position"]))
-    constraint = scene.Constraint.from_result(result, "<test>")
+    constraint = scene.SceneConstraint.from_result(result, "<test>")
     coordinate = np.asarray(result["demonstration"]["coordinate"], float)
     index = np.linspace(0, len(coordinate) - 1, samples)
     if coordinate.ndim == 1:

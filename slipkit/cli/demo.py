@@ -89,7 +89,7 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
         source = recording_path
     with progress.step("recognizing the constraint and the interaction"):
         result = slipkit.recognize(recording).result
-    print(f"recognized: {result['base']}, interaction {result['interaction']}", file=stream)
+    print(f"recognized: {result.base}, interaction {result.interaction}", file=stream)
     with progress.step(f"loading the {robot} model"):
         arm = slipkit.load_arm(robot)
     with progress.step(f"planning {' and '.join(strategies)} on the {robot}"):

@@ -40,8 +40,8 @@ def _listed(vector) -> list[float]:
     return [float(x) for x in vector]
 
 
-def _unit(vector) -> np.ndarray:
-    """``vector`` over its length: the normalisation the result check applies."""
+def as_unit(vector) -> np.ndarray:
+    """``vector`` over its length, as the result check normalises an axis-like key."""
     vector = np.asarray(vector, dtype=float)
     return vector / float(np.linalg.norm(vector))
 
@@ -110,7 +110,7 @@ class Hinge:
         """This hinge with a unit ``axis`` and ``zero_direction`` exactly ⊥ it; a
         missing ``zero_direction`` points towards ``toward`` (world, m) if given,
         else :func:`~slipkit.core.rotations.perpendicular` to the axis."""
-        axis = _unit(self.axis)
+        axis = as_unit(self.axis)
         zero = self.zero_direction
         if zero is None and toward is not None:
             zero = np.asarray(toward, dtype=float) - self.center
@@ -118,7 +118,7 @@ class Hinge:
             zero = None if np.linalg.norm(zero) < 1e-9 else zero
         if zero is None:
             zero = perpendicular(axis)
-        zero = _unit(zero)
+        zero = as_unit(zero)
         zero = zero - axis * (zero @ axis)
         zero /= np.linalg.norm(zero)
         return Hinge(np.asarray(self.center, dtype=float), axis, float(self.radius), zero)
@@ -172,7 +172,7 @@ class Rail:
 
     def orthonormal(self, toward=None) -> "Rail":
         """This rail with a unit ``direction`` (``toward`` is unused)."""
-        return Rail(np.asarray(self.origin, dtype=float), _unit(self.direction))
+        return Rail(np.asarray(self.origin, dtype=float), as_unit(self.direction))
 
     def to_parameters(self) -> dict:
         return {"direction": _listed(self.direction), "origin": _listed(self.origin)}
@@ -235,7 +235,7 @@ class Plane:
     def orthonormal(self, toward=None) -> "Plane":
         """This plane with a unit normal, and its ``plane_axes`` (as given, else
         from the normal); ``toward`` is unused."""
-        normal = _unit(self.normal)
+        normal = as_unit(self.normal)
         axes = self.plane_axes
         axes = np.stack(orthonormal_basis(normal)) if axes is None else np.asarray(axes, dtype=float)
         return Plane(np.asarray(self.origin, dtype=float), normal, axes)

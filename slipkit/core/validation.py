@@ -18,7 +18,6 @@ import math
 import numpy as np
 
 from slipkit.core.errors import SlipkitError, ValidationError
-from slipkit.core.rotations import unit
 from slipkit.core.vocabulary import BASES, INTERACTIONS, STRATEGIES
 
 #: The parameters each base needs (contract §3).
@@ -175,27 +174,6 @@ def _check_plane_axes(parameters: dict, source: str) -> None:
     _perpendicular(axes[0], axes[1], source, "parameters.plane_axes[0]", "parameters.plane_axes[1]")
     for k in (0, 1):
         _perpendicular(axes[k], normal, source, f"parameters.plane_axes[{k}]", "parameters.normal")
-
-
-def constraint_distance(result: dict, world_points: np.ndarray) -> np.ndarray:
-    """(N,) distance (m) of each of ``world_points`` (N, 3) from the constraint
-    of a checked ``result``: the circle (axial), the line (prismatic) or the
-    plane (planar) its parameters describe. Independent of how a planner
-    turned the result into a path."""
-    parameters = result["parameters"]
-    points = np.asarray(world_points, dtype=float).reshape(-1, 3)
-    if result["base"] == "axial":
-        axis = unit(parameters["axis"])
-        offset = points - np.asarray(parameters["center"], float)
-        along = offset @ axis
-        radial = np.linalg.norm(offset - np.outer(along, axis), axis=1)
-        return np.hypot(along, radial - float(parameters["radius"]))
-    if result["base"] == "prismatic":
-        direction = unit(parameters["direction"])
-        offset = points - np.asarray(parameters["origin"], float)
-        return np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
-    normal = unit(parameters["normal"])
-    return np.abs((points - np.asarray(parameters["origin"], float)) @ normal)
 
 
 def _numbers(value, source: str, label: str) -> np.ndarray:

@@ -4,9 +4,9 @@
     export_html("door.html", result, [rigid, slip])      # one page, opens from disk
     view(result, [rigid, slip], seconds=60)              # live on 127.0.0.1
 
-``result`` is a recognition result dict (contract §3), each trajectory a
-trajectory dict (contract §4, ``Trajectory.to_dict()``); both are checked by
-:mod:`slipkit.core.validation`. Modules: :mod:`~slipkit.viewer.scene` (the task:
+``result`` is a :class:`slipkit.core.result.Result` or its dictionary
+(contract §3), each trajectory an ``execute.Trajectory`` or its dictionary
+(contract §4); dictionaries are checked by :mod:`slipkit.core.validation`. Modules: :mod:`~slipkit.viewer.scene` (the task:
 constraint, handle, demonstration), :mod:`~slipkit.viewer.arm_view` (an arm
 along its trajectory), :mod:`~slipkit.viewer.compose` (the whole scene and
 its animation), :mod:`~slipkit.viewer.server` (the loopback meshcat server),

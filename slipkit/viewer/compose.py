@@ -42,16 +42,17 @@ class Layout:
     duration_s: float = 0.0
 
 
-def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.Demonstration | None = None) -> Layout:
-    """Draw ``result`` and ``trajectories`` (checked) into meshcat ``vis``."""
+def build_scene(vis, result, trajectories: list[dict], sources: list[str],
+                result_source: str, demonstration: scene.TongPath | None = None) -> Layout:
+    """Draw ``result`` (a checked :class:`~slipkit.core.result.Result`) and
+    ``trajectories`` (checked dictionaries) into meshcat ``vis``."""
     import meshcat.animation
 
     paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
     up = paths[0].world_T_base[:3, 2]
-    constraint = scene.Constraint.from_result(result, result_source, paths[0].tool_position_world[0])
+    constraint = scene.SceneConstraint.from_result(result, result_source, paths[0].tool_position_world[0])
     if demonstration is None:
-        demonstration = scene.demonstration_from_result(result, constraint)
+        demonstration = scene.tong_path_from_result(result, constraint)
     path_coordinates = [constraint.coordinates(path.tool_position_world) for path in paths]
     task_coordinates = list(path_coordinates)
     if demonstration is not None:
@@ -73,7 +74,7 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
         node = root[f"{index}_{path.strategy}"]
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
-                   result.get("engaged"))
+                   result.engaged)
         environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
                                           environment_view.obstacles_of(trajectories[index]))
         top = copy_points[index] @ up
@@ -99,7 +100,7 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
                   points=points, duration_s=max(float(p.t[-1] - p.t[0]) for p in paths))
 
 
-def _task_points(constraint: scene.Constraint, low, high, demonstration) -> np.ndarray:
+def _task_points(constraint: scene.SceneConstraint, low, high, demonstration) -> np.ndarray:
     """World points the camera must frame for the task."""
     if constraint.base == "planar":
         corners = np.array([[low[0], low[1]], [low[0], high[1]], [high[0], low[1]], [high[0], high[1]]])

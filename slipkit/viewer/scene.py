@@ -1,12 +1,11 @@
 """The recognized task drawn in meshcat: constraint, handle, demonstration.
 
-:class:`Constraint` turns a recognition result (contract section 3 plus the
-extras of ``docs/architecture.md``) into geometry in the world frame: where
-the grasp point is for a constraint coordinate (axial: angle about ``axis``
-from ``zero_direction``, rad; prismatic: travel along ``direction``, m;
-planar: ``(u, v)`` on ``plane_axes``, m), the inverse (projection of a world
-point), and the handle's pose. The ``draw_*`` functions put it in a meshcat
-node whose frame is the world frame.
+:class:`SceneConstraint` is a recognition result's constraint
+(:mod:`slipkit.core.constraints`, which owns the geometry: where the grasp
+point is for a constraint coordinate, and the way back) with what drawing it
+needs: the handle's direction and its motion. :class:`TongPath` is the tong
+path drawn. The ``draw_*`` functions put them in a meshcat node whose frame is
+the world frame.
 
 What is drawn:
 
@@ -29,8 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slipkit.core.constraints import Hinge, Plane, Rail, as_unit
+from slipkit.core.result import as_result
 from slipkit.core.rotations import perpendicular, unit
-from slipkit.core.validation import vector
 from slipkit.viewer import shapes
 
 HANDLE_LENGTH_M = 0.12
@@ -46,77 +46,74 @@ DEMO_RGB = (0.2, 0.6, 0.9)            # blue: the human demonstration
 APPROACH_RGB = (0.6, 0.6, 0.6)        # grey: approach and release, outside the engaged part
 
 
-@dataclass
-class Constraint:
-    """A recognized constraint in the world frame (m, rad)."""
+#: The axis-like parameter of each base: what the view draws the constraint along.
+_AXIS_KEY = {"axial": "axis", "prismatic": "direction", "planar": "normal"}
 
-    base: str
+
+@dataclass
+class SceneConstraint:
+    """A recognized constraint as the view draws it: the result's constraint
+    made orthonormal (:mod:`slipkit.core.constraints`, world frame, m, rad),
+    its interaction and its slip axis (unit, world; None unless slip)."""
+
+    geometry: Hinge | Rail | Plane
     interaction: str | None
-    point: np.ndarray            # axial: center; prismatic, planar: origin
-    axis: np.ndarray             # axial: axis; prismatic: direction; planar: normal
-    radius: float                # axial only, else 0
-    basis: np.ndarray            # (2, 3): axial (e0, axis x e0); planar plane_axes; prismatic unused
     slip_axis: np.ndarray | None
 
     @classmethod
-    def from_result(cls, result: dict, source: str, reference_point=None) -> "Constraint":
-        """From a checked result; ``reference_point`` (world, m) fixes the angle-0
-        direction or plane axes where the result lacks ``zero_direction`` or
-        ``plane_axes``."""
-        base = result["base"]
-        parameters = result["parameters"]
-        slip_axis = None
-        if result.get("interaction") == "slip":
-            slip_axis = vector(parameters, "slip_axis", source, label="parameters.slip_axis", unit_length=True)
-        if base == "axial":
-            axis = vector(parameters, "axis", source, label="parameters.axis", unit_length=True)
-            point = vector(parameters, "center", source, label="parameters.center")
-            e0 = _in_plane(parameters.get("zero_direction"), axis, point, reference_point)
-            return cls(base, result.get("interaction"), point, axis, float(parameters["radius"]),
-                       np.array([e0, np.cross(axis, e0)]), slip_axis)
-        key = "direction" if base == "prismatic" else "normal"
-        axis = vector(parameters, key, source, label=f"parameters.{key}", unit_length=True)
-        point = vector(parameters, "origin", source, label="parameters.origin")
-        axes = parameters.get("plane_axes")
-        if axes is not None and base == "planar":
-            u = _in_plane(axes[0], axis, point, reference_point)
-        else:
-            u = _in_plane(None, axis, point, reference_point)
-        return cls(base, result.get("interaction"), point, axis, 0.0, np.array([u, np.cross(axis, u)]), slip_axis)
+    def from_result(cls, result, source: str, reference_point=None) -> "SceneConstraint":
+        """From a :class:`~slipkit.core.result.Result` or its dictionary
+        (checked); ``reference_point`` (world, m) fixes the angle-0 direction
+        where an axial result lacks ``zero_direction``."""
+        result = as_result(result, source)
+        slip_axis = as_unit(result.slip_axis) if result.interaction == "slip" else None
+        return cls(result.constraint.orthonormal(toward=reference_point), result.interaction, slip_axis)
+
+    @property
+    def base(self) -> str:
+        return self.geometry.base
+
+    @property
+    def point(self) -> np.ndarray:
+        """Axial: the centre; prismatic, planar: the origin (world, m)."""
+        return self.geometry.center if self.base == "axial" else self.geometry.origin
+
+    @property
+    def axis(self) -> np.ndarray:
+        """Axial: the hinge axis; prismatic: the direction; planar: the normal (unit, world)."""
+        return getattr(self.geometry, _AXIS_KEY[self.base])
+
+    @property
+    def radius(self) -> float:
+        """Axial: the radius (m); else 0."""
+        return float(self.geometry.radius) if self.base == "axial" else 0.0
+
+    @property
+    def plane_axes(self) -> np.ndarray:
+        """Planar: the in-plane basis (2, 3), world."""
+        return self.geometry.plane_axes
 
     def grasp_points(self, coordinate: np.ndarray) -> np.ndarray:
         """(n, 3) grasp points for coordinates: (n,) angles or travels, or (n, 2) plane (u, v)."""
         coordinate = np.asarray(coordinate, float)
-        if self.base == "axial":
-            return self.point + self.radius * (np.outer(np.cos(coordinate), self.basis[0])
-                                               + np.outer(np.sin(coordinate), self.basis[1]))
-        if self.base == "prismatic":
-            return self.point + np.outer(coordinate, self.axis)
-        return self.point + coordinate @ self.basis
+        if self.base == "planar":
+            return self.geometry.point_at(coordinate.reshape(-1, 2))
+        return self.geometry.point_at(coordinate.reshape(-1))
 
     def grasp_point(self, coordinate) -> np.ndarray:
         """(3,) grasp point for one coordinate: an angle or travel, or a plane (u, v)."""
-        coordinate = np.asarray(coordinate, float)
-        if self.base == "planar":
-            return self.grasp_points(coordinate.reshape(1, 2))[0]
-        return self.grasp_points(coordinate.reshape(1))[0]
+        return self.grasp_points(coordinate)[0]
 
     def coordinates(self, points: np.ndarray) -> np.ndarray:
         """The constraint coordinate of world points (their projection); angles unwrapped."""
-        offset = np.asarray(points, float) - self.point
-        if self.base == "axial":
-            return np.unwrap(np.arctan2(offset @ self.basis[1], offset @ self.basis[0]))
-        if self.base == "prismatic":
-            return offset @ self.axis
-        return offset @ self.basis.T
+        coordinate = self.geometry.coordinate(np.asarray(points, float))
+        return np.unwrap(coordinate) if self.base == "axial" else coordinate
 
     def handle_axis(self, up) -> np.ndarray:
         """Direction of the handle in the world (constant for all three bases)."""
         if self.slip_axis is not None:
             return self.slip_axis
-        if self.base == "axial":
-            return self.axis
-        if self.base == "planar":
+        if self.base != "prismatic":
             return self.axis
         across = np.cross(self.axis, up)
         return unit(across) if np.linalg.norm(across) > 1e-6 else perpendicular(self.axis)
@@ -127,13 +124,11 @@ class Constraint:
         Axial: rotation about the hinge axis by the angle from the first
         coordinate; prismatic and planar: translation from the first point.
         """
-        from slipkit.core.rotations import rotations_about_axis
-
         coordinate = np.asarray(coordinate, float)
         points = self.grasp_points(coordinate)
         moves = np.tile(np.eye(4), (len(points), 1, 1))
         if self.base == "axial":
-            rotations = rotations_about_axis(self.axis, coordinate - coordinate[0])
+            rotations = self.geometry.turn(coordinate)
             moves[:, :3, :3] = rotations
             moves[:, :3, 3] = self.point - rotations @ self.point
         else:
@@ -141,21 +136,8 @@ class Constraint:
         return moves
 
 
-def _in_plane(direction, normal, point, reference_point) -> np.ndarray:
-    """A unit vector perpendicular to ``normal``: ``direction`` if given, else
-    towards ``reference_point``, else any."""
-    for candidate in (direction, None if reference_point is None else np.asarray(reference_point, float) - point):
-        if candidate is None:
-            continue
-        candidate = np.asarray(candidate, float)
-        candidate = candidate - (candidate @ normal) * normal
-        if np.linalg.norm(candidate) > 1e-9:
-            return unit(candidate)
-    return perpendicular(normal)
-
-
 @dataclass
-class Demonstration:
+class TongPath:
     """The tong path to draw: grasp points (n, 3) in the world, m; tong
     orientations (n, 4) ``[qx, qy, qz, qw]`` or None; ``tong_p_grasp``: the
     grasp point in the tong frame (draws the tongs' stem) or None; ``t``: the
@@ -167,8 +149,8 @@ class Demonstration:
     t: np.ndarray | None = None
 
 
-def demonstration_from_result(result: dict, constraint: Constraint) -> Demonstration | None:
-    """The demonstration as the result records it (``demonstration`` extra), or None.
+def tong_path_from_result(result, constraint: SceneConstraint) -> TongPath | None:
+    """The tong path that the result's demonstration records, or None.
 
     The result keeps the constraint coordinate per sample and the tong
     orientation at the first sample only. Later orientations follow the
@@ -179,22 +161,19 @@ def demonstration_from_result(result: dict, constraint: Constraint) -> Demonstra
     """
     from scipy.spatial.transform import Rotation
 
-    demonstration = result.get("demonstration")
-    if not isinstance(demonstration, dict) or "coordinate" not in demonstration:
+    demonstration = as_result(result).demonstration
+    if demonstration is None:
         return None
-    coordinate = np.asarray(demonstration["coordinate"], float)
-    if len(coordinate) < 2 or not np.all(np.isfinite(coordinate)):
-        return None
+    coordinate = np.asarray(demonstration.coordinate, float)
     positions = constraint.grasp_points(coordinate)
-    start = demonstration.get("start_quaternion")
-    if start is None:
-        return Demonstration(positions)
-    world_R_tong0 = Rotation.from_quat(start).as_matrix()
+    if demonstration.start_quaternion is None:
+        return TongPath(positions)
+    world_R_tong0 = Rotation.from_quat(demonstration.start_quaternion).as_matrix()
     if constraint.base == "axial" and constraint.interaction == "rigid":
         rotations = constraint.motion(coordinate)[:, :3, :3] @ world_R_tong0
     else:
         rotations = np.tile(world_R_tong0, (len(positions), 1, 1))
-    return Demonstration(positions, Rotation.from_matrix(rotations).as_quat())
+    return TongPath(positions, Rotation.from_matrix(rotations).as_quat())
 
 
 def coordinate_range(coordinates: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -203,12 +182,12 @@ def coordinate_range(coordinates: list[np.ndarray]) -> tuple[np.ndarray, np.ndar
     return stacked.min(axis=0), stacked.max(axis=0)
 
 
-def hinge_half_length(constraint: Constraint) -> float:
+def hinge_half_length(constraint: SceneConstraint) -> float:
     """Half the length of the hinge rod drawn for an axial constraint, m."""
     return max(0.6 * constraint.radius, 0.25)
 
 
-def draw_constraint(node, constraint: Constraint, low, high, up) -> None:
+def draw_constraint(node, constraint: SceneConstraint, low, high, up) -> None:
     """The fixed part of the constraint over coordinates ``low``..``high``."""
     import meshcat.geometry as mg
 
@@ -227,7 +206,7 @@ def draw_constraint(node, constraint: Constraint, low, high, up) -> None:
         lo, hi = np.asarray(low, float) - margin, np.asarray(high, float) + margin
         centre = constraint.grasp_points(0.5 * (lo + hi)[None, :])[0]
         size = hi - lo
-        frame = np.column_stack([constraint.basis[0], constraint.basis[1], constraint.axis])
+        frame = np.column_stack([constraint.plane_axes[0], constraint.plane_axes[1], constraint.axis])
         node["patch"].set_object(mg.Box([size[0], size[1], 0.004]), shapes.material(CONSTRAINT_RGB, opacity=0.35))
         node["patch"].set_transform(shapes.homogeneous(frame, centre - 0.002 * constraint.axis))
     if constraint.slip_axis is not None:
@@ -236,10 +215,10 @@ def draw_constraint(node, constraint: Constraint, low, high, up) -> None:
                          0.24, 0.005, SLIP_RGB)
 
 
-def draw_handle(node, constraint: Constraint, start_coordinate, up) -> None:
+def draw_handle(node, constraint: SceneConstraint, start_coordinate, up) -> None:
     """The handle (and the leaf or front that carries it) at its start pose.
 
-    ``node`` is then moved by :meth:`Constraint.motion` to follow the task.
+    ``node`` is then moved by :meth:`SceneConstraint.motion` to follow the task.
     """
     import meshcat.geometry as mg
 
@@ -267,7 +246,7 @@ def draw_handle(node, constraint: Constraint, start_coordinate, up) -> None:
         node["front"].set_transform(shapes.homogeneous(frame, start - 0.045 * constraint.axis))
 
 
-def engaged_rows(demonstration: Demonstration, engaged: dict | None) -> np.ndarray:
+def engaged_rows(demonstration: TongPath, engaged: dict | None) -> np.ndarray:
     """Which points lie in the result's ``engaged`` interval (all, without times or interval)."""
     n = len(demonstration.positions)
     bounds = [engaged.get(key) for key in ("t_start", "t_end")] if isinstance(engaged, dict) else []
@@ -276,7 +255,7 @@ def engaged_rows(demonstration: Demonstration, engaged: dict | None) -> np.ndarr
     return (demonstration.t >= bounds[0]) & (demonstration.t <= bounds[1])
 
 
-def draw_demonstration(node, demonstration: Demonstration, frames: int = 5, engaged: dict | None = None) -> None:
+def draw_demonstration(node, demonstration: TongPath, frames: int = 5, engaged: dict | None = None) -> None:
     """The tong path (grasp points) and ``frames`` tong frames along its engaged
     part; approach and release (outside the result's ``engaged`` interval) grey."""
     from scipy.spatial.transform import Rotation

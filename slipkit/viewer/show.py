@@ -14,23 +14,27 @@ import io
 import sys
 import time
 
-from slipkit.core.validation import check_result, check_trajectory
+from slipkit.core.result import Result, as_result
+from slipkit.core.validation import check_trajectory
 from slipkit.viewer.exceptions import ViewerError
-from slipkit.viewer.scene import Demonstration
+from slipkit.viewer.scene import TongPath
 
 
-def view(result: dict, trajectories: list[dict], *, html: str | None = None, seconds: float | None = None,
-         demonstration: Demonstration | None = None, title: str = "slipkit",
+def view(result: Result | dict, trajectories: list, *, html: str | None = None, seconds: float | None = None,
+         demonstration: TongPath | None = None, title: str = "slipkit",
          result_source: str = "result", trajectory_sources: list[str] | None = None,
          stream=None, progress=None) -> None:
     """Show ``result`` and each of ``trajectories`` side by side, animated.
 
     Args:
-        result: recognition result dict (contract §3).
-        trajectories: trajectory dicts (contract §4), drawn side by side.
+        result: a recognition :class:`~slipkit.core.result.Result`, or its
+            dictionary (contract §3).
+        trajectories: ``execute.Trajectory`` objects or their dictionaries
+            (contract §4), drawn side by side.
         html: write this page instead of serving live.
         seconds: serve for this long, then stop (default: until Ctrl-C).
-        demonstration: the tong path to draw (default: the result's ``demonstration``).
+        demonstration: the tong path to draw (a :class:`~slipkit.viewer.scene.TongPath`,
+            e.g. :func:`demonstration_of` a recording; default: the result's ``demonstration``).
         title: the page's title.
         result_source, trajectory_sources: names for messages (files, or ``<rigid plan>``).
         stream: where the URL or the written page is reported (default: stdout).
@@ -42,7 +46,9 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
 
     stream = stream or sys.stdout
     sources = trajectory_sources or [f"<trajectory {k}>" for k in range(len(trajectories))]
-    check_result(result, result_source)
+    result = as_result(result, result_source)
+    # A Trajectory (execute) is drawn from its JSON form; the view does not import execute.
+    trajectories = [t.to_dict() if hasattr(t, "to_dict") else t for t in trajectories]
     for trajectory, source in zip(trajectories, sources):
         check_trajectory(trajectory, source)
 
@@ -68,21 +74,21 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
         _serve(server, seconds)
 
 
-def export_html(path: str, result: dict, trajectories: list[dict], **options) -> None:
+def export_html(path: str, result: Result | dict, trajectories: list, **options) -> None:
     """Write the scene of :func:`view` to the page ``path`` (whole or not at all),
     silently unless ``stream`` is given; ``options`` are :func:`view`'s keyword arguments."""
     options.setdefault("stream", io.StringIO())
     view(result, trajectories, html=path, **options)
 
 
-def demonstration_of(recording) -> Demonstration:
+def demonstration_of(recording) -> TongPath:
     """The tong path of a ``recognize.Recording``, for drawing (rows a dropout
     left without a grasp point are not drawn)."""
     import numpy as np
 
     rows = np.all(np.isfinite(recording.position), axis=1)
     quaternions = None if recording.quaternion is None else recording.quaternion[rows]
-    return Demonstration(positions=recording.position[rows], quaternions=quaternions,
+    return TongPath(positions=recording.position[rows], quaternions=quaternions,
                          tong_p_grasp=None if quaternions is None
                          else np.asarray(recording.geometry.grasp_point, float), t=recording.t[rows])
 

@@ -1,0 +1,73 @@
+"""The demonstration a recognition result replays, expressed on its constraint.
+
+A result's ``demonstration`` (docs/architecture.md) is the engaged part of the
+recording as coordinates along the recognized constraint
+(:mod:`slipkit.core.constraints`): that is what the planner follows and the
+view draws. The constraint's ``point_at(coordinate)`` turns it back into
+grasp points in the world frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from slipkit.core.validation import check_demonstration, vector
+
+
+def _listed(vector) -> list[float]:
+    return [float(x) for x in vector]
+
+
+@dataclass(frozen=True, eq=False)
+class Demonstration:
+    """The demonstrated motion on the constraint.
+
+    ``t``: (N,) s, the recording's own time of each sample, strictly
+    increasing (inside the result's ``engaged`` interval).
+    ``coordinate``: (N,) angle in rad (axial: about the hinge axis from its
+    ``zero_direction``) or travel in m (prismatic: along ``direction`` from
+    ``origin``), or (N, 2) in-plane ``(u, v)`` in m on ``plane_axes`` (planar).
+    ``coordinate_kind``: ``"angle_rad"``, ``"travel_m"``, ``"plane_m"``, or
+    None where the result does not say.
+    ``start_quaternion``: (4,) tong orientation ``world_q_tong`` ``[qx, qy, qz,
+    qw]`` at the first sample, or None without orientation.
+    ``extras``: any other keys of the JSON object, kept as read.
+    """
+
+    t: np.ndarray
+    coordinate: np.ndarray
+    coordinate_kind: str | None = None
+    start_quaternion: np.ndarray | None = None
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def samples(self) -> int:
+        return len(self.t)
+
+    def to_dict(self) -> dict:
+        """The ``demonstration`` JSON object (plain floats and lists)."""
+        data = {"t": _listed(self.t)}
+        if self.coordinate_kind is not None:
+            data["coordinate_kind"] = self.coordinate_kind
+        data["coordinate"] = np.asarray(self.coordinate, dtype=float).tolist()
+        if self.start_quaternion is not None:
+            data["start_quaternion"] = _listed(self.start_quaternion)
+        data.update(self.extras)
+        return data
+
+    @classmethod
+    def from_dict(cls, result: dict, source: str = "result") -> "Demonstration":
+        """The ``demonstration`` of a result dictionary, checked
+        (:func:`~slipkit.core.validation.check_demonstration`: a
+        :class:`~slipkit.core.errors.ValidationError` naming the key otherwise)."""
+        t, coordinate = check_demonstration(result, result["base"], source)
+        data = result["demonstration"]
+        start = data.get("start_quaternion")
+        if start is not None:
+            start = vector(data, "start_quaternion", source, size=4, label="demonstration.start_quaternion")
+        known = ("t", "coordinate_kind", "coordinate", "start_quaternion")
+        return cls(t, coordinate, data.get("coordinate_kind"),
+                   start,
+                   {key: value for key, value in data.items() if key not in known})

@@ -1,0 +1,151 @@
+"""The recognition result, typed: contract §3 plus the extras of docs/architecture.md.
+
+A :class:`Result` is what ``recognize`` returns (as ``Recognition.result``)
+and what ``plan``, ``compare``, ``view`` and ``export_html`` take. Its JSON
+form is today's result dictionary: :meth:`Result.to_dict` gives it back byte
+for byte (after ``json.dumps``) for every result slipkit writes, and
+:meth:`Result.from_dict` reads one, checked, including one with only the
+contract's keys. Everything is in the recording's world frame, SI units (m,
+rad), quaternions ``[qx, qy, qz, qw]``.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from slipkit.core.constraints import CONSTRAINTS, Hinge, Plane, Rail
+from slipkit.core.demonstration import Demonstration
+from slipkit.core.errors import ValidationError
+from slipkit.core.validation import check_result
+
+#: Keys of the result object in the order slipkit writes them; keys not
+#: named here come after, in their own order.
+KEY_ORDER = ("base", "interaction", "parameters", "engaged", "confidence", "probabilities",
+             "probabilities_residual", "probabilities_friction", "evidence", "friction", "fits",
+             "demonstration", "settings")
+
+#: The keys that :class:`Result` holds as typed fields.
+_TYPED = ("base", "interaction", "parameters", "probabilities", "demonstration")
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """What recognition found in one recording.
+
+    Fields:
+        base: ``"axial"``, ``"prismatic"`` or ``"planar"``.
+        interaction: ``"rigid"``, ``"slip"`` or ``"free"``; None for a
+            recording without orientation.
+        constraint: :class:`~slipkit.core.constraints.Hinge` (axial),
+            :class:`~slipkit.core.constraints.Rail` (prismatic) or
+            :class:`~slipkit.core.constraints.Plane` (planar): the recognized
+            constraint, world frame (m).
+        slip_axis: (3,) unit numpy array, world frame, fixed in the world
+            (paper §III); set for slip (and kept wherever a result gives one).
+        probabilities: ``{"rigid": p, "slip": p, "free": p}`` for the chosen
+            base, or None (no interaction, or not given).
+        demonstration: the motion the result replays
+            (:class:`~slipkit.core.demonstration.Demonstration`), or None.
+        parameters_extra: keys of ``parameters`` beyond the constraint's and
+            ``slip_axis``, kept as read.
+        extras: every other key of the result object, as read or as
+            recognition made it (``engaged``, ``confidence``,
+            ``probabilities_residual``, ``probabilities_friction``,
+            ``evidence``, ``friction``, ``fits``, ``settings``, ...); the
+            properties below read the usual ones.
+    """
+
+    base: str
+    interaction: str | None
+    constraint: Hinge | Rail | Plane
+    slip_axis: np.ndarray | None = None
+    probabilities: dict | None = None
+    demonstration: Demonstration | None = None
+    parameters_extra: dict = field(default_factory=dict)
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def parameters(self) -> dict:
+        """Contract §3's ``parameters`` object (plain floats and lists)."""
+        parameters = self.constraint.to_parameters()
+        if self.slip_axis is not None:
+            parameters["slip_axis"] = [float(x) for x in self.slip_axis]
+        parameters.update(copy.deepcopy(self.parameters_extra))
+        return parameters
+
+    @property
+    def engaged(self) -> dict | None:
+        """``{"t_start": s, "t_end": s, "method": ...}``: the part of the recording fitted, or None."""
+        return self.extras.get("engaged")
+
+    @property
+    def confidence(self) -> dict | None:
+        """Runner-ups and margins (``recognize.confidence``), or None."""
+        return self.extras.get("confidence")
+
+    @property
+    def evidence(self) -> dict | None:
+        """What evidence decided (noise, error levels, counts, base tests, tracker), or None."""
+        return self.extras.get("evidence")
+
+    @property
+    def friction(self) -> dict | None:
+        """μ̂_k statistics and the median grip force (N), or None without pads."""
+        return self.extras.get("friction")
+
+    @property
+    def settings(self) -> dict | None:
+        """The recognition settings in force, or None."""
+        return self.extras.get("settings")
+
+    @property
+    def mu_k(self) -> float | None:
+        """The recognized kinetic friction coefficient (``friction.mu_k_median``)
+        when it is a positive finite number, else None."""
+        friction = self.friction
+        value = friction.get("mu_k_median") if isinstance(friction, dict) else None
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and np.isfinite(value) and value > 0:
+            return float(value)
+        return None
+
+    def to_dict(self) -> dict:
+        """The result JSON object (contract §3 plus extras); a fresh dictionary."""
+        values = {"base": self.base, "interaction": self.interaction, "parameters": self.parameters}
+        if self.probabilities is not None:
+            values["probabilities"] = dict(self.probabilities)
+        if self.demonstration is not None:
+            values["demonstration"] = self.demonstration.to_dict()
+        values.update(copy.deepcopy(self.extras))
+        ordered = {key: values.pop(key) for key in KEY_ORDER if key in values}
+        ordered.update(values)
+        return ordered
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "result") -> "Result":
+        """A result from its JSON object, checked
+        (:func:`~slipkit.core.validation.check_result`): a
+        :class:`~slipkit.core.errors.ValidationError` whose ``key`` names the
+        key at fault otherwise. Only contract §3's keys are needed."""
+        check_result(data, source)
+        base, parameters = data["base"], data["parameters"]
+        constraint = CONSTRAINTS[base].from_parameters(parameters)
+        known = set(constraint.to_parameters()) | {"slip_axis"}
+        slip_axis = parameters.get("slip_axis")
+        probabilities = data.get("probabilities")
+        if probabilities is not None and not isinstance(probabilities, dict):
+            raise ValidationError(f"{source}: key 'probabilities': expected an object", file=source,
+                                  key="probabilities")
+        return cls(base, data.get("interaction"), constraint,
+                   None if slip_axis is None else np.asarray(slip_axis, dtype=float),
+                   probabilities,
+                   Demonstration.from_dict(data, source) if "demonstration" in data else None,
+                   {key: value for key, value in parameters.items() if key not in known},
+                   {key: value for key, value in data.items() if key not in _TYPED})
+
+
+def as_result(result, source: str = "result") -> Result:
+    """``result`` itself if it is a :class:`Result`, else :meth:`Result.from_dict` of it."""
+    return result if isinstance(result, Result) else Result.from_dict(result, source)

@@ -5,11 +5,11 @@ The library in one script (every name loads on first use)::
     import slipkit
 
     recording = slipkit.read_recording("door.csv")          # contract §1 CSV
-    result = slipkit.recognize(recording).result             # contract §3 dict
+    result = slipkit.recognize(recording).result             # a slipkit.core.result.Result
     arm = slipkit.load_arm("panda")
     slip = slipkit.plan(result, arm, "slip")                 # a slipkit.Trajectory
     slip.write("door.slip.json")                             # contract §4 JSON
-    slipkit.export_html("door.html", result, [slip.to_dict()])
+    slipkit.export_html("door.html", result, [slip])
 
 - :func:`read_recording`, :func:`recognize`, :func:`simulate` come from the
   ``recognize`` package; :func:`load_arm` and :func:`load_urdf_arm` from ``robots``; :func:`plan`,

@@ -27,7 +27,7 @@ RESAMPLING_SLACK = 0.5e-3
 
 def _recognized(scenario, seed):
     return recognize(recording_from_columns(simulate(scenario, seed=seed).columns,
-                                            DEFAULT_TONGS)).result
+                                            DEFAULT_TONGS)).result.to_dict()
 
 
 @pytest.fixture(scope="module")

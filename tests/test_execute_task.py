@@ -90,7 +90,7 @@ def test_the_task_replays_only_the_engaged_part_of_a_demonstration():
     scenario = dataclasses.replace(random_scenario("prismatic", "rigid", np.random.default_rng(2)),
                                    approach_m=0.06, approach_s=1.0, release_m=0.05, release_s=1.0, travel_m=0.2)
     demo = simulate(scenario, seed=2)
-    result = recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result
+    result = recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result.to_dict()
     truth = demo.truth["engaged"]
     task = task_from_result(result)
     assert task.t[-1] == pytest.approx(truth["t_end"] - truth["t_start"], abs=0.06)

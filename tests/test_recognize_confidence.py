@@ -49,7 +49,7 @@ def test_a_small_base_margin_is_ambiguous_and_no_orientation_has_no_interaction_
 def _door(seed, swing_deg):
     scenario = dataclasses.replace(random_scenario("axial", "rigid", np.random.default_rng(seed)),
                                    swing_deg=swing_deg, columns="position_only")
-    return recognize(recording_from_columns(simulate(scenario, seed=seed).columns, DEFAULT_TONGS)).result
+    return recognize(recording_from_columns(simulate(scenario, seed=seed).columns, DEFAULT_TONGS)).result.to_dict()
 
 
 @pytest.mark.parametrize("seed", [1, 2])

@@ -29,7 +29,7 @@ def _error_s(found, truth):
 @pytest.mark.parametrize("key", ["axial/slip", "prismatic/rigid", "planar/free"])
 def test_grip_finds_the_engaged_part_to_a_sample(key):
     demo, recording = _realistic(key, seed=3)
-    result = recognize(recording).result
+    result = recognize(recording).result.to_dict()
     assert result["engaged"]["method"] == "grip"
     assert _error_s(result["engaged"], demo.truth["engaged"]) <= 0.02  # a few samples at 200 Hz
 
@@ -41,7 +41,7 @@ def test_motion_finds_the_engaged_part_of_position_only_logs():
     errors = []
     for k, key in enumerate(["axial/rigid", "prismatic/rigid", "planar/rigid"] * 4):
         demo, recording = _realistic(key, seed=20 + k, columns="position_only", rate_hz=10.0)
-        result = recognize(recording).result
+        result = recognize(recording).result.to_dict()
         assert result["engaged"]["method"] in ("motion", "whole")
         errors.append(_error_s(result["engaged"], demo.truth["engaged"]))
         t = np.asarray(result["demonstration"]["t"])
@@ -55,14 +55,14 @@ def test_motion_finds_the_engaged_part_of_position_only_logs():
 def test_a_recording_without_approach_is_engaged_whole():
     demo, recording = _realistic("axial/rigid", seed=5, columns="position_only", approach_m=0.0,
                                  release_m=0.0, wobble_m=0.0)
-    result = recognize(recording).result
+    result = recognize(recording).result.to_dict()
     assert _error_s(result["engaged"], demo.truth["engaged"]) <= 0.35
 
 
 def test_given_interval_is_used_and_checked():
     demo, recording = _realistic("axial/slip", seed=4)
     truth = demo.truth["engaged"]
-    result = recognize(recording, engaged=(truth["t_start"] + 0.5, truth["t_end"] - 0.5)).result
+    result = recognize(recording, engaged=(truth["t_start"] + 0.5, truth["t_end"] - 0.5)).result.to_dict()
     assert result["engaged"] == {"t_start": truth["t_start"] + 0.5, "t_end": truth["t_end"] - 0.5,
                                  "method": "given"}
     t = np.asarray(result["demonstration"]["t"])
@@ -99,6 +99,6 @@ def test_a_grip_too_brief_to_recognize_falls_back_to_the_whole_recording():
     t = columns["t"]
     for name in [c for c in columns if c.startswith(("left_", "right_"))]:
         columns[name] = np.where(t < 0.12, columns[name], 0.0)  # pads read only in the first 0.12 s
-    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result.to_dict()
     assert result["engaged"]["method"] == "whole"
     assert result["base"] == "axial"

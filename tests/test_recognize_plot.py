@@ -24,7 +24,7 @@ def test_curves_summed_over_the_samples_give_the_friction_probabilities(toaster)
     mu = toaster.mu_k[np.isfinite(toaster.mu_k)]
     weights = {m: w.sum() for m, w in plot.friction_weight_curves(mu, toaster.settings).items()}
     total = sum(weights.values())
-    for model, probability in toaster.result["probabilities_friction"].items():
+    for model, probability in toaster.result.extras["probabilities_friction"].items():
         assert weights[model] / total == pytest.approx(probability, rel=1e-9)
     # The slip curve peaks at the expected kinetic friction, the free one at zero.
     grid = np.linspace(0.0, 1.0, 1001)

@@ -38,7 +38,7 @@ def _simulated(key, seed, **changes):
 @pytest.mark.parametrize("key", MODEL_KEYS)
 def test_each_model_is_recognized_with_its_parameters(key):
     demo, recording = _simulated(key, seed=11)
-    result = recognize(recording).result
+    result = recognize(recording).result.to_dict()
     truth, p = {**demo.truth, **demo.truth["parameters"]}, result["parameters"]
     assert f"{result['base']}/{result['interaction']}" == key
     assert sum(result["probabilities"].values()) == pytest.approx(1.0)
@@ -58,13 +58,13 @@ def test_each_model_is_recognized_with_its_parameters(key):
 @pytest.mark.parametrize("key", ["axial/slip", "prismatic/rigid", "planar/free"])
 def test_faults_do_not_change_the_answer(key):
     demo, recording = _simulated(key, seed=5, dropout_fraction=0.05, glitches=4)
-    result = recognize(recording).result
+    result = recognize(recording).result.to_dict()
     assert f"{result['base']}/{result['interaction']}" == key
 
 
 def test_demonstration_on_the_door_spans_its_swing():
     demo, recording = _simulated("axial/slip", seed=3)
-    demonstration = recognize(recording).result["demonstration"]
+    demonstration = recognize(recording).result.to_dict()["demonstration"]
     angles = np.asarray(demonstration["coordinate"])
     assert demonstration["coordinate_kind"] == "angle_rad"
     swing = np.radians(abs(demo.truth["scenario"]["swing_deg"]))
@@ -75,7 +75,7 @@ def test_demonstration_on_the_door_spans_its_swing():
 def test_position_only_recording_says_only_the_base():
     demo, _ = _simulated("axial/rigid", seed=2)
     columns = {k: v for k, v in demo.columns.items() if k in ("t", "x", "y", "z")}
-    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result.to_dict()
     assert result["base"] == "axial" and result["interaction"] is None
     assert "probabilities" not in result
     assert set(result["evidence"]["missing"]) == {"orientation", "force", "moment", "pads"}
@@ -83,7 +83,7 @@ def test_position_only_recording_says_only_the_base():
 
 def test_net_wrench_recording_has_no_friction_evidence():
     demo, _ = _simulated("prismatic/slip", seed=4, columns="net_wrench")
-    result = recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result
+    result = recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result.to_dict()
     assert result["probabilities_friction"] is None
     assert "pads" in result["evidence"]["missing"]
     assert result["base"] == "prismatic"
@@ -99,8 +99,8 @@ def test_a_recording_where_nothing_moved_is_an_error():
 
 def test_settings_change_the_error_levels():
     _, recording = _simulated("planar/rigid", seed=8)
-    loose = recognize(recording, Settings().replaced({"position_tolerance_fraction": "0.2"})).result
-    tight = recognize(recording).result
+    loose = recognize(recording, Settings().replaced({"position_tolerance_fraction": "0.2"})).result.to_dict()
+    tight = recognize(recording).result.to_dict()
     assert loose["evidence"]["thresholds"]["position_m"] > 5 * tight["evidence"]["thresholds"]["position_m"]
 
 
@@ -116,7 +116,7 @@ def test_real_recordings_get_their_base_articulation_right():
     truth = json.loads((REAL / "truth.json").read_text())
     wrong = []
     for stem, label in truth.items():
-        result = recognize(read_recording(REAL / f"{stem}.csv")).result
+        result = recognize(read_recording(REAL / f"{stem}.csv")).result.to_dict()
         if result["base"] != label["base"]:
             wrong.append(stem)
         if label["interaction"] is None:
@@ -128,7 +128,7 @@ def _envelope(key, seed, **changes):
     base, interaction = key.split("/")
     scenario = random_scenario(base, interaction, np.random.default_rng(seed), envelope=True)
     demo = simulate(dataclasses.replace(scenario, **changes), seed=seed)
-    return recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result
+    return recognize(recording_from_columns(demo.columns, DEFAULT_TONGS)).result.to_dict()
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -169,7 +169,7 @@ def door_demo():
 def test_regular_and_dense_gaps_are_recognized(door_demo, with_gaps, rate, names, every, value):
     demo = door_demo[rate]
     columns = with_gaps(demo.columns, names, every, value=value)
-    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+    result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result.to_dict()
     assert (result["base"], result["interaction"]) == ("axial", "slip")
     assert _angle_deg(result["parameters"]["axis"], demo.truth["parameters"]["axis"]) < 3.0
     assert result["evidence"]["noise"]["orientation_rad"] > 0  # measured across the gaps
@@ -195,7 +195,7 @@ def test_any_gap_pattern_is_recognized_or_refused_in_one_line(door_demo, with_ga
     value = 0.0 if zero and names == QUATERNION else np.nan
     columns = with_gaps(door_demo[rate].columns, names, every, offset % every, value)
     try:
-        result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result
+        result = recognize(recording_from_columns(columns, DEFAULT_TONGS)).result.to_dict()
     except RecognizeError as error:
         assert "\n" not in str(error) and every == 1, str(error)  # only when nothing is left
         return

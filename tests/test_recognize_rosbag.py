@@ -50,8 +50,8 @@ def test_mcap_file_alone_reads_like_its_folder(door):
 @pytest.mark.parametrize("kind", ("ros1", "sqlite3"))
 def test_bag_recognized_like_the_csv(door, kind):
     _, csv_path, tongs_path, bags = door
-    from_csv = recognize(read_recording(csv_path)).result
-    from_bag = recognize(read_bag(bags[kind], PADS, tongs=tongs_path)).result
+    from_csv = recognize(read_recording(csv_path)).result.to_dict()
+    from_bag = recognize(read_bag(bags[kind], PADS, tongs=tongs_path)).result.to_dict()
     assert (from_bag["base"], from_bag["interaction"]) == ("axial", "slip")
     assert json.dumps(from_bag, sort_keys=True) == json.dumps(from_csv, sort_keys=True)
 

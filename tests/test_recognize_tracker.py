@@ -56,7 +56,7 @@ def _camera_door(seed, lag, scale, interaction="rigid", **changes):
 
 @pytest.mark.parametrize("seed", [1, 2])
 def test_recognizer_reports_the_lag_of_a_camera_tracked_door(seed):
-    result = recognize(_camera_door(seed, 0.08, 1.0)).result
+    result = recognize(_camera_door(seed, 0.08, 1.0)).result.to_dict()
     tracker = result["evidence"]["tracker"]
     assert tracker["lag_s"] == pytest.approx(0.08, abs=0.015)
     assert tracker["scale"] == pytest.approx(1.0, abs=0.03)
@@ -68,7 +68,7 @@ def test_recognizer_reports_the_lag_of_a_camera_tracked_door(seed):
 def test_a_scaled_tracker_on_a_rigid_door_is_rigid_but_slip_stays_slip(seed):
     """Rotation reported 12 % short: the rigid door stays rigid (the tracker's
     error is allowed for); a hand that turns 40 % less than the door is slip."""
-    assert recognize(_camera_door(seed, 0.0, 0.88)).result["interaction"] == "rigid"
-    slipping = recognize(_camera_door(seed, 0.0, 1.0, interaction="slip", slip_deg=28.0)).result
+    assert recognize(_camera_door(seed, 0.0, 0.88)).result.to_dict()["interaction"] == "rigid"
+    slipping = recognize(_camera_door(seed, 0.0, 1.0, interaction="slip", slip_deg=28.0)).result.to_dict()
     assert slipping["interaction"] == "slip"
     assert slipping["evidence"]["tracker"]["scale"] < 0.75

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import meshcat.geometry as mg
 import numpy as np
 
+from slipkit.core.result import as_result
 from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
 
 FPS = 30.0
@@ -44,10 +45,11 @@ class Layout:
 
 def build_scene(vis, result, trajectories: list[dict], sources: list[str],
                 result_source: str, demonstration: scene.TongPath | None = None) -> Layout:
-    """Draw ``result`` (a checked :class:`~slipkit.core.result.Result`) and
-    ``trajectories`` (checked dictionaries) into meshcat ``vis``."""
+    """Draw ``result`` (a :class:`~slipkit.core.result.Result` or its
+    dictionary) and ``trajectories`` (checked dictionaries) into meshcat ``vis``."""
     import meshcat.animation
 
+    result = as_result(result, result_source)
     paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
     up = paths[0].world_T_base[:3, 2]
     constraint = scene.SceneConstraint.from_result(result, result_source, paths[0].tool_position_world[0])

@@ -1,0 +1,143 @@
+"""The typed result: its JSON comes back byte for byte, a bad dictionary is
+refused naming the key, a contract-only one loads and plans, and plan and
+view give the same output for a Result as for its dictionary."""
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from recognize.recognizer import recognize
+from recognize.recording import read_recording
+from recognize.simulate import random_scenario, simulate
+from slipkit.core.constraints import Hinge, Plane, Rail
+from slipkit.core.errors import SlipkitError, ValidationError
+from slipkit.core.result import Result, as_result
+
+REAL = Path(__file__).resolve().parents[1] / "data" / "real"
+REAL_STEMS = sorted(path.stem for path in REAL.glob("*.csv"))[::4]
+
+
+def _round_trip_is_byte_identical(result: Result) -> None:
+    written = json.dumps(result.to_dict(), allow_nan=False)
+    read = Result.from_dict(json.loads(written), "r.json")
+    assert json.dumps(read.to_dict(), allow_nan=False) == written
+    assert read.to_dict() == result.to_dict()
+
+
+@pytest.mark.parametrize("key", ["axial/slip", "prismatic/rigid", "planar/free"])
+def test_a_simulated_result_round_trips_byte_for_byte(key):
+    base, interaction = key.split("/")
+    demo = simulate(random_scenario(base, interaction, np.random.default_rng(3)), seed=3)
+    result = recognize(demo.to_recording()).result
+    assert isinstance(result.constraint, {"axial": Hinge, "prismatic": Rail, "planar": Plane}[result.base])
+    _round_trip_is_byte_identical(result)
+
+
+@pytest.mark.parametrize("stem", REAL_STEMS)
+def test_a_real_result_round_trips_byte_for_byte(stem):
+    _round_trip_is_byte_identical(recognize(read_recording(str(REAL / f"{stem}.csv"))).result)
+
+
+def test_fields_are_typed_and_match_the_json(door_result):
+    data = door_result(degrees=60.0, duration=3.0)
+    result = Result.from_dict(data)
+    assert result.base == "axial" and isinstance(result.constraint, Hinge)
+    np.testing.assert_array_equal(result.constraint.center, data["parameters"]["center"])
+    assert result.constraint.radius == data["parameters"]["radius"]
+    np.testing.assert_array_equal(result.demonstration.coordinate, data["demonstration"]["coordinate"])
+    # The demonstration's first coordinate is where the tool starts: on the circle.
+    start = result.constraint.point_at(result.demonstration.coordinate[0])
+    assert np.linalg.norm(start - result.constraint.center) == pytest.approx(result.constraint.radius)
+    assert as_result(result) is result
+
+
+def _changed(document, key, value):
+    document = copy.deepcopy(document)
+    *path, last = key.split(".")
+    target = document
+    for part in path:
+        target = target[part]
+    if value is KeyError:
+        del target[last]
+    else:
+        target[last] = value
+    return document
+
+
+@pytest.mark.parametrize("key, value, named", [
+    ("base", KeyError, "base"),
+    ("base", "hinged", "base"),
+    ("interaction", "sliding", "interaction"),
+    ("parameters.axis", [0, 1], "parameters.axis"),
+    ("parameters.radius", -0.2, "parameters.radius"),
+    ("parameters.zero_direction", [0, 0, 1], "parameters.zero_direction"),   # not perpendicular to the axis
+    ("demonstration.t", [0.0, 0.0], "demonstration.t"),
+    ("demonstration.start_quaternion", [0, 0, 1], "demonstration.start_quaternion"),
+    ("probabilities", [0.2, 0.8], "probabilities"),
+])
+def test_from_dict_refuses_bad_input_naming_the_key(door_result, key, value, named):
+    data = door_result(degrees=60.0, duration=3.0)
+    data["demonstration"]["start_quaternion"] = [0.0, 0.0, 0.0, 1.0]
+    if key == "demonstration.t":
+        value = [0.0] * len(data["demonstration"]["t"])
+    with pytest.raises(ValidationError) as caught:
+        Result.from_dict(_changed(data, key, value), "door.json")
+    assert isinstance(caught.value, SlipkitError)
+    assert caught.value.key == named and caught.value.file == "door.json"
+    assert str(caught.value).startswith(f"door.json: key '{named}'")
+
+
+CONTRACT_ONLY = {"base": "prismatic", "interaction": "rigid",
+                 "parameters": {"direction": [-1.0, 0.0, 0.0], "origin": [0.6, 0.1, 0.4]},
+                 "probabilities": {"rigid": 0.9, "slip": 0.05, "free": 0.05}}
+
+
+def test_a_contract_only_result_loads_and_plans(panda, independent_tool_poses):
+    from execute.options import PlanOptions
+    from execute.planner import plan
+
+    result = Result.from_dict(copy.deepcopy(CONTRACT_ONLY))
+    assert result.to_dict() == CONTRACT_ONLY and result.demonstration is None and result.engaged is None
+    options = PlanOptions(coordinate_range=(0.0, 0.2), duration=3.0)
+    trajectory = plan(result, panda, "rigid", options).to_dict()
+    assert trajectory["feasible"], trajectory.get("infeasible")
+    # By forward kinematics, the tool slid from the origin 0.2 m along the rail, and stayed on it.
+    positions = independent_tool_poses(trajectory)[0]
+    origin, direction = np.array([0.6, 0.1, 0.4]), np.array([-1.0, 0.0, 0.0])
+    np.testing.assert_allclose(positions[0], origin, atol=2e-3)
+    np.testing.assert_allclose(positions[-1], origin + 0.2 * direction, atol=2e-3)
+    offset = positions - origin
+    assert np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1).max() < 2e-3
+
+
+def _without_timing(trajectory: dict) -> dict:
+    trajectory = copy.deepcopy(trajectory)
+    for key in ("planning_time_s", "timing_s"):  # wall-clock times, which differ run to run
+        trajectory["metrics"].pop(key, None)
+    return trajectory
+
+
+def test_plan_gives_the_same_trajectory_for_a_result_and_its_dictionary(door_result, panda):
+    from execute.planner import plan
+
+    data = door_result(degrees=60.0, duration=3.0)
+    from_dict = plan(copy.deepcopy(data), panda, "slip").to_dict()
+    from_result = plan(Result.from_dict(data), panda, "slip").to_dict()
+    assert json.dumps(_without_timing(from_result)) == json.dumps(_without_timing(from_dict))
+
+
+def test_the_view_draws_the_same_scene_for_a_result_and_its_dictionary(door_result, panda):
+    from execute.planner import plan
+    from slipkit.viewer import compose
+    from slipkit.viewer.recorder import recording_visualizer
+
+    data = door_result(degrees=60.0, duration=3.0)
+    trajectory = plan(data, panda, "slip")
+    layouts = [compose.build_scene(recording_visualizer(), form, [trajectory.to_dict()], ["slip"], "door.json")
+               for form in (data, Result.from_dict(data))]
+    np.testing.assert_array_equal(layouts[0].points, layouts[1].points)
+    np.testing.assert_array_equal(np.array(layouts[0].offsets), np.array(layouts[1].offsets))
+    assert layouts[0].duration_s == layouts[1].duration_s > 0

@@ -110,10 +110,11 @@ def register(subparsers) -> None:
     compare_parser.set_defaults(func=run, strategy="both")
 
 
-def read_result(path: str) -> dict:
-    """The one result in ``path`` (a JSON object, or JSON Lines with one result), checked."""
+def read_result(path: str):
+    """The one result in ``path`` (a JSON object, or JSON Lines with one result),
+    checked, as a :class:`~slipkit.core.result.Result`."""
     from execute.exceptions import ExecuteError
-    from slipkit.core.validation import check_result
+    from slipkit.core.result import Result
 
     try:
         with open(path, encoding="utf-8") as stream:
@@ -136,21 +137,22 @@ def read_result(path: str) -> dict:
         raise ExecuteError(f"{path}: not a JSON object", file=path)
     if "error" in result:
         raise ExecuteError(f"{path}: the recognition failed: {result['error']}", file=path)
-    return check_result(result, path)
+    return Result.from_dict(result, path)
 
 
-def ambiguity_warning(result: dict, path: str) -> str | None:
-    """One line when the result says its recognition is ambiguous (``confidence``), else None."""
-    confidence = result.get("confidence")
+def ambiguity_warning(result, path: str) -> str | None:
+    """One line when the result (a Result) says its recognition is ambiguous
+    (``confidence``), else None."""
+    confidence = result.confidence
     if not isinstance(confidence, dict) or confidence.get("ambiguous") is not True:
         return None
-    settings = result.get("settings")
+    settings = result.settings
     threshold = settings.get("ambiguous_margin", 0.3) if isinstance(settings, dict) else 0.3
     parts = []
     for kind in ("base", "interaction"):
         runner_up, margin = confidence.get(f"{kind}_runner_up"), confidence.get(f"{kind}_margin")
         if runner_up is not None and isinstance(margin, (int, float)) and margin < threshold:
-            parts.append(f"{kind} {result.get(kind)} over {runner_up} by a factor {10 ** margin:.2g}")
+            parts.append(f"{kind} {getattr(result, kind)} over {runner_up} by a factor {10 ** margin:.2g}")
     return (f"slipkit plan: warning: {path}: the recognition is ambiguous ({'; '.join(parts)}): "
             "planning it anyway; check the recording, or give --strategy")
 
@@ -182,7 +184,7 @@ def parse_range(values: list[str], base: str):
     return (math.radians(start), math.radians(end)) if base == "axial" else (start, end)
 
 
-def options_from_args(args, result: dict):
+def options_from_args(args, result):
     import dataclasses
 
     import numpy as np
@@ -197,7 +199,7 @@ def options_from_args(args, result: dict):
         raise ExecuteError("--range and --duration go together: give both or neither")
     coordinate_range = None
     if args.range is not None:
-        coordinate_range = parse_range(args.range, result["base"])
+        coordinate_range = parse_range(args.range, result.base)
     world_T_base = None
     if args.base_yaw is not None and args.base_position is None:
         raise ExecuteError("--base-yaw goes with --base-position X Y Z (without it the placement is searched)",
@@ -305,7 +307,7 @@ def run(args) -> int:
         print(warning, file=sys.stderr, flush=True)
     arm = arm_from_args(args)
     options = options_from_args(args, result)
-    strategy = args.strategy or result.get("interaction")
+    strategy = args.strategy or result.interaction
     if strategy is None:
         raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
     if strategy == "both":
@@ -313,7 +315,7 @@ def run(args) -> int:
         print(comparison)
         # The recommended strategy; when none is feasible, the recognized one (else the
         # first applicable), written with feasible false and why.
-        fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
+        fallback = strategy_written_when_none_feasible(comparison, result.interaction)
         trajectory = comparison.trajectories[comparison.recommended or fallback]
     else:
         trajectory = plan(result, arm, strategy, options, source=args.result)

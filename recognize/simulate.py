@@ -192,7 +192,7 @@ def start_rotation(scenario: Scenario) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class Demonstration:
+class SimulatedRecording:
     """One simulated recording.
 
     ``columns``: contract §1 column name -> (N,) array, NaN where missing;
@@ -217,7 +217,7 @@ class Demonstration:
         return recording_from_columns(self.columns, self.geometry, path=path)
 
 
-def simulate(scenario: Scenario, seed: int) -> Demonstration:
+def simulate(scenario: Scenario, seed: int) -> SimulatedRecording:
     """One realisation of ``scenario``; the same seed gives the same arrays."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise RecognizeError(f"seed must be a non-negative integer, not {seed!r}")
@@ -274,7 +274,7 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
                "internal_friction_N": wrench.internal_friction, "force_N": wrench.force,
                "moment_Nm": wrench.moment, "motion_direction": wrench.motion_direction,
                "drive_force_N": wrench.drive_force}
-    return Demonstration(columns, geometry, truth, signals)
+    return SimulatedRecording(columns, geometry, truth, signals)
 
 
 def _with_phases(scenario, motion, wrench, phases, t, rng):
@@ -479,7 +479,7 @@ def toaster_door_slip() -> Scenario:
                     tong_quaternion=tuple(Rotation.from_matrix(world_R_tong).as_quat()))
 
 
-def demonstration_csv_text(demo: Demonstration) -> str:
+def demonstration_csv_text(demo: SimulatedRecording) -> str:
     """The recording CSV: pose-group gaps as empty cells, wrench-group gaps as ``nan``."""
     names = list(demo.columns)
     table = np.char.mod("%.9g", np.column_stack([demo.columns[name] for name in names]))
@@ -490,7 +490,7 @@ def demonstration_csv_text(demo: Demonstration) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_demonstration(demo: Demonstration, csv_path) -> tuple[Path, Path, Path]:
+def write_demonstration(demo: SimulatedRecording, csv_path) -> tuple[Path, Path, Path]:
     """Write ``STEM.csv``, ``STEM.tongs.json`` and ``STEM.truth.json``, each whole or not at all."""
     csv_path = Path(csv_path)
     if csv_path.suffix.lower() != ".csv":

@@ -58,12 +58,11 @@ class Demonstration:
         return data
 
     @classmethod
-    def from_dict(cls, result: dict, source: str = "result") -> "Demonstration":
-        """The ``demonstration`` of a result dictionary, checked
-        (:func:`~slipkit.core.validation.check_demonstration`: a
+    def from_dict(cls, data: dict, base: str, source: str = "result") -> "Demonstration":
+        """A result's ``demonstration`` object ``data`` for a ``base`` constraint,
+        checked (:func:`~slipkit.core.validation.check_demonstration`: a
         :class:`~slipkit.core.errors.ValidationError` naming the key otherwise)."""
-        t, coordinate = check_demonstration(result, result["base"], source)
-        data = result["demonstration"]
+        t, coordinate = check_demonstration({"demonstration": data}, base, source)
         start = data.get("start_quaternion")
         if start is not None:
             start = vector(data, "start_quaternion", source, size=4, label="demonstration.start_quaternion")

@@ -141,7 +141,7 @@ class Result:
         return cls(base, data.get("interaction"), constraint,
                    None if slip_axis is None else np.asarray(slip_axis, dtype=float),
                    probabilities,
-                   Demonstration.from_dict(data, source) if "demonstration" in data else None,
+                   Demonstration.from_dict(data["demonstration"], base, source) if "demonstration" in data else None,
                    {key: value for key, value in parameters.items() if key not in known},
                    {key: value for key, value in data.items() if key not in _TYPED})
 

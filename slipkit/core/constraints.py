@@ -124,6 +124,7 @@ class Hinge:
         return Hinge(np.asarray(self.center, dtype=float), axis, float(self.radius), zero)
 
     def to_parameters(self) -> dict:
+        """Contract §3's ``axis``, ``center``, ``radius`` (and ``zero_direction`` when set)."""
         parameters = {"axis": _listed(self.axis), "center": _listed(self.center), "radius": float(self.radius)}
         if self.zero_direction is not None:
             parameters["zero_direction"] = _listed(self.zero_direction)
@@ -175,6 +176,7 @@ class Rail:
         return Rail(np.asarray(self.origin, dtype=float), as_unit(self.direction))
 
     def to_parameters(self) -> dict:
+        """Contract §3's ``direction`` and ``origin``."""
         return {"direction": _listed(self.direction), "origin": _listed(self.origin)}
 
     @classmethod
@@ -241,6 +243,7 @@ class Plane:
         return Plane(np.asarray(self.origin, dtype=float), normal, axes)
 
     def to_parameters(self) -> dict:
+        """Contract §3's ``normal``, ``origin`` (and ``plane_axes`` when set)."""
         parameters = {"normal": _listed(self.normal), "origin": _listed(self.origin)}
         if self.plane_axes is not None:
             parameters["plane_axes"] = [_listed(a) for a in self.plane_axes]
@@ -256,5 +259,3 @@ class Plane:
 
 #: The constraint class of each base (contract §3).
 CONSTRAINTS = {"axial": Hinge, "prismatic": Rail, "planar": Plane}
-
-Constraint = Hinge | Rail | Plane

@@ -71,6 +71,7 @@ class SceneConstraint:
 
     @property
     def base(self) -> str:
+        """``"axial"``, ``"prismatic"`` or ``"planar"``."""
         return self.geometry.base
 
     @property

@@ -29,31 +29,36 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from slipkit.core.errors import SlipkitError
 from slipkit.core.rotations import cross, orthonormal_basis, perpendicular, rotations_about_axis
 
 
-def _listed(vector) -> list[float]:
-    return [float(x) for x in vector]
+def _listed(vector: ArrayLike) -> list[float]:
+    return [float(x) for x in np.asarray(vector, dtype=float)]
 
 
-def as_unit(vector) -> np.ndarray:
+def as_unit(vector: ArrayLike) -> np.ndarray:
     """``vector`` over its length, as the result check normalises an axis-like key."""
-    vector = np.asarray(vector, dtype=float)
-    return vector / float(np.linalg.norm(vector))
+    array = np.asarray(vector, dtype=float)
+    unit_vector: np.ndarray = array / float(np.linalg.norm(array))
+    return unit_vector
 
 
-def _single(coordinate, single_ndim: int, values: np.ndarray) -> np.ndarray:
+def _single(coordinate: ArrayLike, single_ndim: int, values: np.ndarray) -> np.ndarray:
     """``values`` (N, ...) as one row when ``coordinate`` was a single coordinate."""
-    return values[0] if np.ndim(coordinate) == single_ndim else values
+    chosen: np.ndarray = values[0] if np.ndim(coordinate) == single_ndim else values
+    return chosen
 
 
-def _unturned(coordinate, single_ndim: int) -> np.ndarray:
+def _unturned(coordinate: np.ndarray, single_ndim: int) -> np.ndarray:
     rows = 1 if np.ndim(coordinate) == single_ndim else len(coordinate)
-    return np.broadcast_to(np.eye(3), (rows, 3, 3)).copy()
+    identities: np.ndarray = np.broadcast_to(np.eye(3), (rows, 3, 3)).copy()
+    return identities
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,37 +81,47 @@ class Hinge:
     dof: ClassVar[int] = 1
 
     @cached_property
+    def _e0(self) -> np.ndarray:
+        """``zero_direction``, which angles need."""
+        if self.zero_direction is None:
+            raise SlipkitError("a hinge without 'zero_direction' has no angle 0: use orthonormal() first",
+                               key="parameters.zero_direction")
+        return self.zero_direction
+
+    @cached_property
     def _e1(self) -> np.ndarray:
         """``axis x zero_direction``: the direction of angle π/2."""
-        return cross(self.axis, self.zero_direction)
+        e1: np.ndarray = cross(self.axis, self._e0)
+        return e1
 
-    def point_at(self, angle) -> np.ndarray:
+    def point_at(self, angle: ArrayLike) -> np.ndarray:
         """Grasp point(s) (world, m) at ``angle`` (rad)."""
         points = self.center + self.radius * (
-            np.outer(np.cos(angle), self.zero_direction) + np.outer(np.sin(angle), self._e1))
+            np.outer(np.cos(angle), self._e0) + np.outer(np.sin(angle), self._e1))
         return _single(angle, 0, points)
 
-    def coordinate(self, point) -> np.ndarray:
+    def coordinate(self, point: ArrayLike) -> np.ndarray:
         """Angle (rad, in (-π, π]) of ``point`` (world, m) about ``axis`` from ``zero_direction``."""
         offset = np.asarray(point, dtype=float) - self.center
-        return np.arctan2(offset @ self._e1, offset @ self.zero_direction)
+        angle: np.ndarray = np.arctan2(offset @ self._e1, offset @ self._e0)
+        return angle
 
-    def tangent_at(self, angle) -> np.ndarray:
+    def tangent_at(self, angle: ArrayLike) -> np.ndarray:
         """Unit direction(s) of increasing angle at ``angle`` (rad), world."""
-        return _single(angle, 0, np.outer(-np.sin(angle), self.zero_direction)
+        return _single(angle, 0, np.outer(-np.sin(angle), self._e0)
                        + np.outer(np.cos(angle), self._e1))
 
-    def normal_at(self, angle) -> np.ndarray:
+    def normal_at(self, angle: ArrayLike) -> np.ndarray:
         """Unit direction(s) from the grasp point to the centre at ``angle`` (rad), world."""
-        return _single(angle, 0, -np.outer(np.cos(angle), self.zero_direction)
+        return _single(angle, 0, -np.outer(np.cos(angle), self._e0)
                        - np.outer(np.sin(angle), self._e1))
 
-    def turn(self, angle) -> np.ndarray:
+    def turn(self, angle: ArrayLike) -> np.ndarray:
         """(N, 3, 3) ``world_R``: the handle's rotation about ``axis`` since ``angle[0]``."""
         angle = np.atleast_1d(np.asarray(angle, dtype=float))
         return rotations_about_axis(self.axis, angle - angle[0])
 
-    def orthonormal(self, toward=None) -> "Hinge":
+    def orthonormal(self, toward: ArrayLike | None = None) -> "Hinge":
         """This hinge with a unit ``axis`` and ``zero_direction`` exactly ⊥ it; a
         missing ``zero_direction`` points towards ``toward`` (world, m) if given,
         else :func:`~slipkit.core.rotations.perpendicular` to the axis."""
@@ -123,15 +138,16 @@ class Hinge:
         zero /= np.linalg.norm(zero)
         return Hinge(np.asarray(self.center, dtype=float), axis, float(self.radius), zero)
 
-    def to_parameters(self) -> dict:
+    def to_parameters(self) -> dict[str, Any]:
         """Contract §3's ``axis``, ``center``, ``radius`` (and ``zero_direction`` when set)."""
-        parameters = {"axis": _listed(self.axis), "center": _listed(self.center), "radius": float(self.radius)}
+        parameters: dict[str, Any] = {"axis": _listed(self.axis), "center": _listed(self.center),
+                                      "radius": float(self.radius)}
         if self.zero_direction is not None:
             parameters["zero_direction"] = _listed(self.zero_direction)
         return parameters
 
     @classmethod
-    def from_parameters(cls, parameters: dict) -> "Hinge":
+    def from_parameters(cls, parameters: dict[str, Any]) -> "Hinge":
         """From checked contract §3 parameters (``axis``, ``center``, ``radius``, maybe ``zero_direction``)."""
         zero = parameters.get("zero_direction")
         return cls(np.asarray(parameters["center"], dtype=float), np.asarray(parameters["axis"], dtype=float),
@@ -150,37 +166,38 @@ class Rail:
     coordinate_kind: ClassVar[str] = "travel_m"
     dof: ClassVar[int] = 1
 
-    def point_at(self, travel) -> np.ndarray:
+    def point_at(self, travel: ArrayLike) -> np.ndarray:
         """Grasp point(s) (world, m) at ``travel`` (m) from ``origin``."""
-        return _single(travel, 0, self.origin + np.outer(travel, self.direction))
+        return _single(travel, 0, self.origin + np.outer(np.asarray(travel, dtype=float), self.direction))
 
-    def coordinate(self, point) -> np.ndarray:
+    def coordinate(self, point: ArrayLike) -> np.ndarray:
         """Travel (m) along ``direction`` from ``origin`` of ``point`` (world, m)."""
-        return (np.asarray(point, dtype=float) - self.origin) @ self.direction
+        travel: np.ndarray = (np.asarray(point, dtype=float) - self.origin) @ self.direction
+        return travel
 
-    def tangent_at(self, travel) -> np.ndarray:
+    def tangent_at(self, travel: ArrayLike) -> np.ndarray:
         """``direction`` at each travel (m)."""
         return _single(travel, 0, np.outer(np.ones(np.size(travel)), self.direction))
 
-    def normal_at(self, travel) -> np.ndarray:
+    def normal_at(self, travel: ArrayLike) -> np.ndarray:
         """A fixed unit vector ⊥ ``direction`` (the first of
         :func:`~slipkit.core.rotations.orthonormal_basis`) at each travel."""
         return _single(travel, 0, np.outer(np.ones(np.size(travel)), orthonormal_basis(self.direction)[0]))
 
-    def turn(self, travel) -> np.ndarray:
+    def turn(self, travel: ArrayLike) -> np.ndarray:
         """(N, 3, 3) identities: a drawer's handle does not turn."""
         return _unturned(np.atleast_1d(travel), 0)
 
-    def orthonormal(self, toward=None) -> "Rail":
+    def orthonormal(self, toward: ArrayLike | None = None) -> "Rail":
         """This rail with a unit ``direction`` (``toward`` is unused)."""
         return Rail(np.asarray(self.origin, dtype=float), as_unit(self.direction))
 
-    def to_parameters(self) -> dict:
+    def to_parameters(self) -> dict[str, Any]:
         """Contract §3's ``direction`` and ``origin``."""
         return {"direction": _listed(self.direction), "origin": _listed(self.origin)}
 
     @classmethod
-    def from_parameters(cls, parameters: dict) -> "Rail":
+    def from_parameters(cls, parameters: dict[str, Any]) -> "Rail":
         """From checked contract §3 parameters (``direction``, ``origin``)."""
         return cls(np.asarray(parameters["origin"], dtype=float), np.asarray(parameters["direction"], dtype=float))
 
@@ -209,32 +226,33 @@ class Plane:
             return np.asarray(self.plane_axes, dtype=float)
         return np.stack(orthonormal_basis(self.normal))
 
-    def point_at(self, uv) -> np.ndarray:
+    def point_at(self, uv: ArrayLike) -> np.ndarray:
         """Grasp point(s) (world, m) at in-plane position(s) ``uv`` ((2,) or (N, 2), m)."""
         uv = np.asarray(uv, dtype=float)
         rows = uv.reshape(-1, 2)
         points = self.origin + rows[:, :1] * self._axes[0] + rows[:, 1:] * self._axes[1]
         return _single(uv, 1, points)
 
-    def coordinate(self, point) -> np.ndarray:
+    def coordinate(self, point: ArrayLike) -> np.ndarray:
         """In-plane position(s) (m) on ``plane_axes`` from ``origin`` of ``point`` (world, m)."""
-        return (np.asarray(point, dtype=float) - self.origin) @ self._axes.T
+        uv: np.ndarray = (np.asarray(point, dtype=float) - self.origin) @ self._axes.T
+        return uv
 
-    def tangent_at(self, uv) -> np.ndarray:
+    def tangent_at(self, uv: ArrayLike) -> np.ndarray:
         """``plane_axes`` (2, 3) at each in-plane position: (2, 3) or (N, 2, 3)."""
         rows = np.asarray(uv, dtype=float).reshape(-1, 2)
         return _single(uv, 1, np.broadcast_to(self._axes, (len(rows), 2, 3)).copy())
 
-    def normal_at(self, uv) -> np.ndarray:
+    def normal_at(self, uv: ArrayLike) -> np.ndarray:
         """The plane's ``normal`` at each in-plane position."""
         rows = np.asarray(uv, dtype=float).reshape(-1, 2)
         return _single(uv, 1, np.outer(np.ones(len(rows)), self.normal))
 
-    def turn(self, uv) -> np.ndarray:
+    def turn(self, uv: ArrayLike) -> np.ndarray:
         """(N, 3, 3) identities: a wiped surface does not turn."""
         return _unturned(np.asarray(uv, dtype=float).reshape(-1, 2), 1)
 
-    def orthonormal(self, toward=None) -> "Plane":
+    def orthonormal(self, toward: ArrayLike | None = None) -> "Plane":
         """This plane with a unit normal, and its ``plane_axes`` (as given, else
         from the normal); ``toward`` is unused."""
         normal = as_unit(self.normal)
@@ -242,15 +260,15 @@ class Plane:
         axes = np.stack(orthonormal_basis(normal)) if axes is None else np.asarray(axes, dtype=float)
         return Plane(np.asarray(self.origin, dtype=float), normal, axes)
 
-    def to_parameters(self) -> dict:
+    def to_parameters(self) -> dict[str, Any]:
         """Contract §3's ``normal``, ``origin`` (and ``plane_axes`` when set)."""
-        parameters = {"normal": _listed(self.normal), "origin": _listed(self.origin)}
+        parameters: dict[str, Any] = {"normal": _listed(self.normal), "origin": _listed(self.origin)}
         if self.plane_axes is not None:
             parameters["plane_axes"] = [_listed(a) for a in self.plane_axes]
         return parameters
 
     @classmethod
-    def from_parameters(cls, parameters: dict) -> "Plane":
+    def from_parameters(cls, parameters: dict[str, Any]) -> "Plane":
         """From checked contract §3 parameters (``normal``, ``origin``, maybe ``plane_axes``)."""
         axes = parameters.get("plane_axes")
         return cls(np.asarray(parameters["origin"], dtype=float), np.asarray(parameters["normal"], dtype=float),
@@ -258,4 +276,4 @@ class Plane:
 
 
 #: The constraint class of each base (contract §3).
-CONSTRAINTS = {"axial": Hinge, "prismatic": Rail, "planar": Plane}
+CONSTRAINTS: dict[str, type[Hinge] | type[Rail] | type[Plane]] = {"axial": Hinge, "prismatic": Rail, "planar": Plane}

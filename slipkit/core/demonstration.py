@@ -10,14 +10,16 @@ grasp points in the world frame.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from slipkit.core.validation import check_demonstration, vector
 
 
-def _listed(vector) -> list[float]:
-    return [float(x) for x in vector]
+def _listed(vector: ArrayLike) -> list[float]:
+    return [float(x) for x in np.asarray(vector, dtype=float)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,15 +42,15 @@ class Demonstration:
     coordinate: np.ndarray
     coordinate_kind: str | None = None
     start_quaternion: np.ndarray | None = None
-    extras: dict = field(default_factory=dict)
+    extras: dict[str, Any] = field(default_factory=dict)
 
     @property
     def samples(self) -> int:
         return len(self.t)
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """The ``demonstration`` JSON object (plain floats and lists)."""
-        data = {"t": _listed(self.t)}
+        data: dict[str, Any] = {"t": _listed(self.t)}
         if self.coordinate_kind is not None:
             data["coordinate_kind"] = self.coordinate_kind
         data["coordinate"] = np.asarray(self.coordinate, dtype=float).tolist()
@@ -58,7 +60,7 @@ class Demonstration:
         return data
 
     @classmethod
-    def from_dict(cls, data: dict, base: str, source: str = "result") -> "Demonstration":
+    def from_dict(cls, data: dict[str, Any], base: str, source: str = "result") -> "Demonstration":
         """A result's ``demonstration`` object ``data`` for a ``base`` constraint,
         checked (:func:`~slipkit.core.validation.check_demonstration`: a
         :class:`~slipkit.core.errors.ValidationError` naming the key otherwise)."""

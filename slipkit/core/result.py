@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -62,13 +63,13 @@ class Result:
     interaction: str | None
     constraint: Hinge | Rail | Plane
     slip_axis: np.ndarray | None = None
-    probabilities: dict | None = None
+    probabilities: dict[str, float] | None = None
     demonstration: Demonstration | None = None
-    parameters_extra: dict = field(default_factory=dict)
-    extras: dict = field(default_factory=dict)
+    parameters_extra: dict[str, Any] = field(default_factory=dict)
+    extras: dict[str, Any] = field(default_factory=dict)
 
     @property
-    def parameters(self) -> dict:
+    def parameters(self) -> dict[str, Any]:
         """Contract §3's ``parameters`` object (plain floats and lists)."""
         parameters = self.constraint.to_parameters()
         if self.slip_axis is not None:
@@ -76,30 +77,35 @@ class Result:
         parameters.update(copy.deepcopy(self.parameters_extra))
         return parameters
 
+    def _entry(self, key: str) -> dict[str, Any] | None:
+        """``extras[key]`` when it is a JSON object, else None."""
+        value = self.extras.get(key)
+        return value if isinstance(value, dict) else None
+
     @property
-    def engaged(self) -> dict | None:
+    def engaged(self) -> dict[str, Any] | None:
         """``{"t_start": s, "t_end": s, "method": ...}``: the part of the recording fitted, or None."""
-        return self.extras.get("engaged")
+        return self._entry("engaged")
 
     @property
-    def confidence(self) -> dict | None:
+    def confidence(self) -> dict[str, Any] | None:
         """Runner-ups and margins (``recognize.confidence``), or None."""
-        return self.extras.get("confidence")
+        return self._entry("confidence")
 
     @property
-    def evidence(self) -> dict | None:
+    def evidence(self) -> dict[str, Any] | None:
         """What evidence decided (noise, error levels, counts, base tests, tracker), or None."""
-        return self.extras.get("evidence")
+        return self._entry("evidence")
 
     @property
-    def friction(self) -> dict | None:
+    def friction(self) -> dict[str, Any] | None:
         """μ̂_k statistics and the median grip force (N), or None without pads."""
-        return self.extras.get("friction")
+        return self._entry("friction")
 
     @property
-    def settings(self) -> dict | None:
+    def settings(self) -> dict[str, Any] | None:
         """The recognition settings in force, or None."""
-        return self.extras.get("settings")
+        return self._entry("settings")
 
     @property
     def mu_k(self) -> float | None:
@@ -111,9 +117,9 @@ class Result:
             return float(value)
         return None
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """The result JSON object (contract §3 plus extras); a fresh dictionary."""
-        values = {"base": self.base, "interaction": self.interaction, "parameters": self.parameters}
+        values: dict[str, Any] = {"base": self.base, "interaction": self.interaction, "parameters": self.parameters}
         if self.probabilities is not None:
             values["probabilities"] = dict(self.probabilities)
         if self.demonstration is not None:
@@ -124,7 +130,7 @@ class Result:
         return ordered
 
     @classmethod
-    def from_dict(cls, data: dict, source: str = "result") -> "Result":
+    def from_dict(cls, data: dict[str, Any], source: str = "result") -> "Result":
         """A result from its JSON object, checked
         (:func:`~slipkit.core.validation.check_result`): a
         :class:`~slipkit.core.errors.ValidationError` whose ``key`` names the
@@ -146,6 +152,6 @@ class Result:
                    {key: value for key, value in data.items() if key not in _TYPED})
 
 
-def as_result(result, source: str = "result") -> Result:
+def as_result(result: Result | dict[str, Any], source: str = "result") -> Result:
     """``result`` itself if it is a :class:`Result`, else :meth:`Result.from_dict` of it."""
     return result if isinstance(result, Result) else Result.from_dict(result, source)

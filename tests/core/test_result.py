@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from recognize.readers.recording import read_recording
 from recognize.recognizer import recognize
-from recognize.recording import read_recording
-from recognize.simulate import random_scenario, simulate
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate
 from slipkit.core.constraints import Hinge, Plane, Rail
 from slipkit.core.errors import SlipkitError, ValidationError
 from slipkit.core.result import Result, as_result

@@ -135,9 +135,9 @@ def test_a_change_reaches_the_result():
     default = recognize(recording).result
     floor = 0.05  # far above this recording's noise and 2 % of its travel
     changed = recognize(recording, Settings().replaced({"position_floor_m": str(floor)})).result
-    assert changed["settings"]["position_floor_m"] == floor and default["settings"] == Settings().to_dict()
-    assert default["evidence"]["thresholds"]["position_m"] < floor
-    assert changed["evidence"]["thresholds"]["position_m"] >= floor
-    assert changed["evidence"]["thresholds"]["position_m"] < math.hypot(floor, 3.5 * 5e-3)
-    assert (changed["evidence"]["thresholds"]["orientation_rad"]
-            == pytest.approx(default["evidence"]["thresholds"]["orientation_rad"]))
+    assert changed.settings["position_floor_m"] == floor and default.settings == Settings().to_dict()
+    assert default.evidence["thresholds"]["position_m"] < floor
+    assert changed.evidence["thresholds"]["position_m"] >= floor
+    assert changed.evidence["thresholds"]["position_m"] < math.hypot(floor, 3.5 * 5e-3)
+    assert (changed.evidence["thresholds"]["orientation_rad"]
+            == pytest.approx(default.evidence["thresholds"]["orientation_rad"]))

@@ -97,13 +97,13 @@ CONTRACT_ONLY = {"base": "prismatic", "interaction": "rigid",
 
 
 def test_a_contract_only_result_loads_and_plans(panda, independent_tool_poses):
-    from execute.options import PlanOptions
+    from execute.settings import PlanSettings
     from execute.planner import plan
 
     result = Result.from_dict(copy.deepcopy(CONTRACT_ONLY))
     assert result.to_dict() == CONTRACT_ONLY and result.demonstration is None and result.engaged is None
-    options = PlanOptions(coordinate_range=(0.0, 0.2), duration=3.0)
-    trajectory = plan(result, panda, "rigid", options).to_dict()
+    settings = PlanSettings(coordinate_range=(0.0, 0.2), duration=3.0)
+    trajectory = plan(result, panda, "rigid", settings).to_dict()
     assert trajectory["feasible"], trajectory.get("infeasible")
     # By forward kinematics, the tool slid from the origin 0.2 m along the rail, and stayed on it.
     positions = independent_tool_poses(trajectory)[0]

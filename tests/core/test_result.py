@@ -97,8 +97,8 @@ CONTRACT_ONLY = {"base": "prismatic", "interaction": "rigid",
 
 
 def test_a_contract_only_result_loads_and_plans(panda, independent_tool_poses):
-    from execute.settings import PlanSettings
     from execute.planner import plan
+    from execute.settings import PlanSettings
 
     result = Result.from_dict(copy.deepcopy(CONTRACT_ONLY))
     assert result.to_dict() == CONTRACT_ONLY and result.demonstration is None and result.engaged is None

@@ -25,6 +25,7 @@ from execute.planner import check_arguments, plan_task
 from execute.planner_cache import PlannerCache
 from execute.settings import PlanSettings
 from execute.task import task_from_result
+from slipkit.core.result import Result, as_result
 from slipkit.core.vocabulary import STRATEGIES
 
 
@@ -107,13 +108,14 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     return choice, "; ".join(parts)
 
 
-def compare(result: dict, arm, settings: PlanSettings | None = None, strategies=STRATEGIES,
+def compare(result: Result | dict, arm, settings: PlanSettings | None = None, strategies=STRATEGIES,
             source: str = "result", cache: PlannerCache | None = None) -> Comparison:
     """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
     (``cache``: the arm's :class:`~execute.planner_cache.PlannerCache` to reuse)."""
     check_arguments(arm, settings, cache)
     settings = settings or PlanSettings()
     cache = cache or PlannerCache(arm)
+    result = as_result(result, source)
     task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
                             settings.duration, source=source, max_time_scale=settings.max_time_scale)
     environment = (environment_for(task, result, settings.environment_settings)

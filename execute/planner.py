@@ -60,6 +60,7 @@ from execute.strategies import BY_NAME, Strategy
 from execute.task import Task, base_task, task_from_result
 from execute.time_scaling import time_scaling
 from execute.trajectory import Trajectory
+from slipkit.core.result import Result, as_result
 
 __all__ = ["PlanSettings", "PlannerCache", "plan", "plan_searched", "plan_task", "strategy_named"]
 
@@ -86,7 +87,7 @@ def check_arguments(arm, settings, cache) -> None:
 
 # -- the plan -------------------------------------------------------------
 
-def plan(result: dict, arm, strategy: str, settings: PlanSettings | None = None,
+def plan(result: Result | dict, arm, strategy: str, settings: PlanSettings | None = None,
          source: str = "result", cache: PlannerCache | None = None) -> Trajectory:
     """Plan ``strategy`` ("rigid", "slip" or "free") for ``result`` on ``arm``.
 
@@ -106,6 +107,7 @@ def plan(result: dict, arm, strategy: str, settings: PlanSettings | None = None,
     settings = settings or PlanSettings()
     strategy_named(strategy)
     cache = cache or PlannerCache(arm)
+    result = as_result(result, source)
     task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
                             settings.duration, source=source, max_time_scale=settings.max_time_scale)
     environment = (environment_for(task, result, settings.environment_settings)

@@ -5,11 +5,11 @@ The library in one script (every name loads on first use)::
     import slipkit
 
     recording = slipkit.read_recording("door.csv")          # contract §1 CSV
-    result = slipkit.recognize(recording).result             # contract §3
+    result = slipkit.recognize(recording).result             # a slipkit.core.result.Result
     arm = slipkit.load_arm("panda")
     slip = slipkit.plan(result, arm, "slip")                 # a slipkit.Trajectory
     slip.write("door.slip.json")                             # contract §4 JSON
-    slipkit.export_html("door.html", result, [slip.to_dict()])
+    slipkit.export_html("door.html", result, [slip])
 
 - :func:`read_recording` (a :class:`Recording`), :func:`recognize` (tuned by
   :class:`Settings`), :func:`simulate` (a :class:`Scenario`) come from the

@@ -84,7 +84,7 @@ class RecognitionJob:
                                                engaged=self.engaged)
             output = self._destination(self.output, path, ".result.json")
             if output is not None:
-                write_json_atomically(output, {"file": path, **recognition.result})
+                write_json_atomically(output, {"file": path, **recognition.result.to_dict()})
             plot = self._destination(self.plot, path, ".evidence.png")
             if plot is not None:
                 from recognize.plot import plot_evidence
@@ -97,7 +97,7 @@ class RecognitionJob:
         except Exception as error:  # a bug: this file's answer says so, the batch goes on
             return {"file": path, "error": f"{path}: unexpected {type(error).__name__} in recognition: {error} "
                                            "(a bug in slipkit: please report it with this recording)"}
-        return {"file": path, **recognition.result}
+        return {"file": path, **recognition.result.to_dict()}
 
     def _destination(self, option: str | None, path: str, suffix: str) -> Path | None:
         where = destination(option, path, self.several, suffix, self.root)

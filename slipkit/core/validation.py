@@ -22,7 +22,6 @@ import numpy as np
 
 from slipkit.core.errors import SlipkitError, ValidationError
 from slipkit.core.inputs import read_text
-from slipkit.core.rotations import unit
 from slipkit.core.vocabulary import BASES, INTERACTIONS, STRATEGIES
 
 #: The parameters each base needs (contract §3).
@@ -175,31 +174,6 @@ def _check_plane_axes(parameters: dict[str, Any], source: str) -> None:
     _perpendicular(axes[0], axes[1], source, "parameters.plane_axes[0]", "parameters.plane_axes[1]")
     for k in (0, 1):
         _perpendicular(axes[k], normal, source, f"parameters.plane_axes[{k}]", "parameters.normal")
-
-
-def constraint_distance(result: dict[str, Any], world_points: np.ndarray) -> np.ndarray:
-    """(N,) distance (m) of each of ``world_points`` (N, 3) from the constraint
-    of a checked ``result``: the circle (axial), the line (prismatic) or the
-    plane (planar) its parameters describe. Independent of how a planner
-    turned the result into a path."""
-    parameters = result["parameters"]
-    points = np.asarray(world_points, dtype=float).reshape(-1, 3)
-    distance: np.ndarray  # numpy's stubs type these expressions Any
-    if result["base"] == "axial":
-        axis = unit(parameters["axis"])
-        offset = points - np.asarray(parameters["center"], float)
-        along = offset @ axis
-        radial = np.linalg.norm(offset - np.outer(along, axis), axis=1)
-        distance = np.hypot(along, radial - float(parameters["radius"]))
-        return distance
-    if result["base"] == "prismatic":
-        direction = unit(parameters["direction"])
-        offset = points - np.asarray(parameters["origin"], float)
-        distance = np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
-        return distance
-    normal = unit(parameters["normal"])
-    distance = np.abs((points - np.asarray(parameters["origin"], float)) @ normal)
-    return distance
 
 
 def _numbers(value: Any, source: str, label: str) -> np.ndarray:

@@ -130,6 +130,16 @@ def _check_speed(tool_position: np.ndarray, t: np.ndarray, max_time_scale: float
                            key="duration")
 
 
+def derived_zero_direction(result: Result) -> np.ndarray | None:
+    """The angle-0 direction (unit, world, ⊥ the axis) that a ``--range`` of an axial
+    result without ``zero_direction`` counts from (the constraint's own
+    :meth:`~slipkit.core.constraints.Hinge.orthonormal` choice); None where the result
+    gives one, or is not axial."""
+    if result.base != "axial" or result.constraint.zero_direction is not None:
+        return None
+    return result.constraint.orthonormal().zero_direction
+
+
 def task_from_result(result: Result | dict, rate_hz: float = 100.0, coordinate_range=None,
                      duration: float | None = None, smooth_s: float = 0.15,
                      source: str = "result", max_time_scale: float | None = None) -> Task:
@@ -150,8 +160,9 @@ def task_from_result(result: Result | dict, rate_hz: float = 100.0, coordinate_r
     base = result.base
 
     if coordinate_range is None:
-        if result.demonstration is None:
-            raise ValidationError(f"{source}: key 'demonstration' is missing", file=source, key="demonstration")
+        if result.demonstration is None:  # contract §3 alone: enough with a range to move through
+            raise ValidationError(f"{source}: no demonstration to replay (key 'demonstration' is missing): give "
+                                  "--range START END and --duration S", file=source, key="demonstration")
         t_demo, c_demo = result.demonstration.t, result.demonstration.coordinate
         _check_size(rate_hz, float(t_demo[-1] - t_demo[0]), source)
         t, coordinate = _resample(t_demo, c_demo, rate_hz, smooth_s)
@@ -163,10 +174,12 @@ def task_from_result(result: Result | dict, rate_hz: float = 100.0, coordinate_r
     if base != "planar":
         coordinate = coordinate[:, 0]
 
-    if base == "axial" and result.constraint.zero_direction is None:
-        # Angles, demonstrated or given, count from the recognized zero direction.
-        raise ValidationError(f"{source}: key 'parameters.zero_direction' is missing", file=source,
-                              key="parameters.zero_direction")
+    if base == "axial" and result.constraint.zero_direction is None and coordinate_range is None:
+        # Demonstrated angles count from the recognized zero direction; a --range's
+        # angles count from the one derived below (derived_zero_direction).
+        raise ValidationError(f"{source}: key 'parameters.zero_direction' is missing (the demonstrated angles "
+                              "count from it): give it, or --range START END and --duration S",
+                              file=source, key="parameters.zero_direction")
     geometry = result.constraint.orthonormal()
     tool_position = geometry.point_at(coordinate)
     world_R_handle = geometry.turn(coordinate)

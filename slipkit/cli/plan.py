@@ -155,6 +155,18 @@ def ambiguity_warning(result, path: str) -> str | None:
             "planning it anyway; check the recording, or give --strategy")
 
 
+def derivation_note(result, args) -> str | None:
+    """One line when planning a ``--range`` needs what the result does not give (a
+    result with only the contract's keys): an axial one's angle-0 direction."""
+    from execute.task import derived_zero_direction
+
+    zero = derived_zero_direction(result)
+    if zero is None or args.range is None:
+        return None
+    return (f"slipkit plan: note: {args.result}: no parameters.zero_direction: the --range angles count from "
+            f"[{', '.join(f'{value:.3f}' for value in zero)}] (perpendicular to the axis)")
+
+
 def parse_range(values: list[str], base: str):
     """``--range START END`` in the constraint's coordinate: (rad, rad) for axial
     (given in degrees), (m, m) for prismatic, two (u, v) pairs in m for planar
@@ -304,9 +316,9 @@ def run(args) -> int:
     if args.output is not None and not args.output.strip():
         raise ExecuteError("-o: empty path", key="-o")
     result = read_result(args.result)
-    warning = ambiguity_warning(result, args.result)
-    if warning:
-        print(warning, file=sys.stderr, flush=True)
+    for line in (ambiguity_warning(result, args.result), derivation_note(result, args)):
+        if line:
+            print(line, file=sys.stderr, flush=True)
     arm = arm_from_args(args)
     plan_settings = settings_from_args(args, result)
     strategy = args.strategy or result.interaction

@@ -276,3 +276,37 @@ def test_a_planar_range_may_start_with_a_negative_u():
                                       "-o", "t.json"])
     assert (args.range, args.duration, args.output) == (["-0.1,-0.1", "0.1,0.1"], 2.0, "t.json")
     assert parse_range(args.range, "planar") == ((-0.1, -0.1), (0.1, 0.1))
+
+
+CONTRACT_ONLY = {  # contract §3's keys and nothing else
+    "axial": {"base": "axial", "interaction": "slip", "probabilities": {"rigid": 0.1, "slip": 0.8, "free": 0.1},
+              "parameters": {"axis": [0, 0, 1], "center": [0.6, 0.0, 0.5], "radius": 0.3, "slip_axis": [0, 0, 1]}},
+    "prismatic": {"base": "prismatic", "interaction": "rigid", "probabilities": {"rigid": 0.8, "slip": 0.1, "free": 0.1},
+                  "parameters": {"direction": [-1, 0, 0], "origin": [0.65, 0.1, 0.4]}},
+}
+
+
+@pytest.mark.parametrize("base", ["axial", "prismatic"])
+def test_a_result_with_only_the_contracts_keys_is_enough_to_plan(tmp_path, capsys, base):
+    """Issue 19 (9): the demonstration and an axial zero_direction were required."""
+    path = tmp_path / "result.json"
+    path.write_text(json.dumps(CONTRACT_ONLY[base]))
+    out = tmp_path / "traj.json"
+    assert main(["plan", str(path), "-o", str(out)]) == 2
+    assert capsys.readouterr().err == (f"slipkit plan: error: {path}: no demonstration to replay (key 'demonstration' "
+                                       "is missing): give --range START END and --duration S\n")
+    span = ["0", "60"] if base == "axial" else ["0", "0.2"]
+    assert main(["plan", str(path), "--range", *span, "--duration", "4", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    tool = np.asarray(json.loads(out.read_text())["task"]["tool_position_world"])
+    if base == "prismatic":
+        assert err == ""
+        np.testing.assert_allclose(tool[[0, -1]], [[0.65, 0.1, 0.4], [0.45, 0.1, 0.4]], atol=1e-9)
+        return
+    # The angle-0 direction derived, and said: y, perpendicular to the axis z; angles
+    # grow about z, so 60 degrees on is cos 60 y + sin 60 (z x y = -x).
+    assert err == (f"slipkit plan: note: {path}: no parameters.zero_direction: the --range angles count from "
+                   "[0.000, 1.000, 0.000] (perpendicular to the axis)\n")
+    center, radius = np.array([0.6, 0.0, 0.5]), 0.3
+    np.testing.assert_allclose(tool[0], center + radius * np.array([0, 1, 0]), atol=1e-9)
+    np.testing.assert_allclose(tool[-1], center + radius * np.array([-math.sin(math.pi / 3), 0.5, 0]), atol=1e-9)

@@ -73,8 +73,25 @@ def test_bad_results_name_the_key(change, message):
 def test_missing_demonstration_without_range_is_an_error():
     result = axial()
     del result["demonstration"]
-    with pytest.raises(ValidationError, match="door.json: key 'demonstration' is missing"):
+    with pytest.raises(ValidationError, match=r"door.json: no demonstration to replay \(key 'demonstration' is "
+                                              r"missing\): give --range START END and --duration S"):
         task_from_result(result, source="door.json")
+
+
+def test_an_axial_range_without_zero_direction_counts_from_the_derived_one():
+    """Issue 19 (9): a contract §3 axial result (no demonstration, no zero_direction) plans
+    a --range from the direction the constraint derives, which derived_zero_direction says."""
+    from execute.task import derived_zero_direction
+    from slipkit.core.result import Result
+
+    result = {"base": "axial", "interaction": "rigid", "probabilities": {"rigid": 1, "slip": 0, "free": 0},
+              "parameters": {"axis": [1, 0, 0], "center": [0.5, 0, 0.5], "radius": 0.2}}
+    zero = derived_zero_direction(Result.from_dict(result))
+    assert abs(zero @ [1, 0, 0]) < 1e-12 and np.linalg.norm(zero) == pytest.approx(1)
+    task = task_from_result(result, coordinate_range=(0.0, math.pi / 2), duration=2.0)
+    np.testing.assert_allclose(task.tool_position[0], [0.5, 0, 0.5] + 0.2 * zero, atol=1e-12)
+    np.testing.assert_allclose(task.tool_position[-1], [0.5, 0, 0.5] + 0.2 * np.cross([1, 0, 0], zero), atol=1e-12)
+    assert derived_zero_direction(Result.from_dict(axial())) is None
 
 
 def test_the_task_replays_only_the_engaged_part_of_a_demonstration():

@@ -159,8 +159,10 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
 
     with tqdm(total=len(items), file=sys.stderr, unit="file", dynamic_ncols=True) as bar:
         for answer in answers:
-            yield answer
+            # Counted before it is handed on: a consumer that stops once it has as many
+            # answers as inputs (zip with them) never resumes this generator.
             bar.update()
+            yield answer
 
 
 def _leave_interrupts_to_the_parent() -> None:

@@ -97,8 +97,10 @@ def run(args: argparse.Namespace) -> int:
     job = RecognitionJob(tongs=args.tongs, settings=parse_settings(args.set),
                          plot=None if evidence_folder is None else str(evidence_folder), several=True)
     results, errors = {}, []
-    for stem, answer in zip(stems, ordered_map(job, paths, workers=args.workers, dask_address=args.dask,
-                                               progress=progress_wanted(len(paths)))):
+    # Drained whole before the figures are printed, so the bar is finished and closed first.
+    answers = list(ordered_map(job, paths, workers=args.workers, dask_address=args.dask,
+                               progress=progress_wanted(len(paths))))
+    for stem, answer in zip(stems, answers):
         if "error" in answer:
             errors.append(answer)
         else:

@@ -1,7 +1,9 @@
 """Batches of recordings: a process pool and a real Dask cluster give, in input order,
 exactly what one worker gives; bad files get their error line and the others go on."""
 
+import io
 import json
+import re
 import time
 from pathlib import Path
 
@@ -137,3 +139,14 @@ def test_unreachable_dask_scheduler_is_one_line(corpus, capsys, monkeypatch):
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("slipkit recognize: error: --dask tcp://127.0.0.1:9: "
                                                    "cannot reach the Dask scheduler")
+
+
+def test_progress_bar_is_full_when_the_consumer_stops_at_the_last_answer(monkeypatch):
+    # zip(inputs, answers) takes the last answer and never resumes the generator.
+    terminal = io.StringIO()
+    terminal.isatty = lambda: True
+    monkeypatch.setattr("sys.stderr", terminal)
+    items = list(range(5))
+    pairs = list(zip(items, ordered_map(SlowEcho(), items, workers=1, progress=True)))
+    assert pairs == [(k, k * k) for k in items]
+    assert re.findall(r"(\d+)/(\d+) \[", terminal.getvalue())[-1] == ("5", "5")

@@ -31,8 +31,9 @@ def test_main_job_subcommand_exists():
     assert subcommand in actions[0].choices
 
 
-def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path, skip_while_front_door_pending):
+def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path, request, skip_while_front_door_pending):
     import json
+    import shutil
     import subprocess
     import sys
 
@@ -40,14 +41,36 @@ def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path, skip
 
     section = (ROOT / "README.md").read_text().split("## Library use", 1)[1]
     script = re.search(r"```python\n(.*?)```", section, re.S).group(1)
-    (tmp_path / "demos").symlink_to(ROOT / "demos")   # the repository root's files, outputs kept apart
+    (tmp_path / "demos").symlink_to(ROOT / "demos")   # the repository root's files
     (tmp_path / "library_use.py").write_text(script)
     completed = subprocess.run([sys.executable, "library_use.py"], cwd=tmp_path, capture_output=True,
                                text=True, timeout=300)
     assert completed.returncode == 0, completed.stderr[-2000:]
-    first, second = completed.stdout.splitlines()[:2]
+    first, second, third = completed.stdout.splitlines()[:3]
     assert first.startswith("axial rigid radius") and second.startswith("feasible")
-    trajectory = json.loads((tmp_path / "kitchen.rigid.json").read_text())
-    check_trajectory(trajectory, "kitchen.rigid.json")
+    # The outputs go to the temporary folder the script names, not into the folder it runs in.
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["demos", "library_use.py"]
+    written = re.fullmatch(r"wrote (\S+) and (\S+)", third)
+    assert written, third
+    trajectory_path, page_path = map(Path, written.groups())
+    assert trajectory_path.parent == page_path.parent and tmp_path not in trajectory_path.parents
+    request.addfinalizer(lambda: shutil.rmtree(trajectory_path.parent))
+    trajectory = json.loads(trajectory_path.read_text())
+    check_trajectory(trajectory, str(trajectory_path))
     assert trajectory["feasible"] is True and trajectory["strategy"] == "rigid"
-    assert (tmp_path / "kitchen.html").read_text().lstrip().startswith("<!DOCTYPE html>")
+    assert page_path.read_text().lstrip().startswith("<!DOCTYPE html>")
+
+
+def test_the_readme_test_command_says_why_a_test_skips(tmp_path):
+    # The README: the Chromium test "is skipped, saying so". With the repository's own
+    # pytest configuration, a skip's reason is in the default output, not only an "s".
+    import subprocess
+    import sys
+
+    (tmp_path / "test_skipping.py").write_text(
+        "import pytest\n\n\ndef test_needs_a_browser():\n    pytest.skip('no browser on this machine')\n")
+    completed = subprocess.run([sys.executable, "-m", "pytest", "-c", str(ROOT / "pyproject.toml"), "--rootdir",
+                                str(tmp_path), "-p", "no:cacheprovider", str(tmp_path / "test_skipping.py")],
+                               cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert completed.returncode == 0, completed.stdout[-2000:]
+    assert "SKIPPED" in completed.stdout and "no browser on this machine" in completed.stdout

@@ -49,7 +49,7 @@ class Comparison:
         rows = [
             ("feasible", lambda tr: "yes" if tr.feasible else "NO"),
             ("position error max (mm)", lambda tr: cell(tr, "position_error_max_mm", "{:.3f}")),
-            ("orientation-rule error max (deg)",
+            ("orientation error max (deg)",
              lambda tr: cell(tr, "orientation_rule_error_max_deg", "{:.3f}")),
             ("hand turn (deg)", lambda tr: cell(tr, "hand_turn_deg", "{:.1f}")),
             ("joint path length (rad)", lambda tr: cell(tr, "joint_path_length_rad", "{:.2f}")),
@@ -64,18 +64,31 @@ class Comparison:
 
     def __str__(self) -> str:
         strategies = list(self.trajectories)
-        header = ["", *[s + ("" if s in self.applicable else " (n/a)") for s in strategies]]
+        header = ["", *[s + ("" if s in self.applicable else "*") for s in strategies]]
         table = [header] + [[label, *[cells[s] for s in strategies]] for label, cells in self.rows()]
         widths = [max(len(row[i]) for row in table) for i in range(len(header))]
         lines = ["  ".join(text.ljust(w) if i == 0 else text.rjust(w)
                            for i, (text, w) in enumerate(zip(row, widths))) for row in table]
         lines.insert(1, "  ".join("-" * w for w in widths))
+        for strategy in strategies:
+            if strategy not in self.applicable:
+                lines.append(f"*{strategy}: planned to compare, never recommended: {NOT_APPLICABLE[strategy]}")
         for strategy, trajectory in self.trajectories.items():
             if not trajectory.feasible:
                 lines.append(f"{strategy}: infeasible: {trajectory.infeasible_reason}")
         lines.append(f"placement search: {self.placement_time_s * 1e3:.0f} ms")
         lines.append(f"recommended: {self.recommended or 'none'}: {self.reason}")
         return "\n".join(lines)
+
+
+#: Why a strategy is not offered for a rigid or slip result (see the module docstring).
+NOT_APPLICABLE = {"free": "a handle held across the fingers can turn about one axis, not every way"}
+
+
+def pace_text(time_scale: float) -> str:
+    """How a plan's time compares with the demonstration's, as the recommendation says it."""
+    scale = f"{time_scale:.2f}"
+    return "at the demonstrated pace" if scale == "1.00" else f"taking {scale} times the demonstrated time"
 
 
 def applicable_strategies(interaction: str | None) -> tuple:
@@ -94,9 +107,7 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
         choice = max(paced, key=lambda s: paced[s].metrics["joint_limit_margin_min_rad"])
         why = "it keeps the largest joint-limit margin"
     chosen = paced[choice]
-    parts = [f"feasible, {why}"]
-    if chosen.time_scale > 1.0:
-        parts.append(f"{chosen.time_scale:.2f}x slower than demonstrated")
+    parts = [f"feasible, {why}", pace_text(chosen.time_scale)]
     others = [s for s in trajectories if s != choice]
     turns = {s: trajectories[s].metrics.get("hand_turn_deg") for s in trajectories}
     if choice == "slip" and turns.get("rigid") is not None:

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robots.catalogue import unknown_robot_message
 from robots.exceptions import RobotsError
 from robots.limits import ArmLimits, default_limits, limits_for
 
@@ -250,8 +251,7 @@ def load_arm(name: str = DEFAULT_ARM, tool_frame: str | None = None) -> Arm:
     from example_robot_data.robots_loader import ROBOTS
 
     if name not in ROBOTS:
-        raise RobotsError(f"unknown robot '{name}' (tuned: {', '.join(ARM_NAMES)}; or any "
-                          f"example-robot-data model: {', '.join(sorted(ROBOTS))})", key=name)
+        raise RobotsError(unknown_robot_message(name, ARM_NAMES), key=name)
     loaded = _example_robot(name)
     if not len(loaded.collision_model.collisionPairs):  # a model without an SRDF
         loaded.collision_model.addAllCollisionPairs()

@@ -27,11 +27,26 @@ def test_table_rows_come_from_the_trajectories(comparison):
     for strategy, trajectory in comparison.trajectories.items():
         assert rows["hand turn (deg)"][strategy] == f"{trajectory.metrics['hand_turn_deg']:.1f}"
     assert rows["hand turn (deg)"]["rigid"] == "90.0"
-    assert "free (n/a)" in text.splitlines()[0]  # a slip result: free is not applicable
+    # A slip result: free is planned and shown, but not offered, and the table says why.
+    assert text.splitlines()[0].split()[-1] == "free*" and "n/a" not in text
+    assert "*free: planned to compare, never recommended: a handle held across the fingers" in text
 
 
 def test_recommends_the_demonstrated_slip_when_feasible(comparison):
     assert comparison.recommended == "slip" and "what the person did" in comparison.reason
+
+
+def test_the_recommendation_says_the_pace_as_it_is():
+    from execute.compare import pace_text
+
+    assert pace_text(1.0) == pace_text(1.004) == "at the demonstrated pace"   # never "1.00x slower"
+    assert pace_text(1.5) == "taking 1.50 times the demonstrated time"
+
+
+def test_recommendation_names_the_pace(comparison):
+    chosen = comparison.trajectories[comparison.recommended]
+    assert f"{chosen.time_scale:.2f}" != "1.00" or "at the demonstrated pace" in comparison.reason
+    assert "slower than demonstrated" not in comparison.reason
 
 
 def test_infeasible_everywhere_recommends_nothing(door_result):

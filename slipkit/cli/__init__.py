@@ -17,6 +17,7 @@ import os
 import sys
 
 from slipkit import __version__
+from slipkit.cli.command_help import TeachingFormatter, commands_text
 from slipkit.core.errors import SlipkitError
 
 # Order is the order of the data flow, and of ``slipkit --help``.
@@ -42,14 +43,19 @@ class OneLineParser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="slipkit",
+        usage="slipkit [-h] [--version] COMMAND ...",
         description="Recognize constraints and orientation slip in tong "
         "demonstrations, and plan robot motion that does the same.",
+        formatter_class=TeachingFormatter,
     )
     parser.add_argument("--version", action="version", version=f"slipkit {__version__}")
-    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    # The commands are listed by commands_text, one line each, rather than by argparse,
+    # which wraps a long one over several lines.
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", help=argparse.SUPPRESS, prog="slipkit")
     subparsers.required = True
     for module_name in SUBCOMMAND_MODULES:
         importlib.import_module(module_name).register(subparsers)
+    parser.epilog = commands_text(subparsers)
     return parser
 
 

@@ -15,15 +15,20 @@ import sys
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
+from slipkit.cli.command_help import add_command
 from slipkit.cli.recognize import add_bag_arguments, bag_topics
 from slipkit.core.errors import SlipkitError
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "convert", help="convert ROS bags to recording CSV files",
+    parser = add_command(
+        subparsers, "convert", help="convert ROS bags to recording CSV files",
         description="Read the tong pose and wrench topics of ROS bags (ROS 1, ROS 2 sqlite3, MCAP) and write "
-        "recording CSV files (wrenches on the pose clock).")
+        "recording CSV files (wrenches on the pose clock).",
+        examples=[("slipkit convert run.bag -o run.csv --pose-topic /tongs/pose --left-wrench /pads/left "
+                   "--right-wrench /pads/right", "one ROS 1 bag with both pad sensors, as a recording CSV"),
+                  ("slipkit convert bags/*.mcap -o recordings/ --pose-topic /tongs/pose --wrench /tongs/wrench",
+                   "several MCAP bags with a net wrench, one STEM.csv each in recordings/")])
     parser.add_argument("bags", nargs="+", metavar="BAG", help=".bag, .mcap or .db3 file, or a ROS 2 bag folder")
     parser.add_argument("-o", "--output", required=True, metavar="PATH",
                         help="the CSV file for one bag; a folder (PATH/STEM.csv) for several")

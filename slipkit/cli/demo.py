@@ -21,13 +21,17 @@ DEFAULT_STRATEGIES = ("rigid", "slip")
 
 
 def register(subparsers) -> None:
+    from slipkit.cli.command_help import add_command
     from slipkit.cli.view import add_output_arguments
 
-    parser = subparsers.add_parser(
-        "demo", help="recognize, plan and show a built-in demonstration (toaster door, slip)",
+    parser = add_command(
+        subparsers, "demo", help="recognize, plan and show a built-in demonstration (toaster door, slip)",
         description="Simulate a toaster-oven door opened with orientation slip, recognize it, plan it "
-                    "with a rigid and a slipping grasp, print the comparison and show both in meshcat.")
-    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda)")
+                    "with a rigid and a slipping grasp, print the comparison and show both in meshcat.",
+        examples=[("slipkit demo", "the whole job, shown live in your browser"),
+                  ("slipkit demo --html demo.html", "the same scene as one page that opens from disk"),
+                  ("slipkit demo --robot ur5 --seed 2", "another arm, another simulated demonstration")])
+    parser.add_argument("--robot", default="panda", metavar="NAME", help="arm to plan for (default: panda)")
     parser.add_argument("--seed", type=int, default=0, help="simulation seed (default: 0)")
     add_output_arguments(parser)
     parser.set_defaults(func=run)

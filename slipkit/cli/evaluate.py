@@ -16,15 +16,19 @@ import sys
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
+from slipkit.cli.command_help import add_command
 from slipkit.cli.recognize import add_batch_arguments, parse_settings, progress_wanted
 from slipkit.core.files import json_ready
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "evaluate", help="score recognition on a labelled corpus",
+    parser = add_command(
+        subparsers, "evaluate", help="score recognition on a labelled corpus",
         description="Recognize every labelled recording of a folder and print the confusion matrix, "
-        "accuracies, slip true-positive rate, parameter errors, per-source scores and misses.")
+        "accuracies, slip true-positive rate, parameter errors, per-source scores and misses.",
+        examples=[("slipkit simulate --set 5 --dir corpus", "first a labelled corpus: 5 recordings of each model"),
+                  ("slipkit evaluate corpus --workers 2", "score it on two processes"),
+                  ("slipkit evaluate corpus --report corpus.html", "the same as one page, with every evidence plot")])
     parser.add_argument("corpus", metavar="DIR", help="folder of STEM.csv recordings")
     parser.add_argument("--truth", metavar="FILE", help="labels by stem (default: DIR/truth.json)")
     parser.add_argument("--report", metavar="OUT.html", help="write one HTML page; evidence plots in OUT.evidence/")

@@ -24,60 +24,74 @@ import json
 import math
 import sys
 
+from slipkit.cli.command_help import add_command, option_groups
+
 STRATEGY_CHOICES = ("rigid", "slip", "free", "both")
 
 
-def _add_common(parser) -> None:
+def _add_common(parser, strategy: bool) -> None:
+    """The options of ``plan`` (``strategy``: with ``--strategy``) and ``compare``, in their groups."""
+    groups = option_groups(parser, ("task", "arm", "limits", "environment", "grip", "output"))
     parser.add_argument("result", metavar="RESULT.json",
                         help="recognition result (slipkit recognize --json output, one result)")
-    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda): "
-                        "panda, ur5, xarm7 (tuned) or any example-robot-data model")
-    parser.add_argument("--urdf", metavar="FILE", help="plan for this URDF instead of --robot "
-                        "(with --tool-frame)")
-    parser.add_argument("--tool-frame", metavar="NAME", help="frame of the held point (--urdf; "
-                        "or another frame of an example-robot-data model)")
-    parser.add_argument("--srdf", metavar="FILE", help="the URDF's SRDF (self-collision pairs, "
-                        "reference posture)")
-    parser.add_argument("--package-dir", action="append", default=[], metavar="DIR",
-                        help="where package:// paths of the URDF resolve (repeatable)")
-    parser.add_argument("--slip-axis", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                        help="the gripper's slip axis in the tool frame (--urdf; default x)")
-    parser.add_argument("--max-acceleration", nargs="+", type=float, metavar="A",
-                        help="joint acceleration limits, rad/s^2 (one for all joints, or one "
-                             "per joint) instead of the arm's documented ones")
-    parser.add_argument("--max-grip-force", type=float, metavar="N",
-                        help="the gripper's continuous grip-force rating instead of the arm's")
-    parser.add_argument("-o", "--output", metavar="TRAJ.json", help="write the trajectory here")
-    parser.add_argument("--format", choices=("json", "csv", "ros"), default="json",
-                        help="-o format: json (contract), csv, or ros (trajectory_msgs/"
-                             "JointTrajectory as YAML)")
-    parser.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
-    parser.add_argument("--no-environment", action="store_true",
-                        help="do not model the door, drawer, cabinet or surface")
+    if strategy:
+        groups.task.add_argument("--strategy", choices=STRATEGY_CHOICES,
+                                 help="rigid, slip, free, or both (compare); default: the "
+                                      "recognized interaction")
+    groups.arm.add_argument("--robot", default="panda", metavar="NAME", help="arm to plan for (default: panda): "
+                            "panda, ur5, xarm7 (tuned) or another example-robot-data arm")
+    groups.arm.add_argument("--urdf", metavar="FILE", help="plan for this URDF instead of --robot "
+                            "(with --tool-frame)")
+    groups.arm.add_argument("--tool-frame", metavar="NAME", help="frame of the held point (--urdf; "
+                            "or another frame of an example-robot-data model)")
+    groups.arm.add_argument("--srdf", metavar="FILE", help="the URDF's SRDF (self-collision pairs, "
+                            "reference posture)")
+    groups.arm.add_argument("--package-dir", action="append", default=[], metavar="DIR",
+                            help="where package:// paths of the URDF resolve (repeatable)")
+    groups.arm.add_argument("--slip-axis", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="the gripper's slip axis in the tool frame (--urdf; default x)")
+    groups.arm.add_argument("--tool-offset", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="the held point in the tool frame, m, for a bare flange (e.g. 0 0 0.15: a "
+                                 "gripper 0.15 m long); a stand-in gripper is modelled and drawn")
+    groups.arm.add_argument("--tool-rpy", nargs=3, type=float, metavar=("R", "P", "Y"),
+                            help="with --tool-offset: the tool axes turned by roll, pitch, yaw (deg)")
+    groups.limits.add_argument("--max-acceleration", nargs="+", type=float, metavar="A",
+                               help="joint acceleration limits, rad/s^2 (one for all joints, or one "
+                                    "per joint) instead of the arm's documented ones")
+    groups.limits.add_argument("--max-grip-force", type=float, metavar="N",
+                               help="the gripper's continuous grip-force rating instead of the arm's")
+    groups.output.add_argument("-o", "--output", metavar="FILE",
+                               help="write the trajectory here (in --format: JSON, CSV or ROS YAML)")
+    groups.output.add_argument("--format", choices=("json", "csv", "ros"), default="json",
+                               help="-o format: json (contract), csv, or ros (trajectory_msgs/"
+                                    "JointTrajectory as YAML)")
+    groups.output.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
+    groups.environment.add_argument("--no-environment", action="store_true",
+                                    help="do not model the door, drawer, cabinet or surface")
     for flag, key, text, default in ENVIRONMENT_FLAGS:
-        parser.add_argument(flag, type=float, metavar="M", dest=key,
-                            help=f"{text} (default {default:g} m)")
-    parser.add_argument("--range", nargs=2, metavar=("START", "END"),
-                        help="coordinate range instead of the demonstrated one: degrees for "
-                             "axial, metres for prismatic, U,V metres for planar")
-    parser.add_argument("--duration", type=float, metavar="S",
-                        help="duration (s) of the --range motion (minimum-jerk profile)")
-    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                        help="trajectory sample rate (default 100)")
-    parser.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                        help="place the arm's base here (world, m) instead of searching")
-    parser.add_argument("--base-yaw", type=float, metavar="DEG",
-                        help="base rotation about the world z with --base-position (deg, default 0)")
-    parser.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
-                        help="slowest allowed, as a multiple of the demonstrated time (default 10)")
-    parser.add_argument("--mu", type=float, metavar="MU",
-                        help="friction coefficient for the grip force (default: recognized "
-                             "mu_k, else 0.58)")
-    parser.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
-                        help="handle radius for the grip force (default 0.015 m)")
-    parser.add_argument("--load-force", type=float, default=10.0, metavar="N",
-                        help="force the grasp passes to the handle (default 10 N)")
-    parser.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
+        groups.environment.add_argument(flag, type=float, metavar="M", dest=key,
+                                        help=f"{text} (default {default:g} m)")
+    groups.task.add_argument("--range", nargs=2, metavar=("START", "END"),
+                             help="coordinate range instead of the demonstrated one: degrees for "
+                                  "axial, metres for prismatic, U,V metres for planar")
+    groups.task.add_argument("--duration", type=float, metavar="S",
+                             help="duration (s) of the --range motion (minimum-jerk profile)")
+    groups.task.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                             help="trajectory sample rate (default 100)")
+    groups.arm.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="place the arm's base here (world, m) instead of searching")
+    groups.arm.add_argument("--base-yaw", type=float, metavar="DEG",
+                            help="base rotation about the world z with --base-position (deg, default 0)")
+    groups.limits.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
+                               help="slowest allowed, as a multiple of the demonstrated time (default 10)")
+    groups.grip.add_argument("--mu", type=float, metavar="MU",
+                             help="friction coefficient for the grip force (default: recognized "
+                                  "mu_k, else 0.58)")
+    groups.grip.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
+                             help="handle radius for the grip force (default 0.015 m)")
+    groups.grip.add_argument("--load-force", type=float, default=10.0, metavar="N",
+                             help="force the grasp passes to the handle (default 10 N)")
+    groups.output.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
 
 
 #: (flag, execute.environment.EnvironmentSettings field, help, its default): the
@@ -93,20 +107,32 @@ ENVIRONMENT_FLAGS = (
 )
 
 
+#: ``plan`` and ``compare``'s usage line: argparse's lists every option.
+USAGE = "slipkit {} RESULT.json [--robot NAME | --urdf FILE --tool-frame NAME] {}[-o FILE] [options]"
+
+
 def register(subparsers) -> None:
-    plan_parser = subparsers.add_parser(
-        "plan", help="plan a joint trajectory from a recognition result",
+    plan_parser = add_command(
+        subparsers, "plan", help="plan a joint trajectory from a recognition result",
         description="Plan a joint trajectory (rigid grasp, controlled slip, or free "
-                    "orientation) for a recognition result.")
-    _add_common(plan_parser)
-    plan_parser.add_argument("--strategy", choices=STRATEGY_CHOICES,
-                             help="rigid, slip, free, or both (compare); default: the "
-                                  "recognized interaction")
+                    "orientation) for a recognition result.",
+        usage=USAGE.format("plan", "[--strategy rigid|slip|free|both] "),
+        examples=[("slipkit plan door.result.json -o door.json",
+                   "the recognized interaction on the Panda, written as contract JSON"),
+                  ("slipkit plan door.result.json --robot ur5 --strategy slip -o door.csv --format csv",
+                   "a slipping grasp on the UR5, as a CSV of joint positions"),
+                  ("slipkit plan door.result.json --urdf arm.urdf --tool-frame tool0 --tool-offset 0 0 0.15",
+                   "your own arm from its URDF, holding 0.15 m out along the flange's z")])
+    _add_common(plan_parser, strategy=True)
     plan_parser.set_defaults(func=run)
-    compare_parser = subparsers.add_parser(
-        "compare", help="plan every strategy and compare them",
-        description="Plan rigid, slip and free from one base placement and print a table.")
-    _add_common(compare_parser)
+    compare_parser = add_command(
+        subparsers, "compare", help="plan every strategy and compare them",
+        description="Plan rigid, slip and free from one base placement and print a table.",
+        usage=USAGE.format("compare", ""),
+        examples=[("slipkit compare door.result.json", "rigid, slip and free on the Panda, side by side"),
+                  ("slipkit compare door.result.json --robot xarm7 -o best.json",
+                   "on the xArm7, the recommended plan written")])
+    _add_common(compare_parser, strategy=False)
     compare_parser.set_defaults(func=run, strategy="both")
 
 
@@ -253,6 +279,12 @@ def arm_from_args(args):
                 raise ExecuteError(f"--{flag.replace('_', '-')} goes with --urdf",
                                    key=f"--{flag.replace('_', '-')}")
         arm = load_arm(args.robot, args.tool_frame)
+    if args.tool_rpy is not None and args.tool_offset is None:
+        raise ExecuteError("--tool-rpy goes with --tool-offset X Y Z", key="--tool-rpy")
+    if args.tool_offset is not None:
+        from robots.tool import tool_placement, with_tool
+
+        arm = with_tool(arm, tool_placement(args.tool_offset, [math.radians(v) for v in args.tool_rpy or (0, 0, 0)]))
     limits = arm.limits
     if args.max_acceleration is not None:
         values = args.max_acceleration
@@ -269,6 +301,25 @@ def arm_from_args(args):
                                      grip_peak_N=max(args.max_grip_force, limits.grip_peak_N),
                                      source=f"{limits.source}; grip force given by hand")
     return arm if limits is arm.limits else dataclasses.replace(arm, limits=limits)
+
+
+def default_notes(arm, args) -> list[str]:
+    """One line for each default the plan rests on that the user did not choose: limits
+    nobody documented for this arm, and a held point at a bare frame's origin."""
+    from robots.limits import DEFAULT_ACCELERATION, DEFAULT_GRIP_MAX_N
+
+    notes, assumed = [], []
+    if arm.limits.source.startswith("defaults:"):   # robots.limits.default_limits
+        if args.max_acceleration is None:
+            assumed.append(f"{DEFAULT_ACCELERATION:g} rad/s^2 per joint (--max-acceleration A)")
+        if args.max_grip_force is None:
+            assumed.append(f"a grip of at most {DEFAULT_GRIP_MAX_N:g} N (--max-grip-force N)")
+    if assumed:
+        notes.append(f"{arm.name}: no documented limits, so {' and '.join(assumed)} assumed")
+    if arm.spec.tool_offset_m == 0.0 and args.tool_offset is None:
+        notes.append(f"{arm.name}: holding at the origin of {arm.tool_frame}, no gripper known "
+                     "(for a gripper's length: --tool-offset X Y Z)")
+    return notes
 
 
 def _summary(trajectory) -> str:
@@ -304,6 +355,8 @@ def run(args) -> int:
     if warning:
         print(warning, file=sys.stderr, flush=True)
     arm = arm_from_args(args)
+    for note in default_notes(arm, args):
+        print(f"slipkit {args.command}: note: {note}", file=sys.stderr, flush=True)
     options = options_from_args(args, result)
     strategy = args.strategy or result.get("interaction")
     if strategy is None:

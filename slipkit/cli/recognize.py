@@ -16,13 +16,19 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
+from slipkit.cli.command_help import add_command
 from slipkit.core.files import json_ready
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "recognize", help="recognize base articulation, interaction and parameters of recordings",
-        description="Fit the nine constraint models to each recording and select one (paper §IV).")
+    parser = add_command(
+        subparsers, "recognize", help="recognize base articulation, interaction and parameters of recordings",
+        description="Fit the nine constraint models to each recording and select one (paper §IV).",
+        examples=[("slipkit recognize demos/data/kitchen-M2U00389.csv",
+                   "a real kitchen door: the model, its parameters and the evidence, as text"),
+                  ("slipkit recognize door.csv -o door.result.json", "the result as JSON, for slipkit plan"),
+                  ("slipkit recognize recordings/*.csv --json --workers 2",
+                   "a batch on two processes, one JSON line per recording")])
     parser.add_argument("recordings", nargs="+", metavar="REC.csv|BAG", help="tong recordings (contract §1), "
                         "or ROS bags (.bag, .mcap, .db3, or a ROS 2 bag folder) with --pose-topic")
     parser.add_argument("--tongs", metavar="FILE", help="tong geometry JSON for every recording "

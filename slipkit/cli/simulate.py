@@ -9,7 +9,8 @@ A set, N recordings of each of the nine models, named ``BASE-INTERACTION-KKK.csv
 
     slipkit simulate --set N --dir DIR [--seed S] [--envelope] ...
 
-Each recording comes with ``STEM.tongs.json`` and ``STEM.truth.json``.
+Each recording comes with ``STEM.tongs.json`` and ``STEM.truth.json``; ``--set`` also writes
+``DIR/truth.json``, the labels by stem that ``slipkit evaluate DIR`` reads.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ import sys
 from pathlib import Path
 
 from recognize.exceptions import RecognizeError
+from slipkit.cli.command_help import add_command
+from slipkit.core.files import write_json_atomically
 
 # Flag -> (Scenario field, type); None-valued flags leave the drawn scenario alone.
 _OVERRIDES = {
@@ -31,10 +34,13 @@ _NOISE_OVERRIDES = {"noise_position": "position_m", "noise_orientation": "orient
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "simulate", help="write simulated tong demonstrations with ground truth",
+    parser = add_command(
+        subparsers, "simulate", help="write simulated tong demonstrations with ground truth",
         description="Simulate tong demonstrations of the nine models (base axial|prismatic|planar "
-        "x interaction rigid|slip|free), or 'toaster' for the built-in demonstration.")
+        "x interaction rigid|slip|free), or 'toaster' for the built-in demonstration.",
+        examples=[("slipkit simulate toaster -o toaster.csv", "the built-in toaster-oven door, opened with slip"),
+                  ("slipkit simulate prismatic rigid -o drawer.csv --seed 3", "a drawer pulled with a firm grasp"),
+                  ("slipkit simulate --set 5 --dir corpus", "5 of each of the nine models, with truth.json")])
     parser.add_argument("base", nargs="?", help="axial, prismatic, planar, or toaster")
     parser.add_argument("interaction", nargs="?", help="rigid, slip or free")
     parser.add_argument("-o", "--output", help="recording to write, STEM.csv")
@@ -90,17 +96,22 @@ def _run_set(args) -> int:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise RecognizeError(f"{folder}: cannot create folder: {error.strerror or error}") from None
-    failures = 0
+    failures, truth = 0, {}
     for model, (base, interaction) in enumerate((b, i) for b in BASES for i in INTERACTIONS):
         for k in range(args.set):
             seed = int(np.random.SeedSequence([args.seed, model, k]).generate_state(1)[0])
             demo = _simulate_one(args, base, interaction, seed)
+            stem = f"{base}-{interaction}-{k:03d}"
             try:
-                _write(demo, folder / f"{base}-{interaction}-{k:03d}.csv")
+                _write(demo, folder / f"{stem}.csv")
             except RecognizeError as error:  # go on with the others; report at the end
                 print(f"slipkit simulate: error: {error}", file=sys.stderr)
                 failures += 1
-    print(f"wrote {9 * args.set - failures} recordings of the nine models into {folder}")
+                continue
+            truth[stem] = {key: demo.truth[key] for key in ("base", "interaction", "parameters")}
+    # The labels by stem, as `slipkit evaluate DIR` reads them (recognize.corpus.evaluation).
+    write_json_atomically(folder / "truth.json", truth, RecognizeError)
+    print(f"wrote {len(truth)} recordings of the nine models and their labels (truth.json) into {folder}")
     return 1 if failures else 0
 
 

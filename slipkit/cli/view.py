@@ -11,12 +11,18 @@ from __future__ import annotations
 
 import argparse
 
+from slipkit.cli.command_help import add_command
+
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "view", help="show a result and its trajectories in the browser (meshcat)",
+    parser = add_command(
+        subparsers, "view", help="show a result and its trajectories in the browser (meshcat)",
         description="Show the recognized constraint, the demonstration and each trajectory's "
-                    "arm side by side in meshcat, animated.")
+                    "arm side by side in meshcat, animated.",
+        examples=[("slipkit view door.result.json door.rigid.json door.slip.json",
+                   "two plans side by side, live on 127.0.0.1 until Ctrl-C"),
+                  ("slipkit view door.result.json door.rigid.json --html door.html",
+                   "the same as one page that opens from disk")])
     parser.add_argument("result", metavar="RESULT.json", help="recognition result (slipkit recognize)")
     parser.add_argument("trajectories", metavar="TRAJ.json", nargs="+", help="joint trajectories (slipkit plan)")
     parser.add_argument("--recording", metavar="REC.csv",

@@ -251,3 +251,40 @@ def test_environment_flags_state_the_settings_defaults():
     settings = EnvironmentSettings()
     for _, key, _, default in ENVIRONMENT_FLAGS:
         assert getattr(settings, key) == default
+
+
+def _notes(text: str) -> list[str]:
+    return [line for line in text.splitlines() if line.startswith("slipkit plan: note:")]
+
+
+def test_a_bare_flange_with_a_tool_offset_plans_and_says_its_defaults_once(door_file, door_result, tmp_path,
+                                                                           check_planned, capsys):
+    out = tmp_path / "ur10.json"
+    assert main(["plan", str(door_file), "--robot", "ur10", "--strategy", "slip", "--tool-offset", "0", "0", "0.15",
+                 "-o", str(out)]) == 0
+    traj = json.loads(out.read_text())
+    assert traj["tool"]["frame"] == "tool0" and np.allclose(traj["tool"]["position"], [0.0, 0.0, 0.15])
+    check_planned(traj, door_result(duration=2.0))   # the held point on the door, from the URDF alone
+    assert traj["limits"]["source"].startswith("URDF (position, velocity); defaults:")
+    notes = _notes(capsys.readouterr().err)
+    assert len(notes) == 1 and "no documented limits" in notes[0]
+    assert "3 rad/s^2" in notes[0] and "70 N" in notes[0] and "--max-acceleration" in notes[0]
+
+
+def test_a_bare_flange_without_an_offset_is_told_how_to_give_one(door_file, tmp_path, capsys):
+    argv = ["plan", str(door_file), "--robot", "ur10", "--strategy", "slip", "--max-acceleration", "3",
+            "--max-grip-force", "70"]
+    main(argv)
+    notes = _notes(capsys.readouterr().err)
+    assert len(notes) == 1 and "origin of tool0" in notes[0] and "--tool-offset X Y Z" in notes[0]
+
+
+def test_a_tuned_arm_plans_without_notes(door_file, capsys):
+    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "rigid"]) == 0
+    assert _notes(capsys.readouterr().err) == []
+
+
+def test_tool_rpy_alone_is_a_one_line_error(door_file, capsys):
+    assert main(["plan", str(door_file), "--tool-rpy", "0", "0", "90"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--tool-rpy goes with --tool-offset" in err

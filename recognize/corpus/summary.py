@@ -55,11 +55,17 @@ def _engaged_and_confidence(result) -> list[str]:
     how = {"grip": "from the grip force", "motion": "from the motion", "given": "as given",
            "whole": "the whole recording"}[engaged["method"]]
     out = [f"  engaged: {engaged['t_start']:.2f} to {engaged['t_end']:.2f} s ({how})"]
+    threshold = (result.get("settings") or {}).get("ambiguous_margin", 0.3)
     parts = [f"base margin {c['base_margin']:.2f} over {c['base_runner_up']}"]
     if c["interaction_margin"] is not None:
-        parts.append(f"interaction margin {c['interaction_margin']:.2f} over {c['interaction_runner_up']}")
+        chosen, runner_up = result["interaction"], c["interaction_runner_up"]
+        part = f"interaction margin {c['interaction_margin']:.2f} over {runner_up}"
+        if c["interaction_margin"] < threshold and INTERACTIONS.index(runner_up) > INTERACTIONS.index(chosen):
+            # Not ambiguous (recognize.confidence): the more general model explains it as well.
+            part += f", the more general model: the simpler {chosen} is kept"
+        parts.append(part)
     out.append(f"  confidence: {'AMBIGUOUS' if c['ambiguous'] else 'clear'}; " + "; ".join(parts)
-               + " (log10 factors; < 0.3 is ambiguous)")
+               + f" (log10 factors; below {threshold:g} is ambiguous)")
     return out
 
 
@@ -67,9 +73,19 @@ def _tracker(result) -> list[str]:
     tracker = result["evidence"].get("tracker")
     if not tracker or tracker.get("lag_s") is None:
         return []
-    return [f"  tracker: orientation lags the positions by {tracker['lag_s'] * 1e3:.0f} ms, turns "
-            f"{tracker['scale']:.3f} times the door; departs {np.degrees(tracker['departure_p95_rad']):.1f} deg "
-            f"(95th percentile), {np.degrees(tracker['residual_rad']):.1f} deg RMS after lag and scale"]
+    scale, lag_ms = tracker["scale"], round(tracker["lag_s"] * 1e3)
+    tolerance = (result.get("settings") or {}).get("tracker_scale_tolerance", 0.15)
+    if abs(scale - 1.0) <= tolerance:   # recognize.tracker: the tracker's own error, allowed for
+        reading = f"as a firmly held handle does, within {tolerance:g} of 1 (the tracker's scale error)"
+    elif scale < 1.0:
+        reading = "less than the door: the handle turned in the grasp (slip)"
+    else:
+        reading = "more than the door: the hand turned the handle beyond the door's rotation"
+    timing = ("in step with" if lag_ms == 0 else
+              f"{abs(lag_ms)} ms {'behind' if lag_ms > 0 else 'ahead of'}")
+    return [f"  tracker: the tongs turned {scale:.3f} times the door's angle, {reading}; their orientation "
+            f"{timing} the positions; it departs from the door's turn by {np.degrees(tracker['departure_p95_rad']):.1f} "
+            f"deg (95th percentile), from the fitted lag and scale by {np.degrees(tracker['residual_rad']):.1f} deg RMS"]
 
 
 def _evidence(result) -> list[str]:

@@ -162,6 +162,11 @@ def grip_colors(grip_force_N: np.ndarray, grip_max_N: float) -> np.ndarray:
     return (1.0 - level) * np.array([0.1, 0.3, 0.95]) + level * np.array([0.9, 0.1, 0.1])
 
 
+def gauge_text(peak_N: float, top_N: float) -> str:
+    """A gauge's label: its plan's own peak grip force, and the force at the top of the bar."""
+    return f"grip, peak {peak_N:.0f} N (bar top {top_N:.0f} N)"
+
+
 def _draw_label(node, animation, path: arm_view.ArmPath, centre, view: camera.View, up, grip_max: float) -> None:
     """``STRATEGY grasp`` above the copy, and the animated grip-force gauge beside it."""
     text = f"{path.strategy} grasp"
@@ -182,7 +187,10 @@ def _draw_label(node, animation, path: arm_view.ArmPath, centre, view: camera.Vi
     gauge["frame"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
     gauge["level"]["bar"].set_object(mg.Cylinder(GAUGE_HEIGHT_M, 0.012), shapes.material((0.9, 0.1, 0.1)))
     gauge["level"]["bar"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
-    shapes.set_label(gauge["scale"], f"grip, max {grip_max:.0f} N", [0.0, GAUGE_HEIGHT_M + 0.03, 0.0],
+    # The bars share one scale (grip_max, the largest of all plans) so that they compare;
+    # each label gives its own plan's peak.
+    peak = float(np.max(path.grip_force_N))
+    shapes.set_label(gauge["scale"], gauge_text(peak, grip_max), [0.0, GAUGE_HEIGHT_M + 0.03, 0.0],
                      [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.035)
     for k, force in enumerate(path.grip_force_N):
         with animation.at_frame(gauge["level"], k) as frame:

@@ -205,3 +205,23 @@ def test_approach_and_release_are_grey_and_the_engaged_part_blue():
     # The blue path spans only the engaged part: 1 to 5 m along x here.
     vertices = np.asarray(store["path"][0].vertices).reshape(-1, 3)
     assert vertices[:, 0].min() > 0.95 and vertices[:, 0].max() < 5.05
+
+
+def test_each_gauge_is_labelled_with_its_own_plans_peak_grip(monkeypatch):
+    labels = []
+    original = shapes.set_label
+
+    def recording(node, text, *args, **kwargs):
+        labels.append(text)
+        return original(node, text, *args, **kwargs)
+
+    monkeypatch.setattr(shapes, "set_label", recording)
+    result = view_cases.toaster_result()
+    trajectories = [view_cases.cached_trajectory("toaster", s) for s in ("rigid", "slip")]
+    peaks = [max(trajectory["grip_force_N"]) for trajectory in trajectories]
+    assert round(peaks[0]) != round(peaks[1])
+    with LoopbackServer() as server:
+        compose.build_scene(server.visualizer, result, trajectories, ["a", "b"], "r")
+    gauges = [text for text in labels if text.startswith("grip")]
+    top = max(peaks)
+    assert gauges == [f"grip, peak {peak:.0f} N (bar top {top:.0f} N)" for peak in peaks]

@@ -111,7 +111,7 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     others = [s for s in trajectories if s != choice]
     turns = {s: trajectories[s].metrics.get("hand_turn_deg") for s in trajectories}
     if choice == "slip" and turns.get("rigid") is not None:
-        parts.append(f"hand turns {turns['slip']:.0f} deg instead of {turns['rigid']:.0f} deg")
+        parts.append(f"the hand turns {turns['slip']:.0f} deg, where rigid turns it {turns['rigid']:.0f} deg")
     infeasible = [s for s in others if not trajectories[s].feasible and s in applicable]
     if infeasible:
         parts.append(f"{', '.join(infeasible)} infeasible")

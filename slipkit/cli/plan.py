@@ -322,16 +322,19 @@ def default_notes(arm, args) -> list[str]:
     return notes
 
 
-def _summary(trajectory) -> str:
+def summary_line(trajectory) -> str:
+    """The one line ``slipkit plan`` prints about a trajectory."""
+    from execute.compare import pace_text
+
     m = trajectory.metrics
     if not trajectory.feasible:
         return (f"{trajectory.strategy} on {trajectory.robot}: INFEASIBLE: "
                 f"{trajectory.infeasible_reason}")
     return (f"{trajectory.strategy} on {trajectory.robot}: feasible; {len(trajectory.t)} samples "
-            f"over {trajectory.t[-1]:.2f} s (time scale {trajectory.time_scale:.2f}); "
-            f"error max {m['position_error_max_mm']:.3f} mm, "
-            f"{m['orientation_rule_error_max_deg']:.3f} deg; hand turn {m['hand_turn_deg']:.1f} deg; "
-            f"planning {m['planning_time_s'] * 1e3:.1f} ms")
+            f"over {trajectory.t[-1]:.2f} s ({pace_text(trajectory.time_scale)}); largest error "
+            f"{m['position_error_max_mm']:.3f} mm in position, {m['orientation_rule_error_max_deg']:.3f} deg "
+            f"in orientation; the hand turns {m['hand_turn_deg']:.1f} deg; planned in "
+            f"{m['planning_time_s'] * 1e3:.1f} ms")
 
 
 def strategy_written_when_none_feasible(comparison, interaction) -> str:
@@ -370,7 +373,7 @@ def run(args) -> int:
         trajectory = comparison.trajectories[comparison.recommended or fallback]
     else:
         trajectory = plan(result, arm, strategy, plan_settings, source=args.result)
-        print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
+        print(summary_line(trajectory), file=sys.stderr if args.json else sys.stdout)
     if args.output is not None:
         write(trajectory.to_dict(), args.output, args.format)
     if args.bag:

@@ -288,3 +288,11 @@ def test_tool_rpy_alone_is_a_one_line_error(door_file, capsys):
     assert main(["plan", str(door_file), "--tool-rpy", "0", "0", "90"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--tool-rpy goes with --tool-offset" in err
+
+
+def test_the_summary_line_says_what_its_figures_are(door_file, capsys):
+    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "rigid"]) == 0
+    line = capsys.readouterr().out.strip()
+    assert line.startswith("rigid on panda: feasible;") and "time scale" not in line
+    assert "at the demonstrated pace" in line or "times the demonstrated time" in line
+    assert " mm in position, " in line and " deg in orientation; the hand turns " in line

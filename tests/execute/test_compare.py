@@ -47,6 +47,9 @@ def test_recommendation_names_the_pace(comparison):
     chosen = comparison.trajectories[comparison.recommended]
     assert f"{chosen.time_scale:.2f}" != "1.00" or "at the demonstrated pace" in comparison.reason
     assert "slower than demonstrated" not in comparison.reason
+    # The slip recommendation says whose turn it is compared with.
+    turns = {s: round(tr.metrics["hand_turn_deg"]) for s, tr in comparison.trajectories.items()}
+    assert f"the hand turns {turns['slip']} deg, where rigid turns it {turns['rigid']} deg" in comparison.reason
 
 
 def test_infeasible_everywhere_recommends_nothing(door_result):

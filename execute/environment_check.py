@@ -19,6 +19,20 @@ from execute.environment import Environment
 GRIPPER_GEOMETRY = "slipkit_gripper"
 
 
+def stand_in_gripper(arm, settings) -> dict | None:
+    """The cylinder that stands in for a gripper ``arm``'s URDF lacks (trajectory key ``gripper``).
+
+    In the tool frame: along the approach axis (z), from the flange ``length_m`` behind
+    the held point to ``tip_clearance_m`` short of it, radius ``radius_m`` (m; the
+    :class:`~execute.environment.EnvironmentSettings` ``settings``). None where the URDF
+    has the gripper, or the held point is too close to the flange for one.
+    """
+    length, tip = arm.spec.tool_offset_m, settings.gripper_tip_clearance_m
+    if arm.spec.gripper_in_urdf or length <= tip:
+        return None
+    return {"stand_in": True, "length_m": length, "radius_m": settings.gripper_radius_m, "tip_clearance_m": tip}
+
+
 class EnvironmentCheck:
     """Contacts between ``arm`` (base at ``world_T_base``) and ``environment``."""
 
@@ -31,13 +45,14 @@ class EnvironmentCheck:
         self.geometry_model = pin.GeometryModel()
         for geometry in arm.collision_model.geometryObjects:
             self.geometry_model.addGeometryObject(geometry)
-        if not arm.spec.gripper_in_urdf:
+        gripper = stand_in_gripper(arm, settings)
+        if gripper is not None:
             tool = model.frames[arm.tool_frame_id]
-            offset, tip = arm.spec.tool_offset_m, settings.gripper_tip_clearance_m
+            offset, tip = gripper["length_m"], gripper["tip_clearance_m"]
             centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, -(offset + tip) / 2]))
             self.geometry_model.addGeometryObject(pin.GeometryObject(
                 GRIPPER_GEOMETRY, tool.parentJoint, tool.placement * centre,
-                coal.Cylinder(settings.gripper_radius_m, offset - tip)))
+                coal.Cylinder(gripper["radius_m"], offset - tip)))
         arm_count = self.geometry_model.ngeoms
         base_T_world = world_T_base.inverse().homogeneous
         self.obstacle_ids, self.moving = [], []

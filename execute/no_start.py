@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from execute.environment_check import stand_in_gripper
 from execute.problem import PlanProblem
 from execute.start_search import grasp_orientations, handle_axis_candidates
 from execute.trajectory import Failure, Trajectory
@@ -55,4 +56,5 @@ def unreachable_start(problem: PlanProblem, elapsed: float, placement_s: float,
         tool_slip_axis=np.array(arm.tool_slip_axis) if problem.strategy.name == "slip" else None,
         world_slip_axis=None, feasible=False, failures=[Failure(0, 0.0, task.describe_sample(0), why)],
         time_scale=1.0, grip_force_N=np.zeros(n), metrics=metrics, tool_position_world=task.tool_position,
-        base=task.base, interaction=task.interaction)
+        base=task.base, interaction=task.interaction,
+        gripper=stand_in_gripper(arm, problem.settings.environment_settings))

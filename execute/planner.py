@@ -45,7 +45,7 @@ from execute.checks.self_collision import SelfCollisionCheck
 from execute.checks.timing import TimingCheck
 from execute.constraint_check import checked_against_result
 from execute.environment import Environment, environment_for
-from execute.environment_check import EnvironmentCheck
+from execute.environment_check import EnvironmentCheck, stand_in_gripper
 from execute.exceptions import ExecuteError
 from execute.fine_pass import fine_pass
 from execute.grip import grip_profile
@@ -239,4 +239,4 @@ def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Tr
         tool_position_world=task.tool_position, base=task.base, interaction=task.interaction,
         qd=timing.qd if timing.retimed is not None else np.zeros_like(fine.Q),
         qdd=timing.qdd if timing.retimed is not None else np.zeros_like(fine.Q),
-        limits=trajectory_limits(arm, settings))
+        limits=trajectory_limits(arm, settings), gripper=stand_in_gripper(arm, settings.environment_settings))

@@ -84,6 +84,7 @@ class Trajectory:
     qd: np.ndarray | None = None   # (N, n) rad/s
     qdd: np.ndarray | None = None  # (N, n) rad/s^2
     limits: dict | None = None     # the limits it was timed and checked with
+    gripper: dict | None = None    # a stand-in for a gripper the URDF lacks (execute.environment_check)
 
     @property
     def infeasible_reason(self) -> str | None:
@@ -110,6 +111,8 @@ class Trajectory:
             out["qd"], out["qdd"] = self.qd, self.qdd
         if self.limits is not None:
             out["limits"] = self.limits
+        if self.gripper is not None:
+            out["gripper"] = self.gripper
         if self.strategy == "slip":
             out["tool_slip_axis"] = self.tool_slip_axis
             out["world_slip_axis"] = self.world_slip_axis
@@ -147,7 +150,7 @@ class Trajectory:
             base=task.get("base"), interaction=task.get("interaction"),
             qd=np.asarray(data["qd"], float) if "qd" in data else None,
             qdd=np.asarray(data["qdd"], float) if "qdd" in data else None,
-            limits=data.get("limits"))
+            limits=data.get("limits"), gripper=data.get("gripper"))
 
     def write(self, path) -> None:
         """Write :meth:`to_dict` as JSON to ``path``, whole or not at all."""

@@ -85,6 +85,9 @@ def arm_path(trajectory: dict, source: str, fps: float = 30.0) -> ArmPath:
     if not model.existFrame(tool["frame"]):
         raise ViewerError(f"{source}: key 'tool.frame': no frame {tool['frame']!r} in {trajectory['urdf']}")
     world_T_base = pose_matrix(trajectory["base_placement"])
+    if isinstance(trajectory.get("gripper"), dict) and trajectory["gripper"].get("stand_in"):
+        visual_model = with_stand_in_gripper(model, visual_model, model.getFrameId(tool["frame"]),
+                                             pose_matrix(tool), trajectory["gripper"])
     base_p_tool = tool_positions(model, q, model.getFrameId(tool["frame"]), pose_matrix(tool))
     grip = trajectory.get("grip_force_N")
     return ArmPath(
@@ -94,6 +97,33 @@ def arm_path(trajectory: dict, source: str, fps: float = 30.0) -> ArmPath:
         grip_force_N=None if grip is None else np.interp(t, t_given, np.asarray(grip, float)),
         feasible=trajectory.get("feasible"),
     )
+
+
+#: Names of the stand-in gripper's visual geometries (the body, then the two fingers).
+STAND_IN_GEOMETRIES = ("slipkit_stand_in_body", "slipkit_stand_in_finger_a", "slipkit_stand_in_finger_b")
+
+
+def with_stand_in_gripper(model, visual_model, frame_id: int, frame_T_tool: np.ndarray, gripper: dict):
+    """A copy of ``visual_model`` with a stand-in for a gripper the URDF lacks (trajectory key
+    ``gripper``): the planner's cylinder along the tool's approach axis (z) from ``length_m``
+    behind the held point to ``tip_clearance_m`` short of it, and two fingers either side of
+    the held point along the finger travel (y). Grey: a stand-in, not the real gripper."""
+    import coal
+    import pinocchio as pin
+
+    length, radius, tip = (float(gripper[key]) for key in ("length_m", "radius_m", "tip_clearance_m"))
+    frame = model.frames[frame_id]
+    joint_T_tool = frame.placement * pin.SE3(frame_T_tool)
+    finger = coal.Box(0.4 * radius, 0.25 * radius, tip + 0.01)
+    parts = [(coal.Cylinder(radius, length - tip), [0.0, 0.0, -(length + tip) / 2])]
+    parts += [(finger, [0.0, side * 0.6 * radius, -tip / 2]) for side in (1.0, -1.0)]
+    out = visual_model.copy()
+    for name, (shape, centre) in zip(STAND_IN_GEOMETRIES, parts):
+        geometry = pin.GeometryObject(name, frame.parentJoint, joint_T_tool * pin.SE3(np.eye(3), np.array(centre)),
+                                      shape)
+        geometry.meshColor = np.array([0.55, 0.55, 0.6, 1.0])
+        out.addGeometryObject(geometry)
+    return out
 
 
 def _display_times(t: np.ndarray, fps: float) -> np.ndarray:

@@ -163,8 +163,10 @@ def grip_colors(grip_force_N: np.ndarray, grip_max_N: float) -> np.ndarray:
 
 
 def gauge_text(peak_N: float, top_N: float) -> str:
-    """A gauge's label: its plan's own peak grip force, and the force at the top of the bar."""
-    return f"grip, peak {peak_N:.0f} N (bar top {top_N:.0f} N)"
+    """A gauge's label: its plan's own peak grip force, and the force at the top of the bar
+    where that is another plan's."""
+    peak, top = f"{peak_N:.0f}", f"{top_N:.0f}"
+    return f"grip, peak {peak} N" + ("" if peak == top else f" (bar top {top} N)")
 
 
 def _draw_label(node, animation, path: arm_view.ArmPath, centre, view: camera.View, up, grip_max: float) -> None:

@@ -264,6 +264,7 @@ def test_a_bare_flange_with_a_tool_offset_plans_and_says_its_defaults_once(door_
                  "-o", str(out)]) == 0
     traj = json.loads(out.read_text())
     assert traj["tool"]["frame"] == "tool0" and np.allclose(traj["tool"]["position"], [0.0, 0.0, 0.15])
+    assert traj["gripper"]["stand_in"] is True and traj["gripper"]["length_m"] == pytest.approx(0.15)
     check_planned(traj, door_result(duration=2.0))   # the held point on the door, from the URDF alone
     assert traj["limits"]["source"].startswith("URDF (position, velocity); defaults:")
     notes = _notes(capsys.readouterr().err)

@@ -67,3 +67,25 @@ def test_write_is_whole_or_nothing(tmp_path):
     assert os.listdir(tmp_path) == ["out.json"]
     with pytest.raises(ExecuteError, match="cannot write"):
         trajectory.write(tmp_path / "missing" / "x.json")
+
+
+def test_a_stand_in_gripper_is_written_where_the_urdf_has_none_and_read_back():
+    import dataclasses
+
+    from execute.environment import EnvironmentSettings
+    from execute.environment_check import stand_in_gripper
+    from robots.arms import load_arm
+    from robots.tool import tool_placement, with_tool
+
+    settings = EnvironmentSettings()
+    assert stand_in_gripper(load_arm("panda"), settings) is None           # the Franka Hand is in its URDF
+    assert stand_in_gripper(load_arm("ur10"), settings) is None            # a bare flange: nothing to stand in for
+    ur5 = stand_in_gripper(load_arm("ur5"), settings)
+    assert ur5 == {"stand_in": True, "length_m": 0.15, "radius_m": settings.gripper_radius_m,
+                   "tip_clearance_m": settings.gripper_tip_clearance_m}
+    given = stand_in_gripper(with_tool(load_arm("ur10"), tool_placement([0.0, 0.0, 0.2])), settings)
+    assert given["length_m"] == pytest.approx(0.2)
+    trajectory = dataclasses.replace(sample_trajectory(), gripper=ur5)
+    data = json.loads(json.dumps(trajectory.to_dict()))
+    assert data["gripper"] == ur5 and Trajectory.from_dict(data).gripper == ur5
+    assert "gripper" not in sample_trajectory().to_dict()

@@ -224,4 +224,36 @@ def test_each_gauge_is_labelled_with_its_own_plans_peak_grip(monkeypatch):
         compose.build_scene(server.visualizer, result, trajectories, ["a", "b"], "r")
     gauges = [text for text in labels if text.startswith("grip")]
     top = max(peaks)
-    assert gauges == [f"grip, peak {peak:.0f} N (bar top {top:.0f} N)" for peak in peaks]
+    assert gauges == [f"grip, peak {peak:.0f} N" + ("" if peak == top else f" (bar top {top:.0f} N)")
+                      for peak in peaks]
+    assert compose.gauge_text(12.2, 11.8) == "grip, peak 12 N"   # one plan, or the largest
+
+
+def test_a_stand_in_gripper_is_drawn_where_the_trajectory_says_the_urdf_has_none():
+    import pinocchio as pin
+
+    trajectory = dict(view_cases.cached_trajectory("toaster", "slip"))
+    assert not any(g.name in arm_view.STAND_IN_GEOMETRIES
+                   for g in arm_view.arm_path(trajectory, "t.json").visual_model.geometryObjects)
+    gripper = {"stand_in": True, "length_m": 0.1034, "radius_m": 0.04, "tip_clearance_m": 0.03}
+    path = arm_view.arm_path({**trajectory, "gripper": gripper}, "t.json")
+    placements = arm_view.geometry_placements(path)
+    assert set(arm_view.STAND_IN_GEOMETRIES) <= set(placements)
+    # Independently: the URDF's model, the tool frame's pose, the cylinder's centre on the approach axis.
+    from example_robot_data.robots_loader import getModelPath
+
+    model = pin.buildModelFromUrdf(os.path.join(getModelPath(trajectory["urdf"]), trajectory["urdf"]))
+    data = model.createData()
+    frame = model.getFrameId(trajectory["tool"]["frame"])
+    frame_T_tool = arm_view.pose_matrix(trajectory["tool"])
+    for k in (0, len(path.q) // 2, len(path.q) - 1):
+        pin.framesForwardKinematics(model, data, path.q[k])
+        base_T_tool = data.oMf[frame].homogeneous @ frame_T_tool
+        body = placements["slipkit_stand_in_body"][k]
+        np.testing.assert_allclose(body[:3, 3], base_T_tool[:3, :3] @ [0.0, 0.0, -(0.1034 + 0.03) / 2]
+                                   + base_T_tool[:3, 3], atol=1e-9)
+        fingers = [placements[name][k][:3, 3] for name in arm_view.STAND_IN_GEOMETRIES[1:]]
+        # Either side of the held point along the finger travel (tool y), 0.015 m behind it.
+        np.testing.assert_allclose(0.5 * (fingers[0] + fingers[1]),
+                                   base_T_tool[:3, :3] @ [0.0, 0.0, -0.015] + base_T_tool[:3, 3], atol=1e-9)
+        assert abs((fingers[0] - fingers[1]) @ base_T_tool[:3, 1]) == pytest.approx(2 * 0.6 * 0.04)

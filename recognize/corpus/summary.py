@@ -25,15 +25,25 @@ def _parameters(result) -> list[str]:
         out.append(f"  slip axis  {_vector(p['slip_axis'])}")
     demo = result["demonstration"]
     values = np.asarray(demo["coordinate"], dtype=float)
+    duration = demo["t"][-1] - demo["t"][0]
     if demo["coordinate_kind"] == "angle_rad":
-        out.append(f"  demonstrated: {np.degrees(values.min()):+.1f} to {np.degrees(values.max()):+.1f} deg "
-                   f"in {demo['t'][-1] - demo['t'][0]:.2f} s")
+        out.append(f"  demonstrated: {_course(np.degrees(values), 'deg', '.1f', 1.0)} in {duration:.2f} s")
     elif demo["coordinate_kind"] == "travel_m":
-        out.append(f"  demonstrated: {values.min():+.3f} to {values.max():+.3f} m in {demo['t'][-1] - demo['t'][0]:.2f} s")
+        out.append(f"  demonstrated: {_course(values, 'm', '.3f', 0.005)} in {duration:.2f} s")
     else:
         span = values.max(axis=0) - values.min(axis=0)
         out.append(f"  demonstrated: a {span[0]:.3f} x {span[1]:.3f} m patch in {demo['t'][-1] - demo['t'][0]:.2f} s")
     return out
+
+
+def _course(values: np.ndarray, unit: str, fmt: str, turn_back: float) -> str:
+    """Where a one-coordinate demonstration starts, turns back (when it goes further than
+    its end by more than ``turn_back``) and ends, and how far it travelled in all."""
+    start, end = values[0], values[-1]
+    farthest = values[np.argmax(np.abs(values - start))]
+    way = f" by way of {farthest:+{fmt}}" if abs(farthest - end) > turn_back else ""
+    travelled = float(np.abs(np.diff(values)).sum())
+    return f"from {start:+{fmt}} to {end:+{fmt}} {unit}{way} ({travelled:{fmt}} {unit} travelled)"
 
 
 def _probabilities(result) -> list[str]:

@@ -66,3 +66,15 @@ def test_a_tie_with_the_more_general_model_is_said_to_be_one(kitchen_result):
 def test_a_clear_margin_gets_no_tie_words(slip_result):
     assert slip_result["confidence"]["interaction_margin"] > 0.3
     assert "the simpler" not in _line(slip_result, "confidence:")
+
+
+def test_a_door_opened_and_closed_again_is_said_to_turn_back(kitchen_result, slip_result):
+    import numpy as np
+
+    angles = np.degrees(kitchen_result["demonstration"]["coordinate"])
+    line = _line(kitchen_result, "demonstrated:")
+    # Opened to about -76 deg and closed again: the range alone (-75.6 to +0.3) would read as one way.
+    assert f"by way of {angles.min():+.1f}" in line and f"to {angles[-1]:+.1f} deg" in line
+    assert f"({np.abs(np.diff(angles)).sum():.1f} deg travelled)" in line
+    toaster = _line(slip_result, "demonstrated:")
+    assert "by way of" not in toaster and toaster.startswith("demonstrated: from +0.0 to +80.0 deg")

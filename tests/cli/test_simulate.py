@@ -1,5 +1,7 @@
 """``slipkit simulate``: outputs checked before anything is simulated; what it writes,
-``slipkit recognize`` reads."""
+``slipkit recognize`` reads; ``--set`` makes a labelled corpus that ``slipkit evaluate`` scores as it is."""
+
+import json
 
 import pytest
 
@@ -35,3 +37,16 @@ def test_a_recording_recognize_would_refuse_is_not_written(tmp_path, capsys):
     assert main(["simulate", "axial", "slip", "-o", str(out)]) == 0
     assert sorted(path.name for path in tmp_path.iterdir()) == ["far.csv", "far.tongs.json", "far.truth.json"]
     assert main(["recognize", str(out)]) == 0
+
+
+def test_a_simulated_set_is_a_corpus_evaluate_reads(tmp_path, capsys):
+    folder = tmp_path / "corpus"
+    assert main(["simulate", "--set", "1", "--dir", str(folder)]) == 0
+    truth = json.loads((folder / "truth.json").read_text())
+    assert len(truth) == 9 and "truth.json" in capsys.readouterr().out
+    for stem, label in truth.items():
+        assert json.loads((folder / f"{stem}.truth.json").read_text())["base"] == label["base"]
+        assert stem.startswith(f"{label['base']}-{label['interaction']}-")
+    assert main(["evaluate", str(folder), "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert figures["n"] == 9 and figures["errors"] == []

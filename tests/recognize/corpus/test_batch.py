@@ -1,7 +1,9 @@
 """Batches of recordings: a process pool and a real Dask cluster give, in input order,
 exactly what one worker gives; bad files get their error line and the others go on."""
 
+import io
 import json
+import re
 import time
 from pathlib import Path
 
@@ -160,3 +162,14 @@ def test_a_file_out_of_bounds_or_out_of_memory_is_its_own_line(corpus, tmp_path,
     monkeypatch.setattr(recognizer, "recognize", out_of_memory)
     assert RecognitionJob()(corpus[0]) == {
         "file": corpus[0], "error": f"{corpus[0]}: out of memory in recognition (Unable to allocate 263. GiB)"}
+
+
+def test_progress_bar_is_full_when_the_consumer_stops_at_the_last_answer(monkeypatch):
+    # zip(inputs, answers) takes the last answer and never resumes the generator.
+    terminal = io.StringIO()
+    terminal.isatty = lambda: True
+    monkeypatch.setattr("sys.stderr", terminal)
+    items = list(range(5))
+    pairs = list(zip(items, ordered_map(SlowEcho(), items, workers=1, progress=True)))
+    assert pairs == [(k, k * k) for k in items]
+    assert re.findall(r"(\d+)/(\d+) \[", terminal.getvalue())[-1] == ("5", "5")

@@ -19,12 +19,12 @@ ROOT = Path(__file__).resolve().parents[3]
 @pytest.fixture(scope="module")
 def slip_result():
     demonstration = simulate(toaster_door_slip(), 0)
-    return recognize(recording_from_columns(demonstration.columns, demonstration.geometry)).result
+    return recognize(recording_from_columns(demonstration.columns, demonstration.geometry)).result.to_dict()
 
 
 @pytest.fixture(scope="module")
 def kitchen_result():
-    return recognize(read_recording(str(ROOT / "demos" / "data" / "kitchen-M2U00389.csv"))).result
+    return recognize(read_recording(str(ROOT / "demos" / "data" / "kitchen-M2U00389.csv"))).result.to_dict()
 
 
 def _line(result, start: str) -> str:

@@ -298,9 +298,10 @@ def run(args) -> int:
     from execute.exceptions import ExecuteError
     from execute.export import write, write_bag
     from execute.planner import plan
+    from slipkit.core.files import check_new_folder, check_output_option
 
-    if args.output is not None and not args.output.strip():
-        raise ExecuteError("-o: empty path", key="-o")
+    check_output_option("-o", args.output, ExecuteError)
+    check_new_folder("--bag", args.bag, ExecuteError)
     result = read_result(args.result)
     for line in (ambiguity_warning(result, args.result), derivation_note(result, args)):
         if line:
@@ -324,7 +325,7 @@ def run(args) -> int:
         print(summary_line(trajectory), file=sys.stderr if args.json else sys.stdout)
     if args.output is not None:
         write(trajectory.to_dict(), args.output, args.format)
-    if args.bag:
+    if args.bag is not None:
         write_bag(trajectory.to_dict(), args.bag)
     if args.json:
         json.dump(trajectory.to_dict(), sys.stdout)

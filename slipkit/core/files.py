@@ -275,6 +275,22 @@ def check_output_folder(flag: str, path: str, error: ErrorType = SlipkitError) -
         raise error(f"{flag} {path}: cannot write: the folder is not writable")
 
 
+def check_new_folder(flag: str, path: str | None, error: ErrorType = SlipkitError) -> None:
+    """Before any work: ``path`` (None: not given) is free for a new folder (a ROS 2 bag)
+    in a writable folder; anything there, a dangling link included, is refused."""
+    if path is None:
+        return
+    if not path.strip():
+        raise error(f"{flag}: empty path")
+    if os.path.lexists(path):
+        raise error(f"{flag} {path}: exists already (it names a new folder)")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise error(f"{flag} {path}: no folder {parent}")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise error(f"{flag} {path}: cannot write: the folder {parent} is not writable")
+
+
 def write_json_atomically(path: StrPath, value: Any, error: ErrorType = SlipkitError, indent: int | None = 1) -> None:
     """``value`` as JSON (non-finite numbers as null), whole or not at all.
 

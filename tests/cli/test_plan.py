@@ -356,3 +356,37 @@ def test_a_result_with_only_the_contracts_keys_is_enough_to_plan(tmp_path, capsy
     center, radius = np.array([0.6, 0.0, 0.5]), 0.3
     np.testing.assert_allclose(tool[0], center + radius * np.array([0, 1, 0]), atol=1e-9)
     np.testing.assert_allclose(tool[-1], center + radius * np.array([-math.sin(math.pi / 3), 0.5, 0]), atol=1e-9)
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--bag", ""], "--bag: empty path"),
+    (["--bag", "DANGLING"], "exists already (it names a new folder)"),
+    (["--bag", "UNWRITABLE"], "is not writable"),
+    (["--bag", "MISSING/bag"], "no folder"),
+    (["-o", "/dev/null"], "/dev/null: cannot write: is a device"),
+    (["-o", "MISSING/t.json"], "cannot write: no folder"),
+    (["-o", "/"], "/: cannot write: is a folder"),
+])
+def test_outputs_are_checked_before_planning(door_file, tmp_path, capsys, monkeypatch, flags, message):
+    """Issue 19 (6): --bag '' wrote nothing and exited 0; a dangling link or an unwritable
+    place was a traceback after planning."""
+    import os
+
+    from execute import planner
+
+    monkeypatch.setattr(planner, "plan", lambda *a, **k: pytest.fail("planned before checking"))
+    flag, target = flags
+    if target == "DANGLING":
+        target = str(tmp_path / "link")
+        os.symlink(tmp_path / "nowhere", target)
+    elif target == "UNWRITABLE":
+        locked = tmp_path / "locked"
+        locked.mkdir(mode=0o500)
+        target = str(locked / "bag")
+        if os.access(locked, os.W_OK):
+            pytest.skip("running as a user who may write anywhere")
+    elif target.startswith("MISSING"):
+        target = str(tmp_path / target)
+    assert main(["plan", str(door_file), "--strategy", "rigid", flag, target]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1 and message in captured.err

@@ -19,6 +19,7 @@ is written into a temporary folder beside the target and renamed).
 from __future__ import annotations
 
 import io
+import json
 import os
 import shutil
 import tempfile
@@ -63,8 +64,20 @@ def to_csv(data: dict) -> str:
               + [f"qdd_{n}" for n in names] + ["grip_force_N"])
     stream = io.StringIO()
     np.savetxt(stream, np.column_stack([t, q, qd, qdd, grip]), delimiter=",",
-               header=",".join(header), comments="", fmt="%.9g")
+               header=",".join(map(_csv_field, header)), comments="", fmt="%.9g")
     return stream.getvalue()
+
+
+def _csv_field(name: str) -> str:
+    """A header field as RFC 4180 quotes it: a joint name with ``,``, ``"`` or a line
+    break inside double quotes (``"`` doubled), others as they are."""
+    return '"' + name.replace('"', '""') + '"' if any(c in name for c in ',"\r\n') else name
+
+
+def _yaml_text(value) -> str:
+    """A string as a YAML double-quoted scalar (JSON's escapes are YAML's): names with
+    ``"``, ``:`` or ``#`` stay names."""
+    return json.dumps(str(value))
 
 
 def _duration(seconds: float) -> tuple[int, int]:
@@ -79,12 +92,12 @@ def _flow(values) -> str:
 
 def to_ros_yaml(data: dict) -> str:
     t, q, qd, qdd = _columns(data)
-    names = ", ".join(f'"{n}"' for n in data["joint_names"])
+    names = ", ".join(_yaml_text(n) for n in data["joint_names"])
     lines = ["# slipkit plan: trajectory_msgs/JointTrajectory per segment",
-             f'robot: "{data["robot"]}"', f"feasible: {str(bool(data['feasible'])).lower()}",
+             f'robot: {_yaml_text(data["robot"])}', f"feasible: {str(bool(data['feasible'])).lower()}",
              "segments:"]
     for strategy, first, last in _segments(data, len(t)):
-        lines += [f'- strategy: "{strategy}"', "  trajectory:",
+        lines += [f"- strategy: {_yaml_text(strategy)}", "  trajectory:",
                   '    header: {stamp: {sec: 0, nanosec: 0}, frame_id: ""}',
                   f"    joint_names: [{names}]", "    points:"]
         for k in range(first, last + 1):

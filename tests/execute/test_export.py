@@ -92,3 +92,18 @@ def test_unknown_format_and_bad_shapes_are_errors(tmp_path):
     with pytest.raises(ExecuteError, match="'qd'"):
         to_csv(data)
     assert not (tmp_path / "x").exists()
+
+
+ODD_NAMES = ['elbow "a"', "wrist: 1", "hand, left", "tool #2"]
+
+
+def test_names_with_quotes_colons_and_commas_survive_every_format():
+    """Issue 19 (11): a joint or robot name with '"' or ':' made YAML that did not load, one
+    with ',' broke the CSV header."""
+    data = {**_data(), "robot": 'arm: "x"', "joint_names": ODD_NAMES[:3]}
+    rows = list(csv.reader(io.StringIO(to_csv(data))))
+    assert rows[0][1:4] == [f"q_{name}" for name in ODD_NAMES[:3]]
+    assert float(rows[3][2]) == pytest.approx(data["q"][2][1], rel=1e-8)
+    document = YAML(typ="safe").load(to_ros_yaml({**data, "strategy": "slip"}))
+    assert document["robot"] == 'arm: "x"'
+    assert document["segments"][0]["trajectory"]["joint_names"] == ODD_NAMES[:3]

@@ -20,25 +20,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from recognize import circle_fit, nesting
+from recognize.circle_fit import line_limit, principal_axes
 from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
 from recognize.robust import robust_scale, tukey_weights
 from slipkit.core.rotations import (
     angle_between,
     chordal_mean,
-    cross,
     orthonormal_basis,
     rotations_about_axis,
     row_norms,
 )
-
-
-def _principal_axes(r, weights):
-    """Weighted centroid and eigenvectors of the scatter (ascending eigenvalues)."""
-    centroid = weights @ r / weights.sum()
-    centred = r - centroid
-    scatter = (centred * weights[:, None]).T @ centred
-    _, vectors = np.linalg.eigh(scatter)
-    return centroid, vectors
 
 
 def _irls(refit, residual, weights, floor, iterations):
@@ -64,7 +56,7 @@ def _irls(refit, residual, weights, floor, iterations):
 
 def fit_line(r, weights, floor_m, iterations):
     def refit(w):
-        centroid, axes = _principal_axes(r, w)
+        centroid, axes = principal_axes(r, w)
         direction = axes[:, 2]
         return Line(origin=centroid + ((r[0] - centroid) @ direction) * direction, direction=direction)
 
@@ -73,41 +65,10 @@ def fit_line(r, weights, floor_m, iterations):
 
 def fit_plane(r, weights, floor_m, iterations):
     def refit(w):
-        centroid, axes = _principal_axes(r, w)
+        centroid, axes = principal_axes(r, w)
         return Plane(origin=centroid, normal=axes[:, 0])
 
     return _irls(refit, lambda plane: np.abs(plane.constraints(r)[:, 0]), weights, floor_m, iterations)
-
-
-def _algebraic_circle(xy, w):
-    """Kåsa's circle fit in 2-D: centre and radius by linear least squares."""
-    design = np.column_stack([xy, np.ones(len(xy))])
-    target = -(xy**2).sum(axis=1)
-    sw = np.sqrt(w)
-    solution = np.linalg.lstsq(design * sw[:, None], target * sw, rcond=None)[0]
-    centre = -0.5 * solution[:2]
-    return centre, np.sqrt(max(centre @ centre - solution[2], 1e-12))
-
-
-def _arc_step(r, w, centre, axis, radius):
-    """One damped Gauss–Newton step on the geometric arc residuals [h, ρ - l]."""
-    e1, e2 = orthonormal_basis(axis)
-    q = r - centre
-    h = q @ axis
-    in_plane = q - np.outer(h, axis)
-    rho = row_norms(in_plane)
-    u = in_plane / np.maximum(rho, 1e-12)[:, None]
-    n = len(r)
-    J = np.zeros((2 * n, 6))
-    J[:n, :3], J[:n, 3], J[:n, 4] = -axis, q @ e1, q @ e2
-    J[n:, :3], J[n:, 3], J[n:, 4], J[n:, 5] = -u, -h * (u @ e1), -h * (u @ e2), -1.0
-    e = np.concatenate([h, rho - radius])
-    ww = np.concatenate([w, w])
-    JtW = J.T * ww
-    H = JtW @ J
-    step = np.linalg.solve(H + 1e-9 * np.trace(H) * np.eye(6), -JtW @ e)
-    new_axis = axis + step[3] * e1 + step[4] * e2
-    return centre + step[:3], new_axis / np.linalg.norm(new_axis), radius + step[5]
 
 
 def _arc_from(r, w, centre, axis, radius):
@@ -123,26 +84,31 @@ def _arc_from(r, w, centre, axis, radius):
 
 
 def fit_arc(r, weights, floor_m, iterations):
-    """Circle in 3-D: plane by principal axes, circle by Kåsa, then IRLS with
-    Gauss–Newton steps on the geometric distance to the circle."""
-    centroid, axes = _principal_axes(r, weights)
-    axis = axes[:, 0]
-    e1, e2 = axes[:, 2], cross(axis, axes[:, 2])
-    xy = np.column_stack([(r - centroid) @ e1, (r - centroid) @ e2])
-    centre_2d, radius = _algebraic_circle(xy, weights)
-    state = [centroid + centre_2d[0] * e1 + centre_2d[1] * e2, axis, radius]
+    """Circle in 3-D (``recognize.circle_fit``): the closed-form starts on all
+    rows and on the robust line's inliers, each refined, the best by robust
+    cost; then IRLS with damped geometric steps. The limit of the robust line
+    competes at the end, so the arc never costs more than the line
+    (``recognize.nesting``)."""
+    allowed = weights
+    line_part, line_weights, _ = fit_line(r, weights, floor_m, iterations)
+    line = line_limit(r, line_weights)
+    scale = nesting.common_scale(row_norms(line_part.constraints(r)), line_weights, floor_m)
+    starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights)
+    candidates = [circle_fit.refine(r, weights, start) for start in starts] + [line]
+    state = [min(candidates, key=lambda c: nesting.circle_cost(r, c, allowed, scale))]
 
-    state[:] = _arc_step(r, weights, *_arc_step(r, weights, *state))
-
-    def refit(w):  # one Gauss–Newton step per reweighting: the two converge together
-        state[:] = _arc_step(r, w, *state)
-        return Arc(center=state[0], axis=state[1], radius=state[2], zero_direction=None)
+    def refit(w):
+        state[0] = circle_fit.refine(r, w, state[0])
+        return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
     def residual(arc):
         return row_norms(arc.constraints(r))
 
     arc, weights, iterations = _irls(refit, residual, weights, floor_m, iterations)
-    return _arc_from(r, weights, arc.center, arc.axis, arc.radius), weights, iterations
+    fitted = (arc.center, arc.axis, arc.radius)
+    if nesting.circle_cost(r, line, allowed, scale) < nesting.circle_cost(r, fitted, allowed, scale):
+        fitted, weights = line, line_weights
+    return _arc_from(r, weights, *fitted), weights, iterations
 
 
 def fit_slip_axis(A, weights, floor_rad, iterations):

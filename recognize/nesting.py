@@ -1,0 +1,53 @@
+"""A general model never fits worse than its special case.
+
+A line is an arc's limit (infinite radius), a line and an arc each lie in a
+plane, a fixed orientation is a slip about any axis the tongs keep, and a
+rigid door is a slip about its hinge. Least-squares fits from different
+starts can still end with the general model explaining the data worse than
+the special one (an arc fit stuck far from the shallow arc a drawer's rail
+makes), and a base test that then compares them reads that as evidence for
+the special case. So each general model is also started from, or compared
+with, its special cases, and the one with the lower robust cost is kept.
+
+The cost is Tukey's bisquare loss ``sum w rho(e / s)`` with one scale ``s``
+for all the candidates (the special model's robust scale): the candidates are
+judged by the same rule, and a glitch costs every one of them the same.
+Units: those of the residuals (m, rad).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from recognize import circle_fit
+from recognize.robust import TUKEY_C, robust_scale
+from slipkit.core.rotations import row_norms
+
+
+def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
+    """Tukey's bisquare loss of each residual (dimensionless, at most c^2/6)."""
+    x = np.minimum(np.abs(residuals) / (TUKEY_C * scale), 1.0)
+    return TUKEY_C**2 / 6.0 * (1.0 - (1.0 - x**2) ** 3)
+
+
+def common_scale(residuals: np.ndarray, weights: np.ndarray, floor: float) -> float:
+    """The robust scale of the special model's residuals on the allowed rows.
+    ``residuals`` may be ``(N,)`` or stacked components ``(kN,)``."""
+    allowed = np.tile(weights > 0, len(residuals) // len(weights))
+    return robust_scale(np.abs(residuals[allowed]), floor)
+
+
+def cost(residuals: np.ndarray, weights: np.ndarray, scale: float) -> float:
+    """Robust cost of per-row residual sizes ``(N,)`` on the rows of weight > 0."""
+    return float(np.sum(tukey_loss(residuals, scale) * (weights > 0)))
+
+
+def circle_cost(r, circle, weights, scale) -> float:
+    """Robust cost of the distances of ``r`` from ``circle`` = (centre, axis, radius)."""
+    distances = circle_fit.distances(r, *circle).reshape(2, -1).T
+    return cost(row_norms(distances), weights, scale)
+
+
+def cheapest(candidates, residual, weights, scale):
+    """The candidate whose ``residual(candidate)`` (per row) costs least."""
+    return min(candidates, key=lambda candidate: cost(residual(candidate), weights, scale))

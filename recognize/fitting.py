@@ -63,12 +63,45 @@ def fit_line(r, weights, floor_m, iterations):
     return _irls(refit, lambda line: row_norms(line.constraints(r)), weights, floor_m, iterations)
 
 
-def fit_plane(r, weights, floor_m, iterations):
+def _keep_cheapest(fit, special, residual, allowed, floor):
+    """``fit`` = (part, weights, iterations), or one of the ``special``
+    candidate parts if it costs less on the ``allowed`` rows
+    (``recognize.nesting``; the scale is the first special one's), with
+    Tukey weights of its own residuals."""
+    part, weights, iterations = fit
+    if not special:
+        return fit
+    scale = nesting.common_scale(residual(special[0]), allowed, floor)
+    best = nesting.cheapest([part, *special], residual, allowed, scale)
+    if best is part:
+        return fit
+    errors = residual(best)
+    return best, tukey_weights(errors, robust_scale(errors[allowed > 0], floor)) * (allowed > 0), iterations
+
+
+def fit_plane(r, weights, floor_m, iterations, special=()):
+    """Plane by weighted principal axes and IRLS; ``special``: planes that
+    hold the line or the arc (``planes_holding``), kept if they cost less."""
     def refit(w):
         centroid, axes = principal_axes(r, w)
         return Plane(origin=centroid, normal=axes[:, 0])
 
-    return _irls(refit, lambda plane: np.abs(plane.constraints(r)[:, 0]), weights, floor_m, iterations)
+    def residual(plane):
+        return np.abs(plane.constraints(r)[:, 0])
+
+    return _keep_cheapest(_irls(refit, residual, weights, floor_m, iterations), list(special), residual, weights,
+                          floor_m)
+
+
+def planes_holding(r, weights, line, arc) -> list:
+    """The arc's plane and the plane through the line closest to the points:
+    the planar base's special cases."""
+    centred = r - line.origin
+    off_line = centred - np.outer(centred @ line.direction, line.direction)
+    scatter = (off_line * weights[:, None]).T @ off_line
+    _, vectors = np.linalg.eigh(scatter + 1e-12 * np.outer(line.direction, line.direction))
+    normal = next(v for v in vectors.T if abs(v @ line.direction) < 0.5)  # smallest spread across the line
+    return [Plane(origin=line.origin, normal=normal), Plane(origin=arc.center, normal=arc.axis)]
 
 
 def _arc_from(r, w, centre, axis, radius):
@@ -111,7 +144,7 @@ def fit_arc(r, weights, floor_m, iterations):
     return _arc_from(r, weights, *fitted), weights, iterations
 
 
-def fit_slip_axis(A, weights, floor_rad, iterations):
+def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
     """World axis ``s`` and tong axis ``s̄`` maximising ``Σ w (A s̄)·s``:
     the leading singular pair of ``Σ w A`` (closed form at every iteration)."""
     def refit(w):
@@ -121,7 +154,19 @@ def fit_slip_axis(A, weights, floor_rad, iterations):
     def residual(part):
         return np.arccos(np.clip((A @ part.tong_axis) @ part.world_axis, -1.0, 1.0))
 
-    return _irls(refit, residual, weights, floor_rad, iterations)
+    return _keep_cheapest(_irls(refit, residual, weights, floor_rad, iterations), list(special), residual, weights,
+                          floor_rad)
+
+
+def slips_holding(fixed: FixedOrientation | None = None, door: RigidAxial | None = None) -> list:
+    """Slip axes that a fixed orientation (each of its axes) and a rigid door
+    (its hinge) keep: the slip model's special cases."""
+    special = []
+    if door is not None:
+        special.append(SlipAxis(tong_axis=door.door_R_tong.T @ door.arc.axis, world_axis=door.arc.axis))
+    if fixed is not None:
+        special += [SlipAxis(tong_axis=np.eye(3)[k], world_axis=fixed.world_R_fixed[:, k]) for k in range(3)]
+    return special
 
 
 def fit_fixed_orientation(A, weights, floor_rad, iterations):

@@ -22,7 +22,7 @@ from recognize import base_tests, evidence, fitting, selection, tracker
 from recognize import engaged as engaged_part
 from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
-from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
+from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel, RigidAxial
 from recognize.noise import NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.recording import Recording
 from recognize.result import build_result
@@ -211,9 +211,9 @@ def _fit_bases(samples, noise, settings):
     w0 = np.ones(len(r))
     floor = max(noise.position_m, 1e-5)
     it = settings.irls_iterations
-    fits = {"prismatic": fitting.fit_line(r, w0, floor, it),
-            "planar": fitting.fit_plane(r, w0, floor, it),
-            "axial": fitting.fit_arc(r, w0, floor, it)}
+    fits = {"prismatic": fitting.fit_line(r, w0, floor, it), "axial": fitting.fit_arc(r, w0, floor, it)}
+    special = fitting.planes_holding(r, w0, fits["prismatic"][0], fits["axial"][0])
+    fits["planar"] = fitting.fit_plane(r, w0, floor, it, special)
     return ({b: fit[0] for b, fit in fits.items()}, {b: fit[1] for b, fit in fits.items()},
             {f"{b}/free": fit[2] for b, fit in fits.items()})
 
@@ -228,16 +228,18 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings):
     wq = np.ones(int(pose_rows.sum()))
     it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
-    slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
+    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
+        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings)
+    door = models["axial/rigid"].orientation_part
+    special = fitting.slips_holding(fixed, door if isinstance(door, RigidAxial) else None)
+    slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it, special)
     for b in BASES:
         models[f"{b}/slip"] = ConstraintModel(parts[b], "slip", slip)
         iterations[f"{b}/slip"] = iterations["slip"]
         if b != "axial":
             models[f"{b}/rigid"] = ConstraintModel(parts[b], "rigid", fixed)
             iterations[f"{b}/rigid"] = iterations["fixed"]
-    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
-        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings)
     return models
 
 

@@ -15,7 +15,7 @@ For the realistic sets also the engaged interval against the simulator's truth.
 
 Real recordings (tests/data/real/, labelled by others), per source, and a
 leave-one-source-out figure for the settings that were chosen after looking at
-real data (``arc_min_turn_deg``, ``tracker_scale_tolerance``): for each source
+real data (``hinge_max_radius_m``, ``tracker_scale_tolerance``): for each source
 held out, each is chosen on a grid by the accuracy on the other sources (ties:
 the value nearest the default, which physics set) and the held-out source is
 scored with that choice. ``second_set-*`` files are byte-identical copies of
@@ -153,7 +153,7 @@ def source_of(stem):
     return stem.split("-")[-2]  # mechanisms_iros_2010-left_door-003 -> left_door
 
 
-LOSO_GRID = {"arc_min_turn_deg": (0.0, 6.0, 9.0, 12.0, 15.0, 20.0),
+LOSO_GRID = {"hinge_max_radius_m": (0.8, 1.0, 1.5, 2.0, 3.0, 5.0),
              "tracker_scale_tolerance": (0.0, 0.05, 0.1, 0.15, 0.2)}
 
 

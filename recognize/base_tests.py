@@ -17,10 +17,17 @@ by asking of each more general model whether the demonstration *needs* it:
    the arc's residual (wobble, play: what the residual holds beyond white
    noise), since a slow wobble bends a line by about its own size and an F
    -test that counts wobble as white noise would call every wobbly drawer a
-   door; and it sweeps at least ``arc_min_turn_deg``: a statistically real
-   curvature that turns a few degrees is a drawer's slightly bent rail or a
-   hand's bow, not a hinge (a 46 cm pull on a rail of 5 m radius has a 5 mm
-   sagitta, as much as a small door's).
+   door (where the recording has orientation, tongs that turn with the arc,
+   ``hand_score``, stand in for the sagitta: a door turns the hand, a
+   drawer does not, and the hand's turn shows an 8 deg door whose sagitta
+   is lost in the wobble); and its radius is a hinge's, at most
+   ``hinge_max_radius_m``: a statistically real curvature of a few metres'
+   radius is a drawer's bent rail or a hand's bow, not a hinge (a 46 cm pull
+   on a rail of 5 m radius has a 5 mm sagitta, as much as a small door's,
+   but a door's centre lies within its width of the handle). A radius, not
+   an angle, because a door opened 8 deg and a rail bent 6 deg turn alike.
+   The arc compared is the best of several fits, never worse than the line
+   (``recognize.nesting``), so a failed arc fit cannot pass for a line.
 2. The 1-DoF paths against the plane: planar wins only when the motion uses
    the plane's second dimension beyond what wobble and tolerance explain:
    the in-plane distance from the line and from the arc (90th percentile;
@@ -64,25 +71,44 @@ class BaseDecision:
 
 
 def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: float, turn_rad: float,
-             settings) -> dict:
-    """The three conditions for the arc (see the module docstring) on raw
-    residual vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
-    ``noise_m``, the arc's radius and swept angle."""
+             settings, hand: dict | None = None) -> dict:
+    """The conditions for the arc (see the module docstring) on raw residual
+    vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
+    ``noise_m``, the arc's radius and swept angle, and ``hand``: the tongs'
+    turn against the arc's angle (``recognize.tracker.measure``) or None."""
     n = len(e_arc)
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
     white = max(noise_m, 1e-6) ** 2
     statistic = 0.5 * (rss_line - rss_arc) / white  # two extra parameters
     critical = float(fisher.ppf(1.0 - settings.arc_test_alpha, 2, max(2 * n - 6, 1)))
-    scores = [np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR]
+    significance = np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR
     slow = float(np.sqrt(max(rss_arc / max(2 * n, 1) - white, 0.0)))  # per residual component
     sagitta = radius_m * (1.0 - np.cos(0.5 * min(turn_rad, np.pi)))
+    shape = np.inf
     if slow > 0:
-        scores.append(np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR)
-    minimum = np.radians(settings.arc_min_turn_deg)
-    if minimum > 0:
-        scores.append(np.log10(turn_rad / minimum) if turn_rad > 0 else SCORE_FLOOR)
+        shape = np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR
+    turned = hand_score(hand, settings)
+    if turned is not None:
+        shape = max(shape, turned)
+    hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
-            "turn_deg": float(np.degrees(turn_rad)), "score": float(max(min(scores), SCORE_FLOOR))}
+            "turn_deg": float(np.degrees(turn_rad)), "radius_m": float(radius_m), "hinge_score": float(hinge),
+            "hand_score": turned, "score": float(max(min(significance, shape, hinge), SCORE_FLOOR))}
+
+
+def hand_score(hand: dict | None, settings) -> float | None:
+    """log10 of how well the tongs turn with the arc: the tracker tolerance
+    over the distance of the fitted scale from one; None when the recording
+    has no orientation or the arc turns too little (``hand_turn_min_deg``) or
+    the tongs' turn is no scaled copy of the arc's (residual above a quarter
+    of the turn) for the comparison to say anything."""
+    if hand is None or hand.get("scale") is None:
+        return None
+    turn_rad = hand["door_turn_rad"]
+    if turn_rad < np.radians(settings.hand_turn_min_deg) or hand["residual_rad"] > 0.25 * turn_rad:
+        return None
+    distance = max(abs(hand["scale"] - 1.0), 1e-3)
+    return float(np.log10(max(settings.tracker_scale_tolerance, 1e-3) / distance))
 
 
 def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, noise_m: float,
@@ -98,7 +124,7 @@ def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, nois
 
 
 def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m: float, raw_noise_m: float,
-           extent_m: float, settings) -> BaseDecision:
+           extent_m: float, settings, hand: dict | None = None) -> BaseDecision:
     """The base of the engaged path from its smoothed evaluation rows ``r``
     ``(N, 3)`` (valid rows only; the fitted ``parts`` and IRLS ``weights`` of
     each base are theirs), its raw positions ``r_raw`` (valid, no glitches)
@@ -110,7 +136,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     angles = np.unwrap(arc_part.coordinate(r[rows]))
     turn = float(np.subtract(*np.percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
-    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings)
+    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings, hand)
     path = "axial" if arc["score"] > 0 else "prismatic"
     e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
     plane = parts["planar"]

@@ -43,14 +43,13 @@ class ErrorLevels:
 
     @classmethod
     def from_noise(cls, noise: NoiseLevels, extent_m: float, turn_rad: float,
-                   settings: Settings, tracker_allowance_rad: float = 0.0) -> "ErrorLevels":
-        """Levels from the smoothed signals' noise, the motion's extent (m),
-        how far the tongs turn (rad) and the orientation error the tracker's
-        scale explains (rad, ``recognize.tracker.scale_allowance``)."""
+                   settings: Settings) -> "ErrorLevels":
+        """Levels from the smoothed signals' noise, the motion's extent (m)
+        and how far the tongs turn (rad)."""
         orientation = moment = force = None
         if noise.orientation_rad is not None:
             tolerance = max(np.radians(settings.orientation_tolerance_deg),
-                            settings.orientation_tolerance_fraction * turn_rad, tracker_allowance_rad)
+                            settings.orientation_tolerance_fraction * turn_rad)
             orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
         if noise.moment_Nm is not None:
             moment = float(np.hypot(settings.moment_sigmas * noise.moment_Nm, settings.moment_tolerance_Nm))
@@ -387,16 +386,22 @@ def _engaged_samples(recording, whole, noise, settings, given):
     return part, samples
 
 
-def _allow_for_tracker(samples, measured, noise, extent, settings):
-    """Samples with the orientation aligned by the tracker's lag, and error
-    levels that allow for its scale (``recognize.tracker``)."""
+def _allow_for_tracker(samples, measured, arc, noise, extent, settings):
+    """Samples with the orientation aligned by the tracker's lag and, where
+    the scale is a tracker's error, with that error taken out
+    (``recognize.tracker``), and the error levels for them."""
     step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
     if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
         # (a shift by less than a quarter of the row spacing changes nothing noise does not)
         samples = samples.orientation_advanced(measured["lag_s"])
-    turn = _turn(samples)
-    allowance = tracker.scale_allowance(measured, turn, settings)
-    return samples, ErrorLevels.from_noise(noise, extent, turn, settings, allowance)
+    if tracker.within_tolerance(measured, settings):
+        rows = samples.has_pose
+        world_R_tong = samples.world_R_tong.copy()
+        angle = np.unwrap(arc.coordinate(samples.position[rows]))
+        world_R_tong[rows] = tracker.corrected(world_R_tong[rows], angle, arc.axis, measured["scale"])
+        samples = _Samples.build(samples.t, samples.position, world_R_tong, samples.force, samples.moment,
+                                 samples.quaternion)
+    return samples, ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
 
 def _tracker(samples, arc, settings):
@@ -434,12 +439,13 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
     raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
+    hand = _tracker(samples, parts["axial"], settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
-                                 base_weights, noise.position_m, raw_noise.position_m, extent, settings)
+                                 base_weights, noise.position_m, raw_noise.position_m, extent, settings, hand)
     base = decision.base
-    measured = _tracker(samples, parts["axial"] if base == "axial" else None, settings)
+    measured = hand if base == "axial" else None
     if measured is not None:
-        samples, levels = _allow_for_tracker(samples, measured, noise, extent, settings)
+        samples, levels = _allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
     models = _fit_catalogue(samples, parts, iterations, noise, levels, settings)
     motion = _Motion.of(samples, noise, settings)
     residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
@@ -448,7 +454,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     mu_k = recording.mu_k
     if mu_k is not None:
         mu_k = np.where(part.rows(recording.t), mu_k, np.nan)
-    interaction = counts = p_residual = p_friction = probabilities = None
+    interaction = counts = p_residual = p_friction = p_turn = probabilities = None
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments
             for m in INTERACTIONS:
@@ -458,7 +464,10 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)
         sliding = selection.turned_in_grasp(counts, settings)
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
-        probabilities = selection.combine(p_residual, p_friction)
+        p_turn = tracker.turn_probabilities(measured, settings)
+        if base != "axial" and samples.has_pose.sum() >= 10:
+            p_turn = selection.still_probabilities(_turn(samples), levels.orientation_rad)
+        probabilities = selection.combine(selection.combine(p_residual, p_friction), p_turn)
         interaction = selection.choose_interaction(probabilities)
 
     result = build_result(
@@ -466,17 +475,21 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         base_weights=base_weights[base], residuals=residuals, iterations=iterations, noise=noise,
         levels=levels, base_counts=base_counts, interaction_counts=counts,
         probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings,
-        engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, noise),
+        engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, p_turn, noise),
         confidence=confidence(decision, interaction, probabilities, settings))
     return Recognition(result, residuals, mu_k, settings, models, samples.t)
 
 
-def _tracker_evidence(measured, noise):
+def _tracker_evidence(measured, p_turn, noise):
     """``evidence.tracker`` of the result: what ``recognize.tracker`` measured
-    (None entries off a door) and the orientation's own noise (rad)."""
+    (None entries off a door), the interaction probabilities from the tongs'
+    turn (``probabilities``, None where the turn says nothing) and the
+    orientation's own noise (rad)."""
     if noise.orientation_rad is None:
         return None
     entry = dict(measured) if measured is not None else {
-        "lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": None}
+        "lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": None,
+        "door_turn_rad": None}
+    entry["probabilities"] = p_turn
     entry["orientation_noise_rad"] = noise.orientation_rad
     return entry

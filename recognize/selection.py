@@ -38,6 +38,7 @@ Decisions where the paper is vague, as its authors would have it:
 from __future__ import annotations
 
 import numpy as np
+from scipy.special import ndtr
 
 from recognize.models import INTERACTIONS
 
@@ -91,8 +92,28 @@ def friction_probabilities(mu_k: np.ndarray, settings, sliding: bool = True) -> 
     return {m: float(score[m] / total) for m in INTERACTIONS}
 
 
+def still_probabilities(turn_rad: float, level_rad: float) -> dict[str, float]:
+    """P(m | how far the tongs turn) on a drawer or a plane, whose handle does
+    not turn: a rigid grasp keeps the tongs' orientation, so their turn
+    ``turn_rad`` is uniform up to twice the orientation error level
+    ``level_rad`` (drift and noise); a slipping or free grasp lets them turn
+    any amount up to half a turn. Each uniform is blurred by a quarter of the
+    level. Equal priors; the likelihoods are normalised."""
+    sigma = 0.25 * level_rad
+    likelihood = {"rigid": blurred_uniform(turn_rad, 0.0, 2.0 * level_rad, sigma),
+                  "slip": blurred_uniform(turn_rad, 0.0, np.pi, sigma),
+                  "free": blurred_uniform(turn_rad, 0.0, np.pi, sigma)}
+    total = sum(likelihood.values())
+    return {m: likelihood[m] / total for m in INTERACTIONS}
+
+
+def blurred_uniform(x: float, low: float, high: float, sigma: float) -> float:
+    """Density at ``x`` of a uniform on [low, high] convolved with N(0, sigma)."""
+    return float((ndtr((high - x) / sigma) - ndtr((low - x) / sigma)) / (high - low))
+
+
 def combine(residual: dict[str, float], friction: dict[str, float] | None) -> dict[str, float]:
-    """Normalised product of the two probability sets (friction may be absent)."""
+    """Normalised product of two probability sets (the second may be absent)."""
     if friction is None:
         return dict(residual)
     product = {m: residual[m] * friction[m] for m in INTERACTIONS}

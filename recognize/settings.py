@@ -51,12 +51,19 @@ class Settings:
     base_margin_sigmas: float = 2.0
     # Base tests (recognize.base_tests): the arc beats the line when the line is
     # rejected at arc_test_alpha against white noise, the arc's sagitta exceeds
-    # arc_sagitta_ratio times its slow residual and it sweeps arc_min_turn_deg; the plane beats the 1-DoF path when the median
+    # arc_sagitta_ratio times its slow residual; the plane beats the 1-DoF path when the median
     # in-plane distance from the path exceeds planar_width_ratio times the median
     # distance off the plane and planar_width_fraction of the motion's extent.
+    # A hinge is no wider than hinge_max_radius_m: doors, flaps and lids are at most
+    # about 1.2 m wide, while a drawer's rail bent by 4-7 deg over 0.3-0.45 m of travel
+    # has a radius of 2.5-6 m (a bent rail, not a hinge). Where there is orientation,
+    # tongs that turn with the arc (a scale within tracker_scale_tolerance of one over
+    # at least hand_turn_min_deg) show a door in place of the sagitta: a door turns
+    # the hand, a drawer does not.
     arc_test_alpha: float = 1e-3
     arc_sagitta_ratio: float = 3.0
-    arc_min_turn_deg: float = 12.0
+    hinge_max_radius_m: float = 1.5
+    hand_turn_min_deg: float = 5.0
     planar_width_ratio: float = 3.0
     planar_width_fraction: float = 0.08
     # The engaged part (recognize.engaged): gripped while the squeeze exceeds

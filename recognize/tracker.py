@@ -12,12 +12,16 @@ tongs' turn ``φ(t)`` about the hinge axis and fits
 
 over lags within ±``tracker_max_lag_s`` (5 ms apart), by least squares.
 
-The recognizer then aligns the orientation stream by ``lag`` before it weighs
-rigid, slip and free, and, when the scale is within
-``tracker_scale_tolerance`` of one (a tracker's error, not a hand turning less
-than the door), widens the orientation error level by what that scale error
-makes of the tongs' turn. A scale further from one is left to the interaction
-models: it is what slip looks like.
+The recognizer then models the tracker's error explicitly instead of widening
+an error level until every model fits: it aligns the orientation stream by
+``lag``, and, when the scale is within ``tracker_scale_tolerance`` of one (a
+tracker's error, not a hand turning less than the door), takes the scale
+error out of the orientations (``corrected``). The fitted scale is then
+evidence of its own (``turn_probabilities``): rigid predicts a scale near
+one, slip one well below it, free anything; the likelihoods of the measured
+scale under each are the third probability set of the interaction, beside
+the residuals' and the friction's. A scale further from one is not corrected:
+it is what slip looks like.
 
 Units: s, rad. Frames: world.
 """
@@ -26,9 +30,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from slipkit.core.rotations import orthonormal_basis
+from recognize.selection import blurred_uniform
+from slipkit.core.rotations import orthonormal_basis, rotations_about_axis
 
 LAG_STEP_S = 0.005
+EDGE_SOFTNESS = 0.02  # scale units: how sharply each interaction's range ends
+SLIP_SCALE_LOW = -0.5  # a slipping hand may turn back a little against the door
+FREE_SCALE_RANGE = (-1.0, 2.0)  # a ball joint: the tongs turn any way
 
 
 def turn_about(world_R_tong: np.ndarray, axis: np.ndarray) -> np.ndarray:
@@ -45,7 +53,8 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
             settings) -> dict:
     """Lag (s), scale, bias (rad) and what is left (rad) of ``φ`` against
     ``θ``; all on the same rows ``t`` (s). ``departure_p95_rad``: the 95th
-    percentile of ``|φ - θ|`` about its median, before any fit."""
+    percentile of ``|φ - θ|`` about its median, before any fit;
+    ``door_turn_rad``: how far the door turns (2nd to 98th percentile of θ)."""
     phi = turn_about(world_R_tong, axis)
     theta = door_angle - door_angle[0]
     departure = phi - theta
@@ -55,8 +64,10 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     lags = step * np.arange(-reach, reach + 1)
     # Rows that every lag can use, so that all lags are judged on the same samples.
     common = (t >= t[0] + lags[-1]) & (t <= t[-1] + lags[0])
+    door_turn = float(np.subtract(*np.percentile(theta, [98, 2])))
     if common.sum() < 10:
-        return {"lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": raw}
+        return {"lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": raw,
+                "door_turn_rad": door_turn}
     x = np.interp(t[common][None, :] - lags[:, None], t, theta)  # (lags, rows): θ(t - lag)
     y = phi[common]
     x_mean, y_mean = x.mean(axis=1), y.mean()
@@ -66,13 +77,50 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     rms = np.sqrt((((y[None, :] - scale[:, None] * x - bias[:, None])) ** 2).mean(axis=1))
     best = int(np.argmin(rms))
     return {"lag_s": float(lags[best]), "scale": float(scale[best]), "bias_rad": float(bias[best]),
-            "residual_rad": float(rms[best]), "departure_p95_rad": raw}
+            "residual_rad": float(rms[best]), "departure_p95_rad": raw, "door_turn_rad": door_turn}
 
 
-def scale_allowance(measured: dict, turn_rad: float, settings) -> float:
-    """Orientation error (rad) that the tracker's scale error explains, or 0
-    when the scale is too far from one to be a tracker's error."""
-    scale = measured.get("scale")
-    if scale is None or abs(scale - 1.0) > settings.tracker_scale_tolerance:
-        return 0.0
-    return abs(scale - 1.0) * turn_rad
+def within_tolerance(measured: dict | None, settings) -> bool:
+    """Whether the fitted scale is a tracker's error (within
+    ``tracker_scale_tolerance`` of one), not a hand turning less than the door."""
+    return (measured is not None and measured.get("scale") is not None
+            and abs(measured["scale"] - 1.0) <= settings.tracker_scale_tolerance)
+
+
+def corrected(world_R_tong: np.ndarray, door_angle: np.ndarray, axis: np.ndarray, scale: float) -> np.ndarray:
+    """The orientations with the tracker's scale error taken out: each turned
+    back about the hinge ``axis`` by ``(scale - 1)`` times the door's turn
+    since the first row (``door_angle`` in rad, on the same rows)."""
+    back = -(scale - 1.0) * (door_angle - door_angle[0])
+    return rotations_about_axis(axis, back) @ world_R_tong
+
+
+def turn_probabilities(measured: dict | None, settings) -> dict | None:
+    """P(m | the tongs' turn), from the fitted scale ``s`` of the tongs' turn
+    against the door's, or None where it says nothing (no orientation, the door
+    turns less than ``hand_turn_min_deg``, or the tongs' turn is no scaled copy
+    of the door's: residual above a quarter of the turn).
+
+    Each interaction predicts ``s``: a rigid grasp (or a marker on the front)
+    turns with the door up to the tracker's error, ``s`` uniform within
+    ``tracker_scale_tolerance`` of one; a slipping hand turns much less than
+    the door, uniform from ``-0.5`` (turning back a little) to the rigid
+    range's lower edge; a ball joint lets the tongs turn any way, uniform over
+    ``[-1, 2]``. Each uniform is blurred by the scale's own uncertainty (the
+    fit's residual over the turn) and 0.02 for the edges' softness, and the
+    likelihoods are normalised with equal priors.
+    """
+    if measured is None or measured.get("scale") is None:
+        return None
+    turn_rad = measured["door_turn_rad"]
+    if turn_rad < np.radians(settings.hand_turn_min_deg) or measured["residual_rad"] > 0.25 * turn_rad:
+        return None
+    scale, tolerance = measured["scale"], settings.tracker_scale_tolerance
+    sigma = float(np.hypot(measured["residual_rad"] / turn_rad, EDGE_SOFTNESS))
+    ranges = {"rigid": (1.0 - tolerance, 1.0 + tolerance), "slip": (SLIP_SCALE_LOW, 1.0 - tolerance),
+              "free": FREE_SCALE_RANGE}
+    likelihood = {m: blurred_uniform(scale, *ranges[m], sigma) for m in ranges}
+    total = sum(likelihood.values())
+    if not total > 0:
+        return None
+    return {m: float(likelihood[m] / total) for m in ("rigid", "slip", "free")}

@@ -13,7 +13,7 @@ from recognize import recognize, recording_from_columns
 from recognize.geometry import geometry_from_dict
 from recognize.settings import Settings
 from recognize.simulate import Noise, random_scenario, simulate
-from recognize.tracker import measure, scale_allowance, turn_about
+from recognize.tracker import corrected, measure, turn_about, turn_probabilities, within_tolerance
 
 
 def test_turn_about_an_axis_is_the_rotation_angle():
@@ -38,11 +38,41 @@ def test_injected_lag_and_scale_are_measured(lag, scale):
     assert measured["departure_p95_rad"] > 0.4 * abs(scale - 1) * np.radians(80)
 
 
-def test_allowance_only_for_a_scale_near_one():
+def test_only_a_scale_near_one_is_a_trackers_error():
     settings = Settings(tracker_scale_tolerance=0.15)
-    assert scale_allowance({"scale": 0.9}, 1.0, settings) == pytest.approx(0.1)
-    assert scale_allowance({"scale": 0.6}, 1.0, settings) == 0.0  # the hand turning less: slip's business
-    assert scale_allowance({"scale": None}, 1.0, settings) == 0.0
+    assert within_tolerance({"scale": 0.9}, settings)
+    assert not within_tolerance({"scale": 0.6}, settings)  # the hand turning less: slip's business
+    assert not within_tolerance({"scale": None}, settings)
+
+
+def test_correction_takes_the_scale_error_out():
+    """A door turning 80 deg reported 12 % short comes back as the door's own turn."""
+    axis = np.array([0.0, 1.0, 0.0])
+    theta = np.linspace(0.0, np.radians(80.0), 60)
+    start = Rotation.from_rotvec([0.2, -0.1, 0.4]).as_matrix()
+    reported = Rotation.from_rotvec(np.outer(0.88 * theta, axis)).as_matrix() @ start
+    np.testing.assert_allclose(turn_about(corrected(reported, theta, axis, 0.88), axis), theta, atol=1e-9)
+
+
+def _measured(scale, residual_deg=0.5, turn_deg=80.0):
+    return {"scale": scale, "residual_rad": np.radians(residual_deg), "door_turn_rad": np.radians(turn_deg)}
+
+
+def test_the_turn_decides_rigid_against_slip_by_likelihood():
+    settings = Settings()
+    # Uniform densities: rigid 1/0.3 inside its range, slip 1/1.35, free 1/3.
+    rigid = turn_probabilities(_measured(0.95), settings)
+    assert rigid["rigid"] / rigid["free"] == pytest.approx(10.0, rel=0.01)
+    assert rigid["rigid"] / rigid["slip"] > 1e3
+    slip = turn_probabilities(_measured(0.3), settings)
+    assert slip["slip"] / slip["free"] == pytest.approx(3.0 / 1.35, rel=0.01)
+    assert slip["rigid"] < 1e-6
+    # At the edge of the tracker's range the two are even.
+    edge = turn_probabilities(_measured(0.85), settings)
+    assert edge["rigid"] / edge["slip"] == pytest.approx(1.35 / 0.3, rel=0.05)
+    # Too small a turn, or a turn that is no scaled copy of the door's, says nothing.
+    assert turn_probabilities(_measured(1.0, turn_deg=3.0), settings) is None
+    assert turn_probabilities(_measured(1.0, residual_deg=25.0), settings) is None
 
 
 def _camera_door(seed, lag, scale, interaction="rigid", **changes):
@@ -68,7 +98,11 @@ def test_recognizer_reports_the_lag_of_a_camera_tracked_door(seed):
 def test_a_scaled_tracker_on_a_rigid_door_is_rigid_but_slip_stays_slip(seed):
     """Rotation reported 12 % short: the rigid door stays rigid (the tracker's
     error is allowed for); a hand that turns 40 % less than the door is slip."""
-    assert recognize(_camera_door(seed, 0.0, 0.88)).result["interaction"] == "rigid"
+    rigid = recognize(_camera_door(seed, 0.0, 0.88)).result
+    assert rigid["interaction"] == "rigid"
+    # Decided by the turn's likelihood with a clear margin, not by a tie.
+    assert rigid["confidence"]["interaction_margin"] > 0.5
+    assert rigid["evidence"]["tracker"]["probabilities"]["rigid"] > 0.8
     slipping = recognize(_camera_door(seed, 0.0, 1.0, interaction="slip", slip_deg=28.0)).result
     assert slipping["interaction"] == "slip"
     assert slipping["evidence"]["tracker"]["scale"] < 0.75

@@ -28,6 +28,11 @@ by asking of each more general model whether the demonstration *needs* it:
    an angle, because a door opened 8 deg and a rail bent 6 deg turn alike.
    The arc compared is the best of several fits, never worse than the line
    (``recognize.nesting``), so a failed arc fit cannot pass for a line.
+   And a hinge has one fixed centre, so its curvature is the same all along
+   the path: an arc that two straight strokes with a break between them fit
+   ``arc_kink_ratio`` times better (in squared distance) is a stroke onto the
+   handle at an angle followed by a straight pull, a drawer's engaged part
+   with what is left of the approach, not a door.
 2. The 1-DoF paths against the plane: planar wins only when the motion uses
    the plane's second dimension beyond what wobble and tolerance explain:
    the in-plane distance from the line and from the arc (90th percentile;
@@ -71,11 +76,13 @@ class BaseDecision:
 
 
 def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: float, turn_rad: float,
-             settings, hand: dict | None = None) -> dict:
+             settings, hand: dict | None = None, r_raw: np.ndarray | None = None,
+             line_direction: np.ndarray | None = None) -> dict:
     """The conditions for the arc (see the module docstring) on raw residual
     vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
-    ``noise_m``, the arc's radius and swept angle, and ``hand``: the tongs'
-    turn against the arc's angle (``recognize.tracker.measure``) or None."""
+    ``noise_m``, the arc's radius and swept angle, ``hand``: the tongs'
+    turn against the arc's angle (``recognize.tracker.measure``) or None, and
+    the raw positions with the line's direction for the two-stroke check."""
     n = len(e_arc)
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
     white = max(noise_m, 1e-6) ** 2
@@ -88,12 +95,16 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: fl
     if slow > 0:
         shape = np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR
     turned = hand_score(hand, settings)
+    kink = np.inf
+    if r_raw is not None:  # an arc that two straight strokes fit far better is an approach and a pull
+        kink = np.log10(settings.arc_kink_ratio * (two_lines_rss(r_raw, line_direction) + 1e-12) / max(rss_arc, 1e-12))
     if turned is not None:
         shape = max(shape, turned)
     hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
             "turn_deg": float(np.degrees(turn_rad)), "radius_m": float(radius_m), "hinge_score": float(hinge),
-            "hand_score": turned, "score": float(max(min(significance, shape, hinge), SCORE_FLOOR))}
+            "hand_score": turned, "kink_score": float(min(kink, 3.0)),
+            "score": float(max(min(significance, shape, hinge, kink), SCORE_FLOOR))}
 
 
 def hand_score(hand: dict | None, settings) -> float | None:
@@ -109,6 +120,30 @@ def hand_score(hand: dict | None, settings) -> float | None:
         return None
     distance = max(abs(hand["scale"] - 1.0), 1e-3)
     return float(np.log10(max(settings.tracker_scale_tolerance, 1e-3) / distance))
+
+
+def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
+    """Least squared distances (m^2) of ``r`` ``(N, 3)`` from two lines, one
+    through the points before a break and one through those after, the break
+    at the best of the 10 %-90 % quantiles of travel along ``direction``."""
+    order = np.argsort(r @ direction)
+    r = r[order] - r.mean(axis=0)
+    n = len(r)
+    if n < 10:
+        return np.inf
+    # Running sums with a leading zero row: rows a..b-1 sum to S[b] - S[a].
+    count = np.arange(n + 1, dtype=float)[:, None, None]
+    first = np.concatenate([np.zeros((1, 3)), np.cumsum(r, axis=0)])[:, :, None]
+    second = np.concatenate([np.zeros((1, 3, 3)), np.cumsum(r[:, :, None] * r[:, None, :], axis=0)])
+    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
+
+    def line_rss(a, b):
+        c, f = count[b] - count[a], first[b] - first[a]
+        values = np.linalg.eigvalsh(second[b] - second[a] - f @ np.swapaxes(f, -1, -2) / c)
+        return values[..., 0] + values[..., 1]
+
+    total = line_rss(np.zeros_like(breaks), breaks) + line_rss(breaks, np.full_like(breaks, n))
+    return float(max(total.min(), 0.0))
 
 
 def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, noise_m: float,
@@ -136,7 +171,8 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     angles = np.unwrap(arc_part.coordinate(r[rows]))
     turn = float(np.subtract(*np.percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
-    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings, hand)
+    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings, hand,
+                   r_raw, parts["prismatic"].direction)
     path = "axial" if arc["score"] > 0 else "prismatic"
     e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
     plane = parts["planar"]

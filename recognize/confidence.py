@@ -1,17 +1,33 @@
-"""How sure a recognition is: the runner-up of each decision and its margin.
+"""How sure a recognition is: the probability that each decision is right.
 
-``base_margin`` (``recognize.base_tests``): log10 of how far the statistic
-that decided the base lay from its threshold; 0.3 is a factor of two.
-``interaction_margin``: log10 of the odds of the chosen interaction against
-the runner-up (the most probable other interaction; equal ones: the one
-with fewer degrees of freedom) in the final probabilities (product of
-residual and friction evidence, paper §IV); 0.3 is twice as probable. A
-result is ``ambiguous`` when the base margin is below
-``settings.ambiguous_margin``, or the interaction margin is and the runner-up
-is not a more general model than the chosen one: a more general model (slip
-against rigid, free against both) explains whatever its special case
-explains, so its tie is the selection's preference for the simpler model at
-work, not ambiguity. The planner still plans an ambiguous result, and says so.
+The two decisions of the hierarchy each have a runner-up and a margin:
+
+- the base: ``base_margin`` (``recognize.base_tests``) is log10 of how far
+  the statistic that decided it lay from its threshold; the runner-up is the
+  model on the other side of that test;
+- the interaction: ``interaction_margin`` is log10 of the odds of the chosen
+  interaction against the runner-up (the most probable other one; equal ones:
+  fewer degrees of freedom first) in the final probabilities (residuals,
+  friction and the tongs' turn, ``recognize.selection``).
+
+A margin is not a probability: the base tests' thresholds and the count-based
+likelihoods of the paper (eq. MS) are not calibrated. Each margin is turned
+into the probability that the runner-up is the right answer by a logistic
+curve in the margin,
+
+    P(runner-up) = 1 / (1 + 10^(slope * margin)),
+
+with ``confidence_base_slope`` and ``confidence_interaction_slope`` fitted by
+maximum likelihood on simulated sets with the real-world phenomena (approach
+and release, wobble, tracker lag and scale, doors opened 8-15 deg, rails
+bent 4-7 deg), never on the sets the benchmark reports
+(``benchmarks/calibration.py`` prints the fit and the reliability table; its
+figures are in docs). ``probability`` is the probability that the whole
+answer is right, the product of the two decisions' (they are made on
+different evidence). A result is ``ambiguous`` when either runner-up is more
+probable than ``ambiguous_probability`` (the stated risk a user should look
+at), and always on a tie (margin 0: the answer was the tie-break's). The
+planner still plans an ambiguous result, says so, and can plan the runner-up.
 """
 
 from __future__ import annotations
@@ -21,19 +37,35 @@ import numpy as np
 from slipkit.core.vocabulary import INTERACTIONS
 
 PROBABILITY_FLOOR = 1e-9  # odds against an impossible runner-up stay finite
+TIE_MARGIN = 1e-9  # log10 odds below this are a tie
+
+
+def runner_up_probability(margin: float, slope: float) -> float:
+    """P(the runner-up is right) for a decision won by ``margin`` (log10)."""
+    return float(1.0 / (1.0 + 10.0 ** np.clip(slope * margin, -300.0, 300.0)))
+
+
+def _interaction_runner_up(interaction, probabilities):
+    others = [m for m in INTERACTIONS if m != interaction]  # simplest first: ties go to it
+    runner_up = max(others, key=lambda m: probabilities[m] * (1.0 + 1e-9 * (len(others) - others.index(m))))
+    margin = float(np.log10(max(probabilities[interaction], PROBABILITY_FLOOR)
+                            / max(probabilities[runner_up], PROBABILITY_FLOOR)))
+    return runner_up, margin
 
 
 def confidence(base_decision, interaction: str | None, probabilities: dict | None, settings) -> dict:
-    runner_up = margin = None
-    close = False
+    """The result's ``confidence`` (see the module docstring)."""
+    base_risk = runner_up_probability(base_decision.margin, settings.confidence_base_slope)
+    tie = base_decision.margin < TIE_MARGIN
+    runner_up = margin = interaction_risk = None
     if interaction is not None and probabilities is not None:
-        others = [m for m in INTERACTIONS if m != interaction]  # simplest first: ties go to it
-        runner_up = max(others, key=lambda m: probabilities[m] * (1.0 + 1e-9 * (len(others) - others.index(m))))
-        margin = float(np.log10(max(probabilities[interaction], PROBABILITY_FLOOR)
-                                / max(probabilities[runner_up], PROBABILITY_FLOOR)))
-        more_general = INTERACTIONS.index(runner_up) > INTERACTIONS.index(interaction)
-        close = margin < settings.ambiguous_margin and not more_general
-    ambiguous = base_decision.margin < settings.ambiguous_margin or close
+        runner_up, margin = _interaction_runner_up(interaction, probabilities)
+        interaction_risk = runner_up_probability(margin, settings.confidence_interaction_slope)
+        tie = tie or margin < TIE_MARGIN
+    risks = [base_risk] + ([interaction_risk] if interaction_risk is not None else [])
+    ambiguous = tie or max(risks) > settings.ambiguous_probability
     return {"ambiguous": bool(ambiguous), "base_runner_up": base_decision.runner_up,
             "interaction_runner_up": runner_up, "base_margin": float(base_decision.margin),
-            "interaction_margin": margin}
+            "interaction_margin": margin, "probability": float(np.prod([1.0 - r for r in risks])),
+            "base_runner_up_probability": base_risk, "interaction_runner_up_probability": interaction_risk,
+            "tie": bool(tie)}

@@ -104,7 +104,7 @@ def planes_holding(r, weights, line, arc) -> list:
     return [Plane(origin=line.origin, normal=normal), Plane(origin=arc.center, normal=arc.axis)]
 
 
-def _arc_from(r, w, centre, axis, radius):
+def arc_from(r, w, centre, axis, radius):
     """An ``Arc`` with ``zero_direction`` at the first inlier and the axis sign
     chosen so that the demonstrated angle increases overall."""
     first = np.flatnonzero(w > 0)[0]
@@ -141,7 +141,7 @@ def fit_arc(r, weights, floor_m, iterations):
     fitted = (arc.center, arc.axis, arc.radius)
     if nesting.circle_cost(r, line, allowed, scale) < nesting.circle_cost(r, fitted, allowed, scale):
         fitted, weights = line, line_weights
-    return _arc_from(r, weights, *fitted), weights, iterations
+    return arc_from(r, weights, *fitted), weights, iterations
 
 
 def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
@@ -205,7 +205,7 @@ def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iter
         centre, l_bar = _pivot(r, A, w, axis_fit.tong_axis)
         axis = axis_fit.world_axis
         radius = float(np.linalg.norm(l_bar))
-        arc = _arc_from(r, w, centre, axis, radius)
+        arc = arc_from(r, w, centre, axis, radius)
         theta = arc.coordinate(r - np.outer((r - centre) @ arc.axis, arc.axis))
         door_R_tong = chordal_mean(np.swapaxes(rotations_about_axis(arc.axis, theta), 1, 2) @ A, w)
         return RigidAxial(arc, door_R_tong, position_scale_m, orientation_scale_rad)
@@ -214,6 +214,24 @@ def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iter
         return row_norms(part.constraints(r, A)[:, :3])
 
     return _irls(refit, residual, weights, position_scale_m, iterations)
+
+
+def arc_about(r, weights, axis):
+    """The circle about a given world ``axis`` closest to the points: centre
+    and radius by Kasa's fit in the plane across the axis, refined with the
+    axis held (the rigid door's hinge when the tongs' rotation gives its axis)."""
+    e1, e2 = orthonormal_basis(axis)
+    along = float(weights @ (r @ axis) / weights.sum())
+    xy = np.column_stack([r @ e1, r @ e2])
+    centre_2d, radius = circle_fit.kasa(xy, weights)
+    for _ in range(3):  # Gauss-Newton on the in-plane distances, axis fixed
+        offset = xy - centre_2d
+        rho = np.maximum(row_norms(offset), 1e-12)
+        J = np.column_stack([-offset / rho[:, None], -np.ones(len(xy))])
+        step = np.linalg.lstsq(J * np.sqrt(weights)[:, None], -(rho - radius) * np.sqrt(weights), rcond=None)[0]
+        centre_2d, radius = centre_2d + step[:2], radius + step[2]
+    centre = centre_2d[0] * e1 + centre_2d[1] * e2 + along * axis
+    return arc_from(r, weights, centre, axis, abs(float(radius)))
 
 
 def door_orientation(arc, r, A, weights, position_scale_m, orientation_scale_rad):

@@ -197,11 +197,24 @@ def _rigid_axial(arc, r, A, weights, noise, levels, settings):
     """
     pivot, _, iterations = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5),
                                                    levels.orientation_rad, settings.irls_iterations)
-    offset = float(np.linalg.norm(pivot.arc.center - arc.center))
-    if offset > settings.rigid_centre_tolerance_fraction * arc.radius:
+    if _another_hinge(pivot.arc, arc, settings):
         return ConstraintModel(pivot.arc, "rigid", pivot), iterations
-    door = fitting.door_orientation(arc, r, A, weights, levels.position_m, levels.orientation_rad)
-    return ConstraintModel(arc, "rigid", door), iterations
+    # The same hinge, about the axis the tongs' rotation gives: a path of a few
+    # tens of degrees with wobble tilts the arc's plane by degrees, the tongs'
+    # rotation tilts it by less than one; the circle is refitted about it.
+    axis = pivot.arc.axis if pivot.arc.axis @ arc.axis >= 0 else -pivot.arc.axis
+    hinge = fitting.arc_about(r, weights, axis)
+    if _another_hinge(hinge, arc, settings):
+        hinge = arc
+    door = fitting.door_orientation(hinge, r, A, weights, levels.position_m, levels.orientation_rad)
+    return ConstraintModel(hinge, "rigid", door), iterations
+
+
+def _another_hinge(hinge, arc, settings) -> bool:
+    """Whether ``hinge`` turns about another centre than the base's ``arc``
+    (farther than ``rigid_centre_tolerance_fraction`` of its radius)."""
+    offset = float(np.linalg.norm(hinge.center - arc.center))
+    return offset > settings.rigid_centre_tolerance_fraction * arc.radius
 
 
 def _fit_bases(samples, noise, settings):
@@ -339,7 +352,8 @@ def _interaction_counts(residuals, models, base, levels, settings):
         res = residuals[f"{base}/{m}"]
         above_r, n_r = _count(res["position"], levels.position_m)
         above_q, n_q = _count(res["orientation"], levels.orientation_rad)
-        if models[f"{base}/{m}"].base_part is not models[f"{base}/free"].base_part:
+        part, own = models[f"{base}/{m}"].base_part, models[f"{base}/free"].base_part
+        if part is not own and _another_hinge(part, own, settings):
             above_r = n_r
         entry = {"position": above_r, "orientation": above_q, "moment": 0}
         total = selection.excess(above_r, n_r, settings) + selection.excess(above_q, n_q, settings)

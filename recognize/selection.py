@@ -108,7 +108,10 @@ def still_probabilities(turn_rad: float, level_rad: float) -> dict[str, float]:
 
 
 def blurred_uniform(x: float, low: float, high: float, sigma: float) -> float:
-    """Density at ``x`` of a uniform on [low, high] convolved with N(0, sigma)."""
+    """Density at ``x`` of a uniform on [low, high] convolved with N(0, sigma)
+    (the normal density itself for an empty range)."""
+    if high - low < 1e-12:
+        return float(np.exp(-0.5 * ((x - low) / sigma) ** 2) / (sigma * np.sqrt(2.0 * np.pi)))
     return float((ndtr((high - x) / sigma) - ndtr((low - x) / sigma)) / (high - low))
 
 

@@ -63,6 +63,9 @@ class Settings:
     arc_test_alpha: float = 1e-3
     arc_sagitta_ratio: float = 3.0
     hinge_max_radius_m: float = 1.5
+    # ... and whose curvature is one circle's: two straight strokes fit no more than
+    # arc_kink_ratio times better (squared distance) than the arc.
+    arc_kink_ratio: float = 2.0
     hand_turn_min_deg: float = 5.0
     planar_width_ratio: float = 3.0
     planar_width_fraction: float = 0.08
@@ -89,10 +92,15 @@ class Settings:
     # 11-19 %; the subtlest simulated slip, 10 deg over 40 deg, is a scale of 0.75).
     tracker_max_lag_s: float = 0.15
     tracker_scale_tolerance: float = 0.15
-    # Confidence (recognize.confidence): a result is ambiguous when a margin
-    # (log10 of a statistic's distance from its threshold, or of the odds of the
-    # chosen interaction against the runner-up) is below this.
-    ambiguous_margin: float = 0.3
+    # Confidence (recognize.confidence): each decision's margin (log10) becomes the
+    # probability that its runner-up is right, 1 / (1 + 10^(slope * margin)), with
+    # slopes fitted on simulated sets with the real-world phenomena
+    # (benchmarks/calibration.py, never the benchmark's own sets); a result is
+    # ambiguous when a runner-up is more probable than ambiguous_probability (a risk
+    # of one in ten is worth a look), and on every tie.
+    ambiguous_probability: float = 0.1
+    confidence_base_slope: float = 3.0
+    confidence_interaction_slope: float = 3.0
     # A rigid axial model whose hinge centre is farther than this fraction of the
     # radius from the base arc's centre is not the rigid model of that base.
     rigid_centre_tolerance_fraction: float = 0.25

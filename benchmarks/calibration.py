@@ -1,0 +1,165 @@
+"""Calibration of recognition's confidence on simulated sets with real-world phenomena.
+
+    python benchmarks/calibration.py [--per-set 40] [--seed 4242]
+
+``recognize.confidence`` turns each decision's margin (log10) into the
+probability that its runner-up is right, ``1 / (1 + 10^(slope * margin))``.
+This script simulates sets with what real recordings have, recognizes them,
+fits each slope by maximum likelihood on whether the decision was right, and
+prints the slopes, a reliability table (predicted probability of the whole
+answer against the observed accuracy) and how often the ambiguous flag falls
+on right and on wrong answers at the fitted slopes.
+
+The sets (seeds apart from ``benchmarks/recognition.py``'s, so the reported
+figures are not the calibration's own): realistic (approach and release,
+wobble; pose and pads), realistic position-only at 10 Hz, camera-tracked fronts
+(pose only, orientation lag and scale), the operating envelope, doors opened
+8-15 deg and drawers on rails bent 4-7 deg (position only and camera).
+Run by hand; nothing here is a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from recognize.geometry import geometry_from_dict
+from recognize.models import MODEL_KEYS
+from recognize.recognizer import recognize
+from recognize.recording import recording_from_columns
+from recognize.settings import Settings
+from recognize.simulate import Noise, random_scenario, simulate
+
+
+def camera(scenario, rng):
+    """A marker on the front tracked by a camera: pose only, 30 Hz, orientation lag and scale."""
+    return dataclasses.replace(scenario, columns="pose_only", rate_hz=30.0, grasp_point_m=(0.0, 0.0, 0.0),
+                               orientation_lag_s=rng.uniform(0.0, 0.1), orientation_scale=rng.uniform(0.88, 1.12),
+                               noise=Noise(position_m=rng.uniform(0.3e-3, 1e-3), orientation_deg=rng.uniform(0.3, 1.0)))
+
+
+def bend_rail(demo, bend_deg, rng):
+    """A drawer whose rail bends by ``bend_deg`` over its travel: the grasp
+    point is displaced sideways by s^2 / 2R (s the travel, R = travel / bend)."""
+    truth = demo.truth
+    direction, origin = np.array(truth["parameters"]["direction"]), np.array(truth["parameters"]["origin"])
+    side = np.cross(direction, rng.normal(size=3))
+    side /= np.linalg.norm(side)
+    radius = truth["scenario"]["travel_m"] / np.radians(bend_deg)
+    columns = dict(demo.columns)
+    position = np.column_stack([columns["x"], columns["y"], columns["z"]])
+    travel = (position - origin) @ direction
+    columns["x"], columns["y"], columns["z"] = (position + np.outer(travel**2 / (2 * radius), side)).T
+    return dataclasses.replace(demo, columns=columns)
+
+
+def _scenario(set_name, key, rng):
+    base, interaction = key.split("/")
+    realistic = set_name != "envelope"
+    scenario = random_scenario(base, interaction, rng, envelope=set_name == "envelope", realistic=realistic)
+    if set_name.startswith("small doors"):
+        scenario = dataclasses.replace(scenario, swing_deg=float(np.sign(scenario.swing_deg) * rng.uniform(8, 15)),
+                                       radius_m=rng.uniform(0.25, 0.7))
+    if set_name.startswith("bent rails"):
+        scenario = dataclasses.replace(scenario, travel_m=rng.uniform(0.2, 0.45))
+    if set_name.endswith("position-only"):
+        scenario = dataclasses.replace(scenario, columns="position_only", rate_hz=10.0)
+    if set_name.endswith("camera"):
+        scenario = camera(scenario, rng)
+    return scenario
+
+
+SETS = {
+    "realistic": list(MODEL_KEYS),
+    "envelope": list(MODEL_KEYS),
+    "realistic position-only": ["axial/rigid", "prismatic/rigid", "planar/rigid"],
+    "realistic camera": ["axial/rigid", "prismatic/rigid"],
+    "small doors position-only": ["axial/rigid"],
+    "small doors camera": ["axial/rigid"],
+    "bent rails position-only": ["prismatic/rigid"],
+    "bent rails camera": ["prismatic/rigid"],
+}
+
+
+def collect(per_set, seed):
+    """One row per recording: set, base margin and right, interaction margin and right (None: none)."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for set_name, keys in SETS.items():
+        for k in range(per_set):
+            key = keys[k % len(keys)]
+            scenario = _scenario(set_name, key, rng)
+            demo = simulate(scenario, seed=int(rng.integers(2**31)))
+            if set_name.startswith("bent rails"):
+                demo = bend_rail(demo, rng.uniform(4.0, 7.0), rng)
+            result = recognize(recording_from_columns(demo.columns, geometry_from_dict(demo.geometry, "sim"))).result
+            c = result["confidence"]
+            interaction_right = None
+            if result["interaction"] is not None and result["base"] == scenario.base:
+                interaction_right = result["interaction"] == scenario.interaction
+            rows.append({"set": set_name, "base_margin": c["base_margin"], "base_right": result["base"] == scenario.base,
+                         "interaction_margin": c["interaction_margin"], "interaction_right": interaction_right})
+    return rows
+
+
+def fit_slope(margins, right):
+    """Maximum-likelihood slope of P(right) = 1 / (1 + 10^(-slope * margin))."""
+    margins, right = np.asarray(margins, float), np.asarray(right, bool)
+
+    def negative_log_likelihood(slope):
+        x = np.clip(slope * margins * np.log(10.0), -700, 700)
+        return float(np.sum(np.where(right, np.logaddexp(0, -x), np.logaddexp(0, x))))
+
+    return float(minimize_scalar(negative_log_likelihood, bounds=(0.05, 60.0), method="bounded").x)
+
+
+def _risk(margin, slope):
+    return 1.0 / (1.0 + 10.0 ** np.clip(slope * np.asarray(margin, float), -300, 300))
+
+
+def report(rows, settings):
+    base_slope = fit_slope([r["base_margin"] for r in rows], [r["base_right"] for r in rows])
+    labelled = [r for r in rows if r["interaction_right"] is not None]
+    interaction_slope = fit_slope([r["interaction_margin"] for r in labelled], [r["interaction_right"] for r in labelled])
+    print(f"fitted slopes: base {base_slope:.2f}, interaction {interaction_slope:.2f} "
+          f"(settings now: {settings.confidence_base_slope:g}, {settings.confidence_interaction_slope:g})")
+    predicted, observed, flagged = [], [], []
+    for r in rows:
+        risks = [_risk(r["base_margin"], base_slope)]
+        right = r["base_right"]
+        if r["interaction_margin"] is not None:
+            risks.append(_risk(r["interaction_margin"], interaction_slope))
+            right = right and bool(r["interaction_right"])
+        tie = r["base_margin"] < 1e-9 or (r["interaction_margin"] is not None and r["interaction_margin"] < 1e-9)
+        predicted.append(float(np.prod([1 - x for x in risks])))
+        observed.append(right)
+        flagged.append(tie or max(risks) > settings.ambiguous_probability)
+    predicted, observed, flagged = np.array(predicted), np.array(observed), np.array(flagged)
+    print("reliability (predicted probability of the answer being right against the observed accuracy):")
+    edges = [0.0, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 1.0001]
+    for low, high in zip(edges[:-1], edges[1:]):
+        inside = (predicted >= low) & (predicted < high)
+        if inside.any():
+            print(f"  {low:4.2f}-{min(high, 1):4.2f}: {inside.sum():4d} recordings, mean predicted "
+                  f"{predicted[inside].mean():.3f}, observed {observed[inside].mean():.3f}")
+    print(f"flagged at these slopes: {flagged[observed].sum()}/{observed.sum()} right answers "
+          f"({flagged[observed].mean():.1%}), {flagged[~observed].sum()}/{(~observed).sum()} wrong ones")
+    for set_name in SETS:
+        mine = np.array([r["set"] == set_name for r in rows])
+        print(f"  {set_name:<28} {observed[mine].sum():3d}/{mine.sum():3d} right, flagged right "
+              f"{flagged[mine & observed].sum()}, wrong unflagged {(~flagged[mine & ~observed]).sum()}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--per-set", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=4242)
+    args = parser.parse_args()
+    report(collect(args.per_set, args.seed), Settings())
+
+
+if __name__ == "__main__":
+    main()

@@ -3,12 +3,12 @@
     python benchmarks/calibration.py [--per-set 40] [--seed 4242]
 
 ``recognize.confidence`` turns each decision's margin (log10) into the
-probability that its runner-up is right, ``1 / (1 + 10^(slope * margin))``.
+probability that its runner-up is right, ``1 / (1 + 10^(offset + slope * margin))``.
 This script simulates sets with what real recordings have, recognizes them,
-fits each slope by maximum likelihood on whether the decision was right, and
-prints the slopes, a reliability table (predicted probability of the whole
+fits each curve by maximum likelihood on whether the decision was right, and
+prints the curves, a reliability table (predicted probability of the whole
 answer against the observed accuracy) and how often the ambiguous flag falls
-on right and on wrong answers at the fitted slopes.
+on right and on wrong answers at the fitted curves.
 
 The sets (seeds apart from ``benchmarks/recognition.py``'s, so the reported
 figures are not the calibration's own): realistic (approach and release,
@@ -24,7 +24,7 @@ import argparse
 import dataclasses
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.optimize import minimize
 
 from recognize.geometry import geometry_from_dict
 from recognize.models import MODEL_KEYS
@@ -35,9 +35,11 @@ from recognize.simulate import Noise, random_scenario, simulate
 
 
 def camera(scenario, rng):
-    """A marker on the front tracked by a camera: pose only, 30 Hz, orientation lag and scale."""
+    """A marker on the front tracked by a camera: pose only, 30 Hz, orientation lag and scale,
+    no approach (the marker is on the front all along)."""
     return dataclasses.replace(scenario, columns="pose_only", rate_hz=30.0, grasp_point_m=(0.0, 0.0, 0.0),
-                               orientation_lag_s=rng.uniform(0.0, 0.1), orientation_scale=rng.uniform(0.88, 1.12),
+                               approach_m=0.0, release_m=0.0, orientation_lag_s=rng.uniform(0.0, 0.1),
+                               orientation_scale=rng.uniform(0.88, 1.12),
                                noise=Noise(position_m=rng.uniform(0.3e-3, 1e-3), orientation_deg=rng.uniform(0.3, 1.0)))
 
 
@@ -76,7 +78,7 @@ SETS = {
     "realistic": list(MODEL_KEYS),
     "envelope": list(MODEL_KEYS),
     "realistic position-only": ["axial/rigid", "prismatic/rigid", "planar/rigid"],
-    "realistic camera": ["axial/rigid", "prismatic/rigid"],
+    "camera": ["axial/rigid", "prismatic/rigid"],
     "small doors position-only": ["axial/rigid"],
     "small doors camera": ["axial/rigid"],
     "bent rails position-only": ["prismatic/rigid"],
@@ -105,33 +107,37 @@ def collect(per_set, seed):
     return rows
 
 
-def fit_slope(margins, right):
-    """Maximum-likelihood slope of P(right) = 1 / (1 + 10^(-slope * margin))."""
+def fit_curve(margins, right):
+    """Maximum-likelihood (offset, slope) of P(right) = 1 / (1 + 10^(-(offset + slope * margin)))."""
     margins, right = np.asarray(margins, float), np.asarray(right, bool)
 
-    def negative_log_likelihood(slope):
-        x = np.clip(slope * margins * np.log(10.0), -700, 700)
-        return float(np.sum(np.where(right, np.logaddexp(0, -x), np.logaddexp(0, x))))
+    def negative_log_likelihood(x):
+        z = np.clip((x[0] + x[1] * margins) * np.log(10.0), -700, 700)
+        return float(np.sum(np.where(right, np.logaddexp(0, -z), np.logaddexp(0, z))))
 
-    return float(minimize_scalar(negative_log_likelihood, bounds=(0.05, 60.0), method="bounded").x)
+    fit = minimize(negative_log_likelihood, x0=[0.5, 3.0], bounds=[(-3.0, 5.0), (0.05, 60.0)])
+    return float(fit.x[0]), float(fit.x[1])
 
 
-def _risk(margin, slope):
-    return 1.0 / (1.0 + 10.0 ** np.clip(slope * np.asarray(margin, float), -300, 300))
+def _risk(margin, curve):
+    return 1.0 / (1.0 + 10.0 ** np.clip(curve[0] + curve[1] * np.asarray(margin, float), -300, 300))
 
 
 def report(rows, settings):
-    base_slope = fit_slope([r["base_margin"] for r in rows], [r["base_right"] for r in rows])
+    base_curve = fit_curve([r["base_margin"] for r in rows], [r["base_right"] for r in rows])
     labelled = [r for r in rows if r["interaction_right"] is not None]
-    interaction_slope = fit_slope([r["interaction_margin"] for r in labelled], [r["interaction_right"] for r in labelled])
-    print(f"fitted slopes: base {base_slope:.2f}, interaction {interaction_slope:.2f} "
-          f"(settings now: {settings.confidence_base_slope:g}, {settings.confidence_interaction_slope:g})")
+    interaction_curve = fit_curve([r["interaction_margin"] for r in labelled],
+                                  [r["interaction_right"] for r in labelled])
+    print(f"fitted (offset, slope): base ({base_curve[0]:.2f}, {base_curve[1]:.2f}), interaction "
+          f"({interaction_curve[0]:.2f}, {interaction_curve[1]:.2f}); settings now: base "
+          f"({settings.confidence_base_offset:g}, {settings.confidence_base_slope:g}), interaction "
+          f"({settings.confidence_interaction_offset:g}, {settings.confidence_interaction_slope:g})")
     predicted, observed, flagged = [], [], []
     for r in rows:
-        risks = [_risk(r["base_margin"], base_slope)]
+        risks = [_risk(r["base_margin"], base_curve)]
         right = r["base_right"]
         if r["interaction_margin"] is not None:
-            risks.append(_risk(r["interaction_margin"], interaction_slope))
+            risks.append(_risk(r["interaction_margin"], interaction_curve))
             right = right and bool(r["interaction_right"])
         tie = r["base_margin"] < 1e-9 or (r["interaction_margin"] is not None and r["interaction_margin"] < 1e-9)
         predicted.append(float(np.prod([1 - x for x in risks])))
@@ -145,7 +151,7 @@ def report(rows, settings):
         if inside.any():
             print(f"  {low:4.2f}-{min(high, 1):4.2f}: {inside.sum():4d} recordings, mean predicted "
                   f"{predicted[inside].mean():.3f}, observed {observed[inside].mean():.3f}")
-    print(f"flagged at these slopes: {flagged[observed].sum()}/{observed.sum()} right answers "
+    print(f"flagged at these curves: {flagged[observed].sum()}/{observed.sum()} right answers "
           f"({flagged[observed].mean():.1%}), {flagged[~observed].sum()}/{(~observed).sum()} wrong ones")
     for set_name in SETS:
         mine = np.array([r["set"] == set_name for r in rows])

@@ -81,7 +81,8 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: fl
     """The conditions for the arc (see the module docstring) on raw residual
     vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
     ``noise_m``, the arc's radius and swept angle, ``hand``: the tongs'
-    turn against the arc's angle (``recognize.tracker.measure``) or None, and
+    turn against the angle of the door that tongs and door as one body imply
+    (``recognize.tracker.measure``, with that door's ``radius_m``) or None, and
     the raw positions with the line's direction for the two-stroke check."""
     n = len(e_arc)
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
@@ -100,6 +101,8 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: fl
         kink = np.log10(settings.arc_kink_ratio * (two_lines_rss(r_raw, line_direction) + 1e-12) / max(rss_arc, 1e-12))
     if turned is not None:
         shape = max(shape, turned)
+    if turned is not None and turned > 0:  # the tongs turned with a door: its radius is the one they imply
+        radius_m = hand["radius_m"]
     hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
             "turn_deg": float(np.degrees(turn_rad)), "radius_m": float(radius_m), "hinge_score": float(hinge),

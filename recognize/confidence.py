@@ -15,9 +15,10 @@ likelihoods of the paper (eq. MS) are not calibrated. Each margin is turned
 into the probability that the runner-up is the right answer by a logistic
 curve in the margin,
 
-    P(runner-up) = 1 / (1 + 10^(slope * margin)),
+    P(runner-up) = 1 / (1 + 10^(offset + slope * margin)),
 
-with ``confidence_base_slope`` and ``confidence_interaction_slope`` fitted by
+with ``confidence_base_offset``/``_slope`` and ``confidence_interaction_offset``/
+``_slope`` fitted by
 maximum likelihood on simulated sets with the real-world phenomena (approach
 and release, wobble, tracker lag and scale, doors opened 8-15 deg, rails
 bent 4-7 deg), never on the sets the benchmark reports
@@ -40,9 +41,9 @@ PROBABILITY_FLOOR = 1e-9  # odds against an impossible runner-up stay finite
 TIE_MARGIN = 1e-9  # log10 odds below this are a tie
 
 
-def runner_up_probability(margin: float, slope: float) -> float:
+def runner_up_probability(margin: float, slope: float, offset: float = 0.0) -> float:
     """P(the runner-up is right) for a decision won by ``margin`` (log10)."""
-    return float(1.0 / (1.0 + 10.0 ** np.clip(slope * margin, -300.0, 300.0)))
+    return float(1.0 / (1.0 + 10.0 ** np.clip(offset + slope * margin, -300.0, 300.0)))
 
 
 def _interaction_runner_up(interaction, probabilities):
@@ -55,12 +56,14 @@ def _interaction_runner_up(interaction, probabilities):
 
 def confidence(base_decision, interaction: str | None, probabilities: dict | None, settings) -> dict:
     """The result's ``confidence`` (see the module docstring)."""
-    base_risk = runner_up_probability(base_decision.margin, settings.confidence_base_slope)
+    base_risk = runner_up_probability(base_decision.margin, settings.confidence_base_slope,
+                                      settings.confidence_base_offset)
     tie = base_decision.margin < TIE_MARGIN
     runner_up = margin = interaction_risk = None
     if interaction is not None and probabilities is not None:
         runner_up, margin = _interaction_runner_up(interaction, probabilities)
-        interaction_risk = runner_up_probability(margin, settings.confidence_interaction_slope)
+        interaction_risk = runner_up_probability(margin, settings.confidence_interaction_slope,
+                                                 settings.confidence_interaction_offset)
         tie = tie or margin < TIE_MARGIN
     risks = [base_risk] + ([interaction_risk] if interaction_risk is not None else [])
     ambiguous = tie or max(risks) > settings.ambiguous_probability

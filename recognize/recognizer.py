@@ -418,6 +418,35 @@ def _allow_for_tracker(samples, measured, arc, noise, extent, settings):
     return samples, ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
 
+def _hand(samples, noise, levels, settings):
+    """The tongs' turn against the door that tongs and door as one body imply
+    (``fitting.fit_rigid_axial``: the hinge from pose, so a short arc's
+    imprecise radius does not spoil the angle), or None without orientation."""
+    if samples.world_R_tong is None or samples.has_pose.sum() < 10:
+        return None
+    rows = samples.has_pose
+    pivot = fitting.fit_rigid_axial(samples.position[rows], samples.world_R_tong[rows], np.ones(int(rows.sum())),
+                                    max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)[0]
+    measured = _tracker(samples, pivot.arc, settings)
+    return None if measured is None else {**measured, "radius_m": float(pivot.arc.radius), "hinge": pivot.arc}
+
+
+def _door_from_pose(parts, decision, hand, samples, levels):
+    """The base parts with the arc replaced by the door the pose implies
+    where the tongs turned with it (the base test's hand score) and that door
+    keeps the grasp point within twice the position error level (90th
+    percentile; the tracker's lag is not yet taken out):
+    a short arc's radius and centre from positions alone are loose, the
+    tongs' rotation pins them."""
+    score = decision.statistics["line_vs_arc"].get("hand_score")
+    if decision.base != "axial" or hand is None or score is None or score <= 0:
+        return parts
+    r = samples.position[samples.has_position]
+    if np.percentile(row_norms(hand["hinge"].closest_point(r) - r), 90) > 2.0 * levels.position_m:
+        return parts
+    return {**parts, "axial": hand["hinge"]}
+
+
 def _tracker(samples, arc, settings):
     """The tracker's orientation against the arc's rotation, or None off a door."""
     if arc is None or samples.has_pose.sum() < 10:
@@ -453,11 +482,12 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
     raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
-    hand = _tracker(samples, parts["axial"], settings)
+    hand = _hand(samples, noise, levels, settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
                                  base_weights, noise.position_m, raw_noise.position_m, extent, settings, hand)
     base = decision.base
-    measured = hand if base == "axial" else None
+    parts = _door_from_pose(parts, decision, hand, samples, levels)
+    measured = _tracker(samples, parts["axial"], settings) if base == "axial" else None
     if measured is not None:
         samples, levels = _allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
     models = _fit_catalogue(samples, parts, iterations, noise, levels, settings)

@@ -26,12 +26,13 @@ import dataclasses
 import numpy as np
 from scipy.optimize import minimize
 
-from recognize.geometry import geometry_from_dict
 from recognize.models import MODEL_KEYS
+from recognize.readers.recording import recording_from_columns
+from recognize.readers.tongs import geometry_from_dict
 from recognize.recognizer import recognize
-from recognize.recording import recording_from_columns
 from recognize.settings import Settings
-from recognize.simulate import Noise, random_scenario, simulate
+from recognize.simulation.scenario import Noise, random_scenario
+from recognize.simulation.simulate import simulate
 
 
 def camera(scenario, rng):

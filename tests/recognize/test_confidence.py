@@ -12,9 +12,10 @@ import pytest
 from recognize import recognize, recording_from_columns
 from recognize.base_tests import BaseDecision
 from recognize.confidence import confidence, runner_up_probability
-from recognize.geometry import DEFAULT_TONGS
+from recognize.readers.tongs import DEFAULT_TONGS
 from recognize.settings import Settings
-from recognize.simulate import random_scenario, simulate
+from recognize.simulation.scenario import random_scenario
+from recognize.simulation.simulate import simulate
 
 SETTINGS = Settings(ambiguous_probability=0.1, confidence_base_slope=3.0, confidence_interaction_slope=2.0)
 CLEAR_BASE = BaseDecision("axial", "prismatic", 1.2, {})

@@ -30,6 +30,13 @@ from recognize.samples import Samples, prepare
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between, chordal_mean, row_norms
 
+# A door from pose may leave the grasp point this many times the squared distance
+# of the arc from positions alone (the arc minimises that distance, the door from
+# pose does not): half as much again is within what wobble, noise and what is
+# left of a tracker's lag add to a hinge's one circle, while a hand slipping by a
+# fifth of the door's turn implies an imaginary door whose curvature the path refuses.
+POSE_DOOR_RSS_RATIO = 1.5
+
 
 @dataclass
 class Recognition:
@@ -240,14 +247,20 @@ def _interaction_counts(residuals, models, base, levels, settings):
 
 
 
+def _aligned(samples, measured):
+    """Samples with the orientation aligned by the tracker's lag."""
+    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
+    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
+        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
+        return samples.orientation_advanced(measured["lag_s"])
+    return samples
+
+
 def _allow_for_tracker(samples, measured, arc, noise, extent, settings):
     """Samples with the orientation aligned by the tracker's lag and, where
     the scale is a tracker's error, with that error taken out
     (``recognize.tracker``), and the error levels for them."""
-    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
-    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
-        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
-        samples = samples.orientation_advanced(measured["lag_s"])
+    samples = _aligned(samples, measured)
     if tracker.within_tolerance(measured, settings):
         rows = samples.has_pose
         world_R_tong = samples.world_R_tong.copy()
@@ -258,31 +271,40 @@ def _allow_for_tracker(samples, measured, arc, noise, extent, settings):
     return samples, ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
 
 
-def _hand(samples, noise, levels, settings):
-    """The tongs' turn against the door that tongs and door as one body imply
-    (``fitting.fit_rigid_axial``: the hinge from pose, so a short arc's
-    imprecise radius does not spoil the angle), or None without orientation."""
+def _hand(samples, arc, noise, levels, settings):
+    """The tongs' turn against the door (``recognize.tracker.measure``, with
+    that door as ``hinge`` and its ``radius_m``), or None without orientation.
+
+    The door is the one tongs and door as one body imply
+    (``fitting.fit_rigid_axial``: the hinge from pose, so a short arc's loose
+    radius does not spoil the angle) when it keeps the grasp point about as
+    close as the arc from positions alone does (squared distances at most
+    ``POSE_DOOR_RSS_RATIO`` times the arc's): a hand that slips implies an
+    imaginary larger door, whose curvature the positions refuse. Otherwise it
+    is the arc.
+    """
     if samples.world_R_tong is None or samples.has_pose.sum() < 10:
         return None
     rows = samples.has_pose
-    pivot = fitting.fit_rigid_axial(samples.position[rows], samples.world_R_tong[rows], np.ones(int(rows.sum())),
+    r = samples.position[rows]
+    lagged = _tracker(samples, arc, settings)  # the lag first: a rigid body needs pose at one time
+    aligned = _aligned(samples, lagged) if lagged is not None else samples
+    pivot = fitting.fit_rigid_axial(r, aligned.world_R_tong[rows], np.ones(int(rows.sum())),
                                     max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)[0]
-    measured = _tracker(samples, pivot.arc, settings)
-    return None if measured is None else {**measured, "radius_m": float(pivot.arc.radius), "hinge": pivot.arc}
+    rss_pivot = float(np.sum((pivot.arc.closest_point(r) - r) ** 2))
+    rss_arc = float(np.sum((arc.closest_point(r) - r) ** 2))
+    hinge = pivot.arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
+    measured = _tracker(samples, hinge, settings)
+    return None if measured is None else {**measured, "radius_m": float(hinge.radius), "hinge": hinge}
 
 
-def _door_from_pose(parts, decision, hand, samples, levels):
-    """The base parts with the arc replaced by the door the pose implies
-    where the tongs turned with it (the base test's hand score) and that door
-    keeps the grasp point within twice the position error level (90th
-    percentile; the tracker's lag is not yet taken out):
-    a short arc's radius and centre from positions alone are loose, the
-    tongs' rotation pins them."""
+def _door_from_pose(parts, decision, hand):
+    """The base parts with the arc replaced by the door ``_hand`` measured
+    against where the tongs turned with it (the base test's hand score): a
+    short arc's radius and centre from positions alone are loose, the tongs'
+    rotation pins them."""
     score = decision.statistics["line_vs_arc"].get("hand_score")
     if decision.base != "axial" or hand is None or score is None or score <= 0:
-        return parts
-    r = samples.position[samples.has_position]
-    if np.percentile(row_norms(hand["hinge"].closest_point(r) - r), 90) > 2.0 * levels.position_m:
         return parts
     return {**parts, "axial": hand["hinge"]}
 
@@ -316,11 +338,11 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
     raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
-    hand = _hand(samples, noise, levels, settings)
+    hand = _hand(samples, parts["axial"], noise, levels, settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
                                  base_weights, noise.position_m, raw_noise.position_m, extent, settings, hand)
     base = decision.base
-    parts = _door_from_pose(parts, decision, hand, samples, levels)
+    parts = _door_from_pose(parts, decision, hand)
     measured = _tracker(samples, parts["axial"], settings) if base == "axial" else None
     if measured is not None:
         samples, levels = _allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)

@@ -26,6 +26,8 @@ import dataclasses
 import numpy as np
 from scipy.optimize import minimize
 
+from recognize.base_tests import TESTS
+from recognize.confidence import INTERACTION_CURVES
 from recognize.models import MODEL_KEYS
 from recognize.readers.recording import recording_from_columns
 from recognize.readers.tongs import geometry_from_dict
@@ -104,45 +106,57 @@ def collect(per_set, seed):
             if result["interaction"] is not None and result["base"] == scenario.base:
                 interaction_right = result["interaction"] == scenario.interaction
             rows.append({"set": set_name, "base_margin": c["base_margin"], "base_right": result["base"] == scenario.base,
+                         "base_test": c["base_test"], "interaction_evidence": c["interaction_evidence"],
                          "interaction_margin": c["interaction_margin"], "interaction_right": interaction_right})
     return rows
 
 
 def fit_curve(margins, right):
-    """Maximum-likelihood (offset, slope) of P(right) = 1 / (1 + 10^(-(offset + slope * margin)))."""
-    margins, right = np.asarray(margins, float), np.asarray(right, bool)
+    """Maximum-likelihood (offset, slope) of P(right) = 1 / (1 + 10^(-(offset + slope * margin))),
+    with one right and one wrong answer at margin 0 as the prior."""
+    margins = np.concatenate([np.asarray(margins, float), [0.0, 0.0]])
+    right = np.concatenate([np.asarray(right, bool), [True, False]])
 
     def negative_log_likelihood(x):
         z = np.clip((x[0] + x[1] * margins) * np.log(10.0), -700, 700)
         return float(np.sum(np.where(right, np.logaddexp(0, -z), np.logaddexp(0, z))))
 
-    fit = minimize(negative_log_likelihood, x0=[0.5, 3.0], bounds=[(-3.0, 5.0), (0.05, 60.0)])
-    return float(fit.x[0]), float(fit.x[1])
+    fit = minimize(negative_log_likelihood, x0=[0.0, 3.0], bounds=[(-3.0, 5.0), (0.05, 30.0)])
+    return round(float(fit.x[0]), 2), round(float(fit.x[1]), 2)
 
 
 def _risk(margin, curve):
     return 1.0 / (1.0 + 10.0 ** np.clip(curve[0] + curve[1] * np.asarray(margin, float), -300, 300))
 
 
-def report(rows, settings):
-    base_curve = fit_curve([r["base_margin"] for r in rows], [r["base_right"] for r in rows])
+def curves(rows):
+    """The calibrated curves per deciding base statistic and per interaction evidence."""
+    base = {test: fit_curve([r["base_margin"] for r in rows if r["base_test"] == test],
+                            [r["base_right"] for r in rows if r["base_test"] == test]) for test in TESTS}
     labelled = [r for r in rows if r["interaction_right"] is not None]
-    interaction_curve = fit_curve([r["interaction_margin"] for r in labelled],
-                                  [r["interaction_right"] for r in labelled])
-    print(f"fitted (offset, slope): base ({base_curve[0]:.2f}, {base_curve[1]:.2f}), interaction "
-          f"({interaction_curve[0]:.2f}, {interaction_curve[1]:.2f}); settings now: base "
-          f"({settings.confidence_base_offset:g}, {settings.confidence_base_slope:g}), interaction "
-          f"({settings.confidence_interaction_offset:g}, {settings.confidence_interaction_slope:g})")
+    interaction = {kind: fit_curve([r["interaction_margin"] for r in labelled if r["interaction_evidence"] == kind],
+                                   [r["interaction_right"] for r in labelled if r["interaction_evidence"] == kind])
+                   for kind in INTERACTION_CURVES}
+    return base, interaction
+
+
+def report(rows, settings):
+    base_curves, interaction_curves = curves(rows)
+    print(f"BASE_CURVES = {base_curves}")
+    print(f"INTERACTION_CURVES = {interaction_curves}")
+    for test in TESTS:
+        mine = [r for r in rows if r["base_test"] == test]
+        print(f"  base decided by {test:<12} {len(mine):4d} recordings, wrong {sum(not r['base_right'] for r in mine)}")
     predicted, observed, flagged = [], [], []
     for r in rows:
-        risks = [_risk(r["base_margin"], base_curve)]
+        risks = [_risk(r["base_margin"], base_curves[r["base_test"]])]
         right = r["base_right"]
         if r["interaction_margin"] is not None:
-            risks.append(_risk(r["interaction_margin"], interaction_curve))
-            right = right and bool(r["interaction_right"])
+            risks.append(_risk(r["interaction_margin"], interaction_curves[r["interaction_evidence"]]))
+            right = right and r["interaction_right"] is not False
         tie = r["base_margin"] < 1e-9 or (r["interaction_margin"] is not None and r["interaction_margin"] < 1e-9)
         predicted.append(float(np.prod([1 - x for x in risks])))
-        observed.append(right)
+        observed.append(bool(right))
         flagged.append(tie or max(risks) > settings.ambiguous_probability)
     predicted, observed, flagged = np.array(predicted), np.array(observed), np.array(flagged)
     print("reliability (predicted probability of the answer being right against the observed accuracy):")
@@ -152,8 +166,9 @@ def report(rows, settings):
         if inside.any():
             print(f"  {low:4.2f}-{min(high, 1):4.2f}: {inside.sum():4d} recordings, mean predicted "
                   f"{predicted[inside].mean():.3f}, observed {observed[inside].mean():.3f}")
-    print(f"flagged at these curves: {flagged[observed].sum()}/{observed.sum()} right answers "
-          f"({flagged[observed].mean():.1%}), {flagged[~observed].sum()}/{(~observed).sum()} wrong ones")
+    print(f"flagged at ambiguous_probability {settings.ambiguous_probability:g}: {flagged[observed].sum()}/"
+          f"{observed.sum()} right answers ({flagged[observed].mean():.1%}), {flagged[~observed].sum()}/"
+          f"{(~observed).sum()} wrong ones")
     for set_name in SETS:
         mine = np.array([r["set"] == set_name for r in rows])
         print(f"  {set_name:<28} {observed[mine].sum():3d}/{mine.sum():3d} right, flagged right "

@@ -18,9 +18,8 @@ leave-one-source-out figure for the settings that were chosen after looking at
 real data (``hinge_max_radius_m``, ``tracker_scale_tolerance``): for each source
 held out, each is chosen on a grid by the accuracy on the other sources (ties:
 the value nearest the default, which physics set) and the held-out source is
-scored with that choice. ``second_set-*`` files are byte-identical copies of
-``mechanisms_iros_2010-*`` ones, so sources are the objects (dishwasher,
-drawer, left door, right door, kitchen fronts), both sets of one object in one fold.
+scored with that choice. Sources are the objects (dishwasher, drawer, left
+door, right door, kitchen fronts): 36 distinct recordings.
 
 Then the time of ``recognize`` (reading excluded) on 5 s, 200 Hz recordings and
 how it grows with length, with the machine's load average. Run by hand;

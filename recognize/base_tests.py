@@ -63,6 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import f as fisher
 
+TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
 WIDTH_PERCENTILE = 90
 
@@ -73,6 +74,7 @@ class BaseDecision:
     runner_up: str
     margin: float  # log10 distance of the deciding statistic from its threshold
     statistics: dict  # what the tests measured, for the result's evidence
+    test: str = "significance"  # which statistic decided: one of TESTS
 
 
 def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: float, turn_rad: float,
@@ -104,10 +106,12 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: fl
     if turned is not None and turned > 0:  # the tongs turned with a door: its radius is the one they imply
         radius_m = hand["radius_m"]
     hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
+    scores = {"significance": significance, "shape": shape, "hinge": hinge, "kink": kink}
+    binding = min(scores, key=scores.get)  # the condition nearest to failing (or failing most)
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
             "turn_deg": float(np.degrees(turn_rad)), "radius_m": float(radius_m), "hinge_score": float(hinge),
-            "hand_score": turned, "kink_score": float(min(kink, 3.0)),
-            "score": float(max(min(significance, shape, hinge, kink), SCORE_FLOOR))}
+            "hand_score": turned, "kink_score": float(min(kink, 3.0)), "deciding": binding,
+            "score": float(max(scores[binding], SCORE_FLOOR))}
 
 
 def hand_score(hand: dict | None, settings) -> float | None:
@@ -186,8 +190,8 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
                          plane.normal, noise_m, extent_m, settings)
     statistics = {"line_vs_arc": arc, "path_vs_plane": planar}
     if planar["score"] > 0:
-        return BaseDecision("planar", path, planar["score"], statistics)
+        return BaseDecision("planar", path, planar["score"], statistics, "plane")
     other = "prismatic" if path == "axial" else "axial"
     if abs(arc["score"]) <= abs(planar["score"]):
-        return BaseDecision(path, other, abs(arc["score"]), statistics)
-    return BaseDecision(path, "planar", abs(planar["score"]), statistics)
+        return BaseDecision(path, other, abs(arc["score"]), statistics, arc["deciding"])
+    return BaseDecision(path, "planar", abs(planar["score"]), statistics, "plane")

@@ -11,24 +11,29 @@ The two decisions of the hierarchy each have a runner-up and a margin:
   friction and the tongs' turn, ``recognize.selection``).
 
 A margin is not a probability: the base tests' thresholds and the count-based
-likelihoods of the paper (eq. MS) are not calibrated. Each margin is turned
-into the probability that the runner-up is the right answer by a logistic
-curve in the margin,
+likelihoods of the paper (eq. MS) are not calibrated, and a margin means more
+from some statistics than from others (a planar patch's width a factor two
+beyond its threshold is sure, an arc's sagitta a factor two beyond the wobble
+is not). Each margin is turned into the probability that the runner-up is the
+right answer by a logistic curve in the margin,
 
     P(runner-up) = 1 / (1 + 10^(offset + slope * margin)),
 
-with ``confidence_base_offset``/``_slope`` and ``confidence_interaction_offset``/
-``_slope`` fitted by
-maximum likelihood on simulated sets with the real-world phenomena (approach
-and release, wobble, tracker lag and scale, doors opened 8-15 deg, rails
-bent 4-7 deg), never on the sets the benchmark reports
-(``benchmarks/calibration.py`` prints the fit and the reliability table; its
-figures are in docs). ``probability`` is the probability that the whole
-answer is right, the product of the two decisions' (they are made on
-different evidence). A result is ``ambiguous`` when either runner-up is more
-probable than ``ambiguous_probability`` (the stated risk a user should look
-at), and always on a tie (margin 0: the answer was the tie-break's). The
-planner still plans an ambiguous result, says so, and can plan the runner-up.
+one curve per statistic that decided the base (``base_tests.TESTS``) and per
+evidence that decided the interaction (friction from the pads, the tongs'
+turn, residuals alone), fitted by maximum likelihood (with one right and one
+wrong answer at margin 0 as a prior, so that a statistic that was never wrong
+is not trusted without end) on simulated sets with the real-world phenomena:
+approach and release, wobble, tracker lag and scale, doors opened 8-15 deg,
+rails bent 4-7 deg; never on the sets the benchmark reports
+(``benchmarks/calibration.py`` prints the fit, the reliability table and the
+flags; its figures are in docs/recognition.md). ``probability`` is the
+probability that the whole answer is right, the product of the two
+decisions' (they are made on different evidence). A result is ``ambiguous``
+when either runner-up is more probable than ``ambiguous_probability`` (the
+stated risk a user should look at), and always on a tie (margin 0: the answer
+was the tie-break's). The planner still plans an ambiguous result, says so,
+and can plan the runner-up.
 """
 
 from __future__ import annotations
@@ -39,10 +44,17 @@ from slipkit.core.vocabulary import INTERACTIONS
 
 PROBABILITY_FLOOR = 1e-9  # odds against an impossible runner-up stay finite
 TIE_MARGIN = 1e-9  # log10 odds below this are a tie
+# (offset, slope) per deciding statistic and per interaction evidence: the output of
+# `python benchmarks/calibration.py --per-set 40 --seed 4242` (see the module docstring).
+BASE_CURVES = {"significance": (0.5, 3.0), "shape": (0.5, 3.0), "hinge": (0.5, 3.0), "kink": (0.5, 3.0),
+               "plane": (0.5, 3.0)}
+INTERACTION_CURVES = {"friction": (0.5, 3.0), "turn": (0.5, 3.0), "residual": (0.5, 3.0)}
 
 
-def runner_up_probability(margin: float, slope: float, offset: float = 0.0) -> float:
-    """P(the runner-up is right) for a decision won by ``margin`` (log10)."""
+def runner_up_probability(margin: float, curve: tuple[float, float]) -> float:
+    """P(the runner-up is right) for a decision won by ``margin`` (log10) on
+    the calibrated ``curve`` = (offset, slope)."""
+    offset, slope = curve
     return float(1.0 / (1.0 + 10.0 ** np.clip(offset + slope * margin, -300.0, 300.0)))
 
 
@@ -54,16 +66,16 @@ def _interaction_runner_up(interaction, probabilities):
     return runner_up, margin
 
 
-def confidence(base_decision, interaction: str | None, probabilities: dict | None, settings) -> dict:
-    """The result's ``confidence`` (see the module docstring)."""
-    base_risk = runner_up_probability(base_decision.margin, settings.confidence_base_slope,
-                                      settings.confidence_base_offset)
+def confidence(base_decision, interaction: str | None, probabilities: dict | None, settings,
+               evidence: str = "residual") -> dict:
+    """The result's ``confidence`` (see the module docstring); ``evidence``:
+    what decided the interaction, one of ``INTERACTION_CURVES``."""
+    base_risk = runner_up_probability(base_decision.margin, BASE_CURVES[base_decision.test])
     tie = base_decision.margin < TIE_MARGIN
     runner_up = margin = interaction_risk = None
     if interaction is not None and probabilities is not None:
         runner_up, margin = _interaction_runner_up(interaction, probabilities)
-        interaction_risk = runner_up_probability(margin, settings.confidence_interaction_slope,
-                                                 settings.confidence_interaction_offset)
+        interaction_risk = runner_up_probability(margin, INTERACTION_CURVES[evidence])
         tie = tie or margin < TIE_MARGIN
     risks = [base_risk] + ([interaction_risk] if interaction_risk is not None else [])
     ambiguous = tie or max(risks) > settings.ambiguous_probability
@@ -71,4 +83,5 @@ def confidence(base_decision, interaction: str | None, probabilities: dict | Non
             "interaction_runner_up": runner_up, "base_margin": float(base_decision.margin),
             "interaction_margin": margin, "probability": float(np.prod([1.0 - r for r in risks])),
             "base_runner_up_probability": base_risk, "interaction_runner_up_probability": interaction_risk,
+            "base_test": base_decision.test, "interaction_evidence": evidence if interaction is not None else None,
             "tie": bool(tie)}

@@ -110,28 +110,29 @@ def arc_from(r, w, centre, axis, radius):
     first = np.flatnonzero(w > 0)[0]
     zero = Arc(center=centre, axis=axis, radius=radius, zero_direction=None).in_plane_direction(r[[first]])[0]
     arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=zero)
-    angles = np.unwrap(arc.coordinate(r[w > 0]))
-    if angles[-1] - angles[0] < 0:
+    steps = np.diff(arc.coordinate(r[w > 0]))
+    if np.sum((steps + np.pi) % (2.0 * np.pi) - np.pi) < 0:  # the net turn, unwrapped
         arc = Arc(center=centre, axis=-axis, radius=radius, zero_direction=zero)
     return arc
 
 
-def fit_arc(r, weights, floor_m, iterations):
+def fit_arc(r, weights, floor_m, iterations, line=None):
     """Circle in 3-D (``recognize.circle_fit``): the closed-form starts on all
     rows and on the robust line's inliers, each refined, the best by robust
     cost; then IRLS with damped geometric steps. The limit of the robust line
     competes at the end, so the arc never costs more than the line
-    (``recognize.nesting``)."""
+    (``recognize.nesting``). ``line``: the line fit (part, weights,
+    iterations) of the same rows, when made already."""
     allowed = weights
-    line_part, line_weights, _ = fit_line(r, weights, floor_m, iterations)
+    line_part, line_weights, _ = fit_line(r, weights, floor_m, iterations) if line is None else line
     line = line_limit(r, line_weights)
     scale = nesting.common_scale(row_norms(line_part.constraints(r)), line_weights, floor_m)
     starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights)
-    candidates = [circle_fit.refine(r, weights, start) for start in starts] + [line]
+    candidates = [circle_fit.refine(r, weights, start, steps=2) for start in starts] + [line]
     state = [min(candidates, key=lambda c: nesting.circle_cost(r, c, allowed, scale))]
 
     def refit(w):
-        state[0] = circle_fit.refine(r, w, state[0])
+        state[0] = circle_fit.refine(r, w, state[0], steps=2)
         return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
     def residual(arc):

@@ -60,7 +60,7 @@ def _turn(samples) -> float:
     return 2.0 * float(np.percentile(angle_between(A, mean), 98))
 
 
-def _rigid_axial(arc, r, A, weights, noise, levels, settings):
+def _rigid_axial(arc, r, A, weights, noise, levels, settings, pivot=None):
     """The rigid axial model of the chosen arc, and its IRLS iterations.
 
     Tongs and door as one body are first fitted from pose alone (the pivot
@@ -75,9 +75,13 @@ def _rigid_axial(arc, r, A, weights, noise, levels, settings):
     hypothesis needs another, imaginary door (a hand that turns less than
     the door does it: slip), and the pivot model is returned with its own
     hinge, which ``_interaction_counts`` counts as missing every pose.
+    ``pivot``: that fit already made (``_hand``, on the same poses before the
+    tracker's scale was taken out, which turns them about the hinge only).
     """
-    pivot, _, iterations = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5),
-                                                   levels.orientation_rad, settings.irls_iterations)
+    if pivot is None:
+        pivot = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5), levels.orientation_rad,
+                                        settings.irls_iterations)
+    pivot, _, iterations = pivot
     if _another_hinge(pivot.arc, arc, settings):
         return ConstraintModel(pivot.arc, "rigid", pivot), iterations
     # The same hinge, about the axis the tongs' rotation gives: a path of a few
@@ -104,14 +108,15 @@ def _fit_bases(samples, noise, settings):
     w0 = np.ones(len(r))
     floor = max(noise.position_m, 1e-5)
     it = settings.irls_iterations
-    fits = {"prismatic": fitting.fit_line(r, w0, floor, it), "axial": fitting.fit_arc(r, w0, floor, it)}
+    fits = {"prismatic": fitting.fit_line(r, w0, floor, it)}
+    fits["axial"] = fitting.fit_arc(r, w0, floor, it, fits["prismatic"])
     special = fitting.planes_holding(r, w0, fits["prismatic"][0], fits["axial"][0])
     fits["planar"] = fitting.fit_plane(r, w0, floor, it, special)
     return ({b: fit[0] for b, fit in fits.items()}, {b: fit[1] for b, fit in fits.items()},
             {f"{b}/free": fit[2] for b, fit in fits.items()})
 
 
-def _fit_catalogue(samples, parts, iterations, noise, levels, settings):
+def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=None):
     """The nine models on the fitted base parts: orientation parts fitted to the poses."""
     models = {f"{b}/free": ConstraintModel(parts[b], "free", None) for b in BASES}
     if samples.world_R_tong is None or samples.has_pose.sum() < 4:
@@ -123,7 +128,7 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings):
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
     models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
-        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings)
+        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings, pivot)
     door = models["axial/rigid"].orientation_part
     special = fitting.slips_holding(fixed, door if isinstance(door, RigidAxial) else None)
     slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it, special)
@@ -290,12 +295,14 @@ def _hand(samples, arc, noise, levels, settings):
     lagged = _tracker(samples, arc, settings)  # the lag first: a rigid body needs pose at one time
     aligned = _aligned(samples, lagged) if lagged is not None else samples
     pivot = fitting.fit_rigid_axial(r, aligned.world_R_tong[rows], np.ones(int(rows.sum())),
-                                    max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)[0]
-    rss_pivot = float(np.sum((pivot.arc.closest_point(r) - r) ** 2))
+                                    max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)
+    rss_pivot = float(np.sum((pivot[0].arc.closest_point(r) - r) ** 2))
     rss_arc = float(np.sum((arc.closest_point(r) - r) ** 2))
-    hinge = pivot.arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
-    measured = _tracker(samples, hinge, settings)
-    return None if measured is None else {**measured, "radius_m": float(hinge.radius), "hinge": hinge}
+    hinge = pivot[0].arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
+    measured = _tracker(samples, hinge, settings) if hinge is not arc else lagged
+    if measured is None:
+        return None
+    return {**measured, "radius_m": float(hinge.radius), "hinge": hinge, "pivot": pivot, "on_arc": lagged}
 
 
 def _door_from_pose(parts, decision, hand):
@@ -343,10 +350,15 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
                                  base_weights, noise.position_m, raw_noise.position_m, extent, settings, hand)
     base = decision.base
     parts = _door_from_pose(parts, decision, hand)
-    measured = _tracker(samples, parts["axial"], settings) if base == "axial" else None
+    measured = None
+    if base == "axial" and hand is not None:  # measured already, against the door or the arc
+        measured = {key: hand[key] for key in tracker.MEASURED} if parts["axial"] is hand["hinge"] else hand["on_arc"]
+    elif base == "axial":
+        measured = _tracker(samples, parts["axial"], settings)
     if measured is not None:
         samples, levels = _allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
-    models = _fit_catalogue(samples, parts, iterations, noise, levels, settings)
+    models = _fit_catalogue(samples, parts, iterations, noise, levels, settings,
+                            hand["pivot"] if hand is not None else None)
     motion = _Motion.of(samples, noise, settings)
     residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
 
@@ -376,7 +388,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         levels=levels, base_counts=base_counts, interaction_counts=counts,
         probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings,
         engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, p_turn, noise),
-        confidence=confidence(decision, interaction, probabilities, settings))
+        confidence=confidence(decision, interaction, probabilities, settings,
+                              "friction" if p_friction is not None else "turn" if p_turn is not None else "residual"))
     return Recognition(result, residuals, mu_k, settings, models, samples.t)
 
 

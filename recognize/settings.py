@@ -92,17 +92,12 @@ class Settings:
     # 11-19 %; the subtlest simulated slip, 10 deg over 40 deg, is a scale of 0.75).
     tracker_max_lag_s: float = 0.15
     tracker_scale_tolerance: float = 0.15
-    # Confidence (recognize.confidence): each decision's margin (log10) becomes the
-    # probability that its runner-up is right, 1 / (1 + 10^(offset + slope * margin)),
-    # offsets and slopes fitted on simulated sets with the real-world phenomena
-    # (benchmarks/calibration.py, never the benchmark's own sets); a result is
-    # ambiguous when a runner-up is more probable than ambiguous_probability (a risk
-    # of one in ten is worth a look), and on every tie.
+    # Confidence (recognize.confidence): each decision's margin becomes the probability
+    # that its runner-up is right by a curve calibrated on simulated sets with the
+    # real-world phenomena (benchmarks/calibration.py, never the benchmark's own sets);
+    # a result is ambiguous when a runner-up is more probable than ambiguous_probability
+    # (a risk of one in ten is worth a look before a robot replays it), and on every tie.
     ambiguous_probability: float = 0.1
-    confidence_base_offset: float = 0.0
-    confidence_base_slope: float = 3.0
-    confidence_interaction_offset: float = 0.0
-    confidence_interaction_slope: float = 3.0
     # A rigid axial model whose hinge centre is farther than this fraction of the
     # radius from the base arc's centre is not the rigid model of that base.
     rigid_centre_tolerance_fraction: float = 0.25

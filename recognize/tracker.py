@@ -34,6 +34,7 @@ from recognize.selection import blurred_uniform
 from slipkit.core.rotations import orthonormal_basis, rotations_about_axis
 
 LAG_STEP_S = 0.005
+MEASURED = ("lag_s", "scale", "bias_rad", "residual_rad", "departure_p95_rad", "door_turn_rad")  # measure's keys
 EDGE_SOFTNESS = 0.02  # scale units: how sharply each interaction's range ends
 SLIP_SCALE_LOW = -0.5  # a slipping hand may turn back a little against the door
 FREE_SCALE_RANGE = (-1.0, 2.0)  # a ball joint: the tongs turn any way

@@ -246,7 +246,7 @@ def test_real_corpus_scored_like_its_recognitions(capsys):
     real = Path(__file__).resolve().parents[2] / "data" / "real"
     truth = json.loads((real / "truth.json").read_text())
     status, figures = _evaluate_json([str(real), "--workers", "2"], capsys)
-    assert status == 0 and figures["n"] == len(truth) == 58
+    assert status == 0 and figures["n"] == len(truth) == 36
     assert main(["recognize", "--json", "--workers", "2", *(str(real / f"{stem}.csv") for stem in truth)]) == 0
     results = {Path(r["file"]).stem: r for r in map(json.loads, capsys.readouterr().out.splitlines())}
     base = [results[s]["base"] == t["base"] for s, t in truth.items()]
@@ -259,4 +259,4 @@ def test_real_corpus_scored_like_its_recognitions(capsys):
     assert len(figures["misses"]) == base.count(False) + overall.count(False) - sum(
         1 for s in labelled if results[s]["base"] != truth[s]["base"])
     assert set(figures["per_source"]) == {s.rsplit("-", 1)[0] for s in truth}
-    assert sum(scores["n"] for scores in figures["per_source"].values()) == 58
+    assert sum(scores["n"] for scores in figures["per_source"].values()) == 36

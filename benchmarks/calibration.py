@@ -26,8 +26,7 @@ import dataclasses
 import numpy as np
 from scipy.optimize import minimize
 
-from recognize.base_tests import TESTS
-from recognize.confidence import INTERACTION_CURVES
+from recognize.confidence import ARC_CURVES, INTERACTION_CURVES
 from recognize.models import MODEL_KEYS
 from recognize.readers.recording import recording_from_columns
 from recognize.readers.tongs import geometry_from_dict
@@ -105,8 +104,13 @@ def collect(per_set, seed):
             interaction_right = None
             if result["interaction"] is not None and result["base"] == scenario.base:
                 interaction_right = result["interaction"] == scenario.interaction
+            tests = result["evidence"]["base_tests"]
+            arc, plane = tests["line_vs_arc"], tests["path_vs_plane"]
+            arc_right = None if scenario.base == "planar" else (arc["score"] > 0) == (scenario.base == "axial")
             rows.append({"set": set_name, "base_margin": c["base_margin"], "base_right": result["base"] == scenario.base,
-                         "base_test": c["base_test"], "interaction_evidence": c["interaction_evidence"],
+                         "arc_margin": abs(arc["score"]), "arc_test": arc["deciding"], "arc_right": arc_right,
+                         "plane_margin": abs(plane["score"]), "plane_right": (plane["score"] > 0) == (scenario.base == "planar"),
+                         "planar_answer": result["base"] == "planar", "interaction_evidence": c["interaction_evidence"],
                          "interaction_margin": c["interaction_margin"], "interaction_right": interaction_right})
     return rows
 
@@ -131,25 +135,37 @@ def _risk(margin, curve):
 
 def curves(rows):
     """The calibrated curves per deciding base statistic and per interaction evidence."""
-    base = {test: fit_curve([r["base_margin"] for r in rows if r["base_test"] == test],
-                            [r["base_right"] for r in rows if r["base_test"] == test]) for test in TESTS}
+    arcs = [r for r in rows if r["arc_right"] is not None]
+    arc = {test: fit_curve([r["arc_margin"] for r in arcs if r["arc_test"] == test],
+                           [r["arc_right"] for r in arcs if r["arc_test"] == test]) for test in ARC_CURVES}
+    plane = fit_curve([r["plane_margin"] for r in rows], [r["plane_right"] for r in rows])
     labelled = [r for r in rows if r["interaction_right"] is not None]
     interaction = {kind: fit_curve([r["interaction_margin"] for r in labelled if r["interaction_evidence"] == kind],
                                    [r["interaction_right"] for r in labelled if r["interaction_evidence"] == kind])
                    for kind in INTERACTION_CURVES}
-    return base, interaction
+    return arc, plane, interaction
+
+
+def _base_risk(r, arc_curves, plane_curve):
+    plane_risk = _risk(r["plane_margin"], plane_curve)
+    if r["planar_answer"]:  # as recognize.confidence.base_runner_up_risk
+        return plane_risk
+    return 1.0 - (1.0 - _risk(r["arc_margin"], arc_curves[r["arc_test"]])) * (1.0 - plane_risk)
 
 
 def report(rows, settings):
-    base_curves, interaction_curves = curves(rows)
-    print(f"BASE_CURVES = {base_curves}")
+    arc_curves, plane_curve, interaction_curves = curves(rows)
+    print(f"ARC_CURVES = {arc_curves}")
+    print(f"PLANE_CURVE = {plane_curve}")
     print(f"INTERACTION_CURVES = {interaction_curves}")
-    for test in TESTS:
-        mine = [r for r in rows if r["base_test"] == test]
-        print(f"  base decided by {test:<12} {len(mine):4d} recordings, wrong {sum(not r['base_right'] for r in mine)}")
+    for test in ARC_CURVES:
+        mine = [r for r in rows if r["arc_test"] == test and r["arc_right"] is not None]
+        print(f"  line against arc decided by {test:<12} {len(mine):4d} recordings, wrong "
+              f"{sum(not r['arc_right'] for r in mine)}")
+    print(f"  path against plane: wrong {sum(not r['plane_right'] for r in rows)} of {len(rows)}")
     predicted, observed, flagged = [], [], []
     for r in rows:
-        risks = [_risk(r["base_margin"], base_curves[r["base_test"]])]
+        risks = [_base_risk(r, arc_curves, plane_curve)]
         right = r["base_right"]
         if r["interaction_margin"] is not None:
             risks.append(_risk(r["interaction_margin"], interaction_curves[r["interaction_evidence"]]))

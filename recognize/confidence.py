@@ -19,8 +19,9 @@ right answer by a logistic curve in the margin,
 
     P(runner-up) = 1 / (1 + 10^(offset + slope * margin)),
 
-one curve per statistic that decided the base (``base_tests.TESTS``) and per
-evidence that decided the interaction (friction from the pads, the tongs'
+one curve for the plane test and one per statistic that decided the line
+against the arc (``base_tests.TESTS``), and one per evidence that decided the
+interaction (friction from the pads, the tongs'
 turn, residuals alone), fitted by maximum likelihood (with one right and one
 wrong answer at margin 0 as a prior, so that a statistic that was never wrong
 is not trusted without end) on simulated sets with the real-world phenomena:
@@ -46,9 +47,9 @@ PROBABILITY_FLOOR = 1e-9  # odds against an impossible runner-up stay finite
 TIE_MARGIN = 1e-9  # log10 odds below this are a tie
 # (offset, slope) per deciding statistic and per interaction evidence: the output of
 # `python benchmarks/calibration.py --per-set 40 --seed 4242` (see the module docstring).
-BASE_CURVES = {"significance": (0.5, 3.0), "shape": (0.5, 3.0), "hinge": (0.5, 3.0), "kink": (0.5, 3.0),
-               "plane": (0.5, 3.0)}
-INTERACTION_CURVES = {"friction": (0.5, 3.0), "turn": (0.5, 3.0), "residual": (0.5, 3.0)}
+ARC_CURVES = {"significance": (-0.08, 0.19), "shape": (-0.2, 0.77), "hinge": (0.01, 5.84), "kink": (-0.2, 14.03)}
+PLANE_CURVE = (0.0, 30.0)
+INTERACTION_CURVES = {"friction": (0.23, 0.62), "turn": (-1.1, 3.04), "residual": (0.0, 3.0)}
 
 
 def runner_up_probability(margin: float, curve: tuple[float, float]) -> float:
@@ -56,6 +57,24 @@ def runner_up_probability(margin: float, curve: tuple[float, float]) -> float:
     the calibrated ``curve`` = (offset, slope)."""
     offset, slope = curve
     return float(1.0 / (1.0 + 10.0 ** np.clip(offset + slope * margin, -300.0, 300.0)))
+
+
+def base_runner_up_risk(base_decision) -> tuple[float, str]:
+    """P(the base is wrong) and the likelier other base. The base passes two
+    tests (``recognize.base_tests``): line against arc, whose score is its
+    deciding statistic's (``line_vs_arc.deciding``), and the path against the
+    plane; each has its curve. A planar answer is wrong when the plane test
+    is; a line or an arc when either test is (they are on different evidence)."""
+    statistics = base_decision.statistics
+    if "line_vs_arc" not in statistics:  # a decision made by hand (tests, old results)
+        return runner_up_probability(base_decision.margin, PLANE_CURVE), base_decision.runner_up
+    arc, plane = statistics["line_vs_arc"], statistics["path_vs_plane"]
+    plane_risk = runner_up_probability(abs(plane["score"]), PLANE_CURVE)
+    if base_decision.base == "planar":
+        return plane_risk, base_decision.runner_up
+    arc_risk = runner_up_probability(abs(arc["score"]), ARC_CURVES[arc["deciding"]])
+    other = "prismatic" if base_decision.base == "axial" else "axial"
+    return 1.0 - (1.0 - arc_risk) * (1.0 - plane_risk), other if arc_risk >= plane_risk else "planar"
 
 
 def _interaction_runner_up(interaction, probabilities):
@@ -70,7 +89,7 @@ def confidence(base_decision, interaction: str | None, probabilities: dict | Non
                evidence: str = "residual") -> dict:
     """The result's ``confidence`` (see the module docstring); ``evidence``:
     what decided the interaction, one of ``INTERACTION_CURVES``."""
-    base_risk = runner_up_probability(base_decision.margin, BASE_CURVES[base_decision.test])
+    base_risk, base_runner_up = base_runner_up_risk(base_decision)
     tie = base_decision.margin < TIE_MARGIN
     runner_up = margin = interaction_risk = None
     if interaction is not None and probabilities is not None:
@@ -79,7 +98,7 @@ def confidence(base_decision, interaction: str | None, probabilities: dict | Non
         tie = tie or margin < TIE_MARGIN
     risks = [base_risk] + ([interaction_risk] if interaction_risk is not None else [])
     ambiguous = tie or max(risks) > settings.ambiguous_probability
-    return {"ambiguous": bool(ambiguous), "base_runner_up": base_decision.runner_up,
+    return {"ambiguous": bool(ambiguous), "base_runner_up": base_runner_up,
             "interaction_runner_up": runner_up, "base_margin": float(base_decision.margin),
             "interaction_margin": margin, "probability": float(np.prod([1.0 - r for r in risks])),
             "base_runner_up_probability": base_risk, "interaction_runner_up_probability": interaction_risk,

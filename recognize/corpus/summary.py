@@ -55,11 +55,13 @@ def _engaged_and_confidence(result) -> list[str]:
     how = {"grip": "from the grip force", "motion": "from the motion", "given": "as given",
            "whole": "the whole recording"}[engaged["method"]]
     out = [f"  engaged: {engaged['t_start']:.2f} to {engaged['t_end']:.2f} s ({how})"]
-    parts = [f"base margin {c['base_margin']:.2f} over {c['base_runner_up']}"]
+    parts = [f"P(right) {c['probability']:.2f}",
+             f"base runner-up {c['base_runner_up']} {c['base_runner_up_probability']:.2f}"]
     if c["interaction_margin"] is not None:
-        parts.append(f"interaction margin {c['interaction_margin']:.2f} over {c['interaction_runner_up']}")
+        parts.append(f"interaction runner-up {c['interaction_runner_up']} {c['interaction_runner_up_probability']:.2f}")
+    stated = result.get("settings", {}).get("ambiguous_probability", 0.1)
     out.append(f"  confidence: {'AMBIGUOUS' if c['ambiguous'] else 'clear'}; " + "; ".join(parts)
-               + " (log10 factors; < 0.3 is ambiguous)")
+               + f" (ambiguous above {stated:g}" + (", and decided by a tie" if c.get("tie") else ", or on a tie") + ")")
     return out
 
 

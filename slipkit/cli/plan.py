@@ -78,6 +78,8 @@ def _add_common(parser) -> None:
     parser.add_argument("--load-force", type=float, default=10.0, metavar="N",
                         help="force the grasp passes to the handle (default 10 N)")
     parser.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
+    parser.add_argument("--model", choices=("recognized", "runner-up"), default="recognized",
+                        help="plan the recognized model (default) or the runner-up of an ambiguous result")
 
 
 #: (flag, execute.environment.EnvironmentSettings field, help, its default): the
@@ -144,15 +146,24 @@ def ambiguity_warning(result: dict, path: str) -> str | None:
     confidence = result.get("confidence")
     if not isinstance(confidence, dict) or confidence.get("ambiguous") is not True:
         return None
-    settings = result.get("settings")
-    threshold = settings.get("ambiguous_margin", 0.3) if isinstance(settings, dict) else 0.3
+    settings = result.get("settings") if isinstance(result.get("settings"), dict) else {}
+    stated = settings.get("ambiguous_probability", 0.1)
     parts = []
     for kind in ("base", "interaction"):
         runner_up, margin = confidence.get(f"{kind}_runner_up"), confidence.get(f"{kind}_margin")
-        if runner_up is not None and isinstance(margin, (int, float)) and margin < threshold:
+        risk = confidence.get(f"{kind}_runner_up_probability")
+        if runner_up is None or not isinstance(margin, (int, float)):
+            continue
+        if isinstance(risk, (int, float)):
+            if risk > stated:
+                parts.append(f"{kind} {result.get(kind)} over {runner_up}: runner-up probability {risk:.2f}")
+        elif margin < 0.3:  # a result written before confidence had probabilities: its margins' old rule
             parts.append(f"{kind} {result.get(kind)} over {runner_up} by a factor {10 ** margin:.2g}")
+    if confidence.get("tie"):
+        parts.append("decided by a tie")
     return (f"slipkit plan: warning: {path}: the recognition is ambiguous ({'; '.join(parts)}): "
-            "planning it anyway; check the recording, or give --strategy")
+            "planning it anyway; check the recording, give --strategy, or plan the runner-up with "
+            "--model runner-up")
 
 
 def parse_range(values: list[str], base: str):
@@ -301,8 +312,19 @@ def run(args) -> int:
         raise ExecuteError("-o: empty path", key="-o")
     result = read_result(args.result)
     warning = ambiguity_warning(result, args.result)
-    if warning:
+    if warning and args.model == "recognized":
         print(warning, file=sys.stderr, flush=True)
+    if args.model == "runner-up":
+        from recognize.exceptions import RecognizeError
+        from recognize.runner_up import runner_up_result
+        from slipkit.core.validation import check_result
+
+        try:
+            result = check_result(runner_up_result(result), args.result)
+        except RecognizeError as error:
+            raise ExecuteError(f"{args.result}: --model runner-up: {error}", file=args.result) from None
+        print(f"slipkit plan: planning the runner-up {result['base']}/{result['interaction']} of "
+              f"{result['runner_up_of']}", file=sys.stderr, flush=True)
     arm = arm_from_args(args)
     options = options_from_args(args, result)
     strategy = args.strategy or result.get("interaction")

@@ -95,7 +95,10 @@ def _evidence(result) -> list[str]:
         arc, plane = tests["line_vs_arc"], tests["path_vs_plane"]
         out.append(f"  base tests (they choose; the counts above are the paper's, for reference): arc over line "
                    f"F {arc['F']:.3g} (needs {arc['F_critical']:.3g}), sagitta {arc['sagitta_m'] * 1e3:.1f} mm "
-                   f"vs slow residual {arc['slow_residual_m'] * 1e3:.1f} mm, turn {arc['turn_deg']:.0f} deg; "
+                   f"vs slow residual {arc['slow_residual_m'] * 1e3:.1f} mm, turn {arc['turn_deg']:.0f} deg, "
+                   f"radius {arc.get('radius_m', float('nan')):.2f} m"
+                   + (f", tongs turn with it (score {arc['hand_score']:.2f})" if arc.get("hand_score") is not None
+                      else "") + f", decided by {arc.get('deciding', 'significance')}; "
                    f"plane's second dimension {plane['width_m'] * 1e3:.1f} mm (needs {plane['needed_m'] * 1e3:.1f})")
     if e["interaction_counts"]:
         out.append(f"  {'interaction':<12}{'E_r>r_SE':>10}{'E_q>q_SE':>10}{'E_n>n_SE':>10}{'excess':>9}")

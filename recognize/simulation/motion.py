@@ -147,6 +147,12 @@ def default_tong_rotation(scenario) -> np.ndarray:
     return frame_from(-normal, orthonormal_basis(normal)[0])
 
 
+def _sideways(direction: np.ndarray) -> np.ndarray:
+    """A unit vector across ``direction``, horizontal (world z up) where it can be."""
+    side = np.cross(direction, [0.0, 0.0, 1.0])
+    return unit(side) if np.linalg.norm(side) > 1e-6 else orthonormal_basis(direction)[0]
+
+
 def constraint_motion(scenario, t: np.ndarray, world_R_start: np.ndarray,
                       plane_axes: np.ndarray | None, rng: np.random.Generator) -> Motion:
     """Grasp point on the true constraint and tong orientation per interaction."""
@@ -164,6 +170,9 @@ def constraint_motion(scenario, t: np.ndarray, world_R_start: np.ndarray,
         axis = unit(scenario.direction)
         coordinate = scenario.travel_m * progress
         grasp = np.asarray(scenario.origin_m, float) + coordinate[:, None] * axis
+        if scenario.rail_bend_deg > 0:  # a rail bent sideways by this much over the travel: s^2 / 2R off the line
+            radius = scenario.travel_m / np.radians(scenario.rail_bend_deg)
+            grasp = grasp + np.outer(coordinate**2 / (2.0 * radius), _sideways(axis))
     else:
         axis = unit(scenario.normal)
         coordinate = planar_path(progress, scenario.patch_m, scenario.planar_path, rng)

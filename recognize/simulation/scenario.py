@@ -66,6 +66,7 @@ class Scenario:
     # prismatic: the grasp point moves from origin_m by travel_m along direction
     direction: tuple = (0.0, -1.0, 0.0)
     travel_m: float = 0.25
+    rail_bend_deg: float = 0.0                  # prismatic: the rail bends sideways by this much over the travel
     # planar: the grasp point stays on the plane through origin_m with this normal
     normal: tuple = (0.0, 0.0, 1.0)
     origin_m: tuple = (0.3, 0.4, 0.8)           # prismatic and planar start point
@@ -130,7 +131,7 @@ def _check_scenario(s: Scenario) -> None:
         fail("duration_s" if s.duration_s > MAX_DURATION_S else "rate_hz",
              f"{s.duration_s:g} s at {s.rate_hz:g} Hz: at most {MAX_DURATION_S:g} s, {MAX_RATE_HZ:g} Hz and "
              f"{MAX_SAMPLES} samples")
-    for key in ("slip_deg", "rigid_drift_deg", "free_wander_deg", "rest_s", "approach_m", "approach_s",
+    for key in ("slip_deg", "rigid_drift_deg", "free_wander_deg", "rest_s", "approach_m", "approach_s", "rail_bend_deg",
                 "release_m", "release_s", "wobble_m", "orientation_lag_s"):
         if not getattr(s, key) >= 0:
             fail(key, f"must be zero or positive, not {getattr(s, key)!r}")

@@ -9,6 +9,12 @@ A set, N recordings of each of the nine models, named ``BASE-INTERACTION-KKK.csv
 
     slipkit simulate --set N --dir DIR [--seed S] [--envelope] ...
 
+Real-world phenomena: ``--realistic`` (approach, release, wobble drawn as the
+benchmark draws them), or each by hand: ``--approach M --release M --wobble M``,
+a camera tracker's ``--orientation-lag S --orientation-scale S`` with
+``--marker`` (the tracked point on the handle), a small door ``--swing-deg D``,
+a bent rail ``--rail-bend-deg D``.
+
 Each recording comes with ``STEM.tongs.json`` and ``STEM.truth.json``.
 """
 
@@ -25,6 +31,10 @@ _OVERRIDES = {
     "duration": ("duration_s", float), "rate": ("rate_hz", float), "glitches": ("glitches", int),
     "dropouts": ("dropout_fraction", float), "columns": ("columns", str),
     "slip_deg": ("slip_deg", float), "drift_deg": ("rigid_drift_deg", float), "mu_k": ("mu_k", float),
+    # what real recordings have (recognize.simulation.phases)
+    "approach": ("approach_m", float), "release": ("release_m", float), "wobble": ("wobble_m", float),
+    "orientation_lag": ("orientation_lag_s", float), "orientation_scale": ("orientation_scale", float),
+    "swing_deg": ("swing_deg", float), "travel": ("travel_m", float), "rail_bend_deg": ("rail_bend_deg", float),
 }
 _NOISE_OVERRIDES = {"noise_position": "position_m", "noise_orientation": "orientation_deg",
                     "noise_force": "force_N", "noise_moment": "moment_Nm"}
@@ -55,6 +65,21 @@ def register(subparsers) -> None:
     parser.add_argument("--noise-orientation", type=float, metavar="DEG", help="orientation noise, deg")
     parser.add_argument("--noise-force", type=float, metavar="N", help="pad force noise, N")
     parser.add_argument("--noise-moment", type=float, metavar="NM", help="pad moment noise, N·m")
+    parser.add_argument("--realistic", action="store_true",
+                        help="what real recordings have: approach and release of 3-8 cm, 1-3 mm of slow wobble")
+    parser.add_argument("--approach", type=float, metavar="M", help="approach onto the handle along the tongs, m")
+    parser.add_argument("--release", type=float, metavar="M", help="release from the handle along the tongs, m")
+    parser.add_argument("--wobble", type=float, metavar="M", help="RMS slow wobble off the constraint, m")
+    parser.add_argument("--orientation-lag", type=float, metavar="S",
+                        help="a tracker's orientation reported this late, s")
+    parser.add_argument("--orientation-scale", type=float, metavar="S",
+                        help="a tracker's rotation from the start scaled by this (e.g. 0.9)")
+    parser.add_argument("--marker", action="store_true",
+                        help="the tracked point is a marker on the handle (grasp point at the tong origin)")
+    parser.add_argument("--swing-deg", type=float, metavar="D", help="axial: how far the door opens, deg")
+    parser.add_argument("--travel", type=float, metavar="M", help="prismatic: how far the drawer moves, m")
+    parser.add_argument("--rail-bend-deg", type=float, metavar="D",
+                        help="prismatic: the rail bends sideways by this much over the travel, deg")
     parser.set_defaults(func=run)
 
 
@@ -117,7 +142,8 @@ def _simulate_one(args, base, interaction, seed):
     else:
         if base is None or interaction is None:
             raise RecognizeError("give BASE and INTERACTION (e.g. 'axial slip'), 'toaster', or --set N")
-        scenario = random_scenario(base, interaction, np.random.default_rng(seed), envelope=args.envelope)
+        scenario = random_scenario(base, interaction, np.random.default_rng(seed), envelope=args.envelope,
+                                   realistic=args.realistic)
     return simulate(_overridden(scenario, args), seed)
 
 
@@ -128,6 +154,8 @@ def _overridden(scenario, args):
              if getattr(args, flag) is not None}
     if noise:
         changes["noise"] = dataclasses.replace(scenario.noise, **noise)
+    if args.marker:
+        changes["grasp_point_m"] = (0.0, 0.0, 0.0)
     if not changes:
         return scenario
     return dataclasses.replace(scenario, **changes)

@@ -36,6 +36,7 @@ import json
 
 import numpy as np
 
+from recognize.corpus.reliability import reliability
 from recognize.exceptions import RecognizeError
 from recognize.readers.tongs import display_name
 from slipkit.core.vocabulary import BASES, INTERACTIONS
@@ -156,6 +157,8 @@ def _row(stem: str, label: dict, result: dict) -> dict:
             "base_ok": base_ok, "overall_ok": overall_ok, "miss": miss,
             "slip_truth": label["interaction"] == "slip", "slip_found": result["interaction"] == "slip",
             "probabilities": result.get("probabilities"),
+            "probability": (result.get("confidence") or {}).get("probability"),
+            "ambiguous": (result.get("confidence") or {}).get("ambiguous"),
             **parameter_errors(label, result),
             "runner_up": runner_up(label, result) if miss else None}
 
@@ -182,7 +185,9 @@ def evaluate(truth: dict, results: dict) -> dict:
         ``interaction_labelled``, ``slip_tpr``, ``slip_labelled``, ``confusion``
         (``labels``, ``counts``: rows truth), ``axis_error_deg``, ``centre_error_m``,
         ``slip_axis_error_deg`` (``median``, ``p90``, ``max``, ``n``, or None),
-        ``per_source`` (source -> the scores), ``misses`` (rows with runner-up) and
+        ``per_source`` (source -> the scores), ``misses`` (rows with runner-up),
+        ``reliability`` (``recognize.corpus.reliability``: predicted against observed
+        accuracy, and where the ambiguous flag fell) and
         ``recordings`` (one row per recording, sorted by stem). Fractions are None
         where nothing is labelled.
     """
@@ -201,5 +206,6 @@ def evaluate(truth: dict, results: dict) -> dict:
                              for source in sources}
     figures["misses"] = [{key: row[key] for key in ("stem", "truth", "recognized", "probabilities", "runner_up")}
                          for row in rows if row["miss"]]
+    figures["reliability"] = reliability(rows)
     figures["recordings"] = rows
     return figures

@@ -14,6 +14,7 @@ import io
 
 import numpy as np
 
+from recognize.corpus.reliability import reliability_png
 from slipkit.core.files import write_text_atomically
 
 
@@ -97,6 +98,13 @@ def report_html(figures: dict, title: str, evidence: dict[str, str]) -> str:
     recordings = _table(["recording", "source", "truth", "recognized", "", "P rigid / slip / free",
                          "axis error (deg)", "centre error (mm)", "runner-up", "plot"], rows)
     picture = base64.b64encode(confusion_png(figures["confusion"])).decode("ascii")
+    table = figures["reliability"]
+    diagram = base64.b64encode(reliability_png(table)).decode("ascii")
+    calibration = _table(["predicted", "recordings", "mean predicted", "observed"],
+                         [[f"{b['low']:.2f}-{b['high']:.2f}", b["n"], _number(b["predicted"]), _number(b["observed"])]
+                          for b in table["bins"]])
+    flags = (f"<p>flagged ambiguous: {table['right_flagged']} of {table['right']} right answers; "
+             f"not flagged: {table['wrong_unflagged']} of {table['wrong']} wrong ones</p>")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{esc(title)}</title>
 <style>
@@ -108,6 +116,10 @@ td, th {{ border: 1px solid #ccc; padding: 0.2em 0.6em; font-size: 0.9em; text-a
 {summary}
 <h2>Confusion matrix (rows truth)</h2>
 <img alt="confusion matrix" src="data:image/png;base64,{picture}">
+<h2>Reliability (predicted probability of being right against the observed accuracy)</h2>
+<img alt="reliability diagram" src="data:image/png;base64,{diagram}">
+{calibration}
+{flags}
 <h2>Per source</h2>
 {sources}
 <h2>Misses</h2>

@@ -251,3 +251,31 @@ def test_environment_flags_state_the_settings_defaults():
     settings = EnvironmentSettings()
     for _, key, _, default in ENVIRONMENT_FLAGS:
         assert getattr(settings, key) == default
+
+
+def test_plan_can_plan_the_runner_up_of_a_recognized_result(tmp_path, capsys):
+    """A small door seen by positions only: --model runner-up plans the line
+    its fits hold, on the demonstrated points projected onto it."""
+    import dataclasses
+
+    import numpy as np
+
+    from recognize.simulation.scenario import random_scenario
+    from recognize.simulation.simulate import simulate, write_demonstration
+
+    scenario = dataclasses.replace(random_scenario("axial", "rigid", np.random.default_rng(3)), swing_deg=10.0,
+                                   radius_m=0.5, columns="position_only")
+    recording = tmp_path / "small.csv"
+    write_demonstration(simulate(scenario, seed=3), recording)
+    result_path = tmp_path / "small.result.json"
+    assert main(["recognize", str(recording), "-o", str(result_path)]) == 0
+    result = json.loads(result_path.read_text())
+    capsys.readouterr()
+    out = tmp_path / "runner.json"
+    code = main(["plan", str(result_path), "--model", "runner-up", "--strategy", "rigid", "-o", str(out)])
+    err = capsys.readouterr().err
+    other = result["confidence"]["base_runner_up"]
+    assert code in (0, 1)  # planned (feasible or saying why not)
+    assert f"planning the runner-up {other}/None of {result['base']}/None" in err
+    trajectory = json.loads(out.read_text())
+    assert trajectory["task"]["base"] == other if "base" in trajectory.get("task", {}) else True

@@ -107,8 +107,10 @@ def collect(per_set, seed):
             tests = result["evidence"]["base_tests"]
             arc, plane = tests["line_vs_arc"], tests["path_vs_plane"]
             arc_right = None if scenario.base == "planar" else (arc["score"] > 0) == (scenario.base == "axial")
+            line_answer = result["base"] == "prismatic" and arc.get("hinge_exclusion") is not None
             rows.append({"set": set_name, "base_margin": c["base_margin"], "base_right": result["base"] == scenario.base,
-                         "arc_margin": abs(arc["score"]), "arc_test": arc["deciding"], "arc_right": arc_right,
+                         "arc_margin": arc["hinge_exclusion"] if line_answer else abs(arc["score"]),
+                         "arc_test": "exclusion" if line_answer else arc["deciding"], "arc_right": arc_right,
                          "plane_margin": abs(plane["score"]), "plane_right": (plane["score"] > 0) == (scenario.base == "planar"),
                          "planar_answer": result["base"] == "planar", "interaction_evidence": c["interaction_evidence"],
                          "interaction_margin": c["interaction_margin"], "interaction_right": interaction_right})
@@ -137,7 +139,7 @@ def curves(rows):
     """The calibrated curves per deciding base statistic and per interaction evidence."""
     arcs = [r for r in rows if r["arc_right"] is not None]
     arc = {test: fit_curve([r["arc_margin"] for r in arcs if r["arc_test"] == test],
-                           [r["arc_right"] for r in arcs if r["arc_test"] == test]) for test in ARC_CURVES}
+                           [r["arc_right"] for r in arcs if r["arc_test"] == test]) for test in (*ARC_CURVES, "exclusion")}
     plane = fit_curve([r["plane_margin"] for r in rows], [r["plane_right"] for r in rows])
     labelled = [r for r in rows if r["interaction_right"] is not None]
     interaction = {kind: fit_curve([r["interaction_margin"] for r in labelled if r["interaction_evidence"] == kind],
@@ -155,10 +157,11 @@ def _base_risk(r, arc_curves, plane_curve):
 
 def report(rows, settings):
     arc_curves, plane_curve, interaction_curves = curves(rows)
-    print(f"ARC_CURVES = {arc_curves}")
+    print(f"ARC_CURVES = { {k: v for k, v in arc_curves.items() if k != 'exclusion'} }")
+    print(f"EXCLUSION_CURVE = {arc_curves['exclusion']}")
     print(f"PLANE_CURVE = {plane_curve}")
     print(f"INTERACTION_CURVES = {interaction_curves}")
-    for test in ARC_CURVES:
+    for test in (*ARC_CURVES, "exclusion"):
         mine = [r for r in rows if r["arc_test"] == test and r["arc_right"] is not None]
         print(f"  line against arc decided by {test:<12} {len(mine):4d} recordings, wrong "
               f"{sum(not r['arc_right'] for r in mine)}")

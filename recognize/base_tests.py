@@ -106,12 +106,35 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: fl
     if turned is not None and turned > 0:  # the tongs turned with a door: its radius is the one they imply
         radius_m = hand["radius_m"]
     hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
+    exclusion = hinge_exclusion(r_raw, line_direction, n, white, slow, critical, settings)
     scores = {"significance": significance, "shape": shape, "hinge": hinge, "kink": kink}
     binding = min(scores, key=scores.get)  # the condition nearest to failing (or failing most)
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
             "turn_deg": float(np.degrees(turn_rad)), "radius_m": float(radius_m), "hinge_score": float(hinge),
             "hand_score": turned, "kink_score": float(min(kink, 3.0)), "deciding": binding,
+            "hinge_exclusion": exclusion,
             "score": float(max(scores[binding], SCORE_FLOOR))}
+
+
+def hinge_exclusion(r_raw, line_direction, n: int, white: float, slow: float, critical: float,
+                    settings) -> float | None:
+    """How surely a line answer excludes a door: log10 of how far the widest
+    hinge (``hinge_max_radius_m``) over the path's chord would have passed both
+    position tests (its sagitta ``chord^2 / 8R`` against the slow residual,
+    and the F statistic it would have made: the best line leaves
+    ``4/45 sagitta^2`` of mean square of a shallow arc's bow). Negative: even
+    the widest door would have hidden in the noise, so the line wins only as
+    the simpler model. None without the raw positions."""
+    if r_raw is None or len(r_raw) < 3:
+        return None
+    travel = r_raw @ line_direction
+    chord = float(np.subtract(*np.percentile(travel, [98, 2])))
+    sagitta = chord**2 / (8.0 * settings.hinge_max_radius_m)
+    expected_f = 0.5 * n * (4.0 / 45.0) * sagitta**2 / white
+    scores = [np.log10(max(expected_f, 1e-12) / critical)]
+    if slow > 0:
+        scores.append(np.log10(max(sagitta, 1e-12) / (settings.arc_sagitta_ratio * slow)))
+    return float(max(min(scores), SCORE_FLOOR))
 
 
 def hand_score(hand: dict | None, settings) -> float | None:

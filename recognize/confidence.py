@@ -19,8 +19,9 @@ right answer by a logistic curve in the margin,
 
     P(runner-up) = 1 / (1 + 10^(offset + slope * margin)),
 
-one curve for the plane test and one per statistic that decided the line
-against the arc (``base_tests.TESTS``), and one per evidence that decided the
+one curve for the plane test, one per statistic that decided an arc
+(``base_tests.TESTS``) and one for how surely a line excludes the widest door
+(``line_vs_arc.hinge_exclusion``), and one per evidence that decided the
 interaction (friction from the pads, the tongs'
 turn, residuals alone), fitted by maximum likelihood (with one right and one
 wrong answer at margin 0 as a prior, so that a statistic that was never wrong
@@ -47,8 +48,9 @@ PROBABILITY_FLOOR = 1e-9  # odds against an impossible runner-up stay finite
 TIE_MARGIN = 1e-9  # log10 odds below this are a tie
 # (offset, slope) per deciding statistic and per interaction evidence: the output of
 # `python benchmarks/calibration.py --per-set 40 --seed 4242` (see the module docstring).
-ARC_CURVES = {"significance": (-0.08, 0.19), "shape": (-0.2, 0.77), "hinge": (0.01, 5.84), "kink": (-0.2, 14.03)}
+ARC_CURVES = {"significance": (0.0, 3.0), "shape": (0.39, 2.47), "hinge": (-0.99, 5.68), "kink": (0.01, 12.16)}
 PLANE_CURVE = (0.0, 30.0)
+EXCLUSION_CURVE = (0.97, 1.43)
 INTERACTION_CURVES = {"friction": (0.23, 0.62), "turn": (-1.1, 3.04), "residual": (0.0, 3.0)}
 
 
@@ -72,7 +74,11 @@ def base_runner_up_risk(base_decision) -> tuple[float, str]:
     plane_risk = runner_up_probability(abs(plane["score"]), PLANE_CURVE)
     if base_decision.base == "planar":
         return plane_risk, base_decision.runner_up
-    arc_risk = runner_up_probability(abs(arc["score"]), ARC_CURVES[arc["deciding"]])
+    if base_decision.base == "prismatic" and arc.get("hinge_exclusion") is not None:
+        # A line is as sure as a door would have shown (signed: a door hidden in the noise is likely).
+        arc_risk = runner_up_probability(arc["hinge_exclusion"], EXCLUSION_CURVE)
+    else:
+        arc_risk = runner_up_probability(abs(arc["score"]), ARC_CURVES[arc["deciding"]])
     other = "prismatic" if base_decision.base == "axial" else "axial"
     return 1.0 - (1.0 - arc_risk) * (1.0 - plane_risk), other if arc_risk >= plane_risk else "planar"
 

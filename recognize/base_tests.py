@@ -63,6 +63,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import f as fisher
 
+from recognize.robust import percentile
+
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
 WIDTH_PERCENTILE = 90
@@ -128,7 +130,7 @@ def hinge_exclusion(r_raw, line_direction, n: int, white: float, slow: float, cr
     if r_raw is None or len(r_raw) < 3:
         return None
     travel = r_raw @ line_direction
-    chord = float(np.subtract(*np.percentile(travel, [98, 2])))
+    chord = float(np.subtract(*percentile(travel, [98, 2])))
     sagitta = chord**2 / (8.0 * settings.hinge_max_radius_m)
     expected_f = 0.5 * n * (4.0 / 45.0) * sagitta**2 / white
     scores = [np.log10(max(expected_f, 1e-12) / critical)]
@@ -180,9 +182,9 @@ def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, nois
                 extent_m: float, settings) -> dict:
     """Whether the motion uses the plane's second dimension beyond each 1-DoF
     path's residual vectors ``e_paths`` (see the module docstring)."""
-    width = min(float(np.percentile(np.linalg.norm(e - np.outer(e @ normal, normal), axis=1), WIDTH_PERCENTILE))
+    width = min(percentile(np.linalg.norm(e - np.outer(e @ normal, normal), axis=1), WIDTH_PERCENTILE)
                 for e in e_paths)
-    wobble = max(float(np.percentile(np.abs(off_plane_m), WIDTH_PERCENTILE)), noise_m, 1e-6)
+    wobble = max(percentile(np.abs(off_plane_m), WIDTH_PERCENTILE), noise_m, 1e-6)
     needed = max(settings.planar_width_ratio * wobble, settings.planar_width_fraction * extent_m)
     score = np.log10(width / needed) if width > 0 else SCORE_FLOOR
     return {"width_m": width, "off_plane_m": wobble, "needed_m": needed, "score": float(max(score, SCORE_FLOOR))}
@@ -199,7 +201,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
         rows = np.ones(len(r), dtype=bool)
     arc_part = parts["axial"]
     angles = np.unwrap(arc_part.coordinate(r[rows]))
-    turn = float(np.subtract(*np.percentile(angles, [98, 2])))
+    turn = float(np.subtract(*percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
     arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings, hand,
                    r_raw, parts["prismatic"].direction)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.robust import median
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between
 
@@ -114,7 +115,7 @@ def _gapped_third_difference_sigma(values, valid, t) -> float | None:
     x = values[rows]
     windows = np.arange(len(rows) - 3)[:, None] + np.arange(4)
     tau = times[windows]  # (M, 4)
-    spacing = float(np.median(np.diff(times)))
+    spacing = median(np.diff(times))
     short = tau[:, 3] - tau[:, 0] <= MAX_WINDOW_SPAN_SAMPLES * spacing
     if short.sum() < 4:
         return None

@@ -26,6 +26,7 @@ from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel, R
 from recognize.noise import ErrorLevels
 from recognize.readers.recording import Recording
 from recognize.result import build_result
+from recognize.robust import median, percentile
 from recognize.samples import Samples, prepare
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between, chordal_mean, row_norms
@@ -57,7 +58,7 @@ def _turn(samples) -> float:
         return 0.0
     A = samples.world_R_tong[samples.has_pose]
     mean = chordal_mean(A, np.ones(len(A)))
-    return 2.0 * float(np.percentile(angle_between(A, mean), 98))
+    return 2.0 * percentile(angle_between(A, mean), 98)
 
 
 def _rigid_axial(arc, r, A, weights, noise, levels, settings, pivot=None):
@@ -165,7 +166,7 @@ class _Motion:
         # Fast enough that the direction of motion is known to within a few
         # degrees: speed well above the velocity noise of the window's difference.
         velocity_noise = np.sqrt(2.0) * noise.position_m / settings.velocity_window_s
-        threshold = max(settings.min_speed_m_s, 0.1 * np.percentile(speed[finite], 90),
+        threshold = max(settings.min_speed_m_s, 0.1 * percentile(speed[finite], 90),
                         settings.speed_sigmas * velocity_noise)
         moving = np.zeros(n, dtype=bool)
         moving[finite] = speed[finite] > threshold
@@ -254,7 +255,7 @@ def _interaction_counts(residuals, models, base, levels, settings):
 
 def _aligned(samples, measured):
     """Samples with the orientation aligned by the tracker's lag."""
-    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
+    step = median(np.diff(samples.t)) if len(samples.t) > 1 else 0.0
     if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
         # (a shift by less than a quarter of the row spacing changes nothing noise does not)
         return samples.orientation_advanced(measured["lag_s"])

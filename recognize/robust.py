@@ -17,10 +17,34 @@ def robust_scale(residuals: np.ndarray, floor: float) -> float:
     """Normalised median absolute residual, never below ``floor`` (same unit)."""
     if residuals.size == 0:
         return floor
-    return max(1.4826 * float(np.median(np.abs(residuals))), floor)
+    return max(1.4826 * median(np.abs(residuals)), floor)
+
+
+def median(values: np.ndarray) -> float:
+    """The median of a 1-D array by one partition: what ``np.median`` gives,
+    without its fixed cost of tens of microseconds (IRLS calls it every
+    iteration of every fit)."""
+    n = values.size
+    middle = n // 2
+    if n % 2:
+        return float(np.partition(values, middle)[middle])
+    low_high = np.partition(values, (middle - 1, middle))
+    return 0.5 * float(low_high[middle - 1] + low_high[middle])
 
 
 def tukey_weights(residuals: np.ndarray, scale: float) -> np.ndarray:
     """Bisquare weights in [0, 1] for residuals measured against ``scale``."""
     x = np.abs(residuals) / (TUKEY_C * scale)
     return np.where(x < 1.0, (1.0 - x**2) ** 2, 0.0)
+
+
+def percentile(values: np.ndarray, q):
+    """``np.percentile`` of a 1-D array (linear interpolation) by one
+    partition, for a percentile ``q`` or a sequence of them."""
+    qs = np.atleast_1d(np.asarray(q, float))
+    position = qs / 100.0 * (values.size - 1)
+    low = np.floor(position).astype(int)
+    high = np.minimum(low + 1, values.size - 1)
+    part = np.partition(values, np.unique(np.concatenate([low, high])))
+    result = part[low] + (position - low) * (part[high] - part[low])
+    return float(result[0]) if np.ndim(q) == 0 else result

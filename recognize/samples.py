@@ -17,6 +17,7 @@ import numpy as np
 from recognize import engaged as engaged_part
 from recognize.exceptions import RecognizeError
 from recognize.noise import ErrorLevels, NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
+from recognize.robust import median
 from recognize.settings import Settings
 from recognize.smoothing import evaluation_rows, local_quadratic
 from slipkit.core.rotations import matrices_from_quaternions, unit
@@ -85,7 +86,7 @@ class Samples:
                 return None, 1.0
             result, gain = local_quadratic(self.t, values, rows & ~glitches, window_s, at)
             kept = (rows & ~glitches)[at]
-            return result, float(np.median(gain[kept])) if kept.any() else 1.0
+            return result, median(gain[kept]) if kept.any() else 1.0
 
         position, g_position = smooth(self.position, self.has_position)
         world_R_tong, g_orientation = None, 1.0

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from recognize.robust import median
+
 
 def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = None) -> np.ndarray:
     """Rows at which to evaluate the smoothed recording: one every quarter
@@ -33,7 +35,7 @@ def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = N
     candidates = np.arange(len(t)) if valid is None else np.flatnonzero(valid)
     if len(candidates) < 2:
         return candidates
-    step = max(float(np.median(np.diff(t))), 0.25 * window_s)
+    step = max(median(np.diff(t)), 0.25 * window_s)
     t_valid = t[candidates]
     grid = np.arange(t_valid[0], t_valid[-1] + 0.5 * step, step)
     # The sample nearest each grid time: the first one at or after it would skip

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from recognize.robust import median, percentile
 from recognize.selection import blurred_uniform
 from slipkit.core.rotations import orthonormal_basis, rotations_about_axis
 
@@ -59,13 +60,13 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     phi = turn_about(world_R_tong, axis)
     theta = door_angle - door_angle[0]
     departure = phi - theta
-    raw = float(np.percentile(np.abs(departure - np.median(departure)), 95))
-    step = min(float(np.median(np.diff(t))), LAG_STEP_S)  # θ is interpolated between rows
+    raw = percentile(np.abs(departure - median(departure)), 95)
+    step = min(median(np.diff(t)), LAG_STEP_S)  # θ is interpolated between rows
     reach = np.floor(min(settings.tracker_max_lag_s, 0.25 * (t[-1] - t[0])) / step)
     lags = step * np.arange(-reach, reach + 1)
     # Rows that every lag can use, so that all lags are judged on the same samples.
     common = (t >= t[0] + lags[-1]) & (t <= t[-1] + lags[0])
-    door_turn = float(np.subtract(*np.percentile(theta, [98, 2])))
+    door_turn = float(np.subtract(*percentile(theta, [98, 2])))
     if common.sum() < 10:
         return {"lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": raw,
                 "door_turn_rad": door_turn}

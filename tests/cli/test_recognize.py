@@ -75,7 +75,7 @@ def test_summary_prints_the_engaged_part_and_the_confidence(door_csv, capsys):
     assert main(["recognize", str(door_csv)]) == 0
     text = capsys.readouterr().out
     assert "engaged: " in text and "(from the grip force)" in text
-    assert "confidence: " in text and "base margin" in text and "interaction margin" in text
+    assert "confidence: " in text and "P(right)" in text and "base runner-up" in text and "interaction runner-up" in text
 
 
 def test_engaged_interval_given_by_hand(door_csv, tmp_path, capsys):

@@ -32,6 +32,10 @@ from slipkit.core.rotations import (
     row_norms,
 )
 
+# IRLS stops when no weight moves by more than this: a Tukey weight that changes by
+# one percent moves a fit by a small fraction of its own noise, and the slip axis's
+# weights otherwise dither at 1e-3 for all ten iterations.
+WEIGHTS_CONVERGED = 1e-2
 
 def _irls(refit, residual, weights, floor, iterations):
     """Alternate ``part = refit(w)`` and ``w = tukey(residual(part))``.
@@ -46,7 +50,7 @@ def _irls(refit, residual, weights, floor, iterations):
         new_weights = tukey_weights(errors, robust_scale(errors[allowed], floor)) * allowed
         if new_weights.sum() < 3:
             return part, weights, iteration
-        converged = np.max(np.abs(new_weights - weights)) < 1e-3
+        converged = np.max(np.abs(new_weights - weights)) < WEIGHTS_CONVERGED
         weights = new_weights
         part = refit(weights)
         if converged:
@@ -128,8 +132,10 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
     line = line_limit(r, line_weights)
     scale = nesting.common_scale(row_norms(line_part.constraints(r)), line_weights, floor_m)
     starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights)
-    candidates = [circle_fit.refine(r, weights, start, steps=2) for start in starts] + [line]
-    state = [min(candidates, key=lambda c: nesting.circle_cost(r, c, allowed, scale))]
+    # The closed forms ranked as they are (refining each first changes the order of
+    # none but costs four times as much), the line's limit among them.
+    best = min([*starts, line], key=lambda c: nesting.circle_cost(r, c, allowed, scale))
+    state = [circle_fit.refine(r, weights, best, steps=2) if best is not line else line]
 
     def refit(w):
         state[0] = circle_fit.refine(r, w, state[0], steps=2)

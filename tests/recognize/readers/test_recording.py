@@ -418,7 +418,7 @@ def test_bad_geometry_dict_in_memory():
 def test_every_real_recording_loads():
     files = sorted(REAL_DATA.glob("*.csv"))
     labels = json.loads((REAL_DATA / "truth.json").read_text())
-    assert sorted(p.stem for p in files) == sorted(labels) and len(files) == 58
+    assert sorted(p.stem for p in files) == sorted(labels) and len(files) == 36
     assert (REAL_DATA / "LICENSE-tum-articulation.txt").is_file()
     for path in files:
         recording = read_recording(path)

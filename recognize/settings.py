@@ -59,9 +59,12 @@ class Settings:
     # has a radius of 2.5-6 m (a bent rail, not a hinge). Where there is orientation,
     # tongs that turn with the arc (a scale within tracker_scale_tolerance of one over
     # at least hand_turn_min_deg) show a door in place of the sagitta: a door turns
-    # the hand, a drawer does not.
+    # the hand, a drawer does not. The sagitta must beat 3.5 slow residuals: a slow
+    # wobble's bow over a pull reaches two or three times its RMS, and without the
+    # former 12 deg minimum turn nothing else stops a wobbling 15 cm drawer's bow of
+    # 0.9 m radius (simulated, realistic position-only set of benchmarks/calibration.py).
     arc_test_alpha: float = 1e-3
-    arc_sagitta_ratio: float = 3.0
+    arc_sagitta_ratio: float = 3.5
     hinge_max_radius_m: float = 1.5
     # ... and whose curvature is one circle's: two straight strokes fit no more than
     # arc_kink_ratio times better (squared distance) than the arc.

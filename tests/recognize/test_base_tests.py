@@ -105,3 +105,39 @@ def test_margin_is_the_log_distance_from_the_deciding_threshold():
     assert decision.margin == pytest.approx(min(abs(s) for s in scores))
     planar = decision.statistics["path_vs_plane"]
     assert planar["score"] == pytest.approx(np.log10(planar["width_m"] / planar["needed_m"]))
+
+
+def _simulated(base, seed, **changes):
+    import dataclasses
+
+    from recognize import recognize, recording_from_columns
+    from recognize.readers.tongs import geometry_from_dict
+    from recognize.simulation.scenario import random_scenario
+    from recognize.simulation.simulate import simulate
+
+    scenario = dataclasses.replace(random_scenario(base, "rigid", np.random.default_rng(seed)), **changes)
+    demo = simulate(scenario, seed=seed)
+    return recognize(recording_from_columns(demo.columns, geometry_from_dict(demo.geometry, "simulated"))).result
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_a_rail_bent_six_degrees_is_a_drawer_by_its_radius(seed):
+    """40 cm of travel bent 6 deg: a radius of 3.8 m, curved significantly, and no hinge."""
+    result = _simulated("prismatic", seed, travel_m=0.4, rail_bend_deg=6.0, columns="position_only", rate_hz=10.0)
+    arc = result["evidence"]["base_tests"]["line_vs_arc"]
+    assert result["base"] == "prismatic"
+    assert arc["F"] > arc["F_critical"]  # the bend is real ...
+    assert arc["radius_m"] == pytest.approx(0.4 / np.radians(6.0), rel=0.25)
+    assert arc["hinge_score"] < 0 and arc["deciding"] == "hinge"  # ... and no door's
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_a_marker_on_a_door_opened_twelve_degrees_turns_with_it(seed):
+    """Pose only, the marker on the front (a camera's lag and scale): the door turns the
+    marker, which the hand test sees where the sagitta alone is a few millimetres."""
+    result = _simulated("axial", seed, swing_deg=12.0, radius_m=0.5, columns="pose_only", rate_hz=30.0,
+                        grasp_point_m=(0.0, 0.0, 0.0), orientation_lag_s=0.05, orientation_scale=0.93)
+    arc = result["evidence"]["base_tests"]["line_vs_arc"]
+    assert (result["base"], result["interaction"]) == ("axial", "rigid")
+    assert arc["hand_score"] > 0
+    assert result["evidence"]["tracker"]["scale"] == pytest.approx(0.93, abs=0.05)

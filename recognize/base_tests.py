@@ -79,15 +79,17 @@ class BaseDecision:
     test: str = "significance"  # which statistic decided: one of TESTS
 
 
-def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: float, turn_rad: float,
-             settings, hand: dict | None = None, r_raw: np.ndarray | None = None,
-             line_direction: np.ndarray | None = None) -> dict:
+def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, arc: tuple[float, float], settings,
+             hand: dict | None = None, path: tuple | None = None) -> dict:
     """The conditions for the arc (see the module docstring) on raw residual
     vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
-    ``noise_m``, the arc's radius and swept angle, ``hand``: the tongs'
-    turn against the angle of the door that tongs and door as one body imply
-    (``recognize.tracker.measure``, with that door's ``radius_m``) or None, and
-    the raw positions with the line's direction for the two-stroke check."""
+    ``noise_m``, ``arc`` = (the arc's radius, its swept angle), ``hand``: the
+    tongs' turn against the angle of the door that tongs and door as one body
+    imply (``recognize.tracker.measure``, with that door's ``radius_m``) or
+    None, and ``path`` = (the raw positions, the line's direction) for the
+    two-stroke check and the hinge exclusion."""
+    radius_m, turn_rad = arc
+    r_raw, line_direction = path if path is not None else (None, None)
     n = len(e_arc)
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
     white = max(noise_m, 1e-6) ** 2
@@ -190,12 +192,14 @@ def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, nois
     return {"width_m": width, "off_plane_m": wobble, "needed_m": needed, "score": float(max(score, SCORE_FLOOR))}
 
 
-def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m: float, raw_noise_m: float,
+def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m: tuple[float, float],
            extent_m: float, settings, hand: dict | None = None) -> BaseDecision:
     """The base of the engaged path from its smoothed evaluation rows ``r``
     ``(N, 3)`` (valid rows only; the fitted ``parts`` and IRLS ``weights`` of
-    each base are theirs), its raw positions ``r_raw`` (valid, no glitches)
-    and the white noise per axis of each (m)."""
+    each base are theirs), its raw positions ``r_raw`` (valid, no glitches),
+    the white noise per axis of each (m; smoothed, raw) and the tongs' turn
+    ``hand`` (see ``arc_test``)."""
+    noise_m, raw_noise_m = noise_m
     rows = (weights["prismatic"] > 0) | (weights["axial"] > 0)
     if rows.sum() < 8:
         rows = np.ones(len(r), dtype=bool)
@@ -203,8 +207,8 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     angles = np.unwrap(arc_part.coordinate(r[rows]))
     turn = float(np.subtract(*percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
-    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings, hand,
-                   r_raw, parts["prismatic"].direction)
+    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, (arc_part.radius, turn), settings, hand,
+                   (r_raw, parts["prismatic"].direction))
     path = "axial" if arc["score"] > 0 else "prismatic"
     e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
     plane = parts["planar"]

@@ -19,24 +19,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from recognize import base_tests, evidence, fitting, selection, tracker
+from recognize import base_tests, evidence, fitting, selection, tracker, turning
 from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel, RigidAxial
 from recognize.noise import ErrorLevels
 from recognize.readers.recording import Recording
 from recognize.result import build_result
-from recognize.robust import median, percentile
-from recognize.samples import Samples, prepare
+from recognize.robust import percentile
+from recognize.samples import prepare
 from recognize.settings import Settings
-from slipkit.core.rotations import angle_between, chordal_mean, row_norms
-
-# A door from pose may leave the grasp point this many times the squared distance
-# of the arc from positions alone (the arc minimises that distance, the door from
-# pose does not): half as much again is within what wobble, noise and what is
-# left of a tracker's lag add to a hinge's one circle, while a hand slipping by a
-# fifth of the door's turn implies an imaginary door whose curvature the path refuses.
-POSE_DOOR_RSS_RATIO = 1.5
+from slipkit.core.rotations import angle_between, row_norms
 
 
 @dataclass
@@ -49,16 +42,6 @@ class Recognition:
     settings: Settings
     models: dict[str, ConstraintModel] = field(repr=False)
     t: np.ndarray = field(repr=False)
-
-
-def _turn(samples) -> float:
-    """How far the tongs turn (rad): twice the 98th percentile of the angle
-    between each orientation and their mean."""
-    if samples.world_R_tong is None or not samples.has_pose.any():
-        return 0.0
-    A = samples.world_R_tong[samples.has_pose]
-    mean = chordal_mean(A, np.ones(len(A)))
-    return 2.0 * percentile(angle_between(A, mean), 98)
 
 
 def _rigid_axial(arc, r, A, weights, noise, levels, settings, pivot=None):
@@ -253,79 +236,6 @@ def _interaction_counts(residuals, models, base, levels, settings):
 
 
 
-def _aligned(samples, measured):
-    """Samples with the orientation aligned by the tracker's lag."""
-    step = median(np.diff(samples.t)) if len(samples.t) > 1 else 0.0
-    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
-        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
-        return samples.orientation_advanced(measured["lag_s"])
-    return samples
-
-
-def _allow_for_tracker(samples, measured, arc, noise, extent, settings):
-    """Samples with the orientation aligned by the tracker's lag and, where
-    the scale is a tracker's error, with that error taken out
-    (``recognize.tracker``), and the error levels for them."""
-    samples = _aligned(samples, measured)
-    if tracker.within_tolerance(measured, settings):
-        rows = samples.has_pose
-        world_R_tong = samples.world_R_tong.copy()
-        angle = np.unwrap(arc.coordinate(samples.position[rows]))
-        world_R_tong[rows] = tracker.corrected(world_R_tong[rows], angle, arc.axis, measured["scale"])
-        samples = Samples.build(samples.t, samples.position, world_R_tong, samples.force, samples.moment,
-                                 samples.quaternion)
-    return samples, ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
-
-
-def _hand(samples, arc, noise, levels, settings):
-    """The tongs' turn against the door (``recognize.tracker.measure``, with
-    that door as ``hinge`` and its ``radius_m``), or None without orientation.
-
-    The door is the one tongs and door as one body imply
-    (``fitting.fit_rigid_axial``: the hinge from pose, so a short arc's loose
-    radius does not spoil the angle) when it keeps the grasp point about as
-    close as the arc from positions alone does (squared distances at most
-    ``POSE_DOOR_RSS_RATIO`` times the arc's): a hand that slips implies an
-    imaginary larger door, whose curvature the positions refuse. Otherwise it
-    is the arc.
-    """
-    if samples.world_R_tong is None or samples.has_pose.sum() < 10:
-        return None
-    rows = samples.has_pose
-    r = samples.position[rows]
-    lagged = _tracker(samples, arc, settings)  # the lag first: a rigid body needs pose at one time
-    aligned = _aligned(samples, lagged) if lagged is not None else samples
-    pivot = fitting.fit_rigid_axial(r, aligned.world_R_tong[rows], np.ones(int(rows.sum())),
-                                    max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)
-    rss_pivot = float(np.sum((pivot[0].arc.closest_point(r) - r) ** 2))
-    rss_arc = float(np.sum((arc.closest_point(r) - r) ** 2))
-    hinge = pivot[0].arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
-    measured = _tracker(samples, hinge, settings) if hinge is not arc else lagged
-    if measured is None:
-        return None
-    return {**measured, "radius_m": float(hinge.radius), "hinge": hinge, "pivot": pivot, "on_arc": lagged}
-
-
-def _door_from_pose(parts, decision, hand):
-    """The base parts with the arc replaced by the door ``_hand`` measured
-    against where the tongs turned with it (the base test's hand score): a
-    short arc's radius and centre from positions alone are loose, the tongs'
-    rotation pins them."""
-    score = decision.statistics["line_vs_arc"].get("hand_score")
-    if decision.base != "axial" or hand is None or score is None or score <= 0:
-        return parts
-    return {**parts, "axial": hand["hinge"]}
-
-
-def _tracker(samples, arc, settings):
-    """The tracker's orientation against the arc's rotation, or None off a door."""
-    if arc is None or samples.has_pose.sum() < 10:
-        return None
-    rows = samples.has_pose
-    angle = np.unwrap(arc.coordinate(samples.position[rows]))
-    return tracker.measure(samples.t[rows], angle, samples.world_R_tong[rows], arc.axis, settings)
-
-
 def recognize(recording, settings: Settings | None = None, engaged=None) -> Recognition:
     """Recognize base articulation, interaction and parameters of ``recording``.
 
@@ -342,22 +252,22 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     prepared = prepare(recording, settings, engaged)
     raw, raw_noise, glitches, noise = prepared.raw, prepared.raw_noise, prepared.glitches, prepared.noise
     part, samples, extent = prepared.part, prepared.samples, prepared.extent
-    levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
+    levels = ErrorLevels.from_noise(noise, extent, turning.turn(samples), settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
     raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
-    hand = _hand(samples, parts["axial"], noise, levels, settings)
+    hand = turning.hand(samples, parts["axial"], noise, levels, settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
-                                 base_weights, noise.position_m, raw_noise.position_m, extent, settings, hand)
+                                 base_weights, (noise.position_m, raw_noise.position_m), extent, settings, hand)
     base = decision.base
-    parts = _door_from_pose(parts, decision, hand)
+    parts = turning.door_from_pose(parts, decision, hand)
     measured = None
     if base == "axial" and hand is not None:  # measured already, against the door or the arc
         measured = {key: hand[key] for key in tracker.MEASURED} if parts["axial"] is hand["hinge"] else hand["on_arc"]
     elif base == "axial":
-        measured = _tracker(samples, parts["axial"], settings)
+        measured = turning.measure_turn(samples, parts["axial"], settings)
     if measured is not None:
-        samples, levels = _allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
+        samples, levels = turning.allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
     models = _fit_catalogue(samples, parts, iterations, noise, levels, settings,
                             hand["pivot"] if hand is not None else None)
     motion = _Motion.of(samples, noise, settings)
@@ -379,7 +289,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
         p_turn = tracker.turn_probabilities(measured, settings)
         if base != "axial" and samples.has_pose.sum() >= 10:
-            p_turn = selection.still_probabilities(_turn(samples), levels.orientation_rad)
+            p_turn = selection.still_probabilities(turning.turn(samples), levels.orientation_rad)
         probabilities = selection.combine(selection.combine(p_residual, p_friction), p_turn)
         interaction = selection.choose_interaction(probabilities)
 
@@ -388,22 +298,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         base_weights=base_weights[base], residuals=residuals, iterations=iterations, noise=noise,
         levels=levels, base_counts=base_counts, interaction_counts=counts,
         probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings,
-        engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, p_turn, noise),
+        engaged=part, base_tests=decision.statistics, tracker=turning.tracker_evidence(measured, p_turn, noise),
         confidence=confidence(decision, interaction, probabilities, settings,
                               "friction" if p_friction is not None else "turn" if p_turn is not None else "residual"))
     return Recognition(result, residuals, mu_k, settings, models, samples.t)
-
-
-def _tracker_evidence(measured, p_turn, noise):
-    """``evidence.tracker`` of the result: what ``recognize.tracker`` measured
-    (None entries off a door), the interaction probabilities from the tongs'
-    turn (``probabilities``, None where the turn says nothing) and the
-    orientation's own noise (rad)."""
-    if noise.orientation_rad is None:
-        return None
-    entry = dict(measured) if measured is not None else {
-        "lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": None,
-        "door_turn_rad": None}
-    entry["probabilities"] = p_turn
-    entry["orientation_noise_rad"] = noise.orientation_rad
-    return entry

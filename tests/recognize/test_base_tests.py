@@ -22,7 +22,7 @@ def _decide(r_smooth, r_raw, noise_raw_m):
     parts = {b: f[0] for b, f in fits.items()}
     weights = {b: f[1] for b, f in fits.items()}
     extent = float(np.linalg.norm(np.ptp(r_smooth, axis=0)))
-    return base_tests.decide(r_smooth, r_raw, parts, weights, noise_raw_m / 3, noise_raw_m, extent, SETTINGS)
+    return base_tests.decide(r_smooth, r_raw, parts, weights, (noise_raw_m / 3, noise_raw_m), extent, SETTINGS)
 
 
 def _arc(radius, turn_deg, n):

@@ -1,0 +1,127 @@
+"""How the tongs turn, against the door and for the tracker.
+
+- ``hand``: the tongs' turn against the door that tongs and door as one body
+  imply (the pivot fit of ``fitting.fit_rigid_axial``), the base test's
+  evidence that a door turns the hand (``base_tests.hand_score``);
+- ``door_from_pose``: that door as the base arc where the tongs turned with it;
+- ``allow_for_tracker``: the orientation aligned by the tracker's lag and,
+  where the scale is a tracker's error, with it taken out (``recognize.tracker``);
+- ``tracker_evidence``: the result's ``evidence.tracker``.
+
+Units: s, rad, m; world frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from recognize import fitting, tracker
+from recognize.noise import ErrorLevels
+from recognize.robust import median, percentile
+from recognize.samples import Samples
+from slipkit.core.rotations import angle_between, chordal_mean
+
+# A door from pose may leave the grasp point this many times the squared distance
+# of the arc from positions alone (the arc minimises that distance, the door from
+# pose does not): half as much again is within what wobble, noise and what is
+# left of a tracker's lag add to a hinge's one circle, while a hand slipping by a
+# fifth of the door's turn implies an imaginary door whose curvature the path refuses.
+POSE_DOOR_RSS_RATIO = 1.5
+
+
+def turn(samples) -> float:
+    """How far the tongs turn (rad): twice the 98th percentile of the angle
+    between each orientation and their mean."""
+    if samples.world_R_tong is None or not samples.has_pose.any():
+        return 0.0
+    A = samples.world_R_tong[samples.has_pose]
+    mean = chordal_mean(A, np.ones(len(A)))
+    return 2.0 * percentile(angle_between(A, mean), 98)
+
+
+def aligned(samples, measured):
+    """Samples with the orientation aligned by the tracker's lag."""
+    step = median(np.diff(samples.t)) if len(samples.t) > 1 else 0.0
+    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
+        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
+        return samples.orientation_advanced(measured["lag_s"])
+    return samples
+
+
+def allow_for_tracker(samples, measured, arc, noise, extent, settings):
+    """Samples with the orientation aligned by the tracker's lag and, where
+    the scale is a tracker's error, with that error taken out
+    (``recognize.tracker``), and the error levels for them."""
+    samples = aligned(samples, measured)
+    if tracker.within_tolerance(measured, settings):
+        rows = samples.has_pose
+        world_R_tong = samples.world_R_tong.copy()
+        angle = np.unwrap(arc.coordinate(samples.position[rows]))
+        world_R_tong[rows] = tracker.corrected(world_R_tong[rows], angle, arc.axis, measured["scale"])
+        samples = Samples.build(samples.t, samples.position, world_R_tong, samples.force, samples.moment,
+                                 samples.quaternion)
+    return samples, ErrorLevels.from_noise(noise, extent, turn(samples), settings)
+
+
+def hand(samples, arc, noise, levels, settings):
+    """The tongs' turn against the door (``recognize.tracker.measure``, with
+    that door as ``hinge`` and its ``radius_m``), or None without orientation.
+
+    The door is the one tongs and door as one body imply
+    (``fitting.fit_rigid_axial``: the hinge from pose, so a short arc's loose
+    radius does not spoil the angle) when it keeps the grasp point about as
+    close as the arc from positions alone does (squared distances at most
+    ``POSE_DOOR_RSS_RATIO`` times the arc's): a hand that slips implies an
+    imaginary larger door, whose curvature the positions refuse. Otherwise it
+    is the arc.
+    """
+    if samples.world_R_tong is None or samples.has_pose.sum() < 10:
+        return None
+    rows = samples.has_pose
+    r = samples.position[rows]
+    lagged = measure_turn(samples, arc, settings)  # the lag first: a rigid body needs pose at one time
+    lag_free = aligned(samples, lagged) if lagged is not None else samples
+    pivot = fitting.fit_rigid_axial(r, lag_free.world_R_tong[rows], np.ones(int(rows.sum())),
+                                    max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)
+    rss_pivot = float(np.sum((pivot[0].arc.closest_point(r) - r) ** 2))
+    rss_arc = float(np.sum((arc.closest_point(r) - r) ** 2))
+    hinge = pivot[0].arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
+    measured = measure_turn(samples, hinge, settings) if hinge is not arc else lagged
+    if measured is None:
+        return None
+    return {**measured, "radius_m": float(hinge.radius), "hinge": hinge, "pivot": pivot, "on_arc": lagged}
+
+
+def door_from_pose(parts, decision, turned):
+    """The base parts with the arc replaced by the door ``turned`` (from ``hand``) was measured
+    against where the tongs turned with it (the base test's hand score): a
+    short arc's radius and centre from positions alone are loose, the tongs'
+    rotation pins them."""
+    score = decision.statistics["line_vs_arc"].get("hand_score")
+    if decision.base != "axial" or turned is None or score is None or score <= 0:
+        return parts
+    return {**parts, "axial": turned["hinge"]}
+
+
+def measure_turn(samples, arc, settings):
+    """The tracker's orientation against the arc's rotation, or None off a door."""
+    if arc is None or samples.has_pose.sum() < 10:
+        return None
+    rows = samples.has_pose
+    angle = np.unwrap(arc.coordinate(samples.position[rows]))
+    return tracker.measure(samples.t[rows], angle, samples.world_R_tong[rows], arc.axis, settings)
+
+
+def tracker_evidence(measured, p_turn, noise):
+    """``evidence.tracker`` of the result: what ``recognize.tracker`` measured
+    (None entries off a door), the interaction probabilities from the tongs'
+    turn (``probabilities``, None where the turn says nothing) and the
+    orientation's own noise (rad)."""
+    if noise.orientation_rad is None:
+        return None
+    entry = dict(measured) if measured is not None else {
+        "lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": None,
+        "door_turn_rad": None}
+    entry["probabilities"] = p_turn
+    entry["orientation_noise_rad"] = noise.orientation_rad
+    return entry

@@ -297,3 +297,31 @@ def test_the_summary_line_says_what_its_figures_are(door_file, capsys):
     assert line.startswith("rigid on panda: feasible;") and "time scale" not in line
     assert "at the demonstrated pace" in line or "times the demonstrated time" in line
     assert " mm in position, " in line and " deg in orientation; the hand turns " in line
+
+
+def test_plan_can_plan_the_runner_up_of_a_recognized_result(tmp_path, capsys):
+    """A small door seen by positions only: --model runner-up plans the line
+    its fits hold, on the demonstrated points projected onto it."""
+    import dataclasses
+
+    import numpy as np
+
+    from recognize.simulation.scenario import random_scenario
+    from recognize.simulation.simulate import simulate, write_demonstration
+
+    scenario = dataclasses.replace(random_scenario("axial", "rigid", np.random.default_rng(3)), swing_deg=10.0,
+                                   radius_m=0.5, columns="position_only")
+    recording = tmp_path / "small.csv"
+    write_demonstration(simulate(scenario, seed=3), recording)
+    result_path = tmp_path / "small.result.json"
+    assert main(["recognize", str(recording), "-o", str(result_path)]) == 0
+    result = json.loads(result_path.read_text())
+    capsys.readouterr()
+    out = tmp_path / "runner.json"
+    code = main(["plan", str(result_path), "--model", "runner-up", "--strategy", "rigid", "-o", str(out)])
+    err = capsys.readouterr().err
+    other = result["confidence"]["base_runner_up"]
+    assert code in (0, 1)  # planned (feasible or saying why not)
+    assert f"planning the runner-up {other}/None of {result['base']}/None" in err
+    trajectory = json.loads(out.read_text())
+    assert trajectory["strategy"] == "rigid" and len(trajectory["q"]) == len(trajectory["t"]) > 0

@@ -17,10 +17,22 @@ by asking of each more general model whether the demonstration *needs* it:
    the arc's residual (wobble, play: what the residual holds beyond white
    noise), since a slow wobble bends a line by about its own size and an F
    -test that counts wobble as white noise would call every wobbly drawer a
-   door; and it sweeps at least ``arc_min_turn_deg``: a statistically real
-   curvature that turns a few degrees is a drawer's slightly bent rail or a
-   hand's bow, not a hinge (a 46 cm pull on a rail of 5 m radius has a 5 mm
-   sagitta, as much as a small door's).
+   door (where the recording has orientation, tongs that turn with the arc,
+   ``hand_score``, stand in for the sagitta: a door turns the hand, a
+   drawer does not, and the hand's turn shows an 8 deg door whose sagitta
+   is lost in the wobble); and its radius is a hinge's, at most
+   ``hinge_max_radius_m``: a statistically real curvature of a few metres'
+   radius is a drawer's bent rail or a hand's bow, not a hinge (a 46 cm pull
+   on a rail of 5 m radius has a 5 mm sagitta, as much as a small door's,
+   but a door's centre lies within its width of the handle). A radius, not
+   an angle, because a door opened 8 deg and a rail bent 6 deg turn alike.
+   The arc compared is the best of several fits, never worse than the line
+   (``recognize.nesting``), so a failed arc fit cannot pass for a line.
+   And a hinge has one fixed centre, so its curvature is the same all along
+   the path: an arc that two straight strokes with a break between them fit
+   ``arc_kink_ratio`` times better (in squared distance) is a stroke onto the
+   handle at an angle followed by a straight pull, a drawer's engaged part
+   with what is left of the approach, not a door.
 2. The 1-DoF paths against the plane: planar wins only when the motion uses
    the plane's second dimension beyond what wobble and tolerance explain:
    the in-plane distance from the line and from the arc (90th percentile;
@@ -51,6 +63,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import f as fisher
 
+from recognize.robust import percentile
+
+TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
 WIDTH_PERCENTILE = 90
 
@@ -61,56 +76,139 @@ class BaseDecision:
     runner_up: str
     margin: float  # log10 distance of the deciding statistic from its threshold
     statistics: dict  # what the tests measured, for the result's evidence
+    test: str = "significance"  # which statistic decided: one of TESTS
 
 
-def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, radius_m: float, turn_rad: float,
-             settings) -> dict:
-    """The three conditions for the arc (see the module docstring) on raw
-    residual vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
-    ``noise_m``, the arc's radius and swept angle."""
+def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, arc: tuple[float, float], settings,
+             hand: dict | None = None, path: tuple | None = None) -> dict:
+    """The conditions for the arc (see the module docstring) on raw residual
+    vectors ``(N, 3)`` (m) of line and arc, the white noise per axis
+    ``noise_m``, ``arc`` = (the arc's radius, its swept angle), ``hand``: the
+    tongs' turn against the angle of the door that tongs and door as one body
+    imply (``recognize.tracker.measure``, with that door's ``radius_m``) or
+    None, and ``path`` = (the raw positions, the line's direction) for the
+    two-stroke check and the hinge exclusion."""
+    radius_m, turn_rad = arc
+    r_raw, line_direction = path if path is not None else (None, None)
     n = len(e_arc)
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
     white = max(noise_m, 1e-6) ** 2
     statistic = 0.5 * (rss_line - rss_arc) / white  # two extra parameters
     critical = float(fisher.ppf(1.0 - settings.arc_test_alpha, 2, max(2 * n - 6, 1)))
-    scores = [np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR]
+    significance = np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR
     slow = float(np.sqrt(max(rss_arc / max(2 * n, 1) - white, 0.0)))  # per residual component
     sagitta = radius_m * (1.0 - np.cos(0.5 * min(turn_rad, np.pi)))
+    shape = np.inf
     if slow > 0:
-        scores.append(np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR)
-    minimum = np.radians(settings.arc_min_turn_deg)
-    if minimum > 0:
-        scores.append(np.log10(turn_rad / minimum) if turn_rad > 0 else SCORE_FLOOR)
+        shape = np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR
+    turned = hand_score(hand, settings)
+    kink = np.inf
+    if r_raw is not None:  # an arc that two straight strokes fit far better is an approach and a pull
+        kink = np.log10(settings.arc_kink_ratio * (two_lines_rss(r_raw, line_direction) + 1e-12) / max(rss_arc, 1e-12))
+    if turned is not None:
+        shape = max(shape, turned)
+    if turned is not None and turned > 0:  # the tongs turned with a door: its radius is the one they imply
+        radius_m = hand["radius_m"]
+    hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
+    exclusion = hinge_exclusion(r_raw, line_direction, n, white, slow, critical, settings)
+    scores = {"significance": significance, "shape": shape, "hinge": hinge, "kink": kink}
+    binding = min(scores, key=scores.get)  # the condition nearest to failing (or failing most)
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
-            "turn_deg": float(np.degrees(turn_rad)), "score": float(max(min(scores), SCORE_FLOOR))}
+            "turn_deg": float(np.degrees(turn_rad)), "radius_m": float(radius_m), "hinge_score": float(hinge),
+            "hand_score": turned, "kink_score": float(min(kink, 3.0)), "deciding": binding,
+            "hinge_exclusion": exclusion,
+            "score": float(max(scores[binding], SCORE_FLOOR))}
+
+
+def hinge_exclusion(r_raw, line_direction, n: int, white: float, slow: float, critical: float,
+                    settings) -> float | None:
+    """How surely a line answer excludes a door: log10 of how far the widest
+    hinge (``hinge_max_radius_m``) over the path's chord would have passed both
+    position tests (its sagitta ``chord^2 / 8R`` against the slow residual,
+    and the F statistic it would have made: the best line leaves
+    ``4/45 sagitta^2`` of mean square of a shallow arc's bow). Negative: even
+    the widest door would have hidden in the noise, so the line wins only as
+    the simpler model. None without the raw positions."""
+    if r_raw is None or len(r_raw) < 3:
+        return None
+    travel = r_raw @ line_direction
+    chord = float(np.subtract(*percentile(travel, [98, 2])))
+    sagitta = chord**2 / (8.0 * settings.hinge_max_radius_m)
+    expected_f = 0.5 * n * (4.0 / 45.0) * sagitta**2 / white
+    scores = [np.log10(max(expected_f, 1e-12) / critical)]
+    if slow > 0:
+        scores.append(np.log10(max(sagitta, 1e-12) / (settings.arc_sagitta_ratio * slow)))
+    return float(max(min(scores), SCORE_FLOOR))
+
+
+def hand_score(hand: dict | None, settings) -> float | None:
+    """log10 of how well the tongs turn with the arc: the tracker tolerance
+    over the distance of the fitted scale from one; None when the recording
+    has no orientation or the arc turns too little (``hand_turn_min_deg``) or
+    the tongs' turn is no scaled copy of the arc's (residual above a quarter
+    of the turn) for the comparison to say anything."""
+    if hand is None or hand.get("scale") is None:
+        return None
+    turn_rad = hand["door_turn_rad"]
+    if turn_rad < np.radians(settings.hand_turn_min_deg) or hand["residual_rad"] > 0.25 * turn_rad:
+        return None
+    distance = max(abs(hand["scale"] - 1.0), 1e-3)
+    return float(np.log10(max(settings.tracker_scale_tolerance, 1e-3) / distance))
+
+
+def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
+    """Least squared distances (m^2) of ``r`` ``(N, 3)`` from two lines, one
+    through the points before a break and one through those after, the break
+    at the best of the 10 %-90 % quantiles of travel along ``direction``."""
+    order = np.argsort(r @ direction)
+    r = r[order] - r.mean(axis=0)
+    n = len(r)
+    if n < 10:
+        return np.inf
+    # Running sums with a leading zero row: rows a..b-1 sum to S[b] - S[a].
+    count = np.arange(n + 1, dtype=float)[:, None, None]
+    first = np.concatenate([np.zeros((1, 3)), np.cumsum(r, axis=0)])[:, :, None]
+    second = np.concatenate([np.zeros((1, 3, 3)), np.cumsum(r[:, :, None] * r[:, None, :], axis=0)])
+    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
+
+    def line_rss(a, b):
+        c, f = count[b] - count[a], first[b] - first[a]
+        values = np.linalg.eigvalsh(second[b] - second[a] - f @ np.swapaxes(f, -1, -2) / c)
+        return values[..., 0] + values[..., 1]
+
+    total = line_rss(np.zeros_like(breaks), breaks) + line_rss(breaks, np.full_like(breaks, n))
+    return float(max(total.min(), 0.0))
 
 
 def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, noise_m: float,
                 extent_m: float, settings) -> dict:
     """Whether the motion uses the plane's second dimension beyond each 1-DoF
     path's residual vectors ``e_paths`` (see the module docstring)."""
-    width = min(float(np.percentile(np.linalg.norm(e - np.outer(e @ normal, normal), axis=1), WIDTH_PERCENTILE))
+    width = min(percentile(np.linalg.norm(e - np.outer(e @ normal, normal), axis=1), WIDTH_PERCENTILE)
                 for e in e_paths)
-    wobble = max(float(np.percentile(np.abs(off_plane_m), WIDTH_PERCENTILE)), noise_m, 1e-6)
+    wobble = max(percentile(np.abs(off_plane_m), WIDTH_PERCENTILE), noise_m, 1e-6)
     needed = max(settings.planar_width_ratio * wobble, settings.planar_width_fraction * extent_m)
     score = np.log10(width / needed) if width > 0 else SCORE_FLOOR
     return {"width_m": width, "off_plane_m": wobble, "needed_m": needed, "score": float(max(score, SCORE_FLOOR))}
 
 
-def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m: float, raw_noise_m: float,
-           extent_m: float, settings) -> BaseDecision:
+def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m: tuple[float, float],
+           extent_m: float, settings, hand: dict | None = None) -> BaseDecision:
     """The base of the engaged path from its smoothed evaluation rows ``r``
     ``(N, 3)`` (valid rows only; the fitted ``parts`` and IRLS ``weights`` of
-    each base are theirs), its raw positions ``r_raw`` (valid, no glitches)
-    and the white noise per axis of each (m)."""
+    each base are theirs), its raw positions ``r_raw`` (valid, no glitches),
+    the white noise per axis of each (m; smoothed, raw) and the tongs' turn
+    ``hand`` (see ``arc_test``)."""
+    noise_m, raw_noise_m = noise_m
     rows = (weights["prismatic"] > 0) | (weights["axial"] > 0)
     if rows.sum() < 8:
         rows = np.ones(len(r), dtype=bool)
     arc_part = parts["axial"]
     angles = np.unwrap(arc_part.coordinate(r[rows]))
-    turn = float(np.subtract(*np.percentile(angles, [98, 2])))
+    turn = float(np.subtract(*percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
-    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, arc_part.radius, turn, settings)
+    arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, (arc_part.radius, turn), settings, hand,
+                   (r_raw, parts["prismatic"].direction))
     path = "axial" if arc["score"] > 0 else "prismatic"
     e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
     plane = parts["planar"]
@@ -121,8 +219,8 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
                          plane.normal, noise_m, extent_m, settings)
     statistics = {"line_vs_arc": arc, "path_vs_plane": planar}
     if planar["score"] > 0:
-        return BaseDecision("planar", path, planar["score"], statistics)
+        return BaseDecision("planar", path, planar["score"], statistics, "plane")
     other = "prismatic" if path == "axial" else "axial"
     if abs(arc["score"]) <= abs(planar["score"]):
-        return BaseDecision(path, other, abs(arc["score"]), statistics)
-    return BaseDecision(path, "planar", abs(planar["score"]), statistics)
+        return BaseDecision(path, other, abs(arc["score"]), statistics, arc["deciding"])
+    return BaseDecision(path, "planar", abs(planar["score"]), statistics, "plane")

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.robust import median
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between
 
@@ -53,14 +54,13 @@ class ErrorLevels:
 
     @classmethod
     def from_noise(cls, noise: NoiseLevels, extent_m: float, turn_rad: float,
-                   settings: Settings, tracker_allowance_rad: float = 0.0) -> "ErrorLevels":
-        """Levels from the smoothed signals' noise, the motion's extent (m),
-        how far the tongs turn (rad) and the orientation error the tracker's
-        scale explains (rad, ``recognize.tracker.scale_allowance``)."""
+                   settings: Settings) -> "ErrorLevels":
+        """Levels from the smoothed signals' noise, the motion's extent (m)
+        and how far the tongs turn (rad)."""
         orientation = moment = force = None
         if noise.orientation_rad is not None:
             tolerance = max(np.radians(settings.orientation_tolerance_deg),
-                            settings.orientation_tolerance_fraction * turn_rad, tracker_allowance_rad)
+                            settings.orientation_tolerance_fraction * turn_rad)
             orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
         if noise.moment_Nm is not None:
             moment = float(np.hypot(settings.moment_sigmas * noise.moment_Nm, settings.moment_tolerance_Nm))
@@ -115,7 +115,7 @@ def _gapped_third_difference_sigma(values, valid, t) -> float | None:
     x = values[rows]
     windows = np.arange(len(rows) - 3)[:, None] + np.arange(4)
     tau = times[windows]  # (M, 4)
-    spacing = float(np.median(np.diff(times)))
+    spacing = median(np.diff(times))
     short = tau[:, 3] - tau[:, 0] <= MAX_WINDOW_SPAN_SAMPLES * spacing
     if short.sum() < 4:
         return None

@@ -65,17 +65,13 @@ def _engaged_and_confidence(result) -> list[str]:
     how = {"grip": "from the grip force", "motion": "from the motion", "given": "as given",
            "whole": "the whole recording"}[engaged["method"]]
     out = [f"  engaged: {engaged['t_start']:.2f} to {engaged['t_end']:.2f} s ({how})"]
-    threshold = (result.get("settings") or {}).get("ambiguous_margin", 0.3)
-    parts = [f"base margin {c['base_margin']:.2f} over {c['base_runner_up']}"]
+    parts = [f"P(right) {c['probability']:.2f}",
+             f"base runner-up {c['base_runner_up']} {c['base_runner_up_probability']:.2f}"]
     if c["interaction_margin"] is not None:
-        chosen, runner_up = result["interaction"], c["interaction_runner_up"]
-        part = f"interaction margin {c['interaction_margin']:.2f} over {runner_up}"
-        if c["interaction_margin"] < threshold and INTERACTIONS.index(runner_up) > INTERACTIONS.index(chosen):
-            # Not ambiguous (recognize.confidence): the more general model explains it as well.
-            part += f", the more general model: the simpler {chosen} is kept"
-        parts.append(part)
+        parts.append(f"interaction runner-up {c['interaction_runner_up']} {c['interaction_runner_up_probability']:.2f}")
+    stated = result.get("settings", {}).get("ambiguous_probability", 0.1)
     out.append(f"  confidence: {'AMBIGUOUS' if c['ambiguous'] else 'clear'}; " + "; ".join(parts)
-               + f" (log10 factors; below {threshold:g} is ambiguous)")
+               + f" (ambiguous above {stated:g}" + (", and decided by a tie" if c.get("tie") else ", or on a tie") + ")")
     return out
 
 
@@ -119,7 +115,10 @@ def _evidence(result) -> list[str]:
         arc, plane = tests["line_vs_arc"], tests["path_vs_plane"]
         out.append(f"  base tests (they choose; the counts above are the paper's, for reference): arc over line "
                    f"F {arc['F']:.3g} (needs {arc['F_critical']:.3g}), sagitta {arc['sagitta_m'] * 1e3:.1f} mm "
-                   f"vs slow residual {arc['slow_residual_m'] * 1e3:.1f} mm, turn {arc['turn_deg']:.0f} deg; "
+                   f"vs slow residual {arc['slow_residual_m'] * 1e3:.1f} mm, turn {arc['turn_deg']:.0f} deg, "
+                   f"radius {arc.get('radius_m', float('nan')):.2f} m"
+                   + (f", tongs turn with it (score {arc['hand_score']:.2f})" if arc.get("hand_score") is not None
+                      else "") + f", decided by {arc.get('deciding', 'significance')}; "
                    f"plane's second dimension {plane['width_m'] * 1e3:.1f} mm (needs {plane['needed_m'] * 1e3:.1f})")
     if e["interaction_counts"]:
         out.append(f"  {'interaction':<12}{'E_r>r_SE':>10}{'E_q>q_SE':>10}{'E_n>n_SE':>10}{'excess':>9}")

@@ -93,6 +93,8 @@ def _add_common(parser, strategy: bool) -> None:
     groups.grip.add_argument("--load-force", type=float, default=10.0, metavar="N",
                              help="force the grasp passes to the handle (default 10 N)")
     groups.output.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
+    groups.task.add_argument("--model", choices=("recognized", "runner-up"), default="recognized",
+                             help="plan the recognized model (default) or the runner-up of an ambiguous result")
 
 
 #: (flag, execute.environment.EnvironmentSettings field, help, its default): the
@@ -168,15 +170,24 @@ def ambiguity_warning(result, path: str) -> str | None:
     confidence = result.confidence
     if not isinstance(confidence, dict) or confidence.get("ambiguous") is not True:
         return None
-    settings = result.settings
-    threshold = settings.get("ambiguous_margin", 0.3) if isinstance(settings, dict) else 0.3
+    settings = result.settings if isinstance(result.settings, dict) else {}
+    stated = settings.get("ambiguous_probability", 0.1)
     parts = []
     for kind in ("base", "interaction"):
         runner_up, margin = confidence.get(f"{kind}_runner_up"), confidence.get(f"{kind}_margin")
-        if runner_up is not None and isinstance(margin, (int, float)) and margin < threshold:
+        risk = confidence.get(f"{kind}_runner_up_probability")
+        if runner_up is None or not isinstance(margin, (int, float)):
+            continue
+        if isinstance(risk, (int, float)):
+            if risk > stated:
+                parts.append(f"{kind} {getattr(result, kind)} over {runner_up}: runner-up probability {risk:.2f}")
+        elif margin < 0.3:  # a result written before confidence had probabilities: its margins' old rule
             parts.append(f"{kind} {getattr(result, kind)} over {runner_up} by a factor {10 ** margin:.2g}")
+    if confidence.get("tie"):
+        parts.append("decided by a tie")
     return (f"slipkit plan: warning: {path}: the recognition is ambiguous ({'; '.join(parts)}): "
-            "planning it anyway; check the recording, or give --strategy")
+            "planning it anyway; check the recording, give --strategy, or plan the runner-up with "
+            "--model runner-up")
 
 
 def derivation_note(result, args) -> str | None:
@@ -303,9 +314,24 @@ def run(args) -> int:
     check_output_option("-o", args.output, ExecuteError)
     check_new_folder("--bag", args.bag, ExecuteError)
     result = read_result(args.result)
-    for line in (ambiguity_warning(result, args.result), derivation_note(result, args)):
-        if line:
-            print(line, file=sys.stderr, flush=True)
+    warning = ambiguity_warning(result, args.result)
+    if warning and args.model == "recognized":
+        print(warning, file=sys.stderr, flush=True)
+    if args.model == "runner-up":
+        from recognize.exceptions import RecognizeError
+        from recognize.runner_up import runner_up_result
+        from slipkit.core.result import Result
+
+        try:
+            runner_up = runner_up_result(result.to_dict())
+        except RecognizeError as error:
+            raise ExecuteError(f"{args.result}: --model runner-up: {error}", file=args.result) from None
+        result = Result.from_dict(runner_up, args.result)
+        print(f"slipkit plan: planning the runner-up {result.base}/{result.interaction} of "
+              f"{runner_up['runner_up_of']}", file=sys.stderr, flush=True)
+    note = derivation_note(result, args)
+    if note:
+        print(note, file=sys.stderr, flush=True)
     arm = arm_from_args(args)
     for note in default_notes(arm, args):
         print(f"slipkit {args.command}: note: {note}", file=sys.stderr, flush=True)

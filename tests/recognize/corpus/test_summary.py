@@ -54,18 +54,19 @@ def test_the_lags_sign_is_said_in_words(slip_result, lag_s, words):
     assert words in line and "-" not in line.split(";")[1]
 
 
-def test_a_tie_with_the_more_general_model_is_said_to_be_one(kitchen_result):
+def test_a_tie_is_said_to_be_one(kitchen_result):
+    tied = copy.deepcopy(kitchen_result)
+    tied["confidence"].update(tie=True, ambiguous=True)
+    line = _line(tied, "confidence:")
+    assert line.startswith("confidence: AMBIGUOUS") and "decided by a tie" in line
+
+
+def test_a_clear_answer_states_its_probability_and_no_tie(kitchen_result):
     confidence = kitchen_result["confidence"]
-    assert kitchen_result["interaction"] == "rigid" and not confidence["ambiguous"]
-    assert confidence["interaction_margin"] < 0.3 and confidence["interaction_runner_up"] == "slip"
+    assert kitchen_result["interaction"] == "rigid" and not confidence["ambiguous"] and not confidence["tie"]
     line = _line(kitchen_result, "confidence:")
-    assert line.startswith("confidence: clear")
-    assert "over slip, the more general model: the simpler rigid is kept" in line
-
-
-def test_a_clear_margin_gets_no_tie_words(slip_result):
-    assert slip_result["confidence"]["interaction_margin"] > 0.3
-    assert "the simpler" not in _line(slip_result, "confidence:")
+    assert line.startswith("confidence: clear") and f"P(right) {confidence['probability']:.2f}" in line
+    assert "decided by a tie" not in line
 
 
 def test_a_door_opened_and_closed_again_is_said_to_turn_back(kitchen_result, slip_result):

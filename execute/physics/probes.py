@@ -1,0 +1,76 @@
+"""What a rollout reads from MuJoCo at each recorded step: contact forces on the pads, the
+handle and the environment (``mj_contactForce``), the poses of the hand and the handle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Ids:
+    """Geom, site, joint and body indices of a rollout scene."""
+    pads: tuple                  # (left, right) geom ids
+    handle: int
+    gripper: frozenset           # hand, finger and pad geoms
+    environment: frozenset       # the boxes (and a block)
+    grasp_site: int
+    handle_site: int
+    mechanism_qpos: int          # first qpos of the mechanism's joint
+    mechanism_dof: int
+    hand_body: int
+
+    @classmethod
+    def of(cls, model) -> "Ids":
+        import mujoco
+
+        def geom(name):
+            return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+
+        names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or "" for i in range(model.ngeom)]
+        gripper = [i for i, n in enumerate(names) if n.startswith(("pad_", "finger_", "hand")) or n.startswith("link")]
+        pads = (geom("pad_left"), geom("pad_right"))
+        skip = set(gripper) | {geom("handle")}
+        environment = [i for i in range(model.ngeom) if i not in skip and model.geom_contype[i] & 4]
+        joint = model.joint("mechanism")
+        return cls(pads=pads, handle=geom("handle"), gripper=frozenset(gripper),
+                   environment=frozenset(environment), grasp_site=model.site("grasp").id,
+                   handle_site=model.site("handle").id, mechanism_qpos=int(joint.qposadr[0]),
+                   mechanism_dof=int(joint.dofadr[0]), hand_body=model.body("hand").id)
+
+
+@dataclass(frozen=True)
+class Contacts:
+    """One step's contact totals (world frame, N and N·m)."""
+    pad_normal_N: np.ndarray     # (2,) left, right: normal force of each pad on the handle
+    pad_contacts: np.ndarray     # (2,) number of contacts of each pad with the handle
+    handle_force: np.ndarray     # (3,) net force of the pads on the handle
+    handle_couple_Nm: float      # moment of the pads' forces about the handle's axis (its centre)
+    environment_N: float         # total normal force between the gripper and the environment
+
+
+def read_contacts(model, data, ids: Ids, handle_axis: np.ndarray) -> Contacts:
+    """Sum the step's contacts: the pads on the handle, and the gripper on the environment."""
+    import mujoco
+
+    wrench = np.zeros(6)
+    normal, count = np.zeros(2), np.zeros(2)
+    force, couple, environment = np.zeros(3), 0.0, 0.0
+    centre = data.site_xpos[ids.handle_site]
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        g1, g2 = contact.geom1, contact.geom2
+        mujoco.mj_contactForce(model, data, i, wrench)
+        frame = contact.frame.reshape(3, 3)          # rows: normal, tangent, tangent
+        world = frame.T @ wrench[:3]                 # force on geom2 by geom1, world
+        if ids.handle in (g1, g2) and (g1 in ids.pads or g2 in ids.pads):
+            pad = 0 if ids.pads[0] in (g1, g2) else 1
+            on_handle = world if g2 == ids.handle else -world
+            normal[pad] += wrench[0]
+            count[pad] += 1
+            force += on_handle
+            couple += float(np.cross(contact.pos - centre, on_handle) @ handle_axis)
+        elif (g1 in ids.gripper and g2 in ids.environment) or (g2 in ids.gripper and g1 in ids.environment):
+            environment += wrench[0]
+    return Contacts(normal, count, force, couple, environment)

@@ -1,0 +1,154 @@
+"""The MuJoCo model of a rollout: the mechanism with its handle, the environment, and the gripper.
+
+Everything is placed in the world frame of the result. The gripper is the
+arm's two fingers with pads: a hand body (in hand mode on a free joint,
+welded to a mocap body that follows the planned tool pose; in arm mode the
+arm's last link, see :mod:`execute.physics.arm`) whose two fingers slide
+along the tool's y (the finger travel), coupled like the real hand's mimic
+joint (a joint equality), squeezed by one force-controlled motor on their
+tendon: ``ctrl`` is the normal force of each pad, N. The pads' friction is
+the plan's ``mu``, with priority over the handle's; rolling and torsional
+friction are off (``condim`` 3).
+
+Collision classes (contype / conaffinity bits): the handle (2) touches only
+the pads; the environment (4) touches the pads, the fingers and the hand,
+and never itself; a block (8) also rests on its surface.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from execute.physics.mechanism import Mechanism, surface_distance
+
+HANDLE, ENVIRONMENT, BLOCK = 2, 4, 8
+
+
+@dataclass(frozen=True)
+class Handle:
+    """The handle and the grip as the planner assumed them (resolved from
+    :class:`~execute.physics.settings.RolloutSettings`)."""
+    radius_m: float
+    mu: float
+
+
+def _v(vector) -> str:
+    return " ".join(f"{float(x):.9g}" for x in np.ravel(vector))
+
+
+def _quat(R: np.ndarray) -> str:
+    """MuJoCo's quaternion (w, x, y, z) of the rotation matrix ``R``."""
+    from scipy.spatial.transform import Rotation
+
+    x, y, z, w = Rotation.from_matrix(R).as_quat()
+    return _v([w, x, y, z])
+
+
+def _box(box, body_T_world: np.ndarray, contype: int, conaffinity: int) -> str:
+    T = body_T_world @ box.world_T_box
+    return (f'<geom name="{box.name}" type="box" size="{_v(box.size / 2)}" pos="{_v(T[:3, 3])}" '
+            f'quat="{_quat(T[:3, :3])}" contype="{contype}" conaffinity="{conaffinity}" rgba=".7 .6 .5 1"/>')
+
+
+def _mechanism_body(mechanism: Mechanism, handle: Handle, settings) -> str:
+    """The moving body: joint, handle capsule, moving boxes, inertia at the handle."""
+    if mechanism.kind == "hinge":
+        origin, limited = mechanism.anchor, mechanism.joint_range
+        joint = (f'<joint name="mechanism" type="hinge" axis="{_v(mechanism.axis)}" '
+                 f'frictionloss="{mechanism.friction_loss:.9g}" damping="{settings.joint_damping:.9g}" '
+                 f'range="{_v(limited)}" limited="true"/>')
+    elif mechanism.kind == "slide":
+        origin = mechanism.handle_point
+        joint = (f'<joint name="mechanism" type="slide" axis="{_v(mechanism.axis)}" '
+                 f'frictionloss="{mechanism.friction_loss:.9g}" damping="{settings.joint_damping:.9g}" '
+                 f'range="{_v(mechanism.joint_range)}" limited="true"/>')
+    else:
+        origin, joint = mechanism.handle_point, '<freejoint name="mechanism"/>'
+    body_T_world = np.eye(4)
+    body_T_world[:3, 3] = -np.asarray(origin)
+    centre = mechanism.handle_point - origin
+    half = settings.handle_half_length_m * mechanism.handle_axis
+    parts = [joint,
+             f'<inertial pos="{_v(centre)}" mass="{mechanism.mass_kg:.9g}" diaginertia="1e-4 1e-4 1e-4"/>',
+             f'<geom name="handle" type="capsule" fromto="{_v(centre - half)} {_v(centre + half)}" '
+             f'size="{handle.radius_m:.9g}" friction="{handle.mu:.9g} 0 0" condim="3" '
+             f'contype="{HANDLE}" conaffinity="0" rgba=".2 .2 .2 1"/>',
+             f'<site name="handle" pos="{_v(centre)}" quat="{_quat(handle_frame(mechanism))}"/>']
+    parts += [_box(box, body_T_world, ENVIRONMENT, 0) for box in mechanism.boxes if box.moving]
+    if mechanism.kind == "block":
+        parts.append(_block(mechanism, handle, centre, settings))
+    return f'<body name="mechanism" pos="{_v(origin)}">{"".join(parts)}</body>'
+
+
+def _block(mechanism: Mechanism, handle: Handle, centre: np.ndarray, settings) -> str:
+    """The wiped block: from just behind the handle to its surface."""
+    near, far = handle.radius_m + 0.003, surface_distance(mechanism)
+    R = np.column_stack([*mechanism.plane_axes(), mechanism.axis])
+    pos = centre + mechanism.axis * (near + far) / 2
+    mu = mechanism.friction_loss
+    return (f'<geom name="block" type="box" size="0.08 0.08 {max((far - near) / 2, 0.002):.9g}" '
+            f'pos="{_v(pos)}" quat="{_quat(R)}" friction="{mu:.9g} 0 0" condim="3" priority="2" '
+            f'contype="{BLOCK | ENVIRONMENT}" conaffinity="0" rgba=".5 .6 .7 1"/>')
+
+
+def handle_frame(mechanism: Mechanism) -> np.ndarray:
+    """(3, 3) world: the handle's frame at the start, x along its axis."""
+    from slipkit.core.rotations import perpendicular
+
+    x = mechanism.handle_axis
+    y = perpendicular(x)
+    return np.column_stack([x, y, np.cross(x, y)])
+
+
+def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool = True) -> str:
+    """The hand at the tool pose (tool frame = body frame) with its two fingers and pads."""
+    px, py, pz = settings.pad_half_size_m
+    reach = handle.radius_m + 0.03
+    pad = (f'type="box" size="{px} {py} {pz}" friction="{handle.mu:.9g} 0 0" condim="3" priority="1" '
+           f'solref="{settings.contact_timeconst_s:.9g} 1" contype="0" conaffinity="{HANDLE | ENVIRONMENT}" '
+           f'rgba=".9 .5 .1 1"')
+    fingers = []
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        y = sign * (handle.radius_m + py)
+        fingers.append(
+            f'<body name="finger_{side}">'
+            f'<joint name="finger_{side}" type="slide" axis="0 {-sign:g} 0" range="-0.03 {handle.radius_m:.9g}" '
+            f'limited="true" damping="{settings.finger_damping:.9g}"/>'
+            f'<inertial pos="0 {y:.9g} -0.02" mass="{settings.finger_mass_kg:.9g}" diaginertia="1e-5 1e-5 1e-5"/>'
+            f'<geom name="pad_{side}" pos="0 {y:.9g} 0" {pad}/>'
+            f'<geom name="finger_{side}" type="box" size="{px} 0.006 0.018" pos="0 {y + sign * (py + 0.006):.9g} -0.025" '
+            f'contype="0" conaffinity="{ENVIRONMENT}" rgba=".8 .8 .8 1"/>'
+            f'</body>')
+    joint = '<freejoint name="hand"/>' if free else ""
+    return (f'<body name="hand" pos="{_v(world_T_tool[:3, 3])}" quat="{_quat(world_T_tool[:3, :3])}">{joint}'
+            f'<inertial pos="0 0 -0.07" mass="{settings.hand_mass_kg:.9g}" '
+            f'diaginertia="{_v([settings.hand_inertia_kgm2] * 3)}"/>'
+            f'<geom name="hand" type="box" size="0.03 {reach + 0.04:.9g} 0.025" pos="0 0 -0.07" '
+            f'contype="0" conaffinity="{ENVIRONMENT}" rgba=".8 .8 .8 1"/>'
+            f'<site name="grasp"/>{"".join(fingers)}</body>')
+
+
+def gripper_extras(settings) -> str:
+    """The fingers' mimic coupling, their tendon and the squeeze motor (ctrl: N per pad)."""
+    return (f'<tendon><fixed name="grip"><joint joint="finger_left" coef="1"/>'
+            f'<joint joint="finger_right" coef="1"/></fixed></tendon>'
+            f'<actuator><motor name="grip" tendon="grip" gear="1" ctrlrange="0 10000" ctrllimited="true"/></actuator>')
+
+
+def scene_xml(mechanism: Mechanism, handle: Handle, world_T_tool0: np.ndarray, settings) -> str:
+    """MJCF of the hand-mode scene: the tool starts at ``world_T_tool0`` (4, 4) on the handle."""
+    fixed = "".join(_box(box, np.eye(4), ENVIRONMENT, BLOCK) for box in mechanism.boxes if not box.moving)
+    weld_ref = f'solref="{settings.hand_timeconst_s:.9g} 1"'
+    mimic_ref = f'solref="{settings.contact_timeconst_s:.9g} 1"'
+    return (
+        f'<mujoco model="slipkit rollout"><compiler angle="radian"/>'
+        f'<option timestep="{settings.timestep_s:.9g}" cone="elliptic" impratio="{settings.impratio:.9g}" '
+        f'noslip_iterations="{settings.noslip_iterations}" gravity="0 0 0" integrator="implicitfast"/>'
+        f'<worldbody>{fixed}{_mechanism_body(mechanism, handle, settings)}'
+        f'<body name="target" mocap="true" pos="{_v(world_T_tool0[:3, 3])}" quat="{_quat(world_T_tool0[:3, :3])}"/>'
+        f'{gripper_body(world_T_tool0, handle, settings)}</worldbody>'
+        f'<equality><weld body1="target" body2="hand" {weld_ref}/>'
+        f'<joint joint1="finger_left" joint2="finger_right" {mimic_ref}/></equality>'
+        f'{gripper_extras(settings)}</mujoco>')

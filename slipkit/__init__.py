@@ -38,6 +38,7 @@ _EXPORTS = {
     "view": "slipkit.viewer.show",
     "export_html": "slipkit.viewer.show",
     "compare": "execute.compare:compare_strategies",
+    "rollout": "execute.physics.trial",
 }
 
 

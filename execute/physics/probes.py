@@ -1,5 +1,5 @@
 """What a rollout reads from MuJoCo at each recorded step: contact forces on the pads, the
-handle and the environment (``mj_contactForce``), the poses of the hand and the handle."""
+handle and the environment (the contact rows of ``efc_force``), the poses of the hand and the handle."""
 
 from __future__ import annotations
 
@@ -51,26 +51,30 @@ class Contacts:
 
 
 def read_contacts(model, data, ids: Ids, handle_axis: np.ndarray) -> Contacts:
-    """Sum the step's contacts: the pads on the handle, and the gripper on the environment."""
-    import mujoco
+    """Sum the step's contacts: the pads on the handle, and the gripper on the environment.
 
-    wrench = np.zeros(6)
+    With elliptic cones a contact's first ``efc_force`` rows are its force in the
+    contact frame (normal, then the two tangents). A plain loop: a step has a few
+    contacts, fewer than numpy's overhead is worth."""
     normal, count = np.zeros(2), np.zeros(2)
     force, couple, environment = np.zeros(3), 0.0, 0.0
     centre = data.site_xpos[ids.handle_site]
+    efc = data.efc_force
     for i in range(data.ncon):
         contact = data.contact[i]
-        g1, g2 = contact.geom1, contact.geom2
-        mujoco.mj_contactForce(model, data, i, wrench)
-        frame = contact.frame.reshape(3, 3)          # rows: normal, tangent, tangent
-        world = frame.T @ wrench[:3]                 # force on geom2 by geom1, world
-        if ids.handle in (g1, g2) and (g1 in ids.pads or g2 in ids.pads):
-            pad = 0 if ids.pads[0] in (g1, g2) else 1
+        g1, g2 = int(contact.geom1), int(contact.geom2)
+        address = int(contact.efc_address)
+        if g1 == ids.handle or g2 == ids.handle:
+            pad = g2 if g1 == ids.handle else g1
+            if pad not in ids.pads:
+                continue
+            side = 0 if pad == ids.pads[0] else 1
+            world = contact.frame.reshape(3, 3).T @ efc[address:address + 3]   # on geom2 by geom1
             on_handle = world if g2 == ids.handle else -world
-            normal[pad] += wrench[0]
-            count[pad] += 1
+            normal[side] += efc[address]
+            count[side] += 1
             force += on_handle
             couple += float(np.cross(contact.pos - centre, on_handle) @ handle_axis)
         elif (g1 in ids.gripper and g2 in ids.environment) or (g2 in ids.gripper and g1 in ids.environment):
-            environment += wrench[0]
+            environment += efc[address]
     return Contacts(normal, count, force, couple, environment)

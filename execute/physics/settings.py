@@ -40,7 +40,7 @@ class RolloutSettings:
     contact_timeconst_s: float = 0.002   # pad and finger-coupling solref time constant (>= 2 timesteps)
     hand_timeconst_s: float = 0.02       # the weld to the planned pose: the arm's compliance (see hand_mass_kg)
     settle_s: float = 0.2                # grip closes on the handle before the plan starts
-    record_hz: float = 200.0             # rate of the recorded series
+    record_hz: float = 100.0             # rate of the recorded series
     # the handle and the mechanism (None: the planner's assumption)
     load_force_N: float | None = None
     handle_torque_Nm: float | None = None
@@ -52,7 +52,8 @@ class RolloutSettings:
     block_mass_kg: float = 2.0           # a wiped block
     block_surface_mu: float = 0.5        # block on its surface; press force = load / this
     # the gripper
-    pad_half_size_m: tuple = (0.01, 0.004, 0.01)   # along the slip axis, finger travel, approach
+    # the Franka Hand's rubber fingertip (panda.urdf: a 17.5 x 15.2 x 18.5 mm box), 8 mm thick here
+    pad_half_size_m: tuple = (0.00875, 0.004, 0.00925)  # along the slip axis, finger travel, approach
     finger_mass_kg: float = 0.2          # heavy enough for stiff pad contacts (MuJoCo scales by mass)
     finger_damping: float = 2.0          # N·s/m on the finger slides: no chatter
     hand_mass_kg: float = 0.7            # with hand_timeconst_s: ~1900 N/m translational stiffness

@@ -25,6 +25,7 @@ SUBCOMMAND_MODULES = (
     "slipkit.cli.evaluate",
     "slipkit.cli.simulate",
     "slipkit.cli.plan",
+    "slipkit.cli.rollout",
     "slipkit.cli.view",
     "slipkit.cli.demo",
 )

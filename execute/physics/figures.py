@@ -73,6 +73,13 @@ def _lost_at(record: dict, offset: np.ndarray, settings) -> float | None:
     return first
 
 
+def _couple(couple: np.ndarray, allowed: float) -> dict:
+    """The couple while held: its peak, and its 95th percentile (what the verdict
+    uses: single-step spikes at contact changes are not what turning takes)."""
+    magnitude = np.abs(couple) if len(couple) else np.zeros(1)
+    return {"max": float(magnitude.max()), "p95": float(np.percentile(magnitude, 95)), "allowed": float(allowed)}
+
+
 def _angle_between(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     cos = (np.trace(np.transpose(A, (0, 2, 1)) @ B, axis1=1, axis2=2) - 1.0) / 2.0
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
@@ -116,8 +123,7 @@ def figures(motion, mechanism, record: dict, settings) -> dict:
             "left_mean": float(pads[held, 0].mean()) if held.any() else 0.0,
             "right_mean": float(pads[held, 1].mean()) if held.any() else 0.0,
             "ratio": float(pads[held].mean() / max(commanded[held].mean(), 1e-9)) if held.any() else 0.0},
-        "couple_Nm": {"max": float(np.max(np.abs(record["couple_Nm"][held]))) if held.any() else 0.0,
-                      "allowed": float(settings.handle_torque_Nm)},
+        "couple_Nm": _couple(record["couple_Nm"][held], settings.handle_torque_Nm),
         "grasp_lost": lost_t is not None, "grasp_lost_t": lost_t,
         "environment_force_max_N": float(record["environment_N"].max()),
         "hand_tracking": {"position_max_mm": float(track_mm.max()),

@@ -64,6 +64,8 @@ def read_contacts(model, data, ids: Ids, handle_axis: np.ndarray) -> Contacts:
         contact = data.contact[i]
         g1, g2 = int(contact.geom1), int(contact.geom2)
         address = int(contact.efc_address)
+        if address < 0:       # within the margin, not touching: no force
+            continue
         if g1 == ids.handle or g2 == ids.handle:
             pad = g2 if g1 == ids.handle else g1
             if pad not in ids.pads:

@@ -107,7 +107,8 @@ def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool 
     px, py, pz = settings.pad_half_size_m
     reach = handle.radius_m + 0.03
     pad = (f'type="box" size="{px} {py} {pz}" friction="{handle.mu:.9g} 0 0" condim="3" priority="1" '
-           f'solref="{settings.contact_timeconst_s:.9g} 1" contype="0" conaffinity="{HANDLE | ENVIRONMENT}" '
+           f'margin="0.001" gap="0.001" '
+           f'solref="{settings.contact_timeconst_s:.9g} 1" solimp="{_v(settings.pad_solimp)}" contype="0" conaffinity="{HANDLE | ENVIRONMENT}" '
            f'rgba=".9 .5 .1 1"')
     fingers = []
     for side, sign in (("left", 1.0), ("right", -1.0)):

@@ -37,7 +37,8 @@ class RolloutSettings:
     timestep_s: float = 0.001
     impratio: float = 10.0
     noslip_iterations: int = 3
-    contact_timeconst_s: float = 0.002   # pad and finger-coupling solref time constant (>= 2 timesteps)
+    contact_timeconst_s: float = 0.004   # pad and finger-coupling solref time constant (>= 2 timesteps)
+    pad_solimp: tuple = (0.9, 0.95, 0.001)  # MuJoCo default impedance
     hand_timeconst_s: float = 0.02       # the weld to the planned pose: the arm's compliance (see hand_mass_kg)
     settle_s: float = 0.2                # grip closes on the handle before the plan starts
     record_hz: float = 100.0             # rate of the recorded series

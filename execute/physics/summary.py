@@ -26,7 +26,8 @@ def summary(rollout) -> str:
         f"{f['offset_in_grasp_max_m'] * 1e3:.1f} mm",
         f"  pad normal force: left {pads['left_mean']:.1f} N, right {pads['right_mean']:.1f} N against "
         f"{pads['commanded_mean']:.1f} N commanded",
-        f"  couple to turn the handle: up to {couple['max']:.2f} N·m (plan allows {couple['allowed']:.2f} N·m)",
+        f"  couple to turn the handle: {couple['p95']:.2f} N·m (95th percentile; peak {couple['max']:.2f} N·m; "
+        f"plan allows {couple['allowed']:.2f} N·m)",
         f"  grasp: {lost}; peak contact force on the environment: {f['environment_force_max_N']:.1f} N",
         f"  hand tracking: {f['hand_tracking']['position_max_mm']:.1f} mm, "
         f"{f['hand_tracking']['orientation_max_deg']:.1f} deg",

@@ -62,7 +62,7 @@ def sweep_grip(result: dict, trajectory: dict, mode: str = "hand", settings=None
     holding = _boundary(lambda s: not run(s)["grasp_lost"], grid, bisections)
     turning = None
     if motion.strategy != "rigid":
-        turning = _boundary(lambda s: run(s)["couple_Nm"]["max"] > run(s)["couple_Nm"]["allowed"],
+        turning = _boundary(lambda s: run(s)["couple_Nm"]["p95"] > run(s)["couple_Nm"]["allowed"],
                             grid, bisections)
     first = runs[order[0]]
 
@@ -74,7 +74,7 @@ def sweep_grip(result: dict, trajectory: dict, mode: str = "hand", settings=None
            "formula_holding_N": formula["holding_N"], "formula_turning_N": formula["turning_N"],
            "creep": first["creep"],
            "runs": [{"factor": s, "grip_mean_N": s * mean_grip, "success": runs[s]["success"],
-                     "grasp_lost": runs[s]["grasp_lost"], "couple_max_Nm": runs[s]["couple_Nm"]["max"]}
+                     "grasp_lost": runs[s]["grasp_lost"], "couple_p95_Nm": runs[s]["couple_Nm"]["p95"]}
                     for s in sorted(runs)]}
     out["holding_ratio"] = None if holding is None else out["holding_N"] / formula["holding_N"]
     out["turning_ratio"] = None if turning is None else out["turning_N"] / formula["turning_N"]

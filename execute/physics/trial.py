@@ -75,7 +75,7 @@ def _contact_settings(settings: RolloutSettings) -> dict:
     return {"cone": "elliptic", "impratio": settings.impratio, "noslip_iterations": settings.noslip_iterations,
             "condim": 3, "rolling_friction": 0.0, "torsional_friction": 0.0, "timestep_s": settings.timestep_s,
             "pad_solref_s": settings.contact_timeconst_s, "hand_weld_solref_s": settings.hand_timeconst_s,
-            "gravity": "off (the plan's load model has none)"}
+            "pad_mu": settings.mu, "gravity": "off (the plan's load model has none)"}
 
 
 def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: RolloutSettings | None = None,

@@ -9,7 +9,7 @@ A rollout succeeds when none of these holds (each gives one reason):
 - the handle's turn in the hand left the plan's by more than
   ``slip_tolerance_deg`` (slip, free) or ``rigid_tolerance_deg`` (rigid);
 - slip: turning the handle in the fingers took a larger couple than the
-  ``handle_torque_Nm`` the plan's grip assumes: the handle locks and the door
+  ``handle_torque_Nm`` the plan's grip assumes (the couple's 95th percentile): the handle locks and the door
   fights the hand;
 - the plan breaks its own strategy: a slip plan whose hand turns about the
   slip axis by more than ``hand_turn_tolerance_deg``, a rigid one whose hand
@@ -40,8 +40,8 @@ def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None 
                    f"{turn['planned_end']:.1f} deg (off by up to {turn['error_max']:.1f} deg; "
                    f"tolerance {turn_tolerance:g} deg)")
     couple = figures["couple_Nm"]
-    if strategy != "rigid" and couple["max"] > couple["allowed"]:
-        out.append(f"the handle locks: turning it in the fingers took {couple['max']:.2f} N·m, more than the "
+    if strategy != "rigid" and couple["p95"] > couple["allowed"]:
+        out.append(f"the handle locks: turning it in the fingers took {couple['p95']:.2f} N·m, more than the "
                    f"{couple['allowed']:.2f} N·m the plan's grip allows (the door fights the hand)")
     out += _strategy_broken(strategy, figures, settings)
     if figures["drift_along_axis_m"] > settings.drift_tolerance_m:

@@ -12,7 +12,8 @@ Modules, in the order of the data flow:
 - :mod:`execute.physics.scene` the MuJoCo model (hand mode); :mod:`execute.physics.arm` arm mode;
 - :mod:`execute.physics.simulate`, :mod:`execute.physics.probes` stepping and recording;
 - :mod:`execute.physics.creep` the residual creep, measured with every rollout;
-- :mod:`execute.physics.trial` the rollout; :mod:`execute.physics.figures`, :mod:`execute.physics.verdict`, :mod:`execute.physics.summary` the answer;
+- :mod:`execute.physics.trial` the rollout; :mod:`execute.physics.figures`,
+  :mod:`execute.physics.verdict`, :mod:`execute.physics.summary` the answer;
 - :mod:`execute.physics.formulas`, :mod:`execute.physics.sweep` the grip window, measured.
 
 Names load on first use: importing the package loads neither numpy nor MuJoCo.

@@ -108,7 +108,8 @@ def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool 
     reach = handle.radius_m + 0.03
     pad = (f'type="box" size="{px} {py} {pz}" friction="{handle.mu:.9g} 0 0" condim="3" priority="1" '
            f'margin="0.001" gap="0.001" '
-           f'solref="{settings.contact_timeconst_s:.9g} 1" solimp="{_v(settings.pad_solimp)}" contype="0" conaffinity="{HANDLE | ENVIRONMENT}" '
+           f'solref="{settings.contact_timeconst_s:.9g} 1" solimp="{_v(settings.pad_solimp)}" '
+           f'contype="0" conaffinity="{HANDLE | ENVIRONMENT}" '
            f'rgba=".9 .5 .1 1"')
     fingers = []
     for side, sign in (("left", 1.0), ("right", -1.0)):
@@ -133,9 +134,9 @@ def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool 
 
 def gripper_extras(settings) -> str:
     """The fingers' mimic coupling, their tendon and the squeeze motor (ctrl: N per pad)."""
-    return (f'<tendon><fixed name="grip"><joint joint="finger_left" coef="1"/>'
-            f'<joint joint="finger_right" coef="1"/></fixed></tendon>'
-            f'<actuator><motor name="grip" tendon="grip" gear="1" ctrlrange="0 10000" ctrllimited="true"/></actuator>')
+    return ('<tendon><fixed name="grip"><joint joint="finger_left" coef="1"/>'
+            '<joint joint="finger_right" coef="1"/></fixed></tendon>'
+            '<actuator><motor name="grip" tendon="grip" gear="1" ctrlrange="0 10000" ctrllimited="true"/></actuator>')
 
 
 def scene_xml(mechanism: Mechanism, handle: Handle, world_T_tool0: np.ndarray, settings) -> str:

@@ -12,8 +12,8 @@ pytest.importorskip("mujoco", reason="the physics extra is not installed: pip in
 def toaster():
     """``{"result": dict, "rigid": dict, "slip": dict}``: the demo's result and plans on the Panda."""
     import slipkit
-    from recognize.recording import recording_from_columns
-    from recognize.simulate import toaster_door_slip
+    from recognize.readers.recording import recording_from_columns
+    from recognize.simulation.scenario import toaster_door_slip
 
     demonstration = slipkit.simulate(toaster_door_slip(), 0)
     recording = recording_from_columns(demonstration.columns, demonstration.geometry, path="<simulated>")

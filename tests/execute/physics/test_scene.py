@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+
 from execute.physics.mechanism import Mechanism
 from execute.physics.probes import Ids
 from execute.physics.scene import Handle, scene_xml
@@ -84,8 +85,9 @@ def test_a_hinge_with_known_damping_follows_its_analytic_response():
     """A door whose handle (0.5 kg at 0.25 m) is not held, under a constant torque
     tau against damping c: omega(t) = tau / c (1 - exp(-c t / I)), I = m R^2 (+ the
     handle's own 1e-4 kg m^2)."""
-    import mujoco
     from dataclasses import replace
+
+    import mujoco
 
     damping, torque, lever = 0.2, 0.05, 0.25
     point = WORLD_T_TOOL[:3, 3]

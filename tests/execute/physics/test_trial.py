@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 import pytest
+
 from execute.physics import rollout
 from execute.physics.settings import RolloutSettings
-
 from slipkit.core.errors import SlipkitError
 
 

@@ -184,3 +184,20 @@ def blank_rows(columns: dict, names, every: int, offset: int = 0, value: float =
 def with_gaps():
     """``with_gaps(columns, names, every, offset=0, value=nan)``: see :func:`blank_rows`."""
     return blank_rows
+
+
+@pytest.fixture(scope="session")
+def toaster():
+    """``{"result": dict, "rigid": dict, "slip": dict}``: the toaster demo's result and its rigid
+    and slip plans on the Panda (simulated, recognized and compared as ``slipkit demo`` does)."""
+    import slipkit
+    from recognize.readers.recording import recording_from_columns
+    from recognize.simulation.scenario import toaster_door_slip
+
+    demonstration = slipkit.simulate(toaster_door_slip(), 0)
+    recording = recording_from_columns(demonstration.columns, demonstration.geometry, path="<simulated>")
+    result = slipkit.recognize(recording).result
+    comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+    plans = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
+    assert plans["rigid"]["feasible"] and plans["slip"]["feasible"]
+    return {"result": result, **plans}

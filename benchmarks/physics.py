@@ -1,0 +1,85 @@
+"""Physics benchmark: the planning benchmark's feasible plans tried in MuJoCo (hand mode).
+
+    .venv/bin/python benchmarks/physics.py [--arms panda ur5] [--sweep 4] [--tasks N]
+
+For every task of benchmarks/planning.py (doors, cranks, drawers, wipes; each
+with the environment its constraint implies) and every arm, ``slipkit.compare``
+plans every applicable strategy from one placement; each feasible plan is
+rolled out (:func:`execute.physics.trial.rollout`, hand mode, the plan's own
+grip force). Printed: the fraction that succeed in physics per strategy and
+arm, every failure with its reasons, the grip window measured by
+``--sweep-grip`` on the first ``--sweep`` door plans of each strategy against
+:mod:`execute.physics.formulas` (ratios), and the simulation speed: simulated
+seconds per wall second of the stepping loop on one thread (MuJoCo steps on one
+core), median and range, with the load average.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from planning import tasks  # noqa: E402  the planning benchmark's tasks, same order
+
+import slipkit  # noqa: E402
+from execute.physics.sweep import sweep_grip, sweep_summary  # noqa: E402
+from execute.physics.trial import rollout  # noqa: E402
+
+
+def run(arm_names, limit=None):
+    rows = []
+    for arm_name in arm_names:
+        arm = slipkit.load_arm(arm_name)
+        for name, result in tasks()[:limit]:
+            comparison = slipkit.compare(result, arm)
+            for strategy, trajectory in comparison.trajectories.items():
+                if strategy not in comparison.applicable or not trajectory.feasible:
+                    continue
+                answer = rollout(result, trajectory.to_dict())
+                rows.append({"arm": arm_name, "task": name, "strategy": strategy, "result": result,
+                             "trajectory": trajectory.to_dict(), "success": answer.success,
+                             "reasons": answer.reasons, "speed": answer.speed, "figures": answer.figures})
+                print(f"{arm_name:6s} {name:32s} {strategy:5s} {'ok' if answer.success else 'FAILS'} "
+                      f"{answer.speed['real_time_factor']:.0f}x {'; '.join(answer.reasons)}", flush=True)
+    return rows
+
+
+def summarize(rows, sweeps: int) -> None:
+    print("\nsucceed in physics (hand mode), of the feasible plans:")
+    for arm in sorted({r["arm"] for r in rows}):
+        for strategy in ("rigid", "slip", "free"):
+            mine = [r for r in rows if r["arm"] == arm and r["strategy"] == strategy]
+            if mine:
+                ok = sum(r["success"] for r in mine)
+                print(f"  {arm:6s} {strategy:5s} {ok}/{len(mine)} ({100 * ok / len(mine):.0f} %)")
+    ok = sum(r["success"] for r in rows)
+    print(f"  all          {ok}/{len(rows)} ({100 * ok / max(len(rows), 1):.0f} %)")
+    factors = [r["speed"]["real_time_factor"] for r in rows]
+    if factors:
+        print(f"\nspeed: {statistics.median(factors):.0f}x real time (median; {min(factors):.0f}-{max(factors):.0f}x) "
+              f"on one thread, {len(factors)} rollouts of 5 s; load average {os.getloadavg()[0]:.1f}")
+    for strategy in ("rigid", "slip"):
+        doors = [r for r in rows if r["strategy"] == strategy and r["task"].startswith("door")][:sweeps]
+        for r in doors:
+            started = time.perf_counter()
+            sweep = sweep_grip(r["result"], r["trajectory"])
+            print(f"\n{r['arm']} {r['task']} ({time.perf_counter() - started:.0f} s)\n{sweep_summary(sweep)}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--arms", nargs="+", default=["panda", "ur5"])
+    parser.add_argument("--sweep", type=int, default=4, help="door plans per strategy to sweep the grip of")
+    parser.add_argument("--tasks", type=int, default=None, help="only the first N tasks")
+    args = parser.parse_args()
+    print(f"load average at start: {os.getloadavg()[0]:.1f}")
+    summarize(run(args.arms, args.tasks), args.sweep)
+
+
+if __name__ == "__main__":
+    main()

@@ -74,7 +74,9 @@ class HandDriver:
 
 
 def step_times(motion, timestep_s: float) -> np.ndarray:
-    return np.arange(0.0, motion.duration_s + 0.5 * timestep_s, timestep_s)
+    """The plan's time at every step, from 0 to its end (the last step at the end exactly)."""
+    times = np.arange(0.0, motion.duration_s, timestep_s)
+    return np.append(times, motion.duration_s) if motion.duration_s - times[-1] > 1e-9 else times
 
 
 def settle(model, data, driver, force_N: float, seconds: float) -> None:

@@ -66,6 +66,7 @@ def measure_creep(model, ids, driver, motion, mechanism, settings) -> dict:
         steps = int(round(settings.creep_hold_s / model.opt.timestep))
         samples = []
         for k in range(steps):
+            driver.apply(model, data, 0)
             mujoco.mj_step(model, data)
             if k in (steps // 2, steps - 1):
                 samples.append(_relative(data, ids))

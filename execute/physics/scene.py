@@ -132,25 +132,34 @@ def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool 
             f'<site name="grasp"/>{"".join(fingers)}</body>')
 
 
-def gripper_extras(settings) -> str:
-    """The fingers' mimic coupling, their tendon and the squeeze motor (ctrl: N per pad)."""
-    return ('<tendon><fixed name="grip"><joint joint="finger_left" coef="1"/>'
-            '<joint joint="finger_right" coef="1"/></fixed></tendon>'
-            '<actuator><motor name="grip" tendon="grip" gear="1" ctrlrange="0 10000" ctrllimited="true"/></actuator>')
-
-
-def scene_xml(mechanism: Mechanism, handle: Handle, world_T_tool0: np.ndarray, settings) -> str:
-    """MJCF of the hand-mode scene: the tool starts at ``world_T_tool0`` (4, 4) on the handle."""
-    fixed = "".join(_box(box, np.eye(4), ENVIRONMENT, BLOCK) for box in mechanism.boxes if not box.moving)
-    weld_ref = f'solref="{settings.hand_timeconst_s:.9g} 1"'
+def gripper_extras(settings, actuators: str = "") -> str:
+    """The fingers' mimic coupling, their tendon and the squeeze motor (ctrl: N per pad,
+    always ``ctrl[0]``), then ``actuators`` (arm mode: the joints')."""
     mimic_ref = f'solref="{settings.contact_timeconst_s:.9g} 1"'
+    return (f'<joint joint1="finger_left" joint2="finger_right" {mimic_ref}/></equality>'
+            f'<tendon><fixed name="grip"><joint joint="finger_left" coef="1"/>'
+            f'<joint joint="finger_right" coef="1"/></fixed></tendon>'
+            f'<actuator><motor name="grip" tendon="grip" gear="1" ctrlrange="0 10000" ctrllimited="true"/>'
+            f'{actuators}</actuator>')
+
+
+def scene_xml(mechanism: Mechanism, handle: Handle, world_T_tool0: np.ndarray, settings, arm=None) -> str:
+    """MJCF of the scene. Hand mode: the tool starts at ``world_T_tool0`` (4, 4) on the
+    handle, welded to a mocap body. Arm mode: ``arm`` is ``(assets, body, actuators)``,
+    MJCF of the arm with the gripper already on its tool link (:mod:`execute.physics.arm`)."""
+    fixed = "".join(_box(box, np.eye(4), ENVIRONMENT, BLOCK) for box in mechanism.boxes if not box.moving)
+    if arm is None:
+        assets, actuators = "", ""
+        hand = (f'<body name="target" mocap="true" pos="{_v(world_T_tool0[:3, 3])}" '
+                f'quat="{_quat(world_T_tool0[:3, :3])}"/>{gripper_body(world_T_tool0, handle, settings)}')
+        weld = f'<weld body1="target" body2="hand" solref="{settings.hand_timeconst_s:.9g} 1"/>'
+    else:
+        assets, hand, actuators = arm
+        weld = ""
     return (
         f'<mujoco model="slipkit rollout"><compiler angle="radian"/>'
         f'<option timestep="{settings.timestep_s:.9g}" cone="elliptic" impratio="{settings.impratio:.9g}" '
         f'noslip_iterations="{settings.noslip_iterations}" gravity="0 0 0" integrator="implicitfast"/>'
-        f'<worldbody>{fixed}{_mechanism_body(mechanism, handle, settings)}'
-        f'<body name="target" mocap="true" pos="{_v(world_T_tool0[:3, 3])}" quat="{_quat(world_T_tool0[:3, :3])}"/>'
-        f'{gripper_body(world_T_tool0, handle, settings)}</worldbody>'
-        f'<equality><weld body1="target" body2="hand" {weld_ref}/>'
-        f'<joint joint1="finger_left" joint2="finger_right" {mimic_ref}/></equality>'
-        f'{gripper_extras(settings)}</mujoco>')
+        f'<asset>{assets}</asset>'
+        f'<worldbody>{fixed}{_mechanism_body(mechanism, handle, settings)}{hand}</worldbody>'
+        f'<equality>{weld}{gripper_extras(settings, actuators)}</mujoco>')

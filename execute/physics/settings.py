@@ -70,8 +70,8 @@ class RolloutSettings:
     lost_contact_s: float = 0.05         # a pad without contact this long: lost
     creep_hold_s: float = 0.3            # the static hold that measures creep
     # arm mode
-    arm_kp: float = 400.0                # joint servo stiffness, N·m/rad
-    arm_kv: float = 40.0                 # joint servo damping, N·m·s/rad
+    arm_kp: float = 2500.0               # computed-torque gains, 1/s^2 and 1/s: 50 rad/s, critically damped
+    arm_kv: float = 100.0
 
 
 def resolved(settings: RolloutSettings, plan_mu: float | None) -> RolloutSettings:

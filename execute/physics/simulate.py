@@ -61,6 +61,9 @@ class HandDriver:
         self.quats = rotations.as_quat()[:, [3, 0, 1, 2]]       # MuJoCo: w, x, y, z
         self.matrices = rotations.as_matrix()
 
+    def start(self, model, data) -> None:
+        """Put the hand at the first pose (the weld starts there already)."""
+
     def apply(self, model, data, k: int) -> None:
         data.mocap_pos[0], data.mocap_quat[0] = self.positions[k], self.quats[k]
 
@@ -83,9 +86,11 @@ def settle(model, data, driver, force_N: float, seconds: float) -> None:
     """Close the fingers on the handle at ``force_N`` with the hand at the first pose."""
     import mujoco
 
+    driver.start(model, data)
     driver.apply(model, data, 0)
     data.ctrl[0] = force_N
     for _ in range(int(round(seconds / model.opt.timestep))):
+        driver.apply(model, data, 0)
         mujoco.mj_step(model, data)
 
 

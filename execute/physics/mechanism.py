@@ -133,9 +133,10 @@ def mechanism_for(result: dict, trajectory: dict, motion, settings) -> Mechanism
                          friction_loss=load * draft.lever_m, press_force_N=0.0, mass_kg=mass, **common)
     if base == "prismatic":
         axis = unit(parameters["direction"])
-        draft = Mechanism("slide", "drawer", axis, handle_point, None, 0.0, 0.0, mass, **common)
+        draft = Mechanism("slide", "drawer", axis, handle_point, joint_range=None, friction_loss=0.0,
+                          press_force_N=0.0, mass_kg=mass, **common)
         planned = draft.coordinate(motion.world_T_tool[:, :3, 3])
-        return Mechanism("slide", "drawer", axis, handle_point, _range("slide", result, planned),
+        return Mechanism("slide", "drawer", axis, handle_point, joint_range=_range("slide", result, planned),
                          friction_loss=load, press_force_N=0.0, mass_kg=mass, **common)
     normal = unit(parameters["normal"])
     surface = [box for box in boxes if not box.moving]
@@ -144,8 +145,8 @@ def mechanism_for(result: dict, trajectory: dict, motion, settings) -> Mechanism
     if not surface:
         boxes.append(_default_surface(handle_point, press))
     common["boxes"] = tuple(boxes)
-    return Mechanism("block", "block", press, handle_point, None, friction_loss=settings.block_surface_mu,
-                     press_force_N=load / settings.block_surface_mu, mass_kg=settings.block_mass_kg, **common)
+    return Mechanism("block", "block", press, handle_point, joint_range=None, friction_loss=settings.block_surface_mu,
+                     press_force_N=load / settings.block_surface_mu, mass_kg=mass, **common)
 
 
 def _default_surface(handle_point: np.ndarray, press: np.ndarray, thickness: float = 0.05) -> Box:

@@ -70,21 +70,31 @@ def _mechanism_body(mechanism: Mechanism, handle: Handle, settings) -> str:
     body_T_world[:3, 3] = -np.asarray(origin)
     centre = mechanism.handle_point - origin
     half = settings.handle_half_length_m * mechanism.handle_axis
-    parts = [joint,
-             f'<inertial pos="{_v(centre)}" mass="{mechanism.mass_kg:.9g}" diaginertia="1e-4 1e-4 1e-4"/>',
-             f'<geom name="handle" type="capsule" fromto="{_v(centre - half)} {_v(centre + half)}" '
-             f'size="{handle.radius_m:.9g}" friction="{handle.mu:.9g} 0 0" condim="3" '
-             f'contype="{HANDLE}" conaffinity="0" rgba=".2 .2 .2 1"/>',
-             f'<site name="handle" pos="{_v(centre)}" quat="{_quat(handle_frame(mechanism))}"/>']
+    grip = [f'<geom name="handle" type="capsule" fromto="{_v(centre - half)} {_v(centre + half)}" '
+            f'size="{handle.radius_m:.9g}" friction="{handle.mu:.9g} 0 0" condim="3" '
+            f'contype="{HANDLE}" conaffinity="0" rgba=".2 .2 .2 1"/>',
+            f'<site name="handle" pos="{_v(centre)}" quat="{_quat(handle_frame(mechanism))}"/>']
+    parts = [joint, f'<inertial pos="{_v(centre)}" mass="{mechanism.mass_kg:.9g}" diaginertia="1e-4 1e-4 1e-4"/>']
     parts += [_box(box, body_T_world, ENVIRONMENT, 0) for box in mechanism.boxes if box.moving]
     if mechanism.kind == "block":
         parts.append(_block(mechanism, handle, centre, settings))
-    return f'<body name="mechanism" pos="{_v(origin)}">{"".join(parts)}</body>'
+        grip = [_post(mechanism, centre, settings), *grip, "</body>"]
+    return f'<body name="mechanism" pos="{_v(origin)}">{"".join(parts + grip)}</body>'
+
+
+def _post(mechanism: Mechanism, centre: np.ndarray, settings) -> str:
+    """Opens the handle's body on a block: a sprung slide along the surface normal, so that
+    a hand held a millimetre high or low does not fight the surface (a wipe's hand keeps
+    to the plane within the planner's tolerance, not exactly)."""
+    return (f'<body name="post"><joint name="post" type="slide" axis="{_v(mechanism.axis)}" '
+            f'stiffness="{settings.post_stiffness_N_m:.9g}" damping="{settings.post_damping_N_s_m:.9g}"/>'
+            f'<inertial pos="{_v(centre)}" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>')
 
 
 def _block(mechanism: Mechanism, handle: Handle, centre: np.ndarray, settings) -> str:
-    """The wiped block: from just behind the handle to its surface."""
-    near, far = handle.radius_m + 0.003, surface_distance(mechanism)
+    """The wiped block: from 2 cm behind the handle (clear of fingers that hold it at 45 deg;
+    the handle stands on a post that nothing touches) to its surface."""
+    near, far = handle.radius_m + 0.02, surface_distance(mechanism)
     R = np.column_stack([*mechanism.plane_axes(), mechanism.axis])
     pos = centre + mechanism.axis * (near + far) / 2
     mu = mechanism.friction_loss

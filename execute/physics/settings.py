@@ -39,7 +39,7 @@ class RolloutSettings:
     noslip_iterations: int = 3
     contact_timeconst_s: float = 0.004   # pad and finger-coupling solref time constant (>= 2 timesteps)
     pad_solimp: tuple = (0.9, 0.95, 0.001)  # MuJoCo default impedance
-    hand_timeconst_s: float = 0.02       # the weld to the planned pose: the arm's compliance (see hand_mass_kg)
+    hand_timeconst_s: float = 0.01       # the weld to the planned pose: the arm's compliance (see hand_mass_kg)
     settle_s: float = 0.2                # grip closes on the handle before the plan starts
     record_hz: float = 100.0             # rate of the recorded series
     # the handle and the mechanism (None: the planner's assumption)
@@ -50,15 +50,16 @@ class RolloutSettings:
     mu: float | None = None
     handle_half_length_m: float = 0.06
     joint_damping: float = 0.0           # N·m·s/rad or N·s/m on the mechanism's joint
-    block_mass_kg: float = 2.0           # a wiped block
     block_surface_mu: float = 0.5        # block on its surface; press force = load / this
+    post_stiffness_N_m: float = 500.0    # the block's handle on a sprung post along the normal
+    post_damping_N_s_m: float = 20.0
     # the gripper
     # the Franka Hand's rubber fingertip (panda.urdf: a 17.5 x 15.2 x 18.5 mm box), 8 mm thick here
     pad_half_size_m: tuple = (0.00875, 0.004, 0.00925)  # along the slip axis, finger travel, approach
     finger_mass_kg: float = 0.2          # heavy enough for stiff pad contacts (MuJoCo scales by mass)
     finger_damping: float = 2.0          # N·s/m on the finger slides: no chatter
-    hand_mass_kg: float = 0.7            # with hand_timeconst_s: ~1900 N/m translational stiffness
-    hand_inertia_kgm2: float = 0.01      #   and ~28 N·m/rad rotational, a Cartesian-impedance arm's
+    hand_mass_kg: float = 0.7            # with hand_timeconst_s: ~7800 N/m translational stiffness
+    hand_inertia_kgm2: float = 0.01      #   and ~110 N·m/rad rotational: a stiff Cartesian impedance
     # the verdict
     angle_tolerance_deg: float = 3.0     # door or crank angle against the plan
     travel_tolerance_m: float = 0.005    # drawer travel or wiped position against the plan

@@ -50,22 +50,34 @@ def _pose(xpos, xmat) -> np.ndarray:
 
 
 class HandDriver:
-    """Sends the mocap body along the planned tool poses (hand mode)."""
+    """Sends the mocap body along the planned tool poses (hand mode).
 
-    def __init__(self, model, motion, step_times: np.ndarray):
+    The weld to the mocap body is a spring and damper against a body MuJoCo
+    takes to be still, so the hand would trail a moving target by the damping's
+    share, ``2 d tau v`` (``tau`` the weld's time constant, ``d`` ~0.95 its
+    impedance, ``v`` the speed; 8 mm at 0.4 m/s). The mocap body is sent that
+    far ahead along the planned velocity (and turn rate), so that the hand
+    itself follows the plan."""
+
+    def __init__(self, model, motion, step_times: np.ndarray, lead_s: float = 0.0):
         from scipy.spatial.transform import Rotation, Slerp
 
         poses = motion.world_T_tool
         self.positions = np.column_stack([np.interp(step_times, motion.t, poses[:, i, 3]) for i in range(3)])
         rotations = Slerp(motion.t, Rotation.from_matrix(poses[:, :3, :3]))(step_times)
-        self.quats = rotations.as_quat()[:, [3, 0, 1, 2]]       # MuJoCo: w, x, y, z
         self.matrices = rotations.as_matrix()
+        lead = lead_s if lead_s else 2 * 0.95 * float(model.eq_solref[0, 0]) if model.neq else 0.0
+        velocity = np.gradient(self.positions, step_times, axis=0) if len(step_times) > 1 else 0 * self.positions
+        self.lead_positions = self.positions + lead * velocity
+        turn = (rotations[1:] * rotations[:-1].inv()).as_rotvec() / np.diff(step_times)[:, None]
+        turn = np.vstack([turn, turn[-1:]]) if len(turn) else np.zeros((1, 3))
+        self.quats = (Rotation.from_rotvec(turn * lead) * rotations).as_quat()[:, [3, 0, 1, 2]]   # w, x, y, z
 
     def start(self, model, data) -> None:
         """Put the hand at the first pose (the weld starts there already)."""
 
     def apply(self, model, data, k: int) -> None:
-        data.mocap_pos[0], data.mocap_quat[0] = self.positions[k], self.quats[k]
+        data.mocap_pos[0], data.mocap_quat[0] = self.lead_positions[k], self.quats[k]
 
     def target(self, k: int) -> np.ndarray:
         T = np.eye(4)

@@ -29,6 +29,7 @@ from planning import tasks  # noqa: E402  the planning benchmark's tasks, same o
 import slipkit  # noqa: E402
 from execute.physics.sweep import sweep_grip, sweep_summary  # noqa: E402
 from execute.physics.trial import rollout  # noqa: E402
+from slipkit.core.errors import SlipkitError  # noqa: E402
 
 
 def run(arm_names, limit=None):
@@ -40,7 +41,13 @@ def run(arm_names, limit=None):
             for strategy, trajectory in comparison.trajectories.items():
                 if strategy not in comparison.applicable or not trajectory.feasible:
                     continue
-                answer = rollout(result, trajectory.to_dict())
+                try:
+                    answer = rollout(result, trajectory.to_dict())
+                except SlipkitError as error:   # counted as a failure, said why
+                    print(f"{arm_name:6s} {name:32s} {strategy:5s} ERROR {error}", flush=True)
+                    rows.append({"arm": arm_name, "task": name, "strategy": strategy, "success": False,
+                                 "reasons": [str(error)], "speed": None})
+                    continue
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy, "result": result,
                              "trajectory": trajectory.to_dict(), "success": answer.success,
                              "reasons": answer.reasons, "speed": answer.speed, "figures": answer.figures})
@@ -59,12 +66,13 @@ def summarize(rows, sweeps: int) -> None:
                 print(f"  {arm:6s} {strategy:5s} {ok}/{len(mine)} ({100 * ok / len(mine):.0f} %)")
     ok = sum(r["success"] for r in rows)
     print(f"  all          {ok}/{len(rows)} ({100 * ok / max(len(rows), 1):.0f} %)")
-    factors = [r["speed"]["real_time_factor"] for r in rows]
+    factors = [r["speed"]["real_time_factor"] for r in rows if r["speed"]]
     if factors:
         print(f"\nspeed: {statistics.median(factors):.0f}x real time (median; {min(factors):.0f}-{max(factors):.0f}x) "
               f"on one thread, {len(factors)} rollouts of 5 s; load average {os.getloadavg()[0]:.1f}")
     for strategy in ("rigid", "slip"):
-        doors = [r for r in rows if r["strategy"] == strategy and r["task"].startswith("door")][:sweeps]
+        doors = [r for r in rows if r["strategy"] == strategy and r["task"].startswith("door")
+                 and r["speed"]][:sweeps]
         for r in doors:
             started = time.perf_counter()
             sweep = sweep_grip(r["result"], r["trajectory"])

@@ -39,7 +39,7 @@ class RolloutSettings:
     noslip_iterations: int = 3
     contact_timeconst_s: float = 0.004   # pad and finger-coupling solref time constant (>= 2 timesteps)
     pad_solimp: tuple = (0.9, 0.95, 0.001)  # MuJoCo default impedance
-    hand_timeconst_s: float = 0.01       # the weld to the planned pose: the arm's compliance (see hand_mass_kg)
+    hand_timeconst_s: float = 0.02       # the weld to the planned pose: the arm's compliance (see hand_mass_kg)
     settle_s: float = 0.2                # grip closes on the handle before the plan starts
     record_hz: float = 100.0             # rate of the recorded series
     # the handle and the mechanism (None: the planner's assumption)
@@ -58,8 +58,8 @@ class RolloutSettings:
     pad_half_size_m: tuple = (0.00875, 0.004, 0.00925)  # along the slip axis, finger travel, approach
     finger_mass_kg: float = 0.2          # heavy enough for stiff pad contacts (MuJoCo scales by mass)
     finger_damping: float = 2.0          # N·s/m on the finger slides: no chatter
-    hand_mass_kg: float = 0.7            # with hand_timeconst_s: ~7800 N/m translational stiffness
-    hand_inertia_kgm2: float = 0.01      #   and ~110 N·m/rad rotational: a stiff Cartesian impedance
+    hand_mass_kg: float = 0.7            # with hand_timeconst_s: ~1900 N/m translational stiffness
+    hand_inertia_kgm2: float = 0.01      #   and ~28 N·m/rad rotational: a Cartesian impedance
     # the verdict
     angle_tolerance_deg: float = 3.0     # door or crank angle against the plan
     travel_tolerance_m: float = 0.005    # drawer travel or wiped position against the plan

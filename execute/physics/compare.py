@@ -1,7 +1,7 @@
 """``slipkit compare --physics``: the comparison's plans tried in physics, and a recommendation
 made only among the strategies that also succeed there.
 
-Every feasible plan of a comparison (:mod:`execute.compare`) is rolled out in
+Every feasible, applicable plan of a comparison (:mod:`execute.compare`) is rolled out in
 hand mode (:func:`execute.physics.trial.rollout`); the table gains the verdict,
 the mechanism's error and the handle's turn in the hand against the plan; the
 recommendation is the comparison's own rule (:func:`execute.compare.recommend`)
@@ -56,7 +56,8 @@ def with_physics(comparison, result: dict, settings=None, source: str = "result"
 
     rollouts = {s: rollout(result, trajectory.to_dict(), "hand", settings, source=source,
                            trajectory_source=f"<{s} plan>")
-                for s, trajectory in comparison.trajectories.items() if trajectory.feasible}
+                for s, trajectory in comparison.trajectories.items()
+                if trajectory.feasible and s in comparison.applicable}
     passing = {s: comparison.trajectories[s] for s, answer in rollouts.items() if answer.success}
     interaction = result.get("interaction")
     if not passing:
@@ -64,7 +65,8 @@ def with_physics(comparison, result: dict, settings=None, source: str = "result"
     choice, reason = recommend(passing, comparison.applicable, interaction)
     if choice is None:
         return PhysicsComparison(rollouts, None, "no applicable strategy succeeds in physics")
-    failing = [s for s in rollouts if s not in passing and s in comparison.applicable]
+    reason += "; succeeds in physics"
+    failing = [s for s in rollouts if s not in passing]
     if failing:
         reason += f"; {', '.join(failing)} fails in physics"
-    return PhysicsComparison(rollouts, choice, reason + "; succeeds in physics")
+    return PhysicsComparison(rollouts, choice, reason)

@@ -52,6 +52,9 @@ def _add_common(parser) -> None:
                         help="-o format: json (contract), csv, or ros (trajectory_msgs/"
                              "JointTrajectory as YAML)")
     parser.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
+    parser.add_argument("--physics", action="store_true",
+                        help="compare: also try each feasible plan in MuJoCo (slipkit[physics]) and "
+                             "recommend only strategies that succeed there")
     parser.add_argument("--no-environment", action="store_true",
                         help="do not model the door, drawer, cabinet or surface")
     for flag, key, text, default in ENVIRONMENT_FLAGS:
@@ -314,7 +317,14 @@ def run(args) -> int:
         # The recommended strategy; when none is feasible, the recognized one (else the
         # first applicable), written with feasible false and why.
         fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
-        trajectory = comparison.trajectories[comparison.recommended or fallback]
+        recommended = comparison.recommended
+        if args.physics:
+            from execute.physics.compare import with_physics
+
+            physics = with_physics(comparison, result, source=args.result)
+            print(physics.text(list(comparison.trajectories)))
+            recommended = physics.recommended
+        trajectory = comparison.trajectories[recommended or fallback]
     else:
         trajectory = plan(result, arm, strategy, options, source=args.result)
         print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)

@@ -1,0 +1,32 @@
+"""execute.physics.compare: the recommendation made only among strategies that succeed in physics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from execute.physics.compare import with_physics
+from execute.trajectory import Trajectory
+
+
+@dataclass
+class Comparison:
+    trajectories: dict
+    applicable: tuple
+
+
+def test_a_strategy_that_fails_in_physics_is_not_recommended(toaster):
+    trajectories = {s: Trajectory.from_dict(toaster[s]) for s in ("rigid", "slip")}
+    physics = with_physics(Comparison(trajectories, ("rigid", "slip")), toaster["result"])
+    # the planner alone recommends slip (what the person did); its rollout loses the handle
+    assert not physics.rollouts["slip"].success and physics.rollouts["rigid"].success
+    assert physics.recommended == "rigid"
+    assert "slip fails in physics" in physics.reason
+    text = physics.text(["rigid", "slip"])
+    assert "FAILS" in text and "recommended with physics: rigid" in text
+    assert physics.to_dict()["rollouts"]["slip"]["success"] is False
+
+
+def test_none_is_recommended_when_every_plan_fails_in_physics(toaster):
+    only_slip = {"slip": Trajectory.from_dict(toaster["slip"])}
+    physics = with_physics(Comparison(only_slip, ("slip",)), toaster["result"])
+    assert physics.recommended is None and "no feasible strategy succeeds in physics" in physics.reason

@@ -66,10 +66,12 @@ def summarize(rows, sweeps: int) -> None:
                 print(f"  {arm:6s} {strategy:5s} {ok}/{len(mine)} ({100 * ok / len(mine):.0f} %)")
     ok = sum(r["success"] for r in rows)
     print(f"  all          {ok}/{len(rows)} ({100 * ok / max(len(rows), 1):.0f} %)")
-    factors = [r["speed"]["real_time_factor"] for r in rows if r["speed"]]
-    if factors:
-        print(f"\nspeed: {statistics.median(factors):.0f}x real time (median; {min(factors):.0f}-{max(factors):.0f}x) "
-              f"on one thread, {len(factors)} rollouts of 5 s; load average {os.getloadavg()[0]:.1f}")
+    for key, label in (("real_time_factor", "wall clock"), ("real_time_factor_cpu", "per CPU second")):
+        factors = [r["speed"][key] for r in rows if r["speed"]]
+        if factors:
+            print(f"speed ({label}): {statistics.median(factors):.0f}x real time (median; "
+                  f"{min(factors):.0f}-{max(factors):.0f}x), one thread, {len(factors)} rollouts; "
+                  f"load average {os.getloadavg()[0]:.1f}")
     for strategy in ("rigid", "slip"):
         doors = [r for r in rows if r["strategy"] == strategy and r["task"].startswith("door")
                  and r["speed"]][:sweeps]

@@ -37,6 +37,7 @@ class Record:
     commanded_N: list = field(default_factory=list)
     arm: list = field(default_factory=list)                # arm mode: (q, q_planned, torque, limit)
     wall_s: float = 0.0
+    cpu_s: float = 0.0                                     # this process's CPU time: speed on a loaded machine
     sim_s: float = 0.0
 
     def arrays(self) -> dict:
@@ -115,7 +116,7 @@ def run(model, data, driver, times: np.ndarray, grip_N: np.ndarray, handle_axis:
     ids = Ids.of(model)
     every = max(1, int(round(1.0 / (record_hz * model.opt.timestep))))
     record = Record()
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.process_time()
     for k in range(len(times)):
         driver.apply(model, data, k)
         data.ctrl[0] = grip_N[k]
@@ -123,6 +124,7 @@ def run(model, data, driver, times: np.ndarray, grip_N: np.ndarray, handle_axis:
         if k % every == 0 or k == len(times) - 1:
             _record(record, model, data, ids, driver, k, times[k], grip_N[k], handle_axis)
     record.wall_s = time.perf_counter() - started
+    record.cpu_s = time.process_time() - cpu_started
     record.sim_s = float(times[-1])
     return record
 

@@ -43,7 +43,7 @@ def summary(rollout) -> str:
                      f"{c['speed_mm_s']:.4f} mm/s, {c['turn_deg_s']:.4f} deg/s")
     s = rollout.speed
     lines.append(f"  simulated {s['simulated_s']:.2f} s in {s['wall_s']:.2f} s "
-                 f"({s['real_time_factor']:.0f}x real time, one thread)")
+                 f"({s['real_time_factor']:.0f}x real time, one thread; {s['real_time_factor_cpu']:.0f}x per CPU second)")
     verdict = "SUCCESS" if rollout.success else "FAILURE"
     lines.append(f"verdict: {verdict}" + ("" if rollout.success else ": " + "; ".join(rollout.reasons)))
     return "\n".join(lines)

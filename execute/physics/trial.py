@@ -130,8 +130,9 @@ def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: Rollou
     arm = driver.summary(record) if mode == "arm" else None
     reasons = reasons_of(motion.strategy, mechanism.kind, figures, settings, arm)
     run_s = ran.wall_s
-    speed = {"simulated_s": float(times[-1]), "wall_s": run_s, "build_s": build_s,
-             "real_time_factor": float(times[-1]) / max(run_s, 1e-9), "threads": 1}
+    speed = {"simulated_s": float(times[-1]), "wall_s": run_s, "cpu_s": ran.cpu_s, "build_s": build_s,
+             "real_time_factor": float(times[-1]) / max(run_s, 1e-9),
+             "real_time_factor_cpu": float(times[-1]) / max(ran.cpu_s, 1e-9), "threads": 1}
     return Rollout(success=not reasons, reasons=reasons, strategy=motion.strategy, mode=mode,
                    mechanism=_describe(mechanism), figures=figures, creep=creep, speed=speed,
                    contact_settings=_contact_settings(settings), grip_scale=grip_scale, arm=arm,

@@ -64,8 +64,8 @@ __all__ = [
 
 if TYPE_CHECKING:  # what editors and type checkers follow; at run time __getattr__ loads them
     from execute.compare import Comparison, compare
-    from execute.planner import plan
     from execute.physics.trial import rollout
+    from execute.planner import plan
     from execute.planner_cache import PlannerCache
     from execute.settings import PlanSettings
     from execute.trajectory import Failure, Trajectory

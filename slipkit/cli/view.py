@@ -22,6 +22,8 @@ def register(subparsers) -> None:
     parser.add_argument("--recording", metavar="REC.csv",
                         help="draw the demonstration from this recording (default: from the result)")
     parser.add_argument("--tongs", metavar="FILE", help="tong geometry for --recording")
+    parser.add_argument("--rollout", metavar="ROLLOUT.json", action="append", default=[],
+                        help="draw this rollout (slipkit rollout -o) over the plan of its strategy (repeatable)")
     add_output_arguments(parser)
     parser.set_defaults(func=run)
 
@@ -36,6 +38,7 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     from slipkit.core.validation import read_json
+    from slipkit.viewer.rollout_view import rollout_poses
     from slipkit.viewer.show import demonstration_of, view
 
     demonstration = None
@@ -43,7 +46,12 @@ def run(args) -> int:
         from recognize.readers.recording import read_recording
 
         demonstration = demonstration_of(read_recording(args.recording, args.tongs))
+    rollouts = {}
+    for path in args.rollout:
+        rollout = read_json(path)
+        rollout_poses(rollout, path)
+        rollouts[rollout.get("strategy")] = rollout
     view(read_json(args.result), [read_json(path) for path in args.trajectories], html=args.html,
          seconds=args.seconds, demonstration=demonstration, title=f"slipkit view: {args.result}",
-         result_source=args.result, trajectory_sources=args.trajectories)
+         result_source=args.result, trajectory_sources=args.trajectories, rollouts=rollouts)
     return 0

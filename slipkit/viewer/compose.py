@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import meshcat.geometry as mg
 import numpy as np
 
-from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
+from slipkit.viewer import arm_view, camera, environment_view, rollout_view, scene, shapes
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
@@ -43,8 +43,10 @@ class Layout:
 
 
 def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.Demonstration | None = None) -> Layout:
-    """Draw ``result`` and ``trajectories`` (checked) into meshcat ``vis``."""
+                result_source: str, demonstration: scene.Demonstration | None = None,
+                rollouts: dict | None = None) -> Layout:
+    """Draw ``result`` and ``trajectories`` (checked) into meshcat ``vis``; ``rollouts``
+    (strategy -> ``slipkit rollout -o`` dict) over the copy of their strategy."""
     import meshcat.animation
 
     paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
@@ -74,6 +76,9 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
                    result.get("engaged"))
+        if rollouts and path.strategy in rollouts:
+            rollout_view.draw_rollout(node["rollout"], animation, rollouts[path.strategy], path.t - path.t[0],
+                                      f"<{path.strategy} rollout>")
         environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
                                           environment_view.obstacles_of(trajectories[index]))
         top = copy_points[index] @ up

@@ -22,7 +22,7 @@ from slipkit.viewer.scene import Demonstration
 def view(result: dict, trajectories: list[dict], *, html: str | None = None, seconds: float | None = None,
          demonstration: Demonstration | None = None, title: str = "slipkit",
          result_source: str = "result", trajectory_sources: list[str] | None = None,
-         stream=None, progress=None) -> None:
+         stream=None, progress=None, rollouts: dict | None = None) -> None:
     """Show ``result`` and each of ``trajectories`` side by side, animated.
 
     Args:
@@ -36,6 +36,8 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
         stream: where the URL or the written page is reported (default: stdout).
         progress: reports the slow steps (``progress.step(text)`` is a context
             manager; ``slipkit.cli.demo.Progress`` prints them).
+        rollouts: strategy -> a ``slipkit rollout -o`` dict: the simulated handle and
+            hand drawn over that strategy's plan (:mod:`slipkit.viewer.rollout_view`).
     """
     from slipkit.viewer import compose, export
     from slipkit.viewer.server import LoopbackServer
@@ -54,7 +56,8 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
 
         visualizer = recording_visualizer()  # the page needs no server
         with step("building the scene (arm meshes, animation)"):
-            layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration)
+            layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration,
+                                         rollouts)
         with step(f"writing {html}"):
             export.write_page(html, export.static_page(visualizer, title))
         print(f"wrote {html} ({', '.join(t['strategy'] for t in trajectories)}; "
@@ -62,7 +65,8 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
         return
     with LoopbackServer() as server:
         with step("building the scene (arm meshes, animation)"):
-            compose.build_scene(server.visualizer, result, trajectories, sources, result_source, demonstration)
+            compose.build_scene(server.visualizer, result, trajectories, sources, result_source, demonstration,
+                                rollouts)
         print(f"meshcat: open {server.web_url} (serving on 127.0.0.1 only; Ctrl-C to stop)",
               file=stream, flush=True)
         _serve(server, seconds)

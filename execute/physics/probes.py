@@ -19,7 +19,6 @@ class Ids:
     handle_site: int
     mechanism_qpos: int          # first qpos of the mechanism's joint
     mechanism_dof: int
-    hand_body: int
 
     @classmethod
     def of(cls, model) -> "Ids":
@@ -37,7 +36,7 @@ class Ids:
         return cls(pads=pads, handle=geom("handle"), gripper=frozenset(gripper),
                    environment=frozenset(environment), grasp_site=model.site("grasp").id,
                    handle_site=model.site("handle").id, mechanism_qpos=int(joint.qposadr[0]),
-                   mechanism_dof=int(joint.dofadr[0]), hand_body=model.body("hand").id)
+                   mechanism_dof=int(joint.dofadr[0]))
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,6 @@ class Record:
     arm: list = field(default_factory=list)                # arm mode: (q, q_planned, torque, limit)
     wall_s: float = 0.0
     cpu_s: float = 0.0                                     # this process's CPU time: speed on a loaded machine
-    sim_s: float = 0.0
 
     def arrays(self) -> dict:
         return {key: np.asarray(value) for key, value in self.__dict__.items() if isinstance(value, list)}
@@ -125,7 +124,6 @@ def run(model, data, driver, times: np.ndarray, grip_N: np.ndarray, handle_axis:
             _record(record, model, data, ids, driver, k, times[k], grip_N[k], handle_axis)
     record.wall_s = time.perf_counter() - started
     record.cpu_s = time.process_time() - cpu_started
-    record.sim_s = float(times[-1])
     return record
 
 

@@ -2,12 +2,16 @@
 
     .venv/bin/python benchmarks/physics.py [--arms panda ur5] [--sweep 4] [--tasks N]
 
+    .venv/bin/python benchmarks/physics.py --mode arm     # the whole arm instead of the hand
+
 For every task of benchmarks/planning.py (doors, cranks, drawers, wipes; each
 with the environment its constraint implies) and every arm, ``slipkit.compare``
 plans every applicable strategy from one placement; each feasible plan is
 rolled out (:func:`execute.physics.trial.rollout`, hand mode, the plan's own
 grip force). Printed: the fraction that succeed in physics per strategy and
-arm, every failure with its reasons, the grip window measured by
+arm, every failure with its reasons; the sabotaged plans: each plan with its grip
+x0.2, and each slip plan that turns the handle in the hand (more than 10 deg)
+with its grip x5, which must all fail; the grip window measured by
 ``--sweep-grip`` on the first ``--sweep`` door plans of each strategy against
 :mod:`execute.physics.formulas` (ratios), and the simulation speed: simulated
 seconds per wall second of the stepping loop on one thread (MuJoCo steps on one
@@ -32,7 +36,20 @@ from execute.physics.trial import rollout  # noqa: E402
 from slipkit.core.errors import SlipkitError  # noqa: E402
 
 
-def run(arm_names, limit=None):
+def sabotage(result, trajectory: dict, mode: str) -> list[dict]:
+    """The plan with its grip x0.2 and (a slip plan turning the handle) x5: whether each failed."""
+    factors = [0.2]
+    hand_turn = abs(trajectory["metrics"].get("hand_turn_deg", 0.0))
+    if trajectory["strategy"] == "slip" and result["base"] == "axial" and hand_turn < 10.0:
+        factors.append(5.0)
+    out = []
+    for factor in factors:
+        answer = rollout(result, trajectory, mode, grip_scale=factor, measure_creep=False)
+        out.append({"factor": factor, "failed": not answer.success, "reasons": answer.reasons})
+    return out
+
+
+def run(arm_names, limit=None, mode="hand"):
     rows = []
     for arm_name in arm_names:
         arm = slipkit.load_arm(arm_name)
@@ -42,7 +59,7 @@ def run(arm_names, limit=None):
                 if strategy not in comparison.applicable or not trajectory.feasible:
                     continue
                 try:
-                    answer = rollout(result, trajectory.to_dict())
+                    answer = rollout(result, trajectory.to_dict(), mode)
                 except SlipkitError as error:   # counted as a failure, said why
                     print(f"{arm_name:6s} {name:32s} {strategy:5s} ERROR {error}", flush=True)
                     rows.append({"arm": arm_name, "task": name, "strategy": strategy, "success": False,
@@ -50,7 +67,8 @@ def run(arm_names, limit=None):
                     continue
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy, "result": result,
                              "trajectory": trajectory.to_dict(), "success": answer.success,
-                             "reasons": answer.reasons, "speed": answer.speed, "figures": answer.figures})
+                             "reasons": answer.reasons, "speed": answer.speed, "figures": answer.figures,
+                             "sabotage": sabotage(result, trajectory.to_dict(), mode)})
                 print(f"{arm_name:6s} {name:32s} {strategy:5s} {'ok' if answer.success else 'FAILS'} "
                       f"{answer.speed['real_time_factor']:.0f}x {'; '.join(answer.reasons)}", flush=True)
     return rows
@@ -66,6 +84,15 @@ def summarize(rows, sweeps: int) -> None:
                 print(f"  {arm:6s} {strategy:5s} {ok}/{len(mine)} ({100 * ok / len(mine):.0f} %)")
     ok = sum(r["success"] for r in rows)
     print(f"  all          {ok}/{len(rows)} ({100 * ok / max(len(rows), 1):.0f} %)")
+    for factor in (0.2, 5.0):
+        tried = [s for r in rows for s in r.get("sabotage", []) if s["factor"] == factor]
+        passing = [s for r in rows if r["success"] for s in r.get("sabotage", []) if s["factor"] == factor]
+        print(f"sabotage grip x{factor:g}: {sum(s['failed'] for s in tried)}/{len(tried)} fail; of the plans "
+              f"that succeed as written, {sum(s['failed'] for s in passing)}/{len(passing)}")
+        for r in rows:
+            for s in r.get("sabotage", []):
+                if s["factor"] == factor and not s["failed"]:
+                    print(f"  NOT caught: {r['arm']} {r['task']} {r['strategy']}")
     for key, label in (("real_time_factor", "wall clock"), ("real_time_factor_cpu", "per CPU second")):
         factors = [r["speed"][key] for r in rows if r["speed"]]
         if factors:
@@ -86,9 +113,10 @@ def main():
     parser.add_argument("--arms", nargs="+", default=["panda", "ur5"])
     parser.add_argument("--sweep", type=int, default=4, help="door plans per strategy to sweep the grip of")
     parser.add_argument("--tasks", type=int, default=None, help="only the first N tasks")
+    parser.add_argument("--mode", choices=("hand", "arm"), default="hand")
     args = parser.parse_args()
-    print(f"load average at start: {os.getloadavg()[0]:.1f}")
-    summarize(run(args.arms, args.tasks), args.sweep)
+    print(f"load average at start: {os.getloadavg()[0]:.1f}; {args.mode} mode")
+    summarize(run(args.arms, args.tasks, args.mode), args.sweep)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ class Ids:
     """Geom, site, joint and body indices of a rollout scene."""
     pads: tuple                  # (left, right) geom ids
     handle: int
-    gripper: frozenset           # hand, finger and pad geoms
+    gripper: frozenset           # the robot's geoms: pads, fingers, hand (arm mode: its links too)
     environment: frozenset       # the boxes (and a block)
     grasp_site: int
     handle_site: int
@@ -27,8 +27,9 @@ class Ids:
         def geom(name):
             return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
 
-        names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, i) or "" for i in range(model.ngeom)]
-        gripper = [i for i, n in enumerate(names) if n.startswith(("pad_", "finger_", "hand")) or n.startswith("link")]
+        # the robot's geoms (pads, fingers, hand; in arm mode its links) touch the environment
+        # and are not part of it (contype 0)
+        gripper = [i for i in range(model.ngeom) if model.geom_contype[i] == 0 and model.geom_conaffinity[i] & 4]
         pads = (geom("pad_left"), geom("pad_right"))
         skip = set(gripper) | {geom("handle")}
         environment = [i for i in range(model.ngeom) if i not in skip and model.geom_contype[i] & 4]

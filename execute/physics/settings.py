@@ -67,6 +67,7 @@ class RolloutSettings:
     rigid_tolerance_deg: float = 2.0     # handle turn in the hand (rigid: near zero)
     hand_turn_tolerance_deg: float = 5.0  # slip: the hand's own turn about the slip axis
     drift_tolerance_m: float = 0.01      # handle drift along its axis in the hand
+    environment_tolerance_N: float = 5.0  # the robot touching the door, frame, drawer, cabinet, surface
     lost_distance_m: float = 0.01        # handle axis this far from the grasp point: lost
     lost_contact_s: float = 0.05         # a pad without contact this long: lost
     creep_hold_s: float = 0.3            # the static hold that measures creep

@@ -15,6 +15,8 @@ A rollout succeeds when none of these holds (each gives one reason):
   slip axis by more than ``hand_turn_tolerance_deg``, a rigid one whose hand
   does not turn with the handle (planned turn in hand beyond ``rigid_tolerance_deg``);
 - the handle slid along its axis by more than ``drift_tolerance_m``;
+- the gripper (arm mode: the arm) pressed on the door, frame, drawer, cabinet or
+  surface with more than ``environment_tolerance_N``: the plan keeps clear of them;
 - arm mode: a joint's torque saturated, or the hand missed its pose by more
   than the trajectory's position tolerance.
 """
@@ -47,6 +49,9 @@ def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None 
     if figures["drift_along_axis_m"] > settings.drift_tolerance_m:
         out.append(f"the handle slid {figures['drift_along_axis_m'] * 1e3:.1f} mm along its axis "
                    f"(tolerance {settings.drift_tolerance_m * 1e3:g} mm)")
+    if figures["environment_force_max_N"] > settings.environment_tolerance_N:
+        out.append(f"the robot pressed on the environment with {figures['environment_force_max_N']:.1f} N "
+                   f"(the plan keeps clear of it; tolerance {settings.environment_tolerance_N:g} N)")
     if arm is not None:
         out += arm_reasons(arm)
     return out

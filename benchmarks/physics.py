@@ -36,13 +36,6 @@ from execute.physics.trial import rollout  # noqa: E402
 from slipkit.core.errors import SlipkitError  # noqa: E402
 
 
-def _compare(result, arm):
-    import execute.compare
-
-    # issue 14 renames compare_strategies to compare; until its execute part lands, the old name
-    return (getattr(execute.compare, "compare", None) or execute.compare.compare_strategies)(result, arm)
-
-
 def sabotage(result, trajectory: dict, mode: str) -> list[dict]:
     """The plan with its grip x0.2 and (a slip plan turning the handle) x5: whether each failed."""
     factors = [0.2]
@@ -61,7 +54,7 @@ def run(arm_names, limit=None, mode="hand"):
     for arm_name in arm_names:
         arm = slipkit.load_arm(arm_name)
         for name, result in tasks()[:limit]:
-            comparison = _compare(result, arm)
+            comparison = slipkit.compare(result, arm)
             for strategy, trajectory in comparison.trajectories.items():
                 if strategy not in comparison.applicable or not trajectory.feasible:
                     continue

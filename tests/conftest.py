@@ -228,11 +228,7 @@ def toaster():
     demonstration = slipkit.simulate(toaster_door_slip(), 0)
     recording = recording_from_columns(demonstration.columns, demonstration.geometry, path="<simulated>")
     result = slipkit.recognize(recording).result
-    import execute.compare
-
-    # issue 14 renames compare_strategies to compare; until its execute part lands, the old name
-    compare = getattr(execute.compare, "compare", None) or execute.compare.compare_strategies
-    comparison = compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+    comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
     plans = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
     assert plans["rigid"]["feasible"] and plans["slip"]["feasible"]
     return {"result": result, **plans}

@@ -38,6 +38,7 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     from slipkit.core.validation import read_json
+    from slipkit.viewer.exceptions import ViewerError
     from slipkit.viewer.rollout_view import rollout_poses
     from slipkit.viewer.show import demonstration_of, view
 
@@ -46,12 +47,16 @@ def run(args) -> int:
         from recognize.readers.recording import read_recording
 
         demonstration = demonstration_of(read_recording(args.recording, args.tongs))
+    trajectories = [read_json(path) for path in args.trajectories]
     rollouts = {}
     for path in args.rollout:
         rollout = read_json(path)
         rollout_poses(rollout, path)
-        rollouts[rollout.get("strategy")] = rollout
-    view(read_json(args.result), [read_json(path) for path in args.trajectories], html=args.html,
+        if rollout.get("strategy") not in [trajectory.get("strategy") for trajectory in trajectories]:
+            raise ViewerError(f"{path}: key 'strategy': {rollout.get('strategy')!r} is not the strategy of "
+                              "any trajectory given", file=path, key="strategy")
+        rollouts[rollout["strategy"]] = rollout
+    view(read_json(args.result), trajectories, html=args.html,
          seconds=args.seconds, demonstration=demonstration, title=f"slipkit view: {args.result}",
          result_source=args.result, trajectory_sources=args.trajectories, rollouts=rollouts)
     return 0

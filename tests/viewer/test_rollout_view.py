@@ -63,3 +63,6 @@ def test_view_draws_a_rollout_file_into_the_page(toaster, tmp_path):
     without = tmp_path / "without.html"
     assert main(["view", str(files["result"]), str(files["slip"]), "--html", str(without)]) == 0
     assert page.stat().st_size > without.stat().st_size       # the simulated handle, hand and path
+    (tmp_path / "rigid.json").write_text(json.dumps({**rollout, "strategy": "rigid"}))
+    assert main(["view", str(files["result"]), str(files["slip"]), "--rollout", str(tmp_path / "rigid.json"),
+                 "--html", str(without)]) == 2                 # no rigid plan to draw it over

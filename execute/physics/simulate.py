@@ -55,7 +55,7 @@ class HandDriver:
     The weld to the mocap body is a spring and damper against a body MuJoCo
     takes to be still, so the hand would trail a moving target by the damping's
     share, ``2 d tau v`` (``tau`` the weld's time constant, ``d`` ~0.95 its
-    impedance, ``v`` the speed; 8 mm at 0.4 m/s). The mocap body is sent that
+    impedance, ``v`` the speed; 15 mm at 0.4 m/s with tau 0.02 s). The mocap body is sent that
     far ahead along the planned velocity (and turn rate), so that the hand
     itself follows the plan."""
 

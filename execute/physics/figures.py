@@ -55,22 +55,21 @@ def _planned_at(motion, mechanism, t: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return np.column_stack(columns), np.interp(t, motion.t, planned_turn)
 
 
-def _lost_at(record: dict, offset: np.ndarray, settings) -> float | None:
+def _lost_at(record: dict, offset: np.ndarray, settings) -> tuple[float | None, str | None]:
+    """When the grasp was first lost, and how: a pad off the handle for ``lost_contact_s``
+    (the pinch opened), or the grasp point ``lost_distance_m`` off the handle's axis."""
     t = record["t"]
     apart = np.flatnonzero(offset > settings.lost_distance_m)
-    first = float(t[apart[0]]) if len(apart) else None
-    for pad in (0, 1):
-        off = record["pad_contacts"][:, pad] == 0
+    first, why = (float(t[apart[0]]), "the handle left the fingers") if len(apart) else (None, None)
+    for pad, name in ((0, "left"), (1, "right")):
         run_start = None
-        for k, is_off in enumerate(off):
-            if is_off and run_start is None:
-                run_start = k
-            elif not is_off:
-                run_start = None
+        for k, is_off in enumerate(record["pad_contacts"][:, pad] == 0):
+            run_start = (k if run_start is None else run_start) if is_off else None
             if run_start is not None and t[k] - t[run_start] >= settings.lost_contact_s:
-                first = float(t[run_start]) if first is None else min(first, float(t[run_start]))
+                if first is None or t[run_start] < first:
+                    first, why = float(t[run_start]), f"the {name} pad came off the handle"
                 break
-    return first
+    return first, why
 
 
 def _couple(couple: np.ndarray, allowed: float) -> dict:
@@ -99,7 +98,7 @@ def figures(motion, mechanism, record: dict, settings) -> dict:
     offset_vec = grasp_T[:, :3, 3] - handle_T[:, :3, 3]
     along = np.einsum("ij,ij->i", offset_vec, handle_T[:, :3, 0])
     across = np.linalg.norm(offset_vec - along[:, None] * handle_T[:, :3, 0], axis=1)
-    lost_t = _lost_at(record, across, settings)
+    lost_t, lost_why = _lost_at(record, across, settings)
     held = t < lost_t if lost_t is not None else np.ones(len(t), bool)
     pads = record["pad_normal_N"]
     commanded = record["commanded_N"]
@@ -124,7 +123,7 @@ def figures(motion, mechanism, record: dict, settings) -> dict:
             "right_mean": float(pads[held, 1].mean()) if held.any() else 0.0,
             "ratio": float(pads[held].mean() / max(commanded[held].mean(), 1e-9)) if held.any() else 0.0},
         "couple_Nm": _couple(record["couple_Nm"][held], settings.handle_torque_Nm),
-        "grasp_lost": lost_t is not None, "grasp_lost_t": lost_t,
+        "grasp_lost": lost_t is not None, "grasp_lost_t": lost_t, "grasp_lost_how": lost_why,
         "environment_force_max_N": float(record["environment_N"].max()),
         "hand_tracking": {"position_max_mm": float(track_mm.max()),
                           "orientation_max_deg": float(_angle_between(record["target_T"][:, :3, :3],

@@ -17,8 +17,8 @@ A rollout succeeds when none of these holds (each gives one reason):
 - the handle slid along its axis by more than ``drift_tolerance_m``;
 - the gripper (arm mode: the arm) pressed on the door, frame, drawer, cabinet or
   surface with more than ``environment_tolerance_N``: the plan keeps clear of them;
-- arm mode: a joint's torque saturated, or the hand missed its pose by more
-  than the trajectory's position tolerance.
+- arm mode: a joint's torque sat at its limit on more than 2 % of the steps, or the
+  tool missed its planned position by more than 5 mm.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None 
     """The failures of a rollout in words; empty when it succeeded."""
     out = []
     if figures["grasp_lost"]:
-        out.append(f"the grasp was lost at t = {figures['grasp_lost_t']:.2f} s")
+        out.append(f"the grasp was lost at t = {figures['grasp_lost_t']:.2f} s ({figures['grasp_lost_how']})")
     coordinate = figures["coordinate"]
     tolerance = settings.angle_tolerance_deg if kind == "hinge" else settings.travel_tolerance_m
     if coordinate["error_max"] > tolerance:
@@ -69,9 +69,13 @@ def _strategy_broken(strategy: str, figures: dict, settings) -> list[str]:
     return []
 
 
+#: Share of the steps a joint torque may sit at its limit (a contact's transient) before it counts.
+SATURATION_ALLOWED = 0.02
+
+
 def arm_reasons(arm: dict) -> list[str]:
     out = []
-    if arm["saturated_fraction"] > 0.0:
+    if arm["saturated_fraction"] > SATURATION_ALLOWED:
         out.append(f"joint torques saturated on {arm['saturated_fraction'] * 100:.1f} % of the steps "
                    f"(worst: {arm['worst_joint']})")
     if arm["tracking_error_max_mm"] > arm["tolerance_mm"]:

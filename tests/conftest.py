@@ -231,4 +231,4 @@ def toaster():
     comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
     plans = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
     assert plans["rigid"]["feasible"] and plans["slip"]["feasible"]
-    return {"result": result, **plans}
+    return {"result": result.to_dict(), **plans}

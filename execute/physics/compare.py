@@ -59,7 +59,7 @@ def with_physics(comparison, result: dict, settings=None, source: str = "result"
                 for s, trajectory in comparison.trajectories.items()
                 if trajectory.feasible and s in comparison.applicable}
     passing = {s: comparison.trajectories[s] for s, answer in rollouts.items() if answer.success}
-    interaction = result.get("interaction")
+    interaction = result.get("interaction") if isinstance(result, dict) else result.interaction
     if not passing:
         return PhysicsComparison(rollouts, None, "no feasible strategy succeeds in physics")
     choice, reason = recommend(passing, comparison.applicable, interaction)

@@ -81,7 +81,8 @@ def _contact_settings(settings: RolloutSettings) -> dict:
 def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: RolloutSettings | None = None,
             grip_scale: float = 1.0, measure_creep: bool = True, source: str = "result",
             trajectory_source: str = "trajectory") -> Rollout:
-    """Try ``trajectory`` (a dict, contract §4) in physics against ``result``'s mechanism.
+    """Try ``trajectory`` (a dict, contract §4) in physics against ``result``'s mechanism
+    (a dict, contract §3, or a :class:`slipkit.core.result.Result`).
 
     ``grip_scale`` multiplies the trajectory's ``grip_force_N`` (1: as written);
     ``measure_creep`` False skips the static hold (a sweep measures it once).
@@ -100,6 +101,7 @@ def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: Rollou
         raise ExecuteError(f"mode {mode!r}: expected one of {', '.join(MODES)}", key="mode")
     if not (math.isfinite(grip_scale) and grip_scale >= 0):
         raise ExecuteError(f"grip scale {grip_scale!r}: expected a finite number >= 0", key="grip_scale")
+    result = result if isinstance(result, dict) else result.to_dict()    # a typed Result too
     check_result(result, source)
     motion = planned_motion(trajectory, trajectory_source)
     settings = resolved(settings or RolloutSettings(), motion.mu)

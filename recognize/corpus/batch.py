@@ -89,7 +89,7 @@ class RecognitionJob:
                                                engaged=self.engaged)
             output = destination(self.output, path, self.several, ".result.json")
             if output is not None:
-                write_json_atomically(output, {"file": path, **recognition.result})
+                write_json_atomically(output, {"file": path, **recognition.result.to_dict()})
             plot = destination(self.plot, path, self.several, ".evidence.png")
             if plot is not None:
                 from recognize.plot import plot_evidence
@@ -102,7 +102,7 @@ class RecognitionJob:
         except Exception as error:  # a bug: this file's answer says so, the batch goes on
             return {"file": path, "error": f"{path}: unexpected {type(error).__name__} in recognition: {error} "
                                            "(a bug in slipkit: please report it with this recording)"}
-        return {"file": path, **recognition.result}
+        return {"file": path, **recognition.result.to_dict()}
 
 
 def _pool_context():
@@ -159,8 +159,10 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
 
     with tqdm(total=len(items), file=sys.stderr, unit="file", dynamic_ncols=True) as bar:
         for answer in answers:
-            yield answer
+            # Counted before it is handed on: a consumer that stops once it has as many
+            # answers as inputs (zip with them) never resumes this generator.
             bar.update()
+            yield answer
 
 
 def _leave_interrupts_to_the_parent() -> None:

@@ -18,10 +18,18 @@ import sys
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "rollout", help="try a trajectory in MuJoCo against its mechanism (slipkit[physics])",
+    from slipkit.cli.command_help import add_command
+
+    parser = add_command(
+        subparsers, "rollout", help="try a trajectory in MuJoCo against its mechanism (slipkit[physics])",
         description="Run a planned trajectory in contact physics against the mechanism its result "
-                    "describes, and say whether the handle really did what the plan promised.")
+                    "describes, and say whether the handle really did what the plan promised.",
+        examples=[("slipkit rollout door.result.json door.slip.json",
+                   "the slip plan tried with its own grip force: a summary and the verdict"),
+                  ("slipkit rollout door.result.json door.slip.json --grip-scale 5 --json",
+                   "the same with five times the grip, as one JSON object"),
+                  ("slipkit rollout door.result.json door.rigid.json --sweep-grip",
+                   "the grip at which the grasp holds, measured against the planner's formula")])
     parser.add_argument("result", metavar="RESULT.json", help="recognition result (contract §3)")
     parser.add_argument("trajectory", metavar="TRAJ.json", help="planned trajectory (contract §4)")
     parser.add_argument("-o", "--output", metavar="ROLLOUT.json",

@@ -22,7 +22,9 @@ def register(subparsers) -> None:
         examples=[("slipkit view door.result.json door.rigid.json door.slip.json",
                    "two plans side by side, live on 127.0.0.1 until Ctrl-C"),
                   ("slipkit view door.result.json door.rigid.json --html door.html",
-                   "the same as one page that opens from disk")])
+                   "the same as one page that opens from disk"),
+                  ("slipkit view door.result.json door.slip.json --rollout door.slip.rollout.json",
+                   "the slip plan with the handle and hand as MuJoCo moved them (slipkit rollout -o)")])
     parser.add_argument("result", metavar="RESULT.json", help="recognition result (slipkit recognize)")
     parser.add_argument("trajectories", metavar="TRAJ.json", nargs="+", help="joint trajectories (slipkit plan)")
     parser.add_argument("--recording", metavar="REC.csv",

@@ -74,8 +74,8 @@ def run(arm_names, limit=None, mode="hand"):
     return rows
 
 
-def summarize(rows, sweeps: int) -> None:
-    print("\nsucceed in physics (hand mode), of the feasible plans:")
+def summarize(rows, sweeps: int, mode: str = "hand") -> None:
+    print(f"\nsucceed in physics ({mode} mode), of the feasible plans:")
     for arm in sorted({r["arm"] for r in rows}):
         for strategy in ("rigid", "slip", "free"):
             mine = [r for r in rows if r["arm"] == arm and r["strategy"] == strategy]
@@ -116,7 +116,7 @@ def main():
     parser.add_argument("--mode", choices=("hand", "arm"), default="hand")
     args = parser.parse_args()
     print(f"load average at start: {os.getloadavg()[0]:.1f}; {args.mode} mode")
-    summarize(run(args.arms, args.tasks, args.mode), args.sweep)
+    summarize(run(args.arms, args.tasks, args.mode), args.sweep, args.mode)
 
 
 if __name__ == "__main__":

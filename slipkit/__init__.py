@@ -17,7 +17,8 @@ The library in one script (every name loads on first use)::
   :mod:`slipkit.core.result`; :func:`load_arm` and :func:`load_urdf_arm` from
   ``robots``; :func:`plan` (tuned by :class:`PlanSettings`, sped up by a
   :class:`PlannerCache`), :func:`compare` (a :class:`Comparison`) and
-  :class:`Trajectory` (its :class:`Failure` list) from ``execute``; :func:`view`
+  :class:`Trajectory` (its :class:`Failure` list) from ``execute``; :func:`rollout`
+  (a plan tried in MuJoCo, ``slipkit[physics]``) from ``execute.physics``; :func:`view`
   and :func:`export_html` from :mod:`slipkit.viewer`.
 - :mod:`slipkit.core` is what every layer shares; :mod:`slipkit.cli` is the
   ``slipkit`` command.
@@ -52,16 +53,18 @@ _EXPORTS = {
     "compare": "execute.compare",
     "view": "slipkit.viewer.show",
     "export_html": "slipkit.viewer.show",
+    "rollout": "execute.physics.trial",
 }
 
 __all__ = [
     "__version__", "SlipkitError", "Result", "Recording", "read_recording", "Settings", "recognize", "Scenario",
     "simulate", "load_arm", "load_urdf_arm", "PlanSettings", "PlannerCache", "plan", "Trajectory", "Failure",
-    "Comparison", "compare", "view", "export_html",
+    "Comparison", "compare", "rollout", "view", "export_html",
 ]
 
 if TYPE_CHECKING:  # what editors and type checkers follow; at run time __getattr__ loads them
     from execute.compare import Comparison, compare
+    from execute.physics.trial import rollout
     from execute.planner import plan
     from execute.planner_cache import PlannerCache
     from execute.settings import PlanSettings

@@ -22,7 +22,7 @@ import meshcat.geometry as mg
 import numpy as np
 
 from slipkit.core.result import as_result
-from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
+from slipkit.viewer import arm_view, camera, environment_view, rollout_view, scene, shapes
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
@@ -44,9 +44,11 @@ class Layout:
 
 
 def build_scene(vis, result, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.TongPath | None = None) -> Layout:
+                result_source: str, demonstration: scene.TongPath | None = None,
+                rollouts: dict | None = None) -> Layout:
     """Draw ``result`` (a :class:`~slipkit.core.result.Result` or its
-    dictionary) and ``trajectories`` (checked dictionaries) into meshcat ``vis``."""
+    dictionary) and ``trajectories`` (checked dictionaries) into meshcat ``vis``;
+    ``rollouts`` (strategy -> ``slipkit rollout -o`` dict) over the copy of their strategy."""
     import meshcat.animation
 
     result = as_result(result, result_source)
@@ -77,6 +79,9 @@ def build_scene(vis, result, trajectories: list[dict], sources: list[str],
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
                    result.engaged)
+        if rollouts and path.strategy in rollouts:
+            rollout_view.draw_rollout(node["rollout"], animation, rollouts[path.strategy], path.t - path.t[0],
+                                      f"<{path.strategy} rollout>")
         environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
                                           environment_view.obstacles_of(trajectories[index]))
         top = copy_points[index] @ up

@@ -70,12 +70,10 @@ def _settings(args):
 def run(args) -> int:
     from execute.physics.sweep import sweep_grip, sweep_summary
     from execute.physics.trial import rollout
-    from slipkit.core.files import json_ready, write_json_atomically
+    from slipkit.core.files import check_output_option, json_ready, write_json_atomically
     from slipkit.core.validation import read_json
 
-    if args.output is not None and not args.output.strip():
-        from slipkit.core.errors import SlipkitError
-        raise SlipkitError("-o '': expected a file name", key="output")
+    check_output_option("-o", args.output)  # before the rollout, which takes a while
     result, trajectory = read_json(args.result), read_json(args.trajectory)
     settings = _settings(args)
     if args.sweep_grip:

@@ -42,7 +42,9 @@ def test_json_is_one_object_and_a_failing_plan_exits_1(files, capsys):
 
 
 @pytest.mark.parametrize("arguments, message", [
-    (["missing.json", "{rigid}"], "missing.json: no such file"),
+    (["missing.json", "{rigid}"], "missing.json: no such JSON file"),
+    (["{result}", "{rigid}", "-o", ""], "-o: empty path"),  # issue 19 (6): checked before the rollout
+    (["{result}", "{rigid}", "-o", "/dev/null"], "/dev/null: cannot write: is a device"),
     (["{result}", "{rigid}", "--mu", "-1"], "--mu -1.0: expected a positive number"),
     (["{result}", "{result}"], "key 'robot'"),
 ])

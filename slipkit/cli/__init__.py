@@ -26,6 +26,7 @@ SUBCOMMAND_MODULES = (
     "slipkit.cli.simulate",
     "slipkit.cli.plan",
     "slipkit.cli.view",
+    "slipkit.cli.lesson",
     "slipkit.cli.demo",
 )
 

@@ -18,6 +18,11 @@ import numpy as np
 
 from slipkit.viewer.exceptions import ViewerError
 
+#: Where an arm's meshes sit under its node (Pinocchio's MeshcatVisualizer
+#: puts them at ``ROOT/visuals/GEOMETRY`` for ``rootNodeName=ROOT``).
+ARM_NODE = "arm"
+VISUALS = f"{ARM_NODE}/visuals"
+
 
 @dataclass
 class ArmPath:
@@ -140,11 +145,11 @@ def link_positions_world(path: ArmPath, placements: dict[str, np.ndarray]) -> np
     return base_points @ path.world_T_base[:3, :3].T + path.world_T_base[:3, 3]
 
 
-def load_meshes(node, path: ArmPath) -> str:
-    """Draw the arm's meshes under meshcat ``node``; returns the visuals' node prefix."""
+def load_meshes(node, path: ArmPath) -> None:
+    """Draw the arm's meshes under meshcat ``node`` (at ``node[VISUALS][geometry name]``)."""
     from pinocchio.visualize import MeshcatVisualizer
 
     viewer = MeshcatVisualizer(path.model, None, path.visual_model)
     viewer.initViewer(viewer=node)
-    viewer.loadViewerModel(rootNodeName="arm")
-    return viewer.viewerVisualGroupName
+    viewer.loadViewerModel(rootNodeName=ARM_NODE)
+    assert viewer.viewerVisualGroupName == VISUALS  # Pinocchio's naming, relied on to place and copy meshes

@@ -62,6 +62,17 @@ class RecordingWindow:
     def get_scene(self) -> str:
         return self._scene.handle([b"get_scene"]).decode("utf-8")
 
+    def scene_commands(self) -> list[bytes]:
+        """The scene's drawing commands (msgpack), in the order meshcat's own page replays them."""
+        from meshcat.servers.tree import walk
+
+        commands = []
+        for node in walk(self._scene.tree):
+            commands += [node.object] if node.object is not None else []
+            commands += node.properties
+            commands += [part for part in (node.transform, node.animation) if part is not None]
+        return commands
+
     def close(self) -> None:
         pass
 

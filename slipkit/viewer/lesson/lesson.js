@@ -1,0 +1,356 @@
+"use strict";
+// The lesson page: the scene driven by one time slider, the evidence with a
+// cursor at that time, the decision in steps, and rigid against slip with a mu
+// and a grip-force slider. All data is in #slipkit-lesson (written by
+// slipkit.viewer.lesson); nothing is fetched.
+(() => {
+  const data = JSON.parse(document.getElementById("slipkit-lesson").textContent);
+  const COLORS = { rigid: "#2e8b3e", slip: "#1f6fc2", free: "#c62f2f", axial: "#e08a0b", prismatic: "#7b4fb0",
+    planar: "#8a5a2b", level: "#222", engaged: "#f2c14e", window: "#58b368", lost: "#c62f2f" };
+  const VERDICT_WORDS = {
+    lost: "is lost: the pads cannot pass the pull, the handle slides out",
+    turns: "turns in the fingers (slip): held, but the couple turns it",
+    locks: "locks: it turns with the hand (rigid)",
+  };
+  const state = { time: data.scene.clock.start, mu: null, force: null, playing: false };
+  const timePlots = [];
+  const byId = (id) => document.getElementById(id);
+
+  function text(tag, content, className) {
+    const node = document.createElement(tag);
+    if (className) node.className = className;
+    node.textContent = content;
+    return node;
+  }
+
+  // -- the scene -----------------------------------------------------------
+  const pane = byId("meshcat-pane");
+  const viewer = new MeshCat.Viewer(pane);
+  const decode = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  for (const command of data.scene.commands) viewer.handle_command_bytearray(decode(command));
+  const split = (path) => path.split("/").filter((part) => part.length > 0);
+  // Each model's meshes are in the page once: the other arms get copies (shared geometry).
+  for (const [source, target] of data.scene.mesh_copies) {
+    const original = viewer.scene_tree.find(split(source).concat(["<object>"])).object;
+    viewer.set_object(split(target), original.clone());
+  }
+  const tracks = data.scene.tracks.map((track) => ({
+    node: viewer.scene_tree.find(split(track.path)), kind: track.kind, width: track.width,
+    values: new Float32Array(decode(track.values).buffer),
+  }));
+  // meshcat's own menu (Open Controls) is replaced by the page's sliders.
+  if (viewer.gui) viewer.gui.domElement.style.display = "none";
+  function resize() { viewer.set_3d_pane_size(pane.clientWidth, pane.clientHeight); }
+  window.onresize = resize;
+  resize();
+
+  const clock = data.scene.clock;
+  const tick = (time) => Math.min(clock.count - 1, Math.max(0, Math.round((time - clock.start) * clock.fps)));
+  function drawScene(time) {
+    const k = tick(time);
+    for (const track of tracks) {
+      const row = track.values.subarray(k * track.width, (k + 1) * track.width);
+      if (track.kind === "scale") track.node.object.scale.set(row[0], row[1], row[2]);
+      else track.node.set_transform(row);
+    }
+    viewer.set_dirty();
+  }
+
+  // -- one time for everything ---------------------------------------------
+  const slider = byId("time");
+  slider.min = clock.start; slider.max = clock.end; slider.step = 1 / clock.fps; slider.value = clock.start;
+  function setTime(time) {
+    state.time = Math.min(clock.end, Math.max(clock.start, time));
+    slider.value = state.time;
+    byId("time-readout").textContent = `t = ${state.time.toFixed(2)} s`;
+    drawScene(state.time);
+    timePlots.forEach((plot) => plot.setCursor(state.time));
+    updateVerdicts();
+  }
+  slider.addEventListener("input", () => { pause(); setTime(parseFloat(slider.value)); });
+  let last = null;
+  function frame(now) {
+    if (!state.playing) return;
+    if (last !== null) {
+      const next = state.time + (now - last) / 1000;
+      setTime(next > clock.end ? clock.start : next);
+    }
+    last = now;
+    requestAnimationFrame(frame);
+  }
+  function pause() { state.playing = false; byId("play").textContent = "Play"; }
+  byId("play").addEventListener("click", () => {
+    if (state.playing) return pause();
+    state.playing = true; last = null; byId("play").textContent = "Pause";
+    requestAnimationFrame(frame);
+  });
+
+  // -- summary and legend ----------------------------------------------------
+  const summary = data.summary;
+  byId("summary").textContent = `From ${summary.source}: recognized ${summary.base}, interaction ${summary.interaction}; `
+    + `planned on the ${summary.robot} as ${summary.strategies.join(" and ")}. Move the time slider (or press Play): `
+    + "the person's tongs, the handle and both robot arms move together, and every plot's cursor follows.";
+  byId("scene-caption").textContent = `Left to right: ${summary.strategies.map((s) => `the ${s} plan`).join(", ")}, `
+    + "each labelled above its arm, with its grip gauge beside the label. Drag to turn the view, scroll to zoom.";
+  for (const [color, words] of data.legend) {
+    const item = document.createElement("li");
+    const swatch = text("span", "", "swatch");
+    swatch.style.background = color;
+    item.append(swatch, words);
+    byId("legend").appendChild(item);
+  }
+
+  // -- the decision in steps -------------------------------------------------
+  function probabilityBars(bars) {
+    const box = document.createElement("div");
+    box.className = "bars";
+    for (const [name, label] of [["residual", "residuals"], ["friction", "friction"], ["combined", "both (product)"]]) {
+      const group = document.createElement("div");
+      group.className = "bar-group";
+      group.appendChild(text("h4", label));
+      const values = bars[name];
+      for (const model of ["rigid", "slip", "free"]) {
+        const p = values ? values[model] : null;
+        const row = document.createElement("div");
+        row.className = "bar-row";
+        const bar = text("span", "", "bar");
+        bar.style.width = `${p === null || p === undefined ? 0 : 100 * p}%`;
+        bar.style.background = COLORS[model];
+        const track = text("span", "", "bar-track");
+        track.appendChild(bar);
+        row.append(text("span", model, "bar-name"), track,
+          text("span", p === null || p === undefined ? "none" : p.toFixed(2), "bar-value"));
+        group.appendChild(row);
+      }
+      box.appendChild(group);
+    }
+    return box;
+  }
+  for (const step of data.steps) {
+    const box = document.createElement("article");
+    box.className = "step";
+    box.appendChild(text("h3", step.title));
+    step.sentences.forEach((sentence) => box.appendChild(text("p", sentence)));
+    if (step.bars) box.appendChild(probabilityBars(step.bars));
+    if (step.numbers.length) {
+      const table = document.createElement("dl");
+      for (const [name, value] of step.numbers) table.append(text("dt", name), text("dd", value));
+      box.appendChild(table);
+    }
+    byId("steps").appendChild(box);
+  }
+
+  // -- the evidence (paper Fig. 4) -------------------------------------------
+  const evidence = data.evidence;
+  const timeRange = [clock.start, clock.end];
+  function timePlot(container, options, engaged = true) {
+    const plot = new SlipkitPlot.Plot(container, Object.assign({ x: timeRange, xlabel: "time (s)" }, options));
+    if (engaged && evidence.engaged) plot.span(evidence.engaged[0], evidence.engaged[1], { color: COLORS.engaged, opacity: 0.18,
+      label: "engaged part (fitted)" });
+    timePlots.push(plot);
+    return plot;
+  }
+  function logRange(seriesList, level) {
+    const values = seriesList.flat().filter((v) => v !== null && v > 0);
+    if (level) values.push(level);
+    const hi = Math.max(...values, 1e-3);
+    return [Math.max(Math.min(...values, hi / 10), hi / 1e5), hi * 1.5];
+  }
+  function residualPanel(container, channel, models, title, unit, describe) {
+    const residuals = evidence.residuals;
+    const series = models.map((m) => [m, residuals.series[m] && residuals.series[m][channel]]).filter(([, s]) => s);
+    if (!series.length) return;
+    const level = evidence.levels[channel] && evidence.levels[channel].value;
+    const plot = timePlot(container, { title, ylabel: unit, log: true, y: logRange(series.map(([, s]) => s), level) });
+    for (const [model, values] of series) {
+      plot.line(residuals.t, values, { color: COLORS[describe(model)], label: model,
+        width: model.startsWith(`${evidence.base}/`) && describe(model) === evidence.base ? 2.4 : 1.5 });
+    }
+    if (level) plot.level(level, { color: COLORS.level, label: `error level ${+level.toPrecision(3)} ${unit}` });
+  }
+  const panels = byId("evidence-panels");
+  byId("evidence-lead").textContent = "Each model predicts where the tongs should be and how they should turn; the residual "
+    + "is how far the measurement is from that prediction. A model that stays under the dashed error level explains the "
+    + "recording. The pads also measure how hard the handle was pulled along them against how hard it was squeezed.";
+  evidence.missing.forEach((words) => panels.appendChild(text("p", words, "note")));
+  if (evidence.residuals) {
+    const bases = ["axial", "prismatic", "planar"].map((b) => `${b}/free`);
+    residualPanel(panels, "position", bases, "position residual of each base (its free model)", "mm",
+      (m) => m.split("/")[0]);
+    const chosen = ["rigid", "slip", "free"].map((i) => `${evidence.base}/${i}`);
+    residualPanel(panels, "orientation", chosen, `orientation residual on the ${evidence.base} base`, "deg",
+      (m) => m.split("/")[1]);
+    residualPanel(panels, "moment", chosen, `moment residual on the ${evidence.base} base`, "N m",
+      (m) => m.split("/")[1]);
+  }
+  const friction = evidence.friction;
+  if (friction) {
+    const finite = friction.mu.filter((v) => v !== null);
+    const top = Math.max(friction.mu_k_expected * 1.6, ...finite.map((v) => Math.min(v, 3)));
+    const over = timePlot(panels, { title: "friction-to-grip ratio over time", ylabel: "F_f / F_g",
+      y: [Math.min(0, ...finite), top] });
+    over.line(friction.t, friction.mu, { color: "#555", width: 1.2, label: "per sample" });
+    over.level(friction.mu_k_expected, { color: COLORS.slip, label: `sliding pads: ${friction.mu_k_expected}` });
+    const densityTop = Math.max(...friction.density.filter((v) => v !== null)) * 1.1 || 1;
+    const histogram = new SlipkitPlot.Plot(panels, { title: "its histogram and the three models' curves",
+      xlabel: "F_f / F_g", ylabel: "density", x: [friction.edges[0], friction.edges[friction.edges.length - 1]],
+      y: [0, densityTop] });
+    histogram.bars(friction.edges, friction.density, { color: "#bbb", label: `${friction.samples} samples` });
+    const curveTop = Math.max(...["rigid", "slip", "free"].flatMap((m) => friction.curves[m])) || 1;
+    for (const model of ["rigid", "slip", "free"]) {
+      const p = friction.probabilities && friction.probabilities[model];
+      histogram.line(friction.grid, friction.curves[model].map((v) => v / curveTop * densityTop * 0.95),
+        { color: COLORS[model], width: 2.2, label: `${model}${p !== undefined && p !== null ? `: P = ${p.toFixed(2)}` : ""}` });
+    }
+  }
+
+  // -- rigid against slip ------------------------------------------------------
+  const grip = data.grip;
+  const plans = data.plans.map((plan) => Object.assign({}, plan, {
+    ft: grip && plan.window_t ? SlipkitGrip.tangentialForce(plan.window_t, plan.window_positions, grip) : null,
+  }));
+  const muStart = plans.map((p) => p.mu).find((m) => typeof m === "number") || (grip ? grip.default_mu : 0.58);
+  state.mu = muStart;
+  const planPanels = byId("plan-panels");
+  const turnTop = Math.max(5, ...plans.flatMap((p) => p.hand_turn_deg.filter((v) => v !== null))) * 1.1;
+  const turnPlot = timePlot(planPanels, { title: "how far the robot's hand turns", ylabel: "deg", y: [0, turnTop] },
+    false);
+  plans.forEach((plan) => turnPlot.line(plan.t.map((t) => t + plan.start), plan.hand_turn_deg,
+    { color: COLORS[plan.strategy] || "#444", width: 2.2, label: `${plan.strategy} plan` }));
+
+  function windowAt(plan, mu) {
+    const hold = plan.ft.map((f) => SlipkitGrip.holdingForce(f, mu));
+    const turn = plan.ft.map((f) => SlipkitGrip.turningForce(f, mu, grip));
+    return { hold, turn };
+  }
+  function sampleAt(plan, time) {
+    const local = time - plan.start;
+    let i = 0;
+    while (i + 1 < plan.window_t.length && plan.window_t[i + 1] <= local) i++;
+    return i;
+  }
+  const forceTop = Math.max(20, ...plans.flatMap((p) => (p.grip_force_N || []).filter((v) => v !== null)),
+    ...plans.filter((p) => p.ft).map((p) => 1.3 * Math.max(...windowAt(p, 0.25).turn))) ;
+  const forceSlider = byId("force");
+  const forceMax = Math.ceil(forceTop);
+  forceSlider.max = forceMax;
+  const muSlider = byId("mu");
+  muSlider.value = state.mu;
+  const gripPlots = plans.map((plan) => {
+    const plot = timePlot(planPanels, { title: `${plan.strategy} plan: grip force and the grip window`,
+      ylabel: "N", y: [0, forceMax] }, false);
+    if (plan.grip_force_N) plot.line(plan.grip_t.map((t) => t + plan.start), plan.grip_force_N,
+      { color: COLORS[plan.strategy] || "#444", width: 2.4, label: "planned grip" });
+    plot.legend(COLORS.window, "window: held, and the handle can turn", null, true);
+    plot.legend("#000", "your grip (slider)", "4 3");
+    return plot;
+  });
+  const slipPlan = plans.find((p) => p.strategy === "slip" && p.ft);
+  state.force = slipPlan ? SlipkitGrip.plannedForce("slip", slipPlan.ft[0], state.mu, grip, slipPlan.min_force_N) : 10;
+  forceSlider.value = state.force;
+  byId("grip-lead").textContent = grip
+    ? "Two pads squeeze the handle with force N. They can pass a pull of up to 2 mu N along themselves, so below the "
+      + "holding force the handle slides out. A twist tau about the handle also needs friction: up to the turning force "
+      + "the handle turns between the pads (slip), above it the handle turns with the hand (rigid). Between the two is the "
+      + `grip window. The planner squeezes ${grip.safety_factor} x the holding force for slip and ${grip.safety_factor} x `
+      + "the turning force for rigid. Move mu and the grip to see the window and the verdict change."
+    : "The grip window needs the planner's grip settings, which this page was not given.";
+
+  function redrawWindows() {
+    plans.forEach((plan, index) => {
+      const plot = gripPlots[index];
+      const group = plot.layer("window");
+      if (plan.ft) {
+        const { hold, turn } = windowAt(plan, state.mu);
+        const times = plan.window_t.map((t) => t + plan.start);
+        plot.area(times, hold, turn, { color: COLORS.window, opacity: 0.28 }, group);
+        plot.area(times, hold.map(() => 0), hold, { color: COLORS.lost, opacity: 0.1 }, group);
+        plot.line(times, hold, { color: COLORS.window, width: 1 }, group);
+        plot.line(times, turn, { color: COLORS.window, width: 1 }, group);
+      }
+      plot.line(plot.options.x, [state.force, state.force], { color: "#000", dash: "4 3", width: 1.2 }, group);
+    });
+  }
+
+  function updateVerdicts() {
+    const box = byId("verdicts");
+    box.textContent = "";
+    for (const plan of plans) {
+      const card = document.createElement("article");
+      card.className = "verdict";
+      card.id = `verdict-${plan.strategy}`;
+      card.appendChild(text("h3", `${plan.strategy} plan`));
+      if (!plan.ft) {
+        card.appendChild(text("p", "No grip window: this plan has no grasp-point path, or the page has no grip settings."));
+        box.appendChild(card);
+        continue;
+      }
+      const i = sampleAt(plan, state.time);
+      const ft = plan.ft[i];
+      const hold = SlipkitGrip.holdingForce(ft, state.mu), turn = SlipkitGrip.turningForce(ft, state.mu, grip);
+      const verdict = SlipkitGrip.verdict(state.force, ft, state.mu, grip);
+      card.dataset.verdict = verdict;
+      card.dataset.sample = i;
+      card.classList.add(verdict);
+      card.append(
+        text("p", `At t = ${state.time.toFixed(2)} s the pads must pass ${ft.toFixed(2)} N: held from `
+          + `${hold.toFixed(2)} N, turning until ${turn.toFixed(2)} N (mu = ${state.mu.toFixed(2)}).`),
+        text("p", `With ${state.force.toFixed(2)} N the handle ${VERDICT_WORDS[verdict]}.`, "says"),
+        text("p", `The plan squeezes ${SlipkitGrip.plannedForce(plan.strategy, ft, state.mu, grip, plan.min_force_N)
+          .toFixed(2)} N at this mu; its hand turns ${plan.hand_turn_total_deg === null || plan.hand_turn_total_deg === undefined
+          ? "?" : Math.abs(plan.hand_turn_total_deg).toFixed(0)} deg in all.`
+          + (plan.feasible === false ? ` Infeasible: ${plan.infeasible || "see the plan"}.` : "")));
+      appendRollouts(card, plan.strategy);
+      box.appendChild(card);
+    }
+  }
+
+  function appendRollouts(card, strategy) {
+    const rollouts = (data.rollouts || []).filter((r) => r.strategy === strategy
+      || (r.strategy === null && data.rollouts.length === 1 && strategy === (slipPlan || plans[0]).strategy));
+    for (const rollout of rollouts) {
+      const physics = document.createElement("div");
+      physics.className = "rollout";
+      const verdict = rollout.success === true ? "succeeded" : rollout.success === false ? "failed" : "gave no verdict";
+      physics.appendChild(text("h4", `Physics rollout (MuJoCo): ${verdict}`));
+      rollout.reasons.forEach((reason) => physics.appendChild(text("p", reason)));
+      if (rollout.figures.length) {
+        const table = document.createElement("dl");
+        rollout.figures.forEach(([name, value]) => table.append(text("dt", name), text("dd", value)));
+        physics.appendChild(table);
+      }
+      card.appendChild(physics);
+    }
+  }
+
+  function setMu(mu) {
+    state.mu = mu; muSlider.value = mu;
+    byId("mu-readout").textContent = mu.toFixed(3);
+    redrawWindows(); updateVerdicts();
+  }
+  function setForce(force) {
+    state.force = force; forceSlider.value = force;
+    byId("force-readout").textContent = force.toFixed(2);
+    redrawWindows(); updateVerdicts();
+  }
+  muSlider.addEventListener("input", () => setMu(parseFloat(muSlider.value)));
+  forceSlider.addEventListener("input", () => setForce(parseFloat(forceSlider.value)));
+
+  // The planned forces recomputed here must be the plan's own, or the page says so.
+  for (const plan of plans) {
+    if (!plan.ft || !plan.grip_force_N || typeof plan.mu !== "number") continue;
+    const own = plan.window_t.map((_, i) => SlipkitGrip.plannedForce(plan.strategy, plan.ft[i], plan.mu, grip, plan.min_force_N));
+    const planned = plan.grip_force_N;
+    const worst = Math.max(...planned.map((f, k) => Math.abs(f - own[Math.round(k * (own.length - 1) / Math.max(planned.length - 1, 1))]) / Math.max(f, 1e-9)));
+    plan.matches = worst < 1e-3;
+    if (!plan.matches) byId("grip-lead").textContent += ` Note: the ${plan.strategy} plan's grip force differs from this `
+      + "window's formula by up to " + (100 * worst).toFixed(1) + " % (it was planned with other grip settings than the defaults shown here).";
+  }
+
+  byId("footer").textContent = "Made by slipkit (slipkit lesson). Formulas: execute/grip.py; method: Hagenow et al., "
+    + "Recognizing Orientation Slip in Human Demonstrations.";
+  setMu(state.mu);
+  setForce(state.force);
+  setTime(clock.start);
+  window.slipkitLesson = { setTime, setMu, setForce, state, plans, ready: true };
+})();

@@ -1,7 +1,9 @@
 """What the teaching demos share: their two flags, and showing the comparison.
 
-Each demo is ``python demos/NAME.py [--html FILE] [--seconds S]``: without
-``--html`` the scene is served live on 127.0.0.1 until Ctrl-C (or S seconds).
+Each demo is ``python demos/NAME.py [--html FILE] [--lesson FILE] [--seconds S]``:
+without ``--html`` or ``--lesson`` the scene is served live on 127.0.0.1 until
+Ctrl-C (or S seconds); ``--lesson`` writes the demo's lesson page
+(:mod:`slipkit.viewer.lesson`).
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import argparse
 import os
 
 import slipkit
+from slipkit.cli.lesson import write_lesson_file
 from slipkit.viewer.show import demonstration_of
 
 #: Recordings shipped with the demos (their licence beside them).
@@ -20,16 +23,22 @@ def parse(explanation: str) -> argparse.Namespace:
     """The demo's flags; prints ``explanation`` (the demo's docstring) first."""
     parser = argparse.ArgumentParser(description=explanation.strip().splitlines()[0])
     parser.add_argument("--html", metavar="FILE", help="write the page here instead of serving it live")
+    parser.add_argument("--lesson", metavar="FILE", help="write the lesson page here (the demonstration explained)")
     parser.add_argument("--seconds", type=float, metavar="S", help="serve for S seconds only")
     args = parser.parse_args()
     print(explanation.strip() + "\n", flush=True)
     return args
 
 
-def show(args, result: dict, comparison, recording, title: str) -> None:
-    """Print the comparison table and show both plans side by side."""
+def show(args, result: dict, comparison, recording, title: str, recognition=None) -> None:
+    """Print the comparison table and show both plans side by side (and write the lesson)."""
     print(comparison, flush=True)
     trajectories = [trajectory.to_dict() for trajectory in comparison.trajectories.values()]
+    if args.lesson:
+        write_lesson_file(args.lesson, result, trajectories, recognition=recognition, recording=recording,
+                          title=f"slipkit lesson: {title}", result_source=str(recording.path))
+        if not args.html:
+            return
     slipkit.view(result, trajectories, html=args.html, seconds=args.seconds,
                  demonstration=demonstration_of(recording), title=title,
                  trajectory_sources=[f"<{t['strategy']} plan>" for t in trajectories])

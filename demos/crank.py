@@ -23,8 +23,9 @@ CRANK = Scenario("axial", "slip", duration_s=6.0, rate_hz=100.0, hinge_axis=AXIS
 
 args = parse(__doc__)
 recording = slipkit.simulate(CRANK, seed=0).to_recording()
-result = slipkit.recognize(recording).result
+recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
+result = recognition.result
 print(f"recognized: {result['base']}, interaction {result['interaction']}, "
       f"crank radius {result['parameters']['radius'] * 100:.1f} cm")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
-show(args, result, comparison, recording, "crank, a full turn: rigid vs slip")
+show(args, result, comparison, recording, "crank, a full turn: rigid vs slip", recognition)

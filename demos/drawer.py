@@ -17,8 +17,9 @@ DRAWER = Scenario("prismatic", "rigid", duration_s=4.0, rate_hz=100.0, direction
 
 args = parse(__doc__)
 recording = slipkit.simulate(DRAWER, seed=0).to_recording()
-result = slipkit.recognize(recording).result
+recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
+result = recognition.result
 travel = np.ptp(result["demonstration"]["coordinate"])
 print(f"recognized: {result['base']}, interaction {result['interaction']}, travel {travel * 100:.1f} cm")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
-show(args, result, comparison, recording, "drawer: rigid")
+show(args, result, comparison, recording, "drawer: rigid", recognition)

@@ -16,9 +16,10 @@ WIPE = Scenario("planar", "rigid", duration_s=5.0, rate_hz=100.0, normal=(0.0, 0
 
 args = parse(__doc__)
 recording = slipkit.simulate(WIPE, seed=0).to_recording()
-result = slipkit.recognize(recording).result
+recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
+result = recognition.result
 normal = result["parameters"]["normal"]
 print(f"recognized: {result['base']}, interaction {result['interaction']}, "
       f"normal ({normal[0]:+.2f}, {normal[1]:+.2f}, {normal[2]:+.2f})")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
-show(args, result, comparison, recording, "table wipe: planar")
+show(args, result, comparison, recording, "table wipe: planar", recognition)

@@ -18,9 +18,10 @@ import slipkit
 args = parse(__doc__)
 # The tong geometry comes from the sidecar kitchen-M2U00389.tongs.json (the marker is the grasp point).
 recording = slipkit.read_recording(os.path.join(DATA, "kitchen-M2U00389.csv"))
-result = slipkit.recognize(recording).result
+recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
+result = recognition.result
 print(f"recognized: {result['base']}, interaction {result['interaction']}, "
       f"door radius {result['parameters']['radius'] * 100:.0f} cm; evidence missing: "
       f"{', '.join(result['evidence']['missing'])}")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
-show(args, result, comparison, recording, "real kitchen door (TUM): rigid vs slip")
+show(args, result, comparison, recording, "real kitchen door (TUM): rigid vs slip", recognition)

@@ -14,7 +14,8 @@ from recognize.simulate import toaster_door_slip
 
 args = parse(__doc__)
 recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
-result = slipkit.recognize(recording).result
+recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
+result = recognition.result
 print(f"recognized: {result['base']}, interaction {result['interaction']}")
 
 # Both grasps from the same base placement: the rigid hand turns with the door,
@@ -24,4 +25,4 @@ comparison = slipkit.compare(result, arm, strategies=("rigid", "slip"))
 for strategy, trajectory in comparison.trajectories.items():
     print(f"{strategy}: hand turns {trajectory.metrics['hand_turn_deg']:.0f} deg, "
           f"grip up to {trajectory.grip_force_N.max():.1f} N")
-show(args, result, comparison, recording, "toaster-oven door: rigid vs slip")
+show(args, result, comparison, recording, "toaster-oven door: rigid vs slip", recognition)

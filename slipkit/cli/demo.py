@@ -29,6 +29,8 @@ def register(subparsers) -> None:
                     "with a rigid and a slipping grasp, print the comparison and show both in meshcat.")
     parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda)")
     parser.add_argument("--seed", type=int, default=0, help="simulation seed (default: 0)")
+    parser.add_argument("--lesson", metavar="FILE",
+                        help="write the lesson page (the demonstration explained step by step) to FILE")
     add_output_arguments(parser)
     parser.set_defaults(func=run)
 
@@ -37,7 +39,8 @@ def run(args) -> int:
     from recognize.simulate import toaster_door_slip
 
     run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot, html_path=args.html,
-                 seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip")
+                 seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip",
+                 lesson_path=args.lesson)
     return 0
 
 
@@ -67,8 +70,12 @@ class _Step:
 
 def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = None, tongs: str | None = None,
                  robot: str = "panda", strategies=DEFAULT_STRATEGIES, html_path: str | None = None,
-                 seconds: float | None = None, title: str = "slipkit", stream=None) -> dict:
+                 seconds: float | None = None, title: str = "slipkit", stream=None,
+                 lesson_path: str | None = None) -> dict:
     """Simulate (``scenario``) or read (``recording_path``), recognize, compare, show.
+
+    ``lesson_path``: also write the lesson page there; with it and no
+    ``html_path`` nothing is served.
 
     Returns ``{"result": ..., "trajectories": {strategy: dict}, "comparison": ...}``.
     """
@@ -88,7 +95,8 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
             recording = slipkit.read_recording(recording_path, tongs)
         source = recording_path
     with progress.step("recognizing the constraint and the interaction"):
-        result = slipkit.recognize(recording).result
+        recognition = slipkit.recognize(recording)
+        result = recognition.result
     print(f"recognized: {result['base']}, interaction {result['interaction']}", file=stream)
     with progress.step(f"loading the {robot} model"):
         arm = slipkit.load_arm(robot)
@@ -96,6 +104,15 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
         comparison = slipkit.compare(result, arm, strategies=tuple(strategies), source=source)
     print(comparison, file=stream)
     trajectories = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
+    if lesson_path:
+        from slipkit.cli.lesson import write_lesson_file
+
+        with progress.step(f"writing the lesson {lesson_path}"):
+            write_lesson_file(lesson_path, result, list(trajectories.values()), recognition=recognition,
+                              recording=recording, title=title.replace("slipkit demo", "slipkit lesson"),
+                              result_source=source, stream=stream)
+        if not html_path:
+            return {"result": result, "trajectories": trajectories, "comparison": comparison}
     slipkit.view(result, list(trajectories.values()), html=html_path, seconds=seconds,
                  demonstration=demonstration_of(recording), title=title, result_source=source,
                  trajectory_sources=[f"<{s} plan>" for s in trajectories], stream=stream, progress=progress)

@@ -33,7 +33,7 @@ from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
 FPS = 30.0
 COPY_MARGIN_M = 0.35
 GAUGE_HEIGHT_M = 0.2
-GAUGE_TEXT_M = 0.045
+GAUGE_TEXT_M = 0.06
 MOUNT_RADIUS_M = 0.11
 MOUNT_RGB = (0.35, 0.36, 0.4)
 FLOOR_RGB = (0.55, 0.5, 0.42)         # a warm mid grey: ground, not sky, and darker than the white arms
@@ -271,7 +271,7 @@ def _draw_label(node, path: arm_view.ArmPath, centre, view: camera.View, up,
     gauge["frame"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
     gauge["level"]["bar"].set_object(mg.Cylinder(GAUGE_HEIGHT_M, 0.012), shapes.material((0.9, 0.1, 0.1)))
     gauge["level"]["bar"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
-    scale_text = f"grip up to {float(np.max(path.grip_force_N)):.0f} N (bar full: {grip_max:.0f} N)"
+    scale_text = f"grip up to {float(np.max(path.grip_force_N)):.0f} N"
     text_width = shapes.text_png(scale_text)[1] * GAUGE_TEXT_M
     # The text starts at the gauge and reads to the right (centred, it would reach
     # back over the copy's own label).

@@ -27,22 +27,34 @@
   const pane = byId("meshcat-pane");
   const viewer = new MeshCat.Viewer(pane);
   const decode = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-  for (const command of data.scene.commands) viewer.handle_command_bytearray(decode(command));
   const split = (path) => path.split("/").filter((part) => part.length > 0);
-  // Each model's meshes are in the page once: the other arms get copies (shared geometry).
-  for (const [source, target] of data.scene.mesh_copies) {
-    const original = viewer.scene_tree.find(split(source).concat(["<object>"])).object;
-    viewer.set_object(split(target), original.clone());
-  }
-  const tracks = data.scene.tracks.map((track) => ({
-    node: viewer.scene_tree.find(split(track.path)), kind: track.kind, width: track.width,
-    values: new Float32Array(decode(track.values).buffer),
-  }));
   // meshcat's own menu (Open Controls) is replaced by the page's sliders.
   if (viewer.gui) viewer.gui.domElement.style.display = "none";
   function resize() { viewer.set_3d_pane_size(pane.clientWidth, pane.clientHeight); }
   window.onresize = resize;
   resize();
+  let tracks = [];
+  // The commands come deflated (scene_tracks.packed_commands): inflate, then replay
+  // each in order with meshcat's own handler, as its static page does.
+  async function loadScene() {
+    const inflated = new Blob([decode(data.scene.commands)]).stream().pipeThrough(new DecompressionStream("deflate"));
+    const bytes = new Uint8Array(await new Response(inflated).arrayBuffer());
+    const view = new DataView(bytes.buffer);
+    for (let at = 0; at < bytes.length;) {
+      const length = view.getUint32(at, true);
+      viewer.handle_command_bytearray(bytes.slice(at + 4, at + 4 + length));  // a copy: meshcat reads .buffer
+      at += 4 + length;
+    }
+    // Each model's meshes are in the page once: the other arms get copies (shared geometry).
+    for (const [source, target] of data.scene.mesh_copies) {
+      const original = viewer.scene_tree.find(split(source).concat(["<object>"])).object;
+      viewer.set_object(split(target), original.clone());
+    }
+    tracks = data.scene.tracks.map((track) => ({
+      node: viewer.scene_tree.find(split(track.path)), kind: track.kind, width: track.width,
+      values: new Float32Array(decode(track.values).buffer),
+    }));
+  }
 
   const clock = data.scene.clock;
   const tick = (time) => Math.min(clock.count - 1, Math.max(0, Math.round((time - clock.start) * clock.fps)));
@@ -87,7 +99,8 @@
 
   // -- summary and legend ----------------------------------------------------
   const summary = data.summary;
-  byId("summary").textContent = `From ${summary.source}: recognized ${summary.base}, interaction ${summary.interaction}; `
+  const named = summary.source && !summary.source.startsWith("<") && summary.source !== "result";
+  byId("summary").textContent = `${named ? `From ${summary.source}: r` : "R"}ecognized ${summary.base}, interaction ${summary.interaction}; `
     + `planned on the ${summary.robot} as ${summary.strategies.join(" and ")}. Move the time slider (or press Play): `
     + "the person's tongs, the handle and both robot arms move together, and every plot's cursor follows.";
   byId("scene-caption").textContent = `Left to right: ${summary.strategies.map((s) => `the ${s} plan`).join(", ")}, `
@@ -352,5 +365,9 @@
   setMu(state.mu);
   setForce(state.force);
   setTime(clock.start);
-  window.slipkitLesson = { setTime, setMu, setForce, state, plans, ready: true };
+  window.slipkitLesson = { setTime, setMu, setForce, state, plans, ready: false };
+  loadScene().then(() => { setTime(state.time); window.slipkitLesson.ready = true; }, (error) => {
+    pane.textContent = `The 3D scene could not be shown: ${error}`;
+    throw error;
+  });
 })();

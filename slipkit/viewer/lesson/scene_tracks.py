@@ -69,6 +69,17 @@ def track_dict(path: str, values: np.ndarray, kind: str) -> dict:
             "values": base64.b64encode(np.ascontiguousarray(flat, dtype="<f4").tobytes()).decode("ascii")}
 
 
+def packed_commands(commands: list[bytes]) -> str:
+    """The drawing commands as one zlib stream, base64: each a 4-byte little-endian length, then
+    its msgpack bytes. The meshes are XML text (COLLADA), which deflates about 3x; the page
+    inflates it with the browser's own ``DecompressionStream("deflate")``."""
+    import struct
+    import zlib
+
+    stream = b"".join(struct.pack("<I", len(command)) + command for command in commands)
+    return base64.b64encode(zlib.compress(stream, 6)).decode("ascii")
+
+
 def tong_poses(demonstration: scene.Demonstration) -> np.ndarray | None:
     """(n, 4, 4) ``world_T_tong`` of the demonstration's rows, or None without orientations."""
     from scipy.spatial.transform import Rotation
@@ -109,7 +120,7 @@ def scene_data(result: dict, trajectories: list[dict], sources: list[str], resul
                demonstration: scene.Demonstration | None, plan_start: float) -> dict:
     """The scene's commands and tracks for the page (trajectories and result checked).
 
-    Returns ``{"commands": [base64 msgpack], "mesh_copies": [[from, to]], "tracks": [...],
+    Returns ``{"commands": packed_commands(...), "mesh_copies": [[from, to]], "tracks": [...],
     "clock": Clock.to_dict(), "camera": ...}``.
     """
     from slipkit.viewer.recorder import recording_visualizer
@@ -137,7 +148,7 @@ def scene_data(result: dict, trajectories: list[dict], sources: list[str], resul
                        else DEFAULT_TONGS_JSON["grasp_point"])
             node.set_transform(tongs[rows[0]])
             tracks.append(track_dict(node.path.lower(), tongs[rows], "transform"))
-    return {"commands": [base64.b64encode(c).decode("ascii") for c in visualizer.window.scene_commands()],
+    return {"commands": packed_commands(visualizer.window.scene_commands()),
             "mesh_copies": [list(pair) for pair in layout.mesh_copies], "tracks": tracks,
             "clock": clock.to_dict(), "has_tongs": tongs is not None}
 

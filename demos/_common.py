@@ -35,8 +35,9 @@ def show(args, result: dict, comparison, recording, title: str, recognition=None
     print(comparison, flush=True)
     trajectories = [trajectory.to_dict() for trajectory in comparison.trajectories.values()]
     if args.lesson:
-        write_lesson_file(args.lesson, result, trajectories, recognition=recognition, recording=recording,
-                          title=f"slipkit lesson: {title}", result_source=str(recording.path))
+        written = write_lesson_file(args.lesson, result, trajectories, recognition=recognition, recording=recording,
+                                    title=f"slipkit lesson: {title}", result_source=str(recording.path))
+        print(written, flush=True)
         if not args.html:
             return
     slipkit.view(result, trajectories, html=args.html, seconds=args.seconds,

@@ -108,9 +108,10 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
         from slipkit.cli.lesson import write_lesson_file
 
         with progress.step(f"writing the lesson {lesson_path}"):
-            write_lesson_file(lesson_path, result, list(trajectories.values()), recognition=recognition,
-                              recording=recording, title=title.replace("slipkit demo", "slipkit lesson"),
-                              result_source=source, stream=stream)
+            written = write_lesson_file(lesson_path, result, list(trajectories.values()), recognition=recognition,
+                                        recording=recording, title=title.replace("slipkit demo", "slipkit lesson"),
+                                        result_source=source)
+        print(written, file=stream)
         if not html_path:
             return {"result": result, "trajectories": trajectories, "comparison": comparison}
     slipkit.view(result, list(trajectories.values()), html=html_path, seconds=seconds,

@@ -11,8 +11,6 @@ or not at all; exit status 2 on bad input, with one line naming the file.
 
 from __future__ import annotations
 
-import sys
-
 LESSON_STRATEGIES = ("rigid", "slip")
 
 
@@ -49,18 +47,18 @@ def run(args) -> int:
     comparison = slipkit.compare(result, slipkit.load_arm(args.robot), strategies=LESSON_STRATEGIES,
                                  source=args.input)
     trajectories = [t.to_dict() for t in comparison.trajectories.values()]
-    write_lesson_file(args.output, result, trajectories, recognition=recognition, recording=recording,
-                      rollouts=rollouts, title=f"slipkit lesson: {args.input}", result_source=args.input)
+    print(write_lesson_file(args.output, result, trajectories, recognition=recognition, recording=recording,
+                            rollouts=rollouts, title=f"slipkit lesson: {args.input}", result_source=args.input))
     return 0
 
 
-def write_lesson_file(path: str, result: dict, trajectories: list[dict], *, stream=None, **options) -> None:
-    """Write the lesson page with the planner's grip settings, and say so on ``stream`` (stdout)."""
+def write_lesson_file(path: str, result: dict, trajectories: list[dict], **options) -> str:
+    """Write the lesson page with the planner's grip settings; returns the line that says so."""
     import dataclasses
 
     from execute.grip import GripSettings
     from slipkit.viewer.lesson import write_lesson
 
     size = write_lesson(path, result, trajectories, grip=dataclasses.asdict(GripSettings()), **options)
-    print(f"wrote {path} (lesson, {size / 1e6:.1f} MB; {', '.join(t['strategy'] for t in trajectories)}): "
-          "open it in a browser", file=stream or sys.stdout)
+    return (f"wrote {path} (lesson, {size / 1e6:.1f} MB; {', '.join(t['strategy'] for t in trajectories)}): "
+            "open it in a browser")

@@ -1,4 +1,4 @@
-"""Every teaching demo in demos/ runs start to finish, recognizes what it says, and writes its page."""
+"""Every teaching demo in demos/ runs start to finish, recognizes what it says, and writes its page and its lesson."""
 
 from __future__ import annotations
 
@@ -26,8 +26,9 @@ def test_there_are_at_least_five_demos_and_the_real_data_keeps_its_licence():
 
 @pytest.mark.parametrize("name", sorted(DEMOS))
 def test_demo_runs_and_writes_its_page(name, tmp_path):
-    page = tmp_path / f"{name}.html"
-    completed = subprocess.run([sys.executable, os.path.join(ROOT, "demos", f"{name}.py"), "--html", str(page)],
+    page, lesson = tmp_path / f"{name}.html", tmp_path / f"{name}.lesson.html"
+    completed = subprocess.run([sys.executable, os.path.join(ROOT, "demos", f"{name}.py"), "--html", str(page),
+                                "--lesson", str(lesson)],
                                capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert completed.returncode == 0, completed.stderr[-2000:]
     # It explains itself first, then says what was recognized and compares the plans.
@@ -37,3 +38,8 @@ def test_demo_runs_and_writes_its_page(name, tmp_path):
     assert "recommended:" in completed.stdout
     text = page.read_text()
     assert text.lstrip().startswith("<!DOCTYPE html>") and len(text) > 1_000_000   # meshes inlined
+    # The lesson: one page with the scene, the evidence and both plans, smaller than the plain page
+    # (each arm model's meshes once, deflated).
+    lesson_text = lesson.read_text()
+    assert f"wrote {lesson} (lesson" in completed.stdout and '<script id="slipkit-lesson"' in lesson_text
+    assert 1_000_000 < len(lesson_text) < len(text) / 2

@@ -153,4 +153,4 @@ def test_steps_of_a_line_and_of_an_ambiguous_result():
 def test_the_rigid_hand_turns_with_the_door_and_the_slipping_one_does_not():
     for strategy, expected in (("rigid", 80.0), ("slip", 0.0)):
         t, turn = plans.hand_turn_deg(view_cases.cached_trajectory("toaster", strategy), strategy)
-        assert turn[0] == pytest.approx(0.0, abs=1e-6) and turn[-1] == pytest.approx(expected, abs=0.5)
+        assert turn[0] == 0.0 and turn[-1] == pytest.approx(expected, abs=1.0)  # the IK follows the door within 1 deg

@@ -225,9 +225,9 @@
   const muStart = plans.map((p) => p.mu).find((m) => typeof m === "number") || (grip ? grip.default_mu : 0.58);
   state.mu = muStart;
   const planPanels = byId("plan-panels");
-  const turnTop = Math.max(5, ...plans.flatMap((p) => p.hand_turn_deg.filter((v) => v !== null))) * 1.1;
-  const turnPlot = timePlot(planPanels, { title: "how far the robot's hand turns", ylabel: "deg", y: [0, turnTop] },
-    false);
+  const turns = plans.flatMap((p) => p.hand_turn_deg.filter((v) => v !== null));
+  const turnPlot = timePlot(planPanels, { title: "how far the robot's hand has turned", ylabel: "deg",
+    y: [Math.min(0, ...turns) * 1.1, Math.max(5, ...turns) * 1.1] }, false);
   plans.forEach((plan) => turnPlot.line(plan.t.map((t) => t + plan.start), plan.hand_turn_deg,
     { color: COLORS[plan.strategy] || "#444", width: 2.2, label: `${plan.strategy} plan` }));
 
@@ -302,6 +302,8 @@
       const ft = plan.ft[i];
       const hold = SlipkitGrip.holdingForce(ft, state.mu), turn = SlipkitGrip.turningForce(ft, state.mu, grip);
       const verdict = SlipkitGrip.verdict(state.force, ft, state.mu, grip);
+      const planned = SlipkitGrip.plannedForce(plan.strategy, ft, state.mu, grip, plan.min_force_N);
+      const plannedVerdict = SlipkitGrip.verdict(planned, ft, state.mu, grip);
       card.dataset.verdict = verdict;
       card.dataset.sample = i;
       card.classList.add(verdict);
@@ -309,8 +311,8 @@
         text("p", `At t = ${state.time.toFixed(2)} s the pads must pass ${ft.toFixed(2)} N: held from `
           + `${hold.toFixed(2)} N, turning until ${turn.toFixed(2)} N (mu = ${state.mu.toFixed(2)}).`),
         text("p", `With ${state.force.toFixed(2)} N the handle ${VERDICT_WORDS[verdict]}.`, "says"),
-        text("p", `The plan squeezes ${SlipkitGrip.plannedForce(plan.strategy, ft, state.mu, grip, plan.min_force_N)
-          .toFixed(2)} N at this mu; its hand turns ${plan.hand_turn_total_deg === null || plan.hand_turn_total_deg === undefined
+        text("p", `The plan squeezes ${planned.toFixed(2)} N at this mu, so the handle `
+          + `${{ lost: "would be lost", turns: "turns in the fingers", locks: "locks" }[plannedVerdict]}; its hand turns ${plan.hand_turn_total_deg === null || plan.hand_turn_total_deg === undefined
           ? "?" : Math.abs(plan.hand_turn_total_deg).toFixed(0)} deg in all.`
           + (plan.feasible === false ? ` Infeasible: ${plan.infeasible || "see the plan"}.` : "")));
       appendRollouts(card, plan.strategy);

@@ -23,7 +23,12 @@ GRIP_KEYS = ("load_force_N", "handle_mass_kg", "handle_torque_Nm", "handle_radiu
 
 
 def hand_turn_deg(trajectory: dict, source: str) -> tuple[np.ndarray, np.ndarray]:
-    """(t, angle): the tool frame's rotation from its first sample, at display times (s, deg)."""
+    """(t, angle): how far the tool frame has turned since the first sample, at display times (s, deg).
+
+    Signed and unwrapped about the turn's main axis (the sum of the sample-to-sample
+    rotation vectors, world frame), so a crank turned once reads 360 deg and a door
+    opened and closed again comes back to 0; turning about other axes is not counted.
+    """
     import pinocchio as pin
 
     path = arm_view.arm_path(trajectory, source)
@@ -34,9 +39,12 @@ def hand_turn_deg(trajectory: dict, source: str) -> tuple[np.ndarray, np.ndarray
         pin.framesForwardKinematics(path.model, data, row)
         rotations.append(data.oMf[frame_id].rotation.copy())
     rotations = np.asarray(rotations)
-    relative = np.einsum("nji,jk->nik", rotations, rotations[0])  # R_k^T R_0
-    cosine = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-    return path.t, np.degrees(np.arccos(cosine))
+    steps = np.array([pin.log3(after @ before.T) for before, after in zip(rotations[:-1], rotations[1:])])
+    if len(steps) == 0:
+        return path.t, np.zeros(len(path.t))
+    total = steps.sum(axis=0)
+    axis = total / np.linalg.norm(total) if np.linalg.norm(total) > 1e-9 else np.array([0.0, 0.0, 1.0])
+    return path.t, np.degrees(np.concatenate([[0.0], np.cumsum(steps @ axis)]))
 
 
 def tool_path_world(trajectory: dict, source: str) -> np.ndarray:
@@ -86,10 +94,16 @@ def plan_data(trajectory: dict, source: str, plan_start: float, grip: dict | Non
 
 
 def _reason(trajectory: dict) -> str | None:
+    """Where and why the plan fails, in words (``infeasible``: text, a failure or a list of failures)."""
     infeasible = trajectory.get("infeasible")
-    if isinstance(infeasible, dict):
-        return str(infeasible.get("reason") or infeasible.get("why") or infeasible)
-    return None if infeasible is None else str(infeasible)
+    failures = infeasible if isinstance(infeasible, list) else [infeasible]
+    words = []
+    for failure in failures:
+        if isinstance(failure, dict):
+            words.append("; ".join(str(failure[k]) for k in ("where", "why", "reason") if failure.get(k)) or str(failure))
+        elif failure is not None:
+            words.append(str(failure))
+    return " / ".join(words) or None
 
 
 def grip_settings(settings: dict | None) -> dict | None:

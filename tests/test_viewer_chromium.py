@@ -11,33 +11,22 @@ fails the test instead).
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import subprocess
 
 import numpy as np
-import pytest
+from browser import chromium
 
 from slipkit.cli import main
 from slipkit.viewer import export
 from slipkit.viewer.server import LoopbackServer
 
-CHROMIUM_BINARY = "/usr/lib/chromium/chromium"  # /usr/bin/chromium is a wrapper script
 FLAGS = ["--headless", "--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--no-first-run", "--disable-quic", "--hide-scrollbars", "--window-size=640,360"]
 # The demo page decodes its inlined meshes after load: virtual time lets that
 # finish before the screenshot, which would otherwise race the meshes.
 WAIT_FOR_MESHES = ["--virtual-time-budget=20000"]
-
-
-def chromium() -> str:
-    found = CHROMIUM_BINARY if os.access(CHROMIUM_BINARY, os.X_OK) else shutil.which("chromium")
-    if found is None:
-        if os.environ.get("CI"):
-            pytest.fail("Chromium is missing in CI: .ci/run must install Debian's chromium")
-        pytest.skip("Chromium is not installed (apt-get install chromium); the page check needs it")
-    return found
 
 
 def screenshot(page: str, png: str, profile: str, extra=()) -> np.ndarray:

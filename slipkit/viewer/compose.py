@@ -33,9 +33,10 @@ from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
 FPS = 30.0
 COPY_MARGIN_M = 0.35
 GAUGE_HEIGHT_M = 0.2
-GAUGE_TEXT_M = 0.06
+GAUGE_TEXT_M = 0.05
 MOUNT_RADIUS_M = 0.11
 MOUNT_RGB = (0.35, 0.36, 0.4)
+MOUNT_FRAMED_M = 0.25                 # how much of the mount the camera must show
 FLOOR_RGB = (0.55, 0.5, 0.42)         # a warm mid grey: ground, not sky, and darker than the white arms
 FLOOR_SIZE_M = 20.0                   # as large as meshcat's grid: the floor reaches the horizon
 LOOP_REPETITIONS = 1000
@@ -154,9 +155,10 @@ def _animation(vis, tracks: list[Track]):
 
 
 def _mount_points(path: arm_view.ArmPath, up, floor: float) -> np.ndarray:
-    """The mount's foot and top (world), so that the camera frames what the arm stands on."""
+    """The top of the mount (world) for the camera to frame: the arm visibly stands on it.
+    Not its foot: a tall mount would shrink the arms; the floor shows behind them anyway."""
     base = path.world_T_base[:3, 3]
-    return np.array([base, base - (base @ up - floor) * up])
+    return np.array([base, base - min(float(base @ up - floor), MOUNT_FRAMED_M) * up])
 
 
 def _draw_mount(node, path: arm_view.ArmPath, up, floor: float) -> None:
@@ -254,7 +256,7 @@ def _draw_label(node, path: arm_view.ArmPath, centre, view: camera.View, up,
     text = f"{path.strategy} grasp"
     if path.feasible is False:
         text += " (infeasible)"
-    height = 0.09
+    height = 0.07
     facing_right = view.right
     shapes.set_label(node["label"], text, centre, facing_right, up, height)
     label_width = shapes.text_png(text)[1] * height

@@ -125,29 +125,32 @@ def test_evidence_without_pads_or_without_a_recording_says_so(toaster):
     assert no_pads["friction"] is None and "no pad forces" in no_pads["missing"][0]
 
 
-def test_steps_say_the_results_own_numbers(toaster):
+def test_steps_say_the_results_own_numbers_in_two_sentences_each(toaster):
     result = toaster[1].result
     base, interaction, confidence = steps.decision_steps(result)
+    assert all(len(step["sentences"]) == 2 for step in (base, interaction, confidence))
     arc = result["evidence"]["base_tests"]["line_vs_arc"]
     text = " ".join(base["sentences"])
-    assert "hinge" in text and f"{arc['F']:.3g}" in text and f"{arc['turn_deg']:.0f} deg" in text
-    assert "An arc explains" in text and "prismatic" in text
+    assert "hinge" in text and f"F = {arc['F']:.3g}" in text and f"turns {arc['turn_deg']:.0f} deg" in text
+    assert "an arc explains" in text and ["runner-up", "prismatic"] in base["numbers"]
     assert interaction["bars"]["combined"] == result["probabilities"]
     assert f"slip with P = {result['probabilities']['slip']:.2f}" in " ".join(interaction["sentences"])
+    assert f"{result['friction']['mu_k_median']:.2f}" in " ".join(interaction["sentences"])
     margin = 10 ** result["confidence"]["interaction_margin"]
     assert f"{margin:.0f} times as probable" in " ".join(confidence["sentences"])
 
 
 def test_steps_of_a_line_and_of_an_ambiguous_result():
-    result = {"base": "prismatic", "interaction": "rigid",
+    result = {"base": "prismatic", "interaction": "rigid", "probabilities": {"rigid": 0.6, "slip": 0.3, "free": 0.1},
               "evidence": {"base_tests": {"line_vs_arc": {"F": 2.0, "F_critical": 6.9, "sagitta_m": 0.001,
                                                           "slow_residual_m": 0.002, "turn_deg": 3.0, "score": -0.5}}},
               "confidence": {"ambiguous": True, "base_margin": 0.1, "base_runner_up": "axial",
                              "interaction_runner_up": None, "interaction_margin": None}}
     base, interaction, confidence = steps.decision_steps(result)
-    assert "A line explains the path" in " ".join(base["sentences"])
-    assert "No friction evidence" in " ".join(interaction["sentences"])
-    assert "Ambiguous" in " ".join(confidence["sentences"]) and steps.factor(0.1) == "1.3 times"
+    assert "a line explains the path" in " ".join(base["sentences"])
+    assert "the residuals decide alone" in " ".join(interaction["sentences"])
+    assert "rigid with P = 0.60" in " ".join(interaction["sentences"])
+    assert "Ambiguous" in " ".join(confidence["sentences"]) and steps.factor(0.1) == "1.3"
 
 
 def test_the_rigid_hand_turns_with_the_door_and_the_slipping_one_does_not():

@@ -4,8 +4,8 @@ Read from a result dict only (contract §3 and the extras of
 ``docs/architecture.md``: ``evidence.base_tests``, ``evidence.interaction_counts``,
 ``probabilities_residual``, ``probabilities_friction``, ``friction``,
 ``confidence``, ``settings``). A key the result lacks makes its sentence
-say so instead of guessing. Each step is ``{"title", "sentences", "numbers"}``,
-``numbers`` a list of ``[label, value]`` pairs shown beside the sentences.
+say so instead of guessing. Each step is ``{"title", "sentences", "numbers"}``:
+two sentences, and ``numbers`` a list of ``[label, value]`` pairs shown below them.
 """
 
 from __future__ import annotations
@@ -15,17 +15,17 @@ from slipkit.core.vocabulary import INTERACTIONS
 BASE_WORDS = {"axial": "a hinge (axial: the grasp point moves on a circle)",
               "prismatic": "a rail (prismatic: the grasp point moves on a line)",
               "planar": "a plane (planar: the grasp point moves over a surface)"}
-INTERACTION_WORDS = {"rigid": "rigid: the handle turned with the hand",
-                     "slip": "slip: the handle turned between the tong pads, about one axis",
-                     "free": "free: the handle turned any way in the grasp, like a ball joint"}
+INTERACTION_WORDS = {"rigid": "rigid (the handle turned with the hand)",
+                     "slip": "slip (the handle turned between the tong pads, about one axis)",
+                     "free": "free (the handle turned any way in the grasp, like a ball joint)"}
 
 
 def factor(margin) -> str:
-    """A log10 margin as a plain factor ("6.7 times")."""
+    """A log10 margin as a plain factor ("6.7")."""
     if not isinstance(margin, (int, float)):
         return "unknown"
     value = 10.0 ** float(margin)
-    return f"{value:.0f} times" if value >= 10 else f"{value:.1f} times"
+    return f"{value:.0f}" if value >= 10 else f"{value:.1f}"
 
 
 def decision_steps(result: dict) -> list[dict]:
@@ -34,78 +34,76 @@ def decision_steps(result: dict) -> list[dict]:
 
 
 def base_step(result: dict) -> dict:
+    """What the handle moved on: the base tests' verdict in two sentences, their numbers apart."""
     base = result.get("base")
     tests = (result.get("evidence") or {}).get("base_tests") or {}
-    settings = result.get("settings") or {}
+    sagitta_ratio = (result.get("settings") or {}).get("arc_sagitta_ratio", 3.0)
     arc, plane = tests.get("line_vs_arc"), tests.get("path_vs_plane")
-    sentences = [f"First the base: what did the handle move on? slipkit chose {BASE_WORDS.get(base, base)}."]
+    sentences = [f"What did the handle move on? slipkit chose {BASE_WORDS.get(base, base)}."]
     numbers = []
+    reasons = []
     if arc:
-        sagitta_ratio = settings.get("arc_sagitta_ratio", 3.0)
-        won = arc.get("score", 0) > 0
-        sentences.append(
-            ("An arc explains the path better than a line can, beyond the recording's own noise: "
-             if won else "A line explains the path as well as an arc does, given the recording's noise: ")
-            + f"F = {arc['F']:.3g} against {arc['F_critical']:.3g} allowed, the arc bulges "
-            f"{1e3 * arc['sagitta_m']:.1f} mm from its chord (it must exceed {sagitta_ratio:g} x the slow wobble, "
-            f"{1e3 * arc['slow_residual_m']:.1f} mm) and it turns {arc['turn_deg']:.0f} deg.")
-        numbers += [["F-test (arc vs line)", f"{arc['F']:.3g} > {arc['F_critical']:.3g}" if arc["F"] > arc["F_critical"]
-                     else f"{arc['F']:.3g} <= {arc['F_critical']:.3g}"],
-                    ["sagitta", f"{1e3 * arc['sagitta_m']:.1f} mm"], ["turn", f"{arc['turn_deg']:.0f} deg"]]
+        reasons.append(("an arc explains the path better than a line can, beyond the recording's own noise"
+                        if arc.get("score", 0) > 0 else "a line explains the path as well as an arc, given the noise")
+                       + f" (F = {arc['F']:.3g} against {arc['F_critical']:.3g} allowed; the arc bulges "
+                       f"{1e3 * arc['sagitta_m']:.1f} mm and turns {arc['turn_deg']:.0f} deg)")
+        numbers += [["F-test, arc against line", f"{arc['F']:.3g} (line allowed up to {arc['F_critical']:.3g})"],
+                    ["sagitta", f"{1e3 * arc['sagitta_m']:.1f} mm (needs {sagitta_ratio:g} x the wobble, "
+                                f"{1e3 * arc['slow_residual_m']:.1f} mm)"],
+                    ["turn", f"{arc['turn_deg']:.0f} deg"]]
     if plane:
-        won = plane.get("score", 0) > 0
-        sentences.append(
-            f"The path spreads {1e3 * plane['width_m']:.1f} mm sideways within its plane; a planar base needs more "
-            f"than {1e3 * plane['needed_m']:.1f} mm, so " + ("it uses the plane's second dimension." if won
-                                                              else "one path (line or arc) is enough."))
-        numbers.append(["sideways spread", f"{1e3 * plane['width_m']:.1f} mm (plane needs {1e3 * plane['needed_m']:.1f})"])
-    if not tests:
-        sentences.append("This result does not record the base tests that decided.")
+        reasons.append(f"the path spreads {1e3 * plane['width_m']:.1f} mm sideways, "
+                       + ("more" if plane.get("score", 0) > 0 else "less")
+                       + f" than the {1e3 * plane['needed_m']:.1f} mm a plane needs")
+        numbers.append(["sideways spread", f"{1e3 * plane['width_m']:.1f} mm (a plane needs {1e3 * plane['needed_m']:.1f})"])
+    sentences.append(("Because " + " and ".join(reasons) + ".") if reasons
+                     else "This result does not record the base tests that decided.")
     runner_up = (result.get("confidence") or {}).get("base_runner_up")
     if runner_up:
-        sentences.append(f"Runner-up: {runner_up}, on the other side of the test that decided.")
         numbers.append(["runner-up", str(runner_up)])
     return {"title": "1. Base articulation", "sentences": sentences, "numbers": numbers}
 
 
 def interaction_step(result: dict) -> dict:
+    """How the handle sat in the tongs: the residual and friction evidence, then their product."""
     interaction = result.get("interaction")
-    residual = result.get("probabilities_residual")
     friction = result.get("probabilities_friction")
     combined = result.get("probabilities")
     counts = (result.get("evidence") or {}).get("interaction_counts") or {}
-    sentences = [f"Then the interaction, on that base: {INTERACTION_WORDS.get(interaction, interaction)}."]
-    if counts:
-        misses = ", ".join(f"{m} {counts[m].get('total', 0):g}" for m in INTERACTIONS if m in counts)
-        sentences.append(f"Residual evidence: how many samples each model misses beyond the error levels "
-                         f"(orientation, position, moment): {misses}. Fewer misses, more probable: P = 1/(misses + 1).")
     friction_stats = result.get("friction") or {}
+    expected = (result.get("settings") or {}).get("mu_k", 0.58)
+    words = str(INTERACTION_WORDS.get(interaction, interaction))
+    sentences = [f"Then, on that base, how did the handle sit in the tongs? {words[:1].upper() + words[1:]}."]
+    evidence = []
+    if counts:
+        evidence.append("the models' misses beyond the error levels (" + ", ".join(
+            f"{m} {counts[m].get('total', 0):g}" for m in INTERACTIONS if m in counts) + "; fewer is better)")
     if friction and isinstance(friction_stats.get("mu_k_median"), (int, float)):
-        expected = (result.get("settings") or {}).get("mu_k", 0.58)
-        sentences.append(
-            f"Friction evidence: the pads measured a friction-to-grip ratio of {friction_stats['mu_k_median']:.2f} "
-            f"(median). Pads sliding on a handle give about {expected:.2f} (slip's curve); a firm grip gives any "
-            f"value (rigid's flat curve); a loose one about 0 (free).")
-    elif not friction:
-        sentences.append("No friction evidence (no pad forces): the residuals decide alone.")
-    if combined:
-        best = max(combined, key=combined.get)
-        sentences.append(f"The product of both decides: {best} with P = {combined[best]:.2f}.")
-    bars = {"residual": residual, "friction": friction, "combined": combined}
-    return {"title": "2. Interaction", "sentences": sentences, "numbers": [], "bars": bars}
+        evidence.append(f"the pads' friction-to-grip ratio ({friction_stats['mu_k_median']:.2f}; sliding pads give "
+                        f"about {expected:.2f}, a firm grip anything, a loose one 0)")
+    best = max(combined, key=combined.get) if combined else None
+    verdict = f"{best} with P = {combined[best]:.2f}" if best else "no probabilities recorded"
+    sentences.append(("Weighed by " + " and by ".join(evidence) if evidence else "No evidence recorded")
+                     + f", the product decides: {verdict}."
+                     + ("" if friction else " (No pad forces: the residuals decide alone.)"))
+    numbers = [["median friction ratio", f"{friction_stats['mu_k_median']:.2f} (samples {friction_stats.get('samples')})"]
+               ] if isinstance(friction_stats.get("mu_k_median"), (int, float)) else []
+    bars = {"residual": result.get("probabilities_residual"), "friction": friction, "combined": combined}
+    return {"title": "2. Interaction", "sentences": sentences, "numbers": numbers, "bars": bars}
 
 
 def confidence_step(result: dict) -> dict:
+    """How sure: both margins as plain factors, ambiguous or not."""
     confidence = result.get("confidence")
     if not confidence:
         return {"title": "3. Confidence", "sentences": ["This result records no confidence."], "numbers": []}
-    sentences = [f"How sure is it? The deciding base test passed with a factor of {factor(confidence.get('base_margin'))} "
-                 f"to spare (runner-up {confidence.get('base_runner_up')})."]
+    first = f"The deciding base test cleared its threshold by a factor of {factor(confidence.get('base_margin'))}"
     if confidence.get("interaction_runner_up"):
-        sentences.append(f"The interaction is {factor(confidence.get('interaction_margin'))} as probable as the "
-                         f"runner-up, {confidence['interaction_runner_up']}.")
-    sentences.append("Ambiguous: one of the two margins is below a factor of 2, check before trusting it."
-                     if confidence.get("ambiguous") else "Not ambiguous: both margins are above a factor of 2.")
+        first += (f", and {result.get('interaction')} is {factor(confidence.get('interaction_margin'))} times as probable "
+                  f"as the runner-up, {confidence['interaction_runner_up']}")
+    sentences = [first + ".",
+                 "Ambiguous: a margin is below a factor of 2; check before trusting it." if confidence.get("ambiguous")
+                 else "Not ambiguous: both margins are above a factor of 2."]
     numbers = [["base margin", factor(confidence.get("base_margin"))],
                ["interaction margin", factor(confidence.get("interaction_margin"))],
                ["ambiguous", "yes" if confidence.get("ambiguous") else "no"]]

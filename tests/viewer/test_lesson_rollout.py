@@ -24,6 +24,16 @@ def test_one_rollout_with_its_verdict_reasons_and_figures(tmp_path):
                                    "figures": [["handle_turn_deg", "64.21"], ["ok", "true"], ["where", "[1, 2]"]]}]
 
 
+def test_figures_beside_the_verdict_as_slipkit_rollout_writes_them(tmp_path):
+    path = write(tmp_path, {"success": False, "reasons": ["the grasp was lost at t = 3.10 s"], "strategy": "slip",
+                            "mode": "hand", "grasp_lost": True, "turn_in_hand_deg": {"error_max": 2.5, "unit": "deg"},
+                            "series": {"t": [0, 1]}, "mechanism": {"kind": "door"}, "samples": [1, 2]})
+    rollout = read_rollout(path)[0]
+    assert rollout["success"] is False and rollout["strategy"] == "slip"
+    assert rollout["figures"] == [["mode", "hand"], ["grasp_lost", "true"], ["turn_in_hand_deg error_max", "2.5"],
+                                  ["turn_in_hand_deg unit", "deg"]]
+
+
 @pytest.mark.parametrize("document", [
     {"rollouts": [{"strategy": "rigid", "success": False}, {"strategy": "slip", "success": True}, {"no": 1}]},
     {"rigid": {"success": False}, "slip": {"success": True}, "meta": {"success": True}},

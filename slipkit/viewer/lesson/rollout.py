@@ -1,14 +1,16 @@
 """A physics rollout's verdict (``slipkit rollout``'s JSON), read defensively.
 
 The lesson needs little of it: per rollout, ``success`` (bool), ``reasons``
-(list of strings, or one string) and ``figures`` (an object of named numbers
-or strings), and ``strategy`` to place it beside its plan. Accepted shapes:
+(list of strings, or one string), its figures, and ``strategy`` to place it
+beside its plan. The figures are the ``figures`` object, or else (as
+``slipkit rollout`` writes them, beside ``success``) the rollout's other keys,
+less its time series and set-up (:data:`NOT_FIGURES`); a figure that is an
+object shows its scalar members (``turn_in_hand_deg error_max``). Accepted shapes:
 
 - one rollout: ``{"strategy": "slip", "success": true, "reasons": [...], "figures": {...}}``;
 - several: ``{"rollouts": [ROLLOUT, ...]}`` or ``{"rigid": ROLLOUT, "slip": ROLLOUT}``.
 
-Other keys are ignored; a missing ``reasons`` or ``figures`` is shown as
-none; a value of another type is shown as its text. A file that is not
+A missing ``reasons`` is shown as none; a value of another type is shown as its text. A file that is not
 JSON (:func:`slipkit.core.validation.read_json`'s one-line errors), or holds
 no ``success`` anywhere, is an error naming the file and key.
 """
@@ -21,6 +23,11 @@ import math
 from slipkit.core.validation import read_json
 from slipkit.core.vocabulary import STRATEGIES
 from slipkit.viewer.exceptions import ViewerError
+
+#: Keys of a rollout that are not figures to show: the verdict itself, time series, set-up.
+NOT_FIGURES = frozenset({"success", "reasons", "strategy", "figures", "series", "mechanism", "contact_settings",
+                         "speed", "creep", "arm"})
+MAX_FIGURES = 16
 
 
 def read_rollout(path: str) -> list[dict]:
@@ -48,11 +55,22 @@ def _rollout(entry: dict, name: str | None) -> dict:
     if isinstance(reasons, str):
         reasons = [reasons]
     reasons = [str(r) for r in reasons] if isinstance(reasons, list) else []
-    figures = entry.get("figures")
-    figures = [[str(k), _text(v)] for k, v in figures.items()] if isinstance(figures, dict) else []
     strategy = entry.get("strategy", name)
     return {"strategy": str(strategy) if strategy is not None else None,
-            "success": success if isinstance(success, bool) else None, "reasons": reasons, "figures": figures}
+            "success": success if isinstance(success, bool) else None, "reasons": reasons, "figures": _figures(entry)}
+
+
+def _figures(entry: dict) -> list[list[str]]:
+    """``[[name, text]]``: the ``figures`` object, or the other keys; objects one level deep."""
+    given = entry.get("figures")
+    source = given if isinstance(given, dict) else {k: v for k, v in entry.items() if k not in NOT_FIGURES}
+    rows = []
+    for name, value in source.items():
+        if isinstance(value, dict):
+            rows += [[f"{name} {key}", _text(v)] for key, v in value.items() if not isinstance(v, (dict, list))]
+        elif not isinstance(value, list) or given is not None:
+            rows.append([str(name), _text(value)])
+    return rows[:MAX_FIGURES]
 
 
 def _text(value) -> str:

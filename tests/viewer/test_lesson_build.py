@@ -157,3 +157,16 @@ def test_the_rigid_hand_turns_with_the_door_and_the_slipping_one_does_not():
     for strategy, expected in (("rigid", 80.0), ("slip", 0.0)):
         t, turn = plans.hand_turn_deg(view_cases.cached_trajectory("toaster", strategy), strategy)
         assert turn[0] == 0.0 and turn[-1] == pytest.approx(expected, abs=1.0)  # the IK follows the door within 1 deg
+
+
+def test_a_result_with_only_the_contracts_keys_still_makes_a_lesson():
+    from slipkit.viewer.lesson import lesson_data
+
+    result = {k: v for k, v in view_cases.toaster_result().items() if k in ("base", "interaction", "parameters",
+                                                                             "probabilities", "demonstration")}
+    trajectories = [view_cases.cached_trajectory("toaster", s) for s in ("rigid", "slip")]
+    data = lesson_data(result, trajectories)
+    assert data["grip"] is None and all(p["window_t"] is None for p in data["plans"])
+    assert "does not record the base tests" in " ".join(data["steps"][0]["sentences"])
+    assert data["steps"][2]["sentences"] == ["This result records no confidence."]
+    assert data["evidence"]["residuals"] is None and data["scene"]["has_tongs"]

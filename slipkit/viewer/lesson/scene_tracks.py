@@ -112,8 +112,8 @@ def draw_tongs(node, tong_p_grasp) -> None:
     along = unit(grasp) if np.linalg.norm(grasp) > 1e-6 else np.array([1.0, 0.0, 0.0])
     for name, sign in (("left", 1.0), ("right", -1.0)):
         pad = grasp + sign * 0.025 * np.array([0.0, 1.0, 0.0])
-        shapes.set_cylinder(node[name]["arm"], np.zeros(3), pad - 0.015 * along, 0.004, TONG_RGB)
-        shapes.set_cylinder(node[name]["pad"], pad - 0.015 * along, pad + 0.01 * along, 0.009, PAD_RGB)
+        shapes.set_cylinder(node[name]["arm"], np.zeros(3), pad - 0.015 * along, 0.006, TONG_RGB)
+        shapes.set_cylinder(node[name]["pad"], pad - 0.015 * along, pad + 0.012 * along, 0.012, PAD_RGB)
 
 
 def scene_data(result: dict, trajectories: list[dict], sources: list[str], result_source: str,

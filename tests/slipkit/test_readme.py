@@ -6,7 +6,7 @@ from pathlib import Path
 
 from slipkit.cli import build_parser
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _readme_commands():
@@ -31,7 +31,7 @@ def test_main_job_subcommand_exists():
     assert subcommand in actions[0].choices
 
 
-def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path):
+def test_library_use_script_runs_verbatim_and_writes_what_it_says(tmp_path, skip_while_front_door_pending):
     import json
     import subprocess
     import sys

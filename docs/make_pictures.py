@@ -1,6 +1,8 @@
-"""Make the pictures the README shows: ``docs/demo.png``, the page of ``slipkit demo --html``.
+"""Make the pictures the README shows: ``docs/demo.png``, the page of ``slipkit demo --html``,
+and ``docs/lesson-toaster.png``, the page of ``slipkit demo --lesson`` (``--lesson``).
 
     .venv/bin/python docs/make_pictures.py [--size 1280x720]
+    .venv/bin/python docs/make_pictures.py --lesson [--size 1400x2520]
 
 Runs the main job (``slipkit demo --html``: the simulated toaster-oven door, recognized
 and planned both ways on a Panda) and photographs its page in headless Chromium
@@ -37,11 +39,12 @@ def chromium() -> str:
     sys.exit("make_pictures: Chromium is missing: apt-get install chromium")
 
 
-def screenshot(page: Path, png: Path, size: tuple[int, int]) -> None:
-    """Photograph ``page`` (a file) at ``size`` pixels into ``png``."""
+def screenshot(page: Path | str, png: Path, size: tuple[int, int]) -> None:
+    """Photograph ``page`` (a file, or a ``file://`` address) at ``size`` pixels into ``png``."""
     with tempfile.TemporaryDirectory(prefix="slipkit-chromium-") as profile:
         process = subprocess.Popen([chromium(), *FLAGS, f"--window-size={size[0]},{size[1]}",
-                                    f"--user-data-dir={profile}", f"--screenshot={png}", page.as_uri()],
+                                    f"--user-data-dir={profile}", f"--screenshot={png}",
+                                    page if isinstance(page, str) else page.as_uri()],
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         try:
             process.wait(timeout=300)
@@ -68,13 +71,36 @@ def make_demo_picture(out: Path, size: tuple[int, int]) -> None:
         write_atomically(out, lambda stream: picture.save(stream, format="PNG", optimize=True))
 
 
+def make_lesson_picture(out: Path, size: tuple[int, int], time_s: float = 2.5) -> None:
+    """``slipkit demo --lesson`` photographed whole at ``time_s`` into ``out`` (PNG, 256 colours: a third the size)."""
+    from PIL import Image
+
+    from slipkit.core.files import write_atomically
+
+    with tempfile.TemporaryDirectory(prefix="slipkit-pictures-") as work:
+        page, shot = Path(work, "lesson.html"), Path(work, "lesson.png")
+        subprocess.run([sys.executable, "-m", "slipkit.cli", "demo", "--lesson", str(page)], check=True,
+                       stdout=subprocess.DEVNULL)
+        screenshot(f"{page.as_uri()}#t={time_s}", shot, size)
+        picture = Image.open(shot).convert("RGB").quantize(256, method=Image.Quantize.FASTOCTREE,
+                                                            dither=Image.Dither.NONE)
+        write_atomically(out, lambda stream: picture.save(stream, format="PNG", optimize=True))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--size", default="1280x720", help="picture size in pixels, WIDTHxHEIGHT (default 1280x720)")
-    parser.add_argument("-o", "--output", type=Path, default=DOCS / "demo.png", help="PNG to write")
+    parser.add_argument("--lesson", action="store_true", help="the lesson page (default: the demo page)")
+    parser.add_argument("--size", help="picture size in pixels, WIDTHxHEIGHT (default 1280x720; --lesson 1400x2520)")
+    parser.add_argument("-o", "--output", type=Path, help="PNG to write (default docs/demo.png; --lesson "
+                                                          "docs/lesson-toaster.png)")
     args = parser.parse_args()
-    width, height = (int(n) for n in args.size.split("x"))
-    make_demo_picture(args.output, (width, height))
+    width, height = (int(n) for n in (args.size or ("1400x2520" if args.lesson else "1280x720")).split("x"))
+    if args.lesson:
+        args.output = args.output or DOCS / "lesson-toaster.png"
+        make_lesson_picture(args.output, (width, height))
+    else:
+        args.output = args.output or DOCS / "demo.png"
+        make_demo_picture(args.output, (width, height))
     print(f"wrote {args.output}")
 
 

@@ -366,7 +366,9 @@
     + "Recognizing Orientation Slip in Human Demonstrations.";
   setMu(state.mu);
   setForce(state.force);
-  setTime(clock.start);
+  // lesson.html#t=2.5 opens at that time (a link to a moment of the demonstration).
+  const linked = parseFloat((location.hash.match(/t=(-?[0-9.]+)/) || [])[1]);
+  setTime(Number.isFinite(linked) ? linked : clock.start);
   window.slipkitLesson = { setTime, setMu, setForce, state, plans, ready: false };
   loadScene().then(() => { setTime(state.time); window.slipkitLesson.ready = true; }, (error) => {
     pane.textContent = `The 3D scene could not be shown: ${error}`;

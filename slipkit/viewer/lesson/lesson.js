@@ -23,50 +23,10 @@
     return node;
   }
 
-  // -- the scene -----------------------------------------------------------
+  // -- the scene (scene.js) -------------------------------------------------
   const pane = byId("meshcat-pane");
-  const viewer = new MeshCat.Viewer(pane);
-  const decode = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-  const split = (path) => path.split("/").filter((part) => part.length > 0);
-  // meshcat's own menu (Open Controls) is replaced by the page's sliders.
-  if (viewer.gui) viewer.gui.domElement.style.display = "none";
-  function resize() { viewer.set_3d_pane_size(pane.clientWidth, pane.clientHeight); }
-  window.onresize = resize;
-  resize();
-  let tracks = [];
-  // The commands come deflated (scene_tracks.packed_commands): inflate, then replay
-  // each in order with meshcat's own handler, as its static page does.
-  async function loadScene() {
-    const inflated = new Blob([decode(data.scene.commands)]).stream().pipeThrough(new DecompressionStream("deflate"));
-    const bytes = new Uint8Array(await new Response(inflated).arrayBuffer());
-    const view = new DataView(bytes.buffer);
-    for (let at = 0; at < bytes.length;) {
-      const length = view.getUint32(at, true);
-      viewer.handle_command_bytearray(bytes.slice(at + 4, at + 4 + length));  // a copy: meshcat reads .buffer
-      at += 4 + length;
-    }
-    // Each model's meshes are in the page once: the other arms get copies (shared geometry).
-    for (const [source, target] of data.scene.mesh_copies) {
-      const original = viewer.scene_tree.find(split(source).concat(["<object>"])).object;
-      viewer.set_object(split(target), original.clone());
-    }
-    tracks = data.scene.tracks.map((track) => ({
-      node: viewer.scene_tree.find(split(track.path)), kind: track.kind, width: track.width,
-      values: new Float32Array(decode(track.values).buffer),
-    }));
-  }
-
+  const scene = SlipkitScene.create(pane, data.scene);
   const clock = data.scene.clock;
-  const tick = (time) => Math.min(clock.count - 1, Math.max(0, Math.round((time - clock.start) * clock.fps)));
-  function drawScene(time) {
-    const k = tick(time);
-    for (const track of tracks) {
-      const row = track.values.subarray(k * track.width, (k + 1) * track.width);
-      if (track.kind === "scale") track.node.object.scale.set(row[0], row[1], row[2]);
-      else track.node.set_transform(row);
-    }
-    viewer.set_dirty();
-  }
 
   // -- one time for everything ---------------------------------------------
   const slider = byId("time");
@@ -75,7 +35,7 @@
     state.time = Math.min(clock.end, Math.max(clock.start, time));
     slider.value = state.time;
     byId("time-readout").textContent = `t = ${state.time.toFixed(2)} s`;
-    drawScene(state.time);
+    scene.draw(state.time);
     timePlots.forEach((plot) => plot.setCursor(state.time));
     updateVerdicts();
   }
@@ -113,45 +73,8 @@
     byId("legend").appendChild(item);
   }
 
-  // -- the decision in steps -------------------------------------------------
-  function probabilityBars(bars) {
-    const box = document.createElement("div");
-    box.className = "bars";
-    for (const [name, label] of [["residual", "residuals"], ["friction", "friction"], ["combined", "both (product)"]]) {
-      const group = document.createElement("div");
-      group.className = "bar-group";
-      group.appendChild(text("h4", label));
-      const values = bars[name];
-      for (const model of ["rigid", "slip", "free"]) {
-        const p = values ? values[model] : null;
-        const row = document.createElement("div");
-        row.className = "bar-row";
-        const bar = text("span", "", "bar");
-        bar.style.width = `${p === null || p === undefined ? 0 : 100 * p}%`;
-        bar.style.background = COLORS[model];
-        const track = text("span", "", "bar-track");
-        track.appendChild(bar);
-        row.append(text("span", model, "bar-name"), track,
-          text("span", p === null || p === undefined ? "none" : p.toFixed(2), "bar-value"));
-        group.appendChild(row);
-      }
-      box.appendChild(group);
-    }
-    return box;
-  }
-  for (const step of data.steps) {
-    const box = document.createElement("article");
-    box.className = "step";
-    box.appendChild(text("h3", step.title));
-    step.sentences.forEach((sentence) => box.appendChild(text("p", sentence)));
-    if (step.bars) box.appendChild(probabilityBars(step.bars));
-    if (step.numbers.length) {
-      const table = document.createElement("dl");
-      for (const [name, value] of step.numbers) table.append(text("dt", name), text("dd", value));
-      box.appendChild(table);
-    }
-    byId("steps").appendChild(box);
-  }
+  // -- the decision in steps (steps.js) ---------------------------------------
+  SlipkitSteps.render(byId("steps"), data.steps, COLORS);
 
   // -- the evidence (paper Fig. 4) -------------------------------------------
   const evidence = data.evidence;
@@ -370,7 +293,7 @@
   const linked = parseFloat((location.hash.match(/t=(-?[0-9.]+)/) || [])[1]);
   setTime(Number.isFinite(linked) ? linked : clock.start);
   window.slipkitLesson = { setTime, setMu, setForce, state, plans, ready: false };
-  loadScene().then(() => { setTime(state.time); window.slipkitLesson.ready = true; }, (error) => {
+  scene.load().then(() => { setTime(state.time); window.slipkitLesson.ready = true; }, (error) => {
     pane.textContent = `The 3D scene could not be shown: ${error}`;
     throw error;
   });

@@ -2,7 +2,8 @@
 
 The page is meshcat's viewer script (from the meshcat wheel, as in its own
 static export), the scene's drawing commands, the lesson's data as JSON, and
-this package's ``lesson.css``, ``plot.js``, ``grip.js`` and ``lesson.js``.
+this package's ``lesson.css``, ``plot.js``, ``grip.js``, ``scene.js``,
+``steps.js`` and ``lesson.js``.
 Nothing is fetched: it opens from ``file://`` with the network off. The
 commands are replayed synchronously by ``lesson.js`` (meshcat's own page
 replays them through ``fetch`` of data URLs, whose end a script cannot see).
@@ -18,7 +19,7 @@ from importlib import resources
 from slipkit.core.files import write_text_atomically
 from slipkit.viewer.exceptions import ViewerError
 
-ASSETS = ("plot.js", "grip.js", "lesson.js")
+ASSETS = ("plot.js", "grip.js", "scene.js", "steps.js", "lesson.js")
 
 
 def asset(name: str) -> str:

@@ -9,7 +9,7 @@ optional: without them the page says what it cannot show.
 from __future__ import annotations
 
 from slipkit.core.validation import check_result, check_trajectory
-from slipkit.viewer import scene
+from slipkit.viewer import compose, environment_view, scene
 from slipkit.viewer.lesson import evidence, page, plans, scene_tracks, steps
 
 #: The colours of the scene, named for the legend (``#RRGGBB``, what they show).
@@ -24,8 +24,9 @@ LEGEND_ENTRIES = (
     ((0.9, 0.1, 0.1), "tong frames along the path: x red, y green, z blue"),
     ((0.1, 0.3, 0.95), "robot's grasp-point path: blue no grip, red the most grip"),
     ((0.9, 0.1, 0.1), "gauge: the grip force now (bar full at the largest plan's grip)"),
-    ((0.45, 0.45, 0.5), "translucent boxes: what the plan keeps clear of (door frame, cabinet)"),
-    ((0.35, 0.36, 0.4), "the arm's mount, standing on the floor"),
+    (environment_view.ENVIRONMENT_RGB, "translucent boxes: what the plan keeps clear of (door frame, cabinet)"),
+    (compose.MOUNT_RGB, "the arm's mount"),
+    (compose.FLOOR_RGB, "the floor, with a grid of 0.5 m squares"),
 )
 
 

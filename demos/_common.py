@@ -30,7 +30,7 @@ def parse(explanation: str) -> argparse.Namespace:
     return args
 
 
-def show(args, result: dict, comparison, recording, title: str, recognition=None) -> None:
+def show(args, result, comparison, recording, title: str, recognition=None) -> None:
     """Print the comparison table and show both plans side by side (and write the lesson)."""
     print(comparison, flush=True)
     trajectories = [trajectory.to_dict() for trajectory in comparison.trajectories.values()]

@@ -25,7 +25,7 @@ args = parse(__doc__)
 recording = slipkit.simulate(CRANK, seed=0).to_recording()
 recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
 result = recognition.result
-print(f"recognized: {result['base']}, interaction {result['interaction']}, "
-      f"crank radius {result['parameters']['radius'] * 100:.1f} cm")
+print(f"recognized: {result.base}, interaction {result.interaction}, "
+      f"crank radius {result.constraint.radius * 100:.1f} cm")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
 show(args, result, comparison, recording, "crank, a full turn: rigid vs slip", recognition)

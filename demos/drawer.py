@@ -19,7 +19,7 @@ args = parse(__doc__)
 recording = slipkit.simulate(DRAWER, seed=0).to_recording()
 recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
 result = recognition.result
-travel = np.ptp(result["demonstration"]["coordinate"])
-print(f"recognized: {result['base']}, interaction {result['interaction']}, travel {travel * 100:.1f} cm")
+travel = np.ptp(result.demonstration.coordinate)
+print(f"recognized: {result.base}, interaction {result.interaction}, travel {travel * 100:.1f} cm")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
 show(args, result, comparison, recording, "drawer: rigid", recognition)

@@ -18,8 +18,8 @@ args = parse(__doc__)
 recording = slipkit.simulate(WIPE, seed=0).to_recording()
 recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
 result = recognition.result
-normal = result["parameters"]["normal"]
-print(f"recognized: {result['base']}, interaction {result['interaction']}, "
+normal = result.constraint.normal
+print(f"recognized: {result.base}, interaction {result.interaction}, "
       f"normal ({normal[0]:+.2f}, {normal[1]:+.2f}, {normal[2]:+.2f})")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
 show(args, result, comparison, recording, "table wipe: planar", recognition)

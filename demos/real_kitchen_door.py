@@ -20,8 +20,8 @@ args = parse(__doc__)
 recording = slipkit.read_recording(os.path.join(DATA, "kitchen-M2U00389.csv"))
 recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
 result = recognition.result
-print(f"recognized: {result['base']}, interaction {result['interaction']}, "
-      f"door radius {result['parameters']['radius'] * 100:.0f} cm; evidence missing: "
-      f"{', '.join(result['evidence']['missing'])}")
+print(f"recognized: {result.base}, interaction {result.interaction}, "
+      f"door radius {result.constraint.radius * 100:.0f} cm; evidence missing: "
+      f"{', '.join(result.evidence['missing'])}")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
 show(args, result, comparison, recording, "real kitchen door (TUM): rigid vs slip", recognition)

@@ -16,7 +16,7 @@ args = parse(__doc__)
 recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
 recognition = slipkit.recognize(recording)  # the result, and the evidence behind it
 result = recognition.result
-print(f"recognized: {result['base']}, interaction {result['interaction']}")
+print(f"recognized: {result.base}, interaction {result.interaction}")
 
 # Both grasps from the same base placement: the rigid hand turns with the door,
 # the slipping hand keeps its orientation about the slip axis.

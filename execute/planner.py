@@ -45,7 +45,7 @@ from execute.checks.self_collision import SelfCollisionCheck
 from execute.checks.timing import TimingCheck
 from execute.constraint_check import checked_against_result
 from execute.environment import Environment, environment_for
-from execute.environment_check import EnvironmentCheck
+from execute.environment_check import EnvironmentCheck, stand_in_gripper
 from execute.exceptions import ExecuteError
 from execute.fine_pass import fine_pass
 from execute.grip import grip_profile
@@ -60,6 +60,7 @@ from execute.strategies import BY_NAME, Strategy
 from execute.task import Task, base_task, task_from_result
 from execute.time_scaling import time_scaling
 from execute.trajectory import Trajectory
+from slipkit.core.result import Result, as_result
 
 __all__ = ["PlanSettings", "PlannerCache", "plan", "plan_searched", "plan_task", "strategy_named"]
 
@@ -86,7 +87,7 @@ def check_arguments(arm, settings, cache) -> None:
 
 # -- the plan -------------------------------------------------------------
 
-def plan(result: dict, arm, strategy: str, settings: PlanSettings | None = None,
+def plan(result: Result | dict, arm, strategy: str, settings: PlanSettings | None = None,
          source: str = "result", cache: PlannerCache | None = None) -> Trajectory:
     """Plan ``strategy`` ("rigid", "slip" or "free") for ``result`` on ``arm``.
 
@@ -106,6 +107,7 @@ def plan(result: dict, arm, strategy: str, settings: PlanSettings | None = None,
     settings = settings or PlanSettings()
     strategy_named(strategy)
     cache = cache or PlannerCache(arm)
+    result = as_result(result, source)
     task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
                             settings.duration, source=source, max_time_scale=settings.max_time_scale)
     environment = (environment_for(task, result, settings.environment_settings)
@@ -239,4 +241,4 @@ def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Tr
         tool_position_world=task.tool_position, base=task.base, interaction=task.interaction,
         qd=timing.qd if timing.retimed is not None else np.zeros_like(fine.Q),
         qdd=timing.qdd if timing.retimed is not None else np.zeros_like(fine.Q),
-        limits=trajectory_limits(arm, settings))
+        limits=trajectory_limits(arm, settings), gripper=stand_in_gripper(arm, settings.environment_settings))

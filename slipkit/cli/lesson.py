@@ -15,11 +15,19 @@ LESSON_STRATEGIES = ("rigid", "slip")
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser(
-        "lesson", help="write a lesson page: the demonstration explained step by step beside the robot",
+    from slipkit.cli.command_help import add_command
+
+    parser = add_command(
+        subparsers, "lesson", help="write a lesson page: the demonstration explained step by step beside the robot",
         description="Recognize (from REC.csv) and plan rigid and slip, then write one page that opens from disk: "
                     "the scene with a time slider, the evidence over time, the decision in steps, and a grip "
-                    "window with mu and grip-force sliders.")
+                    "window with mu and grip-force sliders.",
+        examples=[("slipkit lesson door.csv -o door.lesson.html",
+                   "recognize, plan on the Panda and explain it all in one page"),
+                  ("slipkit lesson door.result.json --robot ur5 -o door.lesson.html",
+                   "from a result file: the plans and the decision, without the per-sample evidence"),
+                  ("slipkit lesson door.csv --rollout door.rollout.json -o door.lesson.html",
+                   "with a physics rollout's verdict beside the formula's")])
     parser.add_argument("input", metavar="REC.csv|RESULT.json", help="a recording (contract §1) or a result (§3)")
     parser.add_argument("--tongs", metavar="FILE", help="tong geometry for REC.csv (default: STEM.tongs.json or built in)")
     parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda)")
@@ -43,7 +51,7 @@ def run(args) -> int:
     else:
         recording = slipkit.read_recording(args.input, args.tongs)
         recognition = slipkit.recognize(recording)
-        result = recognition.result
+        result = recognition.result.to_dict()
     comparison = slipkit.compare(result, slipkit.load_arm(args.robot), strategies=LESSON_STRATEGIES,
                                  source=args.input)
     trajectories = [t.to_dict() for t in comparison.trajectories.values()]

@@ -24,60 +24,75 @@ import json
 import math
 import sys
 
+from slipkit.cli.arm_flags import arm_from_args, default_notes
+from slipkit.cli.command_help import add_command, option_groups
+
 STRATEGY_CHOICES = ("rigid", "slip", "free", "both")
 
 
-def _add_common(parser) -> None:
+def _add_common(parser, strategy: bool) -> None:
+    """The options of ``plan`` (``strategy``: with ``--strategy``) and ``compare``, in their groups."""
+    groups = option_groups(parser, ("task", "arm", "limits", "environment", "grip", "output"))
     parser.add_argument("result", metavar="RESULT.json",
                         help="recognition result (slipkit recognize --json output, one result)")
-    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda): "
-                        "panda, ur5, xarm7 (tuned) or any example-robot-data model")
-    parser.add_argument("--urdf", metavar="FILE", help="plan for this URDF instead of --robot "
-                        "(with --tool-frame)")
-    parser.add_argument("--tool-frame", metavar="NAME", help="frame of the held point (--urdf; "
-                        "or another frame of an example-robot-data model)")
-    parser.add_argument("--srdf", metavar="FILE", help="the URDF's SRDF (self-collision pairs, "
-                        "reference posture)")
-    parser.add_argument("--package-dir", action="append", default=[], metavar="DIR",
-                        help="where package:// paths of the URDF resolve (repeatable)")
-    parser.add_argument("--slip-axis", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                        help="the gripper's slip axis in the tool frame (--urdf; default x)")
-    parser.add_argument("--max-acceleration", nargs="+", type=float, metavar="A",
-                        help="joint acceleration limits, rad/s^2 (one for all joints, or one "
-                             "per joint) instead of the arm's documented ones")
-    parser.add_argument("--max-grip-force", type=float, metavar="N",
-                        help="the gripper's continuous grip-force rating instead of the arm's")
-    parser.add_argument("-o", "--output", metavar="TRAJ.json", help="write the trajectory here")
-    parser.add_argument("--format", choices=("json", "csv", "ros"), default="json",
-                        help="-o format: json (contract), csv, or ros (trajectory_msgs/"
-                             "JointTrajectory as YAML)")
-    parser.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
-    parser.add_argument("--no-environment", action="store_true",
-                        help="do not model the door, drawer, cabinet or surface")
+    if strategy:
+        groups.task.add_argument("--strategy", choices=STRATEGY_CHOICES,
+                                 help="rigid, slip, free, or both (compare); default: the "
+                                      "recognized interaction")
+    groups.arm.add_argument("--robot", default="panda", metavar="NAME", help="arm to plan for (default: panda): "
+                            "panda, ur5, xarm7 (tuned) or another example-robot-data arm")
+    groups.arm.add_argument("--urdf", metavar="FILE", help="plan for this URDF instead of --robot "
+                            "(with --tool-frame)")
+    groups.arm.add_argument("--tool-frame", metavar="NAME", help="frame of the held point (--urdf; "
+                            "or another frame of an example-robot-data model)")
+    groups.arm.add_argument("--srdf", metavar="FILE", help="the URDF's SRDF (self-collision pairs, "
+                            "reference posture)")
+    groups.arm.add_argument("--package-dir", action="append", default=[], metavar="DIR",
+                            help="where package:// paths of the URDF resolve (repeatable)")
+    groups.arm.add_argument("--slip-axis", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="the gripper's slip axis in the tool frame (--urdf; default x)")
+    groups.arm.add_argument("--tool-offset", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="the held point in the tool frame, m, for a bare flange (e.g. 0 0 0.15: a "
+                                 "gripper 0.15 m long); a stand-in gripper is modelled and drawn")
+    groups.arm.add_argument("--tool-rpy", nargs=3, type=float, metavar=("R", "P", "Y"),
+                            help="with --tool-offset: the tool axes turned by roll, pitch, yaw (deg)")
+    groups.limits.add_argument("--max-acceleration", nargs="+", type=float, metavar="A",
+                               help="joint acceleration limits, rad/s^2 (one for all joints, or one "
+                                    "per joint) instead of the arm's documented ones")
+    groups.limits.add_argument("--max-grip-force", type=float, metavar="N",
+                               help="the gripper's continuous grip-force rating instead of the arm's")
+    groups.output.add_argument("-o", "--output", metavar="FILE",
+                               help="write the trajectory here (in --format: JSON, CSV or ROS YAML)")
+    groups.output.add_argument("--format", choices=("json", "csv", "ros"), default="json",
+                               help="-o format: json (contract), csv, or ros (trajectory_msgs/"
+                                    "JointTrajectory as YAML)")
+    groups.output.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
+    groups.environment.add_argument("--no-environment", action="store_true",
+                                    help="do not model the door, drawer, cabinet or surface")
     for flag, key, text, default in ENVIRONMENT_FLAGS:
-        parser.add_argument(flag, type=float, metavar="M", dest=key,
-                            help=f"{text} (default {default:g} m)")
-    parser.add_argument("--range", nargs=2, metavar=("START", "END"),
-                        help="coordinate range instead of the demonstrated one: degrees for "
-                             "axial, metres for prismatic, U,V metres for planar")
-    parser.add_argument("--duration", type=float, metavar="S",
-                        help="duration (s) of the --range motion (minimum-jerk profile)")
-    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                        help="trajectory sample rate (default 100)")
-    parser.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                        help="place the arm's base here (world, m) instead of searching")
-    parser.add_argument("--base-yaw", type=float, metavar="DEG",
-                        help="base rotation about the world z with --base-position (deg, default 0)")
-    parser.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
-                        help="slowest allowed, as a multiple of the demonstrated time (default 10)")
-    parser.add_argument("--mu", type=float, metavar="MU",
-                        help="friction coefficient for the grip force (default: recognized "
-                             "mu_k, else 0.58)")
-    parser.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
-                        help="handle radius for the grip force (default 0.015 m)")
-    parser.add_argument("--load-force", type=float, default=10.0, metavar="N",
-                        help="force the grasp passes to the handle (default 10 N)")
-    parser.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
+        groups.environment.add_argument(flag, type=float, metavar="M", dest=key,
+                                        help=f"{text} (default {default:g} m)")
+    groups.task.add_argument("--range", nargs=2, metavar=("START", "END"),
+                             help="coordinate range instead of the demonstrated one: degrees for "
+                                  "axial, metres for prismatic, U,V metres for planar")
+    groups.task.add_argument("--duration", type=float, metavar="S",
+                             help="duration (s) of the --range motion (minimum-jerk profile)")
+    groups.task.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                             help="trajectory sample rate (default 100)")
+    groups.arm.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="place the arm's base here (world, m) instead of searching")
+    groups.arm.add_argument("--base-yaw", type=float, metavar="DEG",
+                            help="base rotation about the world z with --base-position (deg, default 0)")
+    groups.limits.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
+                               help="slowest allowed, as a multiple of the demonstrated time (default 10)")
+    groups.grip.add_argument("--mu", type=float, metavar="MU",
+                             help="friction coefficient for the grip force (default: recognized "
+                                  "mu_k, else 0.58)")
+    groups.grip.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
+                             help="handle radius for the grip force (default 0.015 m)")
+    groups.grip.add_argument("--load-force", type=float, default=10.0, metavar="N",
+                             help="force the grasp passes to the handle (default 10 N)")
+    groups.output.add_argument("--json", action="store_true", help="print the trajectory JSON to stdout")
 
 
 #: (flag, execute.environment.EnvironmentSettings field, help, its default): the
@@ -93,27 +108,40 @@ ENVIRONMENT_FLAGS = (
 )
 
 
+#: ``plan`` and ``compare``'s usage line: argparse's lists every option.
+USAGE = "slipkit {} RESULT.json [--robot NAME | --urdf FILE --tool-frame NAME] {}[-o FILE] [options]"
+
+
 def register(subparsers) -> None:
-    plan_parser = subparsers.add_parser(
-        "plan", help="plan a joint trajectory from a recognition result",
+    plan_parser = add_command(
+        subparsers, "plan", help="plan a joint trajectory from a recognition result",
         description="Plan a joint trajectory (rigid grasp, controlled slip, or free "
-                    "orientation) for a recognition result.")
-    _add_common(plan_parser)
-    plan_parser.add_argument("--strategy", choices=STRATEGY_CHOICES,
-                             help="rigid, slip, free, or both (compare); default: the "
-                                  "recognized interaction")
+                    "orientation) for a recognition result.",
+        usage=USAGE.format("plan", "[--strategy rigid|slip|free|both] "),
+        examples=[("slipkit plan door.result.json -o door.json",
+                   "the recognized interaction on the Panda, written as contract JSON"),
+                  ("slipkit plan door.result.json --robot ur5 --strategy slip -o door.csv --format csv",
+                   "a slipping grasp on the UR5, as a CSV of joint positions"),
+                  ("slipkit plan door.result.json --urdf arm.urdf --tool-frame tool0 --tool-offset 0 0 0.15",
+                   "your own arm from its URDF, holding 0.15 m out along the flange's z")])
+    _add_common(plan_parser, strategy=True)
     plan_parser.set_defaults(func=run)
-    compare_parser = subparsers.add_parser(
-        "compare", help="plan every strategy and compare them",
-        description="Plan rigid, slip and free from one base placement and print a table.")
-    _add_common(compare_parser)
+    compare_parser = add_command(
+        subparsers, "compare", help="plan every strategy and compare them",
+        description="Plan rigid, slip and free from one base placement and print a table.",
+        usage=USAGE.format("compare", ""),
+        examples=[("slipkit compare door.result.json", "rigid, slip and free on the Panda, side by side"),
+                  ("slipkit compare door.result.json --robot xarm7 -o best.json",
+                   "on the xArm7, the recommended plan written")])
+    _add_common(compare_parser, strategy=False)
     compare_parser.set_defaults(func=run, strategy="both")
 
 
-def read_result(path: str) -> dict:
-    """The one result in ``path`` (a JSON object, or JSON Lines with one result), checked."""
+def read_result(path: str):
+    """The one result in ``path`` (a JSON object, or JSON Lines with one result),
+    checked, as a :class:`~slipkit.core.result.Result`."""
     from execute.exceptions import ExecuteError
-    from slipkit.core.validation import check_result
+    from slipkit.core.result import Result
 
     try:
         with open(path, encoding="utf-8") as stream:
@@ -136,21 +164,22 @@ def read_result(path: str) -> dict:
         raise ExecuteError(f"{path}: not a JSON object", file=path)
     if "error" in result:
         raise ExecuteError(f"{path}: the recognition failed: {result['error']}", file=path)
-    return check_result(result, path)
+    return Result.from_dict(result, path)
 
 
-def ambiguity_warning(result: dict, path: str) -> str | None:
-    """One line when the result says its recognition is ambiguous (``confidence``), else None."""
-    confidence = result.get("confidence")
+def ambiguity_warning(result, path: str) -> str | None:
+    """One line when the result (a Result) says its recognition is ambiguous
+    (``confidence``), else None."""
+    confidence = result.confidence
     if not isinstance(confidence, dict) or confidence.get("ambiguous") is not True:
         return None
-    settings = result.get("settings")
+    settings = result.settings
     threshold = settings.get("ambiguous_margin", 0.3) if isinstance(settings, dict) else 0.3
     parts = []
     for kind in ("base", "interaction"):
         runner_up, margin = confidence.get(f"{kind}_runner_up"), confidence.get(f"{kind}_margin")
         if runner_up is not None and isinstance(margin, (int, float)) and margin < threshold:
-            parts.append(f"{kind} {result.get(kind)} over {runner_up} by a factor {10 ** margin:.2g}")
+            parts.append(f"{kind} {getattr(result, kind)} over {runner_up} by a factor {10 ** margin:.2g}")
     return (f"slipkit plan: warning: {path}: the recognition is ambiguous ({'; '.join(parts)}): "
             "planning it anyway; check the recording, or give --strategy")
 
@@ -182,7 +211,7 @@ def parse_range(values: list[str], base: str):
     return (math.radians(start), math.radians(end)) if base == "axial" else (start, end)
 
 
-def settings_from_args(args, result: dict):
+def settings_from_args(args, result):
     import dataclasses
 
     import numpy as np
@@ -197,7 +226,7 @@ def settings_from_args(args, result: dict):
         raise ExecuteError("--range and --duration go together: give both or neither")
     coordinate_range = None
     if args.range is not None:
-        coordinate_range = parse_range(args.range, result["base"])
+        coordinate_range = parse_range(args.range, result.base)
     world_T_base = None
     if args.base_yaw is not None and args.base_position is None:
         raise ExecuteError("--base-yaw goes with --base-position X Y Z (without it the placement is searched)",
@@ -234,53 +263,19 @@ def settings_from_args(args, result: dict):
                        environment_settings=dataclasses.replace(EnvironmentSettings(), **sizes))
 
 
-def arm_from_args(args):
-    """The arm ``args`` name: --urdf (with --tool-frame), else --robot; with the limit overrides."""
-    import dataclasses
+def summary_line(trajectory) -> str:
+    """The one line ``slipkit plan`` prints about a trajectory."""
+    from execute.compare import pace_text
 
-    from execute.exceptions import ExecuteError
-    from robots.arms import load_arm, load_urdf_arm
-
-    if args.urdf is not None:
-        if args.tool_frame is None:
-            raise ExecuteError("--urdf needs --tool-frame NAME (the frame of the held point)",
-                               key="--tool-frame")
-        arm = load_urdf_arm(args.urdf, args.tool_frame, args.srdf, tuple(args.package_dir),
-                            args.slip_axis)
-    else:
-        for flag in ("srdf", "slip_axis"):
-            if getattr(args, flag) is not None:
-                raise ExecuteError(f"--{flag.replace('_', '-')} goes with --urdf",
-                                   key=f"--{flag.replace('_', '-')}")
-        arm = load_arm(args.robot, args.tool_frame)
-    limits = arm.limits
-    if args.max_acceleration is not None:
-        values = args.max_acceleration
-        if len(values) not in (1, arm.nq) or not all(v > 0 and math.isfinite(v) for v in values):
-            raise ExecuteError(f"--max-acceleration: give 1 or {arm.nq} positive values, got "
-                               f"{' '.join(map(str, values))}", key="--max-acceleration")
-        limits = dataclasses.replace(limits, acceleration=tuple(values), jerk=None,
-                                     source=f"{limits.source}; acceleration given by hand")
-    if args.max_grip_force is not None:
-        if not (args.max_grip_force > 0 and math.isfinite(args.max_grip_force)):
-            raise ExecuteError(f"--max-grip-force must be positive: {args.max_grip_force}",
-                               key="--max-grip-force")
-        limits = dataclasses.replace(limits, grip_continuous_N=args.max_grip_force,
-                                     grip_peak_N=max(args.max_grip_force, limits.grip_peak_N),
-                                     source=f"{limits.source}; grip force given by hand")
-    return arm if limits is arm.limits else dataclasses.replace(arm, limits=limits)
-
-
-def _summary(trajectory) -> str:
     m = trajectory.metrics
     if not trajectory.feasible:
         return (f"{trajectory.strategy} on {trajectory.robot}: INFEASIBLE: "
                 f"{trajectory.infeasible_reason}")
     return (f"{trajectory.strategy} on {trajectory.robot}: feasible; {len(trajectory.t)} samples "
-            f"over {trajectory.t[-1]:.2f} s (time scale {trajectory.time_scale:.2f}); "
-            f"error max {m['position_error_max_mm']:.3f} mm, "
-            f"{m['orientation_rule_error_max_deg']:.3f} deg; hand turn {m['hand_turn_deg']:.1f} deg; "
-            f"planning {m['planning_time_s'] * 1e3:.1f} ms")
+            f"over {trajectory.t[-1]:.2f} s ({pace_text(trajectory.time_scale)}); largest error "
+            f"{m['position_error_max_mm']:.3f} mm in position, {m['orientation_rule_error_max_deg']:.3f} deg "
+            f"in orientation; the hand turns {m['hand_turn_deg']:.1f} deg; planned in "
+            f"{m['planning_time_s'] * 1e3:.1f} ms")
 
 
 def strategy_written_when_none_feasible(comparison, interaction) -> str:
@@ -304,8 +299,10 @@ def run(args) -> int:
     if warning:
         print(warning, file=sys.stderr, flush=True)
     arm = arm_from_args(args)
+    for note in default_notes(arm, args):
+        print(f"slipkit {args.command}: note: {note}", file=sys.stderr, flush=True)
     plan_settings = settings_from_args(args, result)
-    strategy = args.strategy or result.get("interaction")
+    strategy = args.strategy or result.interaction
     if strategy is None:
         raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
     if strategy == "both":
@@ -313,11 +310,11 @@ def run(args) -> int:
         print(comparison)
         # The recommended strategy; when none is feasible, the recognized one (else the
         # first applicable), written with feasible false and why.
-        fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
+        fallback = strategy_written_when_none_feasible(comparison, result.interaction)
         trajectory = comparison.trajectories[comparison.recommended or fallback]
     else:
         trajectory = plan(result, arm, strategy, plan_settings, source=args.result)
-        print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
+        print(summary_line(trajectory), file=sys.stderr if args.json else sys.stdout)
     if args.output is not None:
         write(trajectory.to_dict(), args.output, args.format)
     if args.bag:

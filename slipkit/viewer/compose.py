@@ -28,15 +28,16 @@ from dataclasses import dataclass, field
 import meshcat.geometry as mg
 import numpy as np
 
+from slipkit.core.result import as_result
 from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
 GAUGE_HEIGHT_M = 0.2
-GAUGE_TEXT_M = 0.05
+GAUGE_TEXT_M = 0.035
 MOUNT_RADIUS_M = 0.11
 MOUNT_RGB = (0.35, 0.36, 0.4)
-MOUNT_FRAMED_M = 0.25                 # how much of the mount the camera must show
+MOUNT_FRAMED_M = 0.1                 # how much of the mount the camera must show
 FLOOR_RGB = (0.55, 0.5, 0.42)         # a warm mid grey: ground, not sky, and darker than the white arms
 FLOOR_SIZE_M = 20.0                   # as large as meshcat's grid: the floor reaches the horizon
 LOOP_REPETITIONS = 1000
@@ -72,16 +73,18 @@ class Layout:
     up: np.ndarray | None = None
 
 
-def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.Demonstration | None = None, *,
+def build_scene(vis, result, trajectories: list[dict], sources: list[str],
+                result_source: str, demonstration: scene.TongPath | None = None, *,
                 animate: bool = True, share_meshes: bool = False) -> Layout:
-    """Draw ``result`` and ``trajectories`` (checked) into meshcat ``vis``;
-    ``animate``: play the layout's tracks as meshcat's animation."""
+    """Draw ``result`` (a :class:`~slipkit.core.result.Result` or its dictionary) and
+    ``trajectories`` (checked dictionaries) into meshcat ``vis``; ``animate``: play the
+    layout's tracks as meshcat's animation."""
+    result = as_result(result, result_source)
     paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
     up = paths[0].world_T_base[:3, 2]
-    constraint = scene.Constraint.from_result(result, result_source, paths[0].tool_position_world[0])
+    constraint = scene.SceneConstraint.from_result(result, result_source, paths[0].tool_position_world[0])
     if demonstration is None:
-        demonstration = scene.demonstration_from_result(result, constraint)
+        demonstration = scene.tong_path_from_result(result, constraint)
     path_coordinates = [constraint.coordinates(path.tool_position_world) for path in paths]
     task_coordinates = list(path_coordinates)
     if demonstration is not None:
@@ -109,7 +112,7 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
         copy_paths.append(node.path.lower())
         source = drawn.get(trajectories[index]["urdf"]) if share_meshes else None
         tracks += _draw_copy(node, path, placement, constraint, coordinates, low, high, up, demonstration,
-                             result.get("engaged"), source)
+                             result.engaged, source)
         mesh_copies += [] if source is None else [
             (source[arm_view.VISUALS][name].path.lower(), node[arm_view.VISUALS][name].path.lower()) for name in placement]
         drawn.setdefault(trajectories[index]["urdf"], node)
@@ -182,7 +185,7 @@ def _draw_floor(vis, node, points: np.ndarray, up, floor: float, centre: np.ndar
     vis["/Grid"].set_transform(grid)
 
 
-def _task_points(constraint: scene.Constraint, low, high, demonstration) -> np.ndarray:
+def _task_points(constraint: scene.SceneConstraint, low, high, demonstration) -> np.ndarray:
     """World points the camera must frame for the task."""
     if constraint.base == "planar":
         corners = np.array([[low[0], low[1]], [low[0], high[1]], [high[0], low[1]], [high[0], high[1]]])
@@ -245,6 +248,13 @@ def grip_colors(grip_force_N: np.ndarray, grip_max_N: float) -> np.ndarray:
     return (1.0 - level) * np.array([0.1, 0.3, 0.95]) + level * np.array([0.9, 0.1, 0.1])
 
 
+def gauge_text(peak_N: float, top_N: float) -> str:
+    """A gauge's label: its plan's own peak grip force, and the force at the top of the bar
+    where that is another plan's."""
+    peak, top = f"{peak_N:.0f}", f"{top_N:.0f}"
+    return f"grip, peak {peak} N" + ("" if peak == top else f" (bar top {top} N)")
+
+
 def _draw_label(node, path: arm_view.ArmPath, centre, view: camera.View, up,
                 grip_max: float) -> tuple[list[Track], list[np.ndarray]]:
     """``STRATEGY grasp`` above the copy, and the grip-force gauge beside it.
@@ -273,7 +283,7 @@ def _draw_label(node, path: arm_view.ArmPath, centre, view: camera.View, up,
     gauge["frame"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
     gauge["level"]["bar"].set_object(mg.Cylinder(GAUGE_HEIGHT_M, 0.012), shapes.material((0.9, 0.1, 0.1)))
     gauge["level"]["bar"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
-    scale_text = f"grip up to {float(np.max(path.grip_force_N)):.0f} N"
+    scale_text = gauge_text(float(np.max(path.grip_force_N)), grip_max)
     text_width = shapes.text_png(scale_text)[1] * GAUGE_TEXT_M
     # The text starts at the gauge and reads to the right (centred, it would reach
     # back over the copy's own label).

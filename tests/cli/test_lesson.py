@@ -18,7 +18,7 @@ from slipkit.cli import main
 def result_path(tmp_path_factory):
     recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
     path = tmp_path_factory.mktemp("lesson") / "toaster.result.json"
-    path.write_text(json.dumps(slipkit.recognize(recording).result))
+    path.write_text(json.dumps(slipkit.recognize(recording).result.to_dict()))
     return str(path)
 
 

@@ -50,7 +50,7 @@ def toaster():
 def hand_made_scene():
     result = view_cases.toaster_result()
     trajectories = [view_cases.cached_trajectory("toaster", s) for s in ("rigid", "slip")]
-    demonstration = scene.demonstration_from_result(result, scene.Constraint.from_result(
+    demonstration = scene.tong_path_from_result(result, scene.SceneConstraint.from_result(
         result, "r", arm_view.arm_path(trajectories[0], "a").tool_position_world[0]))
     demonstration.t = np.asarray(result["demonstration"]["t"], float) + 1.0  # the recording's clock starts earlier
     data = scene_tracks.scene_data(result, trajectories, ["a", "b"], "r", demonstration, plan_start=1.0)
@@ -105,28 +105,30 @@ def test_clock_and_nearest_rows():
 
 def test_evidence_is_the_recognizers_in_display_units(toaster):
     recording, recognition = toaster
-    data = evidence.evidence_data(recognition.result, recognition, recording.t)
+    result = recognition.result.to_dict()
+    data = evidence.evidence_data(result, recognition, recording.t)
     rows = evidence.thinned(len(recognition.t))
     np.testing.assert_allclose(data["residuals"]["series"]["axial/slip"]["orientation"],
                                np.degrees(np.abs(recognition.residuals["axial/slip"]["orientation"][rows])), rtol=1e-3)
     np.testing.assert_allclose(data["levels"]["position"]["value"],
-                               1e3 * recognition.result["evidence"]["thresholds"]["position_m"])
+                               1e3 * result["evidence"]["thresholds"]["position_m"])
     friction = data["friction"]
     widths = np.diff(friction["edges"])
     assert np.sum(np.asarray(friction["density"]) * widths) == pytest.approx(1.0, rel=1e-3)
-    assert friction["median"] == pytest.approx(recognition.result["friction"]["mu_k_median"], rel=1e-9)
-    assert data["engaged"][:2] == [recognition.result["engaged"]["t_start"], recognition.result["engaged"]["t_end"]]
+    assert friction["median"] == pytest.approx(result["friction"]["mu_k_median"], rel=1e-9)
+    assert data["engaged"][:2] == [result["engaged"]["t_start"], result["engaged"]["t_end"]]
 
 
 def test_evidence_without_pads_or_without_a_recording_says_so(toaster):
     recording, recognition = toaster
-    assert "result file" in evidence.evidence_data(recognition.result)["missing"][0]
-    no_pads = evidence.evidence_data(recognition.result, recognition, None)
+    result = recognition.result.to_dict()
+    assert "result file" in evidence.evidence_data(result)["missing"][0]
+    no_pads = evidence.evidence_data(result, recognition, None)
     assert no_pads["friction"] is None and "no pad forces" in no_pads["missing"][0]
 
 
 def test_steps_say_the_results_own_numbers_in_two_sentences_each(toaster):
-    result = toaster[1].result
+    result = toaster[1].result.to_dict()
     base, interaction, confidence = steps.decision_steps(result)
     assert all(len(step["sentences"]) == 2 for step in (base, interaction, confidence))
     arc = result["evidence"]["base_tests"]["line_vs_arc"]

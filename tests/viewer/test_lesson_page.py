@@ -41,7 +41,7 @@ def lesson(tmp_path_factory):
     size = write_lesson(str(path), recognition.result, trajectories, recognition=recognition, recording=recording,
                         rollouts=read_rollout(str(rollout_path)), grip=dataclasses.asdict(GripSettings()),
                         title="toaster lesson")
-    return {"path": path, "size": size, "trajectories": trajectories, "result": recognition.result}
+    return {"path": path, "size": size, "trajectories": trajectories, "result": recognition.result.to_dict()}
 
 
 @pytest.fixture(scope="module")

@@ -17,7 +17,7 @@ from slipkit.viewer.server import LoopbackServer
 
 
 def constraint(result):
-    return scene.Constraint.from_result(check_result(result, "r.json"), "r.json")
+    return scene.SceneConstraint.from_result(check_result(result, "r.json"), "r.json")
 
 
 def test_axial_grasp_points_follow_the_architecture_formula_and_project_back():
@@ -52,7 +52,7 @@ def test_rigid_axial_demonstration_turns_the_tongs_with_the_door_and_slip_does_n
 
     for interaction, expected_deg in (("rigid", 80.0), ("slip", 0.0)):
         result = view_cases.toaster_result(interaction)
-        demo = scene.demonstration_from_result(result, constraint(result))
+        demo = scene.tong_path_from_result(result, constraint(result))
         turn = Rotation.from_quat(demo.quaternions[-1]) * Rotation.from_quat(demo.quaternions[0]).inv()
         assert np.degrees(turn.magnitude()) == pytest.approx(expected_deg, abs=1e-6)
 
@@ -191,7 +191,7 @@ class _Recorded:
 def test_approach_and_release_are_grey_and_the_engaged_part_blue():
     t = np.linspace(0.0, 6.0, 61)
     positions = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
-    demonstration = scene.Demonstration(positions, t=t)
+    demonstration = scene.TongPath(positions, t=t)
     engaged = {"t_start": 1.0, "t_end": 5.0, "method": "motion"}
     assert scene.engaged_rows(demonstration, engaged).sum() == 41
     assert scene.engaged_rows(demonstration, None).all()
@@ -205,3 +205,55 @@ def test_approach_and_release_are_grey_and_the_engaged_part_blue():
     # The blue path spans only the engaged part: 1 to 5 m along x here.
     vertices = np.asarray(store["path"][0].vertices).reshape(-1, 3)
     assert vertices[:, 0].min() > 0.95 and vertices[:, 0].max() < 5.05
+
+
+def test_each_gauge_is_labelled_with_its_own_plans_peak_grip(monkeypatch):
+    labels = []
+    original = shapes.set_label
+
+    def recording(node, text, *args, **kwargs):
+        labels.append(text)
+        return original(node, text, *args, **kwargs)
+
+    monkeypatch.setattr(shapes, "set_label", recording)
+    result = view_cases.toaster_result()
+    trajectories = [view_cases.cached_trajectory("toaster", s) for s in ("rigid", "slip")]
+    peaks = [max(trajectory["grip_force_N"]) for trajectory in trajectories]
+    assert round(peaks[0]) != round(peaks[1])
+    with LoopbackServer() as server:
+        compose.build_scene(server.visualizer, result, trajectories, ["a", "b"], "r")
+    gauges = [text for text in labels if text.startswith("grip")]
+    top = max(peaks)
+    assert gauges == [f"grip, peak {peak:.0f} N" + ("" if peak == top else f" (bar top {top:.0f} N)")
+                      for peak in peaks]
+    assert compose.gauge_text(12.2, 11.8) == "grip, peak 12 N"   # one plan, or the largest
+
+
+def test_a_stand_in_gripper_is_drawn_where_the_trajectory_says_the_urdf_has_none():
+    import pinocchio as pin
+
+    trajectory = dict(view_cases.cached_trajectory("toaster", "slip"))
+    assert not any(g.name in arm_view.STAND_IN_GEOMETRIES
+                   for g in arm_view.arm_path(trajectory, "t.json").visual_model.geometryObjects)
+    gripper = {"stand_in": True, "length_m": 0.1034, "radius_m": 0.04, "tip_clearance_m": 0.03}
+    path = arm_view.arm_path({**trajectory, "gripper": gripper}, "t.json")
+    placements = arm_view.geometry_placements(path)
+    assert set(arm_view.STAND_IN_GEOMETRIES) <= set(placements)
+    # Independently: the URDF's model, the tool frame's pose, the cylinder's centre on the approach axis.
+    from example_robot_data.robots_loader import getModelPath
+
+    model = pin.buildModelFromUrdf(os.path.join(getModelPath(trajectory["urdf"]), trajectory["urdf"]))
+    data = model.createData()
+    frame = model.getFrameId(trajectory["tool"]["frame"])
+    frame_T_tool = arm_view.pose_matrix(trajectory["tool"])
+    for k in (0, len(path.q) // 2, len(path.q) - 1):
+        pin.framesForwardKinematics(model, data, path.q[k])
+        base_T_tool = data.oMf[frame].homogeneous @ frame_T_tool
+        body = placements["slipkit_stand_in_body"][k]
+        np.testing.assert_allclose(body[:3, 3], base_T_tool[:3, :3] @ [0.0, 0.0, -(0.1034 + 0.03) / 2]
+                                   + base_T_tool[:3, 3], atol=1e-9)
+        fingers = [placements[name][k][:3, 3] for name in arm_view.STAND_IN_GEOMETRIES[1:]]
+        # Either side of the held point along the finger travel (tool y), 0.015 m behind it.
+        np.testing.assert_allclose(0.5 * (fingers[0] + fingers[1]),
+                                   base_T_tool[:3, :3] @ [0.0, 0.0, -0.015] + base_T_tool[:3, 3], atol=1e-9)
+        assert abs((fingers[0] - fingers[1]) @ base_T_tool[:3, 1]) == pytest.approx(2 * 0.6 * 0.04)

@@ -8,7 +8,8 @@ optional: without them the page says what it cannot show.
 
 from __future__ import annotations
 
-from slipkit.core.validation import check_result, check_trajectory
+from slipkit.core.result import as_result
+from slipkit.core.validation import check_trajectory
 from slipkit.viewer import compose, environment_view, scene
 from slipkit.viewer.lesson import evidence, page, plans, scene_tracks, steps
 
@@ -40,7 +41,8 @@ def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, rec
     """What the page holds (see :mod:`slipkit.viewer.lesson`).
 
     Args:
-        result: recognition result dict; trajectories: plans to compare (rigid, slip).
+        result: the recognition result (a ``Result`` or its dictionary); trajectories: plans to
+            compare (rigid, slip), as dictionaries.
         recognition: the ``recognize.recognizer.Recognition`` behind ``result`` (per-sample evidence), or None.
         recording: the ``recognize.Recording`` it came from (tong path and times), or None.
         rollouts: :func:`slipkit.viewer.lesson.rollout.read_rollout`'s list, or None.
@@ -50,7 +52,7 @@ def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, rec
     from slipkit.viewer.show import demonstration_of
 
     sources = trajectory_sources or [f"<{t.get('strategy', 'plan')} plan>" for t in trajectories]
-    check_result(result, result_source)
+    result = as_result(result, result_source).to_dict()  # checked; read as the JSON the contract names
     for trajectory, source in zip(trajectories, sources):
         check_trajectory(trajectory, source)
     demonstration = None if recording is None else demonstration_of(recording)

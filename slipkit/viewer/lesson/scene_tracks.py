@@ -80,7 +80,7 @@ def packed_commands(commands: list[bytes]) -> str:
     return base64.b64encode(zlib.compress(stream, 6)).decode("ascii")
 
 
-def tong_poses(demonstration: scene.Demonstration) -> np.ndarray | None:
+def tong_poses(demonstration: scene.TongPath) -> np.ndarray | None:
     """(n, 4, 4) ``world_T_tong`` of the demonstration's rows, or None without orientations."""
     from scipy.spatial.transform import Rotation
 
@@ -117,7 +117,7 @@ def draw_tongs(node, tong_p_grasp) -> None:
 
 
 def scene_data(result: dict, trajectories: list[dict], sources: list[str], result_source: str,
-               demonstration: scene.Demonstration | None, plan_start: float) -> dict:
+               demonstration: scene.TongPath | None, plan_start: float) -> dict:
     """The scene's commands and tracks for the page (trajectories and result checked).
 
     Returns ``{"commands": packed_commands(...), "mesh_copies": [[from, to]], "tracks": [...],
@@ -158,7 +158,7 @@ def _demonstration_of_result(result: dict, result_source: str, trajectories: lis
     from slipkit.viewer import arm_view
 
     reference = arm_view.arm_path(trajectories[0], "<trajectory>").tool_position_world[0]
-    demonstration = scene.demonstration_from_result(result, scene.Constraint.from_result(result, result_source,
+    demonstration = scene.tong_path_from_result(result, scene.SceneConstraint.from_result(result, result_source,
                                                                                          reference))
     times = (result.get("demonstration") or {}).get("t")
     if demonstration is None or times is None or len(times) != len(demonstration.positions):

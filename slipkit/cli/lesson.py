@@ -30,7 +30,7 @@ def register(subparsers) -> None:
                    "with a physics rollout's verdict beside the formula's")])
     parser.add_argument("input", metavar="REC.csv|RESULT.json", help="a recording (contract §1) or a result (§3)")
     parser.add_argument("--tongs", metavar="FILE", help="tong geometry for REC.csv (default: STEM.tongs.json or built in)")
-    parser.add_argument("--robot", default="panda", help="arm to plan for (default: panda)")
+    parser.add_argument("--robot", default="panda", metavar="NAME", help="arm to plan for (default: panda)")
     parser.add_argument("--rollout", metavar="ROLLOUT.json", help="a physics rollout to show beside the formula's verdict")
     parser.add_argument("-o", "--output", metavar="lesson.html", required=True, help="the page to write")
     parser.set_defaults(func=run)

@@ -104,7 +104,7 @@ def confidence_step(result: dict) -> dict:
     sentences = [first + ".",
                  "Ambiguous: a margin is below a factor of 2; check before trusting it." if confidence.get("ambiguous")
                  else "Not ambiguous: both margins are above a factor of 2."]
-    numbers = [["base margin", factor(confidence.get("base_margin"))],
-               ["interaction margin", factor(confidence.get("interaction_margin"))],
+    numbers = [["base margin", f"a factor of {factor(confidence.get('base_margin'))}"],
+               ["interaction margin", f"a factor of {factor(confidence.get('interaction_margin'))}"],
                ["ambiguous", "yes" if confidence.get("ambiguous") else "no"]]
     return {"title": "3. Confidence", "sentences": sentences, "numbers": numbers}

@@ -27,6 +27,7 @@ SUBCOMMAND_MODULES = (
     "slipkit.cli.evaluate",
     "slipkit.cli.simulate",
     "slipkit.cli.plan",
+    "slipkit.cli.rollout",
     "slipkit.cli.view",
     "slipkit.cli.lesson",
     "slipkit.cli.demo",

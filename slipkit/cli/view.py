@@ -22,12 +22,16 @@ def register(subparsers) -> None:
         examples=[("slipkit view door.result.json door.rigid.json door.slip.json",
                    "two plans side by side, live on 127.0.0.1 until Ctrl-C"),
                   ("slipkit view door.result.json door.rigid.json --html door.html",
-                   "the same as one page that opens from disk")])
+                   "the same as one page that opens from disk"),
+                  ("slipkit view door.result.json door.slip.json --rollout door.slip.rollout.json",
+                   "the slip plan with the handle and hand as MuJoCo moved them (slipkit rollout -o)")])
     parser.add_argument("result", metavar="RESULT.json", help="recognition result (slipkit recognize)")
     parser.add_argument("trajectories", metavar="TRAJ.json", nargs="+", help="joint trajectories (slipkit plan)")
     parser.add_argument("--recording", metavar="REC.csv",
                         help="draw the demonstration from this recording (default: from the result)")
     parser.add_argument("--tongs", metavar="FILE", help="tong geometry for --recording")
+    parser.add_argument("--rollout", metavar="ROLLOUT.json", action="append", default=[],
+                        help="draw this rollout (slipkit rollout -o) over the plan of its strategy (repeatable)")
     add_output_arguments(parser)
     parser.set_defaults(func=run)
 
@@ -42,6 +46,8 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     from slipkit.core.validation import read_json
+    from slipkit.viewer.exceptions import ViewerError
+    from slipkit.viewer.rollout_view import rollout_poses
     from slipkit.viewer.show import demonstration_of, view
 
     demonstration = None
@@ -49,7 +55,16 @@ def run(args) -> int:
         from recognize.readers.recording import read_recording
 
         demonstration = demonstration_of(read_recording(args.recording, args.tongs))
-    view(read_json(args.result), [read_json(path) for path in args.trajectories], html=args.html,
+    trajectories = [read_json(path) for path in args.trajectories]
+    rollouts = {}
+    for path in args.rollout:
+        rollout = read_json(path)
+        rollout_poses(rollout, path)
+        if rollout.get("strategy") not in [trajectory.get("strategy") for trajectory in trajectories]:
+            raise ViewerError(f"{path}: key 'strategy': {rollout.get('strategy')!r} is not the strategy of "
+                              "any trajectory given", file=path, key="strategy")
+        rollouts[rollout["strategy"]] = rollout
+    view(read_json(args.result), trajectories, html=args.html,
          seconds=args.seconds, demonstration=demonstration, title=f"slipkit view: {args.result}",
-         result_source=args.result, trajectory_sources=args.trajectories)
+         result_source=args.result, trajectory_sources=args.trajectories, rollouts=rollouts)
     return 0

@@ -29,7 +29,7 @@ import meshcat.geometry as mg
 import numpy as np
 
 from slipkit.core.result import as_result
-from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
+from slipkit.viewer import arm_view, camera, environment_view, rollout_view, scene, shapes
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
@@ -74,11 +74,15 @@ class Layout:
 
 
 def build_scene(vis, result, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.TongPath | None = None, *,
-                animate: bool = True, share_meshes: bool = False) -> Layout:
+                result_source: str, demonstration: scene.TongPath | None = None,
+                rollouts: dict | None = None, *, animate: bool = True, share_meshes: bool = False) -> Layout:
     """Draw ``result`` (a :class:`~slipkit.core.result.Result` or its dictionary) and
-    ``trajectories`` (checked dictionaries) into meshcat ``vis``; ``animate``: play the
-    layout's tracks as meshcat's animation."""
+    ``trajectories`` (checked dictionaries) into meshcat ``vis``; ``rollouts`` (strategy ->
+    ``slipkit rollout -o`` dict) over the copy of their strategy; ``animate``: play the
+    layout's tracks (and the rollouts) as meshcat's animation."""
+    import meshcat.animation
+
+    animation = meshcat.animation.Animation(default_framerate=FPS)
     result = as_result(result, result_source)
     paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
     up = paths[0].world_T_base[:3, 2]
@@ -117,6 +121,9 @@ def build_scene(vis, result, trajectories: list[dict], sources: list[str],
             (source[arm_view.VISUALS][name].path.lower(), node[arm_view.VISUALS][name].path.lower()) for name in placement]
         drawn.setdefault(trajectories[index]["urdf"], node)
         _draw_mount(node["mount"], path, up, floor)
+        if rollouts and path.strategy in rollouts:
+            rollout_view.draw_rollout(node["rollout"], animation, rollouts[path.strategy], path.t - path.t[0],
+                                      f"<{path.strategy} rollout>")
         environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
                                           environment_view.obstacles_of(trajectories[index]))
         top = copy_points[index] @ up
@@ -135,17 +142,14 @@ def build_scene(vis, result, trajectories: list[dict], sources: list[str],
     camera_position = -distance * view.forward
     camera.set_camera(vis, camera_position)
     if animate:
-        vis.set_animation(_animation(vis, tracks), play=True, repetitions=LOOP_REPETITIONS)
+        vis.set_animation(_animate(vis, animation, tracks), play=True, repetitions=LOOP_REPETITIONS)
     return Layout(centre=centre, camera_position=camera_position, view=view, offsets=offsets,
                   points=points, duration_s=max(float(p.t[-1] - p.t[0]) for p in paths),
                   tracks=tracks, mesh_copies=mesh_copies, copy_paths=copy_paths, floor_height_m=floor, up=up)
 
 
-def _animation(vis, tracks: list[Track]):
-    """The tracks as one meshcat animation at ``FPS`` (every track is sampled at it)."""
-    import meshcat.animation
-
-    animation = meshcat.animation.Animation(default_framerate=FPS)
+def _animate(vis, animation, tracks: list[Track]):
+    """``animation`` with the tracks added, at ``FPS`` (every track is sampled at it)."""
     for track in tracks:
         node = vis[track.path]
         for k, value in enumerate(track.values):

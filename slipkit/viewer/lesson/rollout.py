@@ -64,12 +64,12 @@ def _figures(entry: dict) -> list[list[str]]:
     """``[[name, text]]``: the ``figures`` object, or the other keys; objects one level deep."""
     given = entry.get("figures")
     source = given if isinstance(given, dict) else {k: v for k, v in entry.items() if k not in NOT_FIGURES}
-    rows = []
+    # The rollout's own scalars first (grasp lost, when), then the members of its objects.
+    rows = [[str(name), _text(value)] for name, value in source.items()
+            if not isinstance(value, dict) and (not isinstance(value, list) or given is not None)]
     for name, value in source.items():
         if isinstance(value, dict):
             rows += [[f"{name} {key}", _text(v)] for key, v in value.items() if not isinstance(v, (dict, list))]
-        elif not isinstance(value, list) or given is not None:
-            rows.append([str(name), _text(value)])
     return rows[:MAX_FIGURES]
 
 

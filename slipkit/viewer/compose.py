@@ -289,12 +289,11 @@ def _draw_label(node, path: arm_view.ArmPath, centre, view: camera.View, up,
     gauge["level"]["bar"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
     scale_text = gauge_text(float(np.max(path.grip_force_N)), grip_max)
     text_width = shapes.text_png(scale_text)[1] * GAUGE_TEXT_M
-    # The text starts at the gauge and reads to the right (centred, it would reach
-    # back over the copy's own label).
-    text_centre = np.array([0.5 * text_width - 0.02, GAUGE_HEIGHT_M + 0.03, 0.0])
-    shapes.set_label(gauge["scale"], scale_text, text_centre, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], GAUGE_TEXT_M)
+    shapes.set_label(gauge["scale"], scale_text, [0.0, GAUGE_HEIGHT_M + 0.03, 0.0], [1.0, 0.0, 0.0],
+                     [0.0, 1.0, 0.0], GAUGE_TEXT_M)
     levels = np.column_stack([np.ones(len(path.t)), np.maximum(path.grip_force_N / grip_max, 1e-3),
                               np.ones(len(path.t))])
+    # The text, centred over the gauge, is framed whole: the camera does not cut it off.
     top = gauge_base + (GAUGE_HEIGHT_M + 0.05) * up
-    extent += [top, top + (text_width + 0.02) * facing_right]
+    extent += [top - 0.5 * text_width * facing_right, top + 0.5 * text_width * facing_right]
     return [Track(gauge["level"].path.lower(), path.t, levels, kind="scale")], extent

@@ -30,6 +30,7 @@ SUBCOMMAND_MODULES = (
     "slipkit.cli.plan",
     "slipkit.cli.rollout",
     "slipkit.cli.view",
+    "slipkit.cli.lesson",
     "slipkit.cli.demo",
 )
 

@@ -61,7 +61,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import f as fisher
+
+# scipy.special, not scipy.stats: the same F quantile (stats' f.ppf calls fdtri) without
+# the 0.9 s that importing scipy.stats costs every `slipkit recognize` process.
+from scipy.special import fdtri
 
 from recognize.robust import percentile
 
@@ -94,7 +97,7 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, arc: tuple[f
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
     white = max(noise_m, 1e-6) ** 2
     statistic = 0.5 * (rss_line - rss_arc) / white  # two extra parameters
-    critical = float(fisher.ppf(1.0 - settings.arc_test_alpha, 2, max(2 * n - 6, 1)))
+    critical = float(fdtri(2, max(2 * n - 6, 1), 1.0 - settings.arc_test_alpha))
     significance = np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR
     slow = float(np.sqrt(max(rss_arc / max(2 * n, 1) - white, 0.0)))  # per residual component
     sagitta = radius_m * (1.0 - np.cos(0.5 * min(turn_rad, np.pi)))

@@ -163,8 +163,9 @@ def _residuals(model, samples, motion):
     n = len(samples.t)
     out = {channel: np.full(n, np.nan) for channel in ("position", "force", "force_N", "orientation", "moment")}
     rows = samples.has_position
-    r_star = model.base_part.closest_point(samples.position[rows])
-    out["position"][rows] = row_norms(r_star - samples.position[rows])
+    if not samples.has_pose.any() or np.any(rows & ~samples.has_pose):  # pose rows are overwritten below
+        r_star = model.base_part.closest_point(samples.position[rows])
+        out["position"][rows] = row_norms(r_star - samples.position[rows])
     if samples.force is not None and model.interaction == "free":
         use = np.flatnonzero(samples.has_force & motion.moving)
         r_star = model.base_part.closest_point(samples.position[use])

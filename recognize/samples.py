@@ -19,7 +19,7 @@ from recognize.exceptions import RecognizeError
 from recognize.noise import ErrorLevels, NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.robust import median
 from recognize.settings import Settings
-from recognize.smoothing import evaluation_rows, local_quadratic
+from recognize.smoothing import QuadraticWindows, evaluation_rows
 from slipkit.core.rotations import matrices_from_quaternions, unit
 
 
@@ -81,11 +81,17 @@ class Samples:
         # the grid move the row to the nearest one with data instead of losing it.
         at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
 
+        windows = {}  # by the rows used: channels measured at the same rows share their windows
+
         def smooth(values, rows):
             if values is None:
                 return None, 1.0
-            result, gain = local_quadratic(self.t, values, rows & ~glitches, window_s, at)
-            kept = (rows & ~glitches)[at]
+            used = rows & ~glitches
+            key = used.tobytes()
+            if key not in windows:
+                windows[key] = QuadraticWindows(self.t, used, window_s, at)
+            result, gain = windows[key].smooth(values)
+            kept = used[at]
             return result, median(gain[kept]) if kept.any() else 1.0
 
         position, g_position = smooth(self.position, self.has_position)

@@ -45,47 +45,59 @@ def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = N
     return candidates[np.unique(np.where(nearer_before, after - 1, after))]
 
 
+class QuadraticWindows:
+    """The local quadratic's windows about rows ``at`` (default: every row) of
+    time ``t``, using only ``valid`` rows: what every channel measured at the
+    same rows shares (indices, moments, the centre value's coefficients), so
+    that position, orientation and the wrench are smoothed with one set."""
+
+    def __init__(self, t: np.ndarray, valid: np.ndarray, window_s: float, at: np.ndarray | None = None):
+        at = np.arange(len(t)) if at is None else at
+        lower = np.searchsorted(t, t[at] - 0.5 * window_s, side="left")
+        upper = np.searchsorted(t, t[at] + 0.5 * window_s, side="right") - 1
+        # Window sums taken directly about each sample's own time: sums accumulated
+        # over the whole recording and re-centred lose the quadratic to rounding
+        # in recordings of a minute or more.
+        width = int(np.max(upper - lower, initial=0)) + 1
+        index = lower[:, None] + np.arange(width)
+        weight = np.where(index <= upper[:, None], valid[np.minimum(index, len(t) - 1)], False).astype(float)
+        self.index = np.minimum(index, len(t) - 1)
+        tau = t[self.index] - t[at][:, None]
+        # Window moments Σ w (t - t_i)^k, k = 0..4 (and k = 0..2 against the values).
+        # Powers by repeated products: libm's pow costs tens of times more.
+        self.weighted = [weight]
+        for _ in range(4):
+            self.weighted.append(self.weighted[-1] * tau)
+        mu = [np.sum(w, axis=1) for w in self.weighted]
+        # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
+        # by cofactors: the quadratic's value at the sample is row0 · b.
+        c00 = mu[2] * mu[4] - mu[3] ** 2
+        c01 = mu[2] * mu[3] - mu[1] * mu[4]
+        c02 = mu[1] * mu[3] - mu[2] ** 2
+        determinant = mu[0] * c00 + mu[1] * c01 + mu[2] * c02
+        self.enough = (mu[0] >= 4) & (np.abs(determinant) > 1e-30)
+        d = np.where(self.enough, determinant, 1.0)
+        self.row = [c00 / d, c01 / d, c02 / d]
+        self.valid, self.at = valid, at
+
+    def smooth(self, values: np.ndarray):
+        """``(smoothed, noise_gain)`` of ``values`` ``(N, d)`` at the rows: the
+        raw value where the window holds fewer than 4 valid samples (nothing to
+        average), NaN where the row itself is not valid."""
+        valid, at, enough, row = self.valid, self.at, self.enough, self.row
+        x = np.where(valid[:, None], values, 0.0)[self.index]
+        b = [np.einsum("mw,mwd->md", self.weighted[k], x) for k in range(3)]
+        smoothed = np.where(valid[at, None], values[at], np.nan)
+        gain = np.ones(len(at))
+        estimate = row[0][:, None] * b[0] + row[1][:, None] * b[1] + row[2][:, None] * b[2]
+        smoothed[enough] = estimate[enough]
+        gain[enough] = np.sqrt(np.clip(row[0][enough], 0.0, 1.0))
+        smoothed[~valid[at]] = np.nan
+        return smoothed, gain
+
+
 def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window_s: float,
                     at: np.ndarray | None = None):
     """Smooth ``values`` ``(N, d)`` over time ``t`` using only ``valid`` rows,
-    evaluated at rows ``at`` (default: every row).
-
-    Returns ``(smoothed, noise_gain)`` for those rows: the raw value where the
-    window holds fewer than 4 valid samples (nothing to average), NaN where
-    the row itself is not valid.
-    """
-    at = np.arange(len(t)) if at is None else at
-    lower = np.searchsorted(t, t[at] - 0.5 * window_s, side="left")
-    upper = np.searchsorted(t, t[at] + 0.5 * window_s, side="right") - 1
-    # Window sums taken directly about each sample's own time: sums accumulated
-    # over the whole recording and re-centred lose the quadratic to rounding
-    # in recordings of a minute or more.
-    width = int(np.max(upper - lower, initial=0)) + 1
-    index = lower[:, None] + np.arange(width)
-    weight = np.where(index <= upper[:, None], valid[np.minimum(index, len(t) - 1)], False).astype(float)
-    index = np.minimum(index, len(t) - 1)
-    tau = t[index] - t[at][:, None]
-    x = np.where(valid[:, None], values, 0.0)[index]
-    # Window moments Σ w (t - t_i)^k, k = 0..4, and Σ w (t - t_i)^k x, k = 0..2.
-    # Powers by repeated products: libm's pow costs tens of times more.
-    weighted = [weight]
-    for _ in range(4):
-        weighted.append(weighted[-1] * tau)
-    mu = [np.sum(w, axis=1) for w in weighted]
-    b = [np.einsum("mw,mwd->md", weighted[k], x) for k in range(3)]
-    # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
-    # by cofactors: the quadratic's value at the sample is row0 · b.
-    c00 = mu[2] * mu[4] - mu[3] ** 2
-    c01 = mu[2] * mu[3] - mu[1] * mu[4]
-    c02 = mu[1] * mu[3] - mu[2] ** 2
-    determinant = mu[0] * c00 + mu[1] * c01 + mu[2] * c02
-    enough = (mu[0] >= 4) & (np.abs(determinant) > 1e-30)
-    smoothed = np.where(valid[at, None], values[at], np.nan)
-    gain = np.ones(len(at))
-    d = np.where(enough, determinant, 1.0)
-    row = [c00 / d, c01 / d, c02 / d]
-    estimate = row[0][:, None] * b[0] + row[1][:, None] * b[1] + row[2][:, None] * b[2]
-    smoothed[enough] = estimate[enough]
-    gain[enough] = np.sqrt(np.clip(row[0][enough], 0.0, 1.0))
-    smoothed[~valid[at]] = np.nan
-    return smoothed, gain
+    evaluated at rows ``at`` (default: every row): ``QuadraticWindows.smooth``."""
+    return QuadraticWindows(t, valid, window_s, at).smooth(values)

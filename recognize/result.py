@@ -29,16 +29,25 @@ def _quaternion(matrix):
     return _listed(Rotation.from_matrix(matrix).as_quat())
 
 
-def _model_parameters(model):
-    parameters = model.base_part.to_parameters()
+def _model_parameters(model, known):
+    """The model's parameters; ``known``: what earlier models' shared parts gave
+    (the three models of a base share its part, two bases share a fixed
+    orientation), by part, so each is converted once."""
+    def once(part, convert):
+        if id(part) not in known:
+            known[id(part)] = (part, convert())  # the part kept with it: its id stays its own
+        return known[id(part)][1]
+
+    parameters = {key: list(value) if isinstance(value, list) else value  # each model its own lists
+                  for key, value in once(model.base_part, model.base_part.to_parameters).items()}
     part = model.orientation_part
     if isinstance(part, SlipAxis):
         parameters["slip_axis"] = _listed(part.world_axis)
         parameters["tong_slip_axis"] = _listed(part.tong_axis)
     elif isinstance(part, RigidAxial):
-        parameters["door_quaternion_tong"] = _quaternion(part.door_R_tong)
+        parameters["door_quaternion_tong"] = list(once(part, lambda: _quaternion(part.door_R_tong)))
     elif isinstance(part, FixedOrientation):
-        parameters["fixed_quaternion"] = _quaternion(part.world_R_fixed)
+        parameters["fixed_quaternion"] = list(once(part, lambda: _quaternion(part.world_R_fixed)))
     return parameters
 
 
@@ -48,11 +57,11 @@ def _rms(values):
 
 
 def _fits(models, residuals, iterations):
-    fits = {}
+    fits, known = {}, {}
     for key in MODEL_KEYS:
         if key not in models:
             continue
-        fits[key] = {"parameters": _model_parameters(models[key]),
+        fits[key] = {"parameters": _model_parameters(models[key], known),
                      "rms_position_m": _rms(residuals[key]["position"]),
                      "rms_orientation_rad": _rms(residuals[key]["orientation"]),
                      "iterations": int(iterations[key])}

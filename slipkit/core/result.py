@@ -32,6 +32,21 @@ KEY_ORDER = ("base", "interaction", "parameters", "engaged", "confidence", "prob
 _TYPED = ("base", "interaction", "parameters", "probabilities", "demonstration")
 
 
+def _copied(value: Any) -> Any:
+    """A deep copy of a JSON-like tree (dicts, lists, tuples of plain values);
+    ``copy.deepcopy`` for anything else. The extras are such trees, which
+    ``deepcopy``'s bookkeeping copies several times slower."""
+    if isinstance(value, dict):
+        return {key: _copied(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_copied(item) for item in value]
+    if isinstance(value, tuple):
+        return tuple(_copied(item) for item in value)
+    if value is None or isinstance(value, (str, int, float, bool)):
+        return value
+    return copy.deepcopy(value)
+
+
 @dataclass(frozen=True, eq=False)
 class Result:
     """What recognition found in one recording.
@@ -74,7 +89,7 @@ class Result:
         parameters = self.constraint.to_parameters()
         if self.slip_axis is not None:
             parameters["slip_axis"] = [float(x) for x in self.slip_axis]
-        parameters.update(copy.deepcopy(self.parameters_extra))
+        parameters.update(_copied(self.parameters_extra))
         return parameters
 
     def _entry(self, key: str) -> dict[str, Any] | None:
@@ -124,7 +139,7 @@ class Result:
             values["probabilities"] = dict(self.probabilities)
         if self.demonstration is not None:
             values["demonstration"] = self.demonstration.to_dict()
-        values.update(copy.deepcopy(self.extras))
+        values.update(_copied(self.extras))
         ordered = {key: values.pop(key) for key in KEY_ORDER if key in values}
         ordered.update(values)
         return ordered

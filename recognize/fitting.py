@@ -134,7 +134,8 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
     starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights)
     # The closed forms ranked as they are (refining each first changes the order of
     # none but costs four times as much), the line's limit among them.
-    best = min([*starts, line], key=lambda c: nesting.circle_cost(r, c, allowed, scale))
+    line_cost = nesting.circle_cost(r, line, allowed, scale)
+    best = min([*starts, line], key=lambda c: line_cost if c is line else nesting.circle_cost(r, c, allowed, scale))
     state = [circle_fit.refine(r, weights, best, steps=2) if best is not line else line]
 
     def refit(w):
@@ -146,7 +147,7 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
 
     arc, weights, iterations = _irls(refit, residual, weights, floor_m, iterations)
     fitted = (arc.center, arc.axis, arc.radius)
-    if nesting.circle_cost(r, line, allowed, scale) < nesting.circle_cost(r, fitted, allowed, scale):
+    if line_cost < nesting.circle_cost(r, fitted, allowed, scale):
         fitted, weights = line, line_weights
     return arc_from(r, weights, *fitted), weights, iterations
 

@@ -157,9 +157,10 @@ class _Motion:
         return cls(velocity, omega, moving)
 
 
-def _residuals(model, samples, motion):
+def _residuals(model, samples, motion, poses=None):
     """Per-sample E_r, E_f (free models: the base's evidence) and E_q of one
-    model over all rows (NaN = not evaluated)."""
+    model over all rows (NaN = not evaluated); the closest poses at the pose
+    rows go into ``poses[model.key]`` (for ``_add_moment_residuals``)."""
     n = len(samples.t)
     out = {channel: np.full(n, np.nan) for channel in ("position", "force", "force_N", "orientation", "moment")}
     rows = samples.has_position
@@ -176,17 +177,21 @@ def _residuals(model, samples, motion):
         rows = samples.has_pose
         r, A = samples.position[rows], samples.world_R_tong[rows]
         r_star, A_star = model.closest_pose(r, A)
+        if poses is not None:
+            poses[model.key] = (r_star, A_star)
         out["position"][rows] = row_norms(r_star - r)
         out["orientation"][rows] = angle_between(A, A_star)
     return out
 
 
-def _add_moment_residuals(residuals, model, samples, motion, settings):
-    """E_n of one model, into its residual dictionary (N·m)."""
+def _add_moment_residuals(residuals, model, samples, motion, settings, pose):
+    """E_n of one model, into its residual dictionary (N·m); ``pose``: its
+    closest poses at the pose rows (``_residuals``), which hold the wrench rows."""
     use = np.flatnonzero(samples.has_wrench & np.all(np.isfinite(motion.omega), axis=1))
     if use.size == 0:
         return
-    r_star, A_star = model.closest_pose(samples.position[use], samples.world_R_tong[use])
+    at_pose = (np.cumsum(samples.has_pose) - 1)[use]  # each wrench row among the pose rows
+    r_star, A_star = pose[0][at_pose], pose[1][at_pose]
     unexplained = evidence.moment_residual(model, r_star, A_star, samples.force[use], samples.moment[use],
                                            motion.velocity[use], motion.omega[use], settings.wrench_length_m)
     residuals["moment"][use] = row_norms(unexplained)
@@ -273,7 +278,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     models = _fit_catalogue(samples, parts, iterations, noise, levels, settings,
                             hand["pivot"] if hand is not None else None)
     motion = _Motion.of(samples, noise, settings)
-    residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
+    poses = {}
+    residuals = {key: _residuals(models[key], samples, motion, poses) for key in MODEL_KEYS if key in models}
 
     base_counts = _base_counts(residuals, samples, levels)
     mu_k = recording.mu_k
@@ -283,7 +289,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments
             for m in INTERACTIONS:
-                _add_moment_residuals(residuals[f"{base}/{m}"], models[f"{base}/{m}"], samples, motion, settings)
+                _add_moment_residuals(residuals[f"{base}/{m}"], models[f"{base}/{m}"], samples, motion, settings,
+                                      poses[f"{base}/{m}"])
         counts = _interaction_counts(residuals, models, base, levels, settings)
         p_residual = selection.residual_probabilities({m: c["total"] for m, c in counts.items()}, settings)
         valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)

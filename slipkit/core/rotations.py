@@ -135,6 +135,9 @@ def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray
     (in Frobenius norm) to ``sum w_i R_i``, found by SVD."""
     total = np.einsum("n,nij->ij", weights, world_R_samples)
     U, _, Vt = np.linalg.svd(total)
-    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt))])
+    # det(U Vt) is ±1 (both orthogonal), so the triple product's sign is LU's:
+    # np.linalg.det's fixed cost is most of a 3x3 mean's.
+    (a, b, c), (d, e, f), (g, h, i) = (U @ Vt).tolist()
+    D = np.diag([1.0, 1.0, np.sign(a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g))])
     world_R_mean: np.ndarray = U @ D @ Vt
     return world_R_mean

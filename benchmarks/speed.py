@@ -1,6 +1,7 @@
 """Speed of recognition against another checkout of slipkit, run alternately.
 
     python benchmarks/speed.py --baseline DIR [--rounds 3] [--batch 200]
+    python benchmarks/speed.py --baseline DIR --paired 40
 
 ``DIR`` is another checkout of this repository (for example
 ``git worktree add /tmp/slipkit-base <commit>``), run with this
@@ -37,7 +38,7 @@ sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in str(getattr(f,
 sys.path.insert(0, sys.argv[1])
 """
 
-RECOGNIZE = PRELUDE + """
+RECORDINGS = PRELUDE + """
 import dataclasses, json, time
 import numpy as np
 from recognize.recognizer import recognize
@@ -55,6 +56,9 @@ recordings = []
 for _ in range(5):
     scenario = dataclasses.replace(random_scenario("axial", "slip", rng), duration_s=5.0)
     recordings.append(recording_from_columns(simulate(scenario, seed=int(rng.integers(2**31))).columns, DEFAULT_TONGS))
+"""
+
+RECOGNIZE = RECORDINGS + """
 times = []
 for recording in recordings:
     recognize(recording)
@@ -63,6 +67,18 @@ for recording in recordings:
         recognize(recording)
     times.append((time.process_time() - start) / 5)
 print(json.dumps(times))
+"""
+
+# A worker that, for each line on stdin, times the five recordings once each (ms per recognition).
+PAIRED = RECORDINGS + """
+for recording in recordings:
+    recognize(recording)
+print("ready", flush=True)
+for line in sys.stdin:
+    start = time.process_time()
+    for recording in recordings:
+        recognize(recording)
+    print(json.dumps(1e3 * (time.process_time() - start) / len(recordings)), flush=True)
 """
 
 BATCH = PRELUDE + """
@@ -96,6 +112,44 @@ def batch_rates(tree: Path, files: list[str]) -> tuple[float, float]:
     return len(files) / float(cpu), len(files) / float(wall)
 
 
+def paired_ms(trees: dict, turns: int) -> dict:
+    """ms per ``recognize()`` of each tree, ``turns`` times: one persistent process per
+    tree, told in turn (the order swapped every turn) to time the five recordings, so both
+    see the same load within a fraction of a second."""
+    workers = {name: subprocess.Popen([sys.executable, "-c", PAIRED, str(tree)], stdin=subprocess.PIPE,
+                                      stdout=subprocess.PIPE, text=True, env=_environment())
+               for name, tree in trees.items()}
+    for worker in workers.values():
+        worker.stdout.readline()  # "ready"
+    times = {name: [] for name in trees}
+    for turn in range(turns):
+        for name in (list(trees) if turn % 2 == 0 else list(trees)[::-1]):
+            workers[name].stdin.write("time\n")
+            workers[name].stdin.flush()
+            times[name].append(json.loads(workers[name].stdout.readline()))
+    for worker in workers.values():
+        worker.stdin.close()
+        worker.wait()
+    return times
+
+
+def _spread(values) -> str:
+    ordered = sorted(values)
+    def at(fraction):
+        return ordered[int(fraction * (len(ordered) - 1))]
+    return f"median {at(0.5):.2f} (p10 {at(0.1):.2f}, p90 {at(0.9):.2f}, min {ordered[0]:.2f})"
+
+
+def report_paired(trees: dict, turns: int) -> None:
+    load = " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    times = paired_ms(trees, turns)
+    print(f"paired recognize() ({turns} turns x 5 recordings, load average {load} at the start):")
+    for name, values in times.items():
+        print(f"  {name:<10} ms CPU per recognize(): {_spread(values)}")
+    ratios = [theirs / ours for theirs, ours in zip(times["baseline"], times["this tree"])]
+    print(f"  speed-up per turn (baseline / this tree): {_spread(ratios)}")
+
+
 def write_batch(folder: Path, count: int) -> list[str]:
     import dataclasses
 
@@ -121,8 +175,13 @@ def main():
     parser.add_argument("--baseline", required=True, type=Path, help="another checkout of slipkit")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--batch", type=int, default=200)
+    parser.add_argument("--paired", type=int, default=0, metavar="TURNS",
+                        help="only recognize(), TURNS alternating turns of two persistent processes")
     args = parser.parse_args()
     trees = {"this tree": HERE, "baseline": args.baseline.resolve()}
+    if args.paired:
+        report_paired(trees, args.paired)
+        return
     with tempfile.TemporaryDirectory() as folder:
         files = write_batch(Path(folder), args.batch)
         ratios = []

@@ -20,10 +20,23 @@ the hand (rigid) involves (``handle_torque_Nm``).
 - rigid: keep the handle from turning as well:
   ``N_rigid = s sqrt(f_t^2 + (tau / r)^2) / (2 mu)``.
 
-``mu`` is the one given by hand (``GripSettings.mu``, ``slipkit plan --mu``;
-labelled "given"), else the recognized kinetic friction coefficient ``mu_k``
-(result key ``friction.mu_k_median``; "recognized"), else ``default_mu``
-(0.58, the paper's expected sliding friction of the tong pads; "default").
+Which ``mu``. The result's friction-to-grip ratio (``friction.mu_k_median``)
+means different things by what the handle did while it was measured:
+
+- in a demonstration where the handle slid in the grasp (slip, free), the pads'
+  friction was at its Coulomb limit, so the ratio *is* the kinetic coefficient
+  ``mu_k`` ("recognized");
+- in a rigid one the contact never slid: friction was below ``mu N``, so the
+  ratio only says ``mu >= ratio`` (a lower bound). A gentle demonstration gives a
+  small ratio (0.02) that says nothing about how slippery the pads are; taking
+  it as ``mu`` would ask many times the gripper's rating. The planner uses
+  ``max(default_mu, bound)`` ("default", or "recognized lower bound" when the
+  bound is the larger).
+
+``mu`` given by hand (``GripSettings.mu``, ``slipkit plan --mu``) overrides
+both ("given"); without any ratio it is ``default_mu`` (0.58, the paper's
+expected sliding friction of the tong pads; "default"). The lower bound, when
+there is one, is reported beside the ``mu`` used (``mu_lower_bound``).
 
 The gripper has a force range (``robots.limits``: the Panda hand 70 N
 continuous, 140 N peak, ...): the commanded force is at least its minimum,
@@ -58,14 +71,16 @@ class GripProfile:
     force_N: np.ndarray        # (N,) commanded grip force per sample
     turn_limit_N: np.ndarray   # (N,) slip/free: grip above which the handle stops turning
     mu: float
-    mu_source: str             # "given", "recognized" or "default"
+    mu_source: str             # "given", "recognized", "recognized lower bound" or "default"
+    mu_lower_bound: float | None  # a rigid demonstration's friction-to-grip ratio (never slid)
     window_ok: bool            # slip/free: force < turn_limit at every sample
     max_force_N: float         # the gripper's continuous rating
     within_rating: bool        # force <= max_force_N at every sample
 
     def summary(self) -> dict:
         return {"min_N": float(self.force_N.min()), "max_N": float(self.force_N.max()),
-                "mu": self.mu, "mu_source": self.mu_source, "window_ok": self.window_ok,
+                "mu": self.mu, "mu_source": self.mu_source, "mu_lower_bound": self.mu_lower_bound,
+                "window_ok": self.window_ok,
                 "gripper_max_N": self.max_force_N, "within_rating": self.within_rating}
 
 
@@ -77,13 +92,29 @@ def path_acceleration(t: np.ndarray, positions: np.ndarray) -> np.ndarray:
     return np.linalg.norm(np.gradient(velocity, t, axis=0), axis=1)
 
 
-def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
-                 mu_k: float | None, settings: GripSettings = GripSettings()) -> GripProfile:
-    """Grip force (N) per sample for ``strategy`` along the time-scaled path."""
+def friction_coefficient(ratio: float | None, slid: bool, settings: GripSettings = GripSettings()):
+    """(mu, source, lower bound or None) from the demonstration's friction-to-grip
+    ``ratio`` measured while the handle ``slid`` in the grasp or not (module docstring)."""
+    bound = ratio if ratio and not slid else None
     if settings.mu is not None:
-        mu, source = settings.mu, "given"
-    else:
-        mu, source = (mu_k, "recognized") if mu_k else (settings.default_mu, "default")
+        return float(settings.mu), "given", bound
+    if ratio and slid:
+        return float(ratio), "recognized", None
+    if bound is not None and bound > settings.default_mu:
+        return float(bound), "recognized lower bound", bound
+    return float(settings.default_mu), "default", bound
+
+
+def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
+                 mu_k: float | None, settings: GripSettings = GripSettings(),
+                 slid: bool = True) -> GripProfile:
+    """Grip force (N) per sample for ``strategy`` along the time-scaled path.
+
+    ``mu_k``: the demonstration's friction-to-grip ratio, measured while the
+    handle ``slid`` in the grasp (the kinetic coefficient) or not (a rigid
+    demonstration: a lower bound only).
+    """
+    mu, source, bound = friction_coefficient(mu_k, slid, settings)
     f_t = settings.load_force_N + settings.handle_mass_kg * path_acceleration(t, positions)
     turn_limit = np.hypot(f_t, settings.handle_torque_Nm / settings.handle_radius_m) / (2 * mu)
     if strategy == "rigid":
@@ -92,6 +123,7 @@ def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
     else:
         force = np.maximum(settings.safety_factor * f_t / (2 * mu), settings.min_force_N)
         window_ok = bool(np.all(force < turn_limit))
-    return GripProfile(force_N=force, turn_limit_N=turn_limit, mu=float(mu), mu_source=source,
+    return GripProfile(force_N=force, turn_limit_N=turn_limit, mu=mu, mu_source=source,
+                       mu_lower_bound=bound,
                        window_ok=window_ok, max_force_N=float(settings.max_force_N),
                        within_rating=bool(np.all(force <= settings.max_force_N)))

@@ -259,7 +259,8 @@ def _plan_from(problem: _Problem, start: Start, full_rate: bool = True) -> Traje
     world_positions = fine.P @ world_R_base.T + world_T_base.translation
     grip_settings = replace(problem.options.grip, min_force_N=arm.limits.grip_min_N,
                             max_force_N=arm.limits.grip_continuous_N)
-    grip = grip_profile(problem.rule.name, timing.t, world_positions, task.mu_k, grip_settings)
+    grip = grip_profile(problem.rule.name, timing.t, world_positions, task.mu_k, grip_settings,
+                        slid=task.interaction != "rigid")
     resolution = problem.options.collision_resolution_rad
     collision = problem.workspace.self_collision.first_along(fine.Q, resolution)
     contact = (problem.contact.first_along(fine.Q, resolution) if problem.contact is not None

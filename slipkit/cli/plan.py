@@ -71,8 +71,9 @@ def _add_common(parser) -> None:
     parser.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
                         help="slowest allowed, as a multiple of the demonstrated time (default 10)")
     parser.add_argument("--mu", type=float, metavar="MU",
-                        help="friction coefficient for the grip force (default: recognized "
-                             "mu_k, else 0.58)")
+                        help="friction coefficient for the grip force (default: the recognized "
+                             "mu_k of a slip demonstration; a rigid one's ratio is only a lower "
+                             "bound: max(bound, 0.58))")
     parser.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
                         help="handle radius for the grip force (default 0.015 m)")
     parser.add_argument("--load-force", type=float, default=10.0, metavar="N",

@@ -65,3 +65,24 @@ def test_the_gripper_rating_bounds_the_force():
     floor = grip_profile("slip", t, p, mu_k=0.5, settings=GripSettings(min_force_N=20.0))
     assert np.all(floor.force_N >= 20.0)
     assert floor.window_ok == bool(np.all(floor.force_N < floor.turn_limit_N))
+
+
+def test_a_slip_demonstration_measures_mu_a_rigid_one_only_bounds_it():
+    t, p = path()
+    slid = grip_profile("rigid", t, p, mu_k=0.4, slid=True)
+    assert slid.mu == 0.4 and slid.mu_source == "recognized" and slid.mu_lower_bound is None
+    # A gentle rigid demonstration: friction / grip 0.019 never slid, so mu >= 0.019 is all it says.
+    held = grip_profile("rigid", t, p, mu_k=0.019, slid=False, settings=GripSettings(max_force_N=70.0))
+    assert held.mu == pytest.approx(0.58) and held.mu_source == "default"
+    assert held.mu_lower_bound == 0.019 and held.within_rating
+    # Taking the ratio as mu asks 0.58 / 0.019 = 30x the force, far beyond the rating.
+    wrong = grip_profile("rigid", t, p, mu_k=0.019, slid=True, settings=GripSettings(max_force_N=70.0))
+    assert wrong.force_N == pytest.approx(held.force_N * 0.58 / 0.019) and not wrong.within_rating
+
+
+def test_a_lower_bound_above_the_default_is_used_and_labelled():
+    t, p = path()
+    grip = grip_profile("rigid", t, p, mu_k=0.9, slid=False)
+    assert grip.mu == 0.9 and grip.mu_source == "recognized lower bound"
+    given = grip_profile("rigid", t, p, mu_k=0.9, slid=False, settings=GripSettings(mu=0.3))
+    assert given.mu == 0.3 and given.mu_source == "given" and given.summary()["mu_lower_bound"] == 0.9

@@ -32,6 +32,24 @@ The robot starts and ends at rest: at an end where the demonstration is at
 rest already (every joint slower than :data:`REST_SPEED` at the demonstrated
 pace), at the demonstrated pace, ``s' = 1``; elsewhere ``s' = 0``.
 
+At rest in acceleration too (the ramp). Stopping at ``s' = 0`` alone lets the
+last sample interval brake at the full acceleration limit: a joint path that
+still moves at 0.05 rad/s one sample before the end stops within that sample,
+with up to 3 rad/s^2 at the last point. So each end is a ramp of about
+:data:`RAMP_TIME_S`: a start (or stop) from rest with constant jerk ``J`` has,
+at joint travel ``p`` along its path from the end, speed at most
+``v(p) = (J^(1/3) / 2) (6 p)^(2/3)`` (``a = J t``, ``v = J t^2 / 2``,
+``p = J t^3 / 6``), then, once at the acceleration limit,
+``sqrt(v1^2 + 2 a (p - p1))``; and zero acceleration at the end itself. Each
+joint's ``|q' s'|`` is held under ``v(p)`` near both ends, with ``J`` the jerk
+that reaches the joint's speed near that end (its largest ``|q'|`` within
+``RAMP_TIME_S`` of demonstrated time, ``v``) in ``RAMP_TIME_S``
+(``J = 4 v / T^2``, a triangle of acceleration), at most the acceleration
+limit in :data:`RAMP_TIME_S` / 4. The speed thus falls over tens of samples,
+not in the last one, and the first and last samples are written with zero
+velocity and acceleration. A demonstration that starts gently (a minimum-jerk
+one) is below the bound and keeps its timing.
+
 Because ``s' = 1 / c`` everywhere (uniform scaling by the smallest ``c`` that
 fits) is one of the timings TOPP-RA chooses from, the result is never longer
 than uniform scaling, up to the rest-to-rest ends and the grid (both reported:
@@ -57,6 +75,8 @@ _UNBOUNDED = 1e9
 TIMING_ATTEMPTS = 6
 #: Joint speed (rad/s) below which the demonstration counts as at rest at an end.
 REST_SPEED = 1e-3
+#: Time (s) of the ramp from rest at either end (module docstring).
+RAMP_TIME_S = 0.2
 
 
 @dataclass(frozen=True)
@@ -160,6 +180,34 @@ def _at_samples(t_demo, grid, x_grid):
     return x, np.diff(x) / (2 * np.diff(t_demo))  # exact: x is linear in s, slope 2 s''
 
 
+def ramp_speed(travel: np.ndarray, acceleration: np.ndarray, jerk: np.ndarray) -> np.ndarray:
+    """The fastest speed at ``travel`` from rest with jerk at most ``jerk`` and
+    acceleration at most ``acceleration`` (per joint, broadcast): constant jerk
+    until the acceleration limit (``t1 = a / J``), constant acceleration after."""
+    v1, p1 = acceleration**2 / (2 * jerk), acceleration**3 / (6 * jerk**2)
+    jerk_phase = np.cbrt(jerk) / 2 * np.cbrt(6 * travel) ** 2
+    return np.where(travel <= p1, jerk_phase,
+                    np.sqrt(v1**2 + 2 * acceleration * np.maximum(travel - p1, 0.0)))
+
+
+def ramp_bound(t_demo: np.ndarray, Q: np.ndarray, dq: np.ndarray,
+               acceleration: np.ndarray) -> np.ndarray:
+    """(N,) the largest s'^2 at each sample that keeps every joint under the
+    ramp's speed at its travel from either end (module docstring)."""
+    steps = np.abs(np.diff(Q, axis=0))  # travel along the path, not displacement: a joint
+    from_start = np.vstack([np.zeros(Q.shape[1]), np.cumsum(steps, axis=0)])  # may turn back
+    bound = np.full(len(t_demo), np.inf)
+    moving = np.abs(dq) > REST_SPEED
+    for travel, near in ((from_start, t_demo <= RAMP_TIME_S),
+                         (from_start[-1] - from_start, t_demo >= t_demo[-1] - RAMP_TIME_S)):
+        end_speed = np.abs(dq[near]).max(axis=0)
+        jerk = np.clip(4 * end_speed / RAMP_TIME_S**2, 1e-9, 4 * acceleration / RAMP_TIME_S)
+        speed = ramp_speed(travel, acceleration, jerk)
+        ratio = np.where(moving, speed / np.where(moving, np.abs(dq), 1.0), np.inf)
+        bound = np.minimum(bound, np.square(ratio.min(axis=1)))
+    return bound
+
+
 def _times(t_demo, x) -> np.ndarray:
     """Sample times for s'^2 = x: constant s'' between samples gives dt = 2 ds / (s'_a + s'_b)."""
     sd = np.sqrt(x)
@@ -187,6 +235,17 @@ def _sample_excess(qd, qdd_before, qdd_after, fd_acceleration, velocity_limit,
                                 np.abs(qdd_after) / acceleration_limit]).max(axis=1)
     excess[1:-1] = np.maximum(excess[1:-1], (np.abs(fd_acceleration) / acceleration_limit).max(axis=1))
     return excess
+
+
+def _at_rest_ends(qdd: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The accelerations with zero at an end reached at rest (s' = 0): the ramp's
+    jerk-limited stop has none there; the constant-s'' interval beside it is the
+    mean over that interval, which its neighbour sample carries."""
+    qdd = qdd.copy()
+    for k in (0, -1):
+        if x[k] == 0.0:
+            qdd[k] = 0.0
+    return qdd
 
 
 def finite_difference_acceleration(t: np.ndarray, Q: np.ndarray) -> np.ndarray:
@@ -227,6 +286,7 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
                            np.arange(n - ends_width, n)])
     below = margin
     for _ in range(TIMING_ATTEMPTS):
+        ramp = ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below))
         x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid], velocity_limit * (1 - below),
                                acceleration_limit * (1 - below), *ends)
         if x_grid is None and any(ends):
@@ -234,14 +294,16 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
             continue
         if x_grid is None:
             break
-        x, u = _at_samples(t_demo, t_demo[grid], x_grid)
+        x, u = _at_samples(t_demo, t_demo[grid], np.minimum(x_grid, ramp[grid]))
+        x = np.minimum(x, ramp)
+        u = np.diff(x) / (2 * np.diff(t_demo))
         qd, qdd_before, qdd_after = _joint_motion(dq, ddq, x, u)
         t = _times(t_demo, x)
         excess = _sample_excess(qd, qdd_before, qdd_after, finite_difference_acceleration(t, Q),
                                 velocity_limit, acceleration_limit)
         if excess.max() <= 1 + 1e-9:
-            return Timing(t, qd, (qdd_before + qdd_after) / 2, np.sqrt(x), float(t[-1]),
-                          float(t_demo[-1]), uniform_duration, "toppra")
+            return Timing(t, qd, _at_rest_ends((qdd_before + qdd_after) / 2, x), np.sqrt(x),
+                          float(t[-1]), float(t_demo[-1]), uniform_duration, "toppra")
         # Where a limit is exceeded, every sample within a stride becomes a grid
         # point (the coarse grid missed a sharp bend of the joint path there);
         # where they all are already, what is left is the samples' differences

@@ -78,7 +78,8 @@ def test_door_tool_point_follows_the_recognized_arc(independent_tool_poses, door
     assert off_circle.max() < POSITION_TOL
     # Where the demonstration was at that (demonstrated) time.
     demo = result["demonstration"]
-    t_demo = np.asarray(traj["t"]) / traj["time_scale"]
+    # Sample k is the demonstration at k / rate (the timing moves samples, not the path).
+    t_demo = np.linspace(0.0, demo["t"][-1] - demo["t"][0], len(traj["t"]))
     expected = np.interp(t_demo, np.asarray(demo["t"]) - demo["t"][0], demo["coordinate"])
     along = params["radius"] * np.abs(angle - expected)
     assert along.max() < POSITION_TOL + RESAMPLING_SLACK
@@ -125,7 +126,8 @@ def test_drawer_rigid_follows_the_recognized_line_and_keeps_the_hand_still(indep
     off_line = np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1)
     assert off_line.max() < POSITION_TOL
     demo = result["demonstration"]
-    t_demo = np.asarray(traj["t"]) / traj["time_scale"]
+    # Sample k is the demonstration at k / rate (the timing moves samples, not the path).
+    t_demo = np.linspace(0.0, demo["t"][-1] - demo["t"][0], len(traj["t"]))
     expected = np.interp(t_demo, np.asarray(demo["t"]) - demo["t"][0], demo["coordinate"])
     assert np.abs(offset @ direction - expected).max() < POSITION_TOL + RESAMPLING_SLACK
     assert Rotation.from_matrix(np.transpose(R[:1], (0, 2, 1)) @ R).magnitude().max() < ORIENTATION_TOL

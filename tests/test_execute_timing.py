@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from execute.timing import REST_SPEED, retime, uniform_scale
+from execute.timing import RAMP_TIME_S, REST_SPEED, ramp_speed, retime, uniform_scale
 
 
 def _min_jerk(n, duration):
@@ -22,13 +22,17 @@ def _finite_differences(t, Q):
 def test_bang_bang_line_matches_the_closed_form():
     # One joint along a straight line, demonstrated far too fast: the fastest
     # rest-to-rest motion is accelerate at a, cruise at v, brake at a:
-    # T = L / v + v / a (when L > v^2 / a).
+    # T = L / v + v / a (when L > v^2 / a), plus the ramps at the two ends: from
+    # rest with jerk J (here its cap, 4 a / RAMP_TIME_S) until the acceleration reaches a,
+    # which reaches cruise a / 2J later and a^3 / 24 J^2 further than the bang-bang start.
     length, v, a = 2.0, 1.0, 4.0
-    t_demo = np.linspace(0.0, 0.5, 501)
+    jerk = 4 * a / RAMP_TIME_S
+    t_demo = np.linspace(0.0, 0.5, 2001)
     Q = (length * t_demo / t_demo[-1])[:, None]
     timing = retime(t_demo, Q, np.array([v]), np.array([a]), margin=0.0)
     assert timing.method == "toppra"
-    assert timing.duration_s == pytest.approx(length / v + v / a, rel=0.01)
+    ramps = 2 * (a / (2 * jerk) - a**3 / (24 * jerk**2 * v))
+    assert timing.duration_s == pytest.approx(length / v + v / a + ramps, rel=0.015)
 
 
 def test_slow_demonstration_keeps_its_timing():
@@ -87,3 +91,33 @@ def test_uniform_scale_closed_form():
     # Speed asks 2x, acceleration sqrt(16 / 4) = 2x as well; limits (1, 1), (1, 4).
     assert uniform_scale(dq, ddq, np.array([1.0, 1.0]), np.array([1.0, 4.0])) == pytest.approx(2.0)
     assert uniform_scale(dq / 10, ddq / 100, np.ones(2), np.full(2, 4.0)) == 1.0
+
+
+def test_ramp_speed_is_constant_jerk_then_constant_acceleration():
+    # Integrate a = min(J t, a_max) from rest and compare speed at equal travel.
+    jerk, a_max, dt = 50.0, 5.0, 1e-5
+    t = np.arange(0, 0.5, dt)
+    acceleration = np.minimum(jerk * t, a_max)
+    speed = np.cumsum(acceleration) * dt
+    travel = np.cumsum(speed) * dt
+    assert ramp_speed(travel[::1000], a_max, jerk) == pytest.approx(speed[::1000], rel=2e-3, abs=1e-6)
+
+
+def test_a_path_still_moving_at_its_ends_comes_to_rest_over_a_ramp():
+    # The case: the joint path moves at 0.05 rad/s at the demonstrated pace up to
+    # its last sample. Braking within the last sample asked 2.5 rad/s^2 there.
+    t_demo = np.linspace(0.0, 5.0, 501)
+    Q = np.column_stack([0.05 * t_demo, -0.03 * t_demo])
+    timing = retime(t_demo, Q, np.full(2, 2.0), np.full(2, 15.0))
+    velocity, accel = _finite_differences(timing.t, Q)
+    # Written: at rest in velocity and acceleration at both ends.
+    assert np.all(timing.qd[[0, -1]] == 0.0) and np.all(timing.qdd[[0, -1]] == 0.0)
+    # By differences of the written samples: the speed falls over the last RAMP_TIME_S/2
+    # or more, never by more than a third of 0.05 rad/s in one sample, and the
+    # acceleration stays a fraction of the 2.5 rad/s^2 a one-sample stop needs.
+    for end in (velocity[:, 0], velocity[::-1, 0]):
+        ramping = np.flatnonzero(end < 0.05 * 0.999)
+        assert len(ramping) >= 5 and np.max(np.abs(np.diff(end[:12]))) < 0.05 / 3
+    assert np.max(np.abs(accel)) < 1.0
+    # The time a ramp costs: under RAMP_TIME_S at each end.
+    assert 5.0 < timing.duration_s < 5.0 + 2 * RAMP_TIME_S

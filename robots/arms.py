@@ -29,6 +29,7 @@ import numpy as np
 
 from robots.exceptions import RobotsError
 from robots.limits import ArmLimits, default_limits, limits_for
+from robots.packages import find_packages, pinocchio_package_dirs, resolve_urdf
 
 #: Name of the frame added to every reduced model at the tool point.
 TOOL_FRAME_NAME = "slipkit_tool"
@@ -275,9 +276,22 @@ def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
     path = os.path.realpath(urdf_path)
     if not os.path.isfile(path):
         raise RobotsError(f"{urdf_path}: no such URDF file", file=urdf_path)
-    dirs = [os.path.realpath(d) for d in package_dirs] or [os.path.dirname(path)]
     try:
-        model, collision_model, visual_model = pin.buildModelsFromUrdf(path, dirs)
+        with open(path, encoding="utf-8") as file:
+            text = file.read()
+    except (OSError, UnicodeDecodeError) as error:
+        raise RobotsError(f"{urdf_path}: cannot read: {error}", file=urdf_path) from error
+    # package:// resolved as ROS does (robots.packages), then given to Pinocchio as
+    # absolute paths: its own search wants the folder above each package.
+    folders = find_packages(urdf_path, text, package_dirs)
+    resolved = resolve_urdf(urdf_path, text, folders)
+    dirs = pinocchio_package_dirs(folders) or [os.path.dirname(path)]
+    try:
+        model = pin.buildModelFromXML(resolved)
+        collision_model = pin.buildGeomFromUrdfString(model, resolved, pin.GeometryType.COLLISION,
+                                                     package_dirs=dirs)
+        visual_model = pin.buildGeomFromUrdfString(model, resolved, pin.GeometryType.VISUAL,
+                                                  package_dirs=dirs)
     except Exception as error:  # Pinocchio raises ValueError/RuntimeError for bad files
         raise RobotsError(f"{urdf_path}: cannot build a model: {error}", file=urdf_path) from error
     q0 = np.clip((model.lowerPositionLimit + model.upperPositionLimit) / 2, -np.pi, np.pi)

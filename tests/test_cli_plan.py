@@ -251,3 +251,24 @@ def test_environment_flags_state_the_settings_defaults():
     settings = EnvironmentSettings()
     for _, key, _, default in ENVIRONMENT_FLAGS:
         assert getattr(settings, key) == default
+
+
+def test_a_user_urdf_finds_its_packages_or_says_where_it_looked(door_file, tmp_path, capsys):
+    import shutil
+
+    from robots.arms import load_arm
+
+    panda = load_arm("panda")
+    out = tmp_path / "traj.json"
+    # No --package-dir: the URDF lies inside its package (example-robot-data's folder).
+    args = ["plan", str(door_file), "--strategy", "slip", "--urdf", panda.urdf_path,
+            "--tool-frame", "panda_hand_tcp", "--no-environment", "-o", str(out)]
+    assert main(args) == 0 and json.loads(out.read_text())["feasible"]
+    # Copied out of its package: one line naming --package-dir and where it looked; exit 2.
+    alone = tmp_path / "panda.urdf"
+    shutil.copy(panda.urdf_path, alone)
+    capsys.readouterr()
+    args[args.index(panda.urdf_path)] = str(alone)
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--package-dir" in err and "ROS_PACKAGE_PATH" in err

@@ -1,38 +1,121 @@
-"""A trajectory for robots: CSV, the ROS ``trajectory_msgs/JointTrajectory`` layout as YAML, a ROS 2 bag.
+"""A trajectory for robots: JSON, CSV, a ROS JointTrajectory, a MoveIt DisplayTrajectory.
 
-All three read the trajectory's JSON form (:meth:`execute.trajectory.Trajectory.to_dict`)
-and write whole files or nothing (``slipkit.core.files``' atomic writers; a bag
-is written into a temporary folder beside the target and renamed).
+All read the trajectory's JSON form (:meth:`execute.trajectory.Trajectory.to_dict`)
+and write whole files or nothing (``slipkit.core.files``' atomic writers). The
+ROS 2 bag is :mod:`execute.ros_bag`.
 
-- **CSV**: one row per sample: ``t``, then ``q_<joint>``, ``qd_<joint>``,
+- **json**: the contract's trajectory (section 4) with slipkit's additions.
+- **csv**: one row per sample: ``t``, then ``q_<joint>``, ``qd_<joint>``,
   ``qdd_<joint>`` per joint (rad, rad/s, rad/s^2), ``grip_force_N``.
-- **ROS YAML**: ``robot``, ``feasible`` and ``segments``, a list of
-  ``{strategy, trajectory}`` where ``trajectory`` is a JointTrajectory message
-  (``header``, ``joint_names``, ``points`` with ``positions``, ``velocities``,
-  ``accelerations``, ``effort`` and ``time_from_start`` as ``sec``/``nanosec``).
-  A plan is one strategy, so one segment; times restart at 0 in each segment.
-- **ROS 2 bag** (``rosbags``, sqlite3 storage, ROS 2 Humble message
-  definitions): one ``trajectory_msgs/msg/JointTrajectory`` message per
-  segment on :data:`BAG_TOPIC`.
+- **ros**: exactly one ``trajectory_msgs/msg/JointTrajectory`` as YAML, fields as
+  the message defines them (:mod:`execute.ros_messages`), what ``ros2 topic pub
+  TOPIC trajectory_msgs/msg/JointTrajectory "$(cat FILE)"`` takes.
+- **moveit**: one ``moveit_msgs/msg/DisplayTrajectory`` as YAML (the trajectory and
+  the robot state at its start), for RViz's trajectory display
+  (``/display_planned_path``).
+
+The format follows the output's extension (``.json``, ``.csv``; ``.yaml`` or
+``.yml``: ros, or moveit when asked); a format that the extension contradicts is
+refused. Numbers in YAML: positions to 1e-7 rad, speeds to 1e-6 rad/s,
+accelerations to 1e-5 rad/s^2 (a 5 s, 100 Hz, 7-joint plan is about 150 KB).
 """
 
 from __future__ import annotations
 
 import io
+import json
 import os
-import shutil
-import tempfile
+from dataclasses import dataclass
 
 import numpy as np
 
 from execute.exceptions import ExecuteError
-from slipkit.core.files import write_json_atomically, write_text_atomically
+from execute.ros_messages import WORLD_FRAME, display_trajectory, joint_trajectory, plain
+from slipkit.core.files import check_output_path, write_json_atomically, write_text_atomically
 
-BAG_TOPIC = "/slipkit/joint_trajectory"
-FORMATS = ("json", "csv", "ros")
+FORMATS = ("json", "csv", "ros", "moveit")
+#: The formats each extension may hold (the first when none is asked for).
+EXTENSIONS = {".json": ("json",), ".csv": ("csv",), ".yaml": ("ros", "moveit"),
+              ".yml": ("ros", "moveit")}
+#: Decimal places in YAML by field (module docstring); other numbers as they are.
+_DECIMALS = {"positions": 7, "position": 7, "velocities": 6, "accelerations": 5}
 
 
-def _array(data: dict, key: str, shape) -> np.ndarray:
+@dataclass(frozen=True)
+class RosFrames:
+    """What ROS outputs need beyond the trajectory: the arm's base link (``frame_id``)
+    and its pose in the world, the URDF's robot name (MoveIt's ``model_id``) and the
+    start time, ns since the epoch."""
+    base_frame: str
+    world_pose_base_frame: dict    # {"position", "quaternion"}
+    model_id: str
+    stamp_ns: int = 0
+
+
+def ros_frames(model, data: dict, stamp_ns: int = 0) -> RosFrames:
+    """:class:`RosFrames` for ``data`` planned on the Pinocchio ``model``: the base link
+    is the first link fixed to the model's root that is not called ``world`` (a UR
+    URDF's root link is ``world``, its base ``base_link``)."""
+    import pinocchio as pin
+
+    fixed = [f for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == 0]
+    frame = next((f for f in fixed if f.name != WORLD_FRAME), fixed[0])
+    base = data["base_placement"]
+    world_T_root = pin.XYZQUATToSE3(np.r_[base["position"], base["quaternion"]])
+    world_T_frame = world_T_root * frame.placement
+    xyz_quaternion = pin.SE3ToXYZQUAT(world_T_frame)
+    pose = {"position": xyz_quaternion[:3].tolist(), "quaternion": xyz_quaternion[3:].tolist()}
+    return RosFrames(frame.name, pose, model.name, int(stamp_ns))
+
+
+def output_format(path: str, fmt: str | None) -> str:
+    """The format to write ``path`` in: ``fmt`` when the extension allows it, else
+    the extension's; an error when they disagree."""
+    extension = os.path.splitext(path)[1].lower()
+    allowed = EXTENSIONS.get(extension)
+    if fmt is not None and fmt not in FORMATS:
+        raise ExecuteError(f"unknown format '{fmt}' (one of {', '.join(FORMATS)})", key="--format")
+    if allowed is None:
+        return fmt or "json"
+    if fmt is not None and fmt not in allowed:
+        raise ExecuteError(f"-o {path}: a {extension} file holds {' or '.join(allowed)}, not "
+                           f"--format {fmt} (name it .{_extension_of(fmt)}, or leave --format out)",
+                           key="--format")
+    return fmt or allowed[0]
+
+
+def _extension_of(fmt: str) -> str:
+    return next(ext[1:] for ext, formats in EXTENSIONS.items() if fmt in formats)
+
+
+def strategy_path(path: str, strategy: str) -> str:
+    """``STEM.STRATEGY.EXT`` beside ``path`` (``OUT.STRATEGY`` for a folder-like name)."""
+    stem, extension = os.path.splitext(path.rstrip(os.sep))
+    return f"{stem}.{strategy}{extension}"
+
+
+def check_outputs(paths) -> None:
+    """Before planning: every file output can be written (its folder exists and it
+    is not a folder, device or other special file)."""
+    for path in paths:
+        check_output_path(path, ExecuteError)
+
+
+def to_csv(data: dict) -> str:
+    t = np.asarray(data["t"], dtype=float)
+    q = np.asarray(data["q"], dtype=float)
+    columns = [_column(data, key, q.shape) for key in ("qd", "qdd")]
+    names = data["joint_names"]
+    grip = _column(data, "grip_force_N", t.shape)
+    header = (["t"] + [f"q_{n}" for n in names] + [f"qd_{n}" for n in names]
+              + [f"qdd_{n}" for n in names] + ["grip_force_N"])
+    stream = io.StringIO()
+    np.savetxt(stream, np.column_stack([t, q, *columns, grip]), delimiter=",",
+               header=",".join(header), comments="", fmt="%.9g")
+    return stream.getvalue()
+
+
+def _column(data: dict, key: str, shape) -> np.ndarray:
     value = data.get(key)
     if value is None:
         return np.zeros(shape)
@@ -42,103 +125,81 @@ def _array(data: dict, key: str, shape) -> np.ndarray:
     return array
 
 
-def _columns(data: dict):
-    q = np.asarray(data["q"], dtype=float)
-    t = np.asarray(data["t"], dtype=float)
-    return t, q, _array(data, "qd", q.shape), _array(data, "qdd", q.shape)
+def _number(value, decimals: int | None) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    text = f"{value:.{decimals}f}".rstrip("0") if decimals is not None else repr(float(value))
+    text = "0.0" if text in ("-0.", "0.", "-0") else text
+    return text + "0" if text.endswith(".") else text
 
 
-def _segments(data: dict, count: int):
-    """[(strategy, first sample, last sample)]: the trajectory's ``segments`` key, else one."""
-    segments = data.get("segments") or [{"strategy": data["strategy"], "first": 0,
-                                         "last": count - 1}]
-    return [(s["strategy"], int(s["first"]), int(s["last"])) for s in segments]
+def _flow(value, key: str | None = None) -> str:
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {_flow(v, k)}" for k, v in value.items()) + "}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_flow(v, key) for v in value) + "]"
+    if isinstance(value, str):
+        return json.dumps(value)
+    return _number(value, _DECIMALS.get(key))
 
 
-def to_csv(data: dict) -> str:
-    t, q, qd, qdd = _columns(data)
-    names = data["joint_names"]
-    grip = _array(data, "grip_force_N", t.shape)
-    header = (["t"] + [f"q_{n}" for n in names] + [f"qd_{n}" for n in names]
-              + [f"qdd_{n}" for n in names] + ["grip_force_N"])
-    stream = io.StringIO()
-    np.savetxt(stream, np.column_stack([t, q, qd, qdd, grip]), delimiter=",",
-               header=",".join(header), comments="", fmt="%.9g")
-    return stream.getvalue()
+def _has_records(value) -> bool:
+    """Whether ``value`` holds a list of mappings (written as a block sequence)."""
+    if isinstance(value, dict):
+        return any(_has_records(v) for v in value.values())
+    if isinstance(value, list):
+        return any(isinstance(v, dict) or _has_records(v) for v in value)
+    return False
 
 
-def _duration(seconds: float) -> tuple[int, int]:
-    """(sec, nanosec) of a non-negative duration, as builtin_interfaces/Duration holds it."""
-    nanoseconds = round(seconds * 1e9)
-    return nanoseconds // 1_000_000_000, nanoseconds % 1_000_000_000
+def to_yaml(document: dict, indent: str = "") -> str:
+    """``document`` (plain types) as YAML: mappings in block style down to the
+    first level without lists of mappings, which goes on one line (a point per line)."""
+    lines = []
+    for key, value in document.items():
+        if isinstance(value, dict) and _has_records(value):
+            lines.append(f"{indent}{key}:\n{to_yaml(value, indent + '  ')}")
+        elif isinstance(value, list) and value and isinstance(value[0], dict):
+            lines.append(f"{indent}{key}:")
+            for item in value:
+                if _has_records(item):
+                    lines.append(f"{indent}- " + to_yaml(item, indent + "  ").lstrip())
+                else:
+                    lines.append(f"{indent}- {_flow(item)}")
+        else:
+            lines.append(f"{indent}{key}: {_flow(value, key)}")
+    return "\n".join(lines)
 
 
-def _flow(values) -> str:
-    return "[" + ", ".join(repr(float(v)) for v in values) + "]"
+def _comment(data: dict, message: str) -> str:
+    state = "feasible" if data.get("feasible") else "INFEASIBLE"
+    return f"# slipkit plan: {message}, {data['robot']} {data['strategy']}, {state}\n"
 
 
-def to_ros_yaml(data: dict) -> str:
-    t, q, qd, qdd = _columns(data)
-    names = ", ".join(f'"{n}"' for n in data["joint_names"])
-    lines = ["# slipkit plan: trajectory_msgs/JointTrajectory per segment",
-             f'robot: "{data["robot"]}"', f"feasible: {str(bool(data['feasible'])).lower()}",
-             "segments:"]
-    for strategy, first, last in _segments(data, len(t)):
-        lines += [f'- strategy: "{strategy}"', "  trajectory:",
-                  '    header: {stamp: {sec: 0, nanosec: 0}, frame_id: ""}',
-                  f"    joint_names: [{names}]", "    points:"]
-        for k in range(first, last + 1):
-            sec, nanosec = _duration(t[k] - t[first])
-            lines += [f"    - positions: {_flow(q[k])}", f"      velocities: {_flow(qd[k])}",
-                      f"      accelerations: {_flow(qdd[k])}", "      effort: []",
-                      f"      time_from_start: {{sec: {sec}, nanosec: {nanosec}}}"]
-    return "\n".join(lines) + "\n"
+def to_ros_yaml(data: dict, frames: RosFrames) -> str:
+    """One ``trajectory_msgs/msg/JointTrajectory`` as YAML (a comment line, then the message)."""
+    message = joint_trajectory(data, frames.stamp_ns, frames.base_frame)
+    return _comment(data, "trajectory_msgs/msg/JointTrajectory") + to_yaml(plain(message)) + "\n"
 
 
-def write_bag(data: dict, path: str) -> None:
-    """A ROS 2 bag (a folder) at ``path`` with the trajectory's segments; written whole or not at all."""
-    from rosbags.rosbag2 import Writer
-    from rosbags.typesys import Stores, get_typestore
-
-    if os.path.exists(path):
-        raise ExecuteError(f"{path}: exists already (a bag is a new folder)")
-    parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent):
-        raise ExecuteError(f"{path}: no folder {parent}")
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    types = store.types
-    t, q, qd, qdd = _columns(data)
-    staging = tempfile.mkdtemp(prefix=".slipkit-bag-", dir=parent)
-    bag = os.path.join(staging, "bag")
-    try:
-        with Writer(bag, version=9) as writer:
-            connection = writer.add_connection(BAG_TOPIC, "trajectory_msgs/msg/JointTrajectory",
-                                               typestore=store)
-            for index, (_, first, last) in enumerate(_segments(data, len(t))):
-                points = [types["trajectory_msgs/msg/JointTrajectoryPoint"](
-                    positions=q[k], velocities=qd[k], accelerations=qdd[k],
-                    effort=np.zeros(0),
-                    time_from_start=types["builtin_interfaces/msg/Duration"](
-                        *_duration(t[k] - t[first])))
-                    for k in range(first, last + 1)]
-                message = types["trajectory_msgs/msg/JointTrajectory"](
-                    header=types["std_msgs/msg/Header"](
-                        stamp=types["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id=""),
-                    joint_names=list(data["joint_names"]), points=points)
-                writer.write(connection, index,
-                             store.serialize_cdr(message, connection.msgtype))
-        os.rename(bag, path)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+def to_moveit_yaml(data: dict, frames: RosFrames) -> str:
+    """One ``moveit_msgs/msg/DisplayTrajectory`` as YAML."""
+    message = display_trajectory(data, frames.stamp_ns, frames.base_frame, frames.model_id)
+    return _comment(data, "moveit_msgs/msg/DisplayTrajectory") + to_yaml(plain(message)) + "\n"
 
 
-def write(data: dict, path: str, fmt: str) -> None:
+def write(data: dict, path: str, fmt: str, frames: RosFrames | None = None) -> None:
     """Write ``data`` to ``path`` as ``fmt`` (one of :data:`FORMATS`), whole or not at all."""
     if fmt == "json":
         write_json_atomically(path, data, ExecuteError, indent=None)
     elif fmt == "csv":
         write_text_atomically(path, to_csv(data), ExecuteError)
-    elif fmt == "ros":
-        write_text_atomically(path, to_ros_yaml(data), ExecuteError)
+    elif fmt in ("ros", "moveit"):
+        if frames is None:
+            raise ExecuteError(f"--format {fmt} needs the arm's base frame and model name")
+        text = to_ros_yaml(data, frames) if fmt == "ros" else to_moveit_yaml(data, frames)
+        write_text_atomically(path, text, ExecuteError)
     else:
         raise ExecuteError(f"unknown format '{fmt}' (one of {', '.join(FORMATS)})")

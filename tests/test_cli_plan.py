@@ -198,23 +198,51 @@ def test_a_planar_result_whose_axes_leave_the_plane_is_refused(tmp_path, capsys)
     assert traj["feasible"] and "constraint" not in json.dumps(traj.get("infeasible", []))
 
 
-def test_ros_yaml_csv_and_bag_exports(door_file, tmp_path):
+def test_ros_moveit_csv_and_bag_exports(door_file, tmp_path):
+    from ros_yaml import build
     from ruamel.yaml import YAML
 
-    yaml_path, csv_path, bag = tmp_path / "plan.yaml", tmp_path / "plan.csv", tmp_path / "bag"
-    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "ros",
-                 "-o", str(yaml_path), "--bag", str(bag)]) == 0
-    document = YAML(typ="safe").load(yaml_path.read_text())
-    (segment,) = document["segments"]
-    points = segment["trajectory"]["points"]
-    assert segment["strategy"] == "slip" and len(points[0]["velocities"]) == 7
-    assert points[0]["velocities"] == pytest.approx([0.0] * 7)   # starts at rest
-    assert (bag / "metadata.yaml").exists()
-    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "csv",
-                 "-o", str(csv_path)]) == 0
+    from execute.ros_messages import typestore
+
+    store = typestore()
+    yaml_path, bag = tmp_path / "plan.yaml", tmp_path / "bag"
+    assert main(["plan", str(door_file), "--strategy", "both", "-o", str(yaml_path),
+                 "--bag", str(bag), "--stamp", "1765850000.5"]) == 0
+    # One JointTrajectory per file: the recommended one at -o, each strategy beside it.
+    for name in ("plan.yaml", "plan.rigid.yaml", "plan.slip.yaml"):
+        message = build(store, "trajectory_msgs/msg/JointTrajectory",
+                        YAML(typ="safe").load((tmp_path / name).read_text()))
+        assert message.header.frame_id == "panda_link0" and len(message.joint_names) == 7
+        assert (message.header.stamp.sec, message.header.stamp.nanosec) == (1765850000, 500_000_000)
+        assert list(message.points[0].velocities) == [0.0] * 7   # starts at rest
+    assert "slip" in (tmp_path / "plan.slip.yaml").read_text().splitlines()[0]
+    assert all((tmp_path / name / "metadata.yaml").exists() for name in ("bag", "bag.rigid", "bag.slip"))
+    moveit = tmp_path / "plan.moveit.yaml"
+    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "moveit",
+                 "-o", str(moveit)]) == 0
+    display = build(store, "moveit_msgs/msg/DisplayTrajectory", YAML(typ="safe").load(moveit.read_text()))
+    assert display.model_id == "panda" and len(display.trajectory_start.joint_state.position) == 7
+    # -o x.csv without --format is CSV.
+    csv_path = tmp_path / "plan.csv"
+    assert main(["plan", str(door_file), "--strategy", "slip", "-o", str(csv_path)]) == 0
     header = csv_path.read_text().splitlines()[0].split(",")
-    assert header[0] == "t" and "qdd_panda_joint7" in header and len(points) == len(
-        csv_path.read_text().splitlines()) - 1
+    assert header[0] == "t" and "qdd_panda_joint7" in header
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--format", "ros"], "--format ros needs -o FILE"),
+    (["-o", "OUT/x.csv", "--format", "json"], "a .csv file holds csv, not --format json"),
+    (["-o", "OUT/none/x.json"], "cannot write: no folder"),
+    (["--bag", "OUT/taken"], "exists already"),
+    (["--strategy", "both", "--bag", "OUT/new", "--stamp", "-1"], "--stamp must be a time"),
+])
+def test_outputs_are_checked_before_planning(door_file, tmp_path, capsys, args, message):
+    (tmp_path / "taken").mkdir()
+    args = [a.replace("OUT", str(tmp_path)) for a in args]
+    assert main(["plan", str(door_file), "--strategy", "slip", *args]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and message in err  # nothing was planned
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
 
 
 def test_given_mu_is_labelled_and_a_grip_beyond_the_hand_is_infeasible(door_file, tmp_path):

@@ -48,10 +48,15 @@ def _add_common(parser) -> None:
     parser.add_argument("--max-grip-force", type=float, metavar="N",
                         help="the gripper's continuous grip-force rating instead of the arm's")
     parser.add_argument("-o", "--output", metavar="TRAJ.json", help="write the trajectory here")
-    parser.add_argument("--format", choices=("json", "csv", "ros"), default="json",
-                        help="-o format: json (contract), csv, or ros (trajectory_msgs/"
-                             "JointTrajectory as YAML)")
-    parser.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
+    parser.add_argument("--format", choices=("json", "csv", "ros", "moveit"),
+                        help="-o format (default: from -o's extension, .json, .csv, .yaml): json "
+                             "(contract), csv, ros (one trajectory_msgs/JointTrajectory as YAML) "
+                             "or moveit (moveit_msgs/DisplayTrajectory as YAML)")
+    parser.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder): the "
+                        "trajectory, the grip force, /tf_static, feasibility in its metadata")
+    parser.add_argument("--stamp", type=float, metavar="SECONDS",
+                        help="start time of the ROS outputs, s since the Unix epoch (default: "
+                             "now for --bag, 0 = on receipt in YAML)")
     parser.add_argument("--no-environment", action="store_true",
                         help="do not model the door, drawer, cabinet or surface")
     for flag, key, text, default in ENVIRONMENT_FLAGS:
@@ -292,37 +297,80 @@ def strategy_written_when_none_feasible(comparison, interaction) -> str:
     return next(iter(comparison.applicable or comparison.trajectories))
 
 
-def run(args) -> int:
-    from execute.compare import compare_strategies
+def output_plan(args, strategy: str):
+    """(format, [(strategy or None, path)], [(strategy or None, bag)]) of ``args``, every
+    path checked before planning: the format agrees with -o's extension, the files can
+    be written, the bags are new. With ``--strategy both`` each strategy also goes to
+    ``STEM.STRATEGY.EXT`` beside the output (None: the written strategy, at the path)."""
     from execute.exceptions import ExecuteError
-    from execute.export import write, write_bag
-    from execute.planner import plan
+    from execute.export import check_outputs, output_format, strategy_path
+    from execute.ros_bag import check_new_bag
 
     if args.output is not None and not args.output.strip():
         raise ExecuteError("-o: empty path", key="-o")
+    if args.format is not None and args.output is None:
+        raise ExecuteError(f"--format {args.format} needs -o FILE (the file to write)", key="--format")
+    if args.stamp is not None and not (math.isfinite(args.stamp) and args.stamp >= 0):
+        raise ExecuteError(f"--stamp must be a time >= 0 (s since the epoch): {args.stamp}", key="--stamp")
+    each = ("rigid", "slip", "free") if strategy == "both" else ()
+    files = [(None, args.output)] + [(s, strategy_path(args.output, s)) for s in each] \
+        if args.output is not None else []
+    bags = [(None, args.bag)] + [(s, strategy_path(args.bag, s)) for s in each] if args.bag else []
+    fmt = output_format(args.output, args.format) if args.output is not None else None
+    check_outputs(path for _, path in files)
+    for _, bag in bags:
+        check_new_bag(bag)
+    return fmt, files, bags
+
+
+def write_outputs(args, arm, outputs, chosen, trajectories) -> None:
+    """Write the planned ``trajectories`` ({strategy: Trajectory}) as ``outputs`` says."""
+    import time
+
+    from execute.export import ros_frames, write
+    from execute.ros_bag import write_bag
+
+    fmt, files, bags = outputs
+    for strategy, path in files:
+        if strategy is None or strategy in trajectories:
+            data = trajectories[strategy or chosen].to_dict()
+            stamp = round(args.stamp * 1e9) if args.stamp is not None else 0
+            write(data, path, fmt, ros_frames(arm.model, data, stamp))
+    for strategy, path in bags:
+        if strategy is None or strategy in trajectories:
+            data = trajectories[strategy or chosen].to_dict()
+            stamp = round(args.stamp * 1e9) if args.stamp is not None else time.time_ns()
+            write_bag(data, path, ros_frames(arm.model, data, stamp))
+
+
+def run(args) -> int:
+    from execute.compare import compare_strategies
+    from execute.exceptions import ExecuteError
+    from execute.planner import plan
+
     result = read_result(args.result)
     warning = ambiguity_warning(result, args.result)
     if warning:
         print(warning, file=sys.stderr, flush=True)
-    arm = arm_from_args(args)
-    options = options_from_args(args, result)
     strategy = args.strategy or result.get("interaction")
     if strategy is None:
         raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
+    outputs = output_plan(args, strategy)
+    arm = arm_from_args(args)
+    options = options_from_args(args, result)
     if strategy == "both":
         comparison = compare_strategies(result, arm, options, source=args.result)
         print(comparison)
         # The recommended strategy; when none is feasible, the recognized one (else the
         # first applicable), written with feasible false and why.
         fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
-        trajectory = comparison.trajectories[comparison.recommended or fallback]
+        chosen = comparison.recommended or fallback
+        trajectories = comparison.trajectories
     else:
-        trajectory = plan(result, arm, strategy, options, source=args.result)
-        print(_summary(trajectory), file=sys.stderr if args.json else sys.stdout)
-    if args.output is not None:
-        write(trajectory.to_dict(), args.output, args.format)
-    if args.bag:
-        write_bag(trajectory.to_dict(), args.bag)
+        chosen, trajectories = strategy, {strategy: plan(result, arm, strategy, options, source=args.result)}
+        print(_summary(trajectories[chosen]), file=sys.stderr if args.json else sys.stdout)
+    trajectory = trajectories[chosen]
+    write_outputs(args, arm, outputs, chosen, trajectories)
     if args.json:
         json.dump(trajectory.to_dict(), sys.stdout)
         sys.stdout.write("\n")

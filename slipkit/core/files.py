@@ -109,6 +109,17 @@ def _target(path: str, error) -> str:
     return target
 
 
+def check_output_path(path: str, error=SlipkitError) -> None:
+    """Raise ``error`` unless ``path`` can be written: its folder exists and it is
+    new, a regular file, or a link to one (for checks before long work)."""
+    target = _target(path, error)
+    folder = os.path.dirname(os.path.abspath(target))
+    if not os.path.isdir(folder):
+        raise error(f"{path}: cannot write: no folder {folder}")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise error(f"{path}: cannot write: the folder {folder} is not writable")
+
+
 class _Ended(BaseException):
     """A signal ended the write (raised from the handler, so that cleanup runs)."""
 

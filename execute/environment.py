@@ -185,7 +185,7 @@ def _door(task, settings, tongs):
 def _crank(task, settings, tongs):
     s = settings
     a, centre, radius, e = _hinge(task)
-    fallback = -1.0 if a[2] > 0.3 else 1.0  # the machine below, else along +axis
+    fallback = -1.0 if a @ task.up > 0.3 else 1.0  # the machine below, else along +axis
     sign, source = _object_sign(a, tongs, fallback)
     into = sign * a
     arm_offset = s.handle_standoff_m + s.crank_arm_m / 2
@@ -235,8 +235,8 @@ def _surface(task, settings, tongs):
     s = settings
     normal = np.asarray(task.parameters["normal"], float)
     normal /= np.linalg.norm(normal)
-    if abs(normal[2]) >= math.cos(math.radians(45)):
-        sign, source = (-1.0 if normal[2] > 0 else 1.0), "table: below a horizontal surface"
+    if abs(normal @ task.up) >= math.cos(math.radians(45)):
+        sign, source = (-1.0 if normal @ task.up > 0 else 1.0), "table: below a horizontal surface"
     else:
         sign, source = _object_sign(normal, tongs, -1.0)
         source = source if source == "tongs" else "surface behind the normal as given"

@@ -1,9 +1,11 @@
 """Where the arm stands: a search for a base placement from which the task is reachable.
 
-The base stands upright (its z along the world's z, which slipkit takes as
-up) and faces the task (its x towards the path's centroid, horizontally).
-Candidates put the arm's shoulder at a horizontal distance ``rho`` from the
-path's centroid, in direction ``phi`` and at height offset ``h``:
+The base stands upright (its z along the world's up: the task's ``up``, the
+result's ``up`` or ``slipkit plan --up``, else the world's z) and faces the
+task (its x towards the path's centroid, horizontally). Candidates put the
+arm's shoulder at a horizontal distance ``rho`` from the path's centroid, in
+direction ``phi`` (from the world's x made horizontal, else its y) and at
+height offset ``h`` along up:
 
     rho in {0.35, 0.5, 0.65} reach,  phi in 12 directions,  h in {-0.3, 0, 0.3, 0.6} reach
 
@@ -54,8 +56,25 @@ EVALUATED = 4
 PERSON_SIDE_M = 0.1
 
 
-def _base_for_shoulder(arm, shoulder_world: np.ndarray, yaw: float):
-    R = pin.utils.rotate("z", yaw)
+def horizontal_axes(up: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors spanning the horizontal plane of ``up`` (world): the world's x
+    made horizontal (its y when x is nearly vertical), and ``up`` x that."""
+    reference = np.array([1.0, 0.0, 0.0]) if abs(up[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    h0 = reference - (reference @ up) * up
+    h0 /= np.linalg.norm(h0)
+    return h0, np.cross(up, h0)
+
+
+def upright_rotation(up: np.ndarray, yaw: float) -> np.ndarray:
+    """world_R_base of a base standing on a floor normal to ``up``, turned ``yaw``
+    (rad) about it from :func:`horizontal_axes`' first axis (for z up: Rz(yaw))."""
+    h0, h1 = horizontal_axes(up)
+    facing = math.cos(yaw) * h0 + math.sin(yaw) * h1
+    return np.column_stack([facing, np.cross(up, facing), up])
+
+
+def _base_for_shoulder(arm, shoulder_world: np.ndarray, up: np.ndarray, yaw: float):
+    R = upright_rotation(up, yaw)
     return pin.SE3(R, shoulder_world - R @ arm.shoulder_position)
 
 
@@ -64,15 +83,16 @@ def candidate_placements(task, arm, environment=None):
     path = task.tool_position[:: max(len(task.tool_position) // 40, 1)]
     centroid = path.mean(axis=0)
     reach = arm.reach_m
+    up = task.up
+    h0, h1 = horizontal_axes(up)
     scored = []
     for rho in RHO_FRACTIONS:
         for height in HEIGHT_FRACTIONS:
             for i in range(DIRECTIONS):
                 phi = 2 * math.pi * i / DIRECTIONS
-                shoulder = centroid + np.array([rho * reach * math.cos(phi),
-                                                rho * reach * math.sin(phi), height * reach])
-                yaw = math.atan2(centroid[1] - shoulder[1], centroid[0] - shoulder[0])
-                world_T_base = _base_for_shoulder(arm, shoulder, yaw)
+                shoulder = centroid + reach * (rho * (math.cos(phi) * h0 + math.sin(phi) * h1)
+                                               + height * up)
+                world_T_base = _base_for_shoulder(arm, shoulder, up, phi + math.pi)  # facing the centroid
                 distance = np.linalg.norm(path - shoulder, axis=1) / reach
                 clearance = np.linalg.norm(path - world_T_base.translation, axis=1).min()
                 if distance.max() > 0.85 or distance.min() < 0.2 or clearance < 0.25:
@@ -112,11 +132,12 @@ def placements(task, workspace, strategies, options, environment=None):
         # Nothing passes the reach test: face the centroid from 0.5 reach at
         # its height, and let the planner say what fails.
         centroid = task.tool_position.mean(axis=0)
-        side = np.array([-1.0, 0.0, 0.0]) if environment is None else environment.person_side.copy()
-        side[2] = 0.0
-        side = side / np.linalg.norm(side) if np.linalg.norm(side) > 1e-6 else np.array([-1.0, 0, 0])
-        yield (_base_for_shoulder(arm, centroid + 0.5 * arm.reach_m * side,
-                                  math.atan2(-side[1], -side[0])), {**report, "evaluated": 0})
+        h0, h1 = horizontal_axes(task.up)
+        side = -h0 if environment is None else environment.person_side.copy()
+        side = side - (side @ task.up) * task.up
+        side = side / np.linalg.norm(side) if np.linalg.norm(side) > 1e-6 else -h0
+        yield (_base_for_shoulder(arm, centroid + 0.5 * arm.reach_m * side, task.up,
+                                  math.atan2(-side @ h1, -side @ h0)), {**report, "evaluated": 0})
         return
     rules = [BY_NAME[name] for name in strategies]
     evaluated, pending = 0, []   # pending: evaluated, not yet yielded: ((ok count, quality), pose)

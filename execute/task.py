@@ -15,7 +15,7 @@ given, from a minimum-jerk profile between the two ends of the range.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -47,6 +47,7 @@ class Task:
     handle_axis: np.ndarray | None  # (3,) world
     parameters: dict
     mu_k: float | None             # recognized kinetic friction coefficient
+    up: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))  # (3,) world, unit
 
     @property
     def samples(self) -> int:
@@ -94,6 +95,18 @@ def _mu_k(result: dict) -> float | None:
         if isinstance(value, (int, float)) and math.isfinite(value) and value > 0:
             return float(value)
     return None
+
+
+def world_up(result: dict, source: str = "result") -> np.ndarray:
+    """The world's up in the recording's frame: the result's ``up`` (any non-zero
+    length; camera-tracked recordings rarely have z up), else +z."""
+    if result.get("up") is None:
+        return np.array([0.0, 0.0, 1.0])
+    up = vector(result, "up", source)
+    norm = float(np.linalg.norm(up))
+    if norm < 1e-9:
+        raise ExecuteError(f"{source}: up: is a zero vector (the world's up, e.g. 0 0 1)", key="up")
+    return up / norm
 
 
 #: Sample rates (Hz) a plan may ask for: below 1 Hz a door swing is a few
@@ -198,7 +211,7 @@ def task_from_result(result: dict, rate_hz: float = 100.0, coordinate_range=None
     return Task(source=source, base=base, interaction=interaction, t=t, coordinate=coordinate,
                 tool_position=tool_position, world_R_handle=world_R_handle,
                 hinge_axis=hinge_axis, handle_axis=handle_axis, parameters=params,
-                mu_k=_mu_k(result))
+                mu_k=_mu_k(result), up=world_up(result, source))
 
 
 @dataclass

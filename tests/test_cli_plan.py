@@ -300,3 +300,26 @@ def test_a_user_urdf_finds_its_packages_or_says_where_it_looked(door_file, tmp_p
     assert main(args) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "--package-dir" in err and "ROS_PACKAGE_PATH" in err
+
+
+def test_up_stands_the_base_upright_in_a_camera_frame(door_result, tmp_path, capsys):
+    import pinocchio as pin
+
+    R = pin.utils.rotate("x", math.pi / 2)   # the camera's y points down: up is -y
+    result = door_result(radius=0.3, degrees=80, duration=3.0)
+    result["parameters"] = {k: (R @ np.asarray(v, float)).tolist() if isinstance(v, list) else v
+                            for k, v in result["parameters"].items()}
+    path, out = tmp_path / "door.json", tmp_path / "traj.json"
+    path.write_text(json.dumps(result))
+    assert main(["plan", str(path), "--strategy", "slip", "--up", "0", "-2", "0", "-o", str(out)]) == 0
+    z = pin.Quaternion(np.array(json.loads(out.read_text())["base_placement"]["quaternion"])).matrix()[:, 2]
+    assert z == pytest.approx([0.0, -1.0, 0.0], abs=1e-9)
+    # By hand: --base-yaw turns the base about up, not about the camera's z.
+    main(["plan", str(path), "--strategy", "slip", "--up", "0", "-1", "0", "--base-position", "0", "0", "0",
+          "--base-yaw", "30", "-o", str(out)])
+    R_base = pin.Quaternion(np.array(json.loads(out.read_text())["base_placement"]["quaternion"])).matrix()
+    assert R_base[:, 2] == pytest.approx([0.0, -1.0, 0.0], abs=1e-9)
+    assert R_base[:, 0] @ np.array([1.0, 0, 0]) == pytest.approx(math.cos(math.radians(30)))
+    capsys.readouterr()
+    assert main(["plan", str(path), "--strategy", "slip", "--up", "0", "0", "0"]) == 2
+    assert "zero vector" in capsys.readouterr().err

@@ -72,7 +72,10 @@ def _add_common(parser) -> None:
     parser.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
                         help="place the arm's base here (world, m) instead of searching")
     parser.add_argument("--base-yaw", type=float, metavar="DEG",
-                        help="base rotation about the world z with --base-position (deg, default 0)")
+                        help="base rotation about the world's up with --base-position (deg, default 0)")
+    parser.add_argument("--up", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                        help="the world's up in the recording's frame (default: the result's "
+                             "'up', else 0 0 1): the base stands upright in it")
     parser.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
                         help="slowest allowed, as a multiple of the demonstrated time (default 10)")
     parser.add_argument("--mu", type=float, metavar="MU",
@@ -198,6 +201,8 @@ def options_from_args(args, result: dict):
     from execute.exceptions import ExecuteError
     from execute.grip import GripSettings
     from execute.options import PlanOptions
+    from execute.placement import upright_rotation
+    from execute.task import world_up
 
     if (args.range is None) != (args.duration is None):
         raise ExecuteError("--range and --duration go together: give both or neither")
@@ -215,7 +220,8 @@ def options_from_args(args, result: dict):
                                key="--base-position")
         if not all(abs(value) <= 1e3 for value in args.base_position):
             raise ExecuteError(f"--base-position {args.base_position}: beyond 1000 m", key="--base-position")
-        world_T_base = pin.SE3(pin.utils.rotate("z", math.radians(yaw)), np.array(args.base_position, dtype=float))
+        up = world_up(result, args.result)
+        world_T_base = pin.SE3(upright_rotation(up, math.radians(yaw)), np.array(args.base_position, dtype=float))
     for name in ("rate", "max_time_scale", "handle_radius", "load_force"):
         value = getattr(args, name)
         if not (value > 0 and math.isfinite(value)):
@@ -347,8 +353,12 @@ def run(args) -> int:
     from execute.compare import compare_strategies
     from execute.exceptions import ExecuteError
     from execute.planner import plan
+    from execute.task import world_up
 
     result = read_result(args.result)
+    if args.up is not None:
+        result = {**result, "up": list(args.up)}
+        world_up(result, "--up")  # one line now, not after the arm is loaded
     warning = ambiguity_warning(result, args.result)
     if warning:
         print(warning, file=sys.stderr, flush=True)

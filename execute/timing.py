@@ -45,7 +45,9 @@ joint's ``|q' s'|`` is held under ``v(p)`` near both ends, with ``J`` the jerk
 that reaches the joint's speed near that end (its largest ``|q'|`` within
 ``RAMP_TIME_S`` of demonstrated time, ``v``) in ``RAMP_TIME_S``
 (``J = 4 v / T^2``, a triangle of acceleration), at most the acceleration
-limit in :data:`RAMP_TIME_S` / 4. The speed thus falls over tens of samples,
+limit in :data:`RAMP_TIME_S` / 4, and only within the ramp's own travel (``p <= v T``;
+there ``v(p)`` is 2.6 ``v``): a joint at rest at an end that moves elsewhere is not
+held. The speed thus falls over tens of samples,
 not in the last one, and the first and last samples are written with zero
 velocity and acceleration. A demonstration that starts gently (a minimum-jerk
 one) is below the bound and keeps its timing.
@@ -203,7 +205,10 @@ def ramp_bound(t_demo: np.ndarray, Q: np.ndarray, dq: np.ndarray,
         end_speed = np.abs(dq[near]).max(axis=0)
         jerk = np.clip(4 * end_speed / RAMP_TIME_S**2, 1e-9, 4 * acceleration / RAMP_TIME_S)
         speed = ramp_speed(travel, acceleration, jerk)
-        ratio = np.where(moving, speed / np.where(moving, np.abs(dq), 1.0), np.inf)
+        # Only within the ramp's own travel (where v(p) is below 2.6 x the end's speed):
+        # a joint at rest at the end that moves elsewhere is not held by it.
+        ramp = moving & (travel <= end_speed * RAMP_TIME_S)
+        ratio = np.where(ramp, speed / np.where(ramp, np.abs(dq), 1.0), np.inf)
         bound = np.minimum(bound, np.square(ratio.min(axis=1)))
     return bound
 

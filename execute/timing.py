@@ -207,7 +207,7 @@ def ramp_bound(t_demo: np.ndarray, Q: np.ndarray, dq: np.ndarray,
         speed = ramp_speed(travel, acceleration, jerk)
         # Only within the ramp's own travel (where v(p) is below 2.6 x the end's speed):
         # a joint at rest at the end that moves elsewhere is not held by it.
-        ramp = moving & (travel <= end_speed * RAMP_TIME_S)
+        ramp = moving & (travel <= end_speed * RAMP_TIME_S) & (end_speed > REST_SPEED)
         ratio = np.where(ramp, speed / np.where(ramp, np.abs(dq), 1.0), np.inf)
         bound = np.minimum(bound, np.square(ratio.min(axis=1)))
     return bound

@@ -41,7 +41,10 @@ at joint travel ``p`` along its path from the end, speed at most
 ``v(p) = (J^(1/3) / 2) (6 p)^(2/3)`` (``a = J t``, ``v = J t^2 / 2``,
 ``p = J t^3 / 6``), then, once at the acceleration limit,
 ``sqrt(v1^2 + 2 a (p - p1))``; and zero acceleration at the end itself. Each
-joint's ``|q' s'|`` is held under ``v(p)`` near both ends, with ``J`` the jerk
+joint's ``|q' s'|`` is held under ``v(p)`` within ``RAMP_TIME_S`` of demonstrated time of
+each end (a velocity limit of the extra "s" coordinate that varies along the path,
+toppra's ``JointVelocityConstraintVarying``, so that TOPP-RA slows down for it in time;
+every sample there is a grid point), with ``J`` the jerk
 that reaches the joint's speed near that end (its largest ``|q'|`` within
 ``RAMP_TIME_S`` of demonstrated time, ``v``) in ``RAMP_TIME_S``
 (``J = 4 v / T^2``, a triangle of acceleration), at most the acceleration
@@ -161,13 +164,27 @@ def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
 
 
 def _toppra_speed(t_demo, Q, dq, ddq, grid, velocity_limit, acceleration_limit,
-                  start_speed=0.0, end_speed=0.0):
-    """s'^2 at the grid points, or None when TOPP-RA fails (or the end speeds are not reachable)."""
+                  start_speed=0.0, end_speed=0.0, ramp=None):
+    """s'^2 at the grid points, or None when TOPP-RA fails (or the end speeds are not reachable).
+
+    ``ramp`` (N,): the largest s'^2 at each sample (:func:`ramp_bound`), a velocity
+    limit of the extra "s" coordinate that varies along the path.
+    """
     toppra.setup_logging("WARNING")
     n = len(t_demo)
     augmented = _SampledPath(t_demo, np.column_stack([Q, t_demo]),
                              np.column_stack([dq, np.ones(n)]), np.column_stack([ddq, np.zeros(n)]))
     constraints = _constraints(tuple(velocity_limit), tuple(acceleration_limit))
+    if ramp is not None:
+        cap = np.sqrt(np.clip(ramp, 1e-12, 1.0))
+        limits = np.column_stack([-np.r_[velocity_limit, 1.0], np.r_[velocity_limit, 1.0]])
+
+        def varying(s):
+            out = limits.copy()
+            out[-1] = np.array([-1.0, 1.0]) * np.interp(s, t_demo, cap)
+            return out
+
+        constraints = [constraint.JointVelocityConstraintVarying(varying), constraints[1]]
     instance = algorithm.TOPPRA(constraints, augmented, gridpoints=grid,
                                 parametrizer="ParametrizeConstAccel", solver_wrapper="seidel")
     _, sd, _ = instance.compute_parameterization(start_speed, end_speed)
@@ -207,7 +224,7 @@ def ramp_bound(t_demo: np.ndarray, Q: np.ndarray, dq: np.ndarray,
         speed = ramp_speed(travel, acceleration, jerk)
         # Only within the ramp's own travel (where v(p) is below 2.6 x the end's speed):
         # a joint at rest at the end that moves elsewhere is not held by it.
-        ramp = moving & (travel <= end_speed * RAMP_TIME_S) & (end_speed > REST_SPEED)
+        ramp = moving & (travel <= end_speed * RAMP_TIME_S) & (end_speed > REST_SPEED) & near[:, None]
         ratio = np.where(ramp, speed / np.where(ramp, np.abs(dq), 1.0), np.inf)
         bound = np.minimum(bound, np.square(ratio.min(axis=1)))
     return bound
@@ -286,22 +303,21 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
     ends = [1.0 if np.max(np.abs(dq[k])) <= REST_SPEED else 0.0 for k in (0, -1)]
     # Every sample near the ends a grid point: a start or stop from rest then
     # takes a sample interval or two, not a coarse grid interval.
-    ends_width = min(2 * grid_stride, n)
+    ends_width = min(max(2 * grid_stride, int(np.searchsorted(t_demo, RAMP_TIME_S)) + 1), n)
     grid = np.unique(np.r_[np.arange(0, n, grid_stride), np.arange(ends_width),
                            np.arange(n - ends_width, n)])
     below = margin
     for _ in range(TIMING_ATTEMPTS):
         ramp = ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below))
         x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid], velocity_limit * (1 - below),
-                               acceleration_limit * (1 - below), *ends)
+                               acceleration_limit * (1 - below), *ends,
+                               ramp=ramp if np.isfinite(ramp).any() else None)
         if x_grid is None and any(ends):
             ends = [0.0, 0.0]
             continue
         if x_grid is None:
             break
-        x, u = _at_samples(t_demo, t_demo[grid], np.minimum(x_grid, ramp[grid]))
-        x = np.minimum(x, ramp)
-        u = np.diff(x) / (2 * np.diff(t_demo))
+        x, u = _at_samples(t_demo, t_demo[grid], x_grid)
         qd, qdd_before, qdd_after = _joint_motion(dq, ddq, x, u)
         t = _times(t_demo, x)
         excess = _sample_excess(qd, qdd_before, qdd_after, finite_difference_acceleration(t, Q),

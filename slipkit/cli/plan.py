@@ -191,7 +191,7 @@ def parse_range(values: list[str], base: str):
     return (math.radians(start), math.radians(end)) if base == "axial" else (start, end)
 
 
-def options_from_args(args, result: dict):
+def settings_from_args(args, result: dict):
     import dataclasses
 
     import numpy as np
@@ -200,7 +200,7 @@ def options_from_args(args, result: dict):
     from execute.environment import EnvironmentSettings
     from execute.exceptions import ExecuteError
     from execute.grip import GripSettings
-    from execute.options import PlanOptions
+    from execute.settings import PlanSettings
     from execute.placement import upright_rotation
     from execute.task import world_up
 
@@ -239,7 +239,7 @@ def options_from_args(args, result: dict):
             if not (value >= 0 and math.isfinite(value)):
                 raise ExecuteError(f"{flag} must be a non-negative length in m: {value}", key=flag)
             sizes[key] = value
-    return PlanOptions(rate_hz=args.rate, coordinate_range=coordinate_range,
+    return PlanSettings(rate_hz=args.rate, coordinate_range=coordinate_range,
                        duration=args.duration, world_T_base=world_T_base,
                        max_time_scale=args.max_time_scale, grip=grip,
                        environment=not args.no_environment,
@@ -350,7 +350,7 @@ def write_outputs(args, arm, outputs, chosen, trajectories) -> None:
 
 
 def run(args) -> int:
-    from execute.compare import compare_strategies
+    from execute.compare import compare
     from execute.exceptions import ExecuteError
     from execute.planner import plan
     from execute.task import world_up
@@ -367,9 +367,9 @@ def run(args) -> int:
         raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
     outputs = output_plan(args, strategy)
     arm = arm_from_args(args)
-    options = options_from_args(args, result)
+    plan_settings = settings_from_args(args, result)
     if strategy == "both":
-        comparison = compare_strategies(result, arm, options, source=args.result)
+        comparison = compare(result, arm, plan_settings, source=args.result)
         print(comparison)
         # The recommended strategy; when none is feasible, the recognized one (else the
         # first applicable), written with feasible false and why.
@@ -377,7 +377,7 @@ def run(args) -> int:
         chosen = comparison.recommended or fallback
         trajectories = comparison.trajectories
     else:
-        chosen, trajectories = strategy, {strategy: plan(result, arm, strategy, options, source=args.result)}
+        chosen, trajectories = strategy, {strategy: plan(result, arm, strategy, plan_settings, source=args.result)}
         print(_summary(trajectories[chosen]), file=sys.stderr if args.json else sys.stdout)
     trajectory = trajectories[chosen]
     write_outputs(args, arm, outputs, chosen, trajectories)

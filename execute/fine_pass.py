@@ -41,12 +41,13 @@ class FinePass:
 
 
 def fine_pass(ik, kinematics, q_start, strategy: Strategy, btask: BaseTask, targets, settings,
-              full_rate: bool = True) -> FinePass:
+              full_rate: bool = True, avoidance=None) -> FinePass:
     """Track the path at progress-spaced knots, refine where samples miss, last a QP per sample.
 
     A refinement re-tracks only from the knot before the first interval it
     splits. ``full_rate`` False: no QP-per-sample pass at the end (for
-    fallback starts, after the best start's plan had one).
+    fallback starts, after the best start's plan had one). ``avoidance``: the
+    collision rows every step keeps (:mod:`execute.qp.collision_avoidance_limit`).
     """
     n = len(btask.positions)
     t = np.r_[0.0, np.cumsum(btask.dt)]
@@ -55,7 +56,7 @@ def fine_pass(ik, kinematics, q_start, strategy: Strategy, btask: BaseTask, targ
 
     def follow(q, knots, q_post):
         return ik.track(q, strategy, btask.positions[knots], strategy.at(targets, knots), np.diff(t[knots]),
-                        settings.max_time_scale, q_post=q_post)
+                        settings.max_time_scale, q_post=q_post, avoidance=avoidance, samples=knots)
 
     def evaluate(knots, tracked, steps):
         Q = interpolate(x, knots, tracked.Q)

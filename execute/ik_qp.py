@@ -20,7 +20,10 @@ outweigh, so it acts in the task's null space.
 Bounds make joint position limits hard at every sample; the step bound
 ``v_max dt_max`` (``dt_max`` = the sample interval times the largest time scale
 allowed) keeps the joint path one that time scaling can make meet the velocity
-limits. The QP has box constraints only; one ``daqp.Model`` (a dual active-set
+limits. With a :class:`~execute.qp.collision_avoidance_limit.CollisionAvoidanceLimit`
+(``track(..., avoidance=...)``), each close pair adds a row ``G dq <= h`` (a second
+daqp model with room for its rows, unused ones unbounded); otherwise the QP has box
+constraints only; one ``daqp.Model`` (a dual active-set
 solver) per tolerance pair in the :class:`~execute.planner_cache.PlannerCache` is updated in place and solved, warm-started from the
 last step's active set: about 6 us per update and solve for 7 joints, the
 whole step 25-45 us in Python. tests/execute/test_ik_qp.py solves the same
@@ -78,6 +81,7 @@ class DiffIK:
         self.qp = daqp.Model()
         self.qp.setup(np.eye(self.n), np.zeros(self.n), np.zeros((0, self.n)),
                       np.ones(self.n), -np.ones(self.n), np.zeros(self.n, dtype=np.int32))
+        self._qp_with_rows = None   # (daqp model, rows): set up on the first step with rows
 
     def orientation_term(self, strategy: Strategy):
         """(the strategy's rotation cost term, the weights (6, 1) of position and rotation rows)."""
@@ -94,8 +98,29 @@ class DiffIK:
         X = pin.updateFramePlacement(self.model, self.data, self.frame_id).homogeneous
         return X[:3, 3].copy(), X[:3, :3].copy()
 
-    def step(self, q, strategy: Strategy, target_p, target, q_post, dq_low, dq_high, clamp=False):
-        """One QP step towards the target, with ``dq_low <= dq <= dq_high``.
+    def _solve_with_rows(self, H, f, dq_low, dq_high, G, h):
+        """The QP with the rows ``G dq <= h`` as well (None when they and the bounds conflict)."""
+        rows = max(len(G), 8)
+        if self._qp_with_rows is None or self._qp_with_rows[1] < rows:
+            model = daqp.Model()
+            model.setup(np.eye(self.n), np.zeros(self.n), np.zeros((rows, self.n)),
+                        np.r_[np.ones(self.n), np.full(rows, 1e30)], np.r_[-np.ones(self.n), np.full(rows, -1e30)],
+                        np.zeros(self.n + rows, dtype=np.int32))
+            self._qp_with_rows = model, rows
+        model, rows = self._qp_with_rows
+        A = np.zeros((rows, self.n))
+        A[:len(G)] = G
+        upper = np.full(rows, 1e30)
+        upper[:len(h)] = h
+        model.update(H=H, f=f, A=A, bupper=np.r_[dq_high, upper], blower=np.r_[dq_low, np.full(rows, -1e30)])
+        dq, _, exitflag, _ = model.solve()
+        return dq if exitflag >= 1 else None
+
+    def step(self, q, strategy: Strategy, target_p, target, q_post, dq_low, dq_high, clamp=False,
+             rows=None):
+        """One QP step towards the target, with ``dq_low <= dq <= dq_high`` (and ``G dq <= h``
+        for ``rows`` = (G, h), when given and not empty: the step without them where they
+        cannot be met).
 
         ``strategy`` (:mod:`execute.strategies`) gives the rotation term.
 
@@ -123,6 +148,10 @@ class DiffIK:
         H += self.constant_hessian
         f = self.posture.gradient(q, q_post) - e @ WJ
         self.barrier.add_to(H, f, q)
+        if rows is not None and len(rows[0]):
+            dq = self._solve_with_rows(H, f, dq_low, dq_high, *rows)
+            if dq is not None:
+                return dq, J, X
         self.qp.update(H=H, f=f, bupper=dq_high, blower=dq_low)
         dq, _, exitflag, _ = self.qp.solve()
         if exitflag < 1:  # bounds cross only if q lies outside the limits already
@@ -155,13 +184,17 @@ class DiffIK:
                      and np.linalg.norm(pin.log3(target_R @ R.T)) < 0.2 / self.orientation_scale)
         return q, converged
 
-    def track(self, q_start, strategy, positions, targets, dt, max_time_scale, q_post=None):
+    def track(self, q_start, strategy, positions, targets, dt, max_time_scale, q_post=None,
+              avoidance=None, samples=None):
         """Follow ``positions`` (N, 3) from ``q_start``, which meets sample 0: one QP per sample.
 
         ``strategy``, ``targets``: a :mod:`execute.strategies` strategy and its
         targets at these samples (``strategy.at(targets, samples)``). ``dt`` (N-1,) sample intervals, s.
         ``q_post``: the posture the light posture cost pulls towards (default
-        ``q_start``). Returns a :class:`Tracked`.
+        ``q_start``). ``avoidance``: a
+        :class:`~execute.qp.collision_avoidance_limit.CollisionAvoidanceLimit` whose rows
+        each step keeps, ``samples`` (N,) the task samples these positions are (where the
+        moving obstacles are). Returns a :class:`Tracked`.
         """
         q_post = q_start if q_post is None else q_post
         n_samples = len(positions)
@@ -176,8 +209,10 @@ class DiffIK:
             target = targets[k] if per_sample else targets
             bound = step_max[k - 1]
             low, high = self.configuration_limit.bounds(q)
+            rows = avoidance.rows(q, int(samples[k - 1]), int(samples[k])) if avoidance is not None else None
             dq, jacobians[k - 1], poses[k - 1] = self.step(
-                q, strategy, positions[k], target, q_post, np.maximum(low, -bound), np.minimum(high, bound))
+                q, strategy, positions[k], target, q_post, np.maximum(low, -bound), np.minimum(high, bound),
+                rows=rows)
             q = q + dq
             Q[k] = q
         jacobians[-1] = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)

@@ -54,6 +54,7 @@ from execute.no_start import unreachable_start
 from execute.placement import placements
 from execute.planner_cache import PlannerCache
 from execute.problem import Candidate, PlanProblem
+from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
 from execute.start_search import Start, choose_starts
 from execute.strategies import BY_NAME, Strategy
@@ -197,15 +198,38 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
 
 
 def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Trajectory:
-    """The plan from one start: fine pass, timing, grip, checks, metrics (steps 4-7)."""
+    """The plan from one start: fine pass, timing, grip, checks, metrics (steps 4-7).
+
+    Should the path touch the arm itself or the environment, it is tracked again with
+    the collision rows (:mod:`execute.qp.collision_avoidance_limit`: it steers round);
+    should that plan fail as well, the first one is returned, saying where and why.
+    """
     started = time.perf_counter()
-    task, arm, world_T_base, settings = problem.task, problem.arm, problem.world_T_base, problem.settings
-    strategy = problem.strategy
+    strategy, settings = problem.strategy, problem.settings
     targets = strategy.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
     fine = fine_pass(problem.ik, problem.cache.kinematics, start.q, strategy, problem.btask, targets,
                      settings, full_rate)
-    tracked_s = time.perf_counter() - started
+    trajectory, touches = _judged(problem, start, targets, fine, started)
+    if not touches or not settings.collision_avoidance:
+        return trajectory
+    began = time.perf_counter()
+    avoidance = CollisionAvoidanceLimit(problem.arm, problem.contact)
+    fine = fine_pass(problem.ik, problem.cache.kinematics, start.q, strategy, problem.btask, targets,
+                     settings, full_rate, avoidance=avoidance)
+    steered, _ = _judged(problem, start, targets, fine, began)
+    report = {"steered": True, "steered_feasible": steered.feasible, "unsteered": trajectory.infeasible_reason,
+              "steered_why": steered.infeasible_reason, "steering_s": time.perf_counter() - began}
+    chosen = steered if steered.feasible else trajectory
+    chosen.metrics["collision_avoidance"] = report
+    return chosen
 
+
+def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
+    """(the Trajectory of ``fine`` timed, gripped and checked, whether it touches the arm
+    itself or the environment)."""
+    task, arm, world_T_base, settings = problem.task, problem.arm, problem.world_T_base, problem.settings
+    strategy = problem.strategy
+    tracked_s = time.perf_counter() - started
     timing = time_scaling(task.t, fine.Q, arm, settings.timing_margin)
     timed_s = time.perf_counter() - started
     world_R_base = world_T_base.rotation
@@ -218,8 +242,9 @@ def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Tr
     candidate = Candidate(problem, start, targets, fine, timing, grip)
     self_collision = SelfCollisionCheck(settings.collision_resolution_rad)
     environment = EnvironmentClearanceCheck(settings.collision_resolution_rad)
-    checks = (ConstraintCheck(), TimingCheck(), JointLimitCheck(), self_collision, environment, GripCheck())
-    failures = sorted((failure for check in checks for failure in check.failures(candidate)),
+    contacts = self_collision.failures(candidate) + environment.failures(candidate)
+    failures = sorted(contacts + [failure for check in (ConstraintCheck(), TimingCheck(), JointLimitCheck(),
+                                                        GripCheck()) for failure in check.failures(candidate)],
                       key=lambda failure: failure.sample)
     checked_s = time.perf_counter() - started
 
@@ -240,4 +265,4 @@ def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Tr
         tool_position_world=task.tool_position, base=task.base, interaction=task.interaction,
         qd=timing.qd if timing.retimed is not None else np.zeros_like(fine.Q),
         qdd=timing.qdd if timing.retimed is not None else np.zeros_like(fine.Q),
-        limits=trajectory_limits(arm, settings))
+        limits=trajectory_limits(arm, settings)), bool(contacts)

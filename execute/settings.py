@@ -37,6 +37,7 @@ class PlanSettings:
     fine_attempts: int = 3                   # starts planned in turn until one is feasible,
     start_rounds: int = 2                    #   in rounds of start_candidates grasps
     collision_resolution_rad: float = 0.05   # self-collision checked at this joint motion
+    collision_avoidance: bool = True         # a path that touches is tracked again, steering round
     grip: GripSettings = field(default_factory=GripSettings)
     environment: bool = True                 # check the environment the constraint implies
     environment_settings: EnvironmentSettings = field(default_factory=EnvironmentSettings)

@@ -17,7 +17,8 @@ is the step, as in the rest of the QP, and ``xi`` has no unit (mink's
 ``CollisionAvoidanceLimit`` writes ``gain (d - d_min) / dt`` against the step, which
 mixes the two). A pair already inside ``d_s`` may not close further.
 
-Broadphase: each arm geometry's bounding sphere (coal's local AABB centre and radius,
+Distances are to each link mesh's convex hull (coal's GJK), which contains the mesh: a
+hull distance is never more than the mesh's. Broadphase: each arm geometry's bounding sphere (coal's local AABB centre and radius,
 carried by its joint). A pair is measured exactly (``coal.distance``) only when a lower
 bound on its distance is below ``d_i``: the sphere's distance to an obstacle box, or
 between the two spheres of a self pair. At most ``max_rows`` rows, the closest pairs.
@@ -33,6 +34,14 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _convex(shape):
+    """The convex hull of a mesh (coal), or the shape itself (boxes, cylinders, ...)."""
+    if not hasattr(shape, "buildConvexRepresentation"):
+        return shape
+    shape.buildConvexRepresentation(False)
+    return shape.convex
 
 
 class CollisionAvoidanceLimit:
@@ -57,6 +66,9 @@ class CollisionAvoidanceLimit:
         obstacle_ids = list(contact.obstacle_ids) if contact is not None else []
         self.arm_ids = [i for i in range(geometry_model.ngeoms) if i not in obstacle_ids]
         self.names = [g.name for g in objects]
+        # Distances to each mesh's convex hull (GJK, a few microseconds; the mesh's BVH costs
+        # a hundred): never more than the mesh's own, so the rows stay on the safe side.
+        self.shapes = [_convex(g.geometry) for g in objects]
         centres, radii = [], []
         for i in self.arm_ids:
             shape = objects[i].geometry
@@ -100,10 +112,10 @@ class CollisionAvoidanceLimit:
 
     def _distance(self, first: int, second: int):
         """(d, a on ``first``, b on ``second``, unit n from b to a), geometry indices."""
-        coal, objects, oMg = self._coal, self.geometry_model.geometryObjects, self.geometry_data.oMg
+        coal, shapes, oMg = self._coal, self.shapes, self.geometry_data.oMg
         result = coal.DistanceResult()
-        d = coal.distance(objects[first].geometry, coal.Transform3s(oMg[first].rotation, oMg[first].translation),
-                          objects[second].geometry,
+        d = coal.distance(shapes[first], coal.Transform3s(oMg[first].rotation, oMg[first].translation),
+                          shapes[second],
                           coal.Transform3s(oMg[second].rotation, oMg[second].translation),
                           self._request, result)
         a, b = np.array(result.getNearestPoint1()), np.array(result.getNearestPoint2())

@@ -143,7 +143,8 @@ class FreshModel:
 
 def check(arm, fresh: FreshModel, Q, t, btask, strategy, R_targets, slip_axis, environment,
           world_T_base):
-    """None when the joint path meets the task (2 mm, 1 deg), limits, speeds, accelerations,
+    """None when the joint path meets the task (2 mm, 1 deg; ``slip_axis``: (the base slip axis,
+    the tool's axis kept along it)), limits, speeds, accelerations,
     and touches neither the arm itself nor the environment (coal distances > 0 from every
     collision geometry of the fresh model to every obstacle); else what it misses."""
     import coal
@@ -160,7 +161,7 @@ def check(arm, fresh: FreshModel, Q, t, btask, strategy, R_targets, slip_axis, e
         R = placement.rotation
         if strategy == "rigid" and np.linalg.norm(pin.log3(R_targets[k].T @ R)) > math.radians(1):
             return f"orientation at sample {k}"
-        if strategy == "slip" and math.acos(min(1.0, abs(float((R @ arm.tool_slip_axis) @ slip_axis)))) \
+        if strategy == "slip" and math.acos(min(1.0, abs(float((R @ slip_axis[1]) @ slip_axis[0])))) \
                 > math.radians(1):
             return f"slip axis at sample {k}"
         if pin.computeCollisions(model, data, fresh.collision_model, fresh.geometry_data, q_full, True):
@@ -223,7 +224,7 @@ def pink_baseline(arm, task, btask, strategy):
                                  safety_break=False)
         configuration.integrate_inplace(velocity, btask.dt[k - 1])
         Q.append(configuration.q.copy())
-    return np.array(Q), time.perf_counter() - started, R_targets, R0 @ arm.tool_slip_axis
+    return np.array(Q), time.perf_counter() - started, R_targets, (R0 @ arm.tool_slip_axis, arm.tool_slip_axis)
 
 
 def run(arm_names, repeat, with_environment=True):
@@ -269,7 +270,7 @@ def run(arm_names, repeat, with_environment=True):
                 btask = base_task(task, world_T_base)
                 R_t = btask.R_handle @ _base_R_tool(trajectory, world_T_base, arm) \
                     if strategy == "rigid" else None
-                slip = world_T_base.rotation.T @ trajectory.world_slip_axis \
+                slip = (world_T_base.rotation.T @ trajectory.world_slip_axis, trajectory.tool_slip_axis) \
                     if strategy == "slip" and trajectory.world_slip_axis is not None else None
                 ours_miss = check(arm, fresh, trajectory.q, trajectory.t, btask, strategy, R_t, slip,
                                   environment, world_T_base) if trajectory.feasible else "infeasible"

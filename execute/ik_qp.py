@@ -32,6 +32,7 @@ QP in its stacked-rows form with OSQP and compares.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass
 
@@ -85,10 +86,22 @@ class DiffIK:
 
     def orientation_term(self, strategy: Strategy):
         """(the strategy's rotation cost term, the weights (6, 1) of position and rotation rows)."""
-        if strategy not in self._orientation:
+        key = (strategy, self.tool_slip_axis.tobytes())
+        if key not in self._orientation:
             term = strategy.orientation_cost(self.orientation_tol, self.still_weight, self.tool_slip_axis)
-            self._orientation[strategy] = term, np.r_[self.position.weights, term.weights][:, None]
-        return self._orientation[strategy]
+            self._orientation[key] = term, np.r_[self.position.weights, term.weights][:, None]
+        return self._orientation[key]
+
+    @contextlib.contextmanager
+    def holding(self, tool_slip_axis):
+        """Within the block, the handle lies along ``tool_slip_axis`` (tool frame, unit): a
+        grasp of the family tilted about the closing axis (:mod:`execute.start_search`)."""
+        previous = self.tool_slip_axis
+        self.tool_slip_axis = np.asarray(tool_slip_axis, dtype=float)
+        try:
+            yield self
+        finally:
+            self.tool_slip_axis = previous
 
     # -- pose and errors -------------------------------------------------
 

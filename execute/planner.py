@@ -204,6 +204,11 @@ def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Tr
     the collision rows (:mod:`execute.qp.collision_avoidance_limit`: it steers round);
     should that plan fail as well, the first one is returned, saying where and why.
     """
+    with problem.ik.holding(start.tool_slip_axis):
+        return _steered_if_touching(problem, start, full_rate)
+
+
+def _steered_if_touching(problem: PlanProblem, start: Start, full_rate: bool) -> Trajectory:
     started = time.perf_counter()
     strategy, settings = problem.strategy, problem.settings
     targets = strategy.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
@@ -259,7 +264,7 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
         robot=arm.name, urdf=arm.urdf, strategy=strategy.name, joint_names=list(arm.joint_names),
         t=timing.t, q=fine.Q, world_T_base=world_T_base, tool_frame=arm.tool_frame,
         frame_T_tool=arm.frame_T_tool,
-        tool_slip_axis=np.array(arm.tool_slip_axis) if world_slip_axis is not None else None,
+        tool_slip_axis=np.array(start.tool_slip_axis) if world_slip_axis is not None else None,
         world_slip_axis=world_slip_axis, feasible=not failures, failures=failures,
         time_scale=timing.time_scale, grip_force_N=grip.force_N, metrics=metrics,
         tool_position_world=task.tool_position, base=task.base, interaction=task.interaction,

@@ -16,7 +16,7 @@ positions are in the arm's base frame.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -35,6 +35,7 @@ class Start:
     base_R_tool: np.ndarray
     coarse_ok: bool          # the coarse plan met 3x the tolerances everywhere
     quality: float           # ok: margin / pi + 5 manipulability; else minus the errors
+    tool_slip_axis: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0]))  # the handle, tool frame
 
     @property
     def key(self):
@@ -101,6 +102,34 @@ def grasp_orientations(axes, approach_hint: np.ndarray):
     return [R for group in zip(*per_axis) for R in group]
 
 
+#: Tilts of the grasp about the closing axis (tool y), rad: flat pads hold a cylinder at any.
+GRASP_TILTS = (math.radians(30), -math.radians(30), math.radians(60), -math.radians(60))
+
+
+def grasp_family(axes, approach_hint: np.ndarray, tool_slip_axis: np.ndarray):
+    """[(base_R_tool, the handle's axis in the tool frame)]: the whole family of grasps.
+
+    Flat pads hold a cylindrical handle turned about its own axis (the 16 of
+    :func:`grasp_orientations`) and tilted about the closing axis (tool y) by
+    :data:`GRASP_TILTS`: ``base_R_tool = R R_y(phi)`` keeps the handle on the
+    base axis, now along ``R_y(-phi) x`` in the tool frame, the approach tilted
+    towards it. The first four untilted grasps come first (today's start set),
+    then the tilted ones by how well their approach points along
+    ``approach_hint``, then the other untilted ones. Arms whose slip axis is
+    not the tool's x get no tilts.
+    """
+    untilted = [(R, tool_slip_axis) for R in grasp_orientations(axes, approach_hint)]
+    if not np.allclose(tool_slip_axis, [1.0, 0.0, 0.0]):
+        return untilted
+    tilted = []
+    for phi in GRASP_TILTS:
+        c, s = math.cos(phi), math.sin(phi)
+        R_y = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        tilted += [(R @ R_y, R_y.T @ tool_slip_axis) for R, _ in untilted]
+    tilted.sort(key=lambda grasp: round(-float(grasp[0][:, 2] @ approach_hint), 9))
+    return untilted[:4] + tilted + untilted[4:]
+
+
 def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,
                  settings: PlanSettings, contact=None) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
@@ -134,10 +163,10 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     best = None
     scored, dropped = [], []
     tried = 0
-    grasps = grasp_orientations(handle_axis_candidates(task, btask), hint)
+    grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
-        R0 = grasps[index]
+        R0, axis = grasps[index]
         index += 1
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
         distance = seed_position_error / 0.2 + angle / 1.0
@@ -151,10 +180,11 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
         if q0 is None or not _clear(cache, contact, q0, 0):
             continue
         tried += 1
-        candidate = _coarse_plan(path, q0, R0, beat=best.quality if best is not None and best.coarse_ok
-                                 else None)
+        with ik.holding(axis):
+            candidate = _coarse_plan(path, q0, R0, beat=best.quality if best is not None and best.coarse_ok
+                                     else None)
         if candidate is None:
-            dropped.append(Start(q0, R0, False, -math.inf))
+            dropped.append(Start(q0, R0, False, -math.inf, axis))
             continue
         scored.append(candidate)
         if best is None or candidate.key > best.key:
@@ -224,4 +254,4 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
         ok, quality = True, float(joint_margin(arm, q0[None]).min()) / math.pi
     if not ok:
         quality = -pos_err / position_tol - orientation_err / orientation_tol - (0.0 if clear else 1e3)
-    return Start(q0, R0, ok, quality)
+    return Start(q0, R0, ok, quality, ik.tool_slip_axis)

@@ -35,9 +35,11 @@ def test_a_plan_off_its_result_by_50_mm_is_infeasible(door_slip_plan, panda):
     moved["parameters"]["center"] = list(np.asarray(result["parameters"]["center"]) + [0.0, 0.0, 0.05])
     failures = constraint_failures(trajectory, moved, panda.model, 2e-3, 1.0)
     assert len(failures) == 1 and failures[0].sample == 0
-    assert "leaves the recognized axial constraint by 50.0 mm" in failures[0].why
+    # 50 mm off, give or take the plan's own error (within its 2 mm tolerance).
+    off = float(re.search(r"leaves the recognized axial constraint by (\d+\.\d) mm", failures[0].why).group(1))
+    assert abs(off - 50.0) <= 2.0
     judged = checked_against_result(copy.copy(trajectory), moved, panda, PlanSettings())
-    assert not judged.feasible and "50.0 mm" in judged.infeasible_reason
+    assert not judged.feasible and f"{off:.1f} mm" in judged.infeasible_reason
     assert judged.to_dict()["feasible"] is False
 
 

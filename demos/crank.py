@@ -2,9 +2,12 @@
 
 The crank's handle is held loosely and turns in the hand while the hand goes
 round once, keeping its orientation. A person holding it rigidly would have
-to turn the hand a whole revolution about the crank axis, which no wrist
-does. The robot plans both: compare in the table how far its hand turns,
-how long its joint path is and how hard it must squeeze with each grasp.
+to turn the hand a whole revolution about the crank axis, which no human
+wrist does. The robot plans both. Held rigidly, its hand turns the whole
+revolution as well (the hand-turn row), the arm winding round for it (the
+joint-path row); letting the handle slip, the hand turns only as far as it
+needs to steer clear of the crank arm, on a shorter joint path and with a
+lighter grip. The recommendation below says which the robot should use.
 """
 
 import numpy as np

@@ -200,8 +200,8 @@ def settings_from_args(args, result: dict):
     from execute.environment import EnvironmentSettings
     from execute.exceptions import ExecuteError
     from execute.grip import GripSettings
-    from execute.settings import PlanSettings
     from execute.placement import upright_rotation
+    from execute.settings import PlanSettings
     from execute.task import world_up
 
     if (args.range is None) != (args.duration is None):

@@ -117,7 +117,7 @@ def _target(path: str, error: ErrorType) -> str:
     return target
 
 
-def check_output_path(path: str, error=SlipkitError) -> None:
+def check_output_path(path: str, error: ErrorType = SlipkitError) -> None:
     """Raise ``error`` unless ``path`` can be written: its folder exists and it is
     new, a regular file, or a link to one (for checks before long work)."""
     target = _target(path, error)

@@ -118,16 +118,18 @@ def grasp_family(axes, approach_hint: np.ndarray, tool_slip_axis: np.ndarray):
     ``approach_hint``, then the other untilted ones. Arms whose slip axis is
     not the tool's x get no tilts.
     """
-    untilted = [(R, tool_slip_axis) for R in grasp_orientations(axes, approach_hint)]
+    rotations = np.array(grasp_orientations(axes, approach_hint))             # (m, 3, 3)
+    untilted = [(R, tool_slip_axis) for R in rotations]
     if not np.allclose(tool_slip_axis, [1.0, 0.0, 0.0]):
         return untilted
-    tilted = []
-    for phi in GRASP_TILTS:
-        c, s = math.cos(phi), math.sin(phi)
-        R_y = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-        tilted += [(R @ R_y, R_y.T @ tool_slip_axis) for R, _ in untilted]
-    tilted.sort(key=lambda grasp: round(-float(grasp[0][:, 2] @ approach_hint), 9))
-    return untilted[:4] + tilted + untilted[4:]
+    c, s = np.cos(GRASP_TILTS), np.sin(GRASP_TILTS)
+    zero, one = np.zeros_like(c), np.ones_like(c)
+    R_y = np.stack([np.stack([c, zero, s], -1), np.stack([zero, one, zero], -1),
+                    np.stack([-s, zero, c], -1)], axis=1)                       # (tilts, 3, 3)
+    tilted = (rotations[None] @ R_y[:, None]).reshape(-1, 3, 3)                # tilt-major
+    axis = np.repeat(R_y.transpose(0, 2, 1) @ tool_slip_axis, len(rotations), axis=0)
+    order = np.argsort(np.round(-(tilted[:, :, 2] @ approach_hint), 9), kind="stable")
+    return untilted[:4] + [(tilted[i], axis[i]) for i in order] + untilted[4:]
 
 
 def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,

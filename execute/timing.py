@@ -312,7 +312,7 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
         ramp = ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below))
         x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid],
                                (velocity_limit * (1 - below), acceleration_limit * (1 - below)), tuple(ends),
-                               ramp=ramp if np.isfinite(ramp).any() else None)
+                               ramp=ramp if (ramp < 1.0).any() else None)  # only where it binds
         if x_grid is None and any(ends):
             ends = [0.0, 0.0]
             continue

@@ -11,7 +11,7 @@ from conftest import make_door_result
 
 from execute.planner_cache import PlannerCache
 from execute.settings import PlanSettings
-from execute.start_search import choose_starts, grasp_orientations, joint_margin, task_progress
+from execute.start_search import GRASP_TILTS, choose_starts, grasp_family, grasp_orientations, joint_margin, task_progress
 from execute.strategies import RIGID, SLIP
 from execute.task import base_task, task_from_result
 
@@ -64,3 +64,20 @@ def test_the_best_start_holds_the_handle_clear_of_itself(door, panda):
     assert np.all(best.q >= panda.lower_limits) and np.all(best.q <= panda.upper_limits)
     scored = [start for start in starts if start.quality > -math.inf]
     assert [s.key for s in scored] == sorted((s.key for s in scored), reverse=True)
+
+
+def test_the_grasp_family_holds_the_handle_on_its_axis_at_every_turn_and_tilt():
+    axis, hint = np.array([0.0, 0.0, 1.0]), np.array([0.8, 0.6, 0.0])
+    family = grasp_family([axis], hint, np.array([1.0, 0.0, 0.0]))
+    untilted = grasp_orientations([axis], hint)
+    assert len(family) == len(untilted) * (1 + len(GRASP_TILTS))
+    assert all(np.allclose(R, U) for (R, _), U in zip(family[:4], untilted[:4]))  # today's first four
+    tilts = []
+    for R, tool_axis in family:
+        assert np.allclose(R.T @ R, np.eye(3)) and np.linalg.det(R) == pytest.approx(1.0)
+        assert abs(float((R @ tool_axis) @ axis)) == pytest.approx(1.0)    # the handle on its axis
+        assert tool_axis[1] == pytest.approx(0.0)                          # across the pads' normal
+        # The closing axis (tool y) stays across the handle; the approach tilts towards it.
+        assert float(R[:, 1] @ axis) == pytest.approx(0.0, abs=1e-12)
+        tilts.append(round(math.degrees(math.atan2(tool_axis[2], tool_axis[0]))))
+    assert sorted(set(tilts)) == [-60, -30, 0, 30, 60]

@@ -375,7 +375,8 @@ def run(args) -> int:
         # first applicable), written with feasible false and why.
         fallback = strategy_written_when_none_feasible(comparison, result.get("interaction"))
         chosen = comparison.recommended or fallback
-        trajectories = comparison.trajectories
+        applicable = comparison.applicable or list(comparison.trajectories)  # a file per applicable one
+        trajectories = {s: t for s, t in comparison.trajectories.items() if s in applicable or s == chosen}
     else:
         chosen, trajectories = strategy, {strategy: plan(result, arm, strategy, plan_settings, source=args.result)}
         print(_summary(trajectories[chosen]), file=sys.stderr if args.json else sys.stdout)

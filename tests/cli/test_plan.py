@@ -216,6 +216,7 @@ def test_ros_moveit_csv_and_bag_exports(door_file, tmp_path):
         assert (message.header.stamp.sec, message.header.stamp.nanosec) == (1765850000, 500_000_000)
         assert list(message.points[0].velocities) == [0.0] * 7   # starts at rest
     assert "slip" in (tmp_path / "plan.slip.yaml").read_text().splitlines()[0]
+    assert not (tmp_path / "plan.free.yaml").exists()   # free is n/a for a slip result
     assert all((tmp_path / name / "metadata.yaml").exists() for name in ("bag", "bag.rigid", "bag.slip"))
     moveit = tmp_path / "plan.moveit.yaml"
     assert main(["plan", str(door_file), "--strategy", "slip", "--format", "moveit",

@@ -200,8 +200,8 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
 def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Trajectory:
     """The plan from one start: fine pass, timing, grip, checks, metrics (steps 4-7).
 
-    Should the path touch the arm itself or the environment, it is tracked again with
-    the collision rows (:mod:`execute.qp.collision_avoidance_limit`: it steers round);
+    Should the path fail only by touching the arm itself or the environment, it is tracked
+    again with the collision rows (:mod:`execute.qp.collision_avoidance_limit`: it steers round);
     should that plan fail as well, the first one is returned, saying where and why.
     """
     with problem.ik.holding(start.tool_slip_axis):
@@ -230,8 +230,8 @@ def _steered_if_touching(problem: PlanProblem, start: Start, full_rate: bool) ->
 
 
 def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
-    """(the Trajectory of ``fine`` timed, gripped and checked, whether it touches the arm
-    itself or the environment)."""
+    """(the Trajectory of ``fine`` timed, gripped and checked, whether touching the arm
+    itself or the environment is all that fails: only then can steering round help)."""
     task, arm, world_T_base, settings = problem.task, problem.arm, problem.world_T_base, problem.settings
     strategy = problem.strategy
     tracked_s = time.perf_counter() - started
@@ -270,4 +270,4 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
         tool_position_world=task.tool_position, base=task.base, interaction=task.interaction,
         qd=timing.qd if timing.retimed is not None else np.zeros_like(fine.Q),
         qdd=timing.qdd if timing.retimed is not None else np.zeros_like(fine.Q),
-        limits=trajectory_limits(arm, settings)), bool(contacts)
+        limits=trajectory_limits(arm, settings)), bool(contacts) and len(contacts) == len(failures)

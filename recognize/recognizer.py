@@ -8,9 +8,9 @@ models, choose the base (by the tests of ``recognize.base_tests``: a more
 general model only when the recording needs it), measure the tracker's
 orientation against the positions (``recognize.tracker``), weigh rigid / slip
 / free from orientation and moment residuals, weigh them again from kinetic
-friction, and combine. It returns a ``Recognition`` holding the result
-dictionary (contract §3 plus extras, see ``recognize.result``) and the
-per-sample residuals behind it.
+friction, and combine. It returns a ``Recognition`` holding the result (a
+:class:`slipkit.core.result.Result`; contract §3 plus extras, see
+``recognize.result``) and the per-sample residuals behind it.
 """
 
 from __future__ import annotations
@@ -19,23 +19,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from recognize import base_tests, evidence, fitting, selection, tracker
+from recognize import base_tests, evidence, fitting, selection, tracker, turning
 from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
-from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel
+from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel, RigidAxial
 from recognize.noise import ErrorLevels
 from recognize.readers.recording import Recording
-from recognize.result import build_result
+from recognize.result import Decision, Fitted, Measured, build_result
+from recognize.robust import percentile
 from recognize.samples import prepare
 from recognize.settings import Settings
-from slipkit.core.rotations import angle_between, chordal_mean, row_norms
+from slipkit.core.result import Result
+from slipkit.core.rotations import angle_between, row_norms
 
 
 @dataclass
 class Recognition:
     """What recognition found, and why."""
 
-    result: dict
+    result: Result                 # slipkit.core.result.Result; .to_dict() is the JSON
     residuals: dict[str, dict[str, np.ndarray]]  # model key -> channel -> (N,), NaN = not evaluated
     mu_k: np.ndarray | None
     settings: Settings
@@ -43,17 +45,7 @@ class Recognition:
     t: np.ndarray = field(repr=False)
 
 
-def _turn(samples) -> float:
-    """How far the tongs turn (rad): twice the 98th percentile of the angle
-    between each orientation and their mean."""
-    if samples.world_R_tong is None or not samples.has_pose.any():
-        return 0.0
-    A = samples.world_R_tong[samples.has_pose]
-    mean = chordal_mean(A, np.ones(len(A)))
-    return 2.0 * float(np.percentile(angle_between(A, mean), 98))
-
-
-def _rigid_axial(arc, r, A, weights, noise, levels, settings):
+def _rigid_axial(arc, r, A, weights, noise, levels, settings, pivot=None):
     """The rigid axial model of the chosen arc, and its IRLS iterations.
 
     Tongs and door as one body are first fitted from pose alone (the pivot
@@ -68,14 +60,31 @@ def _rigid_axial(arc, r, A, weights, noise, levels, settings):
     hypothesis needs another, imaginary door (a hand that turns less than
     the door does it: slip), and the pivot model is returned with its own
     hinge, which ``_interaction_counts`` counts as missing every pose.
+    ``pivot``: that fit already made (``_hand``, on the same poses before the
+    tracker's scale was taken out, which turns them about the hinge only).
     """
-    pivot, _, iterations = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5),
-                                                   levels.orientation_rad, settings.irls_iterations)
-    offset = float(np.linalg.norm(pivot.arc.center - arc.center))
-    if offset > settings.rigid_centre_tolerance_fraction * arc.radius:
+    if pivot is None:
+        pivot = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5), levels.orientation_rad,
+                                        settings.irls_iterations)
+    pivot, _, iterations = pivot
+    if _another_hinge(pivot.arc, arc, settings):
         return ConstraintModel(pivot.arc, "rigid", pivot), iterations
-    door = fitting.door_orientation(arc, r, A, weights, levels.position_m, levels.orientation_rad)
-    return ConstraintModel(arc, "rigid", door), iterations
+    # The same hinge, about the axis the tongs' rotation gives: a path of a few
+    # tens of degrees with wobble tilts the arc's plane by degrees, the tongs'
+    # rotation tilts it by less than one; the circle is refitted about it.
+    axis = pivot.arc.axis if pivot.arc.axis @ arc.axis >= 0 else -pivot.arc.axis
+    hinge = fitting.arc_about(r, weights, axis)
+    if _another_hinge(hinge, arc, settings):
+        hinge = arc
+    door = fitting.door_orientation(hinge, r, A, weights, levels.position_m, levels.orientation_rad)
+    return ConstraintModel(hinge, "rigid", door), iterations
+
+
+def _another_hinge(hinge, arc, settings) -> bool:
+    """Whether ``hinge`` turns about another centre than the base's ``arc``
+    (farther than ``rigid_centre_tolerance_fraction`` of its radius)."""
+    offset = float(np.linalg.norm(hinge.center - arc.center))
+    return offset > settings.rigid_centre_tolerance_fraction * arc.radius
 
 
 def _fit_bases(samples, noise, settings):
@@ -84,14 +93,15 @@ def _fit_bases(samples, noise, settings):
     w0 = np.ones(len(r))
     floor = max(noise.position_m, 1e-5)
     it = settings.irls_iterations
-    fits = {"prismatic": fitting.fit_line(r, w0, floor, it),
-            "planar": fitting.fit_plane(r, w0, floor, it),
-            "axial": fitting.fit_arc(r, w0, floor, it)}
+    fits = {"prismatic": fitting.fit_line(r, w0, floor, it)}
+    fits["axial"] = fitting.fit_arc(r, w0, floor, it, fits["prismatic"])
+    special = fitting.planes_holding(r, w0, fits["prismatic"][0], fits["axial"][0])
+    fits["planar"] = fitting.fit_plane(r, w0, floor, it, special)
     return ({b: fit[0] for b, fit in fits.items()}, {b: fit[1] for b, fit in fits.items()},
             {f"{b}/free": fit[2] for b, fit in fits.items()})
 
 
-def _fit_catalogue(samples, parts, iterations, noise, levels, settings):
+def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=None):
     """The nine models on the fitted base parts: orientation parts fitted to the poses."""
     models = {f"{b}/free": ConstraintModel(parts[b], "free", None) for b in BASES}
     if samples.world_R_tong is None or samples.has_pose.sum() < 4:
@@ -101,16 +111,18 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings):
     wq = np.ones(int(pose_rows.sum()))
     it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
-    slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
+    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
+        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings, pivot)
+    door = models["axial/rigid"].orientation_part
+    special = fitting.slips_holding(fixed, door if isinstance(door, RigidAxial) else None)
+    slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it, special)
     for b in BASES:
         models[f"{b}/slip"] = ConstraintModel(parts[b], "slip", slip)
         iterations[f"{b}/slip"] = iterations["slip"]
         if b != "axial":
             models[f"{b}/rigid"] = ConstraintModel(parts[b], "rigid", fixed)
             iterations[f"{b}/rigid"] = iterations["fixed"]
-    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
-        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings)
     return models
 
 
@@ -138,7 +150,7 @@ class _Motion:
         # Fast enough that the direction of motion is known to within a few
         # degrees: speed well above the velocity noise of the window's difference.
         velocity_noise = np.sqrt(2.0) * noise.position_m / settings.velocity_window_s
-        threshold = max(settings.min_speed_m_s, 0.1 * np.percentile(speed[finite], 90),
+        threshold = max(settings.min_speed_m_s, 0.1 * percentile(speed[finite], 90),
                         settings.speed_sigmas * velocity_noise)
         moving = np.zeros(n, dtype=bool)
         moving[finite] = speed[finite] > threshold
@@ -211,7 +223,8 @@ def _interaction_counts(residuals, models, base, levels, settings):
         res = residuals[f"{base}/{m}"]
         above_r, n_r = _count(res["position"], levels.position_m)
         above_q, n_q = _count(res["orientation"], levels.orientation_rad)
-        if models[f"{base}/{m}"].base_part is not models[f"{base}/free"].base_part:
+        part, own = models[f"{base}/{m}"].base_part, models[f"{base}/free"].base_part
+        if part is not own and _another_hinge(part, own, settings):
             above_r = n_r
         entry = {"position": above_r, "orientation": above_q, "moment": 0}
         total = selection.excess(above_r, n_r, settings) + selection.excess(above_q, n_q, settings)
@@ -222,27 +235,6 @@ def _interaction_counts(residuals, models, base, levels, settings):
         counts[m] = entry
     return counts
 
-
-
-def _allow_for_tracker(samples, measured, noise, extent, settings):
-    """Samples with the orientation aligned by the tracker's lag, and error
-    levels that allow for its scale (``recognize.tracker``)."""
-    step = float(np.median(np.diff(samples.t))) if len(samples.t) > 1 else 0.0
-    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
-        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
-        samples = samples.orientation_advanced(measured["lag_s"])
-    turn = _turn(samples)
-    allowance = tracker.scale_allowance(measured, turn, settings)
-    return samples, ErrorLevels.from_noise(noise, extent, turn, settings, allowance)
-
-
-def _tracker(samples, arc, settings):
-    """The tracker's orientation against the arc's rotation, or None off a door."""
-    if arc is None or samples.has_pose.sum() < 10:
-        return None
-    rows = samples.has_pose
-    angle = np.unwrap(arc.coordinate(samples.position[rows]))
-    return tracker.measure(samples.t[rows], angle, samples.world_R_tong[rows], arc.axis, settings)
 
 
 def recognize(recording, settings: Settings | None = None, engaged=None) -> Recognition:
@@ -261,17 +253,24 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     prepared = prepare(recording, settings, engaged)
     raw, raw_noise, glitches, noise = prepared.raw, prepared.raw_noise, prepared.glitches, prepared.noise
     part, samples, extent = prepared.part, prepared.samples, prepared.extent
-    levels = ErrorLevels.from_noise(noise, extent, _turn(samples), settings)
+    levels = ErrorLevels.from_noise(noise, extent, turning.turn(samples), settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
     raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
+    hand = turning.hand(samples, parts["axial"], noise, levels, settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
-                                 base_weights, noise.position_m, raw_noise.position_m, extent, settings)
+                                 base_weights, (noise.position_m, raw_noise.position_m), extent, settings, hand)
     base = decision.base
-    measured = _tracker(samples, parts["axial"] if base == "axial" else None, settings)
+    parts = turning.door_from_pose(parts, decision, hand)
+    measured = None
+    if base == "axial" and hand is not None:  # measured already, against the door or the arc
+        measured = {key: hand[key] for key in tracker.MEASURED} if parts["axial"] is hand["hinge"] else hand["on_arc"]
+    elif base == "axial":
+        measured = turning.measure_turn(samples, parts["axial"], settings)
     if measured is not None:
-        samples, levels = _allow_for_tracker(samples, measured, noise, extent, settings)
-    models = _fit_catalogue(samples, parts, iterations, noise, levels, settings)
+        samples, levels = turning.allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
+    models = _fit_catalogue(samples, parts, iterations, noise, levels, settings,
+                            hand["pivot"] if hand is not None else None)
     motion = _Motion.of(samples, noise, settings)
     residuals = {key: _residuals(models[key], samples, motion) for key in MODEL_KEYS if key in models}
 
@@ -279,7 +278,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     mu_k = recording.mu_k
     if mu_k is not None:
         mu_k = np.where(part.rows(recording.t), mu_k, np.nan)
-    interaction = counts = p_residual = p_friction = probabilities = None
+    interaction = counts = p_residual = p_friction = p_turn = probabilities = None
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments
             for m in INTERACTIONS:
@@ -289,25 +288,19 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)
         sliding = selection.turned_in_grasp(counts, settings)
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
-        probabilities = selection.combine(p_residual, p_friction)
+        p_turn = tracker.turn_probabilities(measured, settings)
+        if base != "axial" and samples.has_pose.sum() >= 10:
+            p_turn = selection.still_probabilities(turning.turn(samples), levels.orientation_rad)
+        probabilities = selection.combine(selection.combine(p_residual, p_friction), p_turn)
         interaction = selection.choose_interaction(probabilities)
 
     result = build_result(
-        recording=recording, samples=samples, models=models, base=base, interaction=interaction,
-        base_weights=base_weights[base], residuals=residuals, iterations=iterations, noise=noise,
-        levels=levels, base_counts=base_counts, interaction_counts=counts,
-        probabilities=(probabilities, p_residual, p_friction), mu_k=mu_k, settings=settings,
-        engaged=part, base_tests=decision.statistics, tracker=_tracker_evidence(measured, noise),
-        confidence=confidence(decision, interaction, probabilities, settings))
+        recording=recording, samples=samples,
+        fitted=Fitted(models, base_weights[base], residuals, iterations),
+        decision=Decision(base, interaction, (probabilities, p_residual, p_friction),
+                          confidence(decision, interaction, probabilities, settings,
+                                     "friction" if p_friction is not None else "turn" if p_turn is not None else "residual"),
+                          decision.statistics),
+        measured=Measured(noise, levels, base_counts, counts, turning.tracker_evidence(measured, p_turn, noise), mu_k),
+        engaged=part, settings=settings)
     return Recognition(result, residuals, mu_k, settings, models, samples.t)
-
-
-def _tracker_evidence(measured, noise):
-    """``evidence.tracker`` of the result: what ``recognize.tracker`` measured
-    (None entries off a door) and the orientation's own noise (rad)."""
-    if noise.orientation_rad is None:
-        return None
-    entry = dict(measured) if measured is not None else {
-        "lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": None}
-    entry["orientation_noise_rad"] = noise.orientation_rad
-    return entry

@@ -51,12 +51,25 @@ class Settings:
     base_margin_sigmas: float = 2.0
     # Base tests (recognize.base_tests): the arc beats the line when the line is
     # rejected at arc_test_alpha against white noise, the arc's sagitta exceeds
-    # arc_sagitta_ratio times its slow residual and it sweeps arc_min_turn_deg; the plane beats the 1-DoF path when the median
+    # arc_sagitta_ratio times its slow residual; the plane beats the 1-DoF path when the median
     # in-plane distance from the path exceeds planar_width_ratio times the median
     # distance off the plane and planar_width_fraction of the motion's extent.
+    # A hinge is no wider than hinge_max_radius_m: doors, flaps and lids are at most
+    # about 1.2 m wide, while a drawer's rail bent by 4-7 deg over 0.3-0.45 m of travel
+    # has a radius of 2.5-6 m (a bent rail, not a hinge). Where there is orientation,
+    # tongs that turn with the arc (a scale within tracker_scale_tolerance of one over
+    # at least hand_turn_min_deg) show a door in place of the sagitta: a door turns
+    # the hand, a drawer does not. The sagitta must beat 3.5 slow residuals: a slow
+    # wobble's bow over a pull reaches two or three times its RMS, and without the
+    # former 12 deg minimum turn nothing else stops a wobbling 15 cm drawer's bow of
+    # 0.9 m radius (simulated, realistic position-only set of benchmarks/calibration.py).
     arc_test_alpha: float = 1e-3
-    arc_sagitta_ratio: float = 3.0
-    arc_min_turn_deg: float = 12.0
+    arc_sagitta_ratio: float = 3.5
+    hinge_max_radius_m: float = 1.5
+    # ... and whose curvature is one circle's: two straight strokes fit no more than
+    # arc_kink_ratio times better (squared distance) than the arc.
+    arc_kink_ratio: float = 2.0
+    hand_turn_min_deg: float = 5.0
     planar_width_ratio: float = 3.0
     planar_width_fraction: float = 0.08
     # The engaged part (recognize.engaged): gripped while the squeeze exceeds
@@ -82,10 +95,12 @@ class Settings:
     # 11-19 %; the subtlest simulated slip, 10 deg over 40 deg, is a scale of 0.75).
     tracker_max_lag_s: float = 0.15
     tracker_scale_tolerance: float = 0.15
-    # Confidence (recognize.confidence): a result is ambiguous when a margin
-    # (log10 of a statistic's distance from its threshold, or of the odds of the
-    # chosen interaction against the runner-up) is below this.
-    ambiguous_margin: float = 0.3
+    # Confidence (recognize.confidence): each decision's margin becomes the probability
+    # that its runner-up is right by a curve calibrated on simulated sets with the
+    # real-world phenomena (benchmarks/calibration.py, never the benchmark's own sets);
+    # a result is ambiguous when a runner-up is more probable than ambiguous_probability
+    # (a risk of one in ten is worth a look before a robot replays it), and on every tie.
+    ambiguous_probability: float = 0.1
     # A rigid axial model whose hinge centre is farther than this fraction of the
     # radius from the base arc's centre is not the rigid model of that base.
     rigid_centre_tolerance_fraction: float = 0.25

@@ -5,11 +5,11 @@ The library in one script (every name loads on first use)::
     import slipkit
 
     recording = slipkit.read_recording("door.csv")          # contract §1 CSV
-    result = slipkit.recognize(recording).result             # contract §3
+    result = slipkit.recognize(recording).result             # a slipkit.core.result.Result
     arm = slipkit.load_arm("panda")
     slip = slipkit.plan(result, arm, "slip")                 # a slipkit.Trajectory
     slip.write("door.slip.json")                             # contract §4 JSON
-    slipkit.export_html("door.html", result, [slip.to_dict()])
+    slipkit.export_html("door.html", result, [slip])
 
 - :func:`read_recording` (a :class:`Recording`), :func:`recognize` (tuned by
   :class:`Settings`), :func:`simulate` (a :class:`Scenario`) come from the
@@ -17,7 +17,8 @@ The library in one script (every name loads on first use)::
   :mod:`slipkit.core.result`; :func:`load_arm` and :func:`load_urdf_arm` from
   ``robots``; :func:`plan` (tuned by :class:`PlanSettings`, sped up by a
   :class:`PlannerCache`), :func:`compare` (a :class:`Comparison`) and
-  :class:`Trajectory` (its :class:`Failure` list) from ``execute``; :func:`view`
+  :class:`Trajectory` (its :class:`Failure` list) from ``execute``; :func:`rollout`
+  (a plan tried in MuJoCo, ``slipkit[physics]``) from ``execute.physics``; :func:`view`
   and :func:`export_html` from :mod:`slipkit.viewer`.
 - :mod:`slipkit.core` is what every layer shares; :mod:`slipkit.cli` is the
   ``slipkit`` command.
@@ -52,16 +53,18 @@ _EXPORTS = {
     "compare": "execute.compare",
     "view": "slipkit.viewer.show",
     "export_html": "slipkit.viewer.show",
+    "rollout": "execute.physics.trial",
 }
 
 __all__ = [
     "__version__", "SlipkitError", "Result", "Recording", "read_recording", "Settings", "recognize", "Scenario",
     "simulate", "load_arm", "load_urdf_arm", "PlanSettings", "PlannerCache", "plan", "Trajectory", "Failure",
-    "Comparison", "compare", "view", "export_html",
+    "Comparison", "compare", "rollout", "view", "export_html",
 ]
 
 if TYPE_CHECKING:  # what editors and type checkers follow; at run time __getattr__ loads them
     from execute.compare import Comparison, compare
+    from execute.physics.trial import rollout
     from execute.planner import plan
     from execute.planner_cache import PlannerCache
     from execute.settings import PlanSettings

@@ -215,3 +215,20 @@ def skip_while_front_door_pending():
     pending = [f"{module}.{name}" for name, module in slipkit._EXPORTS.items() if not _defines(module, name)]
     if pending:
         pytest.skip(f"front door names not on this branch yet (issue 14): {', '.join(pending)}")
+
+
+@pytest.fixture(scope="session")
+def toaster():
+    """``{"result": dict, "rigid": dict, "slip": dict}``: the toaster demo's result and its rigid
+    and slip plans on the Panda (simulated, recognized and compared as ``slipkit demo`` does)."""
+    import slipkit
+    from recognize.readers.recording import recording_from_columns
+    from recognize.simulation.scenario import toaster_door_slip
+
+    demonstration = slipkit.simulate(toaster_door_slip(), 0)
+    recording = recording_from_columns(demonstration.columns, demonstration.geometry, path="<simulated>")
+    result = slipkit.recognize(recording).result
+    comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+    plans = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
+    assert plans["rigid"]["feasible"] and plans["slip"]["feasible"]
+    return {"result": result.to_dict(), **plans}

@@ -34,7 +34,7 @@ HANDLE_RADIUS_M = 0.025  # half the pad separation: the pads touch the handle's 
 
 
 @dataclass(frozen=True)
-class Demonstration:
+class SimulatedRecording:
     """One simulated recording.
 
     ``columns``: contract §1 column name -> (N,) array, NaN where missing;
@@ -59,7 +59,7 @@ class Demonstration:
         return recording_from_columns(self.columns, self.geometry, path=path)
 
 
-def simulate(scenario: Scenario, seed: int) -> Demonstration:
+def simulate(scenario: Scenario, seed: int) -> SimulatedRecording:
     """One realisation of ``scenario``; the same seed gives the same arrays."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise RecognizeError(f"seed must be a non-negative integer, not {seed!r}")
@@ -116,7 +116,7 @@ def simulate(scenario: Scenario, seed: int) -> Demonstration:
                "internal_friction_N": wrench.internal_friction, "force_N": wrench.force,
                "moment_Nm": wrench.moment, "motion_direction": wrench.motion_direction,
                "drive_force_N": wrench.drive_force}
-    return Demonstration(columns, geometry, truth, signals)
+    return SimulatedRecording(columns, geometry, truth, signals)
 
 
 def _with_phases(scenario, motion, wrench, phases, t, rng):
@@ -165,7 +165,7 @@ def _true_parameters(scenario, start, world_R_start, plane_axes) -> dict:
             for key, value in parameters.items()}
 
 
-def demonstration_csv_text(demo: Demonstration) -> str:
+def demonstration_csv_text(demo: SimulatedRecording) -> str:
     """The recording CSV: pose-group gaps as empty cells, wrench-group gaps as ``nan``."""
     names = list(demo.columns)
     table = np.char.mod("%.9g", np.column_stack([demo.columns[name] for name in names]))
@@ -176,7 +176,7 @@ def demonstration_csv_text(demo: Demonstration) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_demonstration(demo: Demonstration, csv_path) -> tuple[Path, Path, Path]:
+def write_demonstration(demo: SimulatedRecording, csv_path) -> tuple[Path, Path, Path]:
     """Write ``STEM.csv``, ``STEM.tongs.json`` and ``STEM.truth.json``, each whole or not at all."""
     csv_path = Path(csv_path)
     if csv_path.suffix.lower() != ".csv":

@@ -17,6 +17,7 @@ import os
 import sys
 
 from slipkit import __version__
+from slipkit.cli.command_help import TeachingFormatter, commands_text
 from slipkit.core.errors import SlipkitError
 
 # Order is the order of the data flow, and of ``slipkit --help``.
@@ -26,6 +27,7 @@ SUBCOMMAND_MODULES = (
     "slipkit.cli.evaluate",
     "slipkit.cli.simulate",
     "slipkit.cli.plan",
+    "slipkit.cli.rollout",
     "slipkit.cli.view",
     "slipkit.cli.demo",
 )
@@ -42,19 +44,28 @@ class OneLineParser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="slipkit",
+        usage="slipkit [-h] [--version] COMMAND ...",
         description="Recognize constraints and orientation slip in tong "
         "demonstrations, and plan robot motion that does the same.",
+        formatter_class=TeachingFormatter,
     )
     parser.add_argument("--version", action="version", version=f"slipkit {__version__}")
-    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    # The commands are listed by commands_text, one line each, rather than by argparse,
+    # which wraps a long one over several lines.
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", help=argparse.SUPPRESS, prog="slipkit")
     subparsers.required = True
     for module_name in SUBCOMMAND_MODULES:
         importlib.import_module(module_name).register(subparsers)
+    parser.epilog = commands_text(subparsers)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    if "_ARGCOMPLETE" in os.environ:  # the shell asks for completions (register-python-argcomplete slipkit)
+        import argcomplete
+
+        argcomplete.autocomplete(parser)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)

@@ -21,7 +21,8 @@ from dataclasses import dataclass, field
 import meshcat.geometry as mg
 import numpy as np
 
-from slipkit.viewer import arm_view, camera, environment_view, scene, shapes
+from slipkit.core.result import as_result
+from slipkit.viewer import arm_view, camera, environment_view, rollout_view, scene, shapes
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
@@ -42,16 +43,20 @@ class Layout:
     duration_s: float = 0.0
 
 
-def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.Demonstration | None = None) -> Layout:
-    """Draw ``result`` and ``trajectories`` (checked) into meshcat ``vis``."""
+def build_scene(vis, result, trajectories: list[dict], sources: list[str],
+                result_source: str, demonstration: scene.TongPath | None = None,
+                rollouts: dict | None = None) -> Layout:
+    """Draw ``result`` (a :class:`~slipkit.core.result.Result` or its
+    dictionary) and ``trajectories`` (checked dictionaries) into meshcat ``vis``;
+    ``rollouts`` (strategy -> ``slipkit rollout -o`` dict) over the copy of their strategy."""
     import meshcat.animation
 
+    result = as_result(result, result_source)
     paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
     up = paths[0].world_T_base[:3, 2]
-    constraint = scene.Constraint.from_result(result, result_source, paths[0].tool_position_world[0])
+    constraint = scene.SceneConstraint.from_result(result, result_source, paths[0].tool_position_world[0])
     if demonstration is None:
-        demonstration = scene.demonstration_from_result(result, constraint)
+        demonstration = scene.tong_path_from_result(result, constraint)
     path_coordinates = [constraint.coordinates(path.tool_position_world) for path in paths]
     task_coordinates = list(path_coordinates)
     if demonstration is not None:
@@ -73,7 +78,10 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
         node = root[f"{index}_{path.strategy}"]
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         _draw_copy(node, animation, path, placement, constraint, coordinates, low, high, up, demonstration,
-                   result.get("engaged"))
+                   result.engaged)
+        if rollouts and path.strategy in rollouts:
+            rollout_view.draw_rollout(node["rollout"], animation, rollouts[path.strategy], path.t - path.t[0],
+                                      f"<{path.strategy} rollout>")
         environment_view.draw_environment(node["task"]["environment"], node["task"]["moving"],
                                           environment_view.obstacles_of(trajectories[index]))
         top = copy_points[index] @ up
@@ -99,7 +107,7 @@ def build_scene(vis, result: dict, trajectories: list[dict], sources: list[str],
                   points=points, duration_s=max(float(p.t[-1] - p.t[0]) for p in paths))
 
 
-def _task_points(constraint: scene.Constraint, low, high, demonstration) -> np.ndarray:
+def _task_points(constraint: scene.SceneConstraint, low, high, demonstration) -> np.ndarray:
     """World points the camera must frame for the task."""
     if constraint.base == "planar":
         corners = np.array([[low[0], low[1]], [low[0], high[1]], [high[0], low[1]], [high[0], high[1]]])
@@ -162,6 +170,13 @@ def grip_colors(grip_force_N: np.ndarray, grip_max_N: float) -> np.ndarray:
     return (1.0 - level) * np.array([0.1, 0.3, 0.95]) + level * np.array([0.9, 0.1, 0.1])
 
 
+def gauge_text(peak_N: float, top_N: float) -> str:
+    """A gauge's label: its plan's own peak grip force, and the force at the top of the bar
+    where that is another plan's."""
+    peak, top = f"{peak_N:.0f}", f"{top_N:.0f}"
+    return f"grip, peak {peak} N" + ("" if peak == top else f" (bar top {top} N)")
+
+
 def _draw_label(node, animation, path: arm_view.ArmPath, centre, view: camera.View, up, grip_max: float) -> None:
     """``STRATEGY grasp`` above the copy, and the animated grip-force gauge beside it."""
     text = f"{path.strategy} grasp"
@@ -182,7 +197,10 @@ def _draw_label(node, animation, path: arm_view.ArmPath, centre, view: camera.Vi
     gauge["frame"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
     gauge["level"]["bar"].set_object(mg.Cylinder(GAUGE_HEIGHT_M, 0.012), shapes.material((0.9, 0.1, 0.1)))
     gauge["level"]["bar"].set_transform(shapes.homogeneous(np.eye(3), [0.0, 0.5 * GAUGE_HEIGHT_M, 0.0]))
-    shapes.set_label(gauge["scale"], f"grip, max {grip_max:.0f} N", [0.0, GAUGE_HEIGHT_M + 0.03, 0.0],
+    # The bars share one scale (grip_max, the largest of all plans) so that they compare;
+    # each label gives its own plan's peak.
+    peak = float(np.max(path.grip_force_N))
+    shapes.set_label(gauge["scale"], gauge_text(peak, grip_max), [0.0, GAUGE_HEIGHT_M + 0.03, 0.0],
                      [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.035)
     for k, force in enumerate(path.grip_force_N):
         with animation.at_frame(gauge["level"], k) as frame:

@@ -5,7 +5,7 @@ machine, drawer front, body and cabinet, surface) as translucent grey boxes,
 read from the trajectory (``metrics.environment.obstacles``: box size, whether
 it moves, its pose at the first sample): the fixed ones in a copy's fixed task
 node, the moving ones at their start pose in the node that
-:meth:`slipkit.viewer.scene.Constraint.motion` moves with the handle. Nothing
+:meth:`slipkit.viewer.scene.SceneConstraint.motion` moves with the handle. Nothing
 is drawn for a trajectory planned without an environment.
 """
 

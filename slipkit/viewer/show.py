@@ -14,35 +14,43 @@ import io
 import sys
 import time
 
-from slipkit.core.validation import check_result, check_trajectory
+from slipkit.core.result import Result, as_result
+from slipkit.core.validation import check_trajectory
 from slipkit.viewer.exceptions import ViewerError
-from slipkit.viewer.scene import Demonstration
+from slipkit.viewer.scene import TongPath
 
 
-def view(result: dict, trajectories: list[dict], *, html: str | None = None, seconds: float | None = None,
-         demonstration: Demonstration | None = None, title: str = "slipkit",
+def view(result: Result | dict, trajectories: list, *, html: str | None = None, seconds: float | None = None,
+         demonstration: TongPath | None = None, title: str = "slipkit",
          result_source: str = "result", trajectory_sources: list[str] | None = None,
-         stream=None, progress=None) -> None:
+         stream=None, progress=None, rollouts: dict | None = None) -> None:
     """Show ``result`` and each of ``trajectories`` side by side, animated.
 
     Args:
-        result: recognition result dict (contract §3).
-        trajectories: trajectory dicts (contract §4), drawn side by side.
+        result: a recognition :class:`~slipkit.core.result.Result`, or its
+            dictionary (contract §3).
+        trajectories: ``execute.Trajectory`` objects or their dictionaries
+            (contract §4), drawn side by side.
         html: write this page instead of serving live.
         seconds: serve for this long, then stop (default: until Ctrl-C).
-        demonstration: the tong path to draw (default: the result's ``demonstration``).
+        demonstration: the tong path to draw (a :class:`~slipkit.viewer.scene.TongPath`,
+            e.g. :func:`demonstration_of` a recording; default: the result's ``demonstration``).
         title: the page's title.
         result_source, trajectory_sources: names for messages (files, or ``<rigid plan>``).
         stream: where the URL or the written page is reported (default: stdout).
         progress: reports the slow steps (``progress.step(text)`` is a context
             manager; ``slipkit.cli.demo.Progress`` prints them).
+        rollouts: strategy -> a ``slipkit rollout -o`` dict: the simulated handle and
+            hand drawn over that strategy's plan (:mod:`slipkit.viewer.rollout_view`).
     """
     from slipkit.viewer import compose, export
     from slipkit.viewer.server import LoopbackServer
 
     stream = stream or sys.stdout
     sources = trajectory_sources or [f"<trajectory {k}>" for k in range(len(trajectories))]
-    check_result(result, result_source)
+    result = as_result(result, result_source)
+    # A Trajectory (execute) is drawn from its JSON form; the view does not import execute.
+    trajectories = [t.to_dict() if hasattr(t, "to_dict") else t for t in trajectories]
     for trajectory, source in zip(trajectories, sources):
         check_trajectory(trajectory, source)
 
@@ -54,7 +62,8 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
 
         visualizer = recording_visualizer()  # the page needs no server
         with step("building the scene (arm meshes, animation)"):
-            layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration)
+            layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration,
+                                         rollouts)
         with step(f"writing {html}"):
             export.write_page(html, export.static_page(visualizer, title))
         print(f"wrote {html} ({', '.join(t['strategy'] for t in trajectories)}; "
@@ -62,27 +71,28 @@ def view(result: dict, trajectories: list[dict], *, html: str | None = None, sec
         return
     with LoopbackServer() as server:
         with step("building the scene (arm meshes, animation)"):
-            compose.build_scene(server.visualizer, result, trajectories, sources, result_source, demonstration)
+            compose.build_scene(server.visualizer, result, trajectories, sources, result_source, demonstration,
+                                rollouts)
         print(f"meshcat: open {server.web_url} (serving on 127.0.0.1 only; Ctrl-C to stop)",
               file=stream, flush=True)
         _serve(server, seconds)
 
 
-def export_html(path: str, result: dict, trajectories: list[dict], **options) -> None:
+def export_html(path: str, result: Result | dict, trajectories: list, **options) -> None:
     """Write the scene of :func:`view` to the page ``path`` (whole or not at all),
     silently unless ``stream`` is given; ``options`` are :func:`view`'s keyword arguments."""
     options.setdefault("stream", io.StringIO())
     view(result, trajectories, html=path, **options)
 
 
-def demonstration_of(recording) -> Demonstration:
+def demonstration_of(recording) -> TongPath:
     """The tong path of a ``recognize.Recording``, for drawing (rows a dropout
     left without a grasp point are not drawn)."""
     import numpy as np
 
     rows = np.all(np.isfinite(recording.position), axis=1)
     quaternions = None if recording.quaternion is None else recording.quaternion[rows]
-    return Demonstration(positions=recording.position[rows], quaternions=quaternions,
+    return TongPath(positions=recording.position[rows], quaternions=quaternions,
                          tong_p_grasp=None if quaternions is None
                          else np.asarray(recording.geometry.grasp_point, float), t=recording.t[rows])
 

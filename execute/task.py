@@ -15,7 +15,7 @@ given, from a minimum-jerk profile between the two ends of the range.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from slipkit.core.constraints import Hinge, Plane, Rail, as_unit
 from slipkit.core.errors import ValidationError
 from slipkit.core.profiles import minimum_jerk
 from slipkit.core.result import Result, as_result
+from slipkit.core.validation import vector
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,7 @@ class Task:
     handle_axis: np.ndarray | None  # (3,) world
     constraint: Hinge | Rail | Plane
     mu_k: float | None             # recognized kinetic friction coefficient
+    up: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))  # (3,) world, unit
 
     @property
     def samples(self) -> int:
@@ -87,6 +89,20 @@ def _resample(t: np.ndarray, coordinate: np.ndarray, rate_hz: float, smooth_s: f
     if window >= 5 and n > window:
         out = savgol_filter(out, window, 3, axis=0, mode="interp")
     return t_out, out
+
+
+def world_up(result, source: str = "result") -> np.ndarray:
+    """The world's up in the recording's frame: the result's ``up`` (a
+    :class:`~slipkit.core.result.Result`'s extra, or a result dict's key; any non-zero
+    length; camera-tracked recordings rarely have z up), else +z."""
+    data = result.extras if hasattr(result, "extras") else result
+    if data.get("up") is None:
+        return np.array([0.0, 0.0, 1.0])
+    up = vector(data, "up", source)
+    norm = float(np.linalg.norm(up))
+    if norm < 1e-9:
+        raise ExecuteError(f"{source}: up: is a zero vector (the world's up, e.g. 0 0 1)", key="up")
+    return up / norm
 
 
 #: Sample rates (Hz) a plan may ask for: below 1 Hz a door swing is a few
@@ -191,7 +207,7 @@ def task_from_result(result: Result | dict, rate_hz: float = 100.0, coordinate_r
     return Task(source=source, base=base, interaction=result.interaction, t=t, coordinate=coordinate,
                 tool_position=tool_position, world_R_handle=world_R_handle,
                 hinge_axis=hinge_axis, handle_axis=handle_axis, constraint=result.constraint,
-                mu_k=result.mu_k)
+                mu_k=result.mu_k, up=world_up(result, source))
 
 
 @dataclass

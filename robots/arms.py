@@ -31,6 +31,7 @@ from robots.catalogue import unknown_robot_message
 from robots.collision_pairs import remove_touching_pairs
 from robots.exceptions import RobotsError
 from robots.limits import ArmLimits, default_limits, limits_for
+from robots.packages import find_packages, pinocchio_package_dirs, resolve_urdf
 from robots.specs import ARM_NAMES, ARM_SPECS, DEFAULT_ARM, ArmSpec, generic_spec
 from robots.urdf_checks import check_file, check_joint_limits, parser_output, what_the_parser_said
 
@@ -178,11 +179,24 @@ def load_urdf_arm(urdf_path: str, tool_frame: str, srdf_path: str | None = None,
 
     check_file(urdf_path, "URDF")
     path = os.path.realpath(urdf_path)
-    dirs = [os.path.realpath(d) for d in package_dirs] or [os.path.dirname(path)]
+    # package:// resolved as ROS does (robots.packages), then given to Pinocchio as
+    # absolute paths: its own search wants the folder above each package.
+    try:
+        with open(path, encoding="utf-8") as file:
+            text = file.read()
+    except (OSError, UnicodeDecodeError) as error:
+        raise RobotsError(f"{urdf_path}: cannot read: {error}", file=urdf_path) from error
+    folders = find_packages(urdf_path, text, package_dirs)
+    resolved = resolve_urdf(urdf_path, text, folders)
+    dirs = pinocchio_package_dirs(folders) or [os.path.dirname(path)]
     said: list[str] = []
     try:
         with parser_output(said):
-            model, collision_model, visual_model = pin.buildModelsFromUrdf(path, dirs)
+            model = pin.buildModelFromXML(resolved)
+            collision_model = pin.buildGeomFromUrdfString(model, resolved, pin.GeometryType.COLLISION,
+                                                         package_dirs=dirs)
+            visual_model = pin.buildGeomFromUrdfString(model, resolved, pin.GeometryType.VISUAL,
+                                                      package_dirs=dirs)
     except Exception as error:  # Pinocchio raises ValueError/RuntimeError for bad files
         raise RobotsError(f"{urdf_path}: cannot build a model: {_first_line(error)}{what_the_parser_said(said)}",
                           file=urdf_path) from None

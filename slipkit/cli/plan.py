@@ -63,10 +63,15 @@ def _add_common(parser, strategy: bool) -> None:
                                help="the gripper's continuous grip-force rating instead of the arm's")
     groups.output.add_argument("-o", "--output", metavar="FILE",
                                help="write the trajectory here (in --format: JSON, CSV or ROS YAML)")
-    groups.output.add_argument("--format", choices=("json", "csv", "ros"), default="json",
-                               help="-o format: json (contract), csv, or ros (trajectory_msgs/"
-                                    "JointTrajectory as YAML)")
-    groups.output.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder)")
+    groups.output.add_argument("--format", choices=("json", "csv", "ros", "moveit"),
+                               help="-o format (default: from -o's extension, .json, .csv, .yaml): json "
+                                    "(contract), csv, ros (one trajectory_msgs/JointTrajectory as YAML) "
+                                    "or moveit (moveit_msgs/DisplayTrajectory as YAML)")
+    groups.output.add_argument("--bag", metavar="OUT", help="also write a ROS 2 bag (a new folder): the "
+                               "trajectory, the grip force, /tf_static, feasibility in its metadata")
+    groups.output.add_argument("--stamp", type=float, metavar="SECONDS",
+                               help="start time of the ROS outputs, s since the Unix epoch (default: "
+                                    "now for --bag, 0 = on receipt in YAML)")
     groups.output.add_argument("--physics", action="store_true",
                                help="compare: also try each feasible plan in MuJoCo (slipkit[physics]) and "
                                     "recommend only strategies that succeed there")
@@ -85,12 +90,16 @@ def _add_common(parser, strategy: bool) -> None:
     groups.arm.add_argument("--base-position", nargs=3, type=float, metavar=("X", "Y", "Z"),
                             help="place the arm's base here (world, m) instead of searching")
     groups.arm.add_argument("--base-yaw", type=float, metavar="DEG",
-                            help="base rotation about the world z with --base-position (deg, default 0)")
+                            help="base rotation about the world's up with --base-position (deg, default 0)")
+    groups.arm.add_argument("--up", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                            help="the world's up in the recording's frame (default: the result's "
+                                 "'up', else 0 0 1): the base stands upright in it")
     groups.limits.add_argument("--max-time-scale", type=float, default=10.0, metavar="S",
                                help="slowest allowed, as a multiple of the demonstrated time (default 10)")
     groups.grip.add_argument("--mu", type=float, metavar="MU",
-                             help="friction coefficient for the grip force (default: recognized "
-                                  "mu_k, else 0.58)")
+                             help="friction coefficient for the grip force (default: the recognized "
+                                  "mu_k of a slip demonstration; a rigid one's ratio is only a lower "
+                                  "bound: max(bound, 0.58))")
     groups.grip.add_argument("--handle-radius", type=float, default=0.015, metavar="M",
                              help="handle radius for the grip force (default 0.015 m)")
     groups.grip.add_argument("--load-force", type=float, default=10.0, metavar="N",
@@ -241,7 +250,9 @@ def settings_from_args(args, result):
     from execute.environment import EnvironmentSettings
     from execute.exceptions import ExecuteError
     from execute.grip import GripSettings
+    from execute.placement import upright_rotation
     from execute.settings import PlanSettings
+    from execute.task import world_up
 
     if (args.range is None) != (args.duration is None):
         raise ExecuteError("--range and --duration go together: give both or neither")
@@ -259,7 +270,8 @@ def settings_from_args(args, result):
                                key="--base-position")
         if not all(abs(value) <= 1e3 for value in args.base_position):
             raise ExecuteError(f"--base-position {args.base_position}: beyond 1000 m", key="--base-position")
-        world_T_base = pin.SE3(pin.utils.rotate("z", math.radians(yaw)), np.array(args.base_position, dtype=float))
+        up = world_up(result, args.result)
+        world_T_base = pin.SE3(upright_rotation(up, math.radians(yaw)), np.array(args.base_position, dtype=float))
     for name in ("rate", "max_time_scale", "handle_radius", "load_force"):
         value = getattr(args, name)
         if not (value > 0 and math.isfinite(value)):
@@ -310,13 +322,17 @@ def strategy_written_when_none_feasible(comparison, interaction) -> str:
 def run(args) -> int:
     from execute.compare import compare
     from execute.exceptions import ExecuteError
-    from execute.export import write, write_bag
     from execute.planner import plan
+    from execute.task import world_up
+    from slipkit.cli.plan_outputs import output_plan, write_outputs
     from slipkit.core.files import check_new_folder, check_output_option
 
     check_output_option("-o", args.output, ExecuteError)
     check_new_folder("--bag", args.bag, ExecuteError)
     result = read_result(args.result)
+    if args.up is not None:
+        result.extras["up"] = list(args.up)
+        world_up(result, "--up")  # one line now, not after the arm is loaded
     warning = ambiguity_warning(result, args.result)
     if warning and args.model == "recognized":
         print(warning, file=sys.stderr, flush=True)
@@ -335,13 +351,14 @@ def run(args) -> int:
     note = derivation_note(result, args)
     if note:
         print(note, file=sys.stderr, flush=True)
+    strategy = args.strategy or result.interaction
+    if strategy is None:
+        raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
+    outputs = output_plan(args, strategy)
     arm = arm_from_args(args)
     for note in default_notes(arm, args):
         print(f"slipkit {args.command}: note: {note}", file=sys.stderr, flush=True)
     plan_settings = settings_from_args(args, result)
-    strategy = args.strategy or result.interaction
-    if strategy is None:
-        raise ExecuteError(f"{args.result}: no interaction recognized: give --strategy")
     if strategy == "both":
         comparison = compare(result, arm, plan_settings, source=args.result)
         print(comparison)
@@ -355,14 +372,14 @@ def run(args) -> int:
             physics = with_physics(comparison, result, source=args.result)
             print(physics.text(list(comparison.trajectories)))
             recommended = physics.recommended
-        trajectory = comparison.trajectories[recommended or fallback]
+        chosen = recommended or fallback
+        applicable = comparison.applicable or list(comparison.trajectories)  # a file per applicable one
+        trajectories = {s: t for s, t in comparison.trajectories.items() if s in applicable or s == chosen}
     else:
-        trajectory = plan(result, arm, strategy, plan_settings, source=args.result)
-        print(summary_line(trajectory), file=sys.stderr if args.json else sys.stdout)
-    if args.output is not None:
-        write(trajectory.to_dict(), args.output, args.format)
-    if args.bag is not None:
-        write_bag(trajectory.to_dict(), args.bag)
+        chosen, trajectories = strategy, {strategy: plan(result, arm, strategy, plan_settings, source=args.result)}
+        print(summary_line(trajectories[chosen]), file=sys.stderr if args.json else sys.stdout)
+    trajectory = trajectories[chosen]
+    write_outputs(args, arm, outputs, chosen, trajectories)
     if args.json:
         json.dump(trajectory.to_dict(), sys.stdout)
         sys.stdout.write("\n")

@@ -212,23 +212,52 @@ def test_a_planar_result_whose_axes_leave_the_plane_is_refused(tmp_path, capsys)
     assert traj["feasible"] and "constraint" not in json.dumps(traj.get("infeasible", []))
 
 
-def test_ros_yaml_csv_and_bag_exports(door_file, tmp_path):
+def test_ros_moveit_csv_and_bag_exports(door_file, tmp_path):
+    from ros_yaml import build
     from ruamel.yaml import YAML
 
-    yaml_path, csv_path, bag = tmp_path / "plan.yaml", tmp_path / "plan.csv", tmp_path / "bag"
-    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "ros",
-                 "-o", str(yaml_path), "--bag", str(bag)]) == 0
-    document = YAML(typ="safe").load(yaml_path.read_text())
-    (segment,) = document["segments"]
-    points = segment["trajectory"]["points"]
-    assert segment["strategy"] == "slip" and len(points[0]["velocities"]) == 7
-    assert points[0]["velocities"] == pytest.approx([0.0] * 7)   # starts at rest
-    assert (bag / "metadata.yaml").exists()
-    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "csv",
-                 "-o", str(csv_path)]) == 0
+    from execute.ros_messages import typestore
+
+    store = typestore()
+    yaml_path, bag = tmp_path / "plan.yaml", tmp_path / "bag"
+    assert main(["plan", str(door_file), "--strategy", "both", "-o", str(yaml_path),
+                 "--bag", str(bag), "--stamp", "1765850000.5"]) == 0
+    # One JointTrajectory per file: the recommended one at -o, each strategy beside it.
+    for name in ("plan.yaml", "plan.rigid.yaml", "plan.slip.yaml"):
+        message = build(store, "trajectory_msgs/msg/JointTrajectory",
+                        YAML(typ="safe").load((tmp_path / name).read_text()))
+        assert message.header.frame_id == "panda_link0" and len(message.joint_names) == 7
+        assert (message.header.stamp.sec, message.header.stamp.nanosec) == (1765850000, 500_000_000)
+        assert list(message.points[0].velocities) == [0.0] * 7   # starts at rest
+    assert "slip" in (tmp_path / "plan.slip.yaml").read_text().splitlines()[0]
+    assert not (tmp_path / "plan.free.yaml").exists()   # free is n/a for a slip result
+    assert all((tmp_path / name / "metadata.yaml").exists() for name in ("bag", "bag.rigid", "bag.slip"))
+    moveit = tmp_path / "plan.moveit.yaml"
+    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "moveit",
+                 "-o", str(moveit)]) == 0
+    display = build(store, "moveit_msgs/msg/DisplayTrajectory", YAML(typ="safe").load(moveit.read_text()))
+    assert display.model_id == "panda" and len(display.trajectory_start.joint_state.position) == 7
+    # -o x.csv without --format is CSV.
+    csv_path = tmp_path / "plan.csv"
+    assert main(["plan", str(door_file), "--strategy", "slip", "-o", str(csv_path)]) == 0
     header = csv_path.read_text().splitlines()[0].split(",")
-    assert header[0] == "t" and "qdd_panda_joint7" in header and len(points) == len(
-        csv_path.read_text().splitlines()) - 1
+    assert header[0] == "t" and "qdd_panda_joint7" in header
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--format", "ros"], "--format ros needs -o FILE"),
+    (["-o", "OUT/x.csv", "--format", "json"], "a .csv file holds csv, not --format json"),
+    (["-o", "OUT/none/x.json"], "cannot write: no folder"),
+    (["--bag", "OUT/taken"], "exists already"),
+    (["--strategy", "both", "--bag", "OUT/new", "--stamp", "-1"], "--stamp must be a time"),
+])
+def test_outputs_are_checked_before_planning(door_file, tmp_path, capsys, args, message):
+    (tmp_path / "taken").mkdir()
+    args = [a.replace("OUT", str(tmp_path)) for a in args]
+    assert main(["plan", str(door_file), "--strategy", "slip", *args]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and message in err  # nothing was planned
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
 
 
 def test_given_mu_is_labelled_and_a_grip_beyond_the_hand_is_infeasible(door_file, tmp_path):
@@ -265,6 +294,50 @@ def test_environment_flags_state_the_settings_defaults():
     settings = EnvironmentSettings()
     for _, key, _, default in ENVIRONMENT_FLAGS:
         assert getattr(settings, key) == default
+
+
+def test_a_user_urdf_finds_its_packages_or_says_where_it_looked(door_file, tmp_path, capsys):
+    import shutil
+
+    from robots.arms import load_arm
+
+    panda = load_arm("panda")
+    out = tmp_path / "traj.json"
+    # No --package-dir: the URDF lies inside its package (example-robot-data's folder).
+    args = ["plan", str(door_file), "--strategy", "slip", "--urdf", panda.urdf_path,
+            "--tool-frame", "panda_hand_tcp", "--no-environment", "-o", str(out)]
+    assert main(args) == 0 and json.loads(out.read_text())["feasible"]
+    # Copied out of its package: one line naming --package-dir and where it looked; exit 2.
+    alone = tmp_path / "panda.urdf"
+    shutil.copy(panda.urdf_path, alone)
+    capsys.readouterr()
+    args[args.index(panda.urdf_path)] = str(alone)
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--package-dir" in err and "ROS_PACKAGE_PATH" in err
+
+
+def test_up_stands_the_base_upright_in_a_camera_frame(door_result, tmp_path, capsys):
+    import pinocchio as pin
+
+    R = pin.utils.rotate("x", math.pi / 2)   # the camera's y points down: up is -y
+    result = door_result(radius=0.3, degrees=80, duration=3.0)
+    result["parameters"] = {k: (R @ np.asarray(v, float)).tolist() if isinstance(v, list) else v
+                            for k, v in result["parameters"].items()}
+    path, out = tmp_path / "door.json", tmp_path / "traj.json"
+    path.write_text(json.dumps(result))
+    assert main(["plan", str(path), "--strategy", "slip", "--up", "0", "-2", "0", "-o", str(out)]) == 0
+    z = pin.Quaternion(np.array(json.loads(out.read_text())["base_placement"]["quaternion"])).matrix()[:, 2]
+    assert z == pytest.approx([0.0, -1.0, 0.0], abs=1e-9)
+    # By hand: --base-yaw turns the base about up, not about the camera's z.
+    main(["plan", str(path), "--strategy", "slip", "--up", "0", "-1", "0", "--base-position", "0", "0", "0",
+          "--base-yaw", "30", "-o", str(out)])
+    R_base = pin.Quaternion(np.array(json.loads(out.read_text())["base_placement"]["quaternion"])).matrix()
+    assert R_base[:, 2] == pytest.approx([0.0, -1.0, 0.0], abs=1e-9)
+    assert R_base[:, 0] @ np.array([1.0, 0, 0]) == pytest.approx(math.cos(math.radians(30)))
+    capsys.readouterr()
+    assert main(["plan", str(path), "--strategy", "slip", "--up", "0", "0", "0"]) == 2
+    assert "zero vector" in capsys.readouterr().err
 
 
 def _notes(text: str) -> list[str]:
@@ -367,7 +440,7 @@ def test_a_result_with_only_the_contracts_keys_is_enough_to_plan(tmp_path, capsy
     (["-o", "MISSING/t.json"], "cannot write: no folder"),
     (["-o", "/"], "/: cannot write: is a folder"),
 ])
-def test_outputs_are_checked_before_planning(door_file, tmp_path, capsys, monkeypatch, flags, message):
+def test_bad_output_paths_are_refused_before_planning(door_file, tmp_path, capsys, monkeypatch, flags, message):
     """Issue 19 (6): --bag '' wrote nothing and exited 0; a dangling link or an unwritable
     place was a traceback after planning."""
     import os

@@ -1,17 +1,22 @@
 """The placement search: every candidate upright, facing the task, the path within its reach band
-(independent geometry); the best placement's start search succeeds."""
+(independent geometry); the best placement's start search succeeds; in a world whose up is not z."""
+
+import math
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from candidates import DOOR
 from conftest import make_door_result
 
-from execute.placement import candidate_placements, search_placement
+from execute.placement import candidate_placements, horizontal_axes, search_placement, upright_rotation
+from execute.planner import plan
 from execute.planner_cache import PlannerCache
 from execute.settings import PlanSettings
 from execute.start_search import choose_start
 from execute.strategies import SLIP
 from execute.task import base_task, task_from_result
+from robots.arms import load_arm
 
 
 @pytest.fixture(scope="module")
@@ -41,3 +46,39 @@ def test_the_best_placement_has_a_start_for_the_strategy(task, panda):
     start = choose_start(cache, task, base_task(task, world_T_base), SLIP, settings)
     assert start is not None and start.coarse_ok
     assert report["evaluated"] >= 1
+
+
+def _rotated(result, R, up):
+    """``result`` seen in a frame rotated by ``R`` (world' = R world), with its ``up``."""
+    params = {key: (R @ np.asarray(value, float)).tolist() if isinstance(value, list) else value
+              for key, value in result["parameters"].items()}
+    return {**result, "parameters": params, "up": list(up)}
+
+
+def test_upright_rotation_stands_on_the_floor_of_up():
+    for up in (np.array([0.0, 0.0, 1.0]), np.array([0.0, -1.0, 0.0]), np.array([1.0, 1.0, 1.0]) / math.sqrt(3)):
+        h0, h1 = horizontal_axes(up)
+        assert np.allclose([h0 @ up, h1 @ up, h0 @ h1], 0.0) and np.allclose(np.cross(h0, h1), up)
+        R = upright_rotation(up, 0.7)
+        assert np.allclose(R.T @ R, np.eye(3)) and np.linalg.det(R) == pytest.approx(1.0)
+        assert np.allclose(R[:, 2], up) and R[:, 0] @ h1 == pytest.approx(math.sin(0.7))
+    assert np.allclose(upright_rotation(np.array([0.0, 0, 1]), 0.7), pin.utils.rotate("z", 0.7))
+
+
+def test_a_camera_frame_door_plans_as_the_z_up_one_turned(door_result):
+    # A camera's frame: y down, z forward. The same door, the same arm: the searched
+    # placement and the joint path must be the z-up ones turned with the world.
+    R = pin.utils.rotate("x", math.pi / 2)    # world' = R world: up is -y', as in a camera's frame
+    up = R @ np.array([0.0, 0.0, 1.0])
+    result = door_result(radius=0.3, degrees=80, duration=3.0, center=(0.6, 0.0, 0.5))
+    arm = load_arm("panda")
+    level = plan(result, arm, "slip")
+    turned = plan(_rotated(result, R, up), arm, "slip")
+    assert level.feasible and turned.feasible, turned.infeasible_reason
+    assert np.allclose(turned.world_T_base.rotation[:, 2], up, atol=1e-9)   # standing upright
+    assert np.allclose(turned.world_T_base.rotation, R @ level.world_T_base.rotation, atol=1e-9)
+    assert np.allclose(turned.world_T_base.translation, R @ level.world_T_base.translation, atol=1e-9)
+    assert np.allclose(turned.q, level.q, atol=1e-6)
+    # Without up, the base would stand on a floor that is not there: z' is the camera's forward.
+    unaware = plan({**_rotated(result, R, up), "up": None}, arm, "slip")
+    assert not np.allclose(unaware.world_T_base.rotation[:, 2], up, atol=0.1)

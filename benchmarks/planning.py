@@ -41,6 +41,7 @@ import time
 
 import numpy as np
 import pinocchio as pin
+from path_check import FreshModel, Goal, check  # benchmarks/, next to this script
 
 from execute.compare import applicable_strategies
 from execute.environment import environment_for
@@ -114,81 +115,6 @@ def tasks():
                          ("slope side", (0, 1, 1))]:
         out.append((f"wipe {name}", wipe(normal, width=0.4 if "wide" in name else 0.3)))
     return out
-
-
-# -- one check for both planners ---------------------------------------------
-
-class FreshModel:
-    """The arm built afresh for the check: ``example_robot_data.load`` again (its own model,
-    collision model with the SRDF's pairs, data), not the planner's reduced model."""
-
-    def __init__(self, arm):
-        import example_robot_data
-
-        robot = example_robot_data.load(arm.name)
-        self.model, self.collision_model = robot.model, robot.collision_model
-        self.data, self.geometry_data = self.model.createData(), self.collision_model.createData()
-        self.q_full = np.array(robot.q0, dtype=float)
-        for joint, value in zip(arm.spec.locked_joints, arm.spec.locked_values):
-            self.q_full[self.model.joints[self.model.getJointId(joint)].idx_q] = value
-        self.index = [self.model.joints[self.model.getJointId(n)].idx_q for n in arm.joint_names]
-        self.tool = self.model.getFrameId(arm.tool_frame)
-        self.frame_T_tool = arm.frame_T_tool
-
-    def configuration(self, q):
-        q_full = self.q_full.copy()
-        q_full[self.index] = q
-        return q_full
-
-
-def check(arm, fresh: FreshModel, Q, t, btask, strategy, R_targets, slip_axis, environment,
-          world_T_base):
-    """None when the joint path meets the task (2 mm, 1 deg; ``slip_axis``: (the base slip axis,
-    the tool's axis kept along it)), limits, speeds, accelerations,
-    and touches neither the arm itself nor the environment (coal distances > 0 from every
-    collision geometry of the fresh model to every obstacle); else what it misses."""
-    import coal
-
-    model, data = fresh.model, fresh.data
-    request = coal.DistanceRequest()
-    boxes = [(o, o.shape()) for o in environment.obstacles] if environment is not None else []
-    for k, q in enumerate(Q):
-        q_full = fresh.configuration(q)
-        pin.framesForwardKinematics(model, data, q_full)
-        placement = data.oMf[fresh.tool] * fresh.frame_T_tool
-        if np.linalg.norm(placement.translation - btask.positions[k]) > 2e-3:
-            return f"position at sample {k}"
-        R = placement.rotation
-        if strategy == "rigid" and np.linalg.norm(pin.log3(R_targets[k].T @ R)) > math.radians(1):
-            return f"orientation at sample {k}"
-        if strategy == "slip" and math.acos(min(1.0, abs(float((R @ slip_axis[1]) @ slip_axis[0])))) \
-                > math.radians(1):
-            return f"slip axis at sample {k}"
-        if pin.computeCollisions(model, data, fresh.collision_model, fresh.geometry_data, q_full, True):
-            return f"self-collision at sample {k}"
-        if not boxes:
-            continue
-        pin.updateGeometryPlacements(model, data, fresh.collision_model, fresh.geometry_data, q_full)
-        for i, geometry in enumerate(fresh.collision_model.geometryObjects):
-            world_T_geometry = world_T_base * fresh.geometry_data.oMg[i]
-            pose = coal.Transform3s(world_T_geometry.rotation, world_T_geometry.translation)
-            for obstacle, box in boxes:
-                box_T = obstacle.at(k)
-                distance = coal.distance(geometry.geometry, pose, box,
-                                         coal.Transform3s(box_T[:3, :3], box_T[:3, 3]), request,
-                                         coal.DistanceResult())
-                if distance <= 0:
-                    return f"{geometry.name} in the {obstacle.name} at sample {k}"
-    if np.any(Q < arm.lower_limits - 1e-9) or np.any(Q > arm.upper_limits + 1e-9):
-        return "position limit"
-    h = np.diff(t)
-    velocity = np.diff(Q, axis=0) / h[:, None]
-    if np.any(np.abs(velocity) > arm.velocity_limits * (1 + 1e-6)):
-        return "velocity limit"
-    acceleration = 2 * np.diff(velocity, axis=0) / (h[1:] + h[:-1])[:, None]
-    if np.any(np.abs(acceleration) > arm.acceleration_limits * (1 + 1e-6)):
-        return "acceleration limit"
-    return None
 
 
 def pink_baseline(arm, task, btask, strategy):
@@ -272,13 +198,12 @@ def run(arm_names, repeat, with_environment=True):
                     if strategy == "rigid" else None
                 slip = (world_T_base.rotation.T @ trajectory.world_slip_axis, trajectory.tool_slip_axis) \
                     if strategy == "slip" and trajectory.world_slip_axis is not None else None
-                ours_miss = check(arm, fresh, trajectory.q, trajectory.t, btask, strategy, R_t, slip,
+                ours_miss = check(arm, fresh, trajectory.q, trajectory.t, Goal(btask, strategy, R_t, slip),
                                   environment, world_T_base) if trajectory.feasible else "infeasible"
                 timing = trajectory.metrics.get("timing", {})
                 Qb, base_s, Rb, slip_b = pink_baseline(arm, task, btask, strategy)
                 timed = retime(task.t, Qb, arm.velocity_limits, arm.acceleration_limits)
-                base_miss = check(arm, fresh, Qb, timed.t, btask, strategy, Rb, slip_b, environment,
-                                  world_T_base)
+                base_miss = check(arm, fresh, Qb, timed.t, Goal(btask, strategy, Rb, slip_b), environment, world_T_base)
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy,
                              "ours_ok": ours_miss is None, "ours_claims": trajectory.feasible,
                              "ours_s": retries_s + statistics.median(ours_s),

@@ -10,14 +10,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from execute.ik_qp import Tracked
+from execute.ik_qp import Avoidance, Tracked
 from execute.knots import interpolate, knot_indices, refine
 from execute.start_search import task_progress
-from execute.strategies import Strategy
-from execute.task import BaseTask
+
+if TYPE_CHECKING:  # execute.problem imports FinePass from here
+    from execute.problem import PlanProblem
 
 
 @dataclass
@@ -40,15 +42,19 @@ class FinePass:
                                                len(self.knots) - 1)]
 
 
-def fine_pass(ik, kinematics, q_start, strategy: Strategy, btask: BaseTask, targets, settings,
-              full_rate: bool = True, avoidance=None) -> FinePass:
+def fine_pass(problem: PlanProblem, q_start, targets, full_rate: bool = True, avoidance=None) -> FinePass:
     """Track the path at progress-spaced knots, refine where samples miss, last a QP per sample.
 
+    ``problem`` gives the IK (``problem.ik``, at its settings' tolerances), the
+    kinematics, the strategy, the base-frame task and the settings; ``targets``
+    are the strategy's targets from the start ``q_start``.
     A refinement re-tracks only from the knot before the first interval it
     splits. ``full_rate`` False: no QP-per-sample pass at the end (for
     fallback starts, after the best start's plan had one). ``avoidance``: the
     collision rows every step keeps (:mod:`execute.qp.collision_avoidance_limit`).
     """
+    ik, kinematics = problem.ik, problem.cache.kinematics
+    strategy, btask, settings = problem.strategy, problem.btask, problem.settings
     n = len(btask.positions)
     t = np.r_[0.0, np.cumsum(btask.dt)]
     x = task_progress(btask, strategy, settings)
@@ -56,7 +62,8 @@ def fine_pass(ik, kinematics, q_start, strategy: Strategy, btask: BaseTask, targ
 
     def follow(q, knots, q_post):
         return ik.track(q, strategy, btask.positions[knots], strategy.at(targets, knots), np.diff(t[knots]),
-                        settings.max_time_scale, q_post=q_post, avoidance=avoidance, samples=knots)
+                        settings.max_time_scale, q_post=q_post,
+                        avoidance=Avoidance(avoidance, knots) if avoidance is not None else None)
 
     def evaluate(knots, tracked, steps):
         Q = interpolate(x, knots, tracked.Q)

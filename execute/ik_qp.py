@@ -21,7 +21,7 @@ Bounds make joint position limits hard at every sample; the step bound
 ``v_max dt_max`` (``dt_max`` = the sample interval times the largest time scale
 allowed) keeps the joint path one that time scaling can make meet the velocity
 limits. With a :class:`~execute.qp.collision_avoidance_limit.CollisionAvoidanceLimit`
-(``track(..., avoidance=...)``), each close pair adds a row ``G dq <= h`` (a second
+(``track(..., avoidance=Avoidance(limit, samples))``), each close pair adds a row ``G dq <= h`` (a second
 daqp model with room for its rows, unused ones unbounded); otherwise the QP has box
 constraints only; one ``daqp.Model`` (a dual active-set
 solver) per tolerance pair in the :class:`~execute.planner_cache.PlannerCache` is updated in place and solved, warm-started from the
@@ -129,11 +129,9 @@ class DiffIK:
         dq, _, exitflag, _ = model.solve()
         return dq if exitflag >= 1 else None
 
-    def step(self, q, strategy: Strategy, target_p, target, q_post, dq_low, dq_high, clamp=False,
-             rows=None):
-        """One QP step towards the target, with ``dq_low <= dq <= dq_high`` (and ``G dq <= h``
-        for ``rows`` = (G, h), when given and not empty: the step without them where they
-        cannot be met).
+    def step(self, q, strategy: Strategy, target_p, target, q_post, bounds: StepBounds, clamp=False):
+        """One QP step towards the target, within ``bounds`` (:class:`StepBounds`: the
+        step without its rows where they cannot be met).
 
         ``strategy`` (:mod:`execute.strategies`) gives the rotation term.
 
@@ -161,14 +159,14 @@ class DiffIK:
         H += self.constant_hessian
         f = self.posture.gradient(q, q_post) - e @ WJ
         self.barrier.add_to(H, f, q)
-        if rows is not None and len(rows[0]):
-            dq = self._solve_with_rows(H, f, dq_low, dq_high, *rows)
+        if bounds.rows is not None and len(bounds.rows[0]):
+            dq = self._solve_with_rows(H, f, bounds.dq_low, bounds.dq_high, *bounds.rows)
             if dq is not None:
                 return dq, J, X
-        self.qp.update(H=H, f=f, bupper=dq_high, blower=dq_low)
+        self.qp.update(H=H, f=f, bupper=bounds.dq_high, blower=bounds.dq_low)
         dq, _, exitflag, _ = self.qp.solve()
         if exitflag < 1:  # bounds cross only if q lies outside the limits already
-            dq = np.clip(np.zeros(self.n), dq_low, dq_high)
+            dq = np.clip(np.zeros(self.n), bounds.dq_low, bounds.dq_high)
         return dq, J, X
 
     # -- whole problems --------------------------------------------------
@@ -179,8 +177,8 @@ class DiffIK:
         q = np.clip(np.array(q_seed, dtype=float), self.q_min, self.q_max)
         for iteration in range(iterations):
             dq, _, _ = self.step(q, RIGID, target_p, target_R, q_seed,
-                                 np.maximum(self.q_min - q, -step_max),
-                                 np.minimum(self.q_max - q, step_max), clamp=True)
+                                 StepBounds(np.maximum(self.q_min - q, -step_max),
+                                            np.minimum(self.q_max - q, step_max)), clamp=True)
             if self.last_error < 1e-2:  # already within 10 % of the tolerances
                 return q, True
             # Still 10 tolerances off after 12 steps, or 3 after 16: held by a
@@ -198,16 +196,14 @@ class DiffIK:
         return q, converged
 
     def track(self, q_start, strategy, positions, targets, dt, max_time_scale, q_post=None,
-              avoidance=None, samples=None):
+              avoidance: Avoidance | None = None):
         """Follow ``positions`` (N, 3) from ``q_start``, which meets sample 0: one QP per sample.
 
         ``strategy``, ``targets``: a :mod:`execute.strategies` strategy and its
         targets at these samples (``strategy.at(targets, samples)``). ``dt`` (N-1,) sample intervals, s.
         ``q_post``: the posture the light posture cost pulls towards (default
-        ``q_start``). ``avoidance``: a
-        :class:`~execute.qp.collision_avoidance_limit.CollisionAvoidanceLimit` whose rows
-        each step keeps, ``samples`` (N,) the task samples these positions are (where the
-        moving obstacles are). Returns a :class:`Tracked`.
+        ``q_start``). ``avoidance``: the collision rows each step keeps (:class:`Avoidance`).
+        Returns a :class:`Tracked`.
         """
         q_post = q_start if q_post is None else q_post
         n_samples = len(positions)
@@ -222,10 +218,10 @@ class DiffIK:
             target = targets[k] if per_sample else targets
             bound = step_max[k - 1]
             low, high = self.configuration_limit.bounds(q)
-            rows = avoidance.rows(q, int(samples[k - 1]), int(samples[k])) if avoidance is not None else None
+            rows = avoidance.rows_into(q, k) if avoidance is not None else None
             dq, jacobians[k - 1], poses[k - 1] = self.step(
-                q, strategy, positions[k], target, q_post, np.maximum(low, -bound), np.minimum(high, bound),
-                rows=rows)
+                q, strategy, positions[k], target, q_post,
+                StepBounds(np.maximum(low, -bound), np.minimum(high, bound), rows))
             q = q + dq
             Q[k] = q
         jacobians[-1] = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)
@@ -233,6 +229,28 @@ class DiffIK:
         limited = np.zeros(n_samples, dtype=bool)
         limited[1:] = (np.abs(np.diff(Q, axis=0)) >= 0.999 * step_max).any(axis=1)
         return Tracked(Q, limited, jacobians, poses)
+
+
+@dataclass(slots=True)  # one per QP step: kept cheap to build
+class StepBounds:
+    """The bounds of one QP step: ``dq_low <= dq <= dq_high`` (rad), and ``G dq <= h``
+    for ``rows`` = (G, h) when given and not empty."""
+    dq_low: np.ndarray
+    dq_high: np.ndarray
+    rows: tuple | None = None
+
+
+@dataclass(frozen=True)
+class Avoidance:
+    """The collision rows :meth:`DiffIK.track` keeps: ``limit`` a
+    :class:`~execute.qp.collision_avoidance_limit.CollisionAvoidanceLimit`, ``samples`` (N,)
+    the task samples the tracked positions are (where the moving obstacles are)."""
+    limit: object
+    samples: np.ndarray
+
+    def rows_into(self, q, k: int):
+        """(G, h) for the step from tracked position k - 1, at ``q``, into k."""
+        return self.limit.rows(q, int(self.samples[k - 1]), int(self.samples[k]))
 
 
 @dataclass

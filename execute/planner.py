@@ -214,15 +214,13 @@ def _steered_if_touching(problem: PlanProblem, start: Start, full_rate: bool) ->
     started = time.perf_counter()
     strategy, settings = problem.strategy, problem.settings
     targets = strategy.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
-    fine = fine_pass(problem.ik, problem.cache.kinematics, start.q, strategy, problem.btask, targets,
-                     settings, full_rate)
+    fine = fine_pass(problem, start.q, targets, full_rate)
     trajectory, touches = _judged(problem, start, targets, fine, started)
     if not touches or not settings.collision_avoidance:
         return trajectory
     began = time.perf_counter()
     avoidance = CollisionAvoidanceLimit(problem.arm, problem.contact)
-    fine = fine_pass(problem.ik, problem.cache.kinematics, start.q, strategy, problem.btask, targets,
-                     settings, full_rate, avoidance=avoidance)
+    fine = fine_pass(problem, start.q, targets, full_rate, avoidance=avoidance)
     steered, _ = _judged(problem, start, targets, fine, began)
     report = {"steered": True, "steered_feasible": steered.feasible, "unsteered": trajectory.infeasible_reason,
               "steered_why": steered.infeasible_reason, "steering_s": time.perf_counter() - began}

@@ -36,8 +36,7 @@ def door_candidate(arm, strategy: str = "slip", settings: PlanSettings | None = 
     starts, _ = choose_starts(problem.cache, task, problem.btask, problem.strategy, settings, contact=contact)
     start = starts[0]
     targets = problem.strategy.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
-    fine = fine_pass(problem.ik, problem.cache.kinematics, start.q, problem.strategy, problem.btask,
-                     targets, settings)
+    fine = fine_pass(problem, start.q, targets)
     timing = time_scaling(task.t, fine.Q, arm, settings.timing_margin)
     world_positions = fine.P @ BASE.rotation.T + BASE.translation
     grip_settings = replace(settings.grip, min_force_N=arm.limits.grip_min_N,

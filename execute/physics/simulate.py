@@ -106,8 +106,7 @@ def settle(model, data, driver, force_N: float, seconds: float) -> None:
         mujoco.mj_step(model, data)
 
 
-def run(model, data, driver, times: np.ndarray, grip_N: np.ndarray, handle_axis: np.ndarray,
-        record_hz: float) -> Record:
+def run(model, data, driver, times: np.ndarray, grip_N: np.ndarray, record_hz: float) -> Record:
     """Step through ``times`` (the step times) sending the driver's targets and the
     grip ``grip_N`` (one per step); record every ``1 / record_hz`` s."""
     import mujoco
@@ -121,14 +120,13 @@ def run(model, data, driver, times: np.ndarray, grip_N: np.ndarray, handle_axis:
         data.ctrl[0] = grip_N[k]
         mujoco.mj_step(model, data)
         if k % every == 0 or k == len(times) - 1:
-            _record(record, model, data, ids, driver, k, times[k], grip_N[k], handle_axis)
+            _record(record, model, data, ids, driver, k, times[k], grip_N[k])
     record.wall_s = time.perf_counter() - started
     record.cpu_s = time.process_time() - cpu_started
     return record
 
 
-def _record(record: Record, model, data, ids: Ids, driver, k: int, t: float, grip: float,
-            handle_axis: np.ndarray) -> None:
+def _record(record: Record, model, data, ids: Ids, driver, k: int, t: float, grip: float) -> None:
     handle_T = _pose(data.site_xpos[ids.handle_site], data.site_xmat[ids.handle_site])
     contacts = read_contacts(model, data, ids, handle_T[:3, 0])
     record.t.append(t)

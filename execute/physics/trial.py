@@ -126,7 +126,7 @@ def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: Rollou
     data = mujoco.MjData(model)
     press_block(model, data, mechanism)
     settle(model, data, driver, float(grip[0]), settings.settle_s)
-    ran = run(model, data, driver, times, grip, mechanism.handle_axis, settings.record_hz)
+    ran = run(model, data, driver, times, grip, settings.record_hz)
     record = ran.arrays()
     figures, series = figures_of(motion, mechanism, record, settings)
     arm = driver.summary(record) if mode == "arm" else None

@@ -40,11 +40,9 @@ def test_the_path_passes_through_the_qp_steps_at_the_knots(candidate):
 def test_tighter_tolerances_refine_the_knots(candidate):
     problem = candidate.problem
     tight = replace(problem.settings, position_tol=0.2e-3)
-    ik = problem.cache.diff_ik(tight.position_tol, tight.orientation_tol_deg)
-    full = fine_pass(ik, problem.cache.kinematics, candidate.start.q, problem.strategy, problem.btask,
-                     candidate.targets, tight, full_rate=True)
-    short = fine_pass(ik, problem.cache.kinematics, candidate.start.q, problem.strategy, problem.btask,
-                      candidate.targets, tight, full_rate=False)
+    tight_problem = replace(problem, settings=tight)   # its ik: the solver for the tight tolerances
+    full = fine_pass(tight_problem, candidate.start.q, candidate.targets, full_rate=True)
+    short = fine_pass(tight_problem, candidate.start.q, candidate.targets, full_rate=False)
     assert len(full.knots) > len(candidate.fine.knots)
     assert len(short.knots) < len(short.Q)   # no QP per sample without the full-rate pass
     assert full.position_error.max() <= short.position_error.max() + 1e-12

@@ -8,7 +8,7 @@ import pytest
 import qpsolvers
 import scipy.sparse
 
-from execute.ik_qp import DiffIK
+from execute.ik_qp import DiffIK, StepBounds
 from execute.strategies import BY_NAME, FREE
 from robots.arms import load_arm
 
@@ -69,7 +69,7 @@ def test_step_matches_the_stacked_least_squares_qp(ik, strategy):
         step = np.full(arm.nq, 0.05)
         dq_low = np.maximum(ik.q_min - q, -step)
         dq_high = np.minimum(ik.q_max - q, step)
-        dq, J, X = ik.step(q, BY_NAME[strategy], target_p, target, q, dq_low, dq_high)
+        dq, J, X = ik.step(q, BY_NAME[strategy], target_p, target, q, StepBounds(dq_low, dq_high))
         expected = _stacked_step(ik, q, strategy, target_p, target, q, dq_low, dq_high)
         assert np.allclose(dq, expected, atol=1e-6)
         assert np.allclose(X[:3, 3], p) and np.allclose(X[:3, :3], R)

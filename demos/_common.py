@@ -13,7 +13,8 @@ import os
 
 import slipkit
 from slipkit.cli.lesson import write_lesson_file
-from slipkit.viewer.show import demonstration_of
+from slipkit.viewer.show import Report, demonstration_of
+from slipkit.viewer.sources import Sources
 
 #: Recordings shipped with the demos (their licence beside them).
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
@@ -36,10 +37,10 @@ def show(args, result, comparison, recording, title: str, recognition=None) -> N
     trajectories = [trajectory.to_dict() for trajectory in comparison.trajectories.values()]
     if args.lesson:
         written = write_lesson_file(args.lesson, result, trajectories, recognition=recognition, recording=recording,
-                                    title=f"slipkit lesson: {title}", result_source=str(recording.path))
+                                    title=f"slipkit lesson: {title}", sources=Sources(str(recording.path)))
         print(written, flush=True)
         if not args.html:
             return
     slipkit.view(result, trajectories, html=args.html, seconds=args.seconds,
                  demonstration=demonstration_of(recording), title=title,
-                 trajectory_sources=[f"<{t['strategy']} plan>" for t in trajectories])
+                 report=Report(Sources(trajectories=[f"<{t['strategy']} plan>" for t in trajectories])))

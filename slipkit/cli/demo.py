@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import dataclass
 
 #: The two ways of holding a handle that the demo compares.
 DEFAULT_STRATEGIES = ("rigid", "slip")
@@ -44,9 +45,9 @@ def run(args) -> int:
     from slipkit.cli.view import check_output_arguments
 
     check_output_arguments(args)
-    run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot, html_path=args.html,
-                 seconds=args.seconds, title="slipkit demo: toaster-oven door, opened with slip",
-                 lesson_path=args.lesson)
+    run_pipeline(scenario=toaster_door_slip(), seed=args.seed, robot=args.robot,
+                 outputs=Outputs(html_path=args.html, seconds=args.seconds, lesson_path=args.lesson,
+                                 title="slipkit demo: toaster-oven door, opened with slip"))
     return 0
 
 
@@ -74,22 +75,35 @@ class _Step:
         print(f" {elapsed:.1f} s" if exc_type is None else " failed", file=self.stream, flush=True)
 
 
-def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = None, tongs: str | None = None,
-                 robot: str = "panda", strategies=DEFAULT_STRATEGIES, html_path: str | None = None,
-                 seconds: float | None = None, title: str = "slipkit", stream=None,
-                 lesson_path: str | None = None) -> dict:
-    """Simulate (``scenario``) or read (``recording_path``), recognize, compare, show.
+@dataclass(frozen=True)
+class Outputs:
+    """Where :func:`run_pipeline` shows its work: the page ``html_path`` (None:
+    served live, for ``seconds`` or until Ctrl-C), its ``title``, the lesson page
+    ``lesson_path`` (with it and no ``html_path`` nothing is served), and the
+    ``stream`` the results are printed to (default: stdout)."""
 
-    ``lesson_path``: also write the lesson page there; with it and no
-    ``html_path`` nothing is served.
+    html_path: str | None = None
+    seconds: float | None = None
+    title: str = "slipkit"
+    lesson_path: str | None = None
+    stream: object = None
+
+
+def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = None, tongs: str | None = None,
+                 robot: str = "panda", strategies=DEFAULT_STRATEGIES, outputs: Outputs | None = None) -> dict:
+    """Simulate (``scenario``) or read (``recording_path``), recognize, compare, show
+    (where :class:`Outputs` says).
 
     Returns ``{"result": ..., "trajectories": {strategy: dict}, "comparison": ...}``.
     """
     import slipkit
     from recognize.readers.recording import recording_from_columns
-    from slipkit.viewer.show import demonstration_of
+    from slipkit.viewer.show import Report, demonstration_of
+    from slipkit.viewer.sources import Sources
 
-    stream = stream or sys.stdout
+    outputs = outputs or Outputs()
+    html_path, lesson_path, title = outputs.html_path, outputs.lesson_path, outputs.title
+    stream = outputs.stream or sys.stdout
     progress = Progress()
     if scenario is not None:
         with progress.step(f"simulating a demonstration ({scenario.base}, {scenario.interaction})"):
@@ -116,11 +130,11 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
         with progress.step(f"writing the lesson {lesson_path}"):
             written = write_lesson_file(lesson_path, result, list(trajectories.values()), recognition=recognition,
                                         recording=recording, title=title.replace("slipkit demo", "slipkit lesson"),
-                                        result_source=source)
+                                        sources=Sources(source))
         print(written, file=stream)
         if not html_path:
             return {"result": result, "trajectories": trajectories, "comparison": comparison}
-    slipkit.view(result, list(trajectories.values()), html=html_path, seconds=seconds,
-                 demonstration=demonstration_of(recording), title=title, result_source=source,
-                 trajectory_sources=[f"<{s} plan>" for s in trajectories], stream=stream, progress=progress)
+    slipkit.view(result, list(trajectories.values()), html=html_path, seconds=outputs.seconds,
+                 demonstration=demonstration_of(recording), title=title,
+                 report=Report(Sources(source, [f"<{s} plan>" for s in trajectories]), stream, progress))
     return {"result": result, "trajectories": trajectories, "comparison": comparison}

@@ -39,6 +39,7 @@ def register(subparsers) -> None:
 def run(args) -> int:
     import slipkit
     from slipkit.core.validation import read_json
+    from slipkit.viewer.sources import Sources
 
     rollouts = None
     if args.rollout:
@@ -56,7 +57,7 @@ def run(args) -> int:
                                  source=args.input)
     trajectories = [t.to_dict() for t in comparison.trajectories.values()]
     print(write_lesson_file(args.output, result, trajectories, recognition=recognition, recording=recording,
-                            rollouts=rollouts, title=f"slipkit lesson: {args.input}", result_source=args.input))
+                            rollouts=rollouts, title=f"slipkit lesson: {args.input}", sources=Sources(args.input)))
     return 0
 
 

@@ -60,7 +60,8 @@ def run(args) -> int:
     from slipkit.core.validation import read_json
     from slipkit.viewer.exceptions import ViewerError
     from slipkit.viewer.rollout_view import rollout_poses
-    from slipkit.viewer.show import demonstration_of, view
+    from slipkit.viewer.show import Report, demonstration_of, view
+    from slipkit.viewer.sources import Sources
 
     check_output_arguments(args)
     demonstration = None
@@ -79,5 +80,5 @@ def run(args) -> int:
         rollouts[rollout["strategy"]] = rollout
     view(read_json(args.result), trajectories, html=args.html,
          seconds=args.seconds, demonstration=demonstration, title=f"slipkit view: {args.result}",
-         result_source=args.result, trajectory_sources=args.trajectories, rollouts=rollouts)
+         rollouts=rollouts, report=Report(Sources(args.result, args.trajectories)))
     return 0

@@ -24,12 +24,14 @@ about the origin, turns about the middle of what is shown.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import meshcat.geometry as mg
 import numpy as np
 
 from slipkit.core.result import as_result
 from slipkit.viewer import arm_view, camera, environment_view, rollout_view, scene, shapes
+from slipkit.viewer.sources import Sources
 
 FPS = 30.0
 COPY_MARGIN_M = 0.35
@@ -73,18 +75,21 @@ class Layout:
     up: np.ndarray | None = None
 
 
-def build_scene(vis, result, trajectories: list[dict], sources: list[str],
-                result_source: str, demonstration: scene.TongPath | None = None,
-                rollouts: dict | None = None, *, animate: bool = True, share_meshes: bool = False) -> Layout:
+def build_scene(vis, result, trajectories: list[dict], sources: Sources,
+                demonstration: scene.TongPath | None = None, rollouts: dict | None = None, *,
+                animate: bool = True, share_meshes: bool = False) -> Layout:
     """Draw ``result`` (a :class:`~slipkit.core.result.Result` or its dictionary) and
-    ``trajectories`` (checked dictionaries) into meshcat ``vis``; ``rollouts`` (strategy ->
+    ``trajectories`` (checked dictionaries, named by ``sources.trajectories``, one each)
+    into meshcat ``vis``; ``rollouts`` (strategy ->
     ``slipkit rollout -o`` dict) over the copy of their strategy; ``animate``: play the
     layout's tracks (and the rollouts) as meshcat's animation."""
     import meshcat.animation
 
     animation = meshcat.animation.Animation(default_framerate=FPS)
+    result_source = sources.result
     result = as_result(result, result_source)
-    paths = [arm_view.arm_path(trajectory, source, FPS) for trajectory, source in zip(trajectories, sources)]
+    paths = [arm_view.arm_path(trajectory, source, FPS)
+             for trajectory, source in zip(trajectories, sources.trajectories)]
     up = paths[0].world_T_base[:3, 2]
     constraint = scene.SceneConstraint.from_result(result, result_source, paths[0].tool_position_world[0])
     if demonstration is None:
@@ -104,6 +109,7 @@ def build_scene(vis, result, trajectories: list[dict], sources: list[str],
     copy_points = [np.vstack([p, _mount_points(path, up, floor)]) for p, path in zip(copy_points, paths)]
     offsets = _side_by_side(copy_points, view.right)
 
+    task = _Task(constraint, low, high, up, demonstration, result.engaged)
     root = vis[SCENE_NODE]
     tracks: list[Track] = []
     mesh_copies: list[tuple[str, str]] = []
@@ -115,8 +121,7 @@ def build_scene(vis, result, trajectories: list[dict], sources: list[str],
         node.set_transform(shapes.homogeneous(np.eye(3), offset))
         copy_paths.append(node.path.lower())
         source = drawn.get(trajectories[index]["urdf"]) if share_meshes else None
-        tracks += _draw_copy(node, path, placement, constraint, coordinates, low, high, up, demonstration,
-                             result.engaged, source)
+        tracks += _draw_copy(node, path, placement, coordinates, task, source)
         mesh_copies += [] if source is None else [
             (source[arm_view.VISUALS][name].path.lower(), node[arm_view.VISUALS][name].path.lower()) for name in placement]
         drawn.setdefault(trajectories[index]["urdf"], node)
@@ -216,17 +221,29 @@ def _side_by_side(copy_points: list[np.ndarray], right: np.ndarray) -> list[np.n
     return offsets
 
 
-def _draw_copy(node, path: arm_view.ArmPath, placement, constraint, coordinates,
-               low, high, up, demonstration, engaged, mesh_source=None) -> list[Track]:
+class _Task(NamedTuple):
+    """What every copy of the task draws alike: the constraint over the
+    coordinate range ``low``..``high``, ``up`` (world frame), the tong path,
+    and ``engaged``, the result's engaged interval (approach and release drawn grey)."""
+
+    constraint: scene.SceneConstraint
+    low: np.ndarray
+    high: np.ndarray
+    up: np.ndarray
+    demonstration: scene.TongPath | None
+    engaged: object
+
+
+def _draw_copy(node, path: arm_view.ArmPath, placement, coordinates, task: _Task, mesh_source=None) -> list[Track]:
     """One trajectory's copy of the task and its arm; returns their motion.
 
-    ``engaged``: the result's engaged interval (approach and release drawn
-    grey); ``mesh_source``: a copy whose arm meshes this one's page copies
+    ``mesh_source``: a copy whose arm meshes this one's page copies
     (none drawn here), or None to draw them."""
-    scene.draw_constraint(node["task"]["constraint"], constraint, low, high, up)
+    constraint, up, demonstration = task.constraint, task.up, task.demonstration
+    scene.draw_constraint(node["task"]["constraint"], constraint, task.low, task.high, up)
     scene.draw_handle(node["task"]["moving"], constraint, coordinates[0], up)
     if demonstration is not None:
-        scene.draw_demonstration(node["task"]["demonstration"], demonstration, engaged=engaged)
+        scene.draw_demonstration(node["task"]["demonstration"], demonstration, engaged=task.engaged)
     if mesh_source is None:
         arm_view.load_meshes(node, path)
     node[arm_view.ARM_NODE].set_transform(path.world_T_base)

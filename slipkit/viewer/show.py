@@ -10,6 +10,7 @@ either (:mod:`slipkit.viewer.recorder`).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import io
 import sys
 import time
@@ -18,12 +19,24 @@ from slipkit.core.result import Result, as_result
 from slipkit.core.validation import check_trajectory
 from slipkit.viewer.exceptions import ViewerError
 from slipkit.viewer.scene import TongPath
+from slipkit.viewer.sources import Sources
+
+
+@dataclasses.dataclass(frozen=True)
+class Report:
+    """How :func:`view` talks about its work: ``sources`` (names for messages),
+    ``stream`` (where the URL or the written page is reported; default: stdout),
+    ``progress`` (reports the slow steps: ``progress.step(text)`` is a context
+    manager; ``slipkit.cli.demo.Progress`` prints them)."""
+
+    sources: Sources = dataclasses.field(default_factory=Sources)
+    stream: object = None
+    progress: object = None
 
 
 def view(result: Result | dict, trajectories: list, *, html: str | None = None, seconds: float | None = None,
-         demonstration: TongPath | None = None, title: str = "slipkit",
-         result_source: str = "result", trajectory_sources: list[str] | None = None,
-         stream=None, progress=None, rollouts: dict | None = None) -> None:
+         demonstration: TongPath | None = None, title: str = "slipkit", rollouts: dict | None = None,
+         report: Report | None = None) -> None:
     """Show ``result`` and each of ``trajectories`` side by side, animated.
 
     Args:
@@ -36,22 +49,22 @@ def view(result: Result | dict, trajectories: list, *, html: str | None = None, 
         demonstration: the tong path to draw (a :class:`~slipkit.viewer.scene.TongPath`,
             e.g. :func:`demonstration_of` a recording; default: the result's ``demonstration``).
         title: the page's title.
-        result_source, trajectory_sources: names for messages (files, or ``<rigid plan>``).
-        stream: where the URL or the written page is reported (default: stdout).
-        progress: reports the slow steps (``progress.step(text)`` is a context
-            manager; ``slipkit.cli.demo.Progress`` prints them).
         rollouts: strategy -> a ``slipkit rollout -o`` dict: the simulated handle and
             hand drawn over that strategy's plan (:mod:`slipkit.viewer.rollout_view`).
+        report: names for messages, where to report and the slow steps' progress
+            (:class:`Report`; default: ``result``, ``<trajectory 0>``..., stdout, none).
     """
     from slipkit.viewer import compose, export
     from slipkit.viewer.server import LoopbackServer
 
-    stream = stream or sys.stdout
-    sources = trajectory_sources or [f"<trajectory {k}>" for k in range(len(trajectories))]
+    report = report or Report()
+    stream, progress, result_source = report.stream or sys.stdout, report.progress, report.sources.result
+    sources = Sources(result_source, report.sources.trajectories
+                      or [f"<trajectory {k}>" for k in range(len(trajectories))])
     result = as_result(result, result_source)
     # A Trajectory (execute) is drawn from its JSON form; the view does not import execute.
     trajectories = [t.to_dict() if hasattr(t, "to_dict") else t for t in trajectories]
-    for trajectory, source in zip(trajectories, sources):
+    for trajectory, source in zip(trajectories, sources.trajectories):
         check_trajectory(trajectory, source)
 
     def step(text):
@@ -62,8 +75,7 @@ def view(result: Result | dict, trajectories: list, *, html: str | None = None, 
 
         visualizer = recording_visualizer()  # the page needs no server
         with step("building the scene (arm meshes, animation)"):
-            layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration,
-                                         rollouts)
+            layout = compose.build_scene(visualizer, result, trajectories, sources, demonstration, rollouts)
         with step(f"writing {html}"):
             export.write_page(html, export.static_page(visualizer, title))
         print(f"wrote {html} ({', '.join(t['strategy'] for t in trajectories)}; "
@@ -71,8 +83,7 @@ def view(result: Result | dict, trajectories: list, *, html: str | None = None, 
         return
     with LoopbackServer() as server:
         with step("building the scene (arm meshes, animation)"):
-            compose.build_scene(server.visualizer, result, trajectories, sources, result_source, demonstration,
-                                rollouts)
+            compose.build_scene(server.visualizer, result, trajectories, sources, demonstration, rollouts)
         print(f"meshcat: open {server.web_url} (serving on 127.0.0.1 only; Ctrl-C to stop)",
               file=stream, flush=True)
         _serve(server, seconds)
@@ -80,8 +91,10 @@ def view(result: Result | dict, trajectories: list, *, html: str | None = None, 
 
 def export_html(path: str, result: Result | dict, trajectories: list, **options) -> None:
     """Write the scene of :func:`view` to the page ``path`` (whole or not at all),
-    silently unless ``stream`` is given; ``options`` are :func:`view`'s keyword arguments."""
-    options.setdefault("stream", io.StringIO())
+    silently unless ``report.stream`` is given; ``options`` are :func:`view`'s keyword arguments."""
+    report = options.get("report") or Report()
+    if report.stream is None:
+        options["report"] = dataclasses.replace(report, stream=io.StringIO())
     view(result, trajectories, html=path, **options)
 
 

@@ -134,10 +134,11 @@ def test_the_view_draws_the_same_scene_for_a_result_and_its_dictionary(door_resu
     from execute.planner import plan
     from slipkit.viewer import compose
     from slipkit.viewer.recorder import recording_visualizer
+    from slipkit.viewer.sources import Sources
 
     data = door_result(degrees=60.0, duration=3.0)
     trajectory = plan(data, panda, "slip")
-    layouts = [compose.build_scene(recording_visualizer(), form, [trajectory.to_dict()], ["slip"], "door.json")
+    layouts = [compose.build_scene(recording_visualizer(), form, [trajectory.to_dict()], Sources("door.json", ["slip"]))
                for form in (data, Result.from_dict(data))]
     np.testing.assert_array_equal(layouts[0].points, layouts[1].points)
     np.testing.assert_array_equal(np.array(layouts[0].offsets), np.array(layouts[1].offsets))

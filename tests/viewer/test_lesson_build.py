@@ -23,6 +23,7 @@ from recognize.simulation.scenario import toaster_door_slip
 from slipkit.core.vocabulary import DEFAULT_TONGS_JSON
 from slipkit.viewer import arm_view, scene
 from slipkit.viewer.lesson import evidence, plans, scene_tracks, steps
+from slipkit.viewer.sources import Sources
 
 
 def commands_of(packed: str) -> list[dict]:
@@ -53,7 +54,7 @@ def hand_made_scene():
     demonstration = scene.tong_path_from_result(result, scene.SceneConstraint.from_result(
         result, "r", arm_view.arm_path(trajectories[0], "a").tool_position_world[0]))
     demonstration.t = np.asarray(result["demonstration"]["t"], float) + 1.0  # the recording's clock starts earlier
-    data = scene_tracks.scene_data(result, trajectories, ["a", "b"], "r", demonstration, plan_start=1.0)
+    data = scene_tracks.scene_data(result, trajectories, Sources("r", ["a", "b"]), demonstration, plan_start=1.0)
     return result, trajectories, demonstration, data
 
 

@@ -14,6 +14,7 @@ from slipkit.core.validation import check_result
 from slipkit.viewer import arm_view, camera, compose, export, scene, shapes
 from slipkit.viewer.exceptions import ViewerError
 from slipkit.viewer.server import LoopbackServer
+from slipkit.viewer.sources import Sources
 
 
 def constraint(result):
@@ -99,7 +100,7 @@ def test_scene_copies_sit_side_by_side_on_screen_and_the_handle_follows_each_arm
     result = view_cases.toaster_result()
     trajectories = [view_cases.cached_trajectory("toaster", s) for s in ("rigid", "slip")]
     with LoopbackServer() as server:
-        layout = compose.build_scene(server.visualizer, result, trajectories, ["a", "b"], "r")
+        layout = compose.build_scene(server.visualizer, result, trajectories, Sources("r", ["a", "b"]))
     offset = layout.offsets[1] - layout.offsets[0]
     # Copies are shifted along the screen's right only, far enough not to overlap.
     assert abs(offset @ layout.view.forward) < 1e-9 and abs(offset @ layout.view.up) < 1e-9
@@ -221,7 +222,7 @@ def test_each_gauge_is_labelled_with_its_own_plans_peak_grip(monkeypatch):
     peaks = [max(trajectory["grip_force_N"]) for trajectory in trajectories]
     assert round(peaks[0]) != round(peaks[1])
     with LoopbackServer() as server:
-        compose.build_scene(server.visualizer, result, trajectories, ["a", "b"], "r")
+        compose.build_scene(server.visualizer, result, trajectories, Sources("r", ["a", "b"]))
     gauges = [text for text in labels if text.startswith("grip")]
     top = max(peaks)
     assert gauges == [f"grip, peak {peak:.0f} N" + ("" if peak == top else f" (bar top {top:.0f} N)")

@@ -12,6 +12,7 @@ from slipkit.core.result import as_result
 from slipkit.core.validation import check_trajectory
 from slipkit.viewer import compose, environment_view, scene
 from slipkit.viewer.lesson import evidence, page, plans, scene_tracks, steps
+from slipkit.viewer.sources import Sources
 
 #: The colours of the scene, named for the legend (``#RRGGBB``, what they show).
 LEGEND_ENTRIES = (
@@ -37,7 +38,7 @@ def hex_color(rgb) -> str:
 
 def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, recording=None,
                 rollouts: list[dict] | None = None, grip: dict | None = None, title: str = "slipkit lesson",
-                result_source: str = "result", trajectory_sources: list[str] | None = None) -> dict:
+                sources: Sources | None = None) -> dict:
     """What the page holds (see :mod:`slipkit.viewer.lesson`).
 
     Args:
@@ -48,12 +49,16 @@ def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, rec
         rollouts: :func:`slipkit.viewer.lesson.rollout.read_rollout`'s list, or None.
         grip: the planner's grip settings (``execute.grip.GripSettings`` as a dict), or None
             (then the page draws no grip window).
+        sources: names for messages (default: ``result`` and ``<rigid plan>`` by strategy).
     """
     from slipkit.viewer.show import demonstration_of
 
-    sources = trajectory_sources or [f"<{t.get('strategy', 'plan')} plan>" for t in trajectories]
+    sources = sources or Sources()
+    result_source = sources.result
+    sources = Sources(result_source, sources.trajectories
+                      or [f"<{t.get('strategy', 'plan')} plan>" for t in trajectories])
     result = as_result(result, result_source).to_dict()  # checked; read as the JSON the contract names
-    for trajectory, source in zip(trajectories, sources):
+    for trajectory, source in zip(trajectories, sources.trajectories):
         check_trajectory(trajectory, source)
     demonstration = None if recording is None else demonstration_of(recording)
     start = plans.plan_start_time(result)
@@ -62,11 +67,11 @@ def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, rec
         "title": title,
         "summary": {"base": result["base"], "interaction": result.get("interaction"), "robot": robot,
                     "source": result_source, "strategies": [t["strategy"] for t in trajectories]},
-        "scene": scene_tracks.scene_data(result, trajectories, sources, result_source, demonstration, start),
+        "scene": scene_tracks.scene_data(result, trajectories, sources, demonstration, start),
         "legend": [[hex_color(rgb), text] for rgb, text in LEGEND_ENTRIES],
         "evidence": evidence.evidence_data(result, recognition, None if recording is None else recording.t),
         "steps": steps.decision_steps(result),
-        "plans": [plans.plan_data(t, s, start, grip) for t, s in zip(trajectories, sources)],
+        "plans": [plans.plan_data(t, s, start, grip) for t, s in zip(trajectories, sources.trajectories)],
         "grip": plans.grip_settings(grip),
         "rollouts": rollouts,
     }

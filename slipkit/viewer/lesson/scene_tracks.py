@@ -24,6 +24,7 @@ import numpy as np
 from slipkit.core.rotations import unit
 from slipkit.core.vocabulary import DEFAULT_TONGS_JSON
 from slipkit.viewer import compose, scene, shapes
+from slipkit.viewer.sources import Sources
 
 MAX_TICKS = 1200          # the page holds at most this many instants (a long recording is sampled coarser)
 TONG_RGB = (0.1, 0.45, 0.85)
@@ -116,7 +117,7 @@ def draw_tongs(node, tong_p_grasp) -> None:
         shapes.set_cylinder(node[name]["pad"], pad - 0.015 * along, pad + 0.012 * along, 0.012, PAD_RGB)
 
 
-def scene_data(result: dict, trajectories: list[dict], sources: list[str], result_source: str,
+def scene_data(result: dict, trajectories: list[dict], sources: Sources,
                demonstration: scene.TongPath | None, plan_start: float) -> dict:
     """The scene's commands and tracks for the page (trajectories and result checked).
 
@@ -126,10 +127,10 @@ def scene_data(result: dict, trajectories: list[dict], sources: list[str], resul
     from slipkit.viewer.recorder import recording_visualizer
 
     visualizer = recording_visualizer()
-    layout = compose.build_scene(visualizer, result, trajectories, sources, result_source, demonstration,
+    layout = compose.build_scene(visualizer, result, trajectories, sources, demonstration,
                                  animate=False, share_meshes=True)
     if demonstration is None:
-        demonstration = _demonstration_of_result(result, result_source, trajectories)
+        demonstration = _demonstration_of_result(result, sources.result, trajectories)
     tongs = None
     if demonstration is not None and demonstration.t is not None:
         tongs = tong_poses(demonstration)

@@ -9,37 +9,13 @@ resort. Positions and rotations are in the arm's base frame.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from execute.ik_qp import Avoidance, Tracked
 from execute.knots import interpolate, knot_indices, refine
+from execute.problem import FinePass, PlanProblem
 from execute.start_search import task_progress
-
-if TYPE_CHECKING:  # execute.problem imports FinePass from here
-    from execute.problem import PlanProblem
-
-
-@dataclass
-class FinePass:
-    """The joint path at every sample and what the QP steps at its knots computed."""
-    knots: np.ndarray          # sample indices of the QP steps
-    tracked: Tracked           # at the knots
-    Q: np.ndarray              # (N, n) every sample
-    P: np.ndarray              # (N, 3) tool positions, base frame (batched FK)
-    R: np.ndarray              # (N, 3, 3) tool rotations, base frame
-    position_error: np.ndarray  # (N,) m
-    orientation_error: np.ndarray     # (N,) rad
-    qp_steps: int
-
-    @property
-    def limited(self) -> np.ndarray:
-        """(N,) the step bound was active in the QP step into this sample's knot interval."""
-        n = len(self.Q)
-        return self.tracked.limited[np.minimum(np.searchsorted(self.knots, np.arange(n)),
-                                               len(self.knots) - 1)]
 
 
 def fine_pass(problem: PlanProblem, q_start, targets, full_rate: bool = True, avoidance=None) -> FinePass:

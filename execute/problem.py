@@ -7,14 +7,34 @@ from dataclasses import dataclass
 import numpy as np
 
 from execute.environment_check import EnvironmentCheck
-from execute.fine_pass import FinePass
 from execute.grip import GripProfile
+from execute.ik_qp import Tracked
 from execute.planner_cache import PlannerCache
 from execute.settings import PlanSettings
 from execute.start_search import Start
 from execute.strategies import Strategy
 from execute.task import BaseTask, Task
 from execute.time_scaling import TimeScaling
+
+
+@dataclass
+class FinePass:
+    """The joint path at every sample and what the QP steps at its knots computed."""
+    knots: np.ndarray          # sample indices of the QP steps
+    tracked: Tracked           # at the knots
+    Q: np.ndarray              # (N, n) every sample
+    P: np.ndarray              # (N, 3) tool positions, base frame (batched FK)
+    R: np.ndarray              # (N, 3, 3) tool rotations, base frame
+    position_error: np.ndarray  # (N,) m
+    orientation_error: np.ndarray     # (N,) rad
+    qp_steps: int
+
+    @property
+    def limited(self) -> np.ndarray:
+        """(N,) the step bound was active in the QP step into this sample's knot interval."""
+        n = len(self.Q)
+        return self.tracked.limited[np.minimum(np.searchsorted(self.knots, np.arange(n)),
+                                               len(self.knots) - 1)]
 
 
 @dataclass(frozen=True)

@@ -19,13 +19,11 @@ import time
 from dataclasses import dataclass
 
 from execute.constraint_check import checked_against_result
-from execute.environment import environment_for
 from execute.placement import placements
-from execute.planner import check_arguments, plan_task
+from execute.planner import plan_task, prepare
 from execute.planner_cache import PlannerCache
 from execute.settings import PlanSettings
-from execute.task import task_from_result
-from slipkit.core.result import Result, as_result
+from slipkit.core.result import Result
 from slipkit.core.vocabulary import STRATEGIES
 
 
@@ -123,14 +121,7 @@ def compare(result: Result | dict, arm, settings: PlanSettings | None = None, st
             source: str = "result", cache: PlannerCache | None = None) -> Comparison:
     """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
     (``cache``: the arm's :class:`~execute.planner_cache.PlannerCache` to reuse)."""
-    check_arguments(arm, settings, cache)
-    settings = settings or PlanSettings()
-    cache = cache or PlannerCache(arm)
-    result = as_result(result, source)
-    task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
-                            settings.duration, source=source, max_time_scale=settings.max_time_scale)
-    environment = (environment_for(task, result, settings.environment_settings)
-                   if settings.environment else None)
+    result, settings, cache, task, environment = prepare(result, arm, settings, cache, source)
     applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
     if settings.world_T_base is not None:
         ranked = iter([(settings.world_T_base, {"source": "given"})])

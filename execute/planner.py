@@ -104,21 +104,30 @@ def plan(result: Result | dict, arm, strategy: str, settings: PlanSettings | Non
     Always returns a :class:`Trajectory`; one the arm cannot follow has
     ``feasible`` False and ``failures`` saying where and why.
     """
-    check_arguments(arm, settings, cache)
-    settings = settings or PlanSettings()
     strategy_named(strategy)
-    cache = cache or PlannerCache(arm)
-    result = as_result(result, source)
-    task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
-                            settings.duration, source=source, max_time_scale=settings.max_time_scale)
-    environment = (environment_for(task, result, settings.environment_settings)
-                   if settings.environment else None)
+    result, settings, cache, task, environment = prepare(result, arm, settings, cache, source)
     if settings.world_T_base is not None:
         trajectory = plan_task(task, cache, strategy, settings.world_T_base, settings,
                                placement_report={"source": "given"}, environment=environment)
     else:
         trajectory = plan_searched(task, cache, strategy, settings, environment)
     return checked_against_result(trajectory, result, cache.arm, settings)
+
+
+def prepare(result: Result | dict, arm, settings: PlanSettings | None, cache: PlannerCache | None,
+            source: str) -> tuple[Result, PlanSettings, PlannerCache, Task, Environment | None]:
+    """What planning one result needs, shared by :func:`plan` and ``execute.compare``: the
+    checked arguments, the settings and cache (defaults where None), the typed result, its
+    world-frame task and the environment it implies (None without ``settings.environment``)."""
+    check_arguments(arm, settings, cache)
+    settings = settings or PlanSettings()
+    cache = cache or PlannerCache(arm)
+    result = as_result(result, source)
+    task = task_from_result(result, settings.rate_hz, settings.coordinate_range,
+                            settings.duration, source=source, max_time_scale=settings.max_time_scale)
+    environment = (environment_for(task, result, settings.environment_settings)
+                   if settings.environment else None)
+    return result, settings, cache, task, environment
 
 
 def plan_searched(task: Task, cache: PlannerCache, strategy: str, settings: PlanSettings,

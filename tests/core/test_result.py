@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from documents import changed
 
 from recognize.readers.recording import read_recording
 from recognize.recognizer import recognize
@@ -55,18 +56,6 @@ def test_fields_are_typed_and_match_the_json(door_result):
     assert as_result(result) is result
 
 
-def _changed(document, key, value):
-    document = copy.deepcopy(document)
-    *path, last = key.split(".")
-    target = document
-    for part in path:
-        target = target[part]
-    if value is KeyError:
-        del target[last]
-    else:
-        target[last] = value
-    return document
-
 
 @pytest.mark.parametrize("key, value, named", [
     ("base", KeyError, "base"),
@@ -85,7 +74,7 @@ def test_from_dict_refuses_bad_input_naming_the_key(door_result, key, value, nam
     if key == "demonstration.t":
         value = [0.0] * len(data["demonstration"]["t"])
     with pytest.raises(ValidationError) as caught:
-        Result.from_dict(_changed(data, key, value), "door.json")
+        Result.from_dict(changed(data, key, value), "door.json")
     assert isinstance(caught.value, SlipkitError)
     assert caught.value.key == named and caught.value.file == "door.json"
     assert str(caught.value).startswith(f"door.json: key '{named}'")

@@ -5,6 +5,7 @@ import json
 import os
 
 import pytest
+from documents import changed
 
 from slipkit.core.errors import SlipkitError, ValidationError
 from slipkit.core.validation import check_result, check_trajectory, read_json
@@ -19,18 +20,6 @@ TRAJECTORY = {"robot": "panda", "urdf": "panda_description/urdf/panda.urdf", "st
               "tool": {"frame": "hand", "position": [0, 0, 0.1], "quaternion": [0, 0, 0, 1]},
               "feasible": True}
 
-
-def changed(document, key, value):
-    document = copy.deepcopy(document)
-    *path, last = key.split(".")
-    target = document
-    for part in path:
-        target = target[part]
-    if value is KeyError:
-        del target[last]
-    else:
-        target[last] = value
-    return document
 
 
 def test_good_documents_pass_unchanged():

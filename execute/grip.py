@@ -23,10 +23,11 @@ the hand (rigid) involves (``handle_torque_Nm``).
 Which ``mu``. The result's friction-to-grip ratio (``friction.mu_k_median``)
 means different things by what the handle did while it was measured:
 
-- in a demonstration where the handle slid in the grasp (slip, free), the pads'
+- in a demonstration where the handle slid in the grasp (slip), the pads'
   friction was at its Coulomb limit, so the ratio *is* the kinetic coefficient
   ``mu_k`` ("recognized");
-- in a rigid one the contact never slid: friction was below ``mu N``, so the
+- in a rigid one the contact never slid, nor in a free one (the handle turned on
+  its own bearing; ``execute.task.Task.pads_slid``): friction was below ``mu N``, so the
   ratio only says ``mu >= ratio`` (a lower bound). A gentle demonstration gives a
   small ratio (0.02) that says nothing about how slippery the pads are; taking
   it as ``mu`` would ask many times the gripper's rating. The planner uses

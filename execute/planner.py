@@ -252,7 +252,7 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
     grip_settings = replace(settings.grip, min_force_N=arm.limits.grip_min_N,
                             max_force_N=arm.limits.grip_continuous_N)
     grip = grip_profile(strategy.name, timing.t, world_positions, task.mu_k, grip_settings,
-                        slid=task.interaction != "rigid")
+                        slid=task.pads_slid)
     candidate = Candidate(problem, start, targets, fine, timing, grip)
     self_collision = SelfCollisionCheck(settings.collision_resolution_rad)
     environment = EnvironmentClearanceCheck(settings.collision_resolution_rad)

@@ -56,6 +56,16 @@ class Task:
     def samples(self) -> int:
         return len(self.t)
 
+    @property
+    def pads_slid(self) -> bool:
+        """Whether the pads slid over the handle while the demonstration's friction-to-grip
+        ratio (``mu_k``) was measured, so that it is the kinetic coefficient: only in slip.
+        In a rigid grasp nothing slid; in a free one the handle turned on its own bearing
+        (the paper: "a free orientation granted through a hinge or bearing", whose
+        friction reads "consistently higher than zero"), not in the pads. There the
+        ratio only bounds the pads' coefficient from below (:mod:`execute.grip`)."""
+        return self.interaction == "slip"
+
     def describe_sample(self, k: int) -> str:
         """Where sample k lies along the path, in words."""
         fraction = 100.0 * k / max(self.samples - 1, 1)

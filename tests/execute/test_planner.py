@@ -168,3 +168,23 @@ def test_random_plans_called_feasible_are_on_the_constraint_by_independent_fk(
     check_planned(traj, result)
     P, _, _, _ = independent_tool_poses(traj)
     assert constraint_distance(result, P).max() < POSITION_TOL
+
+
+def test_a_free_demonstrations_friction_ratio_is_only_a_lower_bound(drawer_result):
+    """In a free demonstration the handle turns on its own bearing, not in the pads: the
+    friction-to-grip ratio it reads (0.03-0.12 in the simulator, "consistently higher than
+    zero" in the paper) is no kinetic coefficient. Taken as one, a 10 N load would ask
+    1.5 * 10 / (2 * 0.09) = 83 N, beyond the Panda hand's 70 N; as a lower bound the
+    default 0.58 holds, and the plan says which it used."""
+    arm = load_arm("panda")
+    drawer = drawer_result()
+    free = {**drawer, "interaction": "free", "friction": {"mu_k_median": 0.09}}
+    grip = plan(free, arm, "free").metrics["grip_force_N"]
+    assert grip["mu"] == pytest.approx(0.58) and grip["mu_source"] == "default"
+    assert grip["mu_lower_bound"] == pytest.approx(0.09)
+    assert grip["min_N"] >= 1.5 * 10.0 / (2 * 0.58) - 1e-9 and grip["within_rating"]
+    # A slip demonstration's ratio is the kinetic coefficient, read as it is.
+    slipped = {**drawer, "interaction": "slip", "friction": {"mu_k_median": 0.4},
+               "parameters": {**drawer["parameters"], "slip_axis": [0.0, 0.0, 1.0]}}
+    grip = plan(slipped, arm, "free").metrics["grip_force_N"]
+    assert grip["mu"] == pytest.approx(0.4) and grip["mu_source"] == "recognized"

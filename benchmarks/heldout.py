@@ -239,7 +239,9 @@ def run_one(stem, csv, truth, arms, folder):
                      "errors": axis_errors_deg(result, against) if simulated_truth else "",
                      "strategy": f"{strategy} ({chosen})", "feasible": written.feasible, "ok": miss is None,
                      "off_mm": off_mm, "turn_deg": turn_deg,
-                     "planned_mm": written.metrics.get("position_error_max_mm"), "plan_s": seconds, "why": miss})
+                     "planned_mm": written.metrics.get("position_error_max_mm"),
+                     "planned_deg": written.metrics.get("orientation_rule_error_max_deg"),
+                     "plan_s": seconds, "why": miss})
     return rows
 
 
@@ -253,7 +255,8 @@ def print_row(row):
     verdict = "ok  " if row["ok"] else ("FAIL" if row.get("feasible") else "NO  ")
     off = f"{row['off_mm']:4.1f} mm" if row.get("off_mm") is not None else "       "
     off += f" {row['turn_deg']:4.1f} deg" if row.get("turn_deg") is not None else "         "
-    off += f" (planned {row['planned_mm']:.2f} mm)" if row.get("planned_mm") is not None else ""
+    off += (f" (planned {row['planned_mm']:.2f} mm {row['planned_deg']:.2f} deg)"
+            if row.get("planned_mm") is not None else "")
     print(f"{row['stem']:42s} {row['arm']:5s} truth {row['truth']:15s} got {str(row['recognized']):15s} "
           f"{str(row.get('strategy', '')):24s} {row.get('errors', ''):22s} {verdict} {off}" + (f"  {row['why']}" if row["why"] else ""),
           flush=True)

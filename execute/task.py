@@ -24,7 +24,6 @@ from slipkit.core.constraints import Hinge, Plane, Rail, as_unit
 from slipkit.core.errors import ValidationError
 from slipkit.core.profiles import minimum_jerk
 from slipkit.core.result import Result, as_result
-from slipkit.core.validation import vector
 
 
 @dataclass(frozen=True)
@@ -102,17 +101,10 @@ def _resample(t: np.ndarray, coordinate: np.ndarray, rate_hz: float, smooth_s: f
 
 
 def world_up(result, source: str = "result") -> np.ndarray:
-    """The world's up in the recording's frame: the result's ``up`` (a
-    :class:`~slipkit.core.result.Result`'s extra, or a result dict's key; any non-zero
-    length; camera-tracked recordings rarely have z up), else +z."""
-    data = result.extras if hasattr(result, "extras") else result
-    if data.get("up") is None:
-        return np.array([0.0, 0.0, 1.0])
-    up = vector(data, "up", source)
-    norm = float(np.linalg.norm(up))
-    if norm < 1e-9:
-        raise ExecuteError(f"{source}: up: is a zero vector (the world's up, e.g. 0 0 1)", key="up")
-    return up / norm
+    """The world's up in the recording's frame, unit: the result's ``up`` (a
+    :class:`~slipkit.core.result.Result` field, or a result dict's key, checked there;
+    any non-zero length; camera-tracked recordings rarely have z up), else +z."""
+    return as_result(result, source).world_up
 
 
 #: Sample rates (Hz) a plan may ask for: below 1 Hz a door swing is a few

@@ -172,4 +172,5 @@ def build_result(*, recording, samples, fitted: Fitted, decision: Decision, meas
     extras["settings"] = settings.to_dict()
     return Result(base, interaction, constraint, slip_axis,
                   _rounded(final) if interaction is not None else None,
-                  _demonstration(chosen.base_part, samples, fitted.base_weights), extras=extras)
+                  _demonstration(chosen.base_part, samples, fitted.base_weights), extras=extras,
+                  up=recording.up)

@@ -81,15 +81,15 @@ class BagWriter:
     def vector(self, name: str, values):
         return self.type(f"geometry_msgs/msg/{name}")(*(float(v) for v in values))
 
-    def pose_stamped(self, stamp_ns: int, pose_row):
+    def pose_stamped(self, stamp_ns: int, pose_row, frame: str = "world"):
         pose = self.type("geometry_msgs/msg/Pose")(position=self.vector("Point", pose_row[:3]),
                                                    orientation=self.vector("Quaternion", pose_row[3:]))
-        return self.type("geometry_msgs/msg/PoseStamped")(header=self.header(stamp_ns), pose=pose)
+        return self.type("geometry_msgs/msg/PoseStamped")(header=self.header(stamp_ns, frame), pose=pose)
 
-    def transform_stamped(self, stamp_ns: int, pose_row, child: str = "tongs"):
+    def transform_stamped(self, stamp_ns: int, pose_row, child: str = "tongs", frame: str = "world"):
         transform = self.type("geometry_msgs/msg/Transform")(translation=self.vector("Vector3", pose_row[:3]),
                                                              rotation=self.vector("Quaternion", pose_row[3:]))
-        return self.type("geometry_msgs/msg/TransformStamped")(header=self.header(stamp_ns),
+        return self.type("geometry_msgs/msg/TransformStamped")(header=self.header(stamp_ns, frame),
                                                                child_frame_id=child, transform=transform)
 
     def wrench_stamped(self, stamp_ns: int, wrench_row, frame: str = "sensor"):
@@ -102,16 +102,17 @@ def stamps_ns(t) -> np.ndarray:
     return EPOCH_NS + np.round(np.asarray(t) * 1e9).astype(np.int64)
 
 
-def write_recording_bag(path, kind: str, columns: dict, pose_type: str = "PoseStamped") -> Path:
-    """A bag holding ``columns`` (contract §1 names): pose on :data:`POSE_TOPIC`, pads
-    on :data:`LEFT_TOPIC` / :data:`RIGHT_TOPIC`, a net wrench on :data:`NET_TOPIC`."""
+def write_recording_bag(path, kind: str, columns: dict, pose_type: str = "PoseStamped",
+                        pose_frame: str = "world") -> Path:
+    """A bag holding ``columns`` (contract §1 names): pose on :data:`POSE_TOPIC` given in
+    ``pose_frame``, pads on :data:`LEFT_TOPIC` / :data:`RIGHT_TOPIC`, a net wrench on :data:`NET_TOPIC`."""
     stamps = stamps_ns(columns["t"])
     with BagWriter(path, kind) as bag:
         pose = np.column_stack([columns[name] for name in POSE_COLUMNS])
         for stamp, row in zip(stamps, pose):
             if np.isfinite(row).all():
-                message = (bag.pose_stamped(stamp, row) if pose_type == "PoseStamped"
-                           else bag.transform_stamped(stamp, row))
+                message = (bag.pose_stamped(stamp, row, pose_frame) if pose_type == "PoseStamped"
+                           else bag.transform_stamped(stamp, row, frame=pose_frame))
                 bag.write(POSE_TOPIC, message, stamp)
         for topic, prefix in ((LEFT_TOPIC, "left_"), (RIGHT_TOPIC, "right_"), (NET_TOPIC, "")):
             names = [f"{prefix}{kind_}{axis}" for kind_ in "fm" for axis in "xyz"]

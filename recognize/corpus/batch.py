@@ -14,7 +14,7 @@ the answer for an item that a dead worker or a lost cluster left unanswered.
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from recognize.corpus.dask_cluster import dask_answers
@@ -64,6 +64,8 @@ class RecognitionJob:
         several: whether ``output`` and ``plot`` are folders.
         root: name the files in those folders by the path relative to ``root``
             (:func:`destination`), in subfolders made as needed.
+        up: the world's up in every recording's frame (``slipkit recognize --up``),
+            replacing what a bag's frame says; None: the recording's own (a CSV has none).
     """
 
     tongs: str | None = None
@@ -74,14 +76,19 @@ class RecognitionJob:
     plot: str | None = None
     several: bool = False
     root: str | None = None
+    up: tuple[float, float, float] | None = None
 
     def __call__(self, path: str) -> dict:
         """``{"file": path, **result}``, or ``{"file": path, "error": one line}``."""
         from recognize import recognizer
 
         try:
-            recognition = recognizer.recognize(read_source(path, self.tongs, self.topics), self.settings,
-                                               engaged=self.engaged)
+            recording = read_source(path, self.tongs, self.topics)
+            if self.up is not None:
+                import numpy as np
+
+                recording = replace(recording, up=np.array(self.up, dtype=float))
+            recognition = recognizer.recognize(recording, self.settings, engaged=self.engaged)
             output = self._destination(self.output, path, ".result.json")
             if output is not None:
                 write_json_atomically(output, {"file": path, **recognition.result.to_dict()})

@@ -86,6 +86,9 @@ class Recording:
         friction_force: (N,) F_f of eq. kinetic1, N; None without pad columns.
         wrench_source: ``"pads"``, ``"net"`` (the ``fx … mz`` columns) or None.
         notes: remarks on how the recording was read (columns ignored, and why).
+        up: the world's up in the recording's frame, (3,), where the source says it
+            (a ROS bag's frame, ``slipkit recognize --up``); None: not known (the
+            contract's CSV names no frame). Recognition passes it to the result.
     """
 
     path: str
@@ -100,6 +103,7 @@ class Recording:
     friction_force: np.ndarray | None
     wrench_source: str | None = None
     notes: tuple[str, ...] = ()
+    up: np.ndarray | None = None
 
     @property
     def mu_k(self) -> np.ndarray | None:

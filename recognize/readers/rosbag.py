@@ -26,6 +26,9 @@ Decisions, beyond the contract:
   messages of one stream with the same stamp are an error (unset stamps look like that).
 - The pose clock is the recording's clock: one row per pose message. A missing pose
   (a tracker dropout) is a missing message, so its row does not exist.
+- The world's up comes from the frame the poses are given in (the header's
+  ``frame_id``, a TF transform's parent) where its name says it
+  (:func:`recognize.readers.frames.frame_up`); else the recording's ``up`` is None.
 - Wrenches are put on the pose clock the way the CSV reader treats gaps: never filled
   in. A pose stamp equal to a wrench stamp takes that sample; one between two wrench
   samples at most :data:`MAX_GAP_PERIODS` median wrench periods apart takes their
@@ -35,12 +38,13 @@ Decisions, beyond the contract:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from recognize.exceptions import RecognizeError
+from recognize.readers.frames import frame_up
 from recognize.readers.recording import Recording, recording_from_columns
 from recognize.readers.tongs import TongGeometry, display_name, resolve_tongs
 from slipkit.core.inputs import check_regular_file
@@ -117,15 +121,16 @@ def _xyz(vector) -> tuple[float, float, float]:
 
 
 def _pose_samples(message, msgtype: str):
-    """[(stamp_ns, (x, y, z, qx, qy, qz, qw), (parent, child) frames or None)] of one pose message."""
+    """[(stamp_ns, (x, y, z, qx, qy, qz, qw), (frame, child frame or None))] of one pose message:
+    the frame the pose is given in, and (TFMessage only) the frame it places."""
     if msgtype == POSE_STAMPED:
         pose = message.pose
         return [(_stamp_ns(message.header), _xyz(pose.position) + _xyz(pose.orientation) + (pose.orientation.w,),
-                 None)]
+                 (message.header.frame_id, None))]
     transforms = message.transforms if msgtype == TF_MESSAGE else [message]
     return [(_stamp_ns(item.header),
              _xyz(item.transform.translation) + _xyz(item.transform.rotation) + (item.transform.rotation.w,),
-             (item.header.frame_id, item.child_frame_id) if msgtype == TF_MESSAGE else None)
+             (item.header.frame_id, item.child_frame_id if msgtype == TF_MESSAGE else None))
             for item in transforms]
 
 
@@ -200,9 +205,9 @@ def _read_messages(path: Path, topics: BagTopics, name: str) -> dict[str, list]:
 
 def _pose_frame_samples(samples: list, topics: BagTopics, name: str) -> list:
     """The pose samples of one child frame (a TFMessage topic may carry several)."""
-    frames = sorted({edge[1] for _, _, edge in samples if edge is not None})
+    frames = sorted({edge[1] for _, _, edge in samples if edge[1] is not None})
     if not frames:
-        return [(stamp, values) for stamp, values, _ in samples]
+        return samples
     if topics.pose_frame is None and len(frames) > 1:
         raise RecognizeError(f"{name}: topic '{topics.pose}' carries frames {', '.join(frames)}: "
                              "choose the tongs' with --pose-frame", file=name, key=topics.pose)
@@ -210,11 +215,11 @@ def _pose_frame_samples(samples: list, topics: BagTopics, name: str) -> list:
     if frame not in frames:
         raise RecognizeError(f"{name}: topic '{topics.pose}' has no transform to frame '{frame}' "
                              f"(frames: {', '.join(frames)})", file=name, key=topics.pose)
-    parents = sorted({edge[0] for _, _, edge in samples if edge is not None and edge[1] == frame})
+    parents = sorted({edge[0] for _, _, edge in samples if edge[1] == frame})
     if len(parents) > 1:  # one pose stream per parent: merged, they would jump between frames
         raise RecognizeError(f"{name}: topic '{topics.pose}': frame '{frame}' has {len(parents)} parents "
                              f"({', '.join(parents)}); a TF frame has one", file=name, key=topics.pose)
-    return [(stamp, values) for stamp, values, edge in samples if edge is not None and edge[1] == frame]
+    return [sample for sample in samples if sample[2][1] == frame]
 
 
 def _sorted_stream(samples: list, topic: str, name: str, what: str) -> tuple[np.ndarray, np.ndarray]:
@@ -279,10 +284,16 @@ def bag_columns(path, topics: BagTopics) -> dict[str, np.ndarray]:
         RecognizeError: missing topic, wrong message type, no messages, repeated stamps,
             an unreadable, empty or truncated bag; one line naming the file and topic.
     """
+    return _columns_and_frame(path, topics)[0]
+
+
+def _columns_and_frame(path, topics: BagTopics) -> tuple[dict[str, np.ndarray], str | None]:
+    """:func:`bag_columns` and the one frame every pose is given in (None if they differ)."""
     name = display_name(path)
     samples = _read_messages(Path(path), topics, name)
     pose = _pose_frame_samples(samples[topics.pose], topics, name)
-    clock_ns, pose_values = _sorted_stream(pose, topics.pose, name, "pose")
+    frames = {frame for _, _, (frame, _) in pose}
+    clock_ns, pose_values = _sorted_stream([(stamp, values) for stamp, values, _ in pose], topics.pose, name, "pose")
     columns = {TIME_COLUMN: (clock_ns - clock_ns[0]) / 1e9}
     columns.update(zip(POSITION_COLUMNS + QUATERNION_COLUMNS, pose_values.T))
     for topic, names in topics.wrench_columns().items():
@@ -291,7 +302,7 @@ def bag_columns(path, topics: BagTopics) -> dict[str, np.ndarray]:
             raise RecognizeError(f"{name}: topic '{topic}': every wrench message holds NaN", file=name, key=topic)
         _check_overlap(clock_ns, stamps_ns, topic, name)
         columns.update(zip(names, resample_onto_clock(stamps_ns, values, clock_ns).T))
-    return columns
+    return columns, frames.pop() if len(frames) == 1 else None
 
 
 def _check_overlap(clock_ns: np.ndarray, stamps_ns: np.ndarray, topic: str, name: str) -> None:
@@ -328,4 +339,10 @@ def read_bag(path, topics: BagTopics, tongs=None) -> Recording:
         geometry, source = tongs, "flag"
     else:
         geometry, source = resolve_tongs(path, tongs)
-    return recording_from_columns(bag_columns(path, topics), geometry, path, geometry_source=source)
+    columns, frame = _columns_and_frame(path, topics)
+    recording = recording_from_columns(columns, geometry, path, geometry_source=source)
+    up = frame_up(frame)
+    if up is None:
+        return recording
+    return replace(recording, up=np.array(up),
+                   notes=recording.notes + (f"up {list(up)} from the poses' frame '{frame}' (REP-103/105)",))

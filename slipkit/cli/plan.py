@@ -270,19 +270,20 @@ def strategy_written_when_none_feasible(comparison, interaction) -> str:
 
 
 def run(args) -> int:
+    from dataclasses import replace
+
     from execute.compare import compare
     from execute.exceptions import ExecuteError
     from execute.planner import plan
-    from execute.task import world_up
     from slipkit.cli.plan_outputs import output_plan, write_outputs
     from slipkit.core.files import check_new_folder, check_output_option
+    from slipkit.core.result import checked_up
 
     check_output_option("-o", args.output, ExecuteError)
     check_new_folder("--bag", args.bag, ExecuteError)
     result = read_result(args.result)
-    if args.up is not None:
-        result.extras["up"] = list(args.up)
-        world_up(result, "--up")  # one line now, not after the arm is loaded
+    if args.up is not None:  # checked now, not after the arm is loaded
+        result = replace(result, up=checked_up(args.up, "--up", key=None))
     warning = ambiguity_warning(result, args.result)
     if warning and args.model == "recognized":
         print(warning, file=sys.stderr, flush=True)

@@ -43,6 +43,9 @@ def register(subparsers) -> None:
     parser.add_argument("--engaged", nargs=2, type=float, metavar=("START", "END"),
                         help="use only this part of each recording (s, the recording's own time); "
                         "default: found from the grip force or the motion")
+    parser.add_argument("--up", nargs=3, type=float, metavar=("X", "Y", "Z"),
+                        help="the world's up in the recordings' frame, written as the result's 'up' "
+                        "(default: none for a CSV; a bag's frame where it says, e.g. 0 -1 0 in a camera's optical frame)")
     add_bag_arguments(parser)
     add_batch_arguments(parser)
     parser.set_defaults(func=run)
@@ -157,8 +160,10 @@ def progress_wanted(count: int) -> bool:
 def run(args: argparse.Namespace) -> int:
     from recognize.corpus.batch import RecognitionJob, ordered_map
     from recognize.corpus.pool import check_workers
+    from slipkit.core.result import checked_up
 
     check_workers(args.workers)
+    up = None if args.up is None else tuple(float(x) for x in checked_up(args.up, "--up", key=None))
     if args.engaged is not None:
         from recognize.engaged import check_interval
 
@@ -166,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
     several = len(args.recordings) > 1
     job = RecognitionJob(tongs=args.tongs, topics=bag_topics(args), settings=parse_settings(args.set),
                          engaged=None if args.engaged is None else tuple(args.engaged),
-                         output=args.output, plot=args.plot, several=several)
+                         output=args.output, plot=args.plot, several=several, up=up)
     _check_destinations(args)
     progress = progress_wanted(len(args.recordings))
     failed = False

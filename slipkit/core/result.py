@@ -12,6 +12,8 @@ rad), quaternions ``[qx, qy, qz, qw]``.
 from __future__ import annotations
 
 import copy
+import math
+import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,10 +28,29 @@ from slipkit.core.validation import check_result
 #: named here come after, in their own order.
 KEY_ORDER = ("base", "interaction", "parameters", "engaged", "confidence", "probabilities",
              "probabilities_residual", "probabilities_friction", "evidence", "friction", "fits",
-             "demonstration", "settings")
+             "demonstration", "up", "settings")
 
 #: The keys that :class:`Result` holds as typed fields.
-_TYPED = ("base", "interaction", "parameters", "probabilities", "demonstration")
+_TYPED = ("base", "interaction", "parameters", "probabilities", "demonstration", "up")
+
+
+def checked_up(value: Any, source: str = "result", key: str | None = "up") -> np.ndarray:
+    """``value`` as the world's up in the recording's frame: a (3,) float array of
+    3 finite numbers, not all zero, any length (kept as given; the planner uses its
+    direction). Else a :class:`~slipkit.core.errors.ValidationError` naming the
+    result's ``key`` in ``source``, or, with ``key`` None, ``source`` itself (a flag
+    such as ``--up``)."""
+    where = f"{source}: key '{key}'" if key else source
+    listed = value.tolist() if isinstance(value, np.ndarray) else value
+    if not (isinstance(listed, (list, tuple)) and len(listed) == 3
+            and all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in listed)):
+        raise ValidationError(f"{where}: expected 3 finite numbers (the world's up, e.g. [0, 0, 1]), "
+                              f"got {value!r}", file=source if key else None, key=key or source)
+    up = np.asarray(listed, dtype=float)
+    if not np.linalg.norm(up) > 1e-9:
+        raise ValidationError(f"{where}: is a zero vector (the world's up, e.g. [0, 0, 1])",
+                              file=source if key else None, key=key or source)
+    return up
 
 
 def _copied(value: Any) -> Any:
@@ -72,6 +93,11 @@ class Result:
             ``probabilities_residual``, ``probabilities_friction``,
             ``evidence``, ``friction``, ``fits``, ``settings``, ...); the
             properties below read the usual ones.
+        up: the world's up in the recording's frame ((3,) float array, not
+            zero, any length), or None where the recording does not say
+            (then the planner takes +z). Recognition fills it from a ROS
+            bag's frame or ``slipkit recognize --up``; checked by
+            :func:`checked_up`.
     """
 
     base: str
@@ -82,6 +108,19 @@ class Result:
     demonstration: Demonstration | None = None
     parameters_extra: dict[str, Any] = field(default_factory=dict)
     extras: dict[str, Any] = field(default_factory=dict)
+    up: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.up is not None:
+            object.__setattr__(self, "up", checked_up(self.up))
+
+    @property
+    def world_up(self) -> np.ndarray:
+        """The world's up as a unit vector in the recording's frame: :attr:`up`
+        normalised, else +z (a recording that does not say)."""
+        if self.up is None:
+            return np.array([0.0, 0.0, 1.0])
+        return self.up / np.linalg.norm(self.up)
 
     @property
     def parameters(self) -> dict[str, Any]:
@@ -139,6 +178,8 @@ class Result:
             values["probabilities"] = dict(self.probabilities)
         if self.demonstration is not None:
             values["demonstration"] = self.demonstration.to_dict()
+        if self.up is not None:
+            values["up"] = [float(x) for x in self.up]
         values.update(_copied(self.extras))
         ordered = {key: values.pop(key) for key in KEY_ORDER if key in values}
         ordered.update(values)
@@ -149,7 +190,7 @@ class Result:
         """A result from its JSON object, checked
         (:func:`~slipkit.core.validation.check_result`): a
         :class:`~slipkit.core.errors.ValidationError` whose ``key`` names the
-        key at fault otherwise. Only contract §3's keys are needed."""
+        key at fault otherwise. Only contract §3's keys are needed; ``up`` may be absent or null."""
         check_result(data, source)
         base, parameters = data["base"], data["parameters"]
         constraint = CONSTRAINTS[base].from_parameters(parameters)
@@ -164,7 +205,8 @@ class Result:
                    probabilities,
                    Demonstration.from_dict(data["demonstration"], base, source) if "demonstration" in data else None,
                    {key: value for key, value in parameters.items() if key not in known},
-                   {key: value for key, value in data.items() if key not in _TYPED})
+                   {key: value for key, value in data.items() if key not in _TYPED},
+                   None if data.get("up") is None else checked_up(data["up"], source))
 
 
 def as_result(result: Result | dict[str, Any], source: str = "result") -> Result:

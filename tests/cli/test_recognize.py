@@ -2,11 +2,13 @@
 with bad inputs, output files, and one-line errors with exit status 2."""
 
 import json
+import math
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from recognize.simulation.scenario import random_scenario
 from recognize.simulation.simulate import simulate, write_demonstration
@@ -234,3 +236,49 @@ def test_outputs_are_checked_before_recognition(door_csv, tmp_path, capsys, monk
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.count("\n") == 1
     assert captured.err.startswith("slipkit recognize: error: ") and message in captured.err
+
+
+def test_up_is_written_only_where_given_and_checked(door_csv, capsys):
+    assert main(["recognize", "--json", str(door_csv)]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert "up" not in plain  # the contract's CSV names no frame
+    assert main(["recognize", "--json", str(door_csv), "--up", "0", "-2", "0"]) == 0
+    given = json.loads(capsys.readouterr().out)
+    assert given.pop("up") == [0.0, -2.0, 0.0] and given == plain  # nothing else changes
+    for values, message in ((["0", "0", "0"], "--up: is a zero vector"),
+                            (["nan", "0", "1"], "--up: expected 3 finite numbers")):
+        assert main(["recognize", str(door_csv), "--up", *values]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_camera_frame_bag_plans_a_base_standing_upright(tmp_path, capsys):
+    """The toaster door seen from a camera (REP-103 optical frame: y down): the bag's frame
+    gives the result up = -y, and the planned base stands on that floor (its z along up)."""
+    import pinocchio as pin
+    from bags import LEFT_TOPIC, POSE_TOPIC, RIGHT_TOPIC, write_recording_bag
+
+    from recognize.simulation.scenario import toaster_door_slip
+
+    demo = simulate(toaster_door_slip(), seed=0)
+    R = pin.utils.rotate("x", math.pi / 2)  # camera = R world: the world's z is the camera's -y
+    columns = dict(demo.columns)
+    position = R @ np.array([columns["x"], columns["y"], columns["z"]])
+    columns["x"], columns["y"], columns["z"] = position
+    quaternion = np.array([columns[name] for name in ("qx", "qy", "qz", "qw")]).T
+    turned = (Rotation.from_matrix(R) * Rotation.from_quat(quaternion)).as_quat().T
+    columns.update(zip(("qx", "qy", "qz", "qw"), turned))
+    bag = write_recording_bag(tmp_path / "toaster.bag", "ros1", columns, pose_frame="camera_color_optical_frame")
+    (tmp_path / "toaster.tongs.json").write_text(json.dumps(demo.geometry))
+    result_path, trajectory_path = tmp_path / "toaster.result.json", tmp_path / "toaster.slip.json"
+    assert main(["recognize", str(bag), "--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC,
+                 "--right-wrench", RIGHT_TOPIC, "-o", str(result_path)]) == 0
+    result = json.loads(result_path.read_text())
+    assert result["up"] == [0.0, -1.0, 0.0] and (result["base"], result["interaction"]) == ("axial", "slip")
+    # The hinge is horizontal in the world: perpendicular to up in the camera's frame too.
+    assert abs(np.asarray(result["parameters"]["axis"]) @ [0.0, -1.0, 0.0]) < 0.05
+    main(["plan", str(result_path), "--strategy", "slip", "-o", str(trajectory_path)])
+    capsys.readouterr()
+    placement = json.loads(trajectory_path.read_text())["base_placement"]
+    world_R_base = Rotation.from_quat(placement["quaternion"]).as_matrix()
+    assert world_R_base[:, 2] == pytest.approx([0.0, -1.0, 0.0], abs=1e-9)

@@ -67,6 +67,12 @@ def test_fields_are_typed_and_match_the_json(door_result):
     ("demonstration.t", [0.0, 0.0], "demonstration.t"),
     ("demonstration.start_quaternion", [0, 0, 1], "demonstration.start_quaternion"),
     ("probabilities", [0.2, 0.8], "probabilities"),
+    ("up", [0, 1], "up"),
+    ("up", [0.0, 0.0, 0.0], "up"),
+    ("up", [0, "1", 0], "up"),
+    ("up", [0, True, 0], "up"),
+    ("up", [0, float("nan"), 1], "up"),
+    ("up", "z", "up"),
 ])
 def test_from_dict_refuses_bad_input_naming_the_key(door_result, key, value, named):
     data = door_result(degrees=60.0, duration=3.0)
@@ -101,6 +107,32 @@ def test_a_contract_only_result_loads_and_plans(panda, independent_tool_poses):
     np.testing.assert_allclose(positions[-1], origin + 0.2 * direction, atol=2e-3)
     offset = positions - origin
     assert np.linalg.norm(offset - np.outer(offset @ direction, direction), axis=1).max() < 2e-3
+
+
+def test_up_is_a_typed_field_that_round_trips(door_result):
+    data = {**door_result(degrees=60.0, duration=3.0), "up": [0, -2, 0]}
+    result = Result.from_dict(data, "door.json")
+    assert "up" not in result.extras and result.up.tolist() == [0.0, -2.0, 0.0]
+    assert result.world_up.tolist() == [0.0, -1.0, 0.0]   # any length: its direction is up
+    assert result.to_dict()["up"] == [0.0, -2.0, 0.0]
+    _round_trip_is_byte_identical(result)
+    # Absent or null: not known, +z for the planner, and no key written.
+    for unknown in (door_result(degrees=60.0, duration=3.0), {**data, "up": None}):
+        result = Result.from_dict(unknown)
+        assert result.up is None and "up" not in result.to_dict() and result.world_up.tolist() == [0.0, 0.0, 1.0]
+    with pytest.raises(ValidationError, match="zero vector"):
+        Result(result.base, result.interaction, result.constraint, up=np.zeros(3))
+
+
+def test_a_contract_only_result_stands_the_base_on_a_z_up_floor(panda):
+    from execute.planner import plan
+    from execute.settings import PlanSettings
+
+    settings = PlanSettings(coordinate_range=(0.0, 0.2), duration=3.0)
+    trajectory = plan(copy.deepcopy(CONTRACT_ONLY), panda, "rigid", settings)
+    np.testing.assert_allclose(trajectory.world_T_base.rotation[:, 2], [0.0, 0.0, 1.0], atol=1e-12)
+    turned = plan({**CONTRACT_ONLY, "up": [1.0, 0.0, 0.0]}, panda, "rigid", settings)
+    np.testing.assert_allclose(turned.world_T_base.rotation[:, 2], [1.0, 0.0, 0.0], atol=1e-12)
 
 
 def _without_timing(trajectory: dict) -> dict:

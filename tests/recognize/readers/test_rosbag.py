@@ -56,6 +56,8 @@ def test_bag_recognized_like_the_csv(door, kind):
     from_csv = recognize(read_recording(csv_path)).result.to_dict()
     from_bag = recognize(read_bag(bags[kind], PADS, tongs=tongs_path)).result.to_dict()
     assert (from_bag["base"], from_bag["interaction"]) == ("axial", "slip")
+    # The bag's poses are in frame 'world' (z up, REP-105), which the CSV cannot say.
+    assert from_bag.pop("up") == [0.0, 0.0, 1.0] and "up" not in from_csv
     assert json.dumps(from_bag, sort_keys=True) == json.dumps(from_csv, sort_keys=True)
 
 
@@ -192,6 +194,33 @@ def test_tf_topic_picks_the_tongs_frame(tmp_path, kind):
     columns = bag_columns(path, BagTopics("/tf", pose_frame="tongs"))
     np.testing.assert_allclose(columns["x"], 0.1 * np.arange(12))
     np.testing.assert_allclose(columns["t"], 0.01 * np.arange(12), atol=1e-15)
+
+
+@pytest.mark.parametrize("frame, up", [("camera_color_optical_frame", [0.0, -1.0, 0.0]),
+                                       ("/robot1/odom", [0.0, 0.0, 1.0]), ("map", [0.0, 0.0, 1.0]),
+                                       ("base_link", [0.0, 0.0, 1.0]), ("mocap", None), ("", None)])
+def test_the_poses_frame_says_which_way_is_up(door, tmp_path, frame, up):
+    columns, _, tongs_path, _ = door
+    for pose_type in ("PoseStamped", "TransformStamped"):
+        path = write_recording_bag(bag_path(tmp_path, "sqlite3", pose_type), "sqlite3", columns, pose_type, frame)
+        recording = read_bag(path, PADS, tongs=tongs_path)
+        assert (None if recording.up is None else recording.up.tolist()) == up
+        assert any(frame in note for note in recording.notes) == (up is not None)
+        result = recognize(recording).result
+        assert result.to_dict().get("up") == up
+
+
+def test_a_tf_parent_frame_says_which_way_is_up(tmp_path):
+    path = bag_path(tmp_path, "ros1", "tf")
+    with BagWriter(path, "ros1") as bag:
+        for k in range(12):
+            stamp = EPOCH_NS + k * 10_000_000
+            tongs = bag.transform_stamped(stamp, [0.1 * k, 0, 0, 0, 0, 0, 1], child="tongs",
+                                          frame="head_camera_optical")
+            other = bag.transform_stamped(stamp, [5, 5, 5, 0, 0, 0, 1], child="table", frame="map")
+            bag.write("/tf", bag.type("tf2_msgs/msg/TFMessage")(transforms=[other, tongs]), stamp)
+    assert read_bag(path, BagTopics("/tf", pose_frame="tongs")).up.tolist() == [0.0, -1.0, 0.0]
+    assert read_bag(path, BagTopics("/tf", pose_frame="table")).up.tolist() == [0.0, 0.0, 1.0]
 
 
 def _one_line(error) -> str:

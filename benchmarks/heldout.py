@@ -194,7 +194,19 @@ def axis_errors_deg(result: Result, truth: Result) -> str:
     true_slip = truth.slip_axis if truth.slip_axis is not None else truth.parameters.get("axis")
     if result.slip_axis is not None and true_slip is not None:
         text += f" slip {angle(result.slip_axis, true_slip):.2f}"
-    return text + " deg"
+    text += " deg"
+    if truth.base == "axial":
+        centre = np.linalg.norm(np.subtract(result.parameters["center"], truth.parameters["center"]))
+        text += f" centre {centre * 1e3:.1f} mm"
+    return text
+
+
+def task_path_off_truth_mm(trajectory, truth: Result) -> float:
+    """How far the path the plan was asked to follow (the recognized constraint) strays from the true one, mm."""
+    parameters = {key: (value.tolist() if isinstance(value, np.ndarray) else value)
+                  for key, value in truth.parameters.items()}
+    path = np.asarray(trajectory.tool_position_world, float)
+    return float(np.linalg.norm(path - _projected(truth.base, parameters, path)[1], axis=1).max() * 1e3)
 
 
 def true_result(truth: dict) -> Result:
@@ -236,7 +248,8 @@ def run_one(stem, csv, truth, arms, folder):
         miss, off_mm, turn_deg = (truth_check(arm, fresh, written, against, start) if written.feasible
                                   else (f"infeasible: {written.infeasible_reason}", None, None))
         rows.append({"stem": stem, "arm": name, "truth": label, "recognized": f"{result.base}/{result.interaction}",
-                     "errors": axis_errors_deg(result, against) if simulated_truth else "",
+                     "errors": (axis_errors_deg(result, against)
+                                + f" task {task_path_off_truth_mm(written, against):.1f} mm") if simulated_truth else "",
                      "strategy": f"{strategy} ({chosen})", "feasible": written.feasible, "ok": miss is None,
                      "off_mm": off_mm, "turn_deg": turn_deg,
                      "planned_mm": written.metrics.get("position_error_max_mm"),
@@ -258,7 +271,7 @@ def print_row(row):
     off += (f" (planned {row['planned_mm']:.2f} mm {row['planned_deg']:.2f} deg)"
             if row.get("planned_mm") is not None else "")
     print(f"{row['stem']:42s} {row['arm']:5s} truth {row['truth']:15s} got {str(row['recognized']):15s} "
-          f"{str(row.get('strategy', '')):24s} {row.get('errors', ''):22s} {verdict} {off}" + (f"  {row['why']}" if row["why"] else ""),
+          f"{str(row.get('strategy', '')):24s} {row.get('errors', ''):44s} {verdict} {off}" + (f"  {row['why']}" if row["why"] else ""),
           flush=True)
 
 

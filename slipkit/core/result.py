@@ -43,7 +43,7 @@ def checked_up(value: Any, source: str = "result", key: str | None = "up") -> np
     where = f"{source}: key '{key}'" if key else source
     listed = value.tolist() if isinstance(value, np.ndarray) else value
     if not (isinstance(listed, (list, tuple)) and len(listed) == 3
-            and all(isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v) for v in listed)):
+            and all(not isinstance(v, bool) and isinstance(v, numbers.Real) and math.isfinite(v) for v in listed)):
         raise ValidationError(f"{where}: expected 3 finite numbers (the world's up, e.g. [0, 0, 1]), "
                               f"got {value!r}", file=source if key else None, key=key or source)
     up = np.asarray(listed, dtype=float)
@@ -110,7 +110,7 @@ class Result:
     extras: dict[str, Any] = field(default_factory=dict)
     up: np.ndarray | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.up is not None:
             object.__setattr__(self, "up", checked_up(self.up))
 
@@ -120,7 +120,8 @@ class Result:
         normalised, else +z (a recording that does not say)."""
         if self.up is None:
             return np.array([0.0, 0.0, 1.0])
-        return self.up / np.linalg.norm(self.up)
+        up: np.ndarray = self.up / float(np.linalg.norm(self.up))
+        return up
 
     @property
     def parameters(self) -> dict[str, Any]:

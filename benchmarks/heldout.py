@@ -91,10 +91,10 @@ def real():
         yield path.stem, path, labels[path.stem]
 
 
-def recognized(csv: Path, folder: Path):
-    """The result as ``slipkit plan`` reads it after ``slipkit recognize --json > STEM.result.json``,
-    or the error line."""
-    answer = RecognitionJob()(str(csv))
+def recognized(csv: Path, folder: Path, up=None):
+    """The result as ``slipkit plan`` reads it after ``slipkit recognize --json [--up X Y Z] >
+    STEM.result.json``, or the error line."""
+    answer = RecognitionJob(up=up)(str(csv))
     line = json.dumps(json_ready(answer), allow_nan=False)
     if "error" in answer:
         return None, answer["error"]
@@ -225,9 +225,9 @@ def native_strategy(result, truth_interaction):
     return "rigid", "no orientation: rigid"
 
 
-def run_one(stem, csv, truth, arms, folder):
+def run_one(stem, csv, truth, arms, folder, up=None):
     """One row per arm for one demonstration."""
-    result, error = recognized(csv, folder)
+    result, error = recognized(csv, folder, up)
     simulated_truth = "parameters" in truth
     label = f"{truth['base']}/{truth['interaction']}"
     if result is None:
@@ -249,7 +249,8 @@ def run_one(stem, csv, truth, arms, folder):
                                   else (f"infeasible: {written.infeasible_reason}", None, None))
         rows.append({"stem": stem, "arm": name, "truth": label, "recognized": f"{result.base}/{result.interaction}",
                      "errors": (axis_errors_deg(result, against)
-                                + f" task {task_path_off_truth_mm(written, against):.1f} mm") if simulated_truth else "",
+                                + f" task {task_path_off_truth_mm(written, against):.1f} mm") if simulated_truth
+                               else hinge_text(written, result),
                      "strategy": f"{strategy} ({chosen})", "feasible": written.feasible, "ok": miss is None,
                      "off_mm": off_mm, "turn_deg": turn_deg,
                      "planned_mm": written.metrics.get("position_error_max_mm"),
@@ -262,6 +263,15 @@ def _scenario(truth):
     from recognize.simulation.scenario import scenario_from_dict
 
     return scenario_from_dict(truth["scenario"])
+
+
+def hinge_text(trajectory, result) -> str:
+    """For a real door: the angle (deg) between its recognized hinge and the planned base's z (a
+    kitchen door's hinge is vertical, a dishwasher's horizontal: the base should stand by it)."""
+    if result.base != "axial":
+        return ""
+    z, axis = trajectory.world_T_base.rotation[:, 2], np.asarray(result.parameters["axis"], float)
+    return f"hinge {math.degrees(math.acos(min(1.0, abs(float(z @ axis))))):.0f} deg from base z"
 
 
 def print_row(row):
@@ -293,6 +303,9 @@ def main():
     parser.add_argument("--arms", nargs="+", default=["panda", "ur5"])
     parser.add_argument("--no-real", action="store_true", help="only the simulated demonstrations")
     parser.add_argument("--only", help="only the demonstrations whose stem contains this")
+    parser.add_argument("--kitchen-up", type=float, nargs=3, metavar=("X", "Y", "Z"),
+                        help="recognize the kitchen recordings (a camera's frame: their hinges lie along y) "
+                        "with slipkit recognize --up X Y Z; default: as their CSV says, no up")
     args = parser.parse_args()
     print(f"os.cpu_count() = {os.cpu_count()}; load average at start {os.getloadavg()[0]:.2f}")
     arms = {}
@@ -310,7 +323,8 @@ def main():
             for stem, csv, truth in demonstrations:
                 if args.only and args.only not in stem:
                     continue
-                for row in run_one(stem, csv, truth, arms, folder):
+                up = args.kitchen_up if stem.startswith("kitchen") else None
+                for row in run_one(stem, csv, truth, arms, folder, up):
                     print_row(row)
                     rows.append(row)
             summaries.append((rows, title))

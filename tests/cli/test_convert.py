@@ -46,6 +46,8 @@ def test_converted_csv_holds_the_bag_and_recognizes_like_it(bag, tmp_path, capsy
     from_csv = json.loads(capsys.readouterr().out)
     assert from_bag.pop("file") == str(bag_folder) and from_csv.pop("file") == str(out)
     assert (from_bag["base"], from_bag["interaction"]) == ("prismatic", "slip")
+    # The bag's poses are in frame 'world' (z up); the contract's CSV names no frame.
+    assert from_bag.pop("up") == [0.0, 0.0, 1.0] and "up" not in from_csv
     assert from_bag == from_csv
 
 

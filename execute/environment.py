@@ -16,8 +16,11 @@ off the object, which lies on the side away from the person:
   hand to the handle (tong frame x), so the object lies along it;
 - without it, the obvious side: a door or drawer opens towards the person
   (the leaf swings, the front slides, towards the person from the start to
-  the end of the demonstration); a crank's machine lies below it (or
-  along the axis as given, for a horizontal axis).
+  the end of the demonstration); a crank's machine lies below it, or, for
+  an axis within 17 deg of horizontal, on the side from which the person saw
+  the crank turn clockwise (the working direction of most cranks). Both are
+  the same for an axis given either way round: an axis's sign carries no
+  meaning (contract §3), and the turn's sign flips with it.
 - a surface within 45 deg of horizontal always lies below the wiped patch
   (a table); a wall or slope: from the tongs as above, else on the side of the
   normal as given, opposite to ``+normal``.
@@ -186,7 +189,10 @@ def _door(task, settings, tongs):
 def _crank(task, settings, tongs):
     s = settings
     a, centre, radius, e = _hinge(task)
-    fallback = -1.0 if a @ task.up > 0.3 else 1.0  # the machine below, else along +axis
+    if abs(a @ task.up) > 0.3:  # the machine below
+        fallback = -1.0 if a @ task.up > 0 else 1.0
+    else:  # seen clockwise from the person: the right-handed turn about `into` is positive
+        fallback = 1.0 if task.coordinate[-1] >= task.coordinate[0] else -1.0
     sign, source = _object_sign(a, tongs, fallback)
     into = sign * a
     arm_offset = s.handle_standoff_m + s.crank_arm_m / 2
@@ -198,7 +204,7 @@ def _crank(task, settings, tongs):
     u = perpendicular(into)
     body = Obstacle("crank machine", np.array([side, side, s.crank_body_depth_m]),
                     _frames(u[None], np.cross(into, u)[None], (centre + into * body_offset)[None])[0])
-    return [crank_arm, body], -into, source if source == "tongs" else "crank machine below / along the axis"
+    return [crank_arm, body], -into, source if source == "tongs" else "crank machine below / turned clockwise"
 
 
 def _drawer(task, settings, tongs):

@@ -221,3 +221,35 @@ def test_frame_lies_behind_the_most_closed_leaf_of_a_demonstration_that_starts_p
                             frame.shape(), coal.Transform3s(frame_T[:3, :3], frame_T[:3, 3]),
                             coal.DistanceRequest(), coal.DistanceResult())
         assert gap > 0
+
+
+def _crank_result(axis, turn_deg):
+    n = 201
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    zero = np.cross(axis, [0.0, 0.0, 1.0]) if abs(axis[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    zero /= np.linalg.norm(zero)
+    return {"base": "axial", "interaction": "slip",
+            "demonstration": {"t": np.linspace(0, 4, n).tolist(),
+                              "coordinate": np.linspace(0, math.radians(turn_deg), n).tolist()},
+            "parameters": {"axis": axis.tolist(), "center": [0.6, 0.0, 0.5], "radius": 0.12,
+                           "zero_direction": zero.tolist(), "slip_axis": axis.tolist()}}
+
+
+@pytest.mark.parametrize("axis", [(0, 1, 0), (1, 1, 0.2)])
+def test_a_horizontal_cranks_machine_does_not_depend_on_the_axis_sign(axis):
+    # The same crank recognized with its axis either way round (contract §3: the sign carries no
+    # meaning; the turn's sign flips with it) has its machine in one place: on the side from
+    # which the turn is clockwise, i.e. where the right-handed turn's axis points.
+    placements = []
+    for sign in (1.0, -1.0):
+        result = _crank_result(sign * np.asarray(axis, float), sign * 360.0)
+        environment = environment_for(task_from_result(result, 100.0), result)
+        placements.append(_by_name(environment, "crank machine").at(0))
+        into = placements[-1][:3, 3] - np.array([0.6, 0.0, 0.5])
+        turned_about = sign * np.asarray(axis, float) * np.sign(result["demonstration"]["coordinate"][-1])
+        assert into @ turned_about > 0.1
+    assert np.allclose(placements[0][:3, 3], placements[1][:3, 3], atol=1e-9)
+    # Turned the other way round, the machine is on the other side.
+    result = _crank_result(axis, -360.0)
+    other = _by_name(environment_for(task_from_result(result, 100.0), result), "crank machine").at(0)
+    assert np.allclose(other[:3, 3] - [0.6, 0.0, 0.5], -(placements[0][:3, 3] - [0.6, 0.0, 0.5]), atol=1e-9)

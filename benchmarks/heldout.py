@@ -299,7 +299,7 @@ def summarize(rows, title):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, nargs="+", default=list(SEEDS))
+    parser.add_argument("--seeds", type=int, nargs="*", default=list(SEEDS), help="none: only the real recordings")
     parser.add_argument("--arms", nargs="+", default=["panda", "ur5"])
     parser.add_argument("--no-real", action="store_true", help="only the simulated demonstrations")
     parser.add_argument("--only", help="only the demonstrations whose stem contains this")

@@ -271,12 +271,16 @@ def test_a_camera_frame_bag_plans_a_base_standing_upright(tmp_path, capsys):
     bag = write_recording_bag(tmp_path / "toaster.bag", "ros1", columns, pose_frame="camera_color_optical_frame")
     (tmp_path / "toaster.tongs.json").write_text(json.dumps(demo.geometry))
     result_path, trajectory_path = tmp_path / "toaster.result.json", tmp_path / "toaster.slip.json"
-    assert main(["recognize", str(bag), "--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC,
-                 "--right-wrench", RIGHT_TOPIC, "-o", str(result_path)]) == 0
+    flags = ["--pose-topic", POSE_TOPIC, "--left-wrench", LEFT_TOPIC, "--right-wrench", RIGHT_TOPIC]
+    assert main(["recognize", str(bag), *flags, "-o", str(result_path)]) == 0
     result = json.loads(result_path.read_text())
     assert result["up"] == [0.0, -1.0, 0.0] and (result["base"], result["interaction"]) == ("axial", "slip")
     # The hinge is horizontal in the world: perpendicular to up in the camera's frame too.
     assert abs(np.asarray(result["parameters"]["axis"]) @ [0.0, -1.0, 0.0]) < 0.05
+    # --up replaces what the bag's frame says.
+    capsys.readouterr()
+    assert main(["recognize", str(bag), *flags, "--json", "--up", "0", "-1", "0.2"]) == 0
+    assert json.loads(capsys.readouterr().out)["up"] == [0.0, -1.0, 0.2]
     main(["plan", str(result_path), "--strategy", "slip", "-o", str(trajectory_path)])
     capsys.readouterr()
     placement = json.loads(trajectory_path.read_text())["base_placement"]

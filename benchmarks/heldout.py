@@ -295,6 +295,17 @@ def summarize(rows, title):
     print(f"{title}: {len(stems)} demonstrations; planned and passing the independent check: "
           + ", ".join(f"{arm} {n}" for arm, n in by_arm.items())
           + f"; on every arm {every}, on at least one {either}; feasible but rejected by the check: {claims}")
+    return by_arm, len(stems)
+
+
+def print_spread(passed_by_seed):
+    """The spread over the simulated seeds, per arm: the least and the most that pass."""
+    if len(passed_by_seed) < 2:
+        return
+    arms, count = passed_by_seed[0][0].keys(), passed_by_seed[0][1]
+    print("spread over the seeds: " + ", ".join(
+        f"{arm} {min(p[arm] for p, _ in passed_by_seed)}-{max(p[arm] for p, _ in passed_by_seed)} of {count}"
+        for arm in arms))
 
 
 def main():
@@ -329,8 +340,8 @@ def main():
                     rows.append(row)
             summaries.append((rows, title))
     print()
-    for rows, title in summaries:
-        summarize(rows, title)
+    passed = [summarize(rows, title) for rows, title in summaries]
+    print_spread([p for p, (_, title) in zip(passed, summaries) if title.startswith("simulated")])
     print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 

@@ -1,6 +1,7 @@
 """Held-out demonstrations, end to end: recognized, planned in their native strategy, checked on their own.
 
     .venv/bin/python benchmarks/heldout.py [--seeds 16024 16025] [--arms panda ur5] [--no-real] [--only STEM]
+                                           [--kitchen-up X Y Z]
 
 Nothing here was tuned on these demonstrations. Per seed (16024 and 16025 by default: no other
 benchmark or test draws from them), 24 simulated demonstrations, 8 per base, with the interactions a

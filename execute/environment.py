@@ -22,8 +22,10 @@ off the object, which lies on the side away from the person:
   the same for an axis given either way round: an axis's sign carries no
   meaning (contract §3), and the turn's sign flips with it.
 - a surface within 45 deg of horizontal always lies below the wiped patch
-  (a table); a wall or slope: from the tongs as above, else on the side of the
-  normal as given, opposite to ``+normal``.
+  (a table); a wall or slope: from the tongs as above, else a slope (tilted
+  more than ``SLOPE_MIN_DEG`` from vertical) lies below the patch too, and a
+  wall on the side of the normal as given, opposite to ``+normal`` (the only
+  rule left that depends on an axis's sign).
 
 Obstacles (world frame; "moving" ones have one placement per sample):
 
@@ -238,6 +240,10 @@ def _drawer(task, settings, tongs):
     return [front, body, cabinet], -into, source if source == "tongs" else "drawer pulled towards the person"
 
 
+#: A surface tilted more than this from vertical (deg) is a slope, wiped from above.
+SLOPE_MIN_DEG = 10.0
+
+
 def _surface(task, settings, tongs):
     s = settings
     normal = np.array(task.constraint.normal, float)
@@ -245,8 +251,13 @@ def _surface(task, settings, tongs):
     if abs(normal @ task.up) >= math.cos(math.radians(45)):
         sign, source = (-1.0 if normal @ task.up > 0 else 1.0), "table: below a horizontal surface"
     else:
-        sign, source = _object_sign(normal, tongs, -1.0)
-        source = source if source == "tongs" else "surface behind the normal as given"
+        # A slope is wiped from above, as a table is: the same side for either sign of the
+        # normal. Only a wall (within SLOPE_MIN_DEG of vertical) falls back on the sign as given.
+        sloped = abs(normal @ task.up) > math.sin(math.radians(SLOPE_MIN_DEG))
+        fallback = (-1.0 if normal @ task.up > 0 else 1.0) if sloped else -1.0
+        sign, source = _object_sign(normal, tongs, fallback)
+        if source != "tongs":
+            source = "slope: below the surface" if sloped else "surface behind the normal as given"
     into = sign * normal
     u = perpendicular(into)
     v = np.cross(into, u)

@@ -253,3 +253,24 @@ def test_a_horizontal_cranks_machine_does_not_depend_on_the_axis_sign(axis):
     result = _crank_result(axis, -360.0)
     other = _by_name(environment_for(task_from_result(result, 100.0), result), "crank machine").at(0)
     assert np.allclose(other[:3, 3] - [0.6, 0.0, 0.5], -(placements[0][:3, 3] - [0.6, 0.0, 0.5]), atol=1e-9)
+
+
+def test_a_slope_lies_below_its_patch_for_either_sign_of_the_normal():
+    # Tilted 30 deg from vertical, wiped with the tongs beside a knob (no tong evidence): the
+    # surface lies below the patch whichever way round the normal was recognized.
+    n = 201
+    s = np.linspace(0, 1, n)
+    coordinate = np.column_stack([0.2 * s, 0.05 * np.sin(2 * math.pi * s)])
+    centres = []
+    for sign in (1.0, -1.0):
+        normal = sign * np.array([math.cos(math.radians(30)), 0.0, math.sin(math.radians(30))])
+        axes = [[0.0, 1.0, 0.0], np.cross(normal, [0.0, 1.0, 0.0]).tolist()]
+        result = {"base": "planar", "interaction": "slip",
+                  "parameters": {"normal": normal.tolist(), "origin": [0.5, 0.2, 0.7], "plane_axes": axes,
+                                 "slip_axis": normal.tolist()},
+                  "demonstration": {"t": np.linspace(0, 2, n).tolist(), "coordinate": coordinate.tolist()}}
+        task = task_from_result(result, 100.0)
+        surface = _by_name(environment_for(task, result), "surface")
+        centres.append(surface.at(0)[:3, 3])
+        assert (centres[-1] - task.tool_position.mean(axis=0)) @ [0.0, 0.0, 1.0] < 0
+    assert np.allclose(centres[0], centres[1], atol=1e-9)

@@ -24,7 +24,6 @@ from slipkit.core.constraints import Hinge, Plane, Rail, as_unit
 from slipkit.core.errors import ValidationError
 from slipkit.core.profiles import minimum_jerk
 from slipkit.core.result import Result, as_result
-from slipkit.core.validation import vector
 
 
 @dataclass(frozen=True)
@@ -55,6 +54,16 @@ class Task:
     @property
     def samples(self) -> int:
         return len(self.t)
+
+    @property
+    def pads_slid(self) -> bool:
+        """Whether the pads slid over the handle while the demonstration's friction-to-grip
+        ratio (``mu_k``) was measured, so that it is the kinetic coefficient: only in slip.
+        In a rigid grasp nothing slid; in a free one the handle turned on its own bearing
+        (the paper: "a free orientation granted through a hinge or bearing", whose
+        friction reads "consistently higher than zero"), not in the pads. There the
+        ratio only bounds the pads' coefficient from below (:mod:`execute.grip`)."""
+        return self.interaction == "slip"
 
     def describe_sample(self, k: int) -> str:
         """Where sample k lies along the path, in words."""
@@ -92,17 +101,10 @@ def _resample(t: np.ndarray, coordinate: np.ndarray, rate_hz: float, smooth_s: f
 
 
 def world_up(result, source: str = "result") -> np.ndarray:
-    """The world's up in the recording's frame: the result's ``up`` (a
-    :class:`~slipkit.core.result.Result`'s extra, or a result dict's key; any non-zero
-    length; camera-tracked recordings rarely have z up), else +z."""
-    data = result.extras if hasattr(result, "extras") else result
-    if data.get("up") is None:
-        return np.array([0.0, 0.0, 1.0])
-    up = vector(data, "up", source)
-    norm = float(np.linalg.norm(up))
-    if norm < 1e-9:
-        raise ExecuteError(f"{source}: up: is a zero vector (the world's up, e.g. 0 0 1)", key="up")
-    return up / norm
+    """The world's up in the recording's frame, unit: the result's ``up`` (a
+    :class:`~slipkit.core.result.Result` field, or a result dict's key, checked there;
+    any non-zero length; camera-tracked recordings rarely have z up), else +z."""
+    return as_result(result, source).world_up
 
 
 #: Sample rates (Hz) a plan may ask for: below 1 Hz a door swing is a few

@@ -238,6 +238,7 @@ def run_one(stem, csv, truth, arms, folder, up=None):
     against = true_result(truth) if simulated_truth else result
     start = (Rotation.from_matrix(start_rotation(_scenario(truth))).as_quat() if simulated_truth
              else (result.demonstration.start_quaternion if result.demonstration is not None else None))
+    recognized_start = result.demonstration.start_quaternion if result.demonstration is not None else None
     rows = []
     for name, (arm, cache, fresh) in arms.items():
         began = time.perf_counter()
@@ -248,11 +249,16 @@ def run_one(stem, csv, truth, arms, folder, up=None):
         written = Trajectory.from_dict(json.loads(path.read_text()), str(path))
         miss, off_mm, turn_deg = (truth_check(arm, fresh, written, against, start) if written.feasible
                                   else (f"infeasible: {written.infeasible_reason}", None, None))
+        # The same check against the constraint the planner was given: what the plan promises, apart
+        # from how far recognition put that constraint from the truth.
+        promised = miss if not simulated_truth or not written.feasible else truth_check(
+            arm, fresh, written, result, recognized_start)[0]
         rows.append({"stem": stem, "arm": name, "truth": label, "recognized": f"{result.base}/{result.interaction}",
                      "errors": (axis_errors_deg(result, against)
                                 + f" task {task_path_off_truth_mm(written, against):.1f} mm") if simulated_truth
                                else hinge_text(written, result),
                      "strategy": f"{strategy} ({chosen})", "feasible": written.feasible, "ok": miss is None,
+                     "ok_recognized": promised is None,
                      "off_mm": off_mm, "turn_deg": turn_deg,
                      "planned_mm": written.metrics.get("position_error_max_mm"),
                      "planned_deg": written.metrics.get("orientation_rule_error_max_deg"),
@@ -291,11 +297,14 @@ def summarize(rows, title):
     arms = list(dict.fromkeys(r["arm"] for r in rows))
     by_arm = {arm: sum(r["ok"] for r in rows if r["arm"] == arm) for arm in arms}
     claims = sum(1 for r in rows if r.get("feasible") and not r["ok"])
+    promised = {arm: sum(r.get("ok_recognized", False) for r in rows if r["arm"] == arm) for arm in arms}
     every = sum(all(r["ok"] for r in rows if r["stem"] == s) for s in stems)
     either = sum(any(r["ok"] for r in rows if r["stem"] == s) for s in stems)
     print(f"{title}: {len(stems)} demonstrations; planned and passing the independent check: "
           + ", ".join(f"{arm} {n}" for arm, n in by_arm.items())
           + f"; on every arm {every}, on at least one {either}; feasible but rejected by the check: {claims}")
+    print("  the same check against the recognized constraint (what each plan was asked for): "
+          + ", ".join(f"{arm} {n}" for arm, n in promised.items()))
     return by_arm, len(stems)
 
 

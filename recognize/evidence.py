@@ -26,7 +26,8 @@ Arrays are world frame; ``r``, ``f``, ``n`` are ``(N, 3)``; ``A`` ``(N, 3, 3)``.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
+
+from recognize.quaternions import rotation_vectors
 
 
 def window_indices(t: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -48,7 +49,7 @@ def angular_velocity(t, A, window_s):
     """World-frame angular velocity (rad/s) across a centred window."""
     lower, upper = window_indices(t, window_s)
     relative = A[upper] @ np.swapaxes(A[lower], 1, 2)
-    return Rotation.from_matrix(relative).as_rotvec() / (t[upper] - t[lower])[:, None]
+    return rotation_vectors(relative) / (t[upper] - t[lower])[:, None]
 
 
 def _unexplained(jacobian, load, motions):

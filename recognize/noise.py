@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.column_statistics import column_medians
 from recognize.robust import median
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between
@@ -95,7 +96,7 @@ def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> f
         if gapped is not None or window_ok.sum() < 4:
             return gapped
     third = values[3:] - 3.0 * values[2:-1] + 3.0 * values[1:-2] - values[:-3]
-    mad = np.median(np.abs(third[window_ok]), axis=0)
+    mad = column_medians(np.abs(third[window_ok]))
     return float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
 
 
@@ -123,7 +124,7 @@ def _gapped_third_difference_sigma(values, valid, t) -> float | None:
     differences = tau[:, :, None] - tau[:, None, :] + np.eye(4)  # diagonal 1: left out of the product
     w = 1.0 / np.prod(differences, axis=2)
     combination = np.einsum("mk,mkd->md", w, x[windows]) / np.linalg.norm(w, axis=1)[:, None]
-    mad = np.median(np.abs(combination), axis=0)
+    mad = column_medians(np.abs(combination))
     return float(np.sqrt(np.mean((1.4826 * mad) ** 2)))
 
 
@@ -159,7 +160,7 @@ def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels
         ok = valid[:-2] & valid[1:-1] & valid[2:]
         if ok.sum() >= MIN_NOISE_WINDOWS:
             second = increments[2:] - 2.0 * increments[1:-1] + increments[:-2]
-            mad = np.median(np.abs(second[ok]), axis=0)
+            mad = column_medians(np.abs(second[ok]))
             orientation_sigma = float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
         else:
             entries = world_R_tong.reshape(len(world_R_tong), 9)

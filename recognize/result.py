@@ -10,10 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, RigidAxial, SlipAxis
 from recognize.models.orientation_parts import FixedOrientation
+from recognize.quaternions import quaternions_from_matrices
+from recognize.robust import median, percentile
 from slipkit.core.constraints import CONSTRAINTS
 from slipkit.core.demonstration import Demonstration
 from slipkit.core.result import Result
@@ -26,7 +27,7 @@ def _listed(vector):
 
 
 def _quaternion(matrix):
-    return _listed(Rotation.from_matrix(matrix).as_quat())
+    return _listed(quaternions_from_matrices(matrix))
 
 
 def _model_parameters(model, known):
@@ -53,7 +54,7 @@ def _model_parameters(model, known):
 
 def _rms(values):
     finite = values[np.isfinite(values)]
-    return float(np.sqrt(np.mean(finite**2))) if finite.size else None
+    return float(np.sqrt(np.dot(finite, finite) / finite.size)) if finite.size else None
 
 
 def _fits(models, residuals, iterations):
@@ -77,7 +78,7 @@ def _demonstration(base_part, samples, weights) -> Demonstration:
     start = None
     if samples.world_R_tong is not None and samples.has_pose.any():
         first = np.flatnonzero(samples.has_pose)[0]
-        start = Rotation.from_matrix(samples.world_R_tong[first]).as_quat()
+        start = quaternions_from_matrices(samples.world_R_tong[first])
     return Demonstration(samples.t[rows], coordinate, base_part.coordinate_kind, start)
 
 
@@ -86,10 +87,10 @@ def _friction(recording, mu_k):
         return None
     valid = mu_k[np.isfinite(mu_k)]
     grip = recording.grip_force[np.isfinite(recording.grip_force)]
-    return {"mu_k_median": float(np.median(valid)), "mu_k_mean": float(valid.mean()),
-            "mu_k_std": float(valid.std()), "mu_k_q25": float(np.percentile(valid, 25)),
-            "mu_k_q75": float(np.percentile(valid, 75)),
-            "grip_force_median_N": float(np.median(grip)) if grip.size else None,
+    q25, q50, q75 = percentile(valid, [25.0, 50.0, 75.0])  # one partition for the three
+    return {"mu_k_median": float(q50), "mu_k_mean": float(valid.mean()),
+            "mu_k_std": float(valid.std()), "mu_k_q25": float(q25), "mu_k_q75": float(q75),
+            "grip_force_median_N": median(grip) if grip.size else None,
             "samples": int(valid.size)}
 
 

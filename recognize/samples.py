@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize import engaged as engaged_part
+from recognize.column_statistics import column_percentiles
 from recognize.exceptions import RecognizeError
 from recognize.noise import ErrorLevels, NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.robust import median
@@ -47,10 +48,10 @@ class Samples:
     @classmethod
     def build(cls, t, position, world_R_tong, force, moment, quaternion) -> "Samples":
         n = len(t)
-        has_position = np.all(np.isfinite(position), axis=1)
+        has_position = rows_finite(position, n)
         has_pose = np.zeros(n, dtype=bool)
         if world_R_tong is not None:
-            has_pose = has_position & np.all(np.isfinite(world_R_tong.reshape(n, 9)), axis=1)
+            has_pose = has_position & rows_finite(world_R_tong.reshape(n, 9), n)
         has_force = has_position & rows_finite(force, n)
         has_wrench = has_pose & has_force & rows_finite(moment, n)
         return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
@@ -61,8 +62,10 @@ class Samples:
         def pick(values):
             return None if values is None else values[rows]
 
-        return Samples.build(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
-                              pick(self.moment), pick(self.quaternion))
+        # Which evidence a row gives is the row's own: the masks are picked, not measured again.
+        return Samples(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
+                       pick(self.moment), self.has_position[rows], self.has_pose[rows], self.has_force[rows],
+                       self.has_wrench[rows], pick(self.quaternion))
 
     def orientation_advanced(self, lag_s: float) -> "Samples":
         """These samples with each orientation replaced by the one reported
@@ -81,43 +84,51 @@ class Samples:
         # the grid move the row to the nearest one with data instead of losing it.
         at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
 
-        windows = {}  # by the rows used: channels measured at the same rows share their windows
-
-        def smooth(values, rows):
-            if values is None:
-                return None, 1.0
-            used = rows & ~glitches
-            key = used.tobytes()
-            if key not in windows:
-                windows[key] = QuadraticWindows(self.t, used, window_s, at)
-            result, gain = windows[key].smooth(values)
+        # Channels measured at the same rows (usually all of them) share one window set
+        # and are smoothed as the columns of one array.
+        channels = {"position": (self.position, self.has_position), "orientation": (self.quaternion, self.has_pose),
+                    "force": (self.force, self.has_force), "moment": (self.moment, self.has_wrench)}
+        if self.world_R_tong is None:
+            channels["orientation"] = (None, None)
+        by_rows = {}
+        for name, (values, rows) in channels.items():
+            if values is not None:
+                used = rows & ~glitches
+                by_rows.setdefault(used.tobytes(), (used, []))[1].append(name)
+        out = {name: None for name in channels}
+        gains = {name: 1.0 for name in channels}
+        for used, names in by_rows.values():
+            result, gain = QuadraticWindows(self.t, used, window_s, at).smooth(
+                np.concatenate([channels[name][0] for name in names], axis=1))
             kept = used[at]
-            return result, median(gain[kept]) if kept.any() else 1.0
-
-        position, g_position = smooth(self.position, self.has_position)
-        world_R_tong, g_orientation = None, 1.0
-        if self.world_R_tong is not None:
-            flat, g_orientation = smooth(self.quaternion, self.has_pose)
+            shared_gain = median(gain[kept]) if kept.any() else 1.0
+            columns = np.cumsum([0] + [channels[name][0].shape[1] for name in names])
+            for name, first, last in zip(names, columns[:-1], columns[1:]):
+                out[name], gains[name] = np.ascontiguousarray(result[:, first:last]), shared_gain
+        position, flat, force, moment = out["position"], out["orientation"], out["force"], out["moment"]
+        world_R_tong = None
+        if flat is not None:
             flat = unit(flat)  # an average of unit quaternions is shorter than one
             world_R_tong = matrices_from_quaternions(flat)
-        force, g_force = smooth(self.force, self.has_force)
-        moment, g_moment = smooth(self.moment, self.has_wrench)
         smoothed = Samples.build(self.t[at], position, world_R_tong, force, moment,
                                   None if world_R_tong is None else flat)
-        return smoothed, {"position": g_position, "orientation": g_orientation,
-                          "force": g_force, "moment": g_moment}
+        return smoothed, gains
 
 
 def rows_finite(values, n):
     """(n,) bool: rows of ``values`` with every entry finite; all False for None."""
-    return np.zeros(n, dtype=bool) if values is None else np.all(np.isfinite(values), axis=1)
+    if values is None:
+        return np.zeros(n, dtype=bool)
+    # A row's sum is finite exactly when every entry is: recorded values are bounded
+    # (the readers refuse magnitudes above 1e12), so no sum of them overflows.
+    return np.isfinite(np.add.reduce(values, axis=1))
 
 
 def _extent(recording, samples, noise, settings) -> float:
     """Size of the motion (m): the diagonal of the box holding 98 % of the
     grasp positions; an error when it is no more than noise."""
     r = samples.position[samples.has_position]
-    low, high = np.percentile(r, [1, 99], axis=0)
+    low, high = column_percentiles(r, [1, 99])
     extent = float(np.linalg.norm(high - low))
     needed = max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
     if extent < needed:
@@ -145,7 +156,7 @@ def _enough(samples, noise, settings) -> bool:
     r = samples.position[samples.has_position]
     if len(r) < 10:
         return False
-    low, high = np.percentile(r, [1, 99], axis=0)
+    low, high = column_percentiles(r, [1, 99])
     return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
 
 

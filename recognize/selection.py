@@ -37,8 +37,9 @@ Decisions where the paper is vague, as its authors would have it:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from scipy.special import ndtr
 
 from recognize.models import INTERACTIONS
 
@@ -112,7 +113,14 @@ def blurred_uniform(x: float, low: float, high: float, sigma: float) -> float:
     (the normal density itself for an empty range)."""
     if high - low < 1e-12:
         return float(np.exp(-0.5 * ((x - low) / sigma) ** 2) / (sigma * np.sqrt(2.0 * np.pi)))
-    return float((ndtr((high - x) / sigma) - ndtr((low - x) / sigma)) / (high - low))
+    return float((_normal_cdf((high - x) / sigma) - _normal_cdf((low - x) / sigma)) / (high - low))
+
+
+def _normal_cdf(z: float) -> float:
+    """The standard normal CDF (``scipy.special.ndtr``) by the complementary error
+    function, which keeps its digits in the far tails; ``math`` spares every
+    process the import of ``scipy.special``."""
+    return 0.5 * math.erfc(-z / math.sqrt(2.0))
 
 
 def combine(residual: dict[str, float], friction: dict[str, float] | None) -> dict[str, float]:

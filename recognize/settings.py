@@ -197,7 +197,8 @@ class Settings:
 
     def to_dict(self) -> dict:
         """Every setting by name (the result's ``settings``)."""
-        return dataclasses.asdict(self)
+        # Every field is a plain number (``__post_init__``): no deep copy as ``asdict`` makes.
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
 
 _SIGMAS = Range(0.0, 100.0)  # noise multiples: beyond 100 no sample ever counts

@@ -65,10 +65,10 @@ class QuadraticWindows:
         tau = t[self.index] - t[at][:, None]
         # Window moments Σ w (t - t_i)^k, k = 0..4 (and k = 0..2 against the values).
         # Powers by repeated products: libm's pow costs tens of times more.
-        self.weighted = [weight]
+        weighted = [weight]
         for _ in range(4):
-            self.weighted.append(self.weighted[-1] * tau)
-        mu = [np.sum(w, axis=1) for w in self.weighted]
+            weighted.append(weighted[-1] * tau)
+        mu = [np.sum(w, axis=1) for w in weighted]
         # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
         # by cofactors: the quadratic's value at the sample is row0 · b.
         c00 = mu[2] * mu[4] - mu[3] ** 2
@@ -77,23 +77,23 @@ class QuadraticWindows:
         determinant = mu[0] * c00 + mu[1] * c01 + mu[2] * c02
         self.enough = (mu[0] >= 4) & (np.abs(determinant) > 1e-30)
         d = np.where(self.enough, determinant, 1.0)
-        self.row = [c00 / d, c01 / d, c02 / d]
+        row0 = c00 / d
+        # The centre value row0 · b, with b_k = Σ w tau^k x, is one weighted sum of the
+        # window's values: its kernel, taken once for every channel smoothed with it.
+        self.kernel = row0[:, None] * weight + (c01 / d)[:, None] * weighted[1] + (c02 / d)[:, None] * weighted[2]
+        self.gain = np.where(self.enough, np.sqrt(np.clip(row0, 0.0, 1.0)), 1.0)
         self.valid, self.at = valid, at
 
     def smooth(self, values: np.ndarray):
         """``(smoothed, noise_gain)`` of ``values`` ``(N, d)`` at the rows: the
         raw value where the window holds fewer than 4 valid samples (nothing to
         average), NaN where the row itself is not valid."""
-        valid, at, enough, row = self.valid, self.at, self.enough, self.row
+        valid, at, enough = self.valid, self.at, self.enough
         x = np.where(valid[:, None], values, 0.0)[self.index]
-        b = [np.einsum("mw,mwd->md", self.weighted[k], x) for k in range(3)]
         smoothed = np.where(valid[at, None], values[at], np.nan)
-        gain = np.ones(len(at))
-        estimate = row[0][:, None] * b[0] + row[1][:, None] * b[1] + row[2][:, None] * b[2]
-        smoothed[enough] = estimate[enough]
-        gain[enough] = np.sqrt(np.clip(row[0][enough], 0.0, 1.0))
+        smoothed[enough] = np.einsum("mw,mwd->md", self.kernel, x)[enough]
         smoothed[~valid[at]] = np.nan
-        return smoothed, gain
+        return smoothed, self.gain.copy()
 
 
 def local_quadratic(t: np.ndarray, values: np.ndarray, valid: np.ndarray, window_s: float,

@@ -17,7 +17,6 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from recognize.corpus.dask_cluster import dask_answers
 from recognize.corpus.pool import check_workers, pool_answers
 from recognize.exceptions import RecognizeError
 from recognize.readers.rosbag import BagTopics, is_bag, read_bag
@@ -131,6 +130,8 @@ def ordered_map(job, items, *, workers: int = 1, dask_address: str | None = None
     items = list(items)
     check_workers(workers)
     if dask_address is not None:
+        from recognize.corpus.dask_cluster import dask_answers  # its sockets only for a cluster
+
         answers = dask_answers(job, items, dask_address)
     elif workers == 1 or len(items) < 2:
         answers = map(job, items)

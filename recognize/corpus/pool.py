@@ -21,14 +21,11 @@ Decisions:
 from __future__ import annotations
 
 import ctypes
-import multiprocessing
 import os
 import signal
 import sys
 import threading
 import time
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 
 from recognize.exceptions import RecognizeError
 
@@ -57,6 +54,8 @@ def check_workers(workers: int) -> None:
 
 
 def _pool_context():
+    import multiprocessing
+
     return multiprocessing.get_context("fork") if sys.platform.startswith("linux") else None
 
 
@@ -98,7 +97,12 @@ def pool_answers(job, items: list, workers: int):
     The workers are forked now, before any progress-bar thread exists; they are
     stopped when the answers are drained, or abandoned (the generator closed).
     """
-    from recognize import recognizer  # noqa: F401  (imported once here, inherited by every forked worker)
+    # Imported here, not with the module: a one-process batch (the usual) would pay for them
+    # at every start. recognizer: imported once, inherited by every forked worker.
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    from recognize import recognizer  # noqa: F401
 
     pool = ProcessPoolExecutor(min(workers, len(items)), mp_context=_pool_context(),
                                initializer=start_worker, initargs=(os.getpid(),))

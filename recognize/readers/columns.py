@@ -47,15 +47,13 @@ def check_column_set(names, name: str) -> None:
 
 def check_values(columns: dict, name: str, rows: np.ndarray) -> None:
     """Every value NaN (missing) or finite and within MAX_ABS_VALUE; t never missing."""
-    first_bad = None  # (index, column, value)
-    for column, values in columns.items():
-        bad = ~np.isnan(values) & ~(np.abs(values) <= MAX_ABS_VALUE)
-        if bad.any():
-            index = int(np.argmax(bad))
-            if first_bad is None or index < first_bad[0]:
-                first_bad = (index, column, values[index])
-    if first_bad is not None:
-        index, column, value = first_bad
+    names = list(columns)
+    # One comparison over every cell: NaN compares False (missing is allowed), inf True.
+    bad = np.abs(np.stack([columns[column] for column in names])) > MAX_ABS_VALUE
+    if bad.any():
+        index = int(np.argmax(bad.any(axis=0)))  # the first row with a bad cell,
+        column = names[int(np.argmax(bad[:, index]))]  # its first column in the set's order
+        value = columns[column][index]
         raise RecognizeError(
             f"{name}: row {rows[index]}: column '{column}' is not a finite number of magnitude "
             f"at most {MAX_ABS_VALUE:g}: {value:g}",
@@ -105,5 +103,5 @@ def check_positions(columns: dict, name: str, rows: np.ndarray) -> None:
 def group(columns: dict, names) -> np.ndarray:
     """(N, k) stack of a column group; a row with any missing cell is all NaN."""
     values = np.stack([columns[column] for column in names], axis=1)
-    values[np.isnan(values).any(axis=1)] = np.nan
+    values[np.isnan(np.add.reduce(values, axis=1))] = np.nan  # NaN sum: a NaN cell (cells are finite or NaN)
     return values

@@ -9,7 +9,7 @@ reads a clean file, and a cell-by-cell pass names the first bad cell.
 from __future__ import annotations
 
 import re
-from operator import itemgetter
+from operator import itemgetter, methodcaller
 
 import numpy as np
 
@@ -83,6 +83,25 @@ def _parse_slow(lines: list, indices: list, header: list, rows: list, name: str)
     return values
 
 
+def _data_lines(lines: list, commas: int, name: str) -> tuple:
+    """``(rows, data)``: the row number and text of each data line (blank lines left
+    out), after checking that each has ``commas`` commas, as the header."""
+    body = lines[1:]
+    # A file as written (no blank line, every line as wide as the header) in one C-level
+    # pass over the lines: a line with ``commas`` >= 1 commas is not blank.
+    counts = np.fromiter(map(methodcaller("count", ","), body), dtype=np.int64, count=len(body))
+    if body and commas and np.all(counts == commas):
+        return range(1, len(lines)), body
+    numbered = [(row, line) for row, line in enumerate(lines) if row and line.strip()]
+    if not numbered:
+        raise RecognizeError(f"{name}: no data rows", file=name)
+    for row, line in numbered:
+        if line.count(",") != commas:
+            raise RecognizeError(f"{name}: row {row}: {line.count(',') + 1} fields, the header has {commas + 1}",
+                                 file=name, row=int(row))
+    return [row for row, _ in numbered], [line for _, line in numbered]
+
+
 def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
     """The known columns of a recording CSV text, and the row number of each value.
 
@@ -108,23 +127,13 @@ def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
             raise RecognizeError(f"{name}: duplicate column {column!r} in the header", file=name)
         seen.add(column)
     check_column_set(seen, name)
-    numbered = [(row, line) for row, line in enumerate(lines) if row and line.strip()]
-    if not numbered:
-        raise RecognizeError(f"{name}: no data rows", file=name)
-    rows = [row for row, _ in numbered]
-    data = [line for _, line in numbered]
-    commas = len(header) - 1
-    for row, line in numbered:
-        if line.count(",") != commas:
-            raise RecognizeError(
-                f"{name}: row {row}: {line.count(',') + 1} fields, the header has {len(header)}",
-                file=name, row=int(row)
-            )
+    rows, data = _data_lines(lines, len(header) - 1, name)
     indices = [index for index, column in enumerate(header) if column in KNOWN_COLUMNS]
     values = _parse_fast(data, indices)
     if values is None:
         values = _parse_slow(data, indices, header, rows, name)
-    columns = {header[index]: values[:, k].copy() for k, index in enumerate(indices)}
+    by_column = values.T.copy()  # each column contiguous, all in one block
+    columns = {header[index]: by_column[k] for k, index in enumerate(indices)}
     return columns, np.asarray(rows)
 
 

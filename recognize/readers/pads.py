@@ -73,16 +73,19 @@ def grip_and_friction_forces(
     return grip_force, friction_force
 
 
-def _pad_wrench_in_tong_frame(
-    wrench: np.ndarray, pad: PadGeometry, tong_grasp_point: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """One pad's force and its moment about the grasp point, both in the tong frame."""
-    wrench = np.asarray(wrench, dtype=float)
-    tong_R_sensor = pad.tong_R_sensor
-    tong_force = wrench[:, :3] @ tong_R_sensor.T
-    tong_moment = wrench[:, 3:] @ tong_R_sensor.T
-    lever = pad.position - tong_grasp_point  # grasp point -> sensor origin, tong frame, m
-    return tong_force, tong_moment + np.cross(lever, tong_force)
+def _pad_wrench_map(pad: PadGeometry, tong_grasp_point: np.ndarray) -> np.ndarray:
+    """(6, 6) ``W`` with ``wrench @ W`` = one pad's ``[force, moment about the grasp
+    point]`` in the tong frame, for ``wrench`` (N, 6) in the pad's sensor frame:
+    ``F = R f`` and ``M = R m + l x R f`` with ``R = tong_R_sensor`` and the lever
+    ``l`` from the grasp point to the sensor origin (tong frame, m)."""
+    tong_R_sensor = np.asarray(pad.tong_R_sensor, dtype=float)
+    x, y, z = np.asarray(pad.position, dtype=float) - np.asarray(tong_grasp_point, dtype=float)
+    lever_cross = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])  # [l]x, so [l]x v = l x v
+    wrench_map = np.zeros((6, 6))
+    wrench_map[:3, :3] = tong_R_sensor.T
+    wrench_map[:3, 3:] = (lever_cross @ tong_R_sensor).T
+    wrench_map[3:, 3:] = tong_R_sensor.T
+    return wrench_map
 
 
 def net_wrench_at_grasp(
@@ -111,11 +114,10 @@ def net_wrench_at_grasp(
         ``(force, moment)``: (N, 3) N and (N, 3) N·m about the grasp point, world
         frame; NaN where an input is NaN.
     """
-    left_force, left_moment = _pad_wrench_in_tong_frame(left_wrench, geometry.left, geometry.grasp_point)
-    right_force, right_moment = _pad_wrench_in_tong_frame(
-        right_wrench, geometry.right, geometry.grasp_point
-    )
+    # Both pads' readings to the net wrench in the tong frame in one product, then to the world.
+    pads_map = np.vstack([_pad_wrench_map(geometry.left, geometry.grasp_point),
+                          _pad_wrench_map(geometry.right, geometry.grasp_point)])
+    tong_wrench = np.hstack([np.asarray(left_wrench, dtype=float), np.asarray(right_wrench, dtype=float)]) @ pads_map
     world_R_tong = np.asarray(world_R_tong, dtype=float)
-    force = np.einsum("nij,nj->ni", world_R_tong, left_force + right_force)
-    moment = np.einsum("nij,nj->ni", world_R_tong, left_moment + right_moment)
-    return force, moment
+    world_wrench = np.einsum("nij,nkj->nki", world_R_tong, tong_wrench.reshape(-1, 2, 3))
+    return world_wrench[:, 0], world_wrench[:, 1]

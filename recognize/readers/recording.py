@@ -127,13 +127,11 @@ class Recording:
 
 def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
     """Renormalise, mark near-zero ones missing (NaN), flip signs so that q·q_prev >= 0."""
-    # Scaled by the largest component first so that huge values cannot overflow.
-    scale = np.max(np.abs(quaternion), axis=1, keepdims=True)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        scaled = quaternion / scale
-        norm = np.linalg.norm(scaled, axis=1) * scale[:, 0]
-        unit = scaled / np.linalg.norm(scaled, axis=1, keepdims=True)
+    # No overflow or harmful underflow: components are within MAX_ABS_VALUE (check_values),
+    # and squares of ones too small to matter make a norm below MIN_QUATERNION_NORM anyway.
+    norm = np.sqrt(np.einsum("ij,ij->i", quaternion, quaternion))
     valid = norm >= MIN_QUATERNION_NORM  # False for NaN rows too
+    unit = quaternion / np.where(valid, norm, 1.0)[:, None]
     result = np.full_like(quaternion, np.nan)
     kept = unit[valid]
     if len(kept) > 1:

@@ -131,3 +131,14 @@ def test_choose_interaction_ties_go_to_fewer_dof():
     assert selection.choose_interaction({"rigid": 0.2, "slip": 0.3, "free": 0.5}) == "free"
     assert selection.choose_interaction({"rigid": 0.5 - 1e-12, "slip": 0.5, "free": 0.0}) == "rigid"
     assert selection.choose_interaction({"rigid": 0.49, "slip": 0.51, "free": 0.0}) == "slip"
+
+
+def test_blurred_uniform_is_the_uniform_convolved_with_the_normal():
+    """Against scipy's normal CDF, and the convolution integrated numerically."""
+    for x, low, high, sigma in [(0.3, 0.0, 1.0, 0.1), (-0.5, 0.0, 1.0, 0.1), (5.0, 0.0, np.pi, 0.05),
+                                (1e-3, 0.0, 0.04, 0.01), (40.0, 0.0, 1.0, 1.0)]:
+        expected = (norm.cdf((high - x) / sigma) - norm.cdf((low - x) / sigma)) / (high - low)
+        assert selection.blurred_uniform(x, low, high, sigma) == pytest.approx(expected, rel=1e-12, abs=1e-300)
+        u = np.linspace(low, high, 200001)
+        numeric = np.trapezoid(norm.pdf(x - u, scale=sigma), u) / (high - low)
+        assert selection.blurred_uniform(x, low, high, sigma) == pytest.approx(numeric, rel=1e-6, abs=1e-12)

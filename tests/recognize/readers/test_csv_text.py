@@ -38,6 +38,19 @@ def test_parse_keeps_only_known_columns():
     assert not math.isnan(columns["t"][1])
 
 
+def test_a_file_as_written_and_one_with_blank_lines_read_alike():
+    """The whole-file check of a clean file and the line-by-line one of a file with blank lines."""
+    clean = "t,x,y,z\n0,1,2,3\n1,4,5,6\n2,7,8,9\n"
+    gapped = "t,x,y,z\n0,1,2,3\n  \n1,4,5,6\n\n2,7,8,9\n\n"
+    columns, rows = parse_csv_columns(clean, "clean.csv")
+    again, gapped_rows = parse_csv_columns(gapped, "gapped.csv")
+    np.testing.assert_array_equal(rows, [1, 2, 3])
+    np.testing.assert_array_equal(gapped_rows, [1, 3, 5])
+    for name in "txyz":
+        np.testing.assert_array_equal(columns[name], again[name])
+    np.testing.assert_array_equal(columns["y"], [2.0, 5.0, 8.0])
+
+
 def test_written_columns_read_back_to_the_same_floats():
     rng = np.random.default_rng(4)
     t = np.cumsum(rng.uniform(1e-3, 1e-2, 30))
@@ -59,6 +72,9 @@ def test_written_columns_read_back_to_the_same_floats():
     ("t,x,y,z\n0,1,2,abc\n", "f.csv: row 1: column 'z' is not a number: 'abc'"),
     ("t,x,y\n0,1,2\n", "f.csv: missing required column 'z'"),
     ("t,x,y,z\n\n\n", "f.csv: no data rows"),
+    ("t,x,y,z\n", "f.csv: no data rows"),
+    ("t,x,y,z\n0,1,2,3\n1,2,3,4,5\n", "f.csv: row 2: 5 fields, the header has 4"),
+    ("t,x,y,z\n0,1,2,3\n \n2,1,2\n", "f.csv: row 3: 3 fields, the header has 4"),
     (" \n", "f.csv: empty file"),
 ])
 def test_a_bad_text_is_refused_in_one_line_naming_the_row_and_column(text, message):

@@ -21,13 +21,22 @@ Decisions where the paper defers to Subramani et al. (2020):
   direction of friction is undefined.
 
 Arrays are world frame; ``r``, ``f``, ``n`` are ``(N, 3)``; ``A`` ``(N, 3, 3)``.
+
+``residuals`` gives one model's channels over the samples, from the measured
+twist (``Motion``, shared by every model) and the closest poses
+(``ClosestPoses``, each fitted part's computed once for the nine models);
+``add_moment_residuals`` adds E_n for the chosen base's models.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from recognize.quaternions import rotation_vectors
+from recognize.robust import percentile
+from slipkit.core.rotations import angle_between, row_norms
 
 
 def window_indices(t: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -90,10 +99,161 @@ def moment_residual(model, r_star, A_star, force, moment, velocity, omega, lengt
     Friction may act along the grasp point's motion and about the tongs'
     rotation, each projected onto the motions the model allows.
     """
+    wrench, translation, rotation = _wrench_motions(force, moment, velocity, omega, length_m)
+    jacobian = _wrench_jacobian(model, r_star, A_star, length_m)
+    return _unexplained(jacobian, wrench, [translation, rotation])[:, 3:] * length_m
+
+
+def _wrench_jacobian(model, r_star, A_star, length_m):
+    """``[Φ_r, Φ_π / length]`` ``(N, k, 6)``: the constraint rows against a wrench
+    whose moments are divided by ``length_m``, so that both halves are forces."""
     phi_r, phi_pi = model.jacobians(r_star, A_star)
-    jacobian = np.concatenate([phi_r, phi_pi / length_m], axis=2)
+    return np.concatenate([phi_r, phi_pi / length_m], axis=2)
+
+
+def _wrench_motions(force, moment, velocity, omega, length_m):
+    """The wrench ``[f, n / length]`` and the two motions friction may act along,
+    ``[v, 0]`` and ``[0, ω length]``, each ``(N, 6)``."""
     wrench = np.concatenate([force, moment / length_m], axis=1)
     zeros = np.zeros_like(velocity)
-    translation = np.concatenate([velocity, zeros], axis=1)
-    rotation = np.concatenate([zeros, omega * length_m], axis=1)
-    return _unexplained(jacobian, wrench, [translation, rotation])[:, 3:] * length_m
+    return wrench, np.concatenate([velocity, zeros], axis=1), np.concatenate([zeros, omega * length_m], axis=1)
+
+
+@dataclass
+class Motion:
+    """Measured twist of the smoothed recording, shared by every model: each
+    model projects it onto the motions it allows."""
+
+    velocity: np.ndarray  # (N, 3) m/s, NaN where unknown
+    omega: np.ndarray  # (N, 3) rad/s, world frame
+    moving: np.ndarray  # (N,) bool: fast enough for friction to have a direction
+
+    @classmethod
+    def of(cls, samples, noise, settings) -> "Motion":
+        n = len(samples.t)
+        velocity, omega = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
+        rows = samples.has_position
+        velocity[rows] = linear_velocity(samples.t[rows], samples.position[rows], settings.velocity_window_s)
+        if samples.has_pose.sum() >= 2:
+            rows = samples.has_pose
+            omega[rows] = angular_velocity(samples.t[rows], samples.world_R_tong[rows],
+                                                    settings.velocity_window_s)
+        speed = row_norms(velocity)
+        finite = np.isfinite(speed)
+        # Fast enough that the direction of motion is known to within a few
+        # degrees: speed well above the velocity noise of the window's difference.
+        velocity_noise = np.sqrt(2.0) * noise.position_m / settings.velocity_window_s
+        threshold = max(settings.min_speed_m_s, 0.1 * percentile(speed[finite], 90),
+                        settings.speed_sigmas * velocity_noise)
+        moving = np.zeros(n, dtype=bool)
+        moving[finite] = speed[finite] > threshold
+        return cls(velocity, omega, moving)
+
+
+class Evaluation:
+    """What every model's residuals share: the rows each channel is evaluated at,
+    the measured values there, and each fitted part's closest consistent
+    positions and poses, each computed once (the nine models share three base
+    parts, the slip models one slip axis, the rigid ones but axial one
+    orientation)."""
+
+    def __init__(self, samples, motion):
+        self.samples, self.motion, self._memo = samples, motion, {}
+        among_positions = np.cumsum(samples.has_position) - 1  # each row's place among the position rows
+        self.pose_rows = samples.has_pose
+        self.pose_among_positions = among_positions[samples.has_pose]
+        self.r = samples.position[samples.has_pose]
+        self.A = None if samples.world_R_tong is None else samples.world_R_tong[samples.has_pose]
+        # Position rows without orientation need the base part's own distance (pose rows get the pose's).
+        self.positions_apart = not samples.has_pose.any() or bool(np.any(samples.has_position & ~samples.has_pose))
+        if samples.force is not None:
+            self.force_rows = np.flatnonzero(samples.has_force & motion.moving)
+            self.force_among_positions = among_positions[self.force_rows]
+            self.force = samples.force[self.force_rows]
+            self.force_size = np.maximum(row_norms(self.force), 1e-9)
+        self.wrench_rows = np.flatnonzero(samples.has_wrench & np.isfinite(np.add.reduce(motion.omega, axis=1)))
+        self.wrench_among_poses = (np.cumsum(samples.has_pose) - 1)[self.wrench_rows]
+
+    def points(self, part) -> np.ndarray:
+        """(P, 3) closest points of base ``part`` at the position rows."""
+        key = ("points", id(part))
+        if key not in self._memo:
+            self._memo[key] = (part, part.closest_point(self.samples.position[self.samples.has_position]))
+        return self._memo[key][1]
+
+    def pose(self, model):
+        """``(r*, A*)`` at the pose rows, as ``ConstraintModel.closest_pose`` gives them."""
+        part = model.orientation_part
+        if part is None:
+            return self.points(model.base_part)[self.pose_among_positions], self.A
+        key = ("pose", id(part))
+        if key not in self._memo:
+            self._memo[key] = (part, part.closest_pose(self.r, self.A))
+        r_star, A_star = self._memo[key][1]
+        return (self.points(model.base_part)[self.pose_among_positions] if r_star is None else r_star), A_star
+
+
+def residuals(models: dict, evaluation: Evaluation, poses: dict | None = None) -> dict:
+    """Per-sample E_r, E_f (free models: the base's evidence) and E_q of each of
+    ``models`` (by key) over all rows (NaN = not evaluated), ``{key: {channel:
+    (N,)}}``; the closest poses at the pose rows go into ``poses[key]`` (for
+    ``add_moment_residuals``)."""
+    samples, motion = evaluation.samples, evaluation.motion
+    n = len(samples.t)
+    channels = ("position", "force", "force_N", "orientation", "moment")
+    block = np.full((len(models), len(channels), n), np.nan)  # one allocation, a row per model and channel
+    out = {key: dict(zip(channels, block[k])) for k, key in enumerate(models)}
+    free = {key: model for key, model in models.items() if model.interaction == "free"}
+    if samples.force is not None and free:
+        use = evaluation.force_rows
+        jacobians = [model.base_part.position_jacobian(evaluation.points(model.base_part)[evaluation.force_among_positions])
+                     for model in free.values()]
+        unexplained = _batched_unexplained(jacobians, evaluation.force, [motion.velocity[use]])
+        for key, left in zip(free, unexplained):
+            out[key]["force_N"][use] = row_norms(left)
+            out[key]["force"][use] = out[key]["force_N"][use] / evaluation.force_size
+    for key, model in models.items():
+        channels = out[key]
+        if evaluation.positions_apart:  # pose rows are overwritten below
+            rows = samples.has_position
+            channels["position"][rows] = row_norms(evaluation.points(model.base_part) - samples.position[rows])
+        if evaluation.A is not None and len(evaluation.A):
+            r_star, A_star = evaluation.pose(model)
+            if poses is not None:
+                poses[key] = (r_star, A_star)
+            channels["position"][evaluation.pose_rows] = row_norms(r_star - evaluation.r)
+            # The free models keep the measured orientation: no angle to measure.
+            channels["orientation"][evaluation.pose_rows] = (0.0 if model.orientation_part is None
+                                                             else angle_between(evaluation.A, A_star))
+    return out
+
+
+def add_moment_residuals(residuals, models, evaluation: Evaluation, length_m: float, poses) -> None:
+    """E_n of ``models`` (by key), into their residual dictionaries (N·m), in one
+    batch; ``poses``: their closest poses at the pose rows (``residuals``),
+    which hold the wrench rows."""
+    use = evaluation.wrench_rows
+    if use.size == 0:
+        return
+    samples, motion, at_pose = evaluation.samples, evaluation.motion, evaluation.wrench_among_poses
+    jacobians = [_wrench_jacobian(models[key], *(pose[at_pose] for pose in poses[key]), length_m) for key in models]
+    wrench, translation, rotation = _wrench_motions(samples.force[use], samples.moment[use], motion.velocity[use],
+                                                    motion.omega[use], length_m)
+    for key, left in zip(models, _batched_unexplained(jacobians, wrench, [translation, rotation])):
+        residuals[key]["moment"][use] = row_norms(left[:, 3:] * length_m)
+
+
+def _batched_unexplained(jacobians: list, load, motions) -> list:
+    """``_unexplained`` of one load and motions against each of several models'
+    ``jacobians`` ``(N, k_i, d)``, in one batch: a model with fewer constraint rows
+    gets zero rows, which the regularised solve gives zero multipliers (their
+    block of the Gram matrix is 1e-12 I, apart from the others)."""
+    rows = max(jacobian.shape[1] for jacobian in jacobians)
+    n, d = load.shape
+    padded = np.zeros((len(jacobians), n, rows, d))
+    for k, jacobian in enumerate(jacobians):
+        padded[k, :, :jacobian.shape[1]] = jacobian
+    repeat = len(jacobians)
+    left = _unexplained(padded.reshape(-1, rows, d), np.tile(load, (repeat, 1)),
+                        [np.tile(motion, (repeat, 1)) for motion in motions])
+    return list(left.reshape(repeat, n, d))

@@ -26,11 +26,10 @@ from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel, R
 from recognize.noise import ErrorLevels
 from recognize.readers.recording import Recording
 from recognize.result import Decision, Fitted, Measured, build_result
-from recognize.robust import percentile
 from recognize.samples import prepare
 from recognize.settings import Settings
 from slipkit.core.result import Result
-from slipkit.core.rotations import angle_between, row_norms
+from slipkit.core.rotations import row_norms
 
 
 @dataclass
@@ -126,77 +125,6 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
     return models
 
 
-@dataclass
-class _Motion:
-    """Measured twist of the smoothed recording, shared by every model: each
-    model projects it onto the motions it allows (``recognize.evidence``)."""
-
-    velocity: np.ndarray  # (N, 3) m/s, NaN where unknown
-    omega: np.ndarray  # (N, 3) rad/s, world frame
-    moving: np.ndarray  # (N,) bool: fast enough for friction to have a direction
-
-    @classmethod
-    def of(cls, samples, noise, settings) -> "_Motion":
-        n = len(samples.t)
-        velocity, omega = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
-        rows = samples.has_position
-        velocity[rows] = evidence.linear_velocity(samples.t[rows], samples.position[rows], settings.velocity_window_s)
-        if samples.has_pose.sum() >= 2:
-            rows = samples.has_pose
-            omega[rows] = evidence.angular_velocity(samples.t[rows], samples.world_R_tong[rows],
-                                                    settings.velocity_window_s)
-        speed = row_norms(velocity)
-        finite = np.isfinite(speed)
-        # Fast enough that the direction of motion is known to within a few
-        # degrees: speed well above the velocity noise of the window's difference.
-        velocity_noise = np.sqrt(2.0) * noise.position_m / settings.velocity_window_s
-        threshold = max(settings.min_speed_m_s, 0.1 * percentile(speed[finite], 90),
-                        settings.speed_sigmas * velocity_noise)
-        moving = np.zeros(n, dtype=bool)
-        moving[finite] = speed[finite] > threshold
-        return cls(velocity, omega, moving)
-
-
-def _residuals(model, samples, motion, poses=None):
-    """Per-sample E_r, E_f (free models: the base's evidence) and E_q of one
-    model over all rows (NaN = not evaluated); the closest poses at the pose
-    rows go into ``poses[model.key]`` (for ``_add_moment_residuals``)."""
-    n = len(samples.t)
-    out = {channel: np.full(n, np.nan) for channel in ("position", "force", "force_N", "orientation", "moment")}
-    rows = samples.has_position
-    if not samples.has_pose.any() or np.any(rows & ~samples.has_pose):  # pose rows are overwritten below
-        r_star = model.base_part.closest_point(samples.position[rows])
-        out["position"][rows] = row_norms(r_star - samples.position[rows])
-    if samples.force is not None and model.interaction == "free":
-        use = np.flatnonzero(samples.has_force & motion.moving)
-        r_star = model.base_part.closest_point(samples.position[use])
-        unexplained = evidence.force_residual(model, r_star, samples.force[use], motion.velocity[use])
-        out["force_N"][use] = row_norms(unexplained)
-        out["force"][use] = out["force_N"][use] / np.maximum(row_norms(samples.force[use]), 1e-9)
-    if samples.has_pose.any():
-        rows = samples.has_pose
-        r, A = samples.position[rows], samples.world_R_tong[rows]
-        r_star, A_star = model.closest_pose(r, A)
-        if poses is not None:
-            poses[model.key] = (r_star, A_star)
-        out["position"][rows] = row_norms(r_star - r)
-        out["orientation"][rows] = angle_between(A, A_star)
-    return out
-
-
-def _add_moment_residuals(residuals, model, samples, motion, settings, pose):
-    """E_n of one model, into its residual dictionary (N·m); ``pose``: its
-    closest poses at the pose rows (``_residuals``), which hold the wrench rows."""
-    use = np.flatnonzero(samples.has_wrench & np.all(np.isfinite(motion.omega), axis=1))
-    if use.size == 0:
-        return
-    at_pose = (np.cumsum(samples.has_pose) - 1)[use]  # each wrench row among the pose rows
-    r_star, A_star = pose[0][at_pose], pose[1][at_pose]
-    unexplained = evidence.moment_residual(model, r_star, A_star, samples.force[use], samples.moment[use],
-                                           motion.velocity[use], motion.omega[use], settings.wrench_length_m)
-    residuals["moment"][use] = row_norms(unexplained)
-
-
 def _count(values, level):
     """(exceedances, samples evaluated) of one residual channel."""
     evaluated = np.isfinite(values)
@@ -243,6 +171,10 @@ def _interaction_counts(residuals, models, base, levels, settings):
 
 
 
+#: The settings of a call without any (frozen: one instance serves every call).
+_DEFAULT_SETTINGS = Settings()
+
+
 def recognize(recording, settings: Settings | None = None, engaged=None) -> Recognition:
     """Recognize base articulation, interaction and parameters of ``recording``.
 
@@ -252,7 +184,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     if not isinstance(recording, Recording):
         raise RecognizeError(f"recognize() takes a Recording (from read_recording or recording_from_columns), "
                              f"got {type(recording).__name__} {str(recording)[:60]!r}")
-    settings = Settings() if settings is None else settings
+    settings = _DEFAULT_SETTINGS if settings is None else settings
     if not isinstance(settings, Settings):
         raise RecognizeError(f"recognize(): settings must be a recognize.settings.Settings, got "
                              f"{type(settings).__name__}")
@@ -277,9 +209,9 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         samples, levels = turning.allow_for_tracker(samples, measured, parts["axial"], noise, extent, settings)
     models = _fit_catalogue(samples, parts, iterations, noise, levels, settings,
                             hand["pivot"] if hand is not None else None)
-    motion = _Motion.of(samples, noise, settings)
-    poses = {}
-    residuals = {key: _residuals(models[key], samples, motion, poses) for key in MODEL_KEYS if key in models}
+    motion = evidence.Motion.of(samples, noise, settings)
+    poses, evaluation = {}, evidence.Evaluation(samples, motion)
+    residuals = evidence.residuals({key: models[key] for key in MODEL_KEYS if key in models}, evaluation, poses)
 
     base_counts = _base_counts(residuals, samples, levels)
     mu_k = recording.mu_k
@@ -288,9 +220,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     interaction = counts = p_residual = p_friction = p_turn = probabilities = None
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments
-            for m in INTERACTIONS:
-                _add_moment_residuals(residuals[f"{base}/{m}"], models[f"{base}/{m}"], samples, motion, settings,
-                                      poses[f"{base}/{m}"])
+            evidence.add_moment_residuals(residuals, {f"{base}/{m}": models[f"{base}/{m}"] for m in INTERACTIONS},
+                                          evaluation, settings.wrench_length_m, poses)
         counts = _interaction_counts(residuals, models, base, levels, settings)
         p_residual = selection.residual_probabilities({m: c["total"] for m, c in counts.items()}, settings)
         valid_mu = mu_k[np.isfinite(mu_k)] if mu_k is not None else np.zeros(0)

@@ -154,7 +154,7 @@ class Settings:
         to decide by (one line each)."""
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            valid = RANGES.get(f.name, Range(0.0, float("inf"), high_open=True))
+            valid = RANGES.get(f.name, _NON_NEGATIVE)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not valid.holds(value):
                 raise RecognizeError(f"setting '{f.name}': must be a finite number in {valid}, got {value!r}",
                                      key=f.name)
@@ -201,6 +201,7 @@ class Settings:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
 
+_NON_NEGATIVE = Range(0.0, float("inf"), high_open=True)  # a setting without a range of its own
 _SIGMAS = Range(0.0, 100.0)  # noise multiples: beyond 100 no sample ever counts
 _FRACTION = Range(0.0, 1.0)
 _RATIO = Range(0.0, 100.0)

@@ -9,6 +9,7 @@ reads a clean file, and a cell-by-cell pass names the first bad cell.
 from __future__ import annotations
 
 import re
+import warnings
 from operator import itemgetter, methodcaller
 
 import numpy as np
@@ -45,12 +46,18 @@ def _fill_empty_fields(text: str) -> str:
     return text[1:-1]
 
 
-def _loadtxt(lines: list, indices: list) -> np.ndarray | None:
+def _loadtxt(lines: list, indices: list | None, width: int | None = None) -> np.ndarray | None:
+    """The ``indices`` columns (None: every one, ``width`` of them) of ``lines``, or
+    None when numpy's parser refuses a cell or skips a line."""
+    if not lines:
+        return None
     try:
-        values = np.loadtxt(lines, delimiter=",", comments=None, usecols=indices, ndmin=2, dtype=float)
+        with warnings.catch_warnings():  # "input contained no data": only blank lines, which the caller names
+            warnings.simplefilter("ignore", UserWarning)
+            values = np.loadtxt(lines, delimiter=",", comments=None, usecols=indices, ndmin=2, dtype=float)
     except ValueError:
         return None
-    return values if values.shape == (len(lines), len(indices)) else None  # a line it skipped
+    return values if values.shape == (len(lines), width or len(indices)) else None
 
 
 def _parse_fast(lines: list, indices: list) -> np.ndarray | None:
@@ -127,11 +134,18 @@ def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
             raise RecognizeError(f"{name}: duplicate column {column!r} in the header", file=name)
         seen.add(column)
     check_column_set(seen, name)
-    rows, data = _data_lines(lines, len(header) - 1, name)
     indices = [index for index, column in enumerate(header) if column in KNOWN_COLUMNS]
-    values = _parse_fast(data, indices)
+    values = None
+    if len(indices) == len(header):
+        # Every column is read: numpy's parser refuses a line as wide as no other and
+        # skips blank ones, so a table of as many rows as lines and as many columns as the
+        # header means a file as written, every check of the lines done.
+        rows, values = range(1, len(lines)), _loadtxt(lines[1:], None, len(header))
     if values is None:
-        values = _parse_slow(data, indices, header, rows, name)
+        rows, data = _data_lines(lines, len(header) - 1, name)
+        values = _parse_fast(data, indices)
+        if values is None:
+            values = _parse_slow(data, indices, header, rows, name)
     by_column = values.T.copy()  # each column contiguous, all in one block
     columns = {header[index]: by_column[k] for k, index in enumerate(indices)}
     return columns, np.asarray(rows)

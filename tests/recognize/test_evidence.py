@@ -21,6 +21,7 @@ from recognize.models import (
     RigidAxial,
     SlipAxis,
 )
+from recognize.samples import Samples
 
 LENGTH_M = 0.1
 
@@ -215,3 +216,51 @@ def test_angular_velocity_of_steady_turns():
     A = (A0 * Rotation.from_rotvec(np.outer(t, omega_body))).as_matrix()
     expected = np.einsum("nij,j->ni", A, omega_body)
     np.testing.assert_allclose(evidence.angular_velocity(t, A, 0.1), expected, atol=1e-9)
+
+
+def _evaluation(rng, n=40):
+    """An Evaluation of random poses, wrenches and twists (rows 3 and 9 without a rotation rate)."""
+    t = np.arange(n) * 0.05
+    quaternion = Rotation.random(n, random_state=3).as_quat()
+    samples = Samples.build(t, rng.normal(size=(n, 3)), Rotation.from_quat(quaternion).as_matrix(),
+                            rng.normal(size=(n, 3)) * 5.0, rng.normal(size=(n, 3)), quaternion)
+    motion = evidence.Motion(rng.normal(size=(n, 3)), rng.normal(size=(n, 3)), np.ones(n, bool))
+    motion.omega[[3, 9]] = np.nan  # rows without a measured rotation are left out
+    return samples, motion, evidence.Evaluation(samples, motion)
+
+
+@pytest.mark.parametrize("base", ["axial", "prismatic", "planar"])
+def test_moments_of_a_base_in_one_batch_are_each_models_own(base):
+    """add_moment_residuals pads the models' constraint rows to one batch: each model's
+    E_n must be what moment_residual gives it alone."""
+    rng = np.random.default_rng(7)
+    samples, motion, evaluation = _evaluation(rng)
+    n = len(samples.t)
+    models = {f"{base}/{m}": make_model(f"{base}/{m}", rng) for m in ("rigid", "slip", "free")}
+    poses = {key: evaluation.pose(model) for key, model in models.items()}
+    residuals = {key: {"moment": np.full(n, np.nan)} for key in models}
+    evidence.add_moment_residuals(residuals, models, evaluation, LENGTH_M, poses)
+    use = np.flatnonzero(np.isfinite(motion.omega[:, 0]))
+    for key, model in models.items():
+        alone = evidence.moment_residual(model, *(pose[use] for pose in poses[key]), samples.force[use],
+                                         samples.moment[use], motion.velocity[use], motion.omega[use], LENGTH_M)
+        np.testing.assert_allclose(residuals[key]["moment"][use], np.linalg.norm(alone, axis=1), rtol=1e-9, atol=1e-12)
+        assert np.all(np.isnan(residuals[key]["moment"][[3, 9]]))
+
+
+def test_forces_of_the_free_models_in_one_batch_are_each_models_own():
+    """residuals batches the free models' force projections (constraint rows 2, 2, 1):
+    each E_f must be what force_residual gives the model alone."""
+    rng = np.random.default_rng(8)
+    samples, motion, evaluation = _evaluation(rng)
+    models = {f"{b}/free": make_model(f"{b}/free", rng) for b in ("axial", "prismatic", "planar")}
+    models["axial/slip"] = make_model("axial/slip", rng)
+    out = evidence.residuals(models, evaluation)
+    for key, model in models.items():
+        if model.interaction != "free":
+            assert np.all(np.isnan(out[key]["force_N"]))
+            continue
+        r_star = model.base_part.closest_point(samples.position)
+        alone = np.linalg.norm(evidence.force_residual(model, r_star, samples.force, motion.velocity), axis=1)
+        np.testing.assert_allclose(out[key]["force_N"], alone, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(out[key]["force"], alone / np.linalg.norm(samples.force, axis=1), rtol=1e-9)

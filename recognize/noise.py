@@ -20,7 +20,7 @@ import numpy as np
 from recognize.column_statistics import column_medians
 from recognize.robust import median
 from recognize.settings import Settings
-from slipkit.core.rotations import angle_between
+from slipkit.core.rotations import angle_between, row_norms
 
 THIRD_DIFFERENCE_GAIN = np.sqrt(20.0)
 
@@ -100,6 +100,26 @@ def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> f
     return float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
 
 
+def third_difference_sigmas(signals, t: np.ndarray | None = None) -> list:
+    """:func:`third_difference_sigma` of each ``(N, d_i)`` signal (None for None):
+    when all are valid at the same rows, with enough windows, their third
+    differences and per-axis medians are taken in one pass over their columns."""
+    present = [values for values in signals if values is not None]
+    valid = [np.all(np.isfinite(values), axis=1) for values in present]
+    if not present or any(not np.array_equal(valid[0], rows) for rows in valid[1:]):
+        return [None if values is None else third_difference_sigma(values, t) for values in signals]
+    rows = valid[0]
+    window_ok = rows[:-3] & rows[1:-2] & rows[2:-1] & rows[3:]
+    if window_ok.sum() < MIN_NOISE_WINDOWS:
+        return [None if values is None else third_difference_sigma(values, t) for values in signals]
+    values = np.concatenate(present, axis=1)
+    third = values[3:] - 3.0 * values[2:-1] + 3.0 * values[1:-2] - values[:-3]
+    scaled = (1.4826 / THIRD_DIFFERENCE_GAIN) * column_medians(np.abs(third[window_ok]))
+    ends = np.cumsum([part.shape[1] for part in present])
+    sigmas = iter([float(np.sqrt(np.mean(axes**2))) for axes in np.split(scaled, ends[:-1])])
+    return [None if values is None else next(sigmas) for values in signals]
+
+
 def _gapped_third_difference_sigma(values, valid, t) -> float | None:
     """Per-axis noise sigma from the third divided differences of consecutive
     valid samples, times ``t`` (default: the row index) unevenly spaced.
@@ -152,7 +172,8 @@ def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels
     all (|[d theta]x R|^2 = 2 |d theta|^2), so sigma^2 = 1.5 times their
     mean variance.
     """
-    position_sigma = third_difference_sigma(position, t) or 0.0
+    position_sigma, force_sigma, moment_sigma = third_difference_sigmas((position, force, moment), t)
+    position_sigma = position_sigma or 0.0
     orientation_sigma = None
     if world_R_tong is not None:
         increments = _orientation_increments(world_R_tong)
@@ -166,8 +187,6 @@ def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels
             entries = world_R_tong.reshape(len(world_R_tong), 9)
             entry_sigma = _gapped_third_difference_sigma(entries, np.all(np.isfinite(entries), axis=1), t)
             orientation_sigma = None if entry_sigma is None else float(np.sqrt(1.5) * entry_sigma)
-    force_sigma = third_difference_sigma(force, t) if force is not None else None
-    moment_sigma = third_difference_sigma(moment, t) if moment is not None else None
     return NoiseLevels(position_sigma, orientation_sigma, force_sigma, moment_sigma)
 
 
@@ -184,15 +203,20 @@ def glitch_mask(position, world_R_tong, noise: NoiseLevels, settings) -> np.ndar
     if n < 3:
         return mask
     jump_m = max(settings.glitch_sigmas * noise.position_m, settings.glitch_position_floor_m)
-    before = np.linalg.norm(position[1:-1] - position[:-2], axis=1)
-    after = np.linalg.norm(position[1:-1] - position[2:], axis=1)
-    across = np.linalg.norm(position[2:] - position[:-2], axis=1)
-    mask[1:-1] |= (before > jump_m) & (after > jump_m) & (across < 0.5 * np.minimum(before, after))
+    # A sample's step after is its successor's step before: each step measured once.
+    step = row_norms(position[1:] - position[:-1])
+    _mark_glitches(mask, step, row_norms(position[2:] - position[:-2]), jump_m)
     if world_R_tong is not None and noise.orientation_rad is not None:
         jump_rad = max(settings.glitch_sigmas * noise.orientation_rad,
                        np.radians(settings.glitch_orientation_floor_deg))
-        before = angle_between(world_R_tong[1:-1], world_R_tong[:-2])
-        after = angle_between(world_R_tong[1:-1], world_R_tong[2:])
-        across = angle_between(world_R_tong[2:], world_R_tong[:-2])
-        mask[1:-1] |= (before > jump_rad) & (after > jump_rad) & (across < 0.5 * np.minimum(before, after))
+        _mark_glitches(mask, angle_between(world_R_tong[1:], world_R_tong[:-1]),
+                       angle_between(world_R_tong[2:], world_R_tong[:-2]), jump_rad)
     return mask
+
+
+def _mark_glitches(mask, step, across, jump):
+    """Mark in ``mask`` the samples more than ``jump`` from both neighbours (``step``:
+    (N-1,) from each sample to the next) whose neighbours are close (``across``: (N-2,)
+    from each sample's predecessor to its successor)."""
+    before, after = step[:-1], step[1:]
+    mask[1:-1] |= (before > jump) & (after > jump) & (across < 0.5 * np.minimum(before, after))

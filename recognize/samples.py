@@ -124,19 +124,26 @@ def rows_finite(values, n):
     return np.isfinite(np.add.reduce(values, axis=1))
 
 
-def _extent(recording, samples, noise, settings) -> float:
-    """Size of the motion (m): the diagonal of the box holding 98 % of the
-    grasp positions; an error when it is no more than noise."""
-    r = samples.position[samples.has_position]
-    low, high = column_percentiles(r, [1, 99])
-    extent = float(np.linalg.norm(high - low))
-    needed = max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
-    if extent < needed:
-        raise RecognizeError(
-            f"{recording.path}: nothing moved: the grasp point stays within {extent * 1e3:.1f} mm "
-            f"(at least {needed * 1e3:.1f} mm of motion is needed)")
-    return extent
+def _motion_size(samples) -> float:
+    """The diagonal (m) of the box holding 98 % of the grasp positions."""
+    low, high = column_percentiles(samples.position[samples.has_position], [1, 99])
+    return float(np.linalg.norm(high - low))
 
+
+def _needed_motion(noise, settings) -> float:
+    """The least motion (m) recognition needs: more than noise."""
+    return max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
+
+
+def _extent(recording, size, noise, settings) -> float:
+    """``size`` (m, ``_motion_size``) as the size of the motion; an error when it is
+    no more than noise."""
+    needed = _needed_motion(noise, settings)
+    if size < needed:
+        raise RecognizeError(
+            f"{recording.path}: nothing moved: the grasp point stays within {size * 1e3:.1f} mm "
+            f"(at least {needed * 1e3:.1f} mm of motion is needed)")
+    return size
 
 
 def _engaged(recording, samples, levels, settings, given):
@@ -151,27 +158,21 @@ def _engaged(recording, samples, levels, settings, given):
     return engaged_part.from_motion(samples.t, samples.position, samples.has_position, levels.position_m, settings)
 
 
-def _enough(samples, noise, settings) -> bool:
-    """Whether ``samples`` hold at least 10 positions and more motion than ``_extent`` needs."""
-    r = samples.position[samples.has_position]
-    if len(r) < 10:
-        return False
-    low, high = column_percentiles(r, [1, 99])
-    return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
-
-
 def _engaged_samples(recording, whole, noise, settings, given):
-    """The engaged part and the smoothed samples in it."""
-    levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
+    """The engaged part, the smoothed samples in it and the size of their motion (m)."""
+    whole_size = _motion_size(whole)
+    levels = ErrorLevels.from_noise(noise, _extent(recording, whole_size, noise, settings), 0.0, settings)
     part = _engaged(recording, whole, levels, settings, given)
     samples = whole.subset(part.rows(whole.t))
-    if part.method != "given" and not _enough(samples, noise, settings):
+    enough_rows = samples.has_position.sum() >= 10
+    size = _motion_size(samples) if enough_rows else 0.0
+    if part.method != "given" and (not enough_rows or size < _needed_motion(noise, settings)):
         # A found part too short or too still to recognize is no engaged part: use everything.
-        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole
-    if samples.has_position.sum() < 10:
+        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole, whole_size
+    if not enough_rows:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
                              f"between {part.t_start:g} and {part.t_end:g} s")
-    return part, samples
+    return part, samples, size
 
 
 
@@ -210,5 +211,5 @@ def prepare(recording, settings: Settings, engaged=None) -> Prepared:
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
     whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
     noise = raw_noise.scaled(gains)
-    part, samples = _engaged_samples(recording, whole, noise, settings, engaged)
-    return Prepared(raw, raw_noise, glitches, noise, part, samples, _extent(recording, samples, noise, settings))
+    part, samples, size = _engaged_samples(recording, whole, noise, settings, engaged)
+    return Prepared(raw, raw_noise, glitches, noise, part, samples, _extent(recording, size, noise, settings))

@@ -198,9 +198,11 @@ class Settings:
     def to_dict(self) -> dict:
         """Every setting by name (the result's ``settings``)."""
         # Every field is a plain number (``__post_init__``): no deep copy as ``asdict`` makes.
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        values = self.__dict__
+        return {name: values[name] for name in _FIELD_NAMES}
 
 
+_FIELD_NAMES = tuple(f.name for f in dataclasses.fields(Settings))
 _NON_NEGATIVE = Range(0.0, float("inf"), high_open=True)  # a setting without a range of its own
 _SIGMAS = Range(0.0, 100.0)  # noise multiples: beyond 100 no sample ever counts
 _FRACTION = Range(0.0, 1.0)

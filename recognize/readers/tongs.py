@@ -268,6 +268,11 @@ def read_text(path, what: str) -> str:
     return inputs.read_text(os.fsdecode(os.fspath(path)), what, RecognizeError, limit, name=display_name(path))
 
 
+#: Geometries already read, by their file's text: a batch's recordings usually share one
+#: geometry (each beside its recording), validated once. Geometries are read-only by convention.
+_GEOMETRY_OF_TEXT: dict[str, TongGeometry] = {}
+
+
 def load_tongs(path) -> TongGeometry:
     """Read and validate a tong geometry JSON file (contract §2).
 
@@ -277,6 +282,9 @@ def load_tongs(path) -> TongGeometry:
     """
     name = display_name(path)
     text = read_text(path, "tong geometry")
+    known = _GEOMETRY_OF_TEXT.get(text)
+    if known is not None:
+        return known
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
@@ -286,7 +294,11 @@ def load_tongs(path) -> TongGeometry:
         ) from None
     except (RecursionError, ValueError) as error:
         raise RecognizeError(f"{name}: not valid JSON: {type(error).__name__}", file=name) from None
-    return geometry_from_dict(data, name)
+    geometry = geometry_from_dict(data, name)
+    if len(_GEOMETRY_OF_TEXT) >= 64:  # a batch of many different geometries: keep the cache small
+        _GEOMETRY_OF_TEXT.clear()
+    _GEOMETRY_OF_TEXT[text] = geometry
+    return geometry
 
 
 def sidecar_path(csv_path) -> Path:

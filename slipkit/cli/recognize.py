@@ -135,7 +135,7 @@ class PrintedRecognition:
         if "error" in answer:
             return self._error(answer)
         if self.as_json:
-            return True, json.dumps(json_ready(answer), allow_nan=False)
+            return True, _json_line(answer)
         from recognize.corpus.summary import summary
 
         result = {key: value for key, value in answer.items() if key != "file"}
@@ -147,6 +147,16 @@ class PrintedRecognition:
 
     def _error(self, answer: dict) -> tuple[bool, str]:
         return False, json.dumps(answer) if self.as_json else f"slipkit recognize: error: {answer['error']}"
+
+
+def _json_line(answer: dict) -> str:
+    """``answer`` as one JSON line; straight away when it holds only plain finite values
+    (what ``recognize.result`` makes), else through ``json_ready`` (NaN as null, numpy
+    values as numbers): the same text, without a walk over every number."""
+    try:
+        return json.dumps(answer, allow_nan=False)
+    except (TypeError, ValueError):
+        return json.dumps(json_ready(answer), allow_nan=False)
 
 
 def progress_wanted(count: int) -> bool:

@@ -234,3 +234,18 @@ def test_outputs_are_checked_before_recognition(door_csv, tmp_path, capsys, monk
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.count("\n") == 1
     assert captured.err.startswith("slipkit recognize: error: ") and message in captured.err
+
+
+@pytest.mark.parametrize("answer", [
+    {"file": "a.csv", "base": "axial", "values": [0.1, 2.0, -3e-12], "nested": {"k": (1, 2)}},
+    {"file": "a.csv", "missing": float("nan"), "infinite": [1.0, float("inf")]},
+    {"file": "a.csv", "array": np.arange(3.0), "scalar": np.float64(0.25), "count": np.int64(4)},
+])
+def test_a_json_line_is_the_json_of_the_answer_made_json_ready(answer):
+    """The straight path and the one through json_ready write the same text."""
+    from slipkit.cli.recognize import _json_line
+    from slipkit.core.files import json_ready
+
+    line = _json_line(answer)
+    assert line == json.dumps(json_ready(answer), allow_nan=False)
+    assert "\n" not in line and json.loads(line)["file"] == "a.csv"

@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from recognize.noise import NoiseLevels, estimate_noise, glitch_mask
+from recognize.noise import (
+    NoiseLevels,
+    estimate_noise,
+    glitch_mask,
+    third_difference_sigma,
+    third_difference_sigmas,
+)
 from recognize.settings import Settings
 
 RATE_HZ = 200.0
@@ -146,3 +152,22 @@ def test_estimate_noise_across_gaps_needs_times_when_uneven():
     position = smooth_path(t)
     position[np.r_[1:N:3, 2:N:7]] = np.nan
     assert estimate_noise(position, None, None, None, t).position_m < 1e-6
+
+
+def test_sigmas_of_signals_valid_together_are_each_ones_own():
+    """The one-pass third_difference_sigmas against third_difference_sigma of each signal."""
+    rng = np.random.default_rng(5)
+    t = np.arange(400) * 0.005
+    smooth = np.column_stack([np.sin(t), t**2, np.cos(3 * t)])
+    signals = [smooth + rng.normal(0, 1e-3, (400, 3)), None, 10 * smooth + rng.normal(0, 0.5, (400, 3)),
+               rng.normal(0, 0.02, (400, 2))]
+    for gaps in (None, [5, 6, 200]):  # the same dropouts in every signal, or in one only
+        if gaps is not None:
+            signals[3] = signals[3].copy()
+            signals[3][gaps] = np.nan
+        together = third_difference_sigmas(signals, t)
+        assert together[1] is None
+        for values, sigma in zip(signals, together):
+            if values is not None:
+                assert sigma == pytest.approx(third_difference_sigma(values, t), rel=1e-12)
+    assert third_difference_sigmas([signals[0]], t)[0] == pytest.approx(1e-3, rel=0.15)

@@ -158,3 +158,10 @@ def test_every_setting_has_a_range_holding_its_default():
     assert set(FIELDS) <= set(RANGES), sorted(set(FIELDS) - set(RANGES))
     for name in FIELDS:
         assert RANGES[name].holds(getattr(Settings(), name)), name
+
+
+def test_to_dict_is_every_field_in_order():
+    for settings in (Settings(), Settings().replaced({"irls_iterations": "3", "force_ratio": "0.2"})):
+        assert list(settings.to_dict().items()) == list(dataclasses.asdict(settings).items())
+        settings.to_dict()["force_ratio"] = -1.0  # a fresh dictionary each time
+        assert settings.to_dict()["force_ratio"] >= 0.0

@@ -99,6 +99,17 @@ def test_round_trip_through_file(tmp_path):
     np.testing.assert_allclose(geometry.left.quaternion, rotation.as_quat())
 
 
+def test_a_geometry_file_read_again_is_validated_once_and_a_changed_one_anew(tmp_path):
+    first = load_tongs(write_json(tmp_path / "a.tongs.json", CONTRACT_EXAMPLE))
+    assert load_tongs(write_json(tmp_path / "b.tongs.json", CONTRACT_EXAMPLE)) is first  # same text
+    moved = CONTRACT_EXAMPLE | {"grasp_point": [0.25, 0.0, 0.0]}
+    changed = load_tongs(write_json(tmp_path / "a.tongs.json", moved))
+    np.testing.assert_array_equal(changed.grasp_point, [0.25, 0.0, 0.0])
+    assert changed == geometry_from_dict(moved) and first == geometry_from_dict(CONTRACT_EXAMPLE)
+    with pytest.raises(RecognizeError, match="c.tongs.json"):  # a bad file is never taken from the cache
+        load_tongs(write_json(tmp_path / "c.tongs.json", moved | {"grasp_point": [0.0, 0.0]}))
+
+
 def test_axes_and_quaternions_are_normalised(tmp_path):
     data = json.loads(json.dumps(CONTRACT_EXAMPLE))
     data["left"]["grip_axis"] = [0, 5, 0]

@@ -1,10 +1,11 @@
-"""Medians and percentiles of each column of an ``(N, d)`` array, by one partition.
+"""Medians and percentiles of each column of an ``(N, d)`` array, and its finite rows.
 
 The statistics of ``np.median(values, axis=0)`` and ``np.percentile(values, q,
 axis=0)`` (linear interpolation), without their fixed cost of tens of
 microseconds a call: recognition takes a dozen of them per recording on
 arrays of a few hundred rows, where that cost is most of the time.
-``recognize.robust`` has the same for 1-D arrays.
+``recognize.robust`` has the same for 1-D arrays. :func:`finite_rows` is
+``np.all(np.isfinite(values), axis=1)`` in a tenth of its time.
 """
 
 from __future__ import annotations
@@ -12,22 +13,48 @@ from __future__ import annotations
 import numpy as np
 
 
+def _columns_as_rows(values: np.ndarray) -> np.ndarray:
+    """``values.T``, each column contiguous: a partition along strided columns of a
+    row-major array costs several times the copy."""
+    return np.ascontiguousarray(np.asarray(values, dtype=float).T)
+
+
 def column_medians(values: np.ndarray) -> np.ndarray:
     """``(d,)`` median of each column of ``values`` ``(N, d)``, ``N >= 1``."""
     n = len(values)
     middle = n // 2
+    parted = np.partition(_columns_as_rows(values), middle, axis=1)
     if n % 2:
-        return np.partition(values, middle, axis=0)[middle]
-    parted = np.partition(values, (middle - 1, middle), axis=0)
-    return 0.5 * (parted[middle - 1] + parted[middle])
+        return parted[:, middle]
+    # The other middle one is the largest of those the partition put below: numpy's
+    # partition at two places along the rows of a 2-D array costs several times one.
+    return 0.5 * (parted[:, :middle].max(axis=1) + parted[:, middle])
 
 
 def column_percentiles(values: np.ndarray, qs) -> np.ndarray:
     """``(len(qs), d)`` percentiles ``qs`` (0 to 100) of each column of ``values``
     ``(N, d)``, ``N >= 1``, interpolated linearly between order statistics."""
-    position = np.asarray(qs, dtype=float) / 100.0 * (len(values) - 1)
-    low = np.floor(position).astype(int)
-    high = np.minimum(low + 1, len(values) - 1)
-    parted = np.partition(values, np.unique(np.concatenate([low, high])), axis=0)
-    fraction = (position - low)[:, None]
-    return parted[low] + fraction * (parted[high] - parted[low])
+    n = len(values)
+    ordered = np.sort(_columns_as_rows(values), axis=1)  # for a few columns no dearer than a partition
+    rows = []
+    for q in qs:
+        position = float(q) / 100.0 * (n - 1)
+        low = int(position)
+        high = min(low + 1, n - 1)
+        rows.append(ordered[:, low] + (position - low) * (ordered[:, high] - ordered[:, low]))
+    return np.array(rows)
+
+
+def finite_rows(values: np.ndarray) -> np.ndarray:
+    """``(N,)`` bool: the rows of ``values`` ``(N, ...)`` with every entry finite.
+
+    By each row's sum as a matrix-vector product: a NaN or an infinity in a row
+    makes its sum non-finite (IEEE arithmetic in BLAS as anywhere), and recorded
+    values are bounded (the readers refuse magnitudes above 1e12), so no sum of
+    finite ones overflows. numpy's reductions along a short axis cost ten times
+    more on the thousand rows of a recording.
+    """
+    values = np.asarray(values, dtype=float)
+    flat = values.reshape(len(values), int(np.prod(values.shape[1:])))
+    with np.errstate(invalid="ignore"):  # inf - inf: a NaN sum, as it should be
+        return np.isfinite(flat @ np.ones(flat.shape[1]))

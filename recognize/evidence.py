@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.column_statistics import finite_rows
 from recognize.quaternions import rotation_vectors
 from recognize.robust import percentile
 from slipkit.core.rotations import angle_between, row_norms
@@ -70,7 +71,8 @@ def _unexplained(jacobian, load, motions):
     friction: the door's hinge, the slip between pads and handle).
     """
     gram = jacobian @ np.swapaxes(jacobian, 1, 2)
-    gram += 1e-12 * np.eye(gram.shape[1])
+    diagonal = np.arange(gram.shape[1])
+    gram[:, diagonal, diagonal] += 1e-12
     stacked = np.stack([load, *motions], axis=2)
     multipliers = np.linalg.solve(gram, jacobian @ stacked)
     free = stacked - np.swapaxes(jacobian, 1, 2) @ multipliers
@@ -79,12 +81,18 @@ def _unexplained(jacobian, load, motions):
     for j in range(1, free.shape[2]):  # Gram–Schmidt over the allowed motions
         direction = free[:, :, j]
         for b in basis:
-            direction = direction - np.sum(direction * b, axis=1, keepdims=True) * b
-        size = np.linalg.norm(direction, axis=1, keepdims=True)
+            direction = direction - _row_dots(direction, b) * b
+        size = np.sqrt(_row_dots(direction, direction))
         direction = np.where(size > 1e-9, direction / np.maximum(size, 1e-300), 0.0)
         basis.append(direction)
-        left = left - np.sum(left * direction, axis=1, keepdims=True) * direction
+        left = left - _row_dots(left, direction) * direction
     return left
+
+
+def _row_dots(a, b):
+    """``(N, 1)`` dot products of the rows of ``a`` and ``b`` (einsum: numpy's sum
+    along a short axis costs several times more)."""
+    return np.einsum("nd,nd->n", a, b)[:, None]
 
 
 def force_residual(model, r_star, force, velocity):
@@ -171,7 +179,7 @@ class Evaluation:
             self.force_among_positions = among_positions[self.force_rows]
             self.force = samples.force[self.force_rows]
             self.force_size = np.maximum(row_norms(self.force), 1e-9)
-        self.wrench_rows = np.flatnonzero(samples.has_wrench & np.isfinite(np.add.reduce(motion.omega, axis=1)))
+        self.wrench_rows = np.flatnonzero(samples.has_wrench & finite_rows(motion.omega))
         self.wrench_among_poses = (np.cumsum(samples.has_pose) - 1)[self.wrench_rows]
 
     def points(self, part) -> np.ndarray:

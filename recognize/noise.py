@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize.column_statistics import column_medians
+from recognize.column_statistics import column_medians, finite_rows
 from recognize.robust import median
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between, row_norms
@@ -89,7 +89,7 @@ def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> f
     :data:`MIN_NOISE_WINDOWS` of those (a blank every 2nd or 3rd row),
     :func:`_gapped_third_difference_sigma` measures across them.
     """
-    valid = np.all(np.isfinite(values), axis=1)
+    valid = finite_rows(values)
     window_ok = valid[:-3] & valid[1:-2] & valid[2:-1] & valid[3:]
     if window_ok.sum() < MIN_NOISE_WINDOWS:
         gapped = _gapped_third_difference_sigma(values, valid, t)
@@ -105,7 +105,7 @@ def third_difference_sigmas(signals, t: np.ndarray | None = None) -> list:
     when all are valid at the same rows, with enough windows, their third
     differences and per-axis medians are taken in one pass over their columns."""
     present = [values for values in signals if values is not None]
-    valid = [np.all(np.isfinite(values), axis=1) for values in present]
+    valid = [finite_rows(values) for values in present]
     if not present or any(not np.array_equal(valid[0], rows) for rows in valid[1:]):
         return [None if values is None else third_difference_sigma(values, t) for values in signals]
     rows = valid[0]
@@ -177,7 +177,7 @@ def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels
     orientation_sigma = None
     if world_R_tong is not None:
         increments = _orientation_increments(world_R_tong)
-        valid = np.all(np.isfinite(increments), axis=1)
+        valid = finite_rows(increments)
         ok = valid[:-2] & valid[1:-1] & valid[2:]
         if ok.sum() >= MIN_NOISE_WINDOWS:
             second = increments[2:] - 2.0 * increments[1:-1] + increments[:-2]
@@ -185,7 +185,7 @@ def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels
             orientation_sigma = float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
         else:
             entries = world_R_tong.reshape(len(world_R_tong), 9)
-            entry_sigma = _gapped_third_difference_sigma(entries, np.all(np.isfinite(entries), axis=1), t)
+            entry_sigma = _gapped_third_difference_sigma(entries, finite_rows(entries), t)
             orientation_sigma = None if entry_sigma is None else float(np.sqrt(1.5) * entry_sigma)
     return NoiseLevels(position_sigma, orientation_sigma, force_sigma, moment_sigma)
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize import engaged as engaged_part
-from recognize.column_statistics import column_percentiles
+from recognize.column_statistics import column_percentiles, finite_rows
 from recognize.exceptions import RecognizeError
 from recognize.noise import ErrorLevels, NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.robust import median
@@ -117,11 +117,7 @@ class Samples:
 
 def rows_finite(values, n):
     """(n,) bool: rows of ``values`` with every entry finite; all False for None."""
-    if values is None:
-        return np.zeros(n, dtype=bool)
-    # A row's sum is finite exactly when every entry is: recorded values are bounded
-    # (the readers refuse magnitudes above 1e12), so no sum of them overflows.
-    return np.isfinite(np.add.reduce(values, axis=1))
+    return np.zeros(n, dtype=bool) if values is None else finite_rows(values)
 
 
 def _motion_size(samples) -> float:

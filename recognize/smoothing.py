@@ -68,7 +68,7 @@ class QuadraticWindows:
         weighted = [weight]
         for _ in range(4):
             weighted.append(weighted[-1] * tau)
-        mu = [np.sum(w, axis=1) for w in weighted]
+        mu = np.stack(weighted) @ np.ones(width)  # (5, m): a product sums the short rows fastest
         # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
         # by cofactors: the quadratic's value at the sample is row0 · b.
         c00 = mu[2] * mu[4] - mu[3] ** 2

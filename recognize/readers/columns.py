@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from recognize.column_statistics import finite_rows
 from recognize.exceptions import RecognizeError
 from recognize.readers.tongs import MAX_ABS_VALUE
 from slipkit.core.validation import MAX_COORDINATE_M
@@ -103,5 +104,5 @@ def check_positions(columns: dict, name: str, rows: np.ndarray) -> None:
 def group(columns: dict, names) -> np.ndarray:
     """(N, k) stack of a column group; a row with any missing cell is all NaN."""
     values = np.stack([columns[column] for column in names], axis=1)
-    values[np.isnan(np.add.reduce(values, axis=1))] = np.nan  # NaN sum: a NaN cell (cells are finite or NaN)
+    values[~finite_rows(values)] = np.nan
     return values

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.column_statistics import finite_rows
 from recognize.exceptions import RecognizeError
 from recognize.readers.columns import check_column_set, check_positions, check_values, group
 from recognize.readers.csv_text import parse_csv_columns
@@ -184,9 +185,9 @@ def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) 
 
 
 def _check_pose_count(position: np.ndarray, quaternion, name: str) -> None:
-    complete = np.isfinite(position).all(axis=1)
+    complete = finite_rows(position)
     if quaternion is not None:
-        complete &= np.isfinite(quaternion).all(axis=1)
+        complete &= finite_rows(quaternion)
     count = int(complete.sum())
     if count < MIN_POSE_SAMPLES:
         what = "position" if quaternion is None else "position and orientation"

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from recognize.column_statistics import column_medians, column_percentiles
+from recognize.column_statistics import column_medians, column_percentiles, finite_rows
 
 
 @pytest.mark.parametrize("rows", [1, 2, 3, 10, 11, 500, 501])
@@ -25,3 +25,17 @@ def test_ties_and_order_do_not_matter():
     np.testing.assert_array_equal(column_medians(values), [2.0, 1.0])
     np.testing.assert_array_equal(column_medians(values[::-1]), [2.0, 1.0])
     np.testing.assert_allclose(column_percentiles(values, [1, 99]), np.percentile(values, [1, 99], axis=0))
+
+
+def test_finite_rows_are_the_rows_without_nan_or_infinity():
+    rng = np.random.default_rng(3)
+    values = rng.normal(size=(200, 3, 3)) * 1e12  # the readers' largest magnitude
+    flat = values.reshape(200, 9)
+    for row, column, bad in [(0, 0, np.nan), (5, 8, np.inf), (6, 4, -np.inf), (199, 2, np.nan)]:
+        flat[row, column] = bad
+    flat[7, :2] = [np.inf, -np.inf]  # opposite infinities: a NaN sum
+    expected = np.all(np.isfinite(flat), axis=1)
+    np.testing.assert_array_equal(finite_rows(values), expected)
+    np.testing.assert_array_equal(finite_rows(flat), expected)
+    np.testing.assert_array_equal(finite_rows(flat[::2, 1:4]), np.all(np.isfinite(flat[::2, 1:4]), axis=1))
+    assert finite_rows(np.zeros((0, 3))).shape == (0,)

@@ -49,15 +49,16 @@ def window_indices(t: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarr
     return lower, upper
 
 
-def linear_velocity(t, r, window_s):
-    """Velocity (m/s) by differences across a centred window of ``window_s``."""
-    lower, upper = window_indices(t, window_s)
+def linear_velocity(t, r, window_s, indices=None):
+    """Velocity (m/s) by differences across a centred window of ``window_s``
+    (``indices``: its ``window_indices``, when already known)."""
+    lower, upper = window_indices(t, window_s) if indices is None else indices
     return (r[upper] - r[lower]) / (t[upper] - t[lower])[:, None]
 
 
-def angular_velocity(t, A, window_s):
+def angular_velocity(t, A, window_s, indices=None):
     """World-frame angular velocity (rad/s) across a centred window."""
-    lower, upper = window_indices(t, window_s)
+    lower, upper = window_indices(t, window_s) if indices is None else indices
     relative = A[upper] @ np.swapaxes(A[lower], 1, 2)
     return rotation_vectors(relative) / (t[upper] - t[lower])[:, None]
 
@@ -140,12 +141,14 @@ class Motion:
     def of(cls, samples, noise, settings) -> "Motion":
         n = len(samples.t)
         velocity, omega = np.full((n, 3), np.nan), np.full((n, 3), np.nan)
-        rows = samples.has_position
-        velocity[rows] = linear_velocity(samples.t[rows], samples.position[rows], settings.velocity_window_s)
+        rows, window_s = samples.has_position, settings.velocity_window_s
+        indices = window_indices(samples.t[rows], window_s)
+        velocity[rows] = linear_velocity(samples.t[rows], samples.position[rows], window_s, indices)
         if samples.has_pose.sum() >= 2:
+            same_rows = np.array_equal(samples.has_pose, rows)  # usually: the windows are the same
             rows = samples.has_pose
-            omega[rows] = angular_velocity(samples.t[rows], samples.world_R_tong[rows],
-                                                    settings.velocity_window_s)
+            omega[rows] = angular_velocity(samples.t[rows], samples.world_R_tong[rows], window_s,
+                                           indices if same_rows else None)
         speed = row_norms(velocity)
         finite = np.isfinite(speed)
         # Fast enough that the direction of motion is known to within a few

@@ -52,19 +52,23 @@ def _model_parameters(model, known):
     return parameters
 
 
-def _rms(values):
-    finite = values[np.isfinite(values)]
-    return float(np.sqrt(np.dot(finite, finite) / finite.size)) if finite.size else None
+def _rms_rows(rows: np.ndarray) -> list:
+    """Root mean square of the finite entries of each row of ``rows`` ``(M, N)``
+    (None for a row without any), all rows at once."""
+    finite = np.isfinite(rows)
+    squares = np.where(finite, rows, 0.0) ** 2 @ np.ones(rows.shape[1])
+    counts = finite @ np.ones(rows.shape[1])
+    return [float(np.sqrt(total / count)) if count else None for total, count in zip(squares, counts)]
 
 
 def _fits(models, residuals, iterations):
+    keys = [key for key in MODEL_KEYS if key in models]
+    rms = {channel: _rms_rows(np.stack([residuals[key][channel] for key in keys])) for channel in ("position", "orientation")}
     fits, known = {}, {}
-    for key in MODEL_KEYS:
-        if key not in models:
-            continue
+    for k, key in enumerate(keys):
         fits[key] = {"parameters": _model_parameters(models[key], known),
-                     "rms_position_m": _rms(residuals[key]["position"]),
-                     "rms_orientation_rad": _rms(residuals[key]["orientation"]),
+                     "rms_position_m": rms["position"][k],
+                     "rms_orientation_rad": rms["orientation"][k],
                      "iterations": int(iterations[key])}
     return fits
 

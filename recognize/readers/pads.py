@@ -119,5 +119,5 @@ def net_wrench_at_grasp(
                           _pad_wrench_map(geometry.right, geometry.grasp_point)])
     tong_wrench = np.hstack([np.asarray(left_wrench, dtype=float), np.asarray(right_wrench, dtype=float)]) @ pads_map
     world_R_tong = np.asarray(world_R_tong, dtype=float)
-    world_wrench = np.einsum("nij,nkj->nki", world_R_tong, tong_wrench.reshape(-1, 2, 3))
+    world_wrench = tong_wrench.reshape(-1, 2, 3) @ np.swapaxes(world_R_tong, 1, 2)  # each row turned by its R
     return world_wrench[:, 0], world_wrench[:, 1]

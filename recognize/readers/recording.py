@@ -155,7 +155,9 @@ def _grasp_pose(columns: dict, geometry: TongGeometry, notes: list):
     world_R_tong = matrices_from_quaternions(quaternion)
     if np.all(grasp_point == 0.0):  # the tracked point itself: placed even without orientation
         return tong_position, quaternion, world_R_tong
-    return tong_position + world_R_tong @ grasp_point, quaternion, world_R_tong
+    # One matrix-vector product over the stacked rows: a stack of 3 x 3 products costs ten times more.
+    world_grasp_offset = (world_R_tong.reshape(-1, 3) @ grasp_point).reshape(-1, 3)
+    return tong_position + world_grasp_offset, quaternion, world_R_tong
 
 
 def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) -> dict:

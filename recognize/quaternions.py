@@ -22,6 +22,8 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
     ``(..., 3, 3)``, with scipy's choice of sign (that of the largest component's
     formula: no sign is flipped afterwards)."""
     R = np.asarray(world_R_b, dtype=float)
+    if R.ndim == 2:  # one matrix: plain floats cost a tenth of the array path
+        return _quaternion_of_one(R.tolist())
     shape = R.shape[:-2]
     R = R.reshape(-1, 9)
     trace = R[:, 0] + R[:, 4] + R[:, 8]
@@ -45,6 +47,24 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
         quaternion[rows, 3] = m[:, k, j] - m[:, j, k]
     quaternion /= np.sqrt(np.einsum("ij,ij->i", quaternion, quaternion))[:, None]
     return quaternion.reshape(shape + (4,))
+
+
+def _quaternion_of_one(m: list) -> np.ndarray:
+    """``quaternions_from_matrices`` of one matrix given as nested lists."""
+    trace = m[0][0] + m[1][1] + m[2][2]
+    decision = [m[0][0], m[1][1], m[2][2], trace]
+    choice = decision.index(max(decision))  # the first largest, as argmax
+    if choice == 3:
+        q = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], 1.0 + trace]
+    else:
+        i, j, k = choice, (choice + 1) % 3, (choice + 2) % 3
+        q = [0.0] * 4
+        q[i] = 1.0 - trace + 2.0 * m[i][i]
+        q[j] = m[j][i] + m[i][j]
+        q[k] = m[k][i] + m[i][k]
+        q[3] = m[k][j] - m[j][k]
+    quaternion = np.array(q)
+    return quaternion / np.sqrt(quaternion @ quaternion)
 
 
 def rotation_vectors(world_R_b: np.ndarray) -> np.ndarray:

@@ -127,20 +127,20 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
 
 def _count(values, level):
     """(exceedances, samples evaluated) of one residual channel."""
-    evaluated = np.isfinite(values)
-    return int(np.sum(values[evaluated] > level)), int(evaluated.sum())
+    # NaN (not evaluated) compares False, so no sample is picked first.
+    return int(np.count_nonzero(values > level)), int(np.count_nonzero(np.isfinite(values)))
 
 
 def _base_counts(residuals, samples, levels):
     """Exceedances of E_r and E_f per base model (the paper's base criterion)."""
     counts = {}
+    if samples.force is not None:
+        limit = np.maximum(levels.force_ratio * row_norms(samples.force), levels.force_N or 0.0)
     for b in BASES:
         res = residuals[f"{b}/free"]
         entry = {"position": _count(res["position"], levels.position_m)[0], "force": 0}
         if samples.force is not None:
-            evaluated = np.isfinite(res["force_N"])
-            limit = np.maximum(levels.force_ratio * row_norms(samples.force), levels.force_N or 0.0)
-            entry["force"] = int(np.sum(res["force_N"][evaluated] > limit[evaluated]))
+            entry["force"] = int(np.count_nonzero(res["force_N"] > limit))  # NaN: not evaluated, never above
         entry["total"] = entry["position"] + entry["force"]
         counts[b] = entry
     return counts
@@ -191,7 +191,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     prepared = prepare(recording, settings, engaged)
     raw, raw_noise, glitches, noise = prepared.raw, prepared.raw_noise, prepared.glitches, prepared.noise
     part, samples, extent = prepared.part, prepared.samples, prepared.extent
-    levels = ErrorLevels.from_noise(noise, extent, turning.turn(samples), settings)
+    turn_rad = turning.turn(samples)
+    levels = ErrorLevels.from_noise(noise, extent, turn_rad, settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
     raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
@@ -229,7 +230,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
         p_turn = tracker.turn_probabilities(measured, settings)
         if base != "axial" and samples.has_pose.sum() >= 10:
-            p_turn = selection.still_probabilities(turning.turn(samples), levels.orientation_rad)
+            # samples are replaced (allow_for_tracker) only on the axial base: the turn measured above
+            p_turn = selection.still_probabilities(turn_rad, levels.orientation_rad)
         probabilities = selection.combine(selection.combine(p_residual, p_friction), p_turn)
         interaction = selection.choose_interaction(probabilities)
 

@@ -27,6 +27,9 @@ def test_quaternions_and_rotation_vectors_are_scipys(angles):
                                atol=1e-15)
     np.testing.assert_allclose(rotation_vectors(matrices), Rotation.from_matrix(matrices).as_rotvec(),
                                rtol=1e-12, atol=1e-15)
+    for matrix in matrices[:60]:  # one matrix at a time: the plain-float path
+        np.testing.assert_allclose(quaternions_from_matrices(matrix), Rotation.from_matrix(matrix).as_quat(),
+                                   atol=1e-15)
 
 
 def test_the_rotation_vector_turns_back_into_the_matrix():

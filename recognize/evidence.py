@@ -75,7 +75,7 @@ def _unexplained(jacobian, load, motions):
     diagonal = np.arange(gram.shape[1])
     gram[:, diagonal, diagonal] += 1e-12
     stacked = np.stack([load, *motions], axis=2)
-    multipliers = np.linalg.solve(gram, jacobian @ stacked)
+    multipliers = _solve(gram, jacobian @ stacked)
     free = stacked - np.swapaxes(jacobian, 1, 2) @ multipliers
     left = free[:, :, 0]
     basis = []
@@ -88,6 +88,22 @@ def _unexplained(jacobian, load, motions):
         basis.append(direction)
         left = left - _row_dots(left, direction) * direction
     return left
+
+
+def _solve(gram, rhs):
+    """``np.linalg.solve(gram, rhs)`` for stacks of symmetric positive definite
+    ``gram`` ``(N, k, k)``: by the closed-form inverse for k <= 2 (the position
+    constraints of the bases: one LAPACK call per sample costs ten times more),
+    by LAPACK otherwise."""
+    k = gram.shape[1]
+    if k == 1:
+        return rhs / gram
+    if k == 2:
+        a, b, c = gram[:, 0, 0, None], gram[:, 0, 1, None], gram[:, 1, 1, None]
+        determinant = a * c - b * b  # > 0: positive definite (regularised)
+        first, second = rhs[:, 0], rhs[:, 1]
+        return np.stack([(c * first - b * second) / determinant, (a * second - b * first) / determinant], axis=1)
+    return np.linalg.solve(gram, rhs)
 
 
 def _row_dots(a, b):

@@ -264,3 +264,14 @@ def test_forces_of_the_free_models_in_one_batch_are_each_models_own():
         alone = np.linalg.norm(evidence.force_residual(model, r_star, samples.force, motion.velocity), axis=1)
         np.testing.assert_allclose(out[key]["force_N"], alone, rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(out[key]["force"], alone / np.linalg.norm(samples.force, axis=1), rtol=1e-9)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_the_small_solve_is_lapacks(k):
+    """evidence._solve's closed forms against np.linalg.solve, also with a zero (padded) row."""
+    rng = np.random.default_rng(k)
+    jacobian = rng.normal(size=(50, k, 3))
+    jacobian[:5, -1] = 0.0  # a padded row: regularised only
+    gram = jacobian @ np.swapaxes(jacobian, 1, 2) + 1e-12 * np.eye(k)
+    rhs = rng.normal(size=(50, k, 2))
+    np.testing.assert_allclose(evidence._solve(gram, rhs), np.linalg.solve(gram, rhs), rtol=1e-9, atol=1e-12)

@@ -10,10 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, RigidAxial, SlipAxis
 from recognize.models.orientation_parts import FixedOrientation
+from recognize.quaternions import quaternions_from_matrices
+from recognize.robust import median, percentile
 from slipkit.core.constraints import CONSTRAINTS
 from slipkit.core.demonstration import Demonstration
 from slipkit.core.result import Result
@@ -26,7 +27,7 @@ def _listed(vector):
 
 
 def _quaternion(matrix):
-    return _listed(Rotation.from_matrix(matrix).as_quat())
+    return _listed(quaternions_from_matrices(matrix))
 
 
 def _model_parameters(model, known):
@@ -51,19 +52,23 @@ def _model_parameters(model, known):
     return parameters
 
 
-def _rms(values):
-    finite = values[np.isfinite(values)]
-    return float(np.sqrt(np.mean(finite**2))) if finite.size else None
+def _rms_rows(rows: np.ndarray) -> list:
+    """Root mean square of the finite entries of each row of ``rows`` ``(M, N)``
+    (None for a row without any), all rows at once."""
+    finite = np.isfinite(rows)
+    squares = np.where(finite, rows, 0.0) ** 2 @ np.ones(rows.shape[1])
+    counts = finite @ np.ones(rows.shape[1])
+    return [float(np.sqrt(total / count)) if count else None for total, count in zip(squares, counts)]
 
 
 def _fits(models, residuals, iterations):
+    keys = [key for key in MODEL_KEYS if key in models]
+    rms = {channel: _rms_rows(np.stack([residuals[key][channel] for key in keys])) for channel in ("position", "orientation")}
     fits, known = {}, {}
-    for key in MODEL_KEYS:
-        if key not in models:
-            continue
+    for k, key in enumerate(keys):
         fits[key] = {"parameters": _model_parameters(models[key], known),
-                     "rms_position_m": _rms(residuals[key]["position"]),
-                     "rms_orientation_rad": _rms(residuals[key]["orientation"]),
+                     "rms_position_m": rms["position"][k],
+                     "rms_orientation_rad": rms["orientation"][k],
                      "iterations": int(iterations[key])}
     return fits
 
@@ -77,7 +82,7 @@ def _demonstration(base_part, samples, weights) -> Demonstration:
     start = None
     if samples.world_R_tong is not None and samples.has_pose.any():
         first = np.flatnonzero(samples.has_pose)[0]
-        start = Rotation.from_matrix(samples.world_R_tong[first]).as_quat()
+        start = quaternions_from_matrices(samples.world_R_tong[first])
     return Demonstration(samples.t[rows], coordinate, base_part.coordinate_kind, start)
 
 
@@ -86,10 +91,10 @@ def _friction(recording, mu_k):
         return None
     valid = mu_k[np.isfinite(mu_k)]
     grip = recording.grip_force[np.isfinite(recording.grip_force)]
-    return {"mu_k_median": float(np.median(valid)), "mu_k_mean": float(valid.mean()),
-            "mu_k_std": float(valid.std()), "mu_k_q25": float(np.percentile(valid, 25)),
-            "mu_k_q75": float(np.percentile(valid, 75)),
-            "grip_force_median_N": float(np.median(grip)) if grip.size else None,
+    q25, q50, q75 = percentile(valid, [25.0, 50.0, 75.0])  # one partition for the three
+    return {"mu_k_median": float(q50), "mu_k_mean": float(valid.mean()),
+            "mu_k_std": float(valid.std()), "mu_k_q25": float(q25), "mu_k_q75": float(q75),
+            "grip_force_median_N": median(grip) if grip.size else None,
             "samples": int(valid.size)}
 
 

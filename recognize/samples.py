@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize import engaged as engaged_part
+from recognize.column_statistics import column_percentiles, finite_rows
 from recognize.exceptions import RecognizeError
 from recognize.noise import ErrorLevels, NoiseLevels, estimate_noise, glitch_mask, third_difference_sigma
 from recognize.robust import median
@@ -47,10 +48,10 @@ class Samples:
     @classmethod
     def build(cls, t, position, world_R_tong, force, moment, quaternion) -> "Samples":
         n = len(t)
-        has_position = np.all(np.isfinite(position), axis=1)
+        has_position = rows_finite(position, n)
         has_pose = np.zeros(n, dtype=bool)
         if world_R_tong is not None:
-            has_pose = has_position & np.all(np.isfinite(world_R_tong.reshape(n, 9)), axis=1)
+            has_pose = has_position & rows_finite(world_R_tong.reshape(n, 9), n)
         has_force = has_position & rows_finite(force, n)
         has_wrench = has_pose & has_force & rows_finite(moment, n)
         return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
@@ -61,8 +62,10 @@ class Samples:
         def pick(values):
             return None if values is None else values[rows]
 
-        return Samples.build(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
-                              pick(self.moment), pick(self.quaternion))
+        # Which evidence a row gives is the row's own: the masks are picked, not measured again.
+        return Samples(self.t[rows], self.position[rows], pick(self.world_R_tong), pick(self.force),
+                       pick(self.moment), self.has_position[rows], self.has_pose[rows], self.has_force[rows],
+                       self.has_wrench[rows], pick(self.quaternion))
 
     def orientation_advanced(self, lag_s: float) -> "Samples":
         """These samples with each orientation replaced by the one reported
@@ -81,51 +84,62 @@ class Samples:
         # the grid move the row to the nearest one with data instead of losing it.
         at = evaluation_rows(self.t, window_s, self.has_pose if self.world_R_tong is not None else self.has_position)
 
-        windows = {}  # by the rows used: channels measured at the same rows share their windows
-
-        def smooth(values, rows):
-            if values is None:
-                return None, 1.0
-            used = rows & ~glitches
-            key = used.tobytes()
-            if key not in windows:
-                windows[key] = QuadraticWindows(self.t, used, window_s, at)
-            result, gain = windows[key].smooth(values)
+        # Channels measured at the same rows (usually all of them) share one window set
+        # and are smoothed as the columns of one array.
+        channels = {"position": (self.position, self.has_position), "orientation": (self.quaternion, self.has_pose),
+                    "force": (self.force, self.has_force), "moment": (self.moment, self.has_wrench)}
+        if self.world_R_tong is None:
+            channels["orientation"] = (None, None)
+        by_rows = {}
+        for name, (values, rows) in channels.items():
+            if values is not None:
+                used = rows & ~glitches
+                by_rows.setdefault(used.tobytes(), (used, []))[1].append(name)
+        out = {name: None for name in channels}
+        gains = {name: 1.0 for name in channels}
+        for used, names in by_rows.values():
+            result, gain = QuadraticWindows(self.t, used, window_s, at).smooth(
+                np.concatenate([channels[name][0] for name in names], axis=1))
             kept = used[at]
-            return result, median(gain[kept]) if kept.any() else 1.0
-
-        position, g_position = smooth(self.position, self.has_position)
-        world_R_tong, g_orientation = None, 1.0
-        if self.world_R_tong is not None:
-            flat, g_orientation = smooth(self.quaternion, self.has_pose)
+            shared_gain = median(gain[kept]) if kept.any() else 1.0
+            columns = np.cumsum([0] + [channels[name][0].shape[1] for name in names])
+            for name, first, last in zip(names, columns[:-1], columns[1:]):
+                out[name], gains[name] = np.ascontiguousarray(result[:, first:last]), shared_gain
+        position, flat, force, moment = out["position"], out["orientation"], out["force"], out["moment"]
+        world_R_tong = None
+        if flat is not None:
             flat = unit(flat)  # an average of unit quaternions is shorter than one
             world_R_tong = matrices_from_quaternions(flat)
-        force, g_force = smooth(self.force, self.has_force)
-        moment, g_moment = smooth(self.moment, self.has_wrench)
         smoothed = Samples.build(self.t[at], position, world_R_tong, force, moment,
                                   None if world_R_tong is None else flat)
-        return smoothed, {"position": g_position, "orientation": g_orientation,
-                          "force": g_force, "moment": g_moment}
+        return smoothed, gains
 
 
 def rows_finite(values, n):
     """(n,) bool: rows of ``values`` with every entry finite; all False for None."""
-    return np.zeros(n, dtype=bool) if values is None else np.all(np.isfinite(values), axis=1)
+    return np.zeros(n, dtype=bool) if values is None else finite_rows(values)
 
 
-def _extent(recording, samples, noise, settings) -> float:
-    """Size of the motion (m): the diagonal of the box holding 98 % of the
-    grasp positions; an error when it is no more than noise."""
-    r = samples.position[samples.has_position]
-    low, high = np.percentile(r, [1, 99], axis=0)
-    extent = float(np.linalg.norm(high - low))
-    needed = max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
-    if extent < needed:
+def _motion_size(samples) -> float:
+    """The diagonal (m) of the box holding 98 % of the grasp positions."""
+    low, high = column_percentiles(samples.position[samples.has_position], [1, 99])
+    return float(np.linalg.norm(high - low))
+
+
+def _needed_motion(noise, settings) -> float:
+    """The least motion (m) recognition needs: more than noise."""
+    return max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
+
+
+def _extent(recording, size, noise, settings) -> float:
+    """``size`` (m, ``_motion_size``) as the size of the motion; an error when it is
+    no more than noise."""
+    needed = _needed_motion(noise, settings)
+    if size < needed:
         raise RecognizeError(
-            f"{recording.path}: nothing moved: the grasp point stays within {extent * 1e3:.1f} mm "
+            f"{recording.path}: nothing moved: the grasp point stays within {size * 1e3:.1f} mm "
             f"(at least {needed * 1e3:.1f} mm of motion is needed)")
-    return extent
-
+    return size
 
 
 def _engaged(recording, samples, levels, settings, given):
@@ -140,27 +154,21 @@ def _engaged(recording, samples, levels, settings, given):
     return engaged_part.from_motion(samples.t, samples.position, samples.has_position, levels.position_m, settings)
 
 
-def _enough(samples, noise, settings) -> bool:
-    """Whether ``samples`` hold at least 10 positions and more motion than ``_extent`` needs."""
-    r = samples.position[samples.has_position]
-    if len(r) < 10:
-        return False
-    low, high = np.percentile(r, [1, 99], axis=0)
-    return float(np.linalg.norm(high - low)) >= max(settings.min_motion_m, settings.min_motion_sigmas * noise.position_m)
-
-
 def _engaged_samples(recording, whole, noise, settings, given):
-    """The engaged part and the smoothed samples in it."""
-    levels = ErrorLevels.from_noise(noise, _extent(recording, whole, noise, settings), 0.0, settings)
+    """The engaged part, the smoothed samples in it and the size of their motion (m)."""
+    whole_size = _motion_size(whole)
+    levels = ErrorLevels.from_noise(noise, _extent(recording, whole_size, noise, settings), 0.0, settings)
     part = _engaged(recording, whole, levels, settings, given)
     samples = whole.subset(part.rows(whole.t))
-    if part.method != "given" and not _enough(samples, noise, settings):
+    enough_rows = samples.has_position.sum() >= 10
+    size = _motion_size(samples) if enough_rows else 0.0
+    if part.method != "given" and (not enough_rows or size < _needed_motion(noise, settings)):
         # A found part too short or too still to recognize is no engaged part: use everything.
-        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole
-    if samples.has_position.sum() < 10:
+        return engaged_part.Engaged(float(whole.t[0]), float(whole.t[-1]), "whole"), whole, whole_size
+    if not enough_rows:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position "
                              f"between {part.t_start:g} and {part.t_end:g} s")
-    return part, samples
+    return part, samples, size
 
 
 
@@ -199,5 +207,5 @@ def prepare(recording, settings: Settings, engaged=None) -> Prepared:
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)
     whole, gains = raw.smoothed(glitches, settings.smoothing_window_s)
     noise = raw_noise.scaled(gains)
-    part, samples = _engaged_samples(recording, whole, noise, settings, engaged)
-    return Prepared(raw, raw_noise, glitches, noise, part, samples, _extent(recording, samples, noise, settings))
+    part, samples, size = _engaged_samples(recording, whole, noise, settings, engaged)
+    return Prepared(raw, raw_noise, glitches, noise, part, samples, _extent(recording, size, noise, settings))

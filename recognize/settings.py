@@ -154,7 +154,7 @@ class Settings:
         to decide by (one line each)."""
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            valid = RANGES.get(f.name, Range(0.0, float("inf"), high_open=True))
+            valid = RANGES.get(f.name, _NON_NEGATIVE)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not valid.holds(value):
                 raise RecognizeError(f"setting '{f.name}': must be a finite number in {valid}, got {value!r}",
                                      key=f.name)
@@ -197,9 +197,13 @@ class Settings:
 
     def to_dict(self) -> dict:
         """Every setting by name (the result's ``settings``)."""
-        return dataclasses.asdict(self)
+        # Every field is a plain number (``__post_init__``): no deep copy as ``asdict`` makes.
+        values = self.__dict__
+        return {name: values[name] for name in _FIELD_NAMES}
 
 
+_FIELD_NAMES = tuple(f.name for f in dataclasses.fields(Settings))
+_NON_NEGATIVE = Range(0.0, float("inf"), high_open=True)  # a setting without a range of its own
 _SIGMAS = Range(0.0, 100.0)  # noise multiples: beyond 100 no sample ever counts
 _FRACTION = Range(0.0, 1.0)
 _RATIO = Range(0.0, 100.0)

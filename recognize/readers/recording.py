@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recognize.column_statistics import finite_rows
 from recognize.exceptions import RecognizeError
 from recognize.readers.columns import check_column_set, check_positions, check_values, group
 from recognize.readers.csv_text import parse_csv_columns
@@ -131,13 +132,11 @@ class Recording:
 
 def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
     """Renormalise, mark near-zero ones missing (NaN), flip signs so that q·q_prev >= 0."""
-    # Scaled by the largest component first so that huge values cannot overflow.
-    scale = np.max(np.abs(quaternion), axis=1, keepdims=True)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        scaled = quaternion / scale
-        norm = np.linalg.norm(scaled, axis=1) * scale[:, 0]
-        unit = scaled / np.linalg.norm(scaled, axis=1, keepdims=True)
+    # No overflow or harmful underflow: components are within MAX_ABS_VALUE (check_values),
+    # and squares of ones too small to matter make a norm below MIN_QUATERNION_NORM anyway.
+    norm = np.sqrt(np.einsum("ij,ij->i", quaternion, quaternion))
     valid = norm >= MIN_QUATERNION_NORM  # False for NaN rows too
+    unit = quaternion / np.where(valid, norm, 1.0)[:, None]
     result = np.full_like(quaternion, np.nan)
     kept = unit[valid]
     if len(kept) > 1:
@@ -160,7 +159,9 @@ def _grasp_pose(columns: dict, geometry: TongGeometry, notes: list):
     world_R_tong = matrices_from_quaternions(quaternion)
     if np.all(grasp_point == 0.0):  # the tracked point itself: placed even without orientation
         return tong_position, quaternion, world_R_tong
-    return tong_position + world_R_tong @ grasp_point, quaternion, world_R_tong
+    # One matrix-vector product over the stacked rows: a stack of 3 x 3 products costs ten times more.
+    world_grasp_offset = (world_R_tong.reshape(-1, 3) @ grasp_point).reshape(-1, 3)
+    return tong_position + world_grasp_offset, quaternion, world_R_tong
 
 
 def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) -> dict:
@@ -190,9 +191,9 @@ def _wrenches(columns: dict, geometry: TongGeometry, world_R_tong, notes: list) 
 
 
 def _check_pose_count(position: np.ndarray, quaternion, name: str) -> None:
-    complete = np.isfinite(position).all(axis=1)
+    complete = finite_rows(position)
     if quaternion is not None:
-        complete &= np.isfinite(quaternion).all(axis=1)
+        complete &= finite_rows(quaternion)
     count = int(complete.sum())
     if count < MIN_POSE_SAMPLES:
         what = "position" if quaternion is None else "position and orientation"

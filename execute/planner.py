@@ -41,7 +41,9 @@ from execute.checks.constraint import ConstraintCheck
 from execute.checks.environment import EnvironmentClearanceCheck
 from execute.checks.grip import GripCheck
 from execute.checks.joint_limits import JointLimitCheck
+from execute.checks.pull_cone import PullConeCheck
 from execute.checks.self_collision import SelfCollisionCheck
+from execute.checks.slip_hand import SlipHandStillCheck
 from execute.checks.timing import TimingCheck
 from execute.constraint_check import checked_against_result
 from execute.environment import Environment, environment_for
@@ -258,7 +260,8 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
     environment = EnvironmentClearanceCheck(settings.collision_resolution_rad)
     contacts = self_collision.failures(candidate) + environment.failures(candidate)
     failures = sorted(contacts + [failure for check in (ConstraintCheck(), TimingCheck(), JointLimitCheck(),
-                                                        GripCheck()) for failure in check.failures(candidate)],
+                                                        GripCheck(), PullConeCheck(), SlipHandStillCheck())
+                                   for failure in check.failures(candidate)],
                       key=lambda failure: failure.sample)
     checked_s = time.perf_counter() - started
 

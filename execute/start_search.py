@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from execute.knots import knot_indices, progress
+from execute.pull_cone import cone_ranked
 from execute.settings import PlanSettings
 from execute.strategies import Strategy
 from execute.task import BaseTask, Task
@@ -166,6 +167,8 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     scored, dropped = [], []
     tried = 0
     grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
+    if strategy.name == "slip":  # the pull's line within atan(mu) of the finger travel first
+        grasps = cone_ranked(grasps, btask, arm.tool_finger_axis, settings.grip)
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]

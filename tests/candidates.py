@@ -24,10 +24,11 @@ DOOR = dict(radius=0.3, degrees=90, center=(0.55, 0.0, 0.45))
 
 
 def door_candidate(arm, strategy: str = "slip", settings: PlanSettings | None = None,
-                   environment: bool = True) -> Candidate:
-    """The door (slip by default) planned from its best start with the base at :data:`BASE`."""
+                   environment: bool = True, door: dict | None = None) -> Candidate:
+    """The door (slip by default; :data:`DOOR` unless ``door`` says otherwise) planned from
+    its best start with the base at :data:`BASE`."""
     settings = settings or PlanSettings(world_T_base=BASE)
-    result = make_door_result(**DOOR)
+    result = make_door_result(**(door or DOOR))
     task = task_from_result(result, settings.rate_hz)
     contact = (EnvironmentCheck(arm, environment_for(task, result, settings.environment_settings), BASE)
                if environment else None)

@@ -11,7 +11,10 @@ s it finds, first sample first; empty when it passes:
   position, velocity, acceleration (and jerk) limits;
 - :class:`~execute.checks.self_collision.SelfCollisionCheck` the arm clear of itself;
 - :class:`~execute.checks.environment.EnvironmentClearanceCheck` the arm clear of the obstacles;
-- :class:`~execute.checks.grip.GripCheck` a grip force that holds the handle, within the rating.
+- :class:`~execute.checks.grip.GripCheck` a grip force that holds the handle, within the rating;
+- :class:`~execute.checks.pull_cone.PullConeCheck` (slip) the pull within ``atan(mu)`` of the finger
+  travel wherever the handle turns in the hand (:mod:`execute.pull_cone`);
+- :class:`~execute.checks.slip_hand.SlipHandStillCheck` (slip) the hand still about the slip axis.
 
 The last check, against the result's own constraint, is
 :mod:`execute.constraint_check`.

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from execute.physics.formulas import window
-from execute.physics.planned import turn_about
+from execute.pull_cone import turn_about
 from execute.physics.simulate import settle
 
 

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from execute.physics.planned import turn_about
+from execute.pull_cone import turn_about
 
 
 def _rotation_about(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:

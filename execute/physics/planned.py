@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from execute.exceptions import ExecuteError
+from execute.pull_cone import turn_about
 from slipkit.core.validation import check_trajectory
 
 
@@ -52,17 +53,6 @@ class PlannedMotion:
     def hand_turn_rad(self, world_axis: np.ndarray) -> np.ndarray:
         """(N,) the tool's turn about ``world_axis`` since the first sample, rad (signed)."""
         return turn_about(self.world_T_tool[:, :3, :3], world_axis)
-
-
-def turn_about(world_R: np.ndarray, world_axis: np.ndarray) -> np.ndarray:
-    """(N,) signed angle (rad) about ``world_axis`` of each rotation (N, 3, 3)
-    relative to the first: the twist part of ``R_k R_0^T``, unwrapped."""
-    from scipy.spatial.transform import Rotation
-
-    relative = Rotation.from_matrix(world_R) * Rotation.from_matrix(world_R[0]).inv()
-    quat = relative.as_quat()                       # x, y, z, w
-    twist = 2.0 * np.arctan2(quat[:, :3] @ world_axis, quat[:, 3])
-    return np.unwrap(twist)
 
 
 def _pose(pose: dict) -> np.ndarray:

@@ -1,0 +1,53 @@
+"""Check: a slip plan's pull stays within atan(mu) of the finger travel wherever the handle turns in the hand."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from execute.problem import Candidate
+from execute.pull_cone import PullCone, line_angles, pull_forces, pull_sweep, turn_about, turning_samples
+from execute.trajectory import Failure
+
+
+def plan_cone(candidate: Candidate) -> PullCone:
+    """The pull against the finger travel along ``candidate``'s timed path (:mod:`execute.pull_cone`).
+
+    Base frame throughout: the pull from the task's path (the mechanism's motion; the fine
+    pass follows it within the tolerance, and its sub-millimetre misses would be taken for
+    turns of the tangent where the hand comes to rest) at the plan's times; the finger
+    travel from the fine pass's tool rotations; the handle's turn in the hand
+    is the twist about the tool's slip axis of ``tool_R_handle[k] = R_tool[k]^T
+    R_handle[k] R_tool[0]`` (the handle held along the slip axis at the start).
+    """
+    problem, fine, grip = candidate.problem, candidate.fine, candidate.grip
+    arm, settings = problem.arm, problem.settings.grip
+    tool_slip_axis = np.asarray(candidate.start.tool_slip_axis, float)
+    tool_R_handle = fine.R.transpose(0, 2, 1) @ problem.btask.R_handle @ fine.R[0]
+    turning = turning_samples(candidate.t, turn_about(tool_R_handle, tool_slip_axis))
+    pulls = pull_forces(candidate.t, problem.btask.positions, settings.load_force_N, settings.handle_mass_kg)
+    angle = line_angles(pulls, fine.R @ arm.tool_finger_axis)
+    sweep = pull_sweep(pulls[turning], fine.R[0] @ tool_slip_axis)
+    return PullCone(angle, turning, grip.mu, sweep)
+
+
+class PullConeCheck:
+    """Slip plans only: a rigid grasp does not let the handle turn, so static friction holds
+    a pull in any direction up to the grip's rating (:class:`~execute.checks.grip.GripCheck`)."""
+
+    def failures(self, candidate: Candidate) -> list[Failure]:
+        if candidate.problem.strategy.name != "slip":
+            return []
+        cone = plan_cone(candidate)
+        outside = np.flatnonzero(cone.outside)
+        if len(outside) == 0:
+            return []
+        k, task, (worst, angle) = int(outside[0]), candidate.problem.task, cone.largest
+        percent = 100.0 * worst / max(len(cone.angle) - 1, 1)
+        why = (f"the pull on the turning handle lies {math.degrees(cone.angle[k]):.1f} deg from the finger "
+               f"travel (up to {math.degrees(angle):.1f} deg, at {percent:.0f}% of the path), beyond "
+               f"atan(mu) = {math.degrees(cone.limit):.1f} deg (mu {cone.mu:.3g}, {candidate.grip.mu_source}): "
+               f"flat pads let it slide out; the pull sweeps {math.degrees(cone.sweep):.0f} deg, a still hand "
+               f"holds at most 2 atan(mu) = {math.degrees(2 * cone.limit):.0f} deg")
+        return [Failure(k, float(candidate.t[k]), task.describe_sample(k), why)]

@@ -1,0 +1,194 @@
+"""The pull on a turning handle against the finger travel: the cone a slip grasp must keep.
+
+While a handle turns about its own axis between two flat pads, both pads slide, in
+opposite directions: their friction adds up to the couple ``2 mu N r`` and cancels as a
+force. What is left to pass a pull ``f`` is the pads' normal forces, along the finger
+travel ``y``, and the difference of the two pads' friction, ``mu |f . y|``, across it.
+So the grasp holds only while the pull's line stays within ``atan(mu)`` of the finger
+travel (``|f_plane| <= mu |f . y|``); a pull further over rolls the handle along one pad
+or slides it out (docs/physics.md; MuJoCo shows it in tests/execute/physics/test_spin.py).
+A handle that does not turn in the hand is held by static friction in any direction,
+up to ``2 mu N`` (execute.grip), so the cone applies only where it turns.
+
+**The pull.** ``f = F_load t + m_handle a``: the mechanism's resistance ``F_load``
+(execute.grip's load) along the path's tangent ``t``, because a hinge's or a slide's
+friction acts along its own motion and its joint takes every force across it; plus the
+handle's inertia along the path's acceleration ``a`` (its centripetal part is below 1 %
+of ``F_load`` at the benchmark's speeds). Only the pull's line matters: a pull along
+``-y`` is carried by the other pad.
+
+A slip plan keeps the hand still while a door turns the pull with it, so the pull sweeps
+the door's opening ``D`` past a finger travel that stays put: the best grasp
+(:func:`centred_finger_axis`) puts the finger travel in the middle of the sweep and still
+has the pull ``D / 2`` off it at the ends. A door opening more than ``2 atan(mu)``
+(60 deg at mu 0.58) or a crank (the pull sweeps 360 deg) cannot be turned by slip between
+flat pads; a drawer's pull does not turn (and its handle does not turn in the hand).
+
+Vectors are in one frame (the arm's base frame in the planner); angles in rad.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from execute.grip import GripSettings
+from slipkit.core.rotations import cross, perpendicular, rotations_about_axis, unit
+
+#: Slower than this the handle's turn in the hand (rad/s) counts as held, not turning:
+#: ten times the creep the rollout measures with the pads holding (0.1 deg/s).
+TURNING_RATE = math.radians(1.0)
+
+
+@dataclass(frozen=True)
+class PullCone:
+    """The pull's line against the finger travel at each sample of a plan."""
+
+    angle: np.ndarray      # (N,) rad, between the pull's line and the finger travel
+    turning: np.ndarray    # (N,) bool: the handle turns in the hand there
+    mu: float              # the pads' friction coefficient the plan uses
+    sweep: float           # rad, how far the pull turns about the handle axis while the handle turns
+
+    @property
+    def limit(self) -> float:
+        """``atan(mu)``, rad: the largest angle the turning grasp holds."""
+        return math.atan(self.mu)
+
+    @property
+    def outside(self) -> np.ndarray:
+        """(N,) bool: the handle turns and the pull lies beyond the limit."""
+        return self.turning & (self.angle > self.limit)
+
+    @property
+    def largest(self) -> tuple[int, float]:
+        """(sample, angle in rad) of the largest angle while the handle turns; (0, 0.0) if it never does."""
+        if not self.turning.any():
+            return 0, 0.0
+        k = int(np.argmax(np.where(self.turning, self.angle, -1.0)))
+        return k, float(self.angle[k])
+
+
+def pull_forces(t: np.ndarray, positions: np.ndarray, load_force_N: float, handle_mass_kg: float) -> np.ndarray:
+    """(N, 3) the pull the hand passes to the handle, N: ``F_load t + m a`` (module docstring).
+
+    ``t`` (N,) s, ``positions`` (N, 3) m, the grasp point. Where the point is at rest the
+    tangent is the nearest moving sample's (the mechanism still resists there).
+    """
+    if len(t) < 2:
+        return np.zeros((len(t), 3))
+    velocity = np.gradient(positions, t, axis=0)
+    speed = np.linalg.norm(velocity, axis=1)
+    moving = np.flatnonzero(speed > 1e-9 * max(float(speed.max()), 1e-300))
+    if len(moving) == 0:
+        return np.zeros_like(positions)
+    nearest = moving[np.clip(np.searchsorted(moving, np.arange(len(t))), 0, len(moving) - 1)]
+    tangent = velocity[nearest] / speed[nearest, None]
+    acceleration = np.gradient(velocity, t, axis=0) if len(t) > 2 else np.zeros_like(positions)
+    return load_force_N * tangent + handle_mass_kg * acceleration
+
+
+def line_angles(pulls: np.ndarray, finger_axes: np.ndarray) -> np.ndarray:
+    """(N,) rad in [0, pi/2]: the angle between each pull's line and the finger travel
+    (rows of (N, 3) or one (3,) axis); 0 where there is no pull."""
+    size = np.linalg.norm(pulls, axis=1)
+    cosine = np.abs(np.sum(pulls * finger_axes, axis=-1)) / np.where(size > 0, size, 1.0)
+    return np.where(size > 0, np.arccos(np.clip(cosine, 0.0, 1.0)), 0.0)
+
+
+def turn_about(R: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """(N,) signed angle (rad) about the unit ``axis`` of each rotation (N, 3, 3) relative
+    to the first: the twist part of ``R_k R_0^T`` (a swing-twist split), unwrapped."""
+    from scipy.spatial.transform import Rotation
+
+    relative = Rotation.from_matrix(R) * Rotation.from_matrix(R[0]).inv()
+    quat = relative.as_quat()                       # x, y, z, w
+    return np.unwrap(2.0 * np.arctan2(quat[:, :3] @ axis, quat[:, 3]))
+
+
+def turning_samples(t: np.ndarray, turn_in_hand: np.ndarray) -> np.ndarray:
+    """(N,) bool: where the handle's turn in the hand (rad, (N,)) runs faster than :data:`TURNING_RATE`."""
+    if len(t) < 2:
+        return np.zeros(len(t), dtype=bool)
+    return np.abs(np.gradient(turn_in_hand, t)) > TURNING_RATE
+
+
+def pull_sweep(pulls: np.ndarray, axis: np.ndarray) -> float:
+    """How far the pulls' line (N, 3) turns about the unit ``axis``, rad, at most 2 pi: the
+    range of its unwrapped angle about it (a door turning D: D; a drawer: 0; a crank: 2 pi).
+    Lines, not vectors: a mechanism that stops and reverses flips the pull, not its line."""
+    u = perpendicular(axis)
+    w = cross(axis, u)
+    across = np.hypot(pulls @ u, pulls @ w) > 1e-12
+    if across.sum() < 2:
+        return 0.0
+    doubled = np.unwrap(2 * np.arctan2(pulls[across] @ w, pulls[across] @ u))
+    return float(min(np.ptp(doubled) / 2, 2 * math.pi))
+
+
+def centred_finger_axis(pulls: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """(3,) the finger travel perpendicular to the unit ``axis`` (the handle's) whose largest
+    angle to the pulls' lines (N, 3) is least: the middle of their sweep.
+
+    The lines' angles about the axis, doubled, lie on a circle (a line and its reverse
+    coincide); the finger travel points at the middle of the arc they cover, opposite the
+    largest gap, and is then ``(2 pi - gap) / 4`` from the furthest line (exact for pulls
+    perpendicular to the axis; pulls with a part along it only add to every angle alike
+    in direction, so the middle stays the best).
+    """
+    u = perpendicular(axis)
+    w = cross(axis, u)
+    across = np.hypot(pulls @ u, pulls @ w) > 1e-12
+    if not across.any():
+        return u
+    doubled = np.sort(np.mod(2 * np.arctan2(pulls[across] @ w, pulls[across] @ u), 2 * math.pi))
+    gaps = np.diff(np.r_[doubled, doubled[0] + 2 * math.pi])
+    widest = int(np.argmax(gaps))
+    middle = doubled[(widest + 1) % len(doubled)] + (2 * math.pi - gaps[widest]) / 2
+    psi = middle / 2
+    return math.cos(psi) * u + math.sin(psi) * w
+
+
+def centred(base_R_tool: np.ndarray, handle_axis: np.ndarray, finger_axis: np.ndarray,
+            tool_finger_axis: np.ndarray) -> np.ndarray:
+    """``base_R_tool`` turned about the unit ``handle_axis`` (base frame) by the least angle that
+    puts its finger travel (``tool_finger_axis``, tool frame) on the line of ``finger_axis``."""
+    y = base_R_tool @ tool_finger_axis
+    delta = math.atan2(float(cross(y, finger_axis) @ handle_axis), float(y @ finger_axis))
+    if abs(delta) > math.pi / 2:   # the other pad: the same line, a smaller turn
+        delta -= math.copysign(math.pi, delta)
+    return rotations_about_axis(handle_axis, np.array([delta]))[0] @ base_R_tool
+
+
+def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSettings) -> list:
+    """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``) ranked by the cone.
+
+    A slip plan keeps the hand still, so the handle turns in it as the mechanism turns
+    (``btask.R_handle``). Where it does, each grasp's largest angle between the pull and
+    its finger travel is what the grasp risks: first every grasp turned about the handle
+    to the middle of the pull's sweep (:func:`centred`, in the family's order, repeats
+    dropped), then the family by its largest angle (stable: ties keep the family's
+    order). A task whose handle does not turn keeps the family as it is.
+    """
+    if btask.handle_axis is None or len(btask.positions) < 2:
+        return grasps
+    axis = unit(btask.handle_axis)
+    t = np.r_[0.0, np.cumsum(btask.dt)]
+    turning = turning_samples(t, turn_about(btask.R_handle, axis))
+    if not turning.any():
+        return grasps
+    pulls = pull_forces(t, btask.positions, grip.load_force_N, grip.handle_mass_kg)[turning]
+    finger = centred_finger_axis(pulls, axis)
+    centred_grasps, seen = [], set()
+    for R, tool_axis in grasps:
+        handle = R @ tool_axis
+        turned = centred(R, handle / np.linalg.norm(handle), finger, tool_finger_axis)
+        key = tuple(np.round(turned, 6).ravel()) + tuple(np.round(tool_axis, 6))
+        if key not in seen:
+            seen.add(key)
+            centred_grasps.append((turned, tool_axis))
+    fingers = np.array([R @ tool_finger_axis for R, _ in grasps])              # (m, 3)
+    worst = np.arccos(np.clip(np.abs(unit(pulls) @ fingers.T).min(axis=0), 0.0, 1.0))
+    order = np.argsort(np.round(worst, 6), kind="stable")
+    return centred_grasps + [grasps[i] for i in order]

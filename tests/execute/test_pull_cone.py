@@ -1,0 +1,160 @@
+"""execute.pull_cone against closed forms: a door turning D sweeps the pull D, a drawer 0, a
+crank 360; the centred finger travel is D / 2 from the furthest pull; grasps are ranked by it."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from execute.grip import GripSettings
+from execute.pull_cone import (PullCone, centred, centred_finger_axis, cone_ranked, line_angles, pull_forces,
+                               pull_sweep, turn_about, turning_samples)
+from execute.start_search import grasp_family
+from slipkit.core.constraints import Hinge
+from slipkit.core.rotations import rotations_about_axis
+
+AXIS = np.array([0.0, 0.0, 1.0])
+Y = np.array([0.0, 1.0, 0.0])
+
+
+def door(degrees: float, n: int = 401, radius: float = 0.3, duration: float = 5.0):
+    """Times, grasp points and handle rotations of a door (hinge on z) opened at constant speed."""
+    hinge = Hinge(np.zeros(3), AXIS, radius, np.array([1.0, 0.0, 0.0]))
+    angle = np.linspace(0.0, math.radians(degrees), n)
+    return np.linspace(0.0, duration, n), hinge.point_at(angle), hinge.turn(angle), hinge.tangent_at(angle)
+
+
+@pytest.mark.parametrize("degrees", [10.0, 45.0, 80.0, 150.0])
+def test_a_door_turning_d_sweeps_the_pull_d_and_the_centred_finger_travel_is_d_over_2_from_its_ends(degrees):
+    t, points, _, tangent = door(degrees)
+    pulls = pull_forces(t, points, 10.0, 0.0)
+    # central differences of a circle point along its tangent; the two ends lag half a step
+    np.testing.assert_allclose(pulls[1:-1], 10.0 * tangent[1:-1], atol=1e-9)
+    np.testing.assert_allclose(pulls[[0, -1]], 10.0 * tangent[[0, -1]], atol=10.0 * math.radians(degrees) / len(t))
+    step = degrees / (len(t) - 1)          # the one-sided differences at the ends: half a step each
+    assert math.degrees(pull_sweep(pulls, AXIS)) == pytest.approx(degrees - step, abs=1e-6)
+    finger = centred_finger_axis(pulls, AXIS)
+    assert abs(finger @ AXIS) < 1e-12
+    assert math.degrees(line_angles(pulls, finger).max()) == pytest.approx((degrees - step) / 2, abs=1e-6)
+    # the middle of the sweep: along the pull at half the opening
+    middle = Hinge(np.zeros(3), AXIS, 0.3, np.array([1.0, 0.0, 0.0])).tangent_at(math.radians(degrees / 2))
+    assert abs(finger @ middle) == pytest.approx(1.0, abs=1e-6)
+    # no other finger travel about the axis does better (a grid)
+    grid = np.radians(np.arange(0.0, 180.0, 0.5))
+    others = np.stack([np.cos(grid), np.sin(grid), np.zeros_like(grid)], 1)
+    best = min(line_angles(pulls, other).max() for other in others)
+    assert line_angles(pulls, finger).max() <= best + 1e-9
+
+
+def test_a_drawer_sweeps_nothing_and_a_crank_sweeps_360_deg_whatever_the_finger_travel():
+    t = np.linspace(0.0, 4.0, 201)
+    drawer = np.outer(0.3 * t / 4.0, [-1.0, 0.0, 0.0])
+    pulls = pull_forces(t, drawer, 10.0, 0.5)
+    assert pull_sweep(pulls, Y) == 0.0
+    assert line_angles(pulls, centred_finger_axis(pulls, Y)).max() == pytest.approx(0.0, abs=1e-6)
+    t, points, _, _ = door(360.0, n=721)
+    pulls = pull_forces(t, points, 10.0, 0.0)
+    assert math.degrees(pull_sweep(pulls, AXIS)) == pytest.approx(360.0 - 0.5, abs=1e-6)  # less a step
+    for finger in (np.array([1.0, 0, 0]), Y, np.array([1.0, 1.0, 0]) / math.sqrt(2)):
+        assert math.degrees(line_angles(pulls, finger).max()) == pytest.approx(90.0, abs=0.3)
+
+
+def test_a_door_that_stops_and_turns_back_sweeps_its_line_once():
+    angle = np.radians(np.r_[np.linspace(0, 50, 101), np.linspace(50, 20, 61)[1:]])
+    hinge = Hinge(np.zeros(3), AXIS, 0.3, np.array([1.0, 0.0, 0.0]))
+    t = np.linspace(0.0, 5.0, len(angle))
+    pulls = pull_forces(t, hinge.point_at(angle), 10.0, 0.0)
+    # within a step (0.5 deg) at the start and at the stop, where the differences are one-sided or zero;
+    # the pull's vector flips there (by 180 deg), its line does not
+    assert math.degrees(pull_sweep(pulls, AXIS)) == pytest.approx(50.0, abs=1.0)
+
+
+def test_the_pull_is_the_load_along_the_tangent_plus_the_handles_inertia():
+    """Uniform circular motion: ``F t + m a`` with ``a = -omega^2 R`` towards the centre."""
+    omega, radius, m, load = 0.5, 0.3, 0.5, 10.0
+    t = np.linspace(0.0, 2.0, 2001)
+    points = radius * np.stack([np.cos(omega * t), np.sin(omega * t), np.zeros_like(t)], 1)
+    tangent = np.stack([-np.sin(omega * t), np.cos(omega * t), np.zeros_like(t)], 1)
+    expected = load * tangent - m * omega ** 2 * points
+    np.testing.assert_allclose(pull_forces(t, points, load, m)[2:-2], expected[2:-2], atol=1e-5)
+
+
+def test_at_rest_the_pull_lies_along_the_nearest_motion():
+    t = np.linspace(0.0, 1.0, 11)
+    points = np.zeros((11, 3))
+    points[5:, 0] = np.linspace(0.0, 0.1, 6)      # still for half the time, then along x
+    pulls = pull_forces(t, points, 10.0, 0.0)
+    np.testing.assert_allclose(pulls[:4], np.tile([10.0, 0.0, 0.0], (4, 1)))
+
+
+def test_line_angles_against_the_dot_product():
+    pulls = np.array([[1.0, 0, 0], [-2.0, 0, 0], [0, 3.0, 0], [1.0, math.sqrt(3), 0], [0, 0, 0]])
+    angles = np.degrees(line_angles(pulls, np.array([1.0, 0, 0])))
+    np.testing.assert_allclose(angles, [0.0, 0.0, 90.0, 60.0, 0.0], atol=1e-9)
+
+
+def test_turn_about_an_axis_is_the_twist_and_ignores_a_swing():
+    angles = np.linspace(0.0, 3 * math.pi, 50)                  # past pi: unwrapped
+    np.testing.assert_allclose(turn_about(rotations_about_axis(AXIS, angles), AXIS), angles, atol=1e-9)
+    swing = rotations_about_axis(np.array([1.0, 0, 0]), np.linspace(0, 1.0, 10))
+    np.testing.assert_allclose(turn_about(swing, AXIS), 0.0, atol=1e-12)
+
+
+def test_turning_samples_by_the_rate_of_the_turn():
+    t = np.linspace(0.0, 2.0, 201)
+    turn = np.where(t < 1.0, math.radians(0.5) * t, math.radians(0.5) + math.radians(5.0) * (t - 1.0))
+    turning = turning_samples(t, turn)
+    assert not turning[t < 0.95].any() and turning[t > 1.05].all()
+
+
+def test_the_cone_is_atan_mu_and_only_where_the_handle_turns():
+    angle = np.radians([10.0, 40.0, 40.0, 25.0])
+    cone = PullCone(angle, np.array([True, True, False, True]), mu=0.6, sweep=0.0)
+    assert cone.limit == pytest.approx(math.atan(0.6))
+    np.testing.assert_array_equal(cone.outside, [False, True, False, False])
+    assert cone.largest == (1, pytest.approx(math.radians(40.0)))
+    assert PullCone(angle, np.zeros(4, bool), 0.6, 0.0).largest == (0, 0.0)
+
+
+def test_centred_turns_the_grasp_about_the_handle_onto_the_finger_line_by_the_least_angle():
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        psi = rng.uniform(-math.pi, math.pi)
+        R = rotations_about_axis(AXIS, np.array([psi]))[0] @ np.array([[0, 0, 1.0], [0, 1.0, 0], [-1.0, 0, 0]])
+        target = rotations_about_axis(AXIS, np.array([rng.uniform(-math.pi, math.pi)]))[0] @ Y
+        turned = centred(R, AXIS, target, Y)
+        assert abs(abs((turned @ Y) @ target) - 1.0) < 1e-12            # the finger travel on the line
+        np.testing.assert_allclose(turned @ np.array([1.0, 0, 0]), R @ np.array([1.0, 0, 0]), atol=1e-12)
+        relative = turned @ R.T
+        assert np.arccos(np.clip((np.trace(relative) - 1) / 2, -1, 1)) <= math.pi / 2 + 1e-9
+
+
+def _btask(degrees: float):
+    t, points, R_handle, _ = door(degrees, n=301)
+    return SimpleNamespace(positions=points, R_handle=R_handle, handle_axis=AXIS, dt=np.diff(t))
+
+
+def test_cone_ranked_puts_the_centred_grasps_first_then_the_family_by_its_largest_angle():
+    btask = _btask(50.0)
+    grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+    ranked = cone_ranked(grasps, btask, Y, GripSettings())
+    t = np.r_[0.0, np.cumsum(btask.dt)]
+    pulls = pull_forces(t, btask.positions, 10.0, 0.5)
+    worst = [math.degrees(line_angles(pulls, R @ Y).max()) for R, _ in ranked]
+    assert worst[0] == pytest.approx(25.0, abs=0.1)
+    centred_count = sum(1 for w in worst if abs(w - worst[0]) < 1e-6)
+    assert len(ranked) == len(grasps) + centred_count                  # the family, all of it, after them
+    assert np.all(np.diff(worst[centred_count:]) >= -1e-4)             # then by the largest angle
+    for R, tool_axis in ranked[:centred_count]:                        # still holding the handle
+        assert abs(abs((R @ tool_axis) @ AXIS) - 1.0) < 1e-9
+
+
+def test_cone_ranked_leaves_a_task_whose_handle_does_not_turn_as_it_is():
+    t = np.linspace(0.0, 4.0, 201)
+    btask = SimpleNamespace(positions=np.outer(t, [-0.05, 0, 0]), R_handle=np.tile(np.eye(3), (201, 1, 1)),
+                            handle_axis=Y, dt=np.diff(t))
+    grasps = grasp_family([Y], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+    assert cone_ranked(grasps, btask, Y, GripSettings()) is grasps

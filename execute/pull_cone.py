@@ -161,7 +161,7 @@ def centred(base_R_tool: np.ndarray, handle_axis: np.ndarray, finger_axis: np.nd
     return rotations_about_axis(handle_axis, np.array([delta]))[0] @ base_R_tool
 
 
-def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSettings) -> list:
+def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float) -> list:
     """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``) ranked by the cone.
 
     A slip plan keeps the hand still, so the handle turns in it as the mechanism turns
@@ -169,7 +169,11 @@ def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSet
     its finger travel is what the grasp risks: first every grasp turned about the handle
     to the middle of the pull's sweep (:func:`centred`, in the family's order, repeats
     dropped), then the family by its largest angle (stable: ties keep the family's
-    order). A task whose handle does not turn keeps the family as it is.
+    order). The pull is :func:`pull_forces` at the demonstrated pace with ``grip``'s load
+    and handle mass. The family stays as it is where the handle does not turn, and where
+    even the centred grasp has the pull beyond ``atan(mu)`` (no still hand holds it:
+    the plan is refused by :class:`~execute.checks.pull_cone.PullConeCheck` whatever the
+    grasp, and the other checks judge the grasps they judged before).
     """
     if btask.handle_axis is None or len(btask.positions) < 2:
         return grasps
@@ -178,8 +182,10 @@ def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSet
     turning = turning_samples(t, turn_about(btask.R_handle, axis))
     if not turning.any():
         return grasps
-    pulls = pull_forces(t, btask.positions, grip.load_force_N, grip.handle_mass_kg)[turning]
+    pulls = unit(pull_forces(t, btask.positions, grip.load_force_N, grip.handle_mass_kg)[turning])
     finger = centred_finger_axis(pulls, axis)
+    if line_angles(pulls, finger).max() > math.atan(mu):
+        return grasps
     centred_grasps, seen = [], set()
     for R, tool_axis in grasps:
         handle = R @ tool_axis
@@ -189,6 +195,6 @@ def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSet
             seen.add(key)
             centred_grasps.append((turned, tool_axis))
     fingers = np.array([R @ tool_finger_axis for R, _ in grasps])              # (m, 3)
-    worst = np.arccos(np.clip(np.abs(unit(pulls) @ fingers.T).min(axis=0), 0.0, 1.0))
+    worst = np.arccos(np.clip(np.abs(pulls @ fingers.T).min(axis=0), 0.0, 1.0))
     order = np.argsort(np.round(worst, 6), kind="stable")
     return centred_grasps + [grasps[i] for i in order]

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from execute.grip import friction_coefficient
 from execute.knots import knot_indices, progress
 from execute.pull_cone import cone_ranked
 from execute.settings import PlanSettings
@@ -168,7 +169,8 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     tried = 0
     grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
     if strategy.name == "slip":  # the pull's line within atan(mu) of the finger travel first
-        grasps = cone_ranked(grasps, btask, arm.tool_finger_axis, settings.grip)
+        mu = friction_coefficient(task.mu_k, task.interaction != "rigid", settings.grip)[0]
+        grasps = cone_ranked(grasps, btask, arm.tool_finger_axis, settings.grip, mu)
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]

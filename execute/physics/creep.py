@@ -17,8 +17,8 @@ import math
 import numpy as np
 
 from execute.physics.formulas import window
-from execute.pull_cone import turn_about
 from execute.physics.simulate import settle
+from execute.pull_cone import turn_about
 
 
 def _relative(data, ids) -> tuple[np.ndarray, np.ndarray]:

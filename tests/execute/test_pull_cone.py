@@ -10,8 +10,17 @@ import numpy as np
 import pytest
 
 from execute.grip import GripSettings
-from execute.pull_cone import (PullCone, centred, centred_finger_axis, cone_ranked, line_angles, pull_forces,
-                               pull_sweep, turn_about, turning_samples)
+from execute.pull_cone import (
+    PullCone,
+    centred,
+    centred_finger_axis,
+    cone_ranked,
+    line_angles,
+    pull_forces,
+    pull_sweep,
+    turn_about,
+    turning_samples,
+)
 from execute.start_search import grasp_family
 from slipkit.core.constraints import Hinge
 from slipkit.core.rotations import rotations_about_axis
@@ -140,7 +149,7 @@ def _btask(degrees: float):
 def test_cone_ranked_puts_the_centred_grasps_first_then_the_family_by_its_largest_angle():
     btask = _btask(50.0)
     grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    ranked = cone_ranked(grasps, btask, Y, GripSettings())
+    ranked = cone_ranked(grasps, btask, Y, GripSettings(), mu=0.58)
     t = np.r_[0.0, np.cumsum(btask.dt)]
     pulls = pull_forces(t, btask.positions, 10.0, 0.5)
     worst = [math.degrees(line_angles(pulls, R @ Y).max()) for R, _ in ranked]
@@ -157,4 +166,14 @@ def test_cone_ranked_leaves_a_task_whose_handle_does_not_turn_as_it_is():
     btask = SimpleNamespace(positions=np.outer(t, [-0.05, 0, 0]), R_handle=np.tile(np.eye(3), (201, 1, 1)),
                             handle_axis=Y, dt=np.diff(t))
     grasps = grasp_family([Y], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    assert cone_ranked(grasps, btask, Y, GripSettings()) is grasps
+    assert cone_ranked(grasps, btask, Y, GripSettings(), mu=0.58) is grasps
+
+
+@pytest.mark.parametrize("mu, centred_first", [(0.58, False), (1.0, True)])
+def test_cone_ranked_leaves_the_family_as_it_is_where_no_still_hand_keeps_the_cone(mu, centred_first):
+    """A 70 deg door: its centred grasp has the pull 35 deg off, beyond atan(0.58) = 30.1 deg but
+    within atan(1) = 45 deg."""
+    btask = _btask(70.0)
+    grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+    ranked = cone_ranked(grasps, btask, Y, GripSettings(), mu=mu)
+    assert (ranked is not grasps) is centred_first

@@ -20,6 +20,12 @@ the hand (rigid) involves (``handle_torque_Nm``).
 - rigid: keep the handle from turning as well:
   ``N_rigid = s sqrt(f_t^2 + (tau / r)^2) / (2 mu)``.
 
+While the handle turns between the pads, both slide and their friction is spent on the
+couple: the pull passes only where it lies within ``atan(mu)`` of the finger travel (the
+pads' normal forces carry it, ``N >= |f_t| / 2``, which ``s >= mu`` gives), as MuJoCo shows
+(docs/physics.md). That is a condition on the grasp, not on the force:
+:mod:`execute.pull_cone` and :class:`~execute.checks.pull_cone.PullConeCheck` keep it.
+
 Which ``mu``. The result's friction-to-grip ratio (``friction.mu_k_median``)
 means different things by what the handle did while it was measured:
 

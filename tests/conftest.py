@@ -31,6 +31,16 @@ def make_door_result(radius=0.3, degrees=90.0, duration=5.0, axis=(0, 0, 1), cen
                               "coordinate": np.linspace(0, math.radians(degrees), n).tolist()}}
 
 
+#: A door that slip between flat pads can open (for tests of slip as such): it opens 50 deg,
+#: within 2 atan(mu) = 60 deg at the default mu, so a still hand keeps the pull within
+#: atan(mu) of the finger travel (execute.pull_cone) ...
+SLIP_DOOR = dict(radius=0.4, degrees=50.0, center=(0.55, 0.0, 0.45))
+#: ... and its handle stands on a bar 15 cm off the leaf: the finger travel along the pull
+#: puts the 20 cm wide hand across the door's motion, for which 5 cm leaves no room
+#: (`slipkit plan --handle-standoff 0.15`; tests/execute/physics/test_pull_cone.py).
+PULL_BAR_STANDOFF_M = 0.15
+
+
 def make_drawer_result(travel=0.3, duration=4.0, direction=(-1, 0, 0), origin=(0.65, 0.1, 0.4)):
     n = int(duration * 100) + 1
     s = travel * (1 - np.cos(np.linspace(0, math.pi, n))) / 2
@@ -106,15 +116,16 @@ def check_planned_trajectory(traj: dict, result: dict):
     return R
 
 
-def assert_clear_of_the_environment(traj: dict, result: dict, every: int = 5):
-    """coal distances from every arm geometry to every obstacle, on a freshly built model."""
+def assert_clear_of_the_environment(traj: dict, result: dict, every: int = 5, settings=None):
+    """coal distances from every arm geometry to every obstacle, on a freshly built model
+    (``settings``: the plan's EnvironmentSettings, the defaults when None)."""
     import coal
 
-    from execute.environment import environment_for
+    from execute.environment import EnvironmentSettings, environment_for
     from execute.task import task_from_result
 
     arm = load_arm(traj["robot"])
-    environment = environment_for(task_from_result(result, 100.0), result)
+    environment = environment_for(task_from_result(result, 100.0), result, settings or EnvironmentSettings())
     placement = traj["base_placement"]
     world_T_base = pin.SE3(Rotation.from_quat(placement["quaternion"]).as_matrix(),
                            np.asarray(placement["position"]))
@@ -230,5 +241,10 @@ def toaster():
     result = slipkit.recognize(recording).result
     comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
     plans = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
-    assert plans["rigid"]["feasible"] and plans["slip"]["feasible"]
+    # The door opens 80 deg, more than 2 atan(mu) = 64 deg: no still hand keeps the pull within
+    # atan(mu) of the finger travel while the handle turns, so the planner refuses slip
+    # (execute.pull_cone); physics agrees (tests/execute/physics/test_trial.py). The refused
+    # plan is still written whole, to be tried and shown.
+    assert plans["rigid"]["feasible"] and not plans["slip"]["feasible"]
+    assert plans["slip"]["infeasible"][0]["why"].startswith("the pull on the turning handle lies")
     return {"result": result.to_dict(), **plans}

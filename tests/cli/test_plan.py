@@ -8,20 +8,25 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import PULL_BAR_STANDOFF_M, SLIP_DOOR
 
 from slipkit.cli import main
+
+#: Slip between flat pads opens conftest.SLIP_DOOR (50 deg) when its handle stands on a bar
+#: (execute.pull_cone); with a 5 cm standoff the hand across the door's motion meets the leaf.
+PULL_BAR = ["--handle-standoff", str(PULL_BAR_STANDOFF_M)]
 
 
 @pytest.fixture(scope="module")
 def door_file(door_result, tmp_path_factory):
     path = tmp_path_factory.mktemp("plan") / "door.json"
-    path.write_text(json.dumps(door_result(duration=2.0)))
+    path.write_text(json.dumps(door_result(duration=2.0, **SLIP_DOOR)))
     return path
 
 
 def test_plan_writes_a_contract_trajectory(door_file, tmp_path, capsys):
     out = tmp_path / "traj.json"
-    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "slip", "-o", str(out)]) == 0
+    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "slip", *PULL_BAR, "-o", str(out)]) == 0
     traj = json.loads(out.read_text())
     for key in ("robot", "urdf", "strategy", "joint_names", "t", "q", "base_placement", "tool",
                 "tool_slip_axis", "feasible"):
@@ -32,7 +37,7 @@ def test_plan_writes_a_contract_trajectory(door_file, tmp_path, capsys):
 
 
 def test_compare_prints_one_column_per_strategy_and_a_recommendation(door_file, capsys):
-    assert main(["compare", str(door_file)]) == 0
+    assert main(["compare", str(door_file), *PULL_BAR]) == 0
     text = capsys.readouterr().out
     header = text.splitlines()[0]
     assert "rigid" in header and "slip" in header and "free" in header
@@ -42,11 +47,11 @@ def test_compare_prints_one_column_per_strategy_and_a_recommendation(door_file, 
 def test_range_and_duration_replace_the_demonstration(door_result, door_file, tmp_path):
     out = tmp_path / "traj.json"
     code = main(["plan", str(door_file), "--strategy", "slip", "--range", "0", "45",
-                 "--duration", "1.5", "-o", str(out)])
+                 "--duration", "1.5", *PULL_BAR, "-o", str(out)])
     traj = json.loads(out.read_text())
     assert code == 0 and traj["t"][-1] == pytest.approx(1.5 * traj["time_scale"])
     path = np.asarray(traj["task"]["tool_position_world"])
-    center = np.asarray(door_result()["parameters"]["center"])
+    center = np.asarray(door_result(**SLIP_DOOR)["parameters"]["center"])
     first, last = path[0] - center, path[-1] - center
     angle = math.degrees(math.acos(first @ last / np.linalg.norm(first) / np.linalg.norm(last)))
     assert angle == pytest.approx(45, abs=1e-6)
@@ -147,12 +152,12 @@ def test_planar_range_needs_two_pairs(values, message):
 
 
 def test_plan_warns_in_one_line_on_an_ambiguous_result(door_result, tmp_path, capsys):
-    result = door_result(duration=2.0)
+    result = door_result(duration=2.0, **SLIP_DOOR)
     result["confidence"] = {"ambiguous": True, "base_runner_up": "prismatic", "interaction_runner_up": "rigid",
                             "base_margin": 0.1, "interaction_margin": 1.5}
     path = tmp_path / "ambiguous.json"
     path.write_text(json.dumps(result))
-    assert main(["plan", str(path), "--robot", "panda", "--strategy", "slip"]) == 0
+    assert main(["plan", str(path), "--robot", "panda", "--strategy", "slip", *PULL_BAR]) == 0
     warnings = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
     assert len(warnings) == 1
     assert "ambiguous" in warnings[0] and "over prismatic by a factor 1.3" in warnings[0]
@@ -160,7 +165,7 @@ def test_plan_warns_in_one_line_on_an_ambiguous_result(door_result, tmp_path, ca
 
 
 def test_plan_is_silent_on_a_clear_result(door_file, capsys):
-    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "slip"]) == 0
+    assert main(["plan", str(door_file), "--robot", "panda", "--strategy", "slip", *PULL_BAR]) == 0
     assert "warning" not in capsys.readouterr().err
 
 
@@ -220,7 +225,7 @@ def test_ros_moveit_csv_and_bag_exports(door_file, tmp_path):
 
     store = typestore()
     yaml_path, bag = tmp_path / "plan.yaml", tmp_path / "bag"
-    assert main(["plan", str(door_file), "--strategy", "both", "-o", str(yaml_path),
+    assert main(["plan", str(door_file), "--strategy", "both", "-o", str(yaml_path), *PULL_BAR,
                  "--bag", str(bag), "--stamp", "1765850000.5"]) == 0
     # One JointTrajectory per file: the recommended one at -o, each strategy beside it.
     for name in ("plan.yaml", "plan.rigid.yaml", "plan.slip.yaml"):
@@ -233,13 +238,13 @@ def test_ros_moveit_csv_and_bag_exports(door_file, tmp_path):
     assert not (tmp_path / "plan.free.yaml").exists()   # free is n/a for a slip result
     assert all((tmp_path / name / "metadata.yaml").exists() for name in ("bag", "bag.rigid", "bag.slip"))
     moveit = tmp_path / "plan.moveit.yaml"
-    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "moveit",
+    assert main(["plan", str(door_file), "--strategy", "slip", "--format", "moveit", *PULL_BAR,
                  "-o", str(moveit)]) == 0
     display = build(store, "moveit_msgs/msg/DisplayTrajectory", YAML(typ="safe").load(moveit.read_text()))
     assert display.model_id == "panda" and len(display.trajectory_start.joint_state.position) == 7
     # -o x.csv without --format is CSV.
     csv_path = tmp_path / "plan.csv"
-    assert main(["plan", str(door_file), "--strategy", "slip", "-o", str(csv_path)]) == 0
+    assert main(["plan", str(door_file), "--strategy", "slip", *PULL_BAR, "-o", str(csv_path)]) == 0
     header = csv_path.read_text().splitlines()[0].split(",")
     assert header[0] == "t" and "qdd_panda_joint7" in header
 
@@ -321,12 +326,12 @@ def test_up_stands_the_base_upright_in_a_camera_frame(door_result, tmp_path, cap
     import pinocchio as pin
 
     R = pin.utils.rotate("x", math.pi / 2)   # the camera's y points down: up is -y
-    result = door_result(radius=0.3, degrees=80, duration=3.0)
+    result = door_result(**SLIP_DOOR, duration=3.0)
     result["parameters"] = {k: (R @ np.asarray(v, float)).tolist() if isinstance(v, list) else v
                             for k, v in result["parameters"].items()}
     path, out = tmp_path / "door.json", tmp_path / "traj.json"
     path.write_text(json.dumps(result))
-    assert main(["plan", str(path), "--strategy", "slip", "--up", "0", "-2", "0", "-o", str(out)]) == 0
+    assert main(["plan", str(path), "--strategy", "slip", "--up", "0", "-2", "0", *PULL_BAR, "-o", str(out)]) == 0
     z = pin.Quaternion(np.array(json.loads(out.read_text())["base_placement"]["quaternion"])).matrix()[:, 2]
     assert z == pytest.approx([0.0, -1.0, 0.0], abs=1e-9)
     # By hand: --base-yaw turns the base about up, not about the camera's z.
@@ -348,11 +353,11 @@ def test_a_bare_flange_with_a_tool_offset_plans_and_says_its_defaults_once(door_
                                                                            check_planned, capsys):
     out = tmp_path / "ur10.json"
     assert main(["plan", str(door_file), "--robot", "ur10", "--strategy", "slip", "--tool-offset", "0", "0", "0.15",
-                 "-o", str(out)]) == 0
+                 *PULL_BAR, "-o", str(out)]) == 0
     traj = json.loads(out.read_text())
     assert traj["tool"]["frame"] == "tool0" and np.allclose(traj["tool"]["position"], [0.0, 0.0, 0.15])
     assert traj["gripper"]["stand_in"] is True and traj["gripper"]["length_m"] == pytest.approx(0.15)
-    check_planned(traj, door_result(duration=2.0))   # the held point on the door, from the URDF alone
+    check_planned(traj, door_result(duration=2.0, **SLIP_DOOR))   # the held point on the door, from the URDF alone
     assert traj["limits"]["source"].startswith("URDF (position, velocity); defaults:")
     notes = _notes(capsys.readouterr().err)
     assert len(notes) == 1 and "no documented limits" in notes[0]
@@ -415,7 +420,8 @@ def test_a_result_with_only_the_contracts_keys_is_enough_to_plan(tmp_path, capsy
     assert capsys.readouterr().err == (f"slipkit plan: error: {path}: no demonstration to replay (key 'demonstration' "
                                        "is missing): give --range START END and --duration S\n")
     span = ["0", "60"] if base == "axial" else ["0", "0.2"]
-    assert main(["plan", str(path), "--range", *span, "--duration", "4", "-o", str(out)]) == 0
+    # rigid: a 60 deg turn is at the edge of what slip between flat pads holds (2 atan(mu) = 60.2 deg)
+    assert main(["plan", str(path), "--range", *span, "--duration", "4", "--strategy", "rigid", "-o", str(out)]) == 0
     err = capsys.readouterr().err
     tool = np.asarray(json.loads(out.read_text())["task"]["tool_position_world"])
     if base == "prismatic":

@@ -4,8 +4,10 @@
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import PULL_BAR_STANDOFF_M, SLIP_DOOR
 
 from execute.compare import applicable_strategies, compare
+from execute.environment import EnvironmentSettings
 from execute.planner import PlanSettings
 from robots.arms import load_arm
 
@@ -13,6 +15,13 @@ from robots.arms import load_arm
 @pytest.fixture(scope="module")
 def comparison(door_result):
     return compare(door_result(duration=2.0), load_arm("panda"))
+
+
+@pytest.fixture(scope="module")
+def slip_door_comparison(door_result):
+    """A door slip can open (conftest.SLIP_DOOR, on a pull bar)."""
+    settings = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M))
+    return compare(door_result(duration=2.0, **SLIP_DOOR), load_arm("panda"), settings)
 
 
 def test_all_strategies_share_one_base_placement(comparison):
@@ -32,8 +41,18 @@ def test_table_rows_come_from_the_trajectories(comparison):
     assert "*free: planned to compare, never recommended: a handle held across the fingers" in text
 
 
-def test_recommends_the_demonstrated_slip_when_feasible(comparison):
-    assert comparison.recommended == "slip" and "what the person did" in comparison.reason
+def test_recommends_the_demonstrated_slip_when_feasible(slip_door_comparison):
+    assert slip_door_comparison.recommended == "slip" and "what the person did" in slip_door_comparison.reason
+
+
+def test_a_door_slip_cannot_open_gets_rigid_and_says_why(comparison):
+    """The 90 deg door sweeps the pull 90 deg past a still hand's finger travel, beyond
+    2 atan(mu) = 60 deg: the slip plan is refused by the cone (physics loses its grasp,
+    tests/execute/physics/test_pull_cone.py); before, slip was recommended here."""
+    assert not comparison.trajectories["slip"].feasible
+    assert comparison.trajectories["slip"].infeasible_reason.startswith("the pull on the turning handle lies")
+    assert comparison.recommended == "rigid" and comparison.reason.endswith("slip infeasible")
+    assert "slip: infeasible: the pull on the turning handle" in str(comparison)
 
 
 def test_the_recommendation_says_the_pace_as_it_is():
@@ -43,7 +62,8 @@ def test_the_recommendation_says_the_pace_as_it_is():
     assert pace_text(1.5) == "taking 1.50 times the demonstrated time"
 
 
-def test_recommendation_names_the_pace(comparison):
+def test_recommendation_names_the_pace(slip_door_comparison):
+    comparison = slip_door_comparison
     chosen = comparison.trajectories[comparison.recommended]
     assert f"{chosen.time_scale:.2f}" != "1.00" or "at the demonstrated pace" in comparison.reason
     assert "slower than demonstrated" not in comparison.reason

@@ -7,16 +7,20 @@ import re
 
 import numpy as np
 import pytest
+from conftest import PULL_BAR_STANDOFF_M, SLIP_DOOR
 
 from execute.constraint_check import checked_against_result, constraint_distance, constraint_failures, world_tool_poses
+from execute.environment import EnvironmentSettings
 from execute.planner import plan
 from execute.settings import PlanSettings
 
 
 @pytest.fixture(scope="module")
 def door_slip_plan(door_result, panda):
-    result = door_result(degrees=60.0, duration=3.0)
-    return result, plan(result, panda, "slip")
+    # conftest.SLIP_DOOR on a pull bar: a door slip between flat pads can open (execute.pull_cone)
+    result = door_result(**SLIP_DOOR, duration=3.0)
+    return result, plan(result, panda, "slip",
+                        PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M)))
 
 
 def test_a_feasible_plan_keeps_to_its_result(door_slip_plan, panda, independent_tool_poses):

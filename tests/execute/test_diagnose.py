@@ -66,10 +66,12 @@ def test_joint_position_limit_names_the_joint_that_is_at_it(door_result, panda, 
 def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, panda):
     settings = PlanSettings(world_T_base=BASE)
     result = door_result(**DOOR)
-    assert plan(result, panda, "slip", settings).feasible  # the path itself is fine
+    # The path itself is fine; the 90 deg door's slip plan is refused only by the cone, which no
+    # speed changes (execute.pull_cone): the cause asked about is the first of the others.
+    assert all(f.why.startswith("the pull on the turning handle") for f in plan(result, panda, "slip", settings).failures)
     slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.004)
     trajectory = plan(result, slow, "slip", settings)
-    failure = _first_failure(trajectory)
+    failure = next(f for f in trajectory.failures if not f.why.startswith("the pull on the turning handle"))
     match = re.match(r"joint (\S+) velocity limit \((\d+\.\d+) rad/s\): too slow for the path "
                      r"even at 10x the demonstrated time", failure.why)
     assert match, failure.why

@@ -69,7 +69,14 @@ def _door_angles(P, params):
 def test_door_tool_point_follows_the_recognized_arc(independent_tool_poses, door, strategy):
     result, plans = door
     traj = plans[strategy]
-    assert traj["feasible"], traj.get("infeasible")
+    if strategy == "slip":
+        # The toaster door opens 80 deg, beyond 2 atan(mu) = 64 deg: no still hand keeps the pull
+        # within atan(mu) of the finger travel (execute.pull_cone; physics loses the grasp), so the
+        # cone alone refuses the slip plan, which is still a whole plan on the arc.
+        assert not traj["feasible"]
+        assert all(f["why"].startswith("the pull on the turning handle lies") for f in traj["infeasible"])
+    else:
+        assert traj["feasible"], traj.get("infeasible")
     P, R, model, index = independent_tool_poses(traj)
     params = result["parameters"]
     angle, radial, axis = _door_angles(P, params)

@@ -7,8 +7,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from candidates import DOOR
-from conftest import make_door_result
+from conftest import PULL_BAR_STANDOFF_M, SLIP_DOOR, make_door_result
 
+from execute.environment import EnvironmentSettings
 from execute.placement import candidate_placements, horizontal_axes, search_placement, upright_rotation
 from execute.planner import plan
 from execute.planner_cache import PlannerCache
@@ -70,10 +71,11 @@ def test_a_camera_frame_door_plans_as_the_z_up_one_turned(door_result):
     # placement and the joint path must be the z-up ones turned with the world.
     R = pin.utils.rotate("x", math.pi / 2)    # world' = R world: up is -y', as in a camera's frame
     up = R @ np.array([0.0, 0.0, 1.0])
-    result = door_result(radius=0.3, degrees=80, duration=3.0, center=(0.6, 0.0, 0.5))
+    result = door_result(**SLIP_DOOR, duration=3.0)       # slip can open it (conftest.SLIP_DOOR)
     arm = load_arm("panda")
-    level = plan(result, arm, "slip")
-    turned = plan(_rotated(result, R, up), arm, "slip")
+    settings = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M))
+    level = plan(result, arm, "slip", settings)
+    turned = plan(_rotated(result, R, up), arm, "slip", settings)
     assert level.feasible and turned.feasible, turned.infeasible_reason
     assert np.allclose(turned.world_T_base.rotation[:, 2], up, atol=1e-9)   # standing upright
     assert np.allclose(turned.world_T_base.rotation, R @ level.world_T_base.rotation, atol=1e-9)

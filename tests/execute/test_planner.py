@@ -10,16 +10,21 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import PULL_BAR_STANDOFF_M, SLIP_DOOR
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from execute.constraint_check import constraint_distance
+from execute.environment import EnvironmentSettings
 from execute.planner import PlanSettings, plan
 from robots.arms import load_arm
 
 POSITION_TOL = 2e-3
 ORIENTATION_TOL = math.radians(1.0)
+#: Slip between flat pads holds only on a door it can open (conftest.SLIP_DOOR: 50 deg, a
+#: pull bar); a 90 deg door's slip plan is refused (execute.pull_cone) and loses its grasp in physics.
+PULL_BAR = EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M)
 
 
 def turn_about(R, axis):
@@ -30,8 +35,9 @@ def turn_about(R, axis):
 
 @pytest.fixture(scope="module")
 def door_plans(door_result, panda):
-    result = door_result()
-    return result, {s: plan(result, panda, s).to_dict() for s in ("rigid", "slip")}
+    result = door_result(**SLIP_DOOR)
+    settings = PlanSettings(environment_settings=PULL_BAR)
+    return result, {s: plan(result, panda, s, settings).to_dict() for s in ("rigid", "slip")}
 
 
 def test_door_slip_keeps_hand_still_rigid_turns_it(check_planned, door_plans):
@@ -44,7 +50,7 @@ def test_door_slip_keeps_hand_still_rigid_turns_it(check_planned, door_plans):
         if strategy == "slip":
             assert largest < math.radians(10)
         else:
-            assert abs(abs(about) - math.pi / 2) < ORIENTATION_TOL
+            assert abs(abs(about) - math.radians(SLIP_DOOR["degrees"])) < ORIENTATION_TOL
 
 
 def test_door_plans_report_their_own_errors_honestly(independent_tool_poses, door_plans):
@@ -62,8 +68,9 @@ def test_slip_needs_less_grip_than_rigid(door_plans):
 
 
 def test_fast_demonstration_is_slowed_down_not_made_inaccurate(door_result, check_planned, panda):
+    # rigid: the timing is the subject (a 90 deg door's slip plan is refused by the cone, execute.pull_cone)
     result = door_result(degrees=90, duration=0.3)
-    traj = plan(result, panda, "slip").to_dict()
+    traj = plan(result, panda, "rigid").to_dict()
     assert traj["feasible"], traj.get("infeasible")
     assert traj["time_scale"] > 1.5
     assert traj["t"][-1] == pytest.approx(0.3 * traj["time_scale"])
@@ -99,7 +106,7 @@ def test_door_plans_keep_clear_of_the_leaf_and_frame(door_plans, clear_of_the_en
     for traj in plans.values():
         names = [o["name"] for o in traj["metrics"]["environment"]["obstacles"]]
         assert names == ["door leaf", "door frame"]
-        clear_of_the_environment(traj, result)
+        clear_of_the_environment(traj, result, settings=PULL_BAR)
 
 
 def test_an_arm_placed_behind_the_door_is_infeasible_saying_what_it_touches(door_result, panda):
@@ -129,8 +136,8 @@ def test_unreachable_task_is_infeasible(door_result, panda):
 
 @pytest.mark.parametrize("name", ["ur5", "xarm7"])
 def test_other_arms_plan_a_door_with_slip(door_result, check_planned, name):
-    result = door_result(radius=0.25, degrees=80)
-    traj = plan(result, load_arm(name), "slip").to_dict()
+    result = door_result(**SLIP_DOOR)
+    traj = plan(result, load_arm(name), "slip", PlanSettings(environment_settings=PULL_BAR)).to_dict()
     assert traj["feasible"], traj.get("infeasible")
     check_planned(traj, result)
 

@@ -2,9 +2,12 @@
 
 import numpy as np
 import pinocchio as pin
+from conftest import PULL_BAR_STANDOFF_M, SLIP_DOOR
 
+from execute.environment import EnvironmentSettings
 from execute.planner import plan
 from execute.planner_cache import PlannerCache
+from execute.settings import PlanSettings
 
 
 def test_seed_library_is_deterministic_and_its_poses_are_forward_kinematics(panda):
@@ -31,9 +34,10 @@ def test_diff_ik_is_kept_per_tolerance():
 
 def test_a_reused_cache_plans_what_a_fresh_one_plans(panda, door_result, drawer_result):
     shared = PlannerCache(panda)
-    door, drawer = door_result(degrees=60), drawer_result()
+    door, drawer = door_result(**SLIP_DOOR), drawer_result()   # a door slip can open (conftest.SLIP_DOOR)
+    settings = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M))
     plan(drawer, panda, "rigid", cache=shared)          # something else first
-    reused = plan(door, panda, "slip", cache=shared).to_dict()
-    fresh = plan(door, panda, "slip", cache=PlannerCache(panda)).to_dict()
+    reused = plan(door, panda, "slip", settings, cache=shared).to_dict()
+    fresh = plan(door, panda, "slip", settings, cache=PlannerCache(panda)).to_dict()
     assert reused["feasible"] and fresh["feasible"]
     np.testing.assert_array_equal(np.asarray(reused["q"]), np.asarray(fresh["q"]))

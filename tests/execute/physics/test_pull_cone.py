@@ -48,7 +48,7 @@ def test_a_slip_plan_refused_by_the_cone_loses_its_grasp_in_the_rollout(doors):
     assert not trajectory["feasible"]
     mu = trajectory["metrics"]["grip_force_N"]["mu"]
     first = trajectory["infeasible"][0]["why"]
-    assert first.startswith("the pull on the turning handle lies 45.0 deg from the finger travel")
+    assert first.startswith("the pull on the turning handle lies ") and "the pull sweeps 90 deg" in first
     assert f"beyond atan(mu) = {math.degrees(math.atan(mu)):.1f} deg" in first
     assert not answer.success and answer.figures["grasp_lost"]
     assert any("grasp was lost" in reason for reason in answer.reasons)

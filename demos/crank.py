@@ -1,13 +1,16 @@
-"""A crank turned a full circle (axial, slip): what a rigid grasp cannot do.
+"""A crank turned a full circle (axial, slip): what slip between flat pads cannot do.
 
-The crank's handle is held loosely and turns in the hand while the hand goes
-round once, keeping its orientation. A person holding it rigidly would have
-to turn the hand a whole revolution about the crank axis, which no human
-wrist does. The robot plans both. Held rigidly, its hand turns the whole
-revolution as well (the hand-turn row), the arm winding round for it (the
-joint-path row); letting the handle slip, the hand turns only as far as it
-needs to steer clear of the crank arm, on a shorter joint path and with a
-lighter grip. The recommendation below says which the robot should use.
+The person holds the crank's handle loosely: it turns in the hand while the
+hand goes round once, keeping its orientation; holding it rigidly, they would
+have to turn the hand a whole revolution, which no human wrist does. The robot
+plans both. Letting the handle slip, its hand would keep still while the pull
+on the handle turns a full circle about it; a handle turning between two flat
+pads passes a pull only within atan(mu) of the finger travel (the pads'
+friction goes into the turn), so the slip plan is refused, as physics refuses
+it (the grasp is lost in `slipkit rollout`). What the robot can do is what a
+wrist cannot: hold the handle rigidly and turn the hand the whole revolution
+with the crank (the hand-turn row), the arm winding round for it (the
+joint-path row), with a firmer grip; the table says whether this arm can.
 """
 
 import numpy as np

@@ -7,7 +7,9 @@ every direction, a knob or a pivoting grasp, which a cylinder held across the
 fingers does not allow). All three are planned and shown; the recommendation is
 made among the applicable ones:
 
-1. only feasible plans;
+1. only feasible plans (a slip plan is feasible only where the pull on the turning handle
+   stays within atan(mu) of the finger travel, :mod:`execute.pull_cone`: for a door
+   opening more than 2 atan(mu), or a crank, slip between flat pads is refused);
 2. the one that keeps the demonstrated pace best (smallest time scale, within 5 %);
 3. then the demonstrated interaction, if it is among them;
 4. then the largest joint-limit margin.

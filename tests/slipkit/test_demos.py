@@ -17,6 +17,14 @@ DEMOS = {
     "real_kitchen_door": "recognized: axial, interaction rigid",
 }
 
+#: What a demo's own text says of its table (the docstring, printed first): the door and the
+#: crank turn the pull past a still hand further than 2 atan(mu), so slip between flat pads is
+#: refused (execute.pull_cone; physics loses the grasp, tests/execute/physics) and rigid is used.
+SAID = {
+    "toaster_door": ("slip: refused", "slip: infeasible: the pull on the turning handle", "recommended: rigid"),
+    "crank": ("slip: infeasible: the pull on the turning handle", "the pull sweeps 360 deg", "recommended: rigid"),
+}
+
 
 def test_there_are_at_least_five_demos_and_the_real_data_keeps_its_licence():
     scripts = [f for f in os.listdir(os.path.join(ROOT, "demos")) if f.endswith(".py") and not f.startswith("_")]
@@ -36,6 +44,8 @@ def test_demo_runs_and_writes_its_page(name, tmp_path):
     assert completed.stdout.startswith(first_line)
     assert DEMOS[name] in completed.stdout
     assert "recommended:" in completed.stdout
+    for said in SAID.get(name, ()):
+        assert said in completed.stdout, said
     text = page.read_text()
     assert text.lstrip().startswith("<!DOCTYPE html>") and len(text) > 1_000_000   # meshes inlined
     # The lesson: one page with the scene, the evidence and both plans, smaller than the plain page

@@ -131,8 +131,10 @@ def compare(result: Result | dict, arm, settings: PlanSettings | None = None, st
         ranked = placements(task, cache, list(applicable) or list(strategies), settings,
                             environment)
     # One placement for all strategies: the first from which every applicable
-    # one is feasible (up to settings.placement_attempts), else the best one.
-    first, placement_s = None, 0.0
+    # one is feasible (up to settings.placement_attempts), else the first of those
+    # from which the most are (a strategy infeasible from every placement, such as
+    # slip on a door it cannot open, must not cost the others theirs).
+    best, placement_s = None, 0.0
     for _ in range(settings.placement_attempts):
         started = time.perf_counter()
         placed = next(ranked, None)
@@ -143,10 +145,14 @@ def compare(result: Result | dict, arm, settings: PlanSettings | None = None, st
         trajectories = {s: checked_against_result(
             plan_task(task, cache, s, world_T_base, settings, placement_s, report,
                       environment=environment), result, arm, settings) for s in strategies}
-        first = first or trajectories
-        if all(trajectories[s].feasible for s in applicable):
+        if best is None or _feasible_count(trajectories, applicable) > _feasible_count(best, applicable):
+            best = trajectories
+        if _feasible_count(trajectories, applicable) == len(applicable):
             break
-    if not all(trajectories[s].feasible for s in applicable):
-        trajectories = first
+    trajectories = best
     choice, reason = recommend(trajectories, applicable, task.interaction)
     return Comparison(trajectories, applicable, choice, reason, placement_s)
+
+
+def _feasible_count(trajectories: dict, applicable) -> int:
+    return sum(trajectories[s].feasible for s in applicable)

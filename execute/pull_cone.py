@@ -13,7 +13,7 @@ up to ``2 mu N`` (execute.grip), so the cone applies only where it turns.
 **The pull.** ``f = F_load t + m_handle a``: the mechanism's resistance ``F_load``
 (execute.grip's load) along the path's tangent ``t``, because a hinge's or a slide's
 friction acts along its own motion and its joint takes every force across it; plus the
-handle's inertia along the path's acceleration ``a`` (its centripetal part is below 1 %
+handle's inertia along the path's acceleration ``a`` (its centripetal part is below 3 %
 of ``F_load`` at the benchmark's speeds). Only the pull's line matters: a pull along
 ``-y`` is carried by the other pad.
 

@@ -107,6 +107,7 @@ def _without_timing(trajectory: dict) -> dict:
     trajectory = copy.deepcopy(trajectory)
     for key in ("planning_time_s", "timing_s"):  # wall-clock times, which differ run to run
         trajectory["metrics"].pop(key, None)
+    trajectory["metrics"].get("collision_avoidance", {}).pop("steering_s", None)  # a steered plan's, too
     return trajectory
 
 

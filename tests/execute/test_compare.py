@@ -77,3 +77,26 @@ def test_infeasible_everywhere_recommends_nothing(door_result):
     result = compare(door_result(duration=1.0), load_arm("panda"), settings)
     assert result.recommended is None and "no applicable strategy" in result.reason
     assert applicable_strategies(None) == ("rigid", "slip", "free")
+
+
+
+def test_a_strategy_infeasible_everywhere_does_not_cost_the_others_their_placement(monkeypatch, door_result):
+    """Placements planned in turn: none makes rigid and slip both feasible (slip on a door it
+    cannot open); the comparison keeps the first from which the most are, not the first tried."""
+    from types import SimpleNamespace
+
+    import execute.compare as module
+
+    feasible_at = {0: set(), 1: {"rigid"}, 2: set()}       # placement index -> feasible strategies
+
+    def fake_plan_task(task, cache, strategy, world_T_base, *args, **kwargs):
+        return SimpleNamespace(feasible=strategy in feasible_at[world_T_base], time_scale=1.0,
+                               metrics={"placement": world_T_base, "joint_limit_margin_min_rad": 0.1,
+                                        "hand_turn_deg": 0.0})
+
+    monkeypatch.setattr(module, "placements", lambda *args, **kwargs: iter([(i, {}) for i in range(3)]))
+    monkeypatch.setattr(module, "plan_task", fake_plan_task)
+    monkeypatch.setattr(module, "checked_against_result", lambda trajectory, *args: trajectory)
+    comparison = compare(door_result(duration=1.0), load_arm("panda"), strategies=("rigid", "slip"))
+    assert {s: tr.metrics["placement"] for s, tr in comparison.trajectories.items()} == {"rigid": 1, "slip": 1}
+    assert comparison.recommended == "rigid"

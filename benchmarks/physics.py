@@ -11,7 +11,10 @@ rolled out (:func:`execute.physics.trial.rollout`, hand mode, the plan's own
 grip force). Printed: the fraction that succeed in physics per strategy and
 arm, every failure with its reasons; the sabotaged plans: each plan with its grip
 x0.2, and each slip plan that turns the handle in the hand (more than 10 deg)
-with its grip x5, which must all fail; the grip window measured by
+with its grip x5, which must all fail; the slip plans the planner refuses only
+because the pull leaves atan(mu) of the finger travel or the hand turns
+(execute.pull_cone), rolled out as well: how many fail in physics, and which
+do not (where the planner is stricter than physics); the grip window measured by
 ``--sweep-grip`` on the first ``--sweep`` door plans of each strategy against
 :mod:`execute.physics.formulas` (ratios), and the simulation speed: simulated
 seconds per wall second of the stepping loop on one thread (MuJoCo steps on one
@@ -49,6 +52,16 @@ def sabotage(result, trajectory: dict, mode: str) -> list[dict]:
     return out
 
 
+#: How a slip plan refused by the pull's cone, or for a hand that turns, says so (execute.checks).
+CONE_REASONS = ("the pull on the turning handle", "the hand turns")
+
+
+def refused_by_the_cone(trajectory) -> bool:
+    """A slip plan infeasible only by execute.checks.pull_cone or slip_hand (physics can say if rightly)."""
+    return (trajectory.strategy == "slip" and not trajectory.feasible
+            and all(failure.why.startswith(CONE_REASONS) for failure in trajectory.failures))
+
+
 def run(arm_names, limit=None, mode="hand"):
     rows = []
     for arm_name in arm_names:
@@ -56,25 +69,29 @@ def run(arm_names, limit=None, mode="hand"):
         for name, result in tasks()[:limit]:
             comparison = slipkit.compare(result, arm)
             for strategy, trajectory in comparison.trajectories.items():
-                if strategy not in comparison.applicable or not trajectory.feasible:
+                refused = refused_by_the_cone(trajectory)
+                if strategy not in comparison.applicable or not (trajectory.feasible or refused):
                     continue
                 try:
                     answer = rollout(result, trajectory.to_dict(), mode)
                 except SlipkitError as error:   # counted as a failure, said why
                     print(f"{arm_name:6s} {name:32s} {strategy:5s} ERROR {error}", flush=True)
                     rows.append({"arm": arm_name, "task": name, "strategy": strategy, "success": False,
-                                 "reasons": [str(error)], "speed": None})
+                                 "reasons": [str(error)], "speed": None, "refused": refused})
                     continue
                 rows.append({"arm": arm_name, "task": name, "strategy": strategy, "result": result,
                              "trajectory": trajectory.to_dict(), "success": answer.success,
                              "reasons": answer.reasons, "speed": answer.speed, "figures": answer.figures,
-                             "sabotage": sabotage(result, trajectory.to_dict(), mode)})
-                print(f"{arm_name:6s} {name:32s} {strategy:5s} {'ok' if answer.success else 'FAILS'} "
+                             "refused": refused, "sabotage": [] if refused else sabotage(result, trajectory.to_dict(), mode)})
+                print(f"{arm_name:6s} {name:32s} {strategy:5s} {'refused, ' if refused else ''}"
+                      f"{'ok' if answer.success else 'FAILS'} "
                       f"{answer.speed['real_time_factor']:.0f}x {'; '.join(answer.reasons)}", flush=True)
     return rows
 
 
 def summarize(rows, sweeps: int, mode: str = "hand") -> None:
+    refused = [r for r in rows if r["refused"]]
+    rows = [r for r in rows if not r["refused"]]
     print(f"\nsucceed in physics ({mode} mode), of the feasible plans:")
     for arm in sorted({r["arm"] for r in rows}):
         for strategy in ("rigid", "slip", "free"):
@@ -93,6 +110,11 @@ def summarize(rows, sweeps: int, mode: str = "hand") -> None:
             for s in r.get("sabotage", []):
                 if s["factor"] == factor and not s["failed"]:
                     print(f"  NOT caught: {r['arm']} {r['task']} {r['strategy']}")
+    print(f"slip plans refused by the pull's cone (or a turning hand): {len(refused)}; fail in physics: "
+          f"{sum(not r['success'] for r in refused)}/{len(refused)}")
+    for r in refused:
+        if r["success"]:
+            print(f"  succeed in physics all the same: {r['arm']} {r['task']}")
     for key, label in (("real_time_factor", "wall clock"), ("real_time_factor_cpu", "per CPU second")):
         factors = [r["speed"][key] for r in rows if r["speed"]]
         if factors:

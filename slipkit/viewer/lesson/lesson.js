@@ -189,7 +189,9 @@
       + "holding force the handle slides out. A twist tau about the handle also needs friction: up to the turning force "
       + "the handle turns between the pads (slip), above it the handle turns with the hand (rigid). Between the two is the "
       + `grip window. The planner squeezes ${grip.safety_factor} x the holding force for slip and ${grip.safety_factor} x `
-      + "the turning force for rigid. Move mu and the grip to see the window and the verdict change."
+      + "the turning force for rigid. Move mu and the grip to see the window and the verdict change. While the handle "
+      + "turns, both pads slide and their friction goes into the turn: the pull then passes only within atan(mu) of the "
+      + "direction the fingers close in, whatever the grip, and a slip plan whose pull leaves it is infeasible."
     : "The grip window needs the planner's grip settings, which this page was not given.";
 
   function redrawWindows() {

@@ -7,7 +7,9 @@ every direction, a knob or a pivoting grasp, which a cylinder held across the
 fingers does not allow). All three are planned and shown; the recommendation is
 made among the applicable ones:
 
-1. only feasible plans;
+1. only feasible plans (a slip plan is feasible only where the pull on the turning handle
+   stays within atan(mu) of the finger travel, :mod:`execute.pull_cone`: for a door
+   opening more than 2 atan(mu), or a crank, slip between flat pads is refused);
 2. the one that keeps the demonstrated pace best (smallest time scale, within 5 %);
 3. then the demonstrated interaction, if it is among them;
 4. then the largest joint-limit margin.
@@ -129,8 +131,10 @@ def compare(result: Result | dict, arm, settings: PlanSettings | None = None, st
         ranked = placements(task, cache, list(applicable) or list(strategies), settings,
                             environment)
     # One placement for all strategies: the first from which every applicable
-    # one is feasible (up to settings.placement_attempts), else the best one.
-    first, placement_s = None, 0.0
+    # one is feasible (up to settings.placement_attempts), else the first of those
+    # from which the most are (a strategy infeasible from every placement, such as
+    # slip on a door it cannot open, must not cost the others theirs).
+    best, placement_s = None, 0.0
     for _ in range(settings.placement_attempts):
         started = time.perf_counter()
         placed = next(ranked, None)
@@ -141,10 +145,14 @@ def compare(result: Result | dict, arm, settings: PlanSettings | None = None, st
         trajectories = {s: checked_against_result(
             plan_task(task, cache, s, world_T_base, settings, placement_s, report,
                       environment=environment), result, arm, settings) for s in strategies}
-        first = first or trajectories
-        if all(trajectories[s].feasible for s in applicable):
+        if best is None or _feasible_count(trajectories, applicable) > _feasible_count(best, applicable):
+            best = trajectories
+        if _feasible_count(trajectories, applicable) == len(applicable):
             break
-    if not all(trajectories[s].feasible for s in applicable):
-        trajectories = first
+    trajectories = best
     choice, reason = recommend(trajectories, applicable, task.interaction)
     return Comparison(trajectories, applicable, choice, reason, placement_s)
+
+
+def _feasible_count(trajectories: dict, applicable) -> int:
+    return sum(trajectories[s].feasible for s in applicable)

@@ -168,19 +168,20 @@ def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
     n = len(r)
     if n < 10:
         return np.inf
-    # Running sums with a leading zero row: rows a..b-1 sum to S[b] - S[a].
-    count = np.arange(n + 1, dtype=float)[:, None, None]
-    first = np.concatenate([np.zeros((1, 3)), np.cumsum(r, axis=0)])[:, :, None]
-    second = np.concatenate([np.zeros((1, 3, 3)), np.cumsum(r[:, :, None] * r[:, None, :], axis=0)])
-    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
-
-    def line_rss(a, b):
-        c, f = count[b] - count[a], first[b] - first[a]
-        values = np.linalg.eigvalsh(second[b] - second[a] - f @ np.swapaxes(f, -1, -2) / c)
-        return values[..., 0] + values[..., 1]
-
-    total = line_rss(np.zeros_like(breaks), breaks) + line_rss(breaks, np.full_like(breaks, n))
-    return float(max(total.min(), 0.0))
+    # Sums of the rows before each break: segment sums up to each break, accumulated.
+    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))  # 1 <= breaks < n, increasing
+    starts = np.concatenate([[0], breaks])
+    first = np.cumsum(np.add.reduceat(r, starts, axis=0), axis=0)  # (k + 1, 3): [0, b_1), ..., [0, n)
+    second = np.cumsum(np.add.reduceat((r[:, :, None] * r[:, None, :]).reshape(n, 9), starts, axis=0), axis=0)
+    count = np.concatenate([breaks, [n]]).astype(float)
+    # Before each break (k of them), then after it: totals less the part before.
+    c = np.concatenate([count[:-1], n - count[:-1]])[:, None, None]
+    f = np.concatenate([first[:-1], first[-1] - first[:-1]])[:, :, None]
+    s = np.concatenate([second[:-1], second[-1] - second[:-1]]).reshape(-1, 3, 3)
+    values = np.linalg.eigvalsh(s - f @ np.swapaxes(f, -1, -2) / c)
+    rss = values[:, 0] + values[:, 1]  # the two smallest: the spread across each line
+    k = len(breaks)
+    return float(max((rss[:k] + rss[k:]).min(), 0.0))
 
 
 def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, noise_m: float,

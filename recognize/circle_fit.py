@@ -30,6 +30,9 @@ from slipkit.core.rotations import cross, orthonormal_basis, row_norms
 
 LINE_LIMIT_RADIUS_FACTOR = 1e6
 MAX_REFINE_STEPS = 4
+CONVERGED = 1e-10  # the refinement stops at a relative gain in cost no larger than this
+# The inverse of Pratt's constraint matrix N = [[0, 0, 0, -2], [0, 1, 0, 0], [0, 0, 1, 0], [-2, 0, 0, 0]].
+_PRATT_CONSTRAINT_INVERSE = np.array([[0, 0, 0, -0.5], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-0.5, 0, 0, 0]])
 
 
 def principal_axes(r, weights):
@@ -44,27 +47,49 @@ def principal_axes(r, weights):
 def distances(r, centre, axis, radius):
     """Geometric residuals ``[h, rho - radius]`` (m), ``(2N,)``: the offset
     along the axis and the in-plane offset from the circle."""
-    q = r - centre
-    h = q @ axis
-    rho = row_norms(q - np.outer(h, axis))
-    return np.concatenate([h, rho - radius])
+    return _Offsets(r, centre, axis).distances(radius)
 
 
-def _plane_frame(r, weights):
-    centroid, axes = principal_axes(r, weights)
-    normal = axes[:, 0]
-    e1 = axes[:, 2]
-    return centroid, normal, e1, cross(normal, e1)
+class _Offsets:
+    """``r - centre`` in the frame ``(e1, e2, axis)`` of ``orthonormal_basis(axis)``:
+    ``local`` ``(N, 3)``, ``rho`` the in-plane distance from the axis (m). One
+    product with the frame gives what the residuals and the Jacobian of a
+    circle both need."""
+
+    def __init__(self, r, centre, axis):
+        self.e1, self.e2 = orthonormal_basis(axis)
+        self.axis = axis
+        self.local = (r - centre) @ np.array([self.e1, self.e2, axis]).T
+        self.rho = np.hypot(self.local[:, 0], self.local[:, 1])
+
+    def distances(self, radius):
+        return np.concatenate([self.local[:, 2], self.rho - radius])
+
+    def jacobian(self):
+        """d distances / d (centre (3), axis tilt along e1 and e2, radius), ``(2N, 6)``
+        (tilt: ``axis + a e1 + b e2`` normalised)."""
+        n = len(self.rho)
+        xy, h = self.local[:, :2], self.local[:, 2:]
+        u = xy / np.maximum(self.rho, 1e-12)[:, None]  # in-plane unit direction, (e1, e2) coordinates
+        J = np.empty((2 * n, 6))
+        J[:n, :3], J[:n, 3:5], J[:n, 5] = -self.axis, xy, 0.0
+        J[n:, :3], J[n:, 3:5], J[n:, 5] = -(u @ np.array([self.e1, self.e2])), -h * u, -1.0
+        return J
 
 
 def kasa(xy, w):
-    """Kasa's circle fit in 2-D: centre and radius by linear least squares."""
-    design = np.column_stack([xy, np.ones(len(xy))])
-    target = -(xy**2).sum(axis=1)
-    sw = np.sqrt(w)
-    solution = np.linalg.lstsq(design * sw[:, None], target * sw, rcond=None)[0]
+    """Kasa's circle fit in 2-D: centre and radius by weighted linear least
+    squares, solved by its normal equations on the points taken about their
+    weighted mean (the fit moves with the points), where the design's
+    columns ``(x, y, 1)`` are orthogonal to the constant one and the 3x3
+    system is as well conditioned as the points' own spread."""
+    mean = w @ xy / w.sum()
+    p = xy - mean
+    design = np.column_stack([p, np.ones(len(p))])
+    weighted = design.T * w
+    solution = np.linalg.solve(weighted @ design, weighted @ -np.einsum("ij,ij->i", p, p))
     centre = -0.5 * solution[:2]
-    return centre, float(np.sqrt(max(centre @ centre - solution[2], 1e-12)))
+    return centre + mean, float(np.sqrt(max(centre @ centre - solution[2], 1e-12)))
 
 
 def pratt(xy, w):
@@ -73,9 +98,8 @@ def pratt(xy, w):
     z = (xy**2).sum(axis=1)
     design = np.column_stack([z, xy, np.ones(len(xy))])
     moments = (design * w[:, None]).T @ design / w.sum()
-    constraint = np.array([[0, 0, 0, -2.0], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-2.0, 0, 0, 0]])
     # M v = eta N v: with N's inverse, the eigenvector of the smallest non-negative eta.
-    values, vectors = np.linalg.eig(np.linalg.solve(constraint, moments))
+    values, vectors = np.linalg.eig(_PRATT_CONSTRAINT_INVERSE @ moments)
     values, vectors = values.real, vectors.real
     usable = np.flatnonzero(values > -1e-12 * max(abs(values).max(), 1e-300))
     if usable.size == 0:
@@ -88,64 +112,75 @@ def pratt(xy, w):
     return (centre, float(np.sqrt(radius_sq))) if radius_sq > 0 else None
 
 
-def line_limit(r, weights):
+def line_limit(r, weights, frame=None):
     """The circle of radius ``LINE_LIMIT_RADIUS_FACTOR`` times the extent that
     touches the weighted principal line at its centroid, bending towards the
-    second principal axis: (centre, axis, radius)."""
-    centroid, axes = principal_axes(r, weights)
+    second principal axis: (centre, axis, radius). ``frame``:
+    ``principal_axes(r, weights)`` when computed already."""
+    centroid, axes = principal_axes(r, weights) if frame is None else frame
     extent = float(np.ptp((r - centroid) @ axes[:, 2])) or 1.0
     radius = LINE_LIMIT_RADIUS_FACTOR * extent
     return centroid + radius * axes[:, 1], axes[:, 0], radius
 
 
-def starts(r, weights):
-    """The closed-form starts (centre, axis, radius) of a weighted arc fit."""
-    centroid, normal, e1, e2 = _plane_frame(r, weights)
-    xy = np.column_stack([(r - centroid) @ e1, (r - centroid) @ e2])
+def starts(r, weights, frame=None):
+    """The closed-form starts (centre, axis, radius) of a weighted arc fit;
+    ``frame``: ``principal_axes(r, weights)`` when computed already."""
+    centroid, axes = principal_axes(r, weights) if frame is None else frame
+    normal, e1 = axes[:, 0], axes[:, 2]
+    e2 = cross(normal, e1)
+    xy = (r - centroid) @ np.array([e1, e2]).T
     found = [kasa(xy, weights), pratt(xy, weights)]
     return [(centroid + c[0] * e1 + c[1] * e2, normal, radius) for c, radius in filter(None, found)]
-
-
-def _jacobian(r, centre, axis, radius):
-    e1, e2 = orthonormal_basis(axis)
-    q = r - centre
-    h = q @ axis
-    in_plane = q - np.outer(h, axis)
-    u = in_plane / np.maximum(row_norms(in_plane), 1e-12)[:, None]
-    n = len(r)
-    J = np.zeros((2 * n, 6))
-    J[:n, :3], J[:n, 3], J[:n, 4] = -axis, q @ e1, q @ e2
-    J[n:, :3], J[n:, 3], J[n:, 4], J[n:, 5] = -u, -h * (u @ e1), -h * (u @ e2), -1.0
-    return J, e1, e2
 
 
 def refine(r, w, circle, steps=MAX_REFINE_STEPS):
     """Levenberg-Marquardt steps on the weighted geometric distances from
     ``circle`` = (centre, axis, radius); a step is taken only if it lowers
     the cost, so the result is never worse than the start."""
+    return refined(r, w, circle, steps)[:3]
+
+
+def refined(r, w, circle, steps=MAX_REFINE_STEPS):
+    """``refine``'s (centre, axis, radius) and the ``distances`` of ``r`` from
+    that circle, which the refinement computed already."""
     centre, axis, radius = circle
     ww = np.concatenate([w, w])
-    cost = float(ww @ distances(r, centre, axis, radius) ** 2)
+    offsets = _Offsets(r, centre, axis)
+    e = offsets.distances(radius)
+    cost = float(ww @ (e * e))
     damping = 1e-6
     for _ in range(steps):
-        J, e1, e2 = _jacobian(r, centre, axis, radius)
-        e = distances(r, centre, axis, radius)
+        J = offsets.jacobian()
         JtW = J.T * ww
         H, g = JtW @ J, JtW @ e
-        scale = np.diag(H).copy() + 1e-30
+        scale = np.diag(np.diag(H) + 1e-30)
+        accepted = False
         while damping < 1e8:
-            step = np.linalg.solve(H + damping * np.diag(scale), -g)
-            new_axis = axis + step[3] * e1 + step[4] * e2
-            candidate = (centre + step[:3], new_axis / np.linalg.norm(new_axis), radius + step[5])
-            new_cost = float(ww @ distances(r, *candidate) ** 2)
+            step = np.linalg.solve(H + damping * scale, -g)
+            if -(2.0 * (g @ step) + step @ H @ step) <= CONVERGED * cost:
+                # The linearised gain of this step (more damping only shrinks it) is no
+                # more than the gain at which the refinement stops: at a converged circle
+                # it is rounding, and the cost's own rounding (1e-14 of it) would otherwise
+                # reject step after step up to the largest damping.
+                break
+            new_axis = axis + step[3] * offsets.e1 + step[4] * offsets.e2
+            new_axis = new_axis / np.sqrt(new_axis @ new_axis)
+            candidate = _Offsets(r, centre + step[:3], new_axis)
+            new_e = candidate.distances(radius + step[5])
+            new_cost = float(ww @ (new_e * new_e))
             if new_cost <= cost:
+                accepted = True
                 break
             damping *= 10.0
-        else:
+        if not accepted:
             break
         improvement = cost - new_cost
-        centre, axis, radius = candidate
+        centre, axis, radius, offsets, e = centre + step[:3], new_axis, radius + step[5], candidate, new_e
         cost, damping = new_cost, max(damping / 10.0, 1e-9)
-        if improvement <= 1e-10 * max(cost, 1e-30):
+        if improvement <= CONVERGED * max(cost, 1e-30):
             break
-    return centre, axis, abs(radius)
+    if radius < 0:  # the same circle; its distances with the radius as returned
+        radius = -radius
+        e = offsets.distances(radius)
+    return centre, axis, radius, e

@@ -24,13 +24,7 @@ from recognize import circle_fit, nesting
 from recognize.circle_fit import line_limit, principal_axes
 from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
 from recognize.robust import robust_scale, tukey_weights
-from slipkit.core.rotations import (
-    angle_between,
-    chordal_mean,
-    orthonormal_basis,
-    rotations_about_axis,
-    row_norms,
-)
+from slipkit.core.rotations import angle_between, chordal_mean, nearest_rotation, orthonormal_basis, row_norms, skew
 
 # IRLS stops when no weight moves by more than this: a Tukey weight that changes by
 # one percent moves a fit by a small fraction of its own noise, and the slip axis's
@@ -44,10 +38,13 @@ def _irls(refit, residual, weights, floor, iterations):
     may lose and regain weight as the fit moves.
     """
     allowed = weights > 0
+    every = bool(allowed.all())  # no glitch left out: no row to mask
     part = refit(weights)
     for iteration in range(1, iterations + 1):
         errors = residual(part)
-        new_weights = tukey_weights(errors, robust_scale(errors[allowed], floor)) * allowed
+        new_weights = tukey_weights(errors, robust_scale(errors if every else errors[allowed], floor))
+        if not every:
+            new_weights *= allowed
         if new_weights.sum() < 3:
             return part, weights, iteration
         converged = np.max(np.abs(new_weights - weights)) < WEIGHTS_CONVERGED
@@ -111,13 +108,20 @@ def planes_holding(r, weights, line, arc) -> list:
 def arc_from(r, w, centre, axis, radius):
     """An ``Arc`` with ``zero_direction`` at the first inlier and the axis sign
     chosen so that the demonstrated angle increases overall."""
-    first = np.flatnonzero(w > 0)[0]
-    zero = Arc(center=centre, axis=axis, radius=radius, zero_direction=None).in_plane_direction(r[[first]])[0]
-    arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=zero)
-    steps = np.diff(arc.coordinate(r[w > 0]))
+    return _oriented_arc(r, w, centre, axis, radius)[0]
+
+
+def _oriented_arc(r, w, centre, axis, radius):
+    """``arc_from``'s arc and the angle (rad) of every row of ``r`` on it."""
+    offset = r[np.flatnonzero(w > 0)[0]] - centre
+    radial = offset - (offset @ axis) * axis
+    arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=radial / np.sqrt(radial @ radial))
+    theta = arc.coordinate(r)
+    steps = np.diff(theta[w > 0])
     if np.sum((steps + np.pi) % (2.0 * np.pi) - np.pi) < 0:  # the net turn, unwrapped
-        arc = Arc(center=centre, axis=-axis, radius=radius, zero_direction=zero)
-    return arc
+        # About the reversed axis every angle changes sign.
+        return Arc(center=centre, axis=-axis, radius=radius, zero_direction=arc.zero_direction), -theta
+    return arc, theta
 
 
 def fit_arc(r, weights, floor_m, iterations, line=None):
@@ -129,25 +133,28 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
     iterations) of the same rows, when made already."""
     allowed = weights
     line_part, line_weights, _ = fit_line(r, weights, floor_m, iterations) if line is None else line
-    line = line_limit(r, line_weights)
+    line_frame = principal_axes(r, line_weights)
+    line = line_limit(r, line_weights, line_frame)
     scale = nesting.common_scale(row_norms(line_part.constraints(r)), line_weights, floor_m)
-    starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights)
+    starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights, line_frame)
     # The closed forms ranked as they are (refining each first changes the order of
     # none but costs four times as much), the line's limit among them.
     line_cost = nesting.circle_cost(r, line, allowed, scale)
     best = min([*starts, line], key=lambda c: line_cost if c is line else nesting.circle_cost(r, c, allowed, scale))
-    state = [circle_fit.refine(r, weights, best, steps=2) if best is not line else line]
+    state = [circle_fit.refined(r, weights, best, steps=2) if best is not line else (*line, None)]
 
     def refit(w):
-        state[0] = circle_fit.refine(r, w, state[0], steps=2)
+        state[0] = circle_fit.refined(r, w, state[0][:3], steps=2)
         return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
-    def residual(arc):
-        return row_norms(arc.constraints(r))
+    def residual(arc):  # the distances the last refinement left, [h, rho - R] per row
+        distances = state[0][3]
+        n = len(r)
+        return np.hypot(distances[:n], distances[n:])
 
     arc, weights, iterations = _irls(refit, residual, weights, floor_m, iterations)
     fitted = (arc.center, arc.axis, arc.radius)
-    if line_cost < nesting.circle_cost(r, fitted, allowed, scale):
+    if line_cost < nesting.cost(residual(arc), allowed, scale):
         fitted, weights = line, line_weights
     return arc_from(r, weights, *fitted), weights, iterations
 
@@ -155,15 +162,22 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
 def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
     """World axis ``s`` and tong axis ``s̄`` maximising ``Σ w (A s̄)·s``:
     the leading singular pair of ``Σ w A`` (closed form at every iteration)."""
+    flat = A.reshape(-1, 9)
+
     def refit(w):
-        U, _, Vt = np.linalg.svd(np.einsum("n,nij->ij", w, A))
-        return SlipAxis(tong_axis=Vt[0], world_axis=U[:, 0])
+        return _slip_axis((w @ flat).reshape(3, 3))
 
     def residual(part):
         return np.arccos(np.clip((A @ part.tong_axis) @ part.world_axis, -1.0, 1.0))
 
     return _keep_cheapest(_irls(refit, residual, weights, floor_rad, iterations), list(special), residual, weights,
                           floor_rad)
+
+
+def _slip_axis(weighted_sum):
+    """The slip axis of ``Σ w A`` ``(3, 3)``: its leading singular pair."""
+    U, _, Vt = np.linalg.svd(weighted_sum)
+    return SlipAxis(tong_axis=Vt[0], world_axis=U[:, 0])
 
 
 def slips_holding(fixed: FixedOrientation | None = None, door: RigidAxial | None = None) -> list:
@@ -184,17 +198,35 @@ def fit_fixed_orientation(A, weights, floor_rad, iterations):
     return _irls(refit, lambda part: angle_between(A, part.world_R_fixed), weights, floor_rad, iterations)
 
 
-def _pivot(r, A, weights, tong_axis):
+def _pivot(weighted_sums, tong_axis):
     """Centre ``d`` and tong-frame vector ``l̄`` ⊥ ``tong_axis`` minimising
-    ``Σ w |r + A l̄ - d|²`` (paper eq. 1): linear least squares."""
+    ``Σ w |r + A l̄ - d|²`` (paper eq. 1): linear least squares, in closed
+    form from ``weighted_sums`` = (Σ w, Σ w r, Σ w A, Σ w Aᵀ r).
+
+    With ``l̄ = α e1 + β e2`` and ``a = A e1``, ``b = A e2`` (unit and
+    orthogonal, A being a rotation) the normal equations are
+    ``W d - α u - β v = Σ w r``, ``α = (u·d - e1·P) / W``, ``β = (v·d - e2·P) / W``
+    with ``u = (Σ w A) e1``, ``v = (Σ w A) e2``, ``P = Σ w Aᵀ r``; so ``d``
+    solves ``(W I - (u uᵀ + v vᵀ) / W) d = Σ w r - (u e1·P + v e2·P) / W``.
+    """
+    total, first, S, P = weighted_sums
     e1, e2 = orthonormal_basis(tong_axis)
-    design = np.zeros((len(r), 3, 5))
-    design[:, :, :3] = -np.eye(3)
-    design[:, :, 3], design[:, :, 4] = A @ e1, A @ e2
-    normal = np.einsum("n,nki,nkj->ij", weights, design, design)
-    rhs = np.einsum("n,nki,nk->i", weights, design, -r)
-    x = np.linalg.solve(normal + 1e-12 * np.eye(5), rhs)
-    return x[:3], x[3] * e1 + x[4] * e2
+    u, v = S @ e1, S @ e2
+    p1, p2 = float(e1 @ P), float(e2 @ P)
+    normal = total * np.eye(3) - (np.outer(u, u) + np.outer(v, v)) / total
+    centre = np.linalg.solve(normal + 1e-12 * np.eye(3), first - (u * p1 + v * p2) / total)
+    return centre, (u @ centre - p1) / total * e1 + (v @ centre - p2) / total * e2
+
+
+def _door_R_tong(A, weights, axis, theta):
+    """The chordal mean of ``Rot(axis, θ_i)ᵀ A_i``: with Rodrigues'
+    ``Rot = I + sin θ K + (1 - cos θ) K²`` (``K = [axis]x``), the weighted sum
+    is ``Σ w A - K Σ w sin θ A + K² Σ w (1 - cos θ) A``: three weighted
+    sums of the orientations, no rotation per sample."""
+    sums = (np.stack([weights, weights * np.sin(theta), weights * (1.0 - np.cos(theta))]) @ A.reshape(-1, 9))
+    K = skew(axis)
+    total = sums[0].reshape(3, 3) - K @ sums[1].reshape(3, 3) + K @ K @ sums[2].reshape(3, 3)
+    return nearest_rotation(total)
 
 
 def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iterations):
@@ -208,18 +240,19 @@ def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iter
     orientation this way makes the rigid model's axis as precise as the
     tongs' rotation, not only as the arc's shape.
     """
-    def refit(w):
-        axis_fit = fit_slip_axis(A, w, orientation_scale_rad, 0)[0]
-        centre, l_bar = _pivot(r, A, w, axis_fit.tong_axis)
-        axis = axis_fit.world_axis
-        radius = float(np.linalg.norm(l_bar))
-        arc = arc_from(r, w, centre, axis, radius)
-        theta = arc.coordinate(r - np.outer((r - centre) @ arc.axis, arc.axis))
-        door_R_tong = chordal_mean(np.swapaxes(rotations_about_axis(arc.axis, theta), 1, 2) @ A, w)
-        return RigidAxial(arc, door_R_tong, position_scale_m, orientation_scale_rad)
+    flat = A.reshape(-1, 9)
+    stacked = A.reshape(-1, 3)  # rows (sample, j) of A[:, j, :]
 
-    def residual(part):
-        return row_norms(part.constraints(r, A)[:, :3])
+    def refit(w):
+        S = (w @ flat).reshape(3, 3)
+        axis_fit = _slip_axis(S)
+        weighted_sums = (float(w.sum()), w @ r, S, (w[:, None] * r).ravel() @ stacked)
+        centre, l_bar = _pivot(weighted_sums, axis_fit.tong_axis)
+        arc, theta = _oriented_arc(r, w, centre, axis_fit.world_axis, float(np.sqrt(l_bar @ l_bar)))
+        return RigidAxial(arc, _door_R_tong(A, w, arc.axis, theta), position_scale_m, orientation_scale_rad)
+
+    def residual(part):  # the grasp point's miss of eq. 1, |r + A l̄ - d|
+        return row_norms(r + A @ part.l_bar - part.arc.center)
 
     return _irls(refit, residual, weights, position_scale_m, iterations)
 
@@ -229,15 +262,23 @@ def arc_about(r, weights, axis):
     and radius by Kasa's fit in the plane across the axis, refined with the
     axis held (the rigid door's hinge when the tongs' rotation gives its axis)."""
     e1, e2 = orthonormal_basis(axis)
-    along = float(weights @ (r @ axis) / weights.sum())
-    xy = np.column_stack([r @ e1, r @ e2])
+    total = float(weights.sum())
+    along = float(weights @ (r @ axis) / total)
+    xy = r @ np.array([e1, e2]).T
     centre_2d, radius = circle_fit.kasa(xy, weights)
     for _ in range(3):  # Gauss-Newton on the in-plane distances, axis fixed
         offset = xy - centre_2d
         rho = np.maximum(row_norms(offset), 1e-12)
-        J = np.column_stack([-offset / rho[:, None], -np.ones(len(xy))])
-        step = np.linalg.lstsq(J * np.sqrt(weights)[:, None], -(rho - radius) * np.sqrt(weights), rcond=None)[0]
-        centre_2d, radius = centre_2d + step[:2], radius + step[2]
+        # Distances' Jacobian [-offset / rho, -1]: the radius step is the weighted mean of
+        # what the centre's step leaves, so the centre's solves the centred 2x2 problem.
+        U, miss = -offset / rho[:, None], rho - radius
+        U_mean, miss_mean = weights @ U / total, float(weights @ miss) / total
+        Uc = U - U_mean
+        weighted = Uc.T * weights
+        normal = weighted @ Uc
+        step = np.linalg.solve(normal + 1e-15 * (np.trace(normal) + 1e-300) * np.eye(2),
+                               -(weighted @ (miss - miss_mean)))
+        centre_2d, radius = centre_2d + step, radius + float(U_mean @ step) + miss_mean
     centre = centre_2d[0] * e1 + centre_2d[1] * e2 + along * axis
     return arc_from(r, weights, centre, axis, abs(float(radius)))
 
@@ -246,6 +287,5 @@ def door_orientation(arc, r, A, weights, position_scale_m, orientation_scale_rad
     """The rigid axial model on a given ``arc``: the tongs' orientation in the
     door frame is the chordal mean of ``Rot(axis, θ_i)ᵀ A_i`` at the door
     angles of the grasp positions."""
-    theta = arc.coordinate(r)
-    door_R_tong = chordal_mean(np.swapaxes(rotations_about_axis(arc.axis, theta), 1, 2) @ A, weights)
+    door_R_tong = _door_R_tong(A, weights, arc.axis, arc.coordinate(r))
     return RigidAxial(arc, door_R_tong, position_scale_m, orientation_scale_rad)

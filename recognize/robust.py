@@ -8,6 +8,8 @@ Huber weight would still let it pull the fit.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 TUKEY_C = 4.685  # 95 % efficiency under Gaussian noise
@@ -41,10 +43,13 @@ def tukey_weights(residuals: np.ndarray, scale: float) -> np.ndarray:
 def percentile(values: np.ndarray, q):
     """``np.percentile`` of a 1-D array (linear interpolation) by one
     partition, for a percentile ``q`` or a sequence of them."""
-    qs = np.atleast_1d(np.asarray(q, float))
-    position = qs / 100.0 * (values.size - 1)
-    low = np.floor(position).astype(int)
-    high = np.minimum(low + 1, values.size - 1)
-    part = np.partition(values, np.unique(np.concatenate([low, high])))
-    result = part[low] + (position - low) * (part[high] - part[low])
-    return float(result[0]) if np.ndim(q) == 0 else result
+    single = isinstance(q, (int, float, np.number))
+    qs = [float(q)] if single else [float(x) for x in q]
+    last = values.size - 1
+    positions = [x / 100.0 * last for x in qs]
+    lows = [math.floor(position) for position in positions]
+    kth = sorted({k for low in lows for k in (low, min(low + 1, last))})
+    part = np.partition(values, kth)
+    at = {k: part.item(k) for k in kth}
+    result = [at[low] + (position - low) * (at[min(low + 1, last)] - at[low]) for low, position in zip(lows, positions)]
+    return result[0] if single else np.array(result)

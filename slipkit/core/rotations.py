@@ -32,6 +32,9 @@ def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a x b`` over the last axis, broadcasting; ``np.cross`` costs several
     times more on the small arrays of the inner loops."""
+    if a.ndim == 1 and b.ndim == 1:  # two vectors: plain floats, no per-element array calls
+        (x, y, z), (u, v, w) = a.tolist(), b.tolist()
+        return np.array([y * w - z * v, z * u - x * w, x * v - y * u])
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     product: np.ndarray = np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
@@ -132,12 +135,18 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
 
 def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Weighted chordal L2 mean of ``(N, 3, 3)`` rotations: the rotation closest
-    (in Frobenius norm) to ``sum w_i R_i``, found by SVD."""
-    total = np.einsum("n,nij->ij", weights, world_R_samples)
-    U, _, Vt = np.linalg.svd(total)
+    (in Frobenius norm) to ``sum w_i R_i`` (:func:`nearest_rotation`)."""
+    return nearest_rotation((weights @ world_R_samples.reshape(-1, 9)).reshape(3, 3))
+
+
+def nearest_rotation(matrix: np.ndarray) -> np.ndarray:
+    """The rotation closest in Frobenius norm to a 3x3 ``matrix`` (the
+    orthogonal Procrustes solution ``U diag(1, 1, det(U Vt)) Vt`` of its SVD)."""
+    U, _, Vt = np.linalg.svd(matrix)
     # det(U Vt) is ±1 (both orthogonal), so the triple product's sign is LU's:
     # np.linalg.det's fixed cost is most of a 3x3 mean's.
     (a, b, c), (d, e, f), (g, h, i) = (U @ Vt).tolist()
-    D = np.diag([1.0, 1.0, np.sign(a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g))])
-    world_R_mean: np.ndarray = U @ D @ Vt
-    return world_R_mean
+    if a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) < 0:
+        U = U * np.array([1.0, 1.0, -1.0])  # the third column flipped: U diag(1, 1, -1)
+    world_R_nearest: np.ndarray = U @ Vt
+    return world_R_nearest

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from slipkit.core.rotations import cross, orthonormal_basis, row_norms
+from slipkit.core.rotations import cross, orthonormal_frame
 
 LINE_LIMIT_RADIUS_FACTOR = 1e6
 MAX_REFINE_STEPS = 4
@@ -57,9 +57,8 @@ class _Offsets:
     circle both need."""
 
     def __init__(self, r, centre, axis):
-        self.e1, self.e2 = orthonormal_basis(axis)
-        self.axis = axis
-        self.local = (r - centre) @ np.array([self.e1, self.e2, axis]).T
+        self.frame = orthonormal_frame(axis)  # rows e1, e2, axis
+        self.local = (r - centre) @ self.frame.T
         self.rho = np.hypot(self.local[:, 0], self.local[:, 1])
 
     def distances(self, radius):
@@ -72,8 +71,8 @@ class _Offsets:
         xy, h = self.local[:, :2], self.local[:, 2:]
         u = xy / np.maximum(self.rho, 1e-12)[:, None]  # in-plane unit direction, (e1, e2) coordinates
         J = np.empty((2 * n, 6))
-        J[:n, :3], J[:n, 3:5], J[:n, 5] = -self.axis, xy, 0.0
-        J[n:, :3], J[n:, 3:5], J[n:, 5] = -(u @ np.array([self.e1, self.e2])), -h * u, -1.0
+        J[:n, :3], J[:n, 3:5], J[:n, 5] = -self.frame[2], xy, 0.0
+        J[n:, :3], J[n:, 3:5], J[n:, 5] = -(u @ self.frame[:2]), -h * u, -1.0
         return J
 
 
@@ -154,17 +153,19 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS):
         J = offsets.jacobian()
         JtW = J.T * ww
         H, g = JtW @ J, JtW @ e
-        scale = np.diag(np.diag(H) + 1e-30)
+        scale = np.diag(H).copy()
         accepted = False
         while damping < 1e8:
-            step = np.linalg.solve(H + damping * scale, -g)
+            damped = H.copy()
+            damped.flat[::7] += damping * (scale + 1e-30)
+            step = np.linalg.solve(damped, -g)
             if -(2.0 * (g @ step) + step @ H @ step) <= CONVERGED * cost:
                 # The linearised gain of this step (more damping only shrinks it) is no
                 # more than the gain at which the refinement stops: at a converged circle
                 # it is rounding, and the cost's own rounding (1e-14 of it) would otherwise
                 # reject step after step up to the largest damping.
                 break
-            new_axis = axis + step[3] * offsets.e1 + step[4] * offsets.e2
+            new_axis = axis + step[3:5] @ offsets.frame[:2]
             new_axis = new_axis / np.sqrt(new_axis @ new_axis)
             candidate = _Offsets(r, centre + step[:3], new_axis)
             new_e = candidate.distances(radius + step[5])

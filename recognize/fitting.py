@@ -64,20 +64,22 @@ def fit_line(r, weights, floor_m, iterations):
     return _irls(refit, lambda line: row_norms(line.constraints(r)), weights, floor_m, iterations)
 
 
-def _keep_cheapest(fit, special, residual, allowed, floor):
+def _keep_cheapest(fit, special, residuals, allowed, floor):
     """``fit`` = (part, weights, iterations), or one of the ``special``
     candidate parts if it costs less on the ``allowed`` rows
     (``recognize.nesting``; the scale is the first special one's), with
-    Tukey weights of its own residuals."""
+    Tukey weights of its own residuals. ``residuals(parts)``: the per-row
+    residuals of each part, ``(k, N)``."""
     part, weights, iterations = fit
     if not special:
         return fit
-    scale = nesting.common_scale(residual(special[0]), allowed, floor)
-    best = nesting.cheapest([part, *special], residual, allowed, scale)
-    if best is part:
+    candidates = [part, *special]
+    errors = residuals(candidates)
+    best = int(np.argmin(nesting.costs(errors, allowed, nesting.common_scale(errors[1], allowed, floor))))
+    if best == 0:
         return fit
-    errors = residual(best)
-    return best, tukey_weights(errors, robust_scale(errors[allowed > 0], floor)) * (allowed > 0), iterations
+    errors = errors[best]
+    return candidates[best], tukey_weights(errors, robust_scale(errors[allowed > 0], floor)) * (allowed > 0), iterations
 
 
 def fit_plane(r, weights, floor_m, iterations, special=()):
@@ -87,11 +89,13 @@ def fit_plane(r, weights, floor_m, iterations, special=()):
         centroid, axes = principal_axes(r, w)
         return Plane(origin=centroid, normal=axes[:, 0])
 
-    def residual(plane):
-        return np.abs(plane.constraints(r)[:, 0])
+    def residuals(planes):  # |n·(r - o)| of each plane, (k, N)
+        normals = np.array([plane.normal for plane in planes])
+        offsets = np.einsum("ij,ij->i", normals, np.array([plane.origin for plane in planes]))
+        return np.abs(normals @ r.T - offsets[:, None])
 
-    return _keep_cheapest(_irls(refit, residual, weights, floor_m, iterations), list(special), residual, weights,
-                          floor_m)
+    return _keep_cheapest(_irls(refit, lambda plane: residuals([plane])[0], weights, floor_m, iterations),
+                          list(special), residuals, weights, floor_m)
 
 
 def planes_holding(r, weights, line, arc) -> list:
@@ -139,22 +143,23 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
     starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights, line_frame)
     # The closed forms ranked as they are (refining each first changes the order of
     # none but costs four times as much), the line's limit among them.
-    line_cost = nesting.circle_cost(r, line, allowed, scale)
-    best = min([*starts, line], key=lambda c: line_cost if c is line else nesting.circle_cost(r, c, allowed, scale))
+    candidates = [*starts, line]
+    start_costs = nesting.costs(nesting.circle_distances(r, candidates), allowed, scale)
+    line_cost = float(start_costs[-1])
+    best = candidates[int(np.argmin(start_costs))]
     state = [circle_fit.refined(r, weights, best, steps=2) if best is not line else (*line, None)]
 
     def refit(w):
         state[0] = circle_fit.refined(r, w, state[0][:3], steps=2)
         return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
-    def residual(arc):  # the distances the last refinement left, [h, rho - R] per row
-        distances = state[0][3]
-        n = len(r)
-        return np.hypot(distances[:n], distances[n:])
+    def residual(arc):  # |Φ| of the arc (eqs. 5-6) from the last refinement's [h, rho - R]
+        h, in_plane = np.split(state[0][3], 2)
+        return np.hypot(h, np.hypot(in_plane + arc.radius, h) - arc.radius)
 
     arc, weights, iterations = _irls(refit, residual, weights, floor_m, iterations)
     fitted = (arc.center, arc.axis, arc.radius)
-    if line_cost < nesting.cost(residual(arc), allowed, scale):
+    if line_cost < nesting.cost(np.hypot(*np.split(state[0][3], 2)), allowed, scale):
         fitted, weights = line, line_weights
     return arc_from(r, weights, *fitted), weights, iterations
 
@@ -167,11 +172,12 @@ def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
     def refit(w):
         return _slip_axis((w @ flat).reshape(3, 3))
 
-    def residual(part):
-        return np.arccos(np.clip((A @ part.tong_axis) @ part.world_axis, -1.0, 1.0))
+    def residuals(parts):  # angle of A s̄ from s, (k, N): (A s̄)·s = Σ_ij A_ij s_i s̄_j
+        pairs = np.array([np.outer(part.world_axis, part.tong_axis).ravel() for part in parts])
+        return np.arccos(np.clip(pairs @ flat.T, -1.0, 1.0))
 
-    return _keep_cheapest(_irls(refit, residual, weights, floor_rad, iterations), list(special), residual, weights,
-                          floor_rad)
+    return _keep_cheapest(_irls(refit, lambda part: residuals([part])[0], weights, floor_rad, iterations),
+                          list(special), residuals, weights, floor_rad)
 
 
 def _slip_axis(weighted_sum):

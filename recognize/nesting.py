@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from recognize import circle_fit
 from recognize.robust import TUKEY_C, robust_scale
-from slipkit.core.rotations import row_norms
+from slipkit.core.rotations import orthonormal_basis
 
 
 def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
@@ -42,12 +41,16 @@ def cost(residuals: np.ndarray, weights: np.ndarray, scale: float) -> float:
     return float(np.sum(tukey_loss(residuals, scale) * (weights > 0)))
 
 
-def circle_cost(r, circle, weights, scale) -> float:
-    """Robust cost of the distances of ``r`` from ``circle`` = (centre, axis, radius)."""
-    distances = circle_fit.distances(r, *circle).reshape(2, -1).T
-    return cost(row_norms(distances), weights, scale)
+def costs(residuals: np.ndarray, weights: np.ndarray, scale: float) -> np.ndarray:
+    """``cost`` of each candidate's per-row residual sizes, ``(k, N)`` -> ``(k,)``."""
+    return tukey_loss(residuals, scale) @ (weights > 0).astype(float)
 
 
-def cheapest(candidates, residual, weights, scale):
-    """The candidate whose ``residual(candidate)`` (per row) costs least."""
-    return min(candidates, key=lambda candidate: cost(residual(candidate), weights, scale))
+def circle_distances(r, circles) -> np.ndarray:
+    """Distances ``(k, N)`` (m) of ``r`` from each of the ``circles`` (centre, axis,
+    radius): ``hypot(h, rho - radius)`` of ``circle_fit.distances``, all at once."""
+    frames = np.array([[*orthonormal_basis(axis), axis] for _, axis, _ in circles])  # (k, 3 rows, 3)
+    centres = np.array([centre for centre, _, _ in circles])
+    radii = np.array([radius for _, _, radius in circles])
+    local = (r[None, :, :] - centres[:, None, :]) @ np.swapaxes(frames, 1, 2)  # (k, N, 3)
+    return np.hypot(local[:, :, 2], np.hypot(local[:, :, 0], local[:, :, 1]) - radii[:, None])

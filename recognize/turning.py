@@ -41,11 +41,20 @@ def turn(samples) -> float:
 
 def aligned(samples, measured):
     """Samples with the orientation aligned by the tracker's lag."""
+    lag = measured["lag_s"]
+    if not lag:
+        return samples
+    if _last_aligned[0] is samples and _last_aligned[1] == lag:  # ``hand`` and ``allow_for_tracker`` align the same
+        return _last_aligned[2]
     step = median(np.diff(samples.t)) if len(samples.t) > 1 else 0.0
-    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
-        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
-        return samples.orientation_advanced(measured["lag_s"])
-    return samples
+    # (a shift by less than a quarter of the row spacing changes nothing noise does not)
+    result = samples.orientation_advanced(lag) if abs(lag) >= 0.25 * step else samples
+    _last_aligned[:] = [samples, lag, result]
+    return result
+
+
+# The last ``aligned`` (samples, lag, result): the samples held, so that ``is`` cannot match another.
+_last_aligned: list = [None, None, None]
 
 
 def allow_for_tracker(samples, measured, arc, noise, extent, settings):

@@ -24,7 +24,7 @@ import numpy as np
 
 from slipkit.core.constraints import Hinge, Rail
 from slipkit.core.constraints import Plane as SurfacePlane
-from slipkit.core.rotations import orthonormal_basis, row_norms
+from slipkit.core.rotations import orthonormal_basis, orthonormal_frame, row_norms
 
 
 @dataclass(frozen=True)
@@ -43,15 +43,16 @@ class Arc(Hinge):
 
     def position_jacobian(self, r):
         offset = self.center - r
-        distance = np.linalg.norm(offset, axis=1, keepdims=True)
-        rows = [np.broadcast_to(-self.axis, r.shape), -offset / distance]
-        return np.stack(rows, axis=1)
+        jacobian = np.empty((len(r), 2, 3))
+        jacobian[:, 0, :] = -self.axis
+        jacobian[:, 1, :] = offset / -row_norms(offset)[:, None]
+        return jacobian
 
     def in_plane_direction(self, r):
         """Unit radial directions centre → r projected on the arc's plane, ``(N, 3)``."""
         offset = r - self.center
-        radial = offset - np.outer(offset @ self.axis, self.axis)
-        return radial / np.linalg.norm(radial, axis=1, keepdims=True)
+        radial = offset - (offset @ self.axis)[:, None] * self.axis
+        return radial / row_norms(radial)[:, None]
 
     def closest_point(self, r):
         return self.center + self.radius * self.in_plane_direction(r)
@@ -89,7 +90,7 @@ class Plane(SurfacePlane):
 
     def __post_init__(self):
         if self.plane_axes is None:
-            object.__setattr__(self, "plane_axes", np.stack(orthonormal_basis(self.normal)))
+            object.__setattr__(self, "plane_axes", orthonormal_frame(self.normal)[:2])
 
     def constraints(self, r):
         return ((r - self.origin) @ self.normal)[:, None]

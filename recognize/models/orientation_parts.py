@@ -19,7 +19,7 @@ from functools import cached_property
 import numpy as np
 
 from recognize.models.base_parts import Arc
-from slipkit.core.rotations import align_rotations, cross, orthonormal_basis, rotations_about_axis, skew_rows
+from slipkit.core.rotations import align_rotations, cross, orthonormal_basis, row_norms, skew_rows, turned_about_axis
 
 
 def best_turn_about_axis(axis: np.ndarray, world_R_target: np.ndarray) -> np.ndarray:
@@ -76,16 +76,16 @@ class RigidAxial:
         """The door angle of the closest consistent pose of each sample (rad)."""
         theta_position = self.arc.coordinate(r)
         theta_orientation = best_turn_about_axis(self.arc.axis, A @ self.door_R_tong.T)
-        in_plane = np.linalg.norm(r - self.arc.center - np.outer((r - self.arc.center) @ self.arc.axis,
-                                                                 self.arc.axis), axis=1)
+        offset = r - self.arc.center
+        in_plane = row_norms(offset - (offset @ self.arc.axis)[:, None] * self.arc.axis)
         w_position = in_plane * self.arc.radius / self.position_scale_m**2
         w_orientation = 1.0 / self.orientation_scale_rad**2
-        gap = np.angle(np.exp(1j * (theta_orientation - theta_position)))
+        gap = (theta_orientation - theta_position + np.pi) % (2.0 * np.pi) - np.pi  # wrapped to [-π, π)
         return theta_position + gap * w_orientation / (w_position + w_orientation)
 
     def closest_pose(self, r, A):
         theta = self.angles(r, A)
-        return self.arc.point_at(theta), rotations_about_axis(self.arc.axis, theta) @ self.door_R_tong
+        return self.arc.point_at(theta), turned_about_axis(self.arc.axis, theta, self.door_R_tong)
 
 
 @dataclass(frozen=True)
@@ -139,4 +139,14 @@ class SlipAxis:
         return np.zeros_like(phi_pi), phi_pi
 
     def closest_pose(self, r, A):
-        return None, align_rotations(A @ self.tong_axis, self.world_axis) @ A
+        """The orientations turned the least way that puts ``s̄`` on the world
+        axis. The prismatic, planar and axial slip models share this part and
+        ask it for the same orientations: the last answer is kept (read-only)
+        with a copy of its orientations and given again for equal ones."""
+        last = self.__dict__.get("_last_closest")
+        if last is not None and last[0].shape == A.shape and np.array_equal(last[0], A):
+            return None, last[1]
+        A_star = align_rotations(A @ self.tong_axis, self.world_axis) @ A
+        A_star.setflags(write=False)
+        object.__setattr__(self, "_last_closest", (A.copy(), A_star))
+        return None, A_star

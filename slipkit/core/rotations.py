@@ -35,6 +35,9 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     if a.ndim == 1 and b.ndim == 1:  # two vectors: plain floats, no per-element array calls
         (x, y, z), (u, v, w) = a.tolist(), b.tolist()
         return np.array([y * w - z * v, z * u - x * w, x * v - y * u])
+    if a.ndim == 2 and b.ndim == 1:  # rows by one vector: a x b = aᵀ [b]x row by row, one product
+        rows: np.ndarray = a @ skew(b)
+        return rows
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     product: np.ndarray = np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
@@ -73,6 +76,17 @@ def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     return world_R_turned
 
 
+def turned_about_axis(axis: np.ndarray, angles: np.ndarray, world_R: np.ndarray) -> np.ndarray:
+    """``rotations_about_axis(axis, angles) @ world_R`` for one ``(3, 3)``
+    ``world_R``, ``(N, 3, 3)``: Rodrigues on the product,
+    ``R + sin θ (K R) + (1 - cos θ) (K² R)``, with no matrix product per angle."""
+    K = skew(axis)
+    KR = K @ world_R
+    turned: np.ndarray = (world_R + np.sin(angles)[:, None, None] * KR
+                          + (1.0 - np.cos(angles))[:, None, None] * (K @ KR))
+    return turned
+
+
 def skew_rows(vectors: np.ndarray) -> np.ndarray:
     """``(N, 3, 3)`` cross-product matrices of ``(N, 3)`` vectors."""
     K = np.zeros((len(vectors), 3, 3))
@@ -97,12 +111,18 @@ def perpendicular(direction: ArrayLike) -> np.ndarray:
 
 
 def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``.
+    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``."""
+    e1, e2, _ = orthonormal_frame(axis)
+    return e1, e2
+
+
+def orthonormal_frame(axis: np.ndarray) -> np.ndarray:
+    """``(3, 3)`` with rows ``e1, e2, axis`` of :func:`orthonormal_basis`.
 
     Plain floats: this is called on single vectors in inner loops, where
     numpy's per-call overhead would dominate.
     """
-    x, y, z = (float(c) for c in axis)
+    x, y, z = axis.tolist() if isinstance(axis, np.ndarray) else (float(c) for c in axis)
     if abs(x) <= abs(y) and abs(x) <= abs(z):  # helper (1, 0, 0): e1 = helper x axis
         e1 = (0.0, -z, y)
     elif abs(y) <= abs(z):  # helper (0, 1, 0)
@@ -111,7 +131,7 @@ def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         e1 = (-y, x, 0.0)
     size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
     a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
-    return np.array([a, b, c]), np.array([y * c - z * b, z * a - x * c, x * b - y * a])
+    return np.array([[a, b, c], [y * c - z * b, z * a - x * c, x * b - y * a], [x, y, z]])
 
 
 def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarray:
@@ -119,10 +139,29 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
 
     Returns ``(N, 3, 3)``. An antiparallel pair (a half turn, any axis) is
     rotated about an axis perpendicular to ``to_vector``.
+
+    With ``n = a x b`` and ``c = a·b`` the rotation is ``c I + [n]x + n nᵀ / (1 + c)``
+    (Rodrigues' formula with ``sin θ = |n|``, ``1 - cos θ = |n|² / (1 + c)``),
+    no trigonometry; turns of more than about 170° (``c`` below
+    ``-ALIGN_ALGEBRAIC_MIN_COSINE``), where ``1 + c`` loses digits, go by the axis and angle.
     """
     normal = cross(from_vectors, to_vector)
     cosine = np.clip(from_vectors @ to_vector, -1.0, 1.0)
-    sine = np.linalg.norm(normal, axis=1)
+    to_R_from: np.ndarray = skew_rows(normal)
+    to_R_from += normal[:, :, None] * (normal / (1.0 + np.maximum(cosine, -ALIGN_ALGEBRAIC_MIN_COSINE))[:, None])[:, None, :]
+    to_R_from += cosine[:, None, None] * np.eye(3)
+    wide = cosine < -ALIGN_ALGEBRAIC_MIN_COSINE
+    if wide.any():
+        to_R_from[wide] = _align_by_angle(normal[wide], cosine[wide], to_vector)
+    return to_R_from
+
+
+ALIGN_ALGEBRAIC_MIN_COSINE = 0.985  # cos 170°: 1 + c above 0.015, two digits lost at most
+
+
+def _align_by_angle(normal: np.ndarray, cosine: np.ndarray, to_vector: np.ndarray) -> np.ndarray:
+    """``align_rotations`` from ``n = a x b`` and ``c = a·b`` by the axis and angle."""
+    sine = row_norms(normal)
     axes = np.where(sine[:, None] > 1e-12, normal / np.maximum(sine, 1e-300)[:, None],
                     orthonormal_basis(to_vector)[0])
     angles = np.arctan2(sine, cosine)

@@ -24,7 +24,16 @@ from recognize import circle_fit, nesting
 from recognize.circle_fit import line_limit, principal_axes
 from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
 from recognize.robust import robust_scale, tukey_weights
-from slipkit.core.rotations import angle_between, chordal_mean, nearest_rotation, orthonormal_basis, row_norms, skew
+from slipkit.core.rotations import (
+    angle_between,
+    chordal_mean,
+    nearest_rotation,
+    orthonormal_basis,
+    orthonormal_frame,
+    rotate_rows,
+    row_norms,
+    skew,
+)
 
 # IRLS stops when no weight moves by more than this: a Tukey weight that changes by
 # one percent moves a fit by a small fraction of its own noise, and the slip axis's
@@ -117,11 +126,12 @@ def arc_from(r, w, centre, axis, radius):
 
 def _oriented_arc(r, w, centre, axis, radius):
     """``arc_from``'s arc and the angle (rad) of every row of ``r`` on it."""
-    offset = r[np.flatnonzero(w > 0)[0]] - centre
+    offset = r[int(np.argmax(w > 0))] - centre
     radial = offset - (offset @ axis) * axis
     arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=radial / np.sqrt(radial @ radial))
     theta = arc.coordinate(r)
-    steps = np.diff(theta[w > 0])
+    inliers = theta[w > 0]
+    steps = inliers[1:] - inliers[:-1]
     if np.sum((steps + np.pi) % (2.0 * np.pi) - np.pi) < 0:  # the net turn, unwrapped
         # About the reversed axis every angle changes sign.
         return Arc(center=centre, axis=-axis, radius=radius, zero_direction=arc.zero_direction), -theta
@@ -216,12 +226,12 @@ def _pivot(weighted_sums, tong_axis):
     solves ``(W I - (u uᵀ + v vᵀ) / W) d = Σ w r - (u e1·P + v e2·P) / W``.
     """
     total, first, S, P = weighted_sums
-    e1, e2 = orthonormal_basis(tong_axis)
-    u, v = S @ e1, S @ e2
-    p1, p2 = float(e1 @ P), float(e2 @ P)
-    normal = total * np.eye(3) - (np.outer(u, u) + np.outer(v, v)) / total
-    centre = np.linalg.solve(normal + 1e-12 * np.eye(3), first - (u * p1 + v * p2) / total)
-    return centre, (u @ centre - p1) / total * e1 + (v @ centre - p2) / total * e2
+    E = orthonormal_frame(tong_axis)[:2]  # rows e1, e2
+    UV = E @ S.T  # rows u, v
+    p = E @ P
+    normal = (total + 1e-12) * np.eye(3) - UV.T @ UV / total
+    centre = np.linalg.solve(normal, first - UV.T @ p / total)
+    return centre, ((UV @ centre - p) / total) @ E
 
 
 def _door_R_tong(A, weights, axis, theta):
@@ -229,10 +239,9 @@ def _door_R_tong(A, weights, axis, theta):
     ``Rot = I + sin θ K + (1 - cos θ) K²`` (``K = [axis]x``), the weighted sum
     is ``Σ w A - K Σ w sin θ A + K² Σ w (1 - cos θ) A``: three weighted
     sums of the orientations, no rotation per sample."""
-    sums = (np.stack([weights, weights * np.sin(theta), weights * (1.0 - np.cos(theta))]) @ A.reshape(-1, 9))
+    sums = (np.array([weights, weights * np.sin(theta), weights * (1.0 - np.cos(theta))]) @ A.reshape(-1, 9))
     K = skew(axis)
-    total = sums[0].reshape(3, 3) - K @ sums[1].reshape(3, 3) + K @ K @ sums[2].reshape(3, 3)
-    return nearest_rotation(total)
+    return nearest_rotation(sums[0].reshape(3, 3) + K @ (K @ sums[2].reshape(3, 3) - sums[1].reshape(3, 3)))
 
 
 def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iterations):
@@ -258,7 +267,7 @@ def fit_rigid_axial(r, A, weights, position_scale_m, orientation_scale_rad, iter
         return RigidAxial(arc, _door_R_tong(A, w, arc.axis, theta), position_scale_m, orientation_scale_rad)
 
     def residual(part):  # the grasp point's miss of eq. 1, |r + A l̄ - d|
-        return row_norms(r + A @ part.l_bar - part.arc.center)
+        return row_norms(r + rotate_rows(A, part.l_bar) - part.arc.center)
 
     return _irls(refit, residual, weights, position_scale_m, iterations)
 

@@ -19,16 +19,32 @@ from functools import cached_property
 import numpy as np
 
 from recognize.models.base_parts import Arc
-from slipkit.core.rotations import align_rotations, cross, orthonormal_basis, row_norms, skew_rows, turned_about_axis
+from slipkit.core.rotations import (
+    align_rotations,
+    cross,
+    orthonormal_basis,
+    rotate_rows,
+    row_norms,
+    skew,
+    skew_rows,
+    turned_about_axis,
+)
 
 
-def best_turn_about_axis(axis: np.ndarray, world_R_target: np.ndarray) -> np.ndarray:
+def best_turn_about_axis(axis: np.ndarray, world_R_target: np.ndarray, target_R: np.ndarray | None = None) -> np.ndarray:
     """Angles θ maximising ``tr(Rot(axis, θ)ᵀ C)`` for each ``C`` of ``(N, 3, 3)``:
-    the turn about ``axis`` that comes closest to each rotation ``C``."""
-    C = world_R_target
-    vee = np.stack([C[:, 2, 1] - C[:, 1, 2], C[:, 0, 2] - C[:, 2, 0], C[:, 1, 0] - C[:, 0, 1]], axis=1)
-    along = np.einsum("i,nij,j->n", axis, C, axis)
-    return np.arctan2(vee @ axis, np.trace(C, axis1=1, axis2=2) - along)
+    the turn about ``axis`` that comes closest to each rotation ``C``
+    (``C = world_R_target @ target_R`` when ``target_R`` ``(3, 3)`` is given).
+
+    ``tr(Rot(θ)ᵀ C) = tr(C) cos θ + ... `` is maximal at
+    ``θ = atan2(tr([axis]xᵀ C), tr((I - axis axisᵀ)ᵀ C))``; both traces are
+    linear in ``C``, so with ``C = A R`` each is ``Σ_ij (M Rᵀ)_ij A_ij``:
+    one product of the flattened orientations with two 9-vectors.
+    """
+    R = np.eye(3) if target_R is None else target_R
+    functionals = np.array([(skew(axis) @ R.T).ravel(), ((np.eye(3) - np.outer(axis, axis)) @ R.T).ravel()])
+    sine, cosine = (world_R_target.reshape(-1, 9) @ functionals.T).T
+    return np.arctan2(sine, cosine)
 
 
 @dataclass(frozen=True)
@@ -60,11 +76,11 @@ class RigidAxial:
         return self.door_R_tong.T @ cross(self.arc.axis, self.arc.zero_direction)
 
     def constraints(self, r, A):
-        a_l, a_t = A @ self.l_bar, A @ self.t_bar
+        a_l, a_t = np.moveaxis(rotate_rows(A, np.column_stack([self.l_bar, self.t_bar])), 2, 0)
         return np.column_stack([r + a_l - self.arc.center, a_l @ self.arc.axis, a_t @ self.arc.axis])
 
     def jacobians(self, r, A):
-        a_l, a_t = A @ self.l_bar, A @ self.t_bar
+        a_l, a_t = np.moveaxis(rotate_rows(A, np.column_stack([self.l_bar, self.t_bar])), 2, 0)
         n = len(r)
         phi_r = np.zeros((n, 5, 3))
         phi_r[:, :3, :] = np.eye(3)
@@ -75,7 +91,7 @@ class RigidAxial:
     def angles(self, r, A):
         """The door angle of the closest consistent pose of each sample (rad)."""
         theta_position = self.arc.coordinate(r)
-        theta_orientation = best_turn_about_axis(self.arc.axis, A @ self.door_R_tong.T)
+        theta_orientation = best_turn_about_axis(self.arc.axis, A, self.door_R_tong.T)
         offset = r - self.arc.center
         in_plane = row_norms(offset - (offset @ self.arc.axis)[:, None] * self.arc.axis)
         w_position = in_plane * self.arc.radius / self.position_scale_m**2
@@ -129,12 +145,12 @@ class SlipAxis:
         return orthonormal_basis(self.world_axis)
 
     def constraints(self, r, A):
-        s_world = A @ self.tong_axis
+        s_world = rotate_rows(A, self.tong_axis)
         u, v = self._uv
         return np.column_stack([s_world @ u, s_world @ v])
 
     def jacobians(self, r, A):
-        s_world = A @ self.tong_axis
+        s_world = rotate_rows(A, self.tong_axis)
         phi_pi = np.stack([cross(s_world, e) for e in self._uv], axis=1)
         return np.zeros_like(phi_pi), phi_pi
 
@@ -146,7 +162,7 @@ class SlipAxis:
         last = self.__dict__.get("_last_closest")
         if last is not None and last[0].shape == A.shape and np.array_equal(last[0], A):
             return None, last[1]
-        A_star = align_rotations(A @ self.tong_axis, self.world_axis) @ A
+        A_star = align_rotations(rotate_rows(A, self.tong_axis), self.world_axis) @ A
         A_star.setflags(write=False)
         object.__setattr__(self, "_last_closest", (A.copy(), A_star))
         return None, A_star

@@ -50,6 +50,14 @@ def row_norms(vectors: np.ndarray) -> np.ndarray:
     return norms
 
 
+def rotate_rows(world_R: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """``world_R @ vector`` for ``(N, 3, 3)`` rotations and one 3-vector (or
+    ``(3, k)`` vectors), ``(N, 3)`` (``(N, 3, k)``): one matrix product of the
+    stacked rows, several times cheaper than numpy's batched ``@``."""
+    rotated: np.ndarray = (world_R.reshape(-1, 3) @ vector).reshape(world_R.shape[:-1] + np.shape(vector)[1:])
+    return rotated
+
+
 def skew(vector: np.ndarray) -> np.ndarray:
     """Cross-product matrix ``[v]x`` of a 3-vector, so ``skew(a) @ b == a x b``."""
     x, y, z = vector

@@ -30,6 +30,7 @@ from slipkit.core.rotations import cross, orthonormal_frame
 
 LINE_LIMIT_RADIUS_FACTOR = 1e6
 MAX_REFINE_STEPS = 4
+PRATT_NEWTON_STEPS = 20  # Newton from zero converges in a handful; more means it wanders
 CONVERGED = 1e-10  # the refinement stops at a relative gain in cost no larger than this
 # The inverse of Pratt's constraint matrix N = [[0, 0, 0, -2], [0, 1, 0, 0], [0, 0, 1, 0], [-2, 0, 0, 0]].
 _PRATT_CONSTRAINT_INVERSE = np.array([[0, 0, 0, -0.5], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-0.5, 0, 0, 0]])
@@ -79,21 +80,67 @@ class _Offsets:
 def kasa(xy, w):
     """Kasa's circle fit in 2-D: centre and radius by weighted linear least
     squares, solved by its normal equations on the points taken about their
-    weighted mean (the fit moves with the points), where the design's
-    columns ``(x, y, 1)`` are orthogonal to the constant one and the 3x3
-    system is as well conditioned as the points' own spread."""
-    mean = w @ xy / w.sum()
+    weighted mean (the fit moves with the points). There the design's
+    columns ``(x, y)`` are orthogonal to the constant one, so the centre
+    solves a 2x2 system as well conditioned as the points' own spread and
+    the constant follows from the mean."""
+    total = w.sum()
+    mean = w @ xy / total
     p = xy - mean
-    design = np.column_stack([p, np.ones(len(p))])
-    weighted = design.T * w
-    solution = np.linalg.solve(weighted @ design, weighted @ -np.einsum("ij,ij->i", p, p))
-    centre = -0.5 * solution[:2]
-    return centre + mean, float(np.sqrt(max(centre @ centre - solution[2], 1e-12)))
+    z = np.einsum("ij,ij->i", p, p)
+    weighted = p.T * w
+    # x² + y² + B x + C y + D = 0 in least squares: [B, C] from the centred 2x2 system, D = -mean z.
+    bc = np.linalg.solve(weighted @ p, -(weighted @ z))
+    centre = -0.5 * bc
+    return centre + mean, float(np.sqrt(max(centre @ centre + float(w @ z) / total, 1e-12)))
 
 
 def pratt(xy, w):
-    """Pratt's circle fit in 2-D (centred data): centre and radius, or None
-    when the best fit is a straight line (A = 0)."""
+    """Pratt's circle fit in 2-D: centre and radius, or None when the best
+    fit is a straight line (A = 0).
+
+    The generalised eigenproblem ``M v = η N v`` of the weighted moments ``M``
+    and Pratt's constraint ``N``, at its smallest non-negative ``η``: that
+    ``η`` is the first root above zero of ``det(M - η N)``, a quartic whose
+    coefficients are the moments about the weighted centroid; Newton's method
+    from zero reaches it (Chernov, "Circular and Linear Regression", 2010,
+    §5.6), and the centre follows in closed form. Where Newton's method
+    leaves that root (a step away from it, a negative root), the
+    eigenproblem is solved as such (``_pratt_by_eigenvectors``).
+    """
+    total = w.sum()
+    mean = w @ xy / total
+    p = xy - mean
+    z = np.einsum("ij,ij->i", p, p)
+    F = np.column_stack([p, z])
+    (mxx, mxy, mxz), (_, myy, myz), (_, _, mzz) = ((F.T * w) @ F / total).tolist()
+    mz = mxx + myy
+    cov_xy = mxx * myy - mxy * mxy
+    a2 = 4.0 * cov_xy - 3.0 * mz * mz - mzz
+    a1 = mzz * mz + 4.0 * cov_xy * mz - mxz * mxz - myz * myz - mz * mz * mz
+    a0 = mxz * mxz * myy + myz * myz * mxx - mzz * cov_xy - 2.0 * mxz * myz * mxy + mz * mz * cov_xy
+    x, y = 0.0, np.inf
+    for _ in range(PRATT_NEWTON_STEPS):
+        y_old, y = y, a0 + x * (a1 + x * (a2 + 4.0 * x * x))
+        slope = a1 + x * (2.0 * a2 + 16.0 * x * x)
+        if abs(y) > abs(y_old) or slope == 0.0:
+            return _pratt_by_eigenvectors(xy, w)
+        x_old, x = x, x - y / slope
+        if x < 0.0:
+            return _pratt_by_eigenvectors(xy, w)
+        if abs(x - x_old) <= 1e-12 * abs(x):
+            break
+    det = 2.0 * (x * x - x * mz + cov_xy)
+    numerator = (mxz * (myy - x) - myz * mxy, myz * (mxx - x) - mxz * mxy)
+    if max(abs(numerator[0]), abs(numerator[1])) >= 0.5e12 * abs(det):  # (near) collinear: a straight line
+        return None
+    centre = np.array(numerator) / det
+    radius_sq = centre @ centre + mz + 2.0 * x
+    return (centre + mean, float(np.sqrt(radius_sq))) if radius_sq > 0 else None
+
+
+def _pratt_by_eigenvectors(xy, w):
+    """``pratt`` by the eigenvectors of ``N⁻¹ M`` (centred data)."""
     z = (xy**2).sum(axis=1)
     design = np.column_stack([z, xy, np.ones(len(xy))])
     moments = (design * w[:, None]).T @ design / w.sum()

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from recognize.robust import TUKEY_C, robust_scale
-from slipkit.core.rotations import orthonormal_basis
+from slipkit.core.rotations import orthonormal_frame
 
 
 def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
@@ -49,8 +49,9 @@ def costs(residuals: np.ndarray, weights: np.ndarray, scale: float) -> np.ndarra
 def circle_distances(r, circles) -> np.ndarray:
     """Distances ``(k, N)`` (m) of ``r`` from each of the ``circles`` (centre, axis,
     radius): ``hypot(h, rho - radius)`` of ``circle_fit.distances``, all at once."""
-    frames = np.array([[*orthonormal_basis(axis), axis] for _, axis, _ in circles])  # (k, 3 rows, 3)
+    frames = np.array([orthonormal_frame(axis) for _, axis, _ in circles])  # (k, 3 rows e1 e2 axis, 3)
     centres = np.array([centre for centre, _, _ in circles])
     radii = np.array([radius for _, _, radius in circles])
-    local = (r[None, :, :] - centres[:, None, :]) @ np.swapaxes(frames, 1, 2)  # (k, N, 3)
-    return np.hypot(local[:, :, 2], np.hypot(local[:, :, 0], local[:, :, 1]) - radii[:, None])
+    # (r - c_k) in frame k for every k by one product: r in all frames, less each centre in its own.
+    local = (r @ frames.reshape(-1, 3).T).reshape(len(r), len(circles), 3) - np.einsum("kij,kj->ki", frames, centres)
+    return np.hypot(local[:, :, 2], np.hypot(local[:, :, 0], local[:, :, 1]) - radii).T

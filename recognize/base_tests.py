@@ -163,16 +163,17 @@ def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
     """Least squared distances (m^2) of ``r`` ``(N, 3)`` from two lines, one
     through the points before a break and one through those after, the break
     at the best of the 10 %-90 % quantiles of travel along ``direction``."""
-    order = np.argsort(r @ direction)
-    r = r[order] - r.mean(axis=0)
     n = len(r)
     if n < 10:
         return np.inf
+    # (np.take and a product with ones: numpy's fancy indexing and mean cost several times more here)
+    r = np.take(r, np.argsort(r @ direction), axis=0)
+    r = r - np.ones(n) @ r / n
     # Sums of the rows before each break: segment sums up to each break, accumulated.
     breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))  # 1 <= breaks < n, increasing
     starts = np.concatenate([[0], breaks])
     first = np.cumsum(np.add.reduceat(r, starts, axis=0), axis=0)  # (k + 1, 3): [0, b_1), ..., [0, n)
-    second = np.cumsum(np.add.reduceat((r[:, :, None] * r[:, None, :]).reshape(n, 9), starts, axis=0), axis=0)
+    second = np.cumsum(np.add.reduceat(np.einsum("ni,nj->nij", r, r).reshape(n, 9), starts, axis=0), axis=0)
     count = np.concatenate([breaks, [n]]).astype(float)
     # Before each break (k of them), then after it: totals less the part before.
     c = np.concatenate([count[:-1], n - count[:-1]])[:, None, None]

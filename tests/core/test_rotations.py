@@ -10,9 +10,13 @@ from slipkit.core.rotations import (
     chordal_mean,
     cross,
     matrices_from_quaternions,
+    nearest_rotation,
     orthonormal_basis,
+    orthonormal_frame,
+    rotate_rows,
     rotations_about_axis,
     skew,
+    turned_about_axis,
     unit,
 )
 
@@ -119,3 +123,55 @@ def test_chordal_mean_of_a_spread_whose_sum_is_a_reflection():
     reference = samples.mean(weights=weights).as_matrix()
     # The closest rotation to the sum (scipy's chordal mean); compare by Frobenius distance to the sum.
     assert np.linalg.norm(got - total) == pytest.approx(np.linalg.norm(reference - total), rel=1e-9)
+
+
+def test_cross_of_rows_with_one_vector_and_of_two_vectors_match_numpy():
+    rng = np.random.default_rng(8)
+    rows, a, b = rng.normal(size=(20, 3)), rng.normal(size=3), rng.normal(size=3)
+    np.testing.assert_allclose(cross(rows, b), np.cross(rows, b), atol=1e-15)
+    np.testing.assert_allclose(cross(a, b), np.cross(a, b), atol=1e-15)
+
+
+def test_align_rotations_by_algebra_and_by_angle_agree_on_every_turn():
+    """Turns from 0 to 180 deg (the algebraic form below 170 deg, axis and angle above)
+    against scipy's align_vectors: a rotation that takes each row onto the target."""
+    rng = np.random.default_rng(9)
+    to = unit(rng.normal(size=3))
+    angles = np.radians(np.r_[0.0, 1e-6, np.linspace(1, 179.9, 60), 169.9, 170.1, 180.0])
+    side = unit(np.cross(to, rng.normal(size=3)))
+    source = np.cos(angles)[:, None] * to + np.sin(angles)[:, None] * side
+    R = align_rotations(source, to)
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", R, source), np.broadcast_to(to, source.shape), atol=1e-12)
+    np.testing.assert_allclose(R @ np.swapaxes(R, 1, 2), np.broadcast_to(np.eye(3), R.shape), atol=1e-12)
+    for rotation, a, angle in zip(R[:-1], source[:-1], angles[:-1]):  # the half turn's axis is any ⊥ one
+        expected = Rotation.align_vectors([to], [a])[0]
+        np.testing.assert_allclose(rotation, expected.as_matrix(), atol=1e-9 if angle < np.radians(179) else 1e-6)
+
+
+def test_rotate_rows_and_turned_about_axis_are_the_batched_products():
+    rng = np.random.default_rng(10)
+    A = Rotation.random(25, random_state=11).as_matrix()
+    v, V, R = rng.normal(size=3), rng.normal(size=(3, 2)), Rotation.random(random_state=12).as_matrix()
+    np.testing.assert_allclose(rotate_rows(A, v), A @ v, atol=1e-15)
+    np.testing.assert_allclose(rotate_rows(A, V), A @ V, atol=1e-15)
+    axis, angles = unit(rng.normal(size=3)), rng.uniform(-3, 3, 25)
+    np.testing.assert_allclose(turned_about_axis(axis, angles, R), rotations_about_axis(axis, angles) @ R, atol=1e-14)
+
+
+@pytest.mark.parametrize("axis", [[0, 0, 1.0], [1.0, 0, 0], [0.6, -0.8, 0], [0.3, 0.2, -0.93]])
+def test_orthonormal_frame_is_the_basis_and_the_axis(axis):
+    axis = unit(axis)
+    frame = orthonormal_frame(axis)
+    np.testing.assert_allclose(frame @ frame.T, np.eye(3), atol=1e-15)
+    np.testing.assert_allclose(frame[:2], np.stack(orthonormal_basis(axis)), atol=0)
+    np.testing.assert_allclose(frame[2], axis, atol=0)
+    assert np.linalg.det(frame) == pytest.approx(1.0)
+
+
+def test_nearest_rotation_is_the_closest_rotation_to_a_matrix():
+    rng = np.random.default_rng(13)
+    M = rng.normal(size=(3, 3))
+    got = nearest_rotation(M)
+    assert np.linalg.det(got) == pytest.approx(1.0)
+    for delta in Rotation.from_rotvec(rng.normal(scale=1e-2, size=(50, 3))).as_matrix():
+        assert np.linalg.norm(delta @ got - M) >= np.linalg.norm(got - M)

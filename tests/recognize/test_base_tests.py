@@ -141,3 +141,22 @@ def test_a_marker_on_a_door_opened_twelve_degrees_turns_with_it(seed):
     assert (result["base"], result["interaction"]) == ("axial", "rigid")
     assert arc["hand_score"] > 0
     assert result["evidence"]["tracker"]["scale"] == pytest.approx(0.93, abs=0.05)
+
+
+@pytest.mark.parametrize("n", [10, 57, 400])
+def test_two_lines_rss_is_the_best_break_of_two_separate_line_fits(n):
+    """Segment sums against fitting each side's line by its own SVD at every break."""
+    rng = np.random.default_rng(n)
+    travel = np.sort(rng.uniform(0.0, 0.4, n))
+    r = np.column_stack([travel, 0.02 * np.maximum(travel - 0.15, 0.0), np.zeros(n)]) + rng.normal(scale=1e-3,
+                                                                                               size=(n, 3))
+    r = r @ np.linalg.qr(rng.normal(size=(3, 3)))[0] + [0.5, -0.2, 1.0]
+    direction = np.linalg.svd(r - r.mean(axis=0))[2][0]
+    order = np.argsort(r @ direction)
+
+    def line_rss(points):
+        return float(np.sum(np.linalg.svd(points - points.mean(axis=0), compute_uv=False)[1:] ** 2))
+
+    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
+    expected = min(line_rss(r[order[:b]]) + line_rss(r[order[b:]]) for b in breaks)
+    assert base_tests.two_lines_rss(r, direction) == pytest.approx(expected, rel=1e-9)

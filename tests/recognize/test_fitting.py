@@ -10,8 +10,9 @@ import pytest
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from recognize import fitting
+from recognize import circle_fit, fitting
 from recognize.models import Arc
+from slipkit.core.rotations import orthonormal_basis
 
 SIGMA_M = 0.5e-3  # position noise, m
 SIGMA_RAD = np.radians(0.5)  # orientation noise, rad
@@ -310,3 +311,58 @@ def test_fit_rigid_axial_ignores_glitches():
     assert angle_deg(fit.arc.axis, clean.arc.axis) < 0.05
     assert np.linalg.norm(fit.arc.center - clean.arc.center) < 2e-4
     assert abs(fit.arc.radius - clean.arc.radius) < 2e-4
+
+
+# --- closed forms against the computations they replace ------------------------------------
+
+def test_pivot_in_closed_form_is_the_least_squares_of_eq_1():
+    """Centre d and l̄ ⊥ the tong axis minimising Σ w |r + A l̄ - d|², against
+    numpy's lstsq on the stacked 3N x 5 design [-I, A e1, A e2]."""
+    rng = np.random.default_rng(21)
+    n = 150
+    _, _, _, r, A = door_demonstration(rng, n, 35.0)
+    r, A = r + rng.normal(scale=SIGMA_M, size=r.shape), noisy(A, rng)
+    w = rng.uniform(0.2, 1.0, n)
+    tong_axis = unit(rng.normal(size=3))
+    e1, e2 = orthonormal_basis(tong_axis)
+    design = np.concatenate([np.broadcast_to(-np.eye(3), (n, 3, 3)), (A @ e1)[:, :, None], (A @ e2)[:, :, None]],
+                            axis=2)
+    x = np.linalg.lstsq((design * np.sqrt(w)[:, None, None]).reshape(-1, 5),
+                        -(r * np.sqrt(w)[:, None]).ravel(), rcond=None)[0]
+    sums = (w.sum(), w @ r, np.einsum("n,nij->ij", w, A), np.einsum("n,nji,nj->i", w, A, r))
+    centre, l_bar = fitting._pivot(sums, tong_axis)
+    np.testing.assert_allclose(centre, x[:3], atol=1e-9)
+    np.testing.assert_allclose(l_bar, x[3] * e1 + x[4] * e2, atol=1e-9)
+
+
+def test_door_orientation_by_three_sums_is_the_chordal_mean_of_the_turned_back_poses():
+    rng = np.random.default_rng(22)
+    _, _, theta, _, A = door_demonstration(rng, 120, 60.0)
+    A = noisy(A, rng, np.radians(3.0))
+    axis, w = unit(rng.normal(size=3)), rng.uniform(0.0, 1.0, len(A))
+    turned_back = np.stack([rot(axis, t).T @ a for t, a in zip(theta, A)])
+    expected = Rotation.from_matrix(turned_back).mean(weights=w).as_matrix()
+    np.testing.assert_allclose(fitting._door_R_tong(A, w, axis, theta), expected, atol=1e-10)
+
+
+def test_arc_about_refines_as_gauss_newton_by_least_squares_does():
+    """The centred 2x2 step against the 3-column step by numpy's lstsq (the
+    circle about a held axis, three steps from Kasa's start, on a shallow arc)."""
+    rng = np.random.default_rng(23)
+    arc = random_arc(rng, 0.45)
+    _, r = arc_samples(arc, 12.0, 150, rng, sigma=1e-3)
+    w = rng.uniform(0.3, 1.0, len(r))
+    axis = unit(arc.axis + rng.normal(scale=0.01, size=3))
+    e1, e2 = orthonormal_basis(axis)
+    xy = np.column_stack([r @ e1, r @ e2])
+    centre_2d, radius = circle_fit.kasa(xy, w)
+    for _ in range(3):
+        offset = xy - centre_2d
+        rho = np.linalg.norm(offset, axis=1)
+        J = np.column_stack([-offset / rho[:, None], -np.ones(len(xy))])
+        step = np.linalg.lstsq(J * np.sqrt(w)[:, None], -(rho - radius) * np.sqrt(w), rcond=None)[0]
+        centre_2d, radius = centre_2d + step[:2], radius + step[2]
+    got = fitting.arc_about(r, w, axis)
+    along = w @ (r @ axis) / w.sum()
+    np.testing.assert_allclose(got.center, centre_2d[0] * e1 + centre_2d[1] * e2 + along * axis, atol=1e-8)
+    assert got.radius == pytest.approx(abs(radius), rel=1e-8)

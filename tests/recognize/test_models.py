@@ -404,3 +404,27 @@ def test_best_turn_about_axis_against_grid():
         traces = np.einsum("gji,ji->g", turns, c)
         best = grid[np.argmax(traces)]
         assert abs(np.angle(np.exp(1j * (th - best)))) < 2e-4
+
+
+def test_best_turn_about_axis_of_a_product_is_that_of_the_product():
+    rng = np.random.default_rng(20)
+    axis = unit(rng.normal(size=3))
+    A, R = Rotation.random(10, random_state=5).as_matrix(), Rotation.random(random_state=6).as_matrix()
+    np.testing.assert_allclose(best_turn_about_axis(axis, A, R), best_turn_about_axis(axis, A @ R), atol=1e-12)
+
+
+def test_slip_closest_pose_is_kept_for_equal_orientations_only():
+    """The models that share one slip part ask it in turn for the same
+    orientations: equal ones get the kept (read-only) answer, others their own."""
+    rng = np.random.default_rng(21)
+    slip = SlipAxis(tong_axis=unit(rng.normal(size=3)), world_axis=unit(rng.normal(size=3)))
+    A = Rotation.random(12, random_state=7).as_matrix()
+    _, first = slip.closest_pose(None, A)
+    _, again = slip.closest_pose(None, A.copy())
+    assert again is first and not first.flags.writeable
+    B = A.copy()
+    B[3] = rot(unit(rng.normal(size=3)), 0.3) @ B[3]
+    _, other = slip.closest_pose(None, B)
+    fresh = SlipAxis(tong_axis=slip.tong_axis, world_axis=slip.world_axis).closest_pose(None, B)[1]
+    np.testing.assert_allclose(other, fresh, atol=0)
+    assert not np.allclose(other[3], first[3])

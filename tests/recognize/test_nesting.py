@@ -5,11 +5,12 @@ arcs from 2 deg to a full turn, lines with a bent approach, noise from 0.1 to
 3 mm, glitches) and random orientation streams."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from recognize import fitting, nesting
+from recognize import circle_fit, fitting, nesting
 from slipkit.core.rotations import row_norms
 
 RELATIVE = 1e-5  # the line's limit is a circle of 10^6 extents: its distances differ by < 1 um per m
@@ -103,3 +104,20 @@ def test_the_slip_axis_never_costs_more_than_the_fixed_orientation(stream):
     slip_error = np.arccos(np.clip((A @ slip.tong_axis) @ slip.world_axis, -1.0, 1.0))
     special_cost, general_cost = _costs(None, weights, fixed_error, slip_error)
     assert general_cost <= special_cost * (1 + RELATIVE) + 1e-9
+
+
+def test_circle_distances_of_several_circles_are_each_circles_own():
+    """One product for all candidates against circle_fit.distances one by one, and
+    ``costs`` against ``cost`` (the line's limit, a circle of 10^5 m, among them)."""
+    rng = np.random.default_rng(7)
+    r = rng.normal(scale=0.3, size=(60, 3)) + [0.4, -1.1, 0.9]
+    circles = [(rng.normal(size=3), _unit(rng.normal(size=3)), float(rng.uniform(0.1, 1.0))) for _ in range(3)]
+    circles.append(circle_fit.line_limit(r, np.ones(len(r))))
+    distances = nesting.circle_distances(r, circles)
+    weights = rng.uniform(0.0, 1.0, len(r)) * (rng.uniform(size=len(r)) > 0.2)
+    for k, circle in enumerate(circles):
+        expected = row_norms(circle_fit.distances(r, *circle).reshape(2, -1).T)
+        # (atol: the line's limit is a circle of ~10^6 m, whose distances both ways carry ~1e-10 m of rounding)
+        np.testing.assert_allclose(distances[k], expected, rtol=1e-12, atol=1e-9)
+        assert nesting.costs(distances, weights, 0.01)[k] == pytest.approx(nesting.cost(expected, weights, 0.01),
+                                                                              rel=1e-12)

@@ -32,6 +32,9 @@ LINE_LIMIT_RADIUS_FACTOR = 1e6
 MAX_REFINE_STEPS = 4
 PRATT_NEWTON_STEPS = 20  # Newton from zero converges in a handful; more means it wanders
 CONVERGED = 1e-10  # the refinement stops at a relative gain in cost no larger than this
+# A relative gain in cost that a step cannot be told to make: ten times the cost's
+# rounding (a sum of 2N squares, seen at 1e-14 of it).
+ROUNDING = 1e-13
 # The inverse of Pratt's constraint matrix N = [[0, 0, 0, -2], [0, 1, 0, 0], [0, 0, 1, 0], [-2, 0, 0, 0]].
 _PRATT_CONSTRAINT_INVERSE = np.array([[0, 0, 0, -0.5], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-0.5, 0, 0, 0]])
 
@@ -206,11 +209,11 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS):
             damped = H.copy()
             damped.flat[::7] += damping * (scale + 1e-30)
             step = np.linalg.solve(damped, -g)
-            if -(2.0 * (g @ step) + step @ H @ step) <= CONVERGED * cost:
-                # The linearised gain of this step (more damping only shrinks it) is no
-                # more than the gain at which the refinement stops: at a converged circle
-                # it is rounding, and the cost's own rounding (1e-14 of it) would otherwise
-                # reject step after step up to the largest damping.
+            if -(2.0 * (g @ step) + step @ H @ step) <= ROUNDING * cost:
+                # The linearised gain of this step (more damping only shrinks it) is
+                # within the cost's own rounding: no step can lower the cost measurably,
+                # and the comparison with rounding noise would otherwise reject step
+                # after step up to the largest damping.
                 break
             new_axis = axis + step[3:5] @ offsets.frame[:2]
             new_axis = new_axis / np.sqrt(new_axis @ new_axis)

@@ -115,9 +115,9 @@ def _refine_without_exit(r, w, circle, steps):
 
 @pytest.mark.parametrize("span, radius, sigma", CASES, ids=["wide", "door", "shallow", "rail"])
 def test_refinement_that_stops_at_rounding_lands_where_the_full_loop_does(span, radius, sigma):
-    """From Kasa's start, four steps with the exit against four without: the
-    circles agree to far below the noise (the exit skips only steps whose
-    predicted gain is below the gain at which both stop), and the cost is not higher."""
+    """From each closed-form start, four steps with the exit against four without:
+    the circles agree (the exit skips only steps whose predicted gain is within
+    the cost's rounding), and the cost is not higher."""
     rng = np.random.default_rng(4)
     xy = arc_points(rng, span, radius, 120, sigma)
     r = np.column_stack([xy, rng.normal(scale=sigma, size=len(xy))]) @ np.linalg.qr(rng.normal(size=(3, 3)))[0]
@@ -130,9 +130,9 @@ def test_refinement_that_stops_at_rounding_lands_where_the_full_loop_does(span, 
         got_cost = ww @ circle_fit.distances(r, *got) ** 2
         expected_cost = ww @ circle_fit.distances(r, *expected) ** 2
         assert got_cost <= expected_cost * (1 + 1e-9)
-        np.testing.assert_allclose(got[0], expected[0], rtol=0, atol=1e-6 * radius)
-        assert abs(got[1] @ expected[1]) == pytest.approx(1.0, abs=1e-10)
-        assert got[2] == pytest.approx(expected[2], rel=1e-6)
+        np.testing.assert_allclose(got[0], expected[0], rtol=0, atol=1e-8 * radius)
+        assert abs(got[1] @ expected[1]) == pytest.approx(1.0, abs=1e-14)
+        assert got[2] == pytest.approx(expected[2], rel=1e-8)
 
 
 def test_refined_gives_the_distances_of_the_circle_it_returns():

@@ -24,7 +24,6 @@ from slipkit.core.rotations import (
     cross,
     orthonormal_basis,
     rotate_rows,
-    row_norms,
     skew,
     skew_rows,
     turned_about_axis,
@@ -41,8 +40,8 @@ def best_turn_about_axis(axis: np.ndarray, world_R_target: np.ndarray, target_R:
     linear in ``C``, so with ``C = A R`` each is ``Σ_ij (M Rᵀ)_ij A_ij``:
     one product of the flattened orientations with two 9-vectors.
     """
-    R = np.eye(3) if target_R is None else target_R
-    functionals = np.array([(skew(axis) @ R.T).ravel(), ((np.eye(3) - np.outer(axis, axis)) @ R.T).ravel()])
+    Rt = np.eye(3) if target_R is None else target_R.T
+    functionals = np.array([skew(axis) @ Rt, Rt - np.outer(axis, axis @ Rt)]).reshape(2, 9)
     sine, cosine = (world_R_target.reshape(-1, 9) @ functionals.T).T
     return np.arctan2(sine, cosine)
 
@@ -90,10 +89,13 @@ class RigidAxial:
 
     def angles(self, r, A):
         """The door angle of the closest consistent pose of each sample (rad)."""
-        theta_position = self.arc.coordinate(r)
-        theta_orientation = best_turn_about_axis(self.arc.axis, A, self.door_R_tong.T)
-        offset = r - self.arc.center
-        in_plane = row_norms(offset - (offset @ self.arc.axis)[:, None] * self.arc.axis)
+        # The hinge angle (``Hinge.coordinate``) and the distance from the axis, from one
+        # projection on the arc's plane: (zero_direction, axis x zero_direction).
+        arc = self.arc
+        planar = (r - arc.center) @ np.array([arc.zero_direction, cross(arc.axis, arc.zero_direction)]).T
+        theta_position = np.arctan2(planar[:, 1], planar[:, 0])
+        in_plane = np.hypot(planar[:, 0], planar[:, 1])
+        theta_orientation = best_turn_about_axis(arc.axis, A, self.door_R_tong.T)
         w_position = in_plane * self.arc.radius / self.position_scale_m**2
         w_orientation = 1.0 / self.orientation_scale_rad**2
         gap = (theta_orientation - theta_position + np.pi) % (2.0 * np.pi) - np.pi  # wrapped to [-π, π)

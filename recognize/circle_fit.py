@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from slipkit.core import small_linalg
 from slipkit.core.rotations import cross, orthonormal_frame
 
 LINE_LIMIT_RADIUS_FACTOR = 1e6
@@ -44,7 +45,7 @@ def principal_axes(r, weights):
     centroid = weights @ r / weights.sum()
     centred = r - centroid
     scatter = (centred * weights[:, None]).T @ centred
-    _, vectors = np.linalg.eigh(scatter)
+    _, vectors = small_linalg.eigh(scatter)
     return centroid, vectors
 
 
@@ -93,7 +94,7 @@ def kasa(xy, w):
     z = np.einsum("ij,ij->i", p, p)
     weighted = p.T * w
     # x² + y² + B x + C y + D = 0 in least squares: [B, C] from the centred 2x2 system, D = -mean z.
-    bc = np.linalg.solve(weighted @ p, -(weighted @ z))
+    bc = small_linalg.solve(weighted @ p, -(weighted @ z))
     centre = -0.5 * bc
     return centre + mean, float(np.sqrt(max(centre @ centre + float(w @ z) / total, 1e-12)))
 
@@ -208,7 +209,7 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS):
         while damping < 1e8:
             damped = H.copy()
             damped.flat[::7] += damping * (scale + 1e-30)
-            step = np.linalg.solve(damped, -g)
+            step = small_linalg.solve(damped, -g)
             if -(2.0 * (g @ step) + step @ H @ step) <= ROUNDING * cost:
                 # The linearised gain of this step (more damping only shrinks it) is
                 # within the cost's own rounding: no step can lower the cost measurably,

@@ -24,6 +24,7 @@ from recognize import circle_fit, nesting
 from recognize.circle_fit import line_limit, principal_axes
 from recognize.models import Arc, FixedOrientation, Line, Plane, RigidAxial, SlipAxis
 from recognize.robust import robust_scale, tukey_weights
+from slipkit.core import small_linalg
 from slipkit.core.rotations import (
     angle_between,
     chordal_mean,
@@ -113,7 +114,7 @@ def planes_holding(r, weights, line, arc) -> list:
     centred = r - line.origin
     off_line = centred - np.outer(centred @ line.direction, line.direction)
     scatter = (off_line * weights[:, None]).T @ off_line
-    _, vectors = np.linalg.eigh(scatter + 1e-12 * np.outer(line.direction, line.direction))
+    _, vectors = small_linalg.eigh(scatter + 1e-12 * np.outer(line.direction, line.direction))
     normal = next(v for v in vectors.T if abs(v @ line.direction) < 0.5)  # smallest spread across the line
     return [Plane(origin=line.origin, normal=normal), Plane(origin=arc.center, normal=arc.axis)]
 
@@ -192,7 +193,7 @@ def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
 
 def _slip_axis(weighted_sum):
     """The slip axis of ``Σ w A`` ``(3, 3)``: its leading singular pair."""
-    U, _, Vt = np.linalg.svd(weighted_sum)
+    U, _, Vt = small_linalg.svd(weighted_sum)
     return SlipAxis(tong_axis=Vt[0], world_axis=U[:, 0])
 
 
@@ -230,7 +231,7 @@ def _pivot(weighted_sums, tong_axis):
     UV = E @ S.T  # rows u, v
     p = E @ P
     normal = (total + 1e-12) * np.eye(3) - UV.T @ UV / total
-    centre = np.linalg.solve(normal, first - UV.T @ p / total)
+    centre = small_linalg.solve(normal, first - UV.T @ p / total)
     return centre, ((UV @ centre - p) / total) @ E
 
 
@@ -291,7 +292,7 @@ def arc_about(r, weights, axis):
         Uc = U - U_mean
         weighted = Uc.T * weights
         normal = weighted @ Uc
-        step = np.linalg.solve(normal + 1e-15 * (np.trace(normal) + 1e-300) * np.eye(2),
+        step = small_linalg.solve(normal + 1e-15 * (np.trace(normal) + 1e-300) * np.eye(2),
                                -(weighted @ (miss - miss_mean)))
         centre_2d, radius = centre_2d + step, radius + float(U_mean @ step) + miss_mean
     centre = centre_2d[0] * e1 + centre_2d[1] * e2 + along * axis

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from slipkit.core import small_linalg
+
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
     """Rotation matrices ``a_R_b`` ``(..., 3, 3)`` of unit quaternions ``a_q_b``
@@ -189,7 +191,7 @@ def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray
 def nearest_rotation(matrix: np.ndarray) -> np.ndarray:
     """The rotation closest in Frobenius norm to a 3x3 ``matrix`` (the
     orthogonal Procrustes solution ``U diag(1, 1, det(U Vt)) Vt`` of its SVD)."""
-    U, _, Vt = np.linalg.svd(matrix)
+    U, _, Vt = small_linalg.svd(matrix)
     # det(U Vt) is ±1 (both orthogonal), so the triple product's sign is LU's:
     # np.linalg.det's fixed cost is most of a 3x3 mean's.
     (a, b, c), (d, e, f), (g, h, i) = (U @ Vt).tolist()

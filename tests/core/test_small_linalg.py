@@ -1,0 +1,35 @@
+"""Tests of slipkit.core.small_linalg against numpy.linalg, including its errors."""
+
+import numpy as np
+import pytest
+
+from slipkit.core import small_linalg
+
+
+@pytest.mark.parametrize("n", [2, 3, 5, 6])
+def test_solve_eigh_svd_are_numpys(n):
+    rng = np.random.default_rng(n)
+    a, b = rng.normal(size=(n, n)), rng.normal(size=n)
+    np.testing.assert_allclose(small_linalg.solve(a, b), np.linalg.solve(a, b), rtol=1e-12, atol=1e-12)
+    symmetric = a @ a.T
+    values, vectors = small_linalg.eigh(symmetric)
+    expected_values, expected_vectors = np.linalg.eigh(symmetric)
+    np.testing.assert_allclose(values, expected_values, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(np.abs(vectors.T @ expected_vectors), np.eye(n), atol=1e-9)  # up to sign
+    u, s, vt = small_linalg.svd(a)
+    np.testing.assert_allclose(s, np.linalg.svd(a)[1], rtol=1e-12)
+    np.testing.assert_allclose(u * s @ vt, a, atol=1e-12)
+    np.testing.assert_allclose(u.T @ u, np.eye(n), atol=1e-12)
+
+
+def test_a_singular_system_raises_numpys_error():
+    with pytest.raises(np.linalg.LinAlgError):
+        small_linalg.solve(np.ones((3, 3)), np.ones(3))
+
+
+def test_inputs_are_left_as_they_were():
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(4, 4))
+    kept = a.copy()
+    small_linalg.solve(a, np.ones(4)), small_linalg.svd(a), small_linalg.eigh(a @ a.T)
+    np.testing.assert_array_equal(a, kept)

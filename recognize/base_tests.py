@@ -67,6 +67,7 @@ import numpy as np
 from scipy.special import fdtri
 
 from recognize.robust import percentile
+from slipkit.core.rotations import unwrapped
 
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
@@ -209,7 +210,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     if rows.sum() < 8:
         rows = np.ones(len(r), dtype=bool)
     arc_part = parts["axial"]
-    angles = np.unwrap(arc_part.coordinate(r[rows]))
+    angles = unwrapped(arc_part.coordinate(r[rows]))
     turn = float(np.subtract(*percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
     arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, (arc_part.radius, turn), settings, hand,

@@ -185,7 +185,7 @@ def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
 
     def residuals(parts):  # angle of A s̄ from s, (k, N): (A s̄)·s = Σ_ij A_ij s_i s̄_j
         pairs = np.array([np.outer(part.world_axis, part.tong_axis).ravel() for part in parts])
-        return np.arccos(np.clip(pairs @ flat.T, -1.0, 1.0))
+        return np.arccos(np.minimum(np.maximum(pairs @ flat.T, -1.0), 1.0))
 
     return _keep_cheapest(_irls(refit, lambda part: residuals([part])[0], weights, floor_rad, iterations),
                           list(special), residuals, weights, floor_rad)
@@ -292,7 +292,7 @@ def arc_about(r, weights, axis):
         Uc = U - U_mean
         weighted = Uc.T * weights
         normal = weighted @ Uc
-        step = small_linalg.solve(normal + 1e-15 * (np.trace(normal) + 1e-300) * np.eye(2),
+        step = small_linalg.solve(normal + 1e-15 * (normal[0, 0] + normal[1, 1] + 1e-300) * np.eye(2),
                                -(weighted @ (miss - miss_mean)))
         centre_2d, radius = centre_2d + step, radius + float(U_mean @ step) + miss_mean
     centre = centre_2d[0] * e1 + centre_2d[1] * e2 + along * axis

@@ -32,7 +32,7 @@ import numpy as np
 
 from recognize.robust import median, percentile
 from recognize.selection import blurred_uniform
-from slipkit.core.rotations import orthonormal_basis, rotate_rows, rotations_about_axis
+from slipkit.core.rotations import orthonormal_basis, rotate_rows, rotations_about_axis, unwrapped
 
 LAG_STEP_S = 0.005
 MEASURED = ("lag_s", "scale", "bias_rad", "residual_rad", "departure_p95_rad", "door_turn_rad")  # measure's keys
@@ -48,7 +48,7 @@ def turn_about(world_R_tong: np.ndarray, axis: np.ndarray) -> np.ndarray:
     e1, e2 = orthonormal_basis(axis)
     tong_u = world_R_tong[0].T @ e1  # the tong-frame vector that starts along e1
     u = rotate_rows(world_R_tong, tong_u)
-    return np.unwrap(np.arctan2(u @ e2, u @ e1))
+    return unwrapped(np.arctan2(u @ e2, u @ e1))
 
 
 def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axis: np.ndarray,

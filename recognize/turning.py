@@ -19,7 +19,7 @@ from recognize import fitting, tracker
 from recognize.noise import ErrorLevels
 from recognize.robust import median, percentile
 from recognize.samples import Samples
-from slipkit.core.rotations import angle_between, chordal_mean
+from slipkit.core.rotations import angle_between, chordal_mean, unwrapped
 
 # A door from pose may leave the grasp point this many times the squared distance
 # of the arc from positions alone (the arc minimises that distance, the door from
@@ -65,7 +65,7 @@ def allow_for_tracker(samples, measured, arc, noise, extent, settings):
     if tracker.within_tolerance(measured, settings):
         rows = samples.has_pose
         world_R_tong = samples.world_R_tong.copy()
-        angle = np.unwrap(arc.coordinate(samples.position[rows]))
+        angle = unwrapped(arc.coordinate(samples.position[rows]))
         world_R_tong[rows] = tracker.corrected(world_R_tong[rows], angle, arc.axis, measured["scale"])
         samples = Samples.build(samples.t, samples.position, world_R_tong, samples.force, samples.moment,
                                  samples.quaternion)
@@ -117,7 +117,7 @@ def measure_turn(samples, arc, settings):
     if arc is None or samples.has_pose.sum() < 10:
         return None
     rows = samples.has_pose
-    angle = np.unwrap(arc.coordinate(samples.position[rows]))
+    angle = unwrapped(arc.coordinate(samples.position[rows]))
     return tracker.measure(samples.t[rows], angle, samples.world_R_tong[rows], arc.axis, settings)
 
 

@@ -73,8 +73,23 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     small angles where ``arccos`` of the trace does not.
     """
     difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
-    angle: np.ndarray = 2.0 * np.arcsin(np.clip(difference / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
+    angle: np.ndarray = 2.0 * np.arcsin(np.minimum(difference / (2.0 * np.sqrt(2.0)), 1.0))  # (a norm: >= 0)
     return angle
+
+
+def unwrapped(angles: np.ndarray) -> np.ndarray:
+    """``np.unwrap(angles)`` (rad, period 2π) of a 1-D array by the same steps,
+    without its general-axis bookkeeping, which costs several times the work here."""
+    if angles.size < 2:
+        return angles.copy()
+    steps = angles[1:] - angles[:-1]
+    wrapped = np.mod(steps + np.pi, 2.0 * np.pi) - np.pi
+    wrapped[(wrapped == -np.pi) & (steps > 0)] = np.pi
+    correction = wrapped - steps
+    correction[np.abs(steps) < np.pi] = 0.0
+    result = angles.copy()
+    result[1:] += np.cumsum(correction)
+    return result
 
 
 def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -156,7 +171,7 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
     ``-ALIGN_ALGEBRAIC_MIN_COSINE``), where ``1 + c`` loses digits, go by the axis and angle.
     """
     normal = cross(from_vectors, to_vector)
-    cosine = np.clip(from_vectors @ to_vector, -1.0, 1.0)
+    cosine = np.minimum(np.maximum(from_vectors @ to_vector, -1.0), 1.0)
     to_R_from: np.ndarray = skew_rows(normal)
     to_R_from += normal[:, :, None] * (normal / (1.0 + np.maximum(cosine, -ALIGN_ALGEBRAIC_MIN_COSINE))[:, None])[:, None, :]
     to_R_from += cosine[:, None, None] * np.eye(3)

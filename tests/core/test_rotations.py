@@ -18,6 +18,7 @@ from slipkit.core.rotations import (
     skew,
     turned_about_axis,
     unit,
+    unwrapped,
 )
 
 
@@ -175,3 +176,11 @@ def test_nearest_rotation_is_the_closest_rotation_to_a_matrix():
     assert np.linalg.det(got) == pytest.approx(1.0)
     for delta in Rotation.from_rotvec(rng.normal(scale=1e-2, size=(50, 3))).as_matrix():
         assert np.linalg.norm(delta @ got - M) >= np.linalg.norm(got - M)
+
+
+def test_unwrapped_is_numpys_unwrap():
+    rng = np.random.default_rng(14)
+    angles = np.angle(np.exp(1j * np.cumsum(rng.normal(scale=1.5, size=500))))
+    angles[[10, 11]] = [np.pi, -np.pi]  # a step of exactly -2π: numpy's tie rule
+    np.testing.assert_array_equal(unwrapped(angles), np.unwrap(angles))
+    np.testing.assert_array_equal(unwrapped(angles[:1]), angles[:1])

@@ -57,7 +57,7 @@ def _irls(refit, residual, weights, floor, iterations):
             new_weights *= allowed
         if new_weights.sum() < 3:
             return part, weights, iteration
-        converged = np.max(np.abs(new_weights - weights)) < WEIGHTS_CONVERGED
+        converged = np.abs(new_weights - weights).max() < WEIGHTS_CONVERGED
         weights = new_weights
         part = refit(weights)
         if converged:
@@ -104,8 +104,11 @@ def fit_plane(r, weights, floor_m, iterations, special=()):
         offsets = np.einsum("ij,ij->i", normals, np.array([plane.origin for plane in planes]))
         return np.abs(normals @ r.T - offsets[:, None])
 
-    return _keep_cheapest(_irls(refit, lambda plane: residuals([plane])[0], weights, floor_m, iterations),
-                          list(special), residuals, weights, floor_m)
+    def residual(plane):
+        return np.abs((r - plane.origin) @ plane.normal)
+
+    return _keep_cheapest(_irls(refit, residual, weights, floor_m, iterations), list(special), residuals, weights,
+                          floor_m)
 
 
 def planes_holding(r, weights, line, arc) -> list:
@@ -133,7 +136,7 @@ def _oriented_arc(r, w, centre, axis, radius):
     theta = arc.coordinate(r)
     inliers = theta[w > 0]
     steps = inliers[1:] - inliers[:-1]
-    if np.sum((steps + np.pi) % (2.0 * np.pi) - np.pi) < 0:  # the net turn, unwrapped
+    if ((steps + np.pi) % (2.0 * np.pi) - np.pi).sum() < 0:  # the net turn, unwrapped
         # About the reversed axis every angle changes sign.
         return Arc(center=centre, axis=-axis, radius=radius, zero_direction=arc.zero_direction), -theta
     return arc, theta
@@ -187,8 +190,11 @@ def fit_slip_axis(A, weights, floor_rad, iterations, special=()):
         pairs = np.array([np.outer(part.world_axis, part.tong_axis).ravel() for part in parts])
         return np.arccos(np.minimum(np.maximum(pairs @ flat.T, -1.0), 1.0))
 
-    return _keep_cheapest(_irls(refit, lambda part: residuals([part])[0], weights, floor_rad, iterations),
-                          list(special), residuals, weights, floor_rad)
+    def residual(part):
+        return np.arccos(np.minimum(np.maximum(rotate_rows(A, part.tong_axis) @ part.world_axis, -1.0), 1.0))
+
+    return _keep_cheapest(_irls(refit, residual, weights, floor_rad, iterations), list(special), residuals, weights,
+                          floor_rad)
 
 
 def _slip_axis(weighted_sum):

@@ -32,13 +32,15 @@ def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
 def common_scale(residuals: np.ndarray, weights: np.ndarray, floor: float) -> float:
     """The robust scale of the special model's residuals on the allowed rows.
     ``residuals`` may be ``(N,)`` or stacked components ``(kN,)``."""
-    allowed = np.tile(weights > 0, len(residuals) // len(weights))
-    return robust_scale(np.abs(residuals[allowed]), floor)
+    allowed = weights > 0
+    if len(residuals) != len(weights):
+        allowed = np.tile(allowed, len(residuals) // len(weights))
+    return robust_scale(residuals[allowed], floor)
 
 
 def cost(residuals: np.ndarray, weights: np.ndarray, scale: float) -> float:
     """Robust cost of per-row residual sizes ``(N,)`` on the rows of weight > 0."""
-    return float(np.sum(tukey_loss(residuals, scale) * (weights > 0)))
+    return float((tukey_loss(residuals, scale) * (weights > 0)).sum())
 
 
 def costs(residuals: np.ndarray, weights: np.ndarray, scale: float) -> np.ndarray:

@@ -92,8 +92,8 @@ def hand(samples, arc, noise, levels, settings):
     lag_free = aligned(samples, lagged) if lagged is not None else samples
     pivot = fitting.fit_rigid_axial(r, lag_free.world_R_tong[rows], np.ones(int(rows.sum())),
                                     max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)
-    rss_pivot = float(np.sum((pivot[0].arc.closest_point(r) - r) ** 2))
-    rss_arc = float(np.sum((arc.closest_point(r) - r) ** 2))
+    rss_pivot = float(((pivot[0].arc.closest_point(r) - r) ** 2).sum())
+    rss_arc = float(((arc.closest_point(r) - r) ** 2).sum())
     hinge = pivot[0].arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
     measured = measure_turn(samples, hinge, settings) if hinge is not arc else lagged
     if measured is None:

@@ -32,7 +32,7 @@ import numpy as np
 
 from recognize.robust import median, percentile
 from recognize.selection import blurred_uniform
-from slipkit.core.rotations import orthonormal_basis, rotate_rows, rotations_about_axis, unwrapped
+from slipkit.core.rotations import orthonormal_frame, rotate_rows, rotations_about_axis, unwrapped
 
 LAG_STEP_S = 0.005
 MEASURED = ("lag_s", "scale", "bias_rad", "residual_rad", "departure_p95_rad", "door_turn_rad")  # measure's keys
@@ -45,10 +45,10 @@ def turn_about(world_R_tong: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """Unwrapped turn (rad) of the tongs about the world ``axis`` since the
     first sample: the angle swept by a tong-frame vector perpendicular to the
     axis, projected onto the plane perpendicular to it."""
-    e1, e2 = orthonormal_basis(axis)
-    tong_u = world_R_tong[0].T @ e1  # the tong-frame vector that starts along e1
-    u = rotate_rows(world_R_tong, tong_u)
-    return unwrapped(np.arctan2(u @ e2, u @ e1))
+    plane = orthonormal_frame(axis)[:2]  # rows e1, e2
+    tong_u = world_R_tong[0].T @ plane[0]  # the tong-frame vector that starts along e1
+    u = rotate_rows(world_R_tong, tong_u) @ plane.T
+    return unwrapped(np.arctan2(u[:, 1], u[:, 0]))
 
 
 def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axis: np.ndarray,
@@ -72,11 +72,16 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
                 "door_turn_rad": door_turn}
     x = np.interp(t[common][None, :] - lags[:, None], t, theta)  # (lags, rows): θ(t - lag)
     y = phi[common]
-    x_mean, y_mean = x.mean(axis=1), y.mean()
-    variance = np.maximum(((x - x_mean[:, None]) ** 2).mean(axis=1), 1e-18)
-    scale = ((x - x_mean[:, None]) * (y - y_mean)).mean(axis=1) / variance
+    # Least squares of y on x at every lag from the moments: the residual's mean square is
+    # var(y) - cov(x, y)² / var(x). (The door's turn, about a radian, against a residual of
+    # milliradians: the difference keeps ten digits, the rms five or more.)
+    count = len(y)
+    x_mean, y_mean = x @ np.ones(count) / count, float(y.sum()) / count
+    variance = np.maximum(np.einsum("ij,ij->i", x, x) / count - x_mean**2, 1e-18)
+    covariance = x @ y / count - x_mean * y_mean
+    scale = covariance / variance
     bias = y_mean - scale * x_mean
-    rms = np.sqrt((((y[None, :] - scale[:, None] * x - bias[:, None])) ** 2).mean(axis=1))
+    rms = np.sqrt(np.maximum(float(y @ y) / count - y_mean**2 - covariance * scale, 0.0))
     best = int(np.argmin(rms))
     return {"lag_s": float(lags[best]), "scale": float(scale[best]), "bias_rad": float(bias[best]),
             "residual_rad": float(rms[best]), "departure_p95_rad": raw, "door_turn_rad": door_turn}

@@ -107,3 +107,31 @@ def test_a_scaled_tracker_on_a_rigid_door_is_rigid_but_slip_stays_slip(seed):
     slipping = recognize(_camera_door(seed, 0.0, 1.0, interaction="slip", slip_deg=28.0)).result.to_dict()
     assert slipping["interaction"] == "slip"
     assert slipping["evidence"]["tracker"]["scale"] < 0.75
+
+
+def test_the_lag_fit_from_moments_is_least_squares_at_every_lag():
+    """Scale, bias and residual from the moments against numpy's polyfit at the
+    chosen lag, and that lag's residual the least of all lags', by direct residuals."""
+    rng = np.random.default_rng(31)
+    t = np.sort(rng.uniform(0, 5, 300))
+    theta = np.radians(70) * (1 - np.cos(np.pi * t / 5)) / 2
+    axis = np.array([0.0, 0.0, 1.0])
+    reported = 0.95 * np.interp(t - 0.05, t, theta) + rng.normal(scale=np.radians(0.5), size=len(t))
+    R = Rotation.from_rotvec(np.outer(reported, axis)).as_matrix()
+    measured = measure(t, theta, R, axis, Settings())
+    phi = turn_about(R, axis)
+    step = min(np.median(np.diff(t)), 0.005)
+    reach = np.floor(min(Settings().tracker_max_lag_s, 0.25 * (t[-1] - t[0])) / step)
+    lags = step * np.arange(-reach, reach + 1)
+    common = (t >= t[0] + lags[-1]) & (t <= t[-1] + lags[0])
+
+    def fit(lag):  # (the door's angle since the first row, as measure takes it)
+        x = np.interp(t[common] - lag, t, theta - theta[0])
+        slope, intercept = np.polyfit(x, phi[common], 1)
+        return slope, intercept, np.sqrt(np.mean((phi[common] - slope * x - intercept) ** 2))
+
+    slope, intercept, rms = fit(measured["lag_s"])
+    assert measured["scale"] == pytest.approx(slope, rel=1e-9)
+    assert measured["bias_rad"] == pytest.approx(intercept, abs=1e-9)
+    assert measured["residual_rad"] == pytest.approx(rms, rel=1e-7)
+    assert rms <= min(fit(lag)[2] for lag in lags) * (1 + 1e-9)

@@ -69,15 +69,19 @@ class _Offsets:
     def distances(self, radius):
         return np.concatenate([self.local[:, 2], self.rho - radius])
 
-    def jacobian(self):
+    def jacobian(self, out=None):
         """d distances / d (centre (3), axis tilt along e1 and e2, radius), ``(2N, 6)``
-        (tilt: ``axis + a e1 + b e2`` normalised)."""
+        (tilt: ``axis + a e1 + b e2`` normalised); ``out``: an earlier Jacobian
+        of the same points to write it into (its constant column is kept)."""
         n = len(self.rho)
         xy, h = self.local[:, :2], self.local[:, 2:]
         u = xy / np.maximum(self.rho, 1e-12)[:, None]  # in-plane unit direction, (e1, e2) coordinates
-        J = np.empty((2 * n, 6))
-        J[:n, :3], J[:n, 3:5], J[:n, 5] = -self.frame[2], xy, 0.0
-        J[n:, :3], J[n:, 3:5], J[n:, 5] = -(u @ self.frame[:2]), -h * u, -1.0
+        J = out
+        if J is None:
+            J = np.empty((2 * n, 6))
+            J[:n, 5], J[n:, 5] = 0.0, -1.0
+        J[:n, :3], J[:n, 3:5] = -self.frame[2], xy
+        J[n:, :3], J[n:, 3:5] = u @ -self.frame[:2], -h * u
         return J
 
 
@@ -200,8 +204,9 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS):
     e = offsets.distances(radius)
     cost = float(ww @ (e * e))
     damping = 1e-6
+    J = None
     for _ in range(steps):
-        J = offsets.jacobian()
+        J = offsets.jacobian(J)
         JtW = J.T * ww
         H, g = JtW @ J, JtW @ e
         scale = np.diag(H).copy()

@@ -188,16 +188,12 @@ def starts(r, weights, frame=None):
     return [(centroid + c[0] * e1 + c[1] * e2, normal, radius) for c, radius in filter(None, found)]
 
 
-def refine(r, w, circle, steps=MAX_REFINE_STEPS):
+def refined(r, w, circle, steps=MAX_REFINE_STEPS):
     """Levenberg-Marquardt steps on the weighted geometric distances from
     ``circle`` = (centre, axis, radius); a step is taken only if it lowers
-    the cost, so the result is never worse than the start."""
-    return refined(r, w, circle, steps)[:3]
-
-
-def refined(r, w, circle, steps=MAX_REFINE_STEPS):
-    """``refine``'s (centre, axis, radius) and the ``distances`` of ``r`` from
-    that circle, which the refinement computed already."""
+    the cost, so the result is never worse than the start. Returns the
+    refined (centre, axis, radius) and the ``distances`` of ``r`` from that
+    circle, which the refinement computed already."""
     centre, axis, radius = circle
     ww = np.concatenate([w, w])
     offsets = _Offsets(r, centre, axis)

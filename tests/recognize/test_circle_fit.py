@@ -124,7 +124,7 @@ def test_refinement_that_stops_at_rounding_lands_where_the_full_loop_does(span, 
     w = rng.uniform(0.2, 1.0, len(r))
     starts = circle_fit.starts(r, w)
     for start in starts:
-        got = circle_fit.refine(r, w, start, steps=4)
+        got = circle_fit.refined(r, w, start, steps=4)[:3]
         expected = _refine_without_exit(r, w, start, steps=4)
         ww = np.concatenate([w, w])
         got_cost = ww @ circle_fit.distances(r, *got) ** 2

@@ -67,7 +67,7 @@ import numpy as np
 from scipy.special import fdtri
 
 from recognize.robust import percentile
-from slipkit.core.rotations import unwrapped
+from slipkit.core.rotations import row_norms, unwrapped
 
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
@@ -190,8 +190,7 @@ def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, nois
                 extent_m: float, settings) -> dict:
     """Whether the motion uses the plane's second dimension beyond each 1-DoF
     path's residual vectors ``e_paths`` (see the module docstring)."""
-    width = min(percentile(np.linalg.norm(e - np.outer(e @ normal, normal), axis=1), WIDTH_PERCENTILE)
-                for e in e_paths)
+    width = min(percentile(row_norms(e - (e @ normal)[:, None] * normal), WIDTH_PERCENTILE) for e in e_paths)
     wobble = max(percentile(np.abs(off_plane_m), WIDTH_PERCENTILE), noise_m, 1e-6)
     needed = max(settings.planar_width_ratio * wobble, settings.planar_width_fraction * extent_m)
     score = np.log10(width / needed) if width > 0 else SCORE_FLOOR

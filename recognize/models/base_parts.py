@@ -24,7 +24,7 @@ import numpy as np
 
 from slipkit.core.constraints import Hinge, Rail
 from slipkit.core.constraints import Plane as SurfacePlane
-from slipkit.core.rotations import orthonormal_basis, orthonormal_frame, row_norms
+from slipkit.core.rotations import orthonormal_frame, row_norms
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ class Line(Rail):
 
     @cached_property
     def _normals(self):
-        return np.stack(orthonormal_basis(self.direction))
+        return orthonormal_frame(self.direction)[:2]
 
     def constraints(self, r):
         return (r - self.origin) @ self._normals.T

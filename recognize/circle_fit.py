@@ -188,15 +188,17 @@ def starts(r, weights, frame=None):
     return [(centroid + c[0] * e1 + c[1] * e2, normal, radius) for c, radius in filter(None, found)]
 
 
-def refined(r, w, circle, steps=MAX_REFINE_STEPS):
+def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None):
     """Levenberg-Marquardt steps on the weighted geometric distances from
     ``circle`` = (centre, axis, radius); a step is taken only if it lowers
     the cost, so the result is never worse than the start. Returns the
-    refined (centre, axis, radius) and the ``distances`` of ``r`` from that
-    circle, which the refinement computed already."""
+    refined (centre, axis, radius), the ``distances`` of ``r`` from that
+    circle and its offsets (``_Offsets``), which the refinement computed
+    already; ``offsets``: those of the start, when a refinement with other
+    weights ended there."""
     centre, axis, radius = circle
     ww = np.concatenate([w, w])
-    offsets = _Offsets(r, centre, axis)
+    offsets = _Offsets(r, centre, axis) if offsets is None else offsets
     e = offsets.distances(radius)
     cost = float(ww @ (e * e))
     damping = 1e-6
@@ -236,4 +238,4 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS):
     if radius < 0:  # the same circle; its distances with the radius as returned
         radius = -radius
         e = offsets.distances(radius)
-    return centre, axis, radius, e
+    return centre, axis, radius, e, offsets

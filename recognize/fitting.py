@@ -161,10 +161,10 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
     start_costs = nesting.costs(nesting.circle_distances(r, candidates), allowed, scale)
     line_cost = float(start_costs[-1])
     best = candidates[int(np.argmin(start_costs))]
-    state = [circle_fit.refined(r, weights, best, steps=2) if best is not line else (*line, None)]
+    state = [circle_fit.refined(r, weights, best, steps=2) if best is not line else (*line, None, None)]
 
-    def refit(w):
-        state[0] = circle_fit.refined(r, w, state[0][:3], steps=2)
+    def refit(w):  # from where the last refinement ended, with its offsets
+        state[0] = circle_fit.refined(r, w, state[0][:3], steps=2, offsets=state[0][4])
         return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
     def residual(arc):  # |Φ| of the arc (eqs. 5-6) from the last refinement's [h, rho - R]

@@ -139,5 +139,12 @@ def test_refined_gives_the_distances_of_the_circle_it_returns():
     rng = np.random.default_rng(5)
     xy = arc_points(rng, 1.2, 0.4, 80, 1e-3)
     r = np.column_stack([xy, np.zeros(len(xy))])
-    centre, axis, radius, distances = circle_fit.refined(r, np.ones(len(r)), circle_fit.starts(r, np.ones(len(r)))[0])
+    w = np.ones(len(r))
+    centre, axis, radius, distances, offsets = circle_fit.refined(r, w, circle_fit.starts(r, w)[0])
     np.testing.assert_allclose(distances, circle_fit.distances(r, centre, axis, radius), atol=1e-15)
+    # Going on from there with its offsets is going on from there afresh.
+    w2 = np.linspace(0.2, 1.0, len(r))
+    again = circle_fit.refined(r, w2, (centre, axis, radius), offsets=offsets)
+    fresh = circle_fit.refined(r, w2, (centre, axis, radius))
+    for got, expected in zip(again[:4], fresh[:4]):
+        np.testing.assert_array_equal(got, expected)

@@ -98,7 +98,13 @@ def kasa(xy, w):
     z = np.einsum("ij,ij->i", p, p)
     weighted = p.T * w
     # x² + y² + B x + C y + D = 0 in least squares: [B, C] from the centred 2x2 system, D = -mean z.
-    bc = small_linalg.solve(weighted @ p, -(weighted @ z))
+    normal = weighted @ p
+    (a, b), (_, c) = normal.tolist()
+    if a * c - b * b > 1e-24 * (a + c) ** 2:  # the spreads' ratio above 1e-12: a 2x2 solve resolves it
+        bc = small_linalg.solve(normal, -(weighted @ z))
+    else:  # collinear points: the least-norm solution of the weighted design, as lstsq gives it
+        root = np.sqrt(w)
+        bc = np.linalg.lstsq(p * root[:, None], -z * root, rcond=None)[0]
     centre = -0.5 * bc
     return centre + mean, float(np.sqrt(max(centre @ centre + float(w @ z) / total, 1e-12)))
 

@@ -148,3 +148,14 @@ def test_refined_gives_the_distances_of_the_circle_it_returns():
     fresh = circle_fit.refined(r, w2, (centre, axis, radius))
     for got, expected in zip(again[:4], fresh[:4]):
         np.testing.assert_array_equal(got, expected)
+
+
+def test_kasa_of_collinear_points_is_the_least_norm_solution():
+    """Exactly collinear points leave C free: the least-norm solution (C = 0),
+    as lstsq gives on the whole design, not a singular-matrix error."""
+    x = np.linspace(0.0, 0.4, 50)
+    xy, w = np.column_stack([x, np.zeros(50)]), np.ones(50)
+    b, c, d = np.linalg.lstsq(np.column_stack([xy, np.ones(50)]), -(xy**2).sum(axis=1), rcond=None)[0]
+    centre, radius = circle_fit.kasa(xy, w)
+    np.testing.assert_allclose(centre, [-b / 2, -c / 2], atol=1e-12)
+    assert radius == pytest.approx(np.sqrt(max(b * b / 4 + c * c / 4 - d, 1e-12)), rel=1e-9)

@@ -366,3 +366,11 @@ def test_arc_about_refines_as_gauss_newton_by_least_squares_does():
     along = w @ (r @ axis) / w.sum()
     np.testing.assert_allclose(got.center, centre_2d[0] * e1 + centre_2d[1] * e2 + along * axis, atol=1e-8)
     assert got.radius == pytest.approx(abs(radius), rel=1e-8)
+
+
+def test_the_arc_of_exactly_collinear_points_is_the_lines_limit():
+    travel = np.linspace(0.0, 0.4, 50)
+    r = np.column_stack([travel, 0.3 * travel, -0.2 * travel]) + 0.7
+    arc, _, _ = fitting.fit_arc(r, np.ones(len(r)), 1e-5, 10)
+    assert arc.radius > 1e5 * 0.4
+    np.testing.assert_allclose(np.abs(arc.constraints(r)).max(), 0.0, atol=1e-6)

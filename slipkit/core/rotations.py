@@ -80,14 +80,14 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
 def unwrapped(angles: np.ndarray) -> np.ndarray:
     """``np.unwrap(angles)`` (rad, period 2π) of a 1-D array by the same steps,
     without its general-axis bookkeeping, which costs several times the work here."""
+    result: np.ndarray = angles.copy()
     if angles.size < 2:
-        return angles.copy()
+        return result
     steps = angles[1:] - angles[:-1]
     wrapped = np.mod(steps + np.pi, 2.0 * np.pi) - np.pi
     wrapped[(wrapped == -np.pi) & (steps > 0)] = np.pi
     correction = wrapped - steps
     correction[np.abs(steps) < np.pi] = 0.0
-    result = angles.copy()
     result[1:] += np.cumsum(correction)
     return result
 

@@ -77,7 +77,7 @@ class Line(Rail):
         return np.broadcast_to(self._normals, (len(r), 2, 3))
 
     def closest_point(self, r):
-        return self.origin + np.outer(self.coordinate(r), self.direction)
+        return self.origin + self.coordinate(r)[:, None] * self.direction
 
 
 @dataclass(frozen=True)
@@ -99,4 +99,4 @@ class Plane(SurfacePlane):
         return np.broadcast_to(self.normal, (len(r), 1, 3))
 
     def closest_point(self, r):
-        return r - np.outer((r - self.origin) @ self.normal, self.normal)
+        return r - ((r - self.origin) @ self.normal)[:, None] * self.normal

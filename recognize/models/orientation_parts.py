@@ -79,12 +79,12 @@ class RigidAxial:
         return np.column_stack([r + a_l - self.arc.center, a_l @ self.arc.axis, a_t @ self.arc.axis])
 
     def jacobians(self, r, A):
-        a_l, a_t = np.moveaxis(rotate_rows(A, np.column_stack([self.l_bar, self.t_bar])), 2, 0)
+        a_lt = np.swapaxes(rotate_rows(A, np.column_stack([self.l_bar, self.t_bar])), 1, 2)  # (N, 2, 3): A l̄, A t̄
         n = len(r)
         phi_r = np.zeros((n, 5, 3))
         phi_r[:, :3, :] = np.eye(3)
-        phi_pi = np.concatenate([-skew_rows(a_l), cross(a_l, self.arc.axis)[:, None, :],
-                                 cross(a_t, self.arc.axis)[:, None, :]], axis=1)
+        # The rows (A ȳ x axis)ᵀ of both at once: (A ȳ)ᵀ [axis]x.
+        phi_pi = np.concatenate([-skew_rows(a_lt[:, 0]), a_lt @ skew(self.arc.axis)], axis=1)
         return phi_r, phi_pi
 
     def angles(self, r, A):

@@ -67,6 +67,7 @@ import numpy as np
 from scipy.special import fdtri
 
 from recognize.robust import percentile
+from slipkit.core.rotations import row_norms, unwrapped
 
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
@@ -163,32 +164,33 @@ def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
     """Least squared distances (m^2) of ``r`` ``(N, 3)`` from two lines, one
     through the points before a break and one through those after, the break
     at the best of the 10 %-90 % quantiles of travel along ``direction``."""
-    order = np.argsort(r @ direction)
-    r = r[order] - r.mean(axis=0)
     n = len(r)
     if n < 10:
         return np.inf
-    # Running sums with a leading zero row: rows a..b-1 sum to S[b] - S[a].
-    count = np.arange(n + 1, dtype=float)[:, None, None]
-    first = np.concatenate([np.zeros((1, 3)), np.cumsum(r, axis=0)])[:, :, None]
-    second = np.concatenate([np.zeros((1, 3, 3)), np.cumsum(r[:, :, None] * r[:, None, :], axis=0)])
-    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
-
-    def line_rss(a, b):
-        c, f = count[b] - count[a], first[b] - first[a]
-        values = np.linalg.eigvalsh(second[b] - second[a] - f @ np.swapaxes(f, -1, -2) / c)
-        return values[..., 0] + values[..., 1]
-
-    total = line_rss(np.zeros_like(breaks), breaks) + line_rss(breaks, np.full_like(breaks, n))
-    return float(max(total.min(), 0.0))
+    # (np.take and a product with ones: numpy's fancy indexing and mean cost several times more here)
+    r = np.take(r, np.argsort(r @ direction), axis=0)
+    r = r - np.ones(n) @ r / n
+    # Sums of the rows before each break: segment sums up to each break, accumulated.
+    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))  # 1 <= breaks < n, increasing
+    starts = np.concatenate([[0], breaks])
+    first = np.cumsum(np.add.reduceat(r, starts, axis=0), axis=0)  # (k + 1, 3): [0, b_1), ..., [0, n)
+    second = np.cumsum(np.add.reduceat(np.einsum("ni,nj->nij", r, r).reshape(n, 9), starts, axis=0), axis=0)
+    count = np.concatenate([breaks, [n]]).astype(float)
+    # Before each break (k of them), then after it: totals less the part before.
+    c = np.concatenate([count[:-1], n - count[:-1]])[:, None, None]
+    f = np.concatenate([first[:-1], first[-1] - first[:-1]])[:, :, None]
+    s = np.concatenate([second[:-1], second[-1] - second[:-1]]).reshape(-1, 3, 3)
+    values = np.linalg.eigvalsh(s - f @ np.swapaxes(f, -1, -2) / c)
+    rss = values[:, 0] + values[:, 1]  # the two smallest: the spread across each line
+    k = len(breaks)
+    return float(max((rss[:k] + rss[k:]).min(), 0.0))
 
 
 def planar_test(e_paths: list, off_plane_m: np.ndarray, normal: np.ndarray, noise_m: float,
                 extent_m: float, settings) -> dict:
     """Whether the motion uses the plane's second dimension beyond each 1-DoF
     path's residual vectors ``e_paths`` (see the module docstring)."""
-    width = min(percentile(np.linalg.norm(e - np.outer(e @ normal, normal), axis=1), WIDTH_PERCENTILE)
-                for e in e_paths)
+    width = min(percentile(row_norms(e - (e @ normal)[:, None] * normal), WIDTH_PERCENTILE) for e in e_paths)
     wobble = max(percentile(np.abs(off_plane_m), WIDTH_PERCENTILE), noise_m, 1e-6)
     needed = max(settings.planar_width_ratio * wobble, settings.planar_width_fraction * extent_m)
     score = np.log10(width / needed) if width > 0 else SCORE_FLOOR
@@ -207,7 +209,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     if rows.sum() < 8:
         rows = np.ones(len(r), dtype=bool)
     arc_part = parts["axial"]
-    angles = np.unwrap(arc_part.coordinate(r[rows]))
+    angles = unwrapped(arc_part.coordinate(r[rows]))
     turn = float(np.subtract(*percentile(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
     arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, (arc_part.radius, turn), settings, hand,

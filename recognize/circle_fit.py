@@ -26,10 +26,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from slipkit.core.rotations import cross, orthonormal_basis, row_norms
+from slipkit.core import small_linalg
+from slipkit.core.rotations import cross, orthonormal_frame
 
 LINE_LIMIT_RADIUS_FACTOR = 1e6
 MAX_REFINE_STEPS = 4
+PRATT_NEWTON_STEPS = 20  # Newton from zero converges in a handful; more means it wanders
+CONVERGED = 1e-10  # the refinement stops at a relative gain in cost no larger than this
+# A relative gain in cost that a step cannot be told to make: ten times the cost's
+# rounding (a sum of 2N squares, seen at 1e-14 of it).
+ROUNDING = 1e-13
+# The inverse of Pratt's constraint matrix N = [[0, 0, 0, -2], [0, 1, 0, 0], [0, 0, 1, 0], [-2, 0, 0, 0]].
+_PRATT_CONSTRAINT_INVERSE = np.array([[0, 0, 0, -0.5], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-0.5, 0, 0, 0]])
 
 
 def principal_axes(r, weights):
@@ -37,45 +45,121 @@ def principal_axes(r, weights):
     centroid = weights @ r / weights.sum()
     centred = r - centroid
     scatter = (centred * weights[:, None]).T @ centred
-    _, vectors = np.linalg.eigh(scatter)
+    _, vectors = small_linalg.eigh(scatter)
     return centroid, vectors
 
 
 def distances(r, centre, axis, radius):
     """Geometric residuals ``[h, rho - radius]`` (m), ``(2N,)``: the offset
     along the axis and the in-plane offset from the circle."""
-    q = r - centre
-    h = q @ axis
-    rho = row_norms(q - np.outer(h, axis))
-    return np.concatenate([h, rho - radius])
+    return _Offsets(r, centre, axis).distances(radius)
 
 
-def _plane_frame(r, weights):
-    centroid, axes = principal_axes(r, weights)
-    normal = axes[:, 0]
-    e1 = axes[:, 2]
-    return centroid, normal, e1, cross(normal, e1)
+class _Offsets:
+    """``r - centre`` in the frame ``(e1, e2, axis)`` of ``orthonormal_basis(axis)``:
+    ``local`` ``(N, 3)``, ``rho`` the in-plane distance from the axis (m). One
+    product with the frame gives what the residuals and the Jacobian of a
+    circle both need."""
+
+    def __init__(self, r, centre, axis):
+        self.frame = orthonormal_frame(axis)  # rows e1, e2, axis
+        self.local = (r - centre) @ self.frame.T
+        self.rho = np.hypot(self.local[:, 0], self.local[:, 1])
+
+    def distances(self, radius):
+        return np.concatenate([self.local[:, 2], self.rho - radius])
+
+    def jacobian(self, out=None):
+        """d distances / d (centre (3), axis tilt along e1 and e2, radius), ``(2N, 6)``
+        (tilt: ``axis + a e1 + b e2`` normalised); ``out``: an earlier Jacobian
+        of the same points to write it into (its constant column is kept)."""
+        n = len(self.rho)
+        xy, h = self.local[:, :2], self.local[:, 2:]
+        u = xy / np.maximum(self.rho, 1e-12)[:, None]  # in-plane unit direction, (e1, e2) coordinates
+        J = out
+        if J is None:
+            J = np.empty((2 * n, 6))
+            J[:n, 5], J[n:, 5] = 0.0, -1.0
+        J[:n, :3], J[:n, 3:5] = -self.frame[2], xy
+        J[n:, :3], J[n:, 3:5] = u @ -self.frame[:2], -h * u
+        return J
 
 
 def kasa(xy, w):
-    """Kasa's circle fit in 2-D: centre and radius by linear least squares."""
-    design = np.column_stack([xy, np.ones(len(xy))])
-    target = -(xy**2).sum(axis=1)
-    sw = np.sqrt(w)
-    solution = np.linalg.lstsq(design * sw[:, None], target * sw, rcond=None)[0]
-    centre = -0.5 * solution[:2]
-    return centre, float(np.sqrt(max(centre @ centre - solution[2], 1e-12)))
+    """Kasa's circle fit in 2-D: centre and radius by weighted linear least
+    squares, solved by its normal equations on the points taken about their
+    weighted mean (the fit moves with the points). There the design's
+    columns ``(x, y)`` are orthogonal to the constant one, so the centre
+    solves a 2x2 system as well conditioned as the points' own spread and
+    the constant follows from the mean."""
+    total = w.sum()
+    mean = w @ xy / total
+    p = xy - mean
+    z = np.einsum("ij,ij->i", p, p)
+    weighted = p.T * w
+    # x² + y² + B x + C y + D = 0 in least squares: [B, C] from the centred 2x2 system, D = -mean z.
+    normal = weighted @ p
+    (a, b), (_, c) = normal.tolist()
+    if a * c - b * b > 1e-24 * (a + c) ** 2:  # the spreads' ratio above 1e-12: a 2x2 solve resolves it
+        bc = small_linalg.solve(normal, -(weighted @ z))
+    else:  # collinear points: the least-norm solution of the weighted design, as lstsq gives it
+        root = np.sqrt(w)
+        bc = np.linalg.lstsq(p * root[:, None], -z * root, rcond=None)[0]
+    centre = -0.5 * bc
+    return centre + mean, float(np.sqrt(max(centre @ centre + float(w @ z) / total, 1e-12)))
 
 
 def pratt(xy, w):
-    """Pratt's circle fit in 2-D (centred data): centre and radius, or None
-    when the best fit is a straight line (A = 0)."""
+    """Pratt's circle fit in 2-D: centre and radius, or None when the best
+    fit is a straight line (A = 0).
+
+    The generalised eigenproblem ``M v = η N v`` of the weighted moments ``M``
+    and Pratt's constraint ``N``, at its smallest non-negative ``η``: that
+    ``η`` is the first root above zero of ``det(M - η N)``, a quartic whose
+    coefficients are the moments about the weighted centroid; Newton's method
+    from zero reaches it (Chernov, "Circular and Linear Regression", 2010,
+    §5.6), and the centre follows in closed form. Where Newton's method
+    leaves that root (a step away from it, a negative root), the
+    eigenproblem is solved as such (``_pratt_by_eigenvectors``).
+    """
+    total = w.sum()
+    mean = w @ xy / total
+    p = xy - mean
+    z = np.einsum("ij,ij->i", p, p)
+    F = np.column_stack([p, z])
+    (mxx, mxy, mxz), (_, myy, myz), (_, _, mzz) = ((F.T * w) @ F / total).tolist()
+    mz = mxx + myy
+    cov_xy = mxx * myy - mxy * mxy
+    a2 = 4.0 * cov_xy - 3.0 * mz * mz - mzz
+    a1 = mzz * mz + 4.0 * cov_xy * mz - mxz * mxz - myz * myz - mz * mz * mz
+    a0 = mxz * mxz * myy + myz * myz * mxx - mzz * cov_xy - 2.0 * mxz * myz * mxy + mz * mz * cov_xy
+    x, y = 0.0, np.inf
+    for _ in range(PRATT_NEWTON_STEPS):
+        y_old, y = y, a0 + x * (a1 + x * (a2 + 4.0 * x * x))
+        slope = a1 + x * (2.0 * a2 + 16.0 * x * x)
+        if abs(y) > abs(y_old) or slope == 0.0:
+            return _pratt_by_eigenvectors(xy, w)
+        x_old, x = x, x - y / slope
+        if x < 0.0:
+            return _pratt_by_eigenvectors(xy, w)
+        if abs(x - x_old) <= 1e-12 * abs(x):
+            break
+    det = 2.0 * (x * x - x * mz + cov_xy)
+    numerator = (mxz * (myy - x) - myz * mxy, myz * (mxx - x) - mxz * mxy)
+    if max(abs(numerator[0]), abs(numerator[1])) >= 0.5e12 * abs(det):  # (near) collinear: a straight line
+        return None
+    centre = np.array(numerator) / det
+    radius_sq = centre @ centre + mz + 2.0 * x
+    return (centre + mean, float(np.sqrt(radius_sq))) if radius_sq > 0 else None
+
+
+def _pratt_by_eigenvectors(xy, w):
+    """``pratt`` by the eigenvectors of ``N⁻¹ M`` (centred data)."""
     z = (xy**2).sum(axis=1)
     design = np.column_stack([z, xy, np.ones(len(xy))])
     moments = (design * w[:, None]).T @ design / w.sum()
-    constraint = np.array([[0, 0, 0, -2.0], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-2.0, 0, 0, 0]])
     # M v = eta N v: with N's inverse, the eigenvector of the smallest non-negative eta.
-    values, vectors = np.linalg.eig(np.linalg.solve(constraint, moments))
+    values, vectors = np.linalg.eig(_PRATT_CONSTRAINT_INVERSE @ moments)
     values, vectors = values.real, vectors.real
     usable = np.flatnonzero(values > -1e-12 * max(abs(values).max(), 1e-300))
     if usable.size == 0:
@@ -88,64 +172,76 @@ def pratt(xy, w):
     return (centre, float(np.sqrt(radius_sq))) if radius_sq > 0 else None
 
 
-def line_limit(r, weights):
+def line_limit(r, weights, frame=None):
     """The circle of radius ``LINE_LIMIT_RADIUS_FACTOR`` times the extent that
     touches the weighted principal line at its centroid, bending towards the
-    second principal axis: (centre, axis, radius)."""
-    centroid, axes = principal_axes(r, weights)
+    second principal axis: (centre, axis, radius). ``frame``:
+    ``principal_axes(r, weights)`` when computed already."""
+    centroid, axes = principal_axes(r, weights) if frame is None else frame
     extent = float(np.ptp((r - centroid) @ axes[:, 2])) or 1.0
     radius = LINE_LIMIT_RADIUS_FACTOR * extent
     return centroid + radius * axes[:, 1], axes[:, 0], radius
 
 
-def starts(r, weights):
-    """The closed-form starts (centre, axis, radius) of a weighted arc fit."""
-    centroid, normal, e1, e2 = _plane_frame(r, weights)
-    xy = np.column_stack([(r - centroid) @ e1, (r - centroid) @ e2])
+def starts(r, weights, frame=None):
+    """The closed-form starts (centre, axis, radius) of a weighted arc fit;
+    ``frame``: ``principal_axes(r, weights)`` when computed already."""
+    centroid, axes = principal_axes(r, weights) if frame is None else frame
+    normal, e1 = axes[:, 0], axes[:, 2]
+    e2 = cross(normal, e1)
+    xy = (r - centroid) @ np.array([e1, e2]).T
     found = [kasa(xy, weights), pratt(xy, weights)]
     return [(centroid + c[0] * e1 + c[1] * e2, normal, radius) for c, radius in filter(None, found)]
 
 
-def _jacobian(r, centre, axis, radius):
-    e1, e2 = orthonormal_basis(axis)
-    q = r - centre
-    h = q @ axis
-    in_plane = q - np.outer(h, axis)
-    u = in_plane / np.maximum(row_norms(in_plane), 1e-12)[:, None]
-    n = len(r)
-    J = np.zeros((2 * n, 6))
-    J[:n, :3], J[:n, 3], J[:n, 4] = -axis, q @ e1, q @ e2
-    J[n:, :3], J[n:, 3], J[n:, 4], J[n:, 5] = -u, -h * (u @ e1), -h * (u @ e2), -1.0
-    return J, e1, e2
-
-
-def refine(r, w, circle, steps=MAX_REFINE_STEPS):
+def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None):
     """Levenberg-Marquardt steps on the weighted geometric distances from
     ``circle`` = (centre, axis, radius); a step is taken only if it lowers
-    the cost, so the result is never worse than the start."""
+    the cost, so the result is never worse than the start. Returns the
+    refined (centre, axis, radius), the ``distances`` of ``r`` from that
+    circle and its offsets (``_Offsets``), which the refinement computed
+    already; ``offsets``: those of the start, when a refinement with other
+    weights ended there."""
     centre, axis, radius = circle
     ww = np.concatenate([w, w])
-    cost = float(ww @ distances(r, centre, axis, radius) ** 2)
+    offsets = _Offsets(r, centre, axis) if offsets is None else offsets
+    e = offsets.distances(radius)
+    cost = float(ww @ (e * e))
     damping = 1e-6
+    J = None
     for _ in range(steps):
-        J, e1, e2 = _jacobian(r, centre, axis, radius)
-        e = distances(r, centre, axis, radius)
+        J = offsets.jacobian(J)
         JtW = J.T * ww
         H, g = JtW @ J, JtW @ e
-        scale = np.diag(H).copy() + 1e-30
+        scale = np.diag(H).copy()
+        accepted = False
         while damping < 1e8:
-            step = np.linalg.solve(H + damping * np.diag(scale), -g)
-            new_axis = axis + step[3] * e1 + step[4] * e2
-            candidate = (centre + step[:3], new_axis / np.linalg.norm(new_axis), radius + step[5])
-            new_cost = float(ww @ distances(r, *candidate) ** 2)
+            damped = H.copy()
+            damped.flat[::7] += damping * (scale + 1e-30)
+            step = small_linalg.solve(damped, -g)
+            if -(2.0 * (g @ step) + step @ H @ step) <= ROUNDING * cost:
+                # The linearised gain of this step (more damping only shrinks it) is
+                # within the cost's own rounding: no step can lower the cost measurably,
+                # and the comparison with rounding noise would otherwise reject step
+                # after step up to the largest damping.
+                break
+            new_axis = axis + step[3:5] @ offsets.frame[:2]
+            new_axis = new_axis / np.sqrt(new_axis @ new_axis)
+            candidate = _Offsets(r, centre + step[:3], new_axis)
+            new_e = candidate.distances(radius + step[5])
+            new_cost = float(ww @ (new_e * new_e))
             if new_cost <= cost:
+                accepted = True
                 break
             damping *= 10.0
-        else:
+        if not accepted:
             break
         improvement = cost - new_cost
-        centre, axis, radius = candidate
+        centre, axis, radius, offsets, e = centre + step[:3], new_axis, radius + step[5], candidate, new_e
         cost, damping = new_cost, max(damping / 10.0, 1e-9)
-        if improvement <= 1e-10 * max(cost, 1e-30):
+        if improvement <= CONVERGED * max(cost, 1e-30):
             break
-    return centre, axis, abs(radius)
+    if radius < 0:  # the same circle; its distances with the radius as returned
+        radius = -radius
+        e = offsets.distances(radius)
+    return centre, axis, radius, e, offsets

@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from recognize import circle_fit
 from recognize.robust import TUKEY_C, robust_scale
-from slipkit.core.rotations import row_norms
+from slipkit.core.rotations import orthonormal_frame
 
 
 def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
@@ -33,21 +32,28 @@ def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
 def common_scale(residuals: np.ndarray, weights: np.ndarray, floor: float) -> float:
     """The robust scale of the special model's residuals on the allowed rows.
     ``residuals`` may be ``(N,)`` or stacked components ``(kN,)``."""
-    allowed = np.tile(weights > 0, len(residuals) // len(weights))
-    return robust_scale(np.abs(residuals[allowed]), floor)
+    allowed = weights > 0
+    if len(residuals) != len(weights):
+        allowed = np.tile(allowed, len(residuals) // len(weights))
+    return robust_scale(residuals[allowed], floor)
 
 
 def cost(residuals: np.ndarray, weights: np.ndarray, scale: float) -> float:
     """Robust cost of per-row residual sizes ``(N,)`` on the rows of weight > 0."""
-    return float(np.sum(tukey_loss(residuals, scale) * (weights > 0)))
+    return float((tukey_loss(residuals, scale) * (weights > 0)).sum())
 
 
-def circle_cost(r, circle, weights, scale) -> float:
-    """Robust cost of the distances of ``r`` from ``circle`` = (centre, axis, radius)."""
-    distances = circle_fit.distances(r, *circle).reshape(2, -1).T
-    return cost(row_norms(distances), weights, scale)
+def costs(residuals: np.ndarray, weights: np.ndarray, scale: float) -> np.ndarray:
+    """``cost`` of each candidate's per-row residual sizes, ``(k, N)`` -> ``(k,)``."""
+    return tukey_loss(residuals, scale) @ (weights > 0).astype(float)
 
 
-def cheapest(candidates, residual, weights, scale):
-    """The candidate whose ``residual(candidate)`` (per row) costs least."""
-    return min(candidates, key=lambda candidate: cost(residual(candidate), weights, scale))
+def circle_distances(r, circles) -> np.ndarray:
+    """Distances ``(k, N)`` (m) of ``r`` from each of the ``circles`` (centre, axis,
+    radius): ``hypot(h, rho - radius)`` of ``circle_fit.distances``, all at once."""
+    frames = np.array([orthonormal_frame(axis) for _, axis, _ in circles])  # (k, 3 rows e1 e2 axis, 3)
+    centres = np.array([centre for centre, _, _ in circles])
+    radii = np.array([radius for _, _, radius in circles])
+    # (r - c_k) in frame k for every k by one product: r in all frames, less each centre in its own.
+    local = (r @ frames.reshape(-1, 3).T).reshape(len(r), len(circles), 3) - np.einsum("kij,kj->ki", frames, centres)
+    return np.hypot(local[:, :, 2], np.hypot(local[:, :, 0], local[:, :, 1]) - radii).T

@@ -19,7 +19,7 @@ from recognize import fitting, tracker
 from recognize.noise import ErrorLevels
 from recognize.robust import median, percentile
 from recognize.samples import Samples
-from slipkit.core.rotations import angle_between, chordal_mean
+from slipkit.core.rotations import angle_between, chordal_mean, unwrapped
 
 # A door from pose may leave the grasp point this many times the squared distance
 # of the arc from positions alone (the arc minimises that distance, the door from
@@ -41,11 +41,20 @@ def turn(samples) -> float:
 
 def aligned(samples, measured):
     """Samples with the orientation aligned by the tracker's lag."""
+    lag = measured["lag_s"]
+    if not lag:
+        return samples
+    if _last_aligned[0] is samples and _last_aligned[1] == lag:  # ``hand`` and ``allow_for_tracker`` align the same
+        return _last_aligned[2]
     step = median(np.diff(samples.t)) if len(samples.t) > 1 else 0.0
-    if measured["lag_s"] and abs(measured["lag_s"]) >= 0.25 * step:
-        # (a shift by less than a quarter of the row spacing changes nothing noise does not)
-        return samples.orientation_advanced(measured["lag_s"])
-    return samples
+    # (a shift by less than a quarter of the row spacing changes nothing noise does not)
+    result = samples.orientation_advanced(lag) if abs(lag) >= 0.25 * step else samples
+    _last_aligned[:] = [samples, lag, result]
+    return result
+
+
+# The last ``aligned`` (samples, lag, result): the samples held, so that ``is`` cannot match another.
+_last_aligned: list = [None, None, None]
 
 
 def allow_for_tracker(samples, measured, arc, noise, extent, settings):
@@ -56,7 +65,7 @@ def allow_for_tracker(samples, measured, arc, noise, extent, settings):
     if tracker.within_tolerance(measured, settings):
         rows = samples.has_pose
         world_R_tong = samples.world_R_tong.copy()
-        angle = np.unwrap(arc.coordinate(samples.position[rows]))
+        angle = unwrapped(arc.coordinate(samples.position[rows]))
         world_R_tong[rows] = tracker.corrected(world_R_tong[rows], angle, arc.axis, measured["scale"])
         samples = Samples.build(samples.t, samples.position, world_R_tong, samples.force, samples.moment,
                                  samples.quaternion)
@@ -83,8 +92,8 @@ def hand(samples, arc, noise, levels, settings):
     lag_free = aligned(samples, lagged) if lagged is not None else samples
     pivot = fitting.fit_rigid_axial(r, lag_free.world_R_tong[rows], np.ones(int(rows.sum())),
                                     max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)
-    rss_pivot = float(np.sum((pivot[0].arc.closest_point(r) - r) ** 2))
-    rss_arc = float(np.sum((arc.closest_point(r) - r) ** 2))
+    rss_pivot = float(((pivot[0].arc.closest_point(r) - r) ** 2).sum())
+    rss_arc = float(((arc.closest_point(r) - r) ** 2).sum())
     hinge = pivot[0].arc if rss_pivot <= POSE_DOOR_RSS_RATIO * rss_arc else arc
     measured = measure_turn(samples, hinge, settings) if hinge is not arc else lagged
     if measured is None:
@@ -108,7 +117,7 @@ def measure_turn(samples, arc, settings):
     if arc is None or samples.has_pose.sum() < 10:
         return None
     rows = samples.has_pose
-    angle = np.unwrap(arc.coordinate(samples.position[rows]))
+    angle = unwrapped(arc.coordinate(samples.position[rows]))
     return tracker.measure(samples.t[rows], angle, samples.world_R_tong[rows], arc.axis, settings)
 
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from slipkit.core.constraints import Hinge, Rail
 from slipkit.core.constraints import Plane as SurfacePlane
-from slipkit.core.rotations import orthonormal_basis, row_norms
+from slipkit.core.rotations import orthonormal_frame, row_norms
 
 
 @dataclass(frozen=True)
@@ -43,15 +43,16 @@ class Arc(Hinge):
 
     def position_jacobian(self, r):
         offset = self.center - r
-        distance = np.linalg.norm(offset, axis=1, keepdims=True)
-        rows = [np.broadcast_to(-self.axis, r.shape), -offset / distance]
-        return np.stack(rows, axis=1)
+        jacobian = np.empty((len(r), 2, 3))
+        jacobian[:, 0, :] = -self.axis
+        jacobian[:, 1, :] = offset / -row_norms(offset)[:, None]
+        return jacobian
 
     def in_plane_direction(self, r):
         """Unit radial directions centre → r projected on the arc's plane, ``(N, 3)``."""
         offset = r - self.center
-        radial = offset - np.outer(offset @ self.axis, self.axis)
-        return radial / np.linalg.norm(radial, axis=1, keepdims=True)
+        radial = offset - (offset @ self.axis)[:, None] * self.axis
+        return radial / row_norms(radial)[:, None]
 
     def closest_point(self, r):
         return self.center + self.radius * self.in_plane_direction(r)
@@ -67,7 +68,7 @@ class Line(Rail):
 
     @cached_property
     def _normals(self):
-        return np.stack(orthonormal_basis(self.direction))
+        return orthonormal_frame(self.direction)[:2]
 
     def constraints(self, r):
         return (r - self.origin) @ self._normals.T
@@ -76,7 +77,7 @@ class Line(Rail):
         return np.broadcast_to(self._normals, (len(r), 2, 3))
 
     def closest_point(self, r):
-        return self.origin + np.outer(self.coordinate(r), self.direction)
+        return self.origin + self.coordinate(r)[:, None] * self.direction
 
 
 @dataclass(frozen=True)
@@ -89,7 +90,7 @@ class Plane(SurfacePlane):
 
     def __post_init__(self):
         if self.plane_axes is None:
-            object.__setattr__(self, "plane_axes", np.stack(orthonormal_basis(self.normal)))
+            object.__setattr__(self, "plane_axes", orthonormal_frame(self.normal)[:2])
 
     def constraints(self, r):
         return ((r - self.origin) @ self.normal)[:, None]
@@ -98,4 +99,4 @@ class Plane(SurfacePlane):
         return np.broadcast_to(self.normal, (len(r), 1, 3))
 
     def closest_point(self, r):
-        return r - np.outer((r - self.origin) @ self.normal, self.normal)
+        return r - ((r - self.origin) @ self.normal)[:, None] * self.normal

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from slipkit.core import small_linalg
+
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
     """Rotation matrices ``a_R_b`` ``(..., 3, 3)`` of unit quaternions ``a_q_b``
@@ -32,6 +34,12 @@ def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a x b`` over the last axis, broadcasting; ``np.cross`` costs several
     times more on the small arrays of the inner loops."""
+    if a.ndim == 1 and b.ndim == 1:  # two vectors: plain floats, no per-element array calls
+        (x, y, z), (u, v, w) = a.tolist(), b.tolist()
+        return np.array([y * w - z * v, z * u - x * w, x * v - y * u])
+    if a.ndim == 2 and b.ndim == 1:  # rows by one vector: a x b = aᵀ [b]x row by row, one product
+        rows: np.ndarray = a @ skew(b)
+        return rows
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     product: np.ndarray = np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
@@ -42,6 +50,14 @@ def row_norms(vectors: np.ndarray) -> np.ndarray:
     """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
     norms: np.ndarray = np.sqrt(np.einsum("ij,ij->i", vectors, vectors))
     return norms
+
+
+def rotate_rows(world_R: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """``world_R @ vector`` for ``(N, 3, 3)`` rotations and one 3-vector (or
+    ``(3, k)`` vectors), ``(N, 3)`` (``(N, 3, k)``): one matrix product of the
+    stacked rows, several times cheaper than numpy's batched ``@``."""
+    rotated: np.ndarray = (world_R.reshape(-1, 3) @ vector).reshape(world_R.shape[:-1] + np.shape(vector)[1:])
+    return rotated
 
 
 def skew(vector: np.ndarray) -> np.ndarray:
@@ -57,8 +73,23 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     small angles where ``arccos`` of the trace does not.
     """
     difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
-    angle: np.ndarray = 2.0 * np.arcsin(np.clip(difference / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
+    angle: np.ndarray = 2.0 * np.arcsin(np.minimum(difference / (2.0 * np.sqrt(2.0)), 1.0))  # (a norm: >= 0)
     return angle
+
+
+def unwrapped(angles: np.ndarray) -> np.ndarray:
+    """``np.unwrap(angles)`` (rad, period 2π) of a 1-D array by the same steps,
+    without its general-axis bookkeeping, which costs several times the work here."""
+    result: np.ndarray = angles.copy()
+    if angles.size < 2:
+        return result
+    steps = angles[1:] - angles[:-1]
+    wrapped = np.mod(steps + np.pi, 2.0 * np.pi) - np.pi
+    wrapped[(wrapped == -np.pi) & (steps > 0)] = np.pi
+    correction = wrapped - steps
+    correction[np.abs(steps) < np.pi] = 0.0
+    result[1:] += np.cumsum(correction)
+    return result
 
 
 def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -68,6 +99,17 @@ def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     versine = (1.0 - np.cos(angles))[:, None, None]
     world_R_turned: np.ndarray = np.eye(3) + sine * K + versine * (K @ K)
     return world_R_turned
+
+
+def turned_about_axis(axis: np.ndarray, angles: np.ndarray, world_R: np.ndarray) -> np.ndarray:
+    """``rotations_about_axis(axis, angles) @ world_R`` for one ``(3, 3)``
+    ``world_R``, ``(N, 3, 3)``: Rodrigues on the product,
+    ``R + sin θ (K R) + (1 - cos θ) (K² R)``, with no matrix product per angle."""
+    K = skew(axis)
+    KR = K @ world_R
+    turned: np.ndarray = (world_R + np.sin(angles)[:, None, None] * KR
+                          + (1.0 - np.cos(angles))[:, None, None] * (K @ KR))
+    return turned
 
 
 def skew_rows(vectors: np.ndarray) -> np.ndarray:
@@ -94,12 +136,18 @@ def perpendicular(direction: ArrayLike) -> np.ndarray:
 
 
 def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``.
+    """Two unit vectors ``(e1, e2)`` with ``e1 x e2 = axis`` for a unit ``axis``."""
+    e1, e2, _ = orthonormal_frame(axis)
+    return e1, e2
+
+
+def orthonormal_frame(axis: np.ndarray) -> np.ndarray:
+    """``(3, 3)`` with rows ``e1, e2, axis`` of :func:`orthonormal_basis`.
 
     Plain floats: this is called on single vectors in inner loops, where
     numpy's per-call overhead would dominate.
     """
-    x, y, z = (float(c) for c in axis)
+    x, y, z = axis.tolist() if isinstance(axis, np.ndarray) else (float(c) for c in axis)
     if abs(x) <= abs(y) and abs(x) <= abs(z):  # helper (1, 0, 0): e1 = helper x axis
         e1 = (0.0, -z, y)
     elif abs(y) <= abs(z):  # helper (0, 1, 0)
@@ -108,7 +156,7 @@ def orthonormal_basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         e1 = (-y, x, 0.0)
     size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
     a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
-    return np.array([a, b, c]), np.array([y * c - z * b, z * a - x * c, x * b - y * a])
+    return np.array([[a, b, c], [y * c - z * b, z * a - x * c, x * b - y * a], [x, y, z]])
 
 
 def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarray:
@@ -116,10 +164,29 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
 
     Returns ``(N, 3, 3)``. An antiparallel pair (a half turn, any axis) is
     rotated about an axis perpendicular to ``to_vector``.
+
+    With ``n = a x b`` and ``c = a·b`` the rotation is ``c I + [n]x + n nᵀ / (1 + c)``
+    (Rodrigues' formula with ``sin θ = |n|``, ``1 - cos θ = |n|² / (1 + c)``),
+    no trigonometry; turns of more than about 170° (``c`` below
+    ``-ALIGN_ALGEBRAIC_MIN_COSINE``), where ``1 + c`` loses digits, go by the axis and angle.
     """
     normal = cross(from_vectors, to_vector)
-    cosine = np.clip(from_vectors @ to_vector, -1.0, 1.0)
-    sine = np.linalg.norm(normal, axis=1)
+    cosine = np.minimum(np.maximum(from_vectors @ to_vector, -1.0), 1.0)
+    to_R_from: np.ndarray = skew_rows(normal)
+    to_R_from += normal[:, :, None] * (normal / (1.0 + np.maximum(cosine, -ALIGN_ALGEBRAIC_MIN_COSINE))[:, None])[:, None, :]
+    to_R_from += cosine[:, None, None] * np.eye(3)
+    wide = cosine < -ALIGN_ALGEBRAIC_MIN_COSINE
+    if wide.any():
+        to_R_from[wide] = _align_by_angle(normal[wide], cosine[wide], to_vector)
+    return to_R_from
+
+
+ALIGN_ALGEBRAIC_MIN_COSINE = 0.985  # cos 170°: 1 + c above 0.015, two digits lost at most
+
+
+def _align_by_angle(normal: np.ndarray, cosine: np.ndarray, to_vector: np.ndarray) -> np.ndarray:
+    """``align_rotations`` from ``n = a x b`` and ``c = a·b`` by the axis and angle."""
+    sine = row_norms(normal)
     axes = np.where(sine[:, None] > 1e-12, normal / np.maximum(sine, 1e-300)[:, None],
                     orthonormal_basis(to_vector)[0])
     angles = np.arctan2(sine, cosine)
@@ -132,12 +199,18 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
 
 def chordal_mean(world_R_samples: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Weighted chordal L2 mean of ``(N, 3, 3)`` rotations: the rotation closest
-    (in Frobenius norm) to ``sum w_i R_i``, found by SVD."""
-    total = np.einsum("n,nij->ij", weights, world_R_samples)
-    U, _, Vt = np.linalg.svd(total)
+    (in Frobenius norm) to ``sum w_i R_i`` (:func:`nearest_rotation`)."""
+    return nearest_rotation((weights @ world_R_samples.reshape(-1, 9)).reshape(3, 3))
+
+
+def nearest_rotation(matrix: np.ndarray) -> np.ndarray:
+    """The rotation closest in Frobenius norm to a 3x3 ``matrix`` (the
+    orthogonal Procrustes solution ``U diag(1, 1, det(U Vt)) Vt`` of its SVD)."""
+    U, _, Vt = small_linalg.svd(matrix)
     # det(U Vt) is ±1 (both orthogonal), so the triple product's sign is LU's:
     # np.linalg.det's fixed cost is most of a 3x3 mean's.
     (a, b, c), (d, e, f), (g, h, i) = (U @ Vt).tolist()
-    D = np.diag([1.0, 1.0, np.sign(a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g))])
-    world_R_mean: np.ndarray = U @ D @ Vt
-    return world_R_mean
+    if a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) < 0:
+        U = U * np.array([1.0, 1.0, -1.0])  # the third column flipped: U diag(1, 1, -1)
+    world_R_nearest: np.ndarray = U @ Vt
+    return world_R_nearest

@@ -62,16 +62,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# scipy.special, not scipy.stats: the same F quantile (stats' f.ppf calls fdtri) without
-# the 0.9 s that importing scipy.stats costs every `slipkit recognize` process.
-from scipy.special import fdtri
-
 from recognize.robust import percentile
 from slipkit.core.rotations import row_norms, unwrapped
 
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
 WIDTH_PERCENTILE = 90
+
+
+def f_quantile_two(d2: int, p: float) -> float:
+    """The ``p`` quantile of Fisher's F with 2 and ``d2`` degrees of freedom.
+
+    With two numerator degrees of freedom the CDF has the closed form
+    ``1 - (1 + 2x/d2)^(-d2/2)``, so the quantile is ``d2/2 (alpha^(-2/d2) - 1)``
+    with ``alpha = 1 - p``: the same number as ``scipy.special.fdtri(2, d2, p)``,
+    without the quarter second that importing ``scipy.special`` costs every
+    ``slipkit recognize`` process.
+    """
+    alpha = 1.0 - p
+    return 0.5 * d2 * (alpha ** (-2.0 / d2) - 1.0)
 
 
 @dataclass(frozen=True)
@@ -98,7 +107,7 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, arc: tuple[f
     rss_line, rss_arc = float(np.sum(e_line**2)), float(np.sum(e_arc**2))
     white = max(noise_m, 1e-6) ** 2
     statistic = 0.5 * (rss_line - rss_arc) / white  # two extra parameters
-    critical = float(fdtri(2, max(2 * n - 6, 1), 1.0 - settings.arc_test_alpha))
+    critical = f_quantile_two(max(2 * n - 6, 1), 1.0 - settings.arc_test_alpha)
     significance = np.log10(statistic / critical) if statistic > 0 else SCORE_FLOOR
     slow = float(np.sqrt(max(rss_arc / max(2 * n, 1) - white, 0.0)))  # per residual component
     sagitta = radius_m * (1.0 - np.cos(0.5 * min(turn_rad, np.pi)))

@@ -68,7 +68,9 @@ def _irls(refit, residual, weights, floor, iterations):
 def fit_line(r, weights, floor_m, iterations):
     def refit(w):
         centroid, axes = principal_axes(r, w)
-        direction = axes[:, 2]
+        # The way the handle went, first sample to last: an eigenvector's sign is LAPACK's
+        # whim, and a rounding-level change of the scatter would flip the result's direction.
+        direction = axes[:, 2] if (r[-1] - r[0]) @ axes[:, 2] >= 0 else -axes[:, 2]
         return Line(origin=centroid + ((r[0] - centroid) @ direction) * direction, direction=direction)
 
     return _irls(refit, lambda line: row_norms(line.constraints(r)), weights, floor_m, iterations)

@@ -1,38 +1,59 @@
-"""Dense linear algebra on tiny matrices (2x2 to 6x6) by LAPACK directly.
+"""Dense linear algebra on tiny matrices (2x2 to 6x6), without the wrappers' cost.
 
-``np.linalg``'s wrappers spend 5-10 µs per call on checks and error-state
+``np.linalg``'s wrappers spend 3-5 µs per call on checks and error-state
 handling, several times what the LAPACK routine itself takes on a 3x3, and
-recognition makes a few hundred such calls per recording (the fits' closed
-forms and damped steps). These call the same routines (``gesv``, ``syevd``,
-``gesdd``) through ``scipy.linalg.lapack`` and, where LAPACK reports a
-failure (a singular matrix, no convergence), hand the matrix to ``np.linalg``,
-whose error (:class:`numpy.linalg.LinAlgError`) and results they keep.
+recognition makes a few dozen such calls per recording (the fits' closed
+forms and damped steps). These call the generalized ufuncs that ``np.linalg``
+itself calls (``numpy.linalg._umath_linalg``: LAPACK's ``gesv``, ``syevd``,
+``gesdd``), and hand the matrix to ``np.linalg`` wherever the answer is not
+finite (a singular matrix, no convergence: the gufunc then fills NaN), so
+``np.linalg``'s results and errors (:class:`numpy.linalg.LinAlgError`) are
+kept. ``scipy.linalg.lapack`` would do the same, but importing ``scipy.linalg``
+costs every ``slipkit recognize`` process about 0.15 s. Where a numpy release
+lacks these gufuncs, ``np.linalg`` is called directly.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from scipy.linalg import lapack
+
+try:  # numpy's own LAPACK gufuncs (numpy >= 2.0 names); np.linalg where they are missing
+    from numpy.linalg import _umath_linalg as _gufuncs
+
+    _SOLVE, _EIGH, _SVD = _gufuncs.solve1, _gufuncs.eigh_lo, _gufuncs.svd_f
+except (ImportError, AttributeError):  # pragma: no cover - older numpy
+    _SOLVE = _EIGH = _SVD = None
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``np.linalg.solve(a, b)`` for one small square ``a`` (LU with partial pivoting)."""
-    _, _, x, info = lapack.dgesv(a, b)
-    solution: np.ndarray = x if info == 0 else np.linalg.solve(a, b)
-    return solution
+    """``np.linalg.solve(a, b)`` for one small square ``a`` and vector ``b`` (LU, partial pivoting)."""
+    if _SOLVE is not None and b.ndim == 1:
+        with np.errstate(all="ignore"):
+            x: np.ndarray = _SOLVE(a, b, signature="dd->d")
+        if math.isfinite(x.sum()):  # NaN where LAPACK failed
+            return x
+    return np.linalg.solve(a, b)
 
 
 def eigh(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.linalg.eigh(a)`` (lower triangle, ascending eigenvalues) for one small symmetric ``a``."""
-    values, vectors, info = lapack.dsyevd(a, compute_v=1, lower=1)
-    if info != 0:
-        values, vectors = np.linalg.eigh(a)
+    if _EIGH is not None:
+        with np.errstate(all="ignore"):
+            values, vectors = _EIGH(a, signature="d->dd")
+        if math.isfinite(values.sum()):
+            return values, vectors
+    values, vectors = np.linalg.eigh(a)
     return values, vectors
 
 
 def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``np.linalg.svd(a)`` (``U``, descending singular values, ``Vt``) for one small ``a``."""
-    u, s, vt, info = lapack.dgesdd(a)
-    if info != 0:
-        u, s, vt = np.linalg.svd(a)
+    if _SVD is not None:
+        with np.errstate(all="ignore"):
+            u, s, vt = _SVD(a, signature="d->ddd")
+        if math.isfinite(s.sum()):
+            return u, s, vt
+    u, s, vt = np.linalg.svd(a)
     return u, s, vt

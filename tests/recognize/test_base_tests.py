@@ -160,3 +160,16 @@ def test_two_lines_rss_is_the_best_break_of_two_separate_line_fits(n):
     breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
     expected = min(line_rss(r[order[:b]]) + line_rss(r[order[b:]]) for b in breaks)
     assert base_tests.two_lines_rss(r, direction) == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("d2", [1, 2, 7, 60, 1994, 40000])
+@pytest.mark.parametrize("p", [0.5, 0.9, 0.99, 0.999])
+def test_the_closed_form_f_quantile_is_scipys(d2, p):
+    from scipy.special import fdtri
+    from scipy.stats import f
+
+    from recognize.base_tests import f_quantile_two
+
+    x = f_quantile_two(d2, p)
+    assert x == pytest.approx(float(fdtri(2, d2, p)), rel=1e-9)
+    assert f.cdf(x, 2, d2) == pytest.approx(p, abs=1e-12)  # the CDF's own inverse

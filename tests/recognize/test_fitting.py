@@ -374,3 +374,16 @@ def test_the_arc_of_exactly_collinear_points_is_the_lines_limit():
     arc, _, _ = fitting.fit_arc(r, np.ones(len(r)), 1e-5, 10)
     assert arc.radius > 1e5 * 0.4
     np.testing.assert_allclose(np.abs(arc.constraints(r)).max(), 0.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_fitted_line_points_the_way_the_handle_went(sign):
+    """A line's direction is an eigenvector, whose sign LAPACK picks; the fit turns it along
+    the motion (first sample to last), for a path walked either way."""
+    rng = np.random.default_rng(3)
+    s = np.linspace(0.0, 0.3, 200)[:: int(sign)]
+    way = np.array([0.6, -0.8, 0.0])
+    r = s[:, None] * way + 1e-4 * rng.normal(size=(200, 3))
+    line, _, _ = fitting.fit_line(r, np.ones(200), 1e-4, 5)
+    assert line.direction @ (r[-1] - r[0]) > 0
+    assert abs(line.direction @ way) == pytest.approx(1.0, abs=1e-6)

@@ -95,7 +95,7 @@ def kasa(xy, w):
     total = w.sum()
     mean = w @ xy / total
     p = xy - mean
-    z = np.einsum("ij,ij->i", p, p)
+    z = np.square(p) @ np.ones(p.shape[1])
     weighted = p.T * w
     # x² + y² + B x + C y + D = 0 in least squares: [B, C] from the centred 2x2 system, D = -mean z.
     normal = weighted @ p
@@ -125,7 +125,7 @@ def pratt(xy, w):
     total = w.sum()
     mean = w @ xy / total
     p = xy - mean
-    z = np.einsum("ij,ij->i", p, p)
+    z = np.square(p) @ np.ones(p.shape[1])
     F = np.column_stack([p, z])
     (mxx, mxy, mxz), (_, myy, myz), (_, _, mzz) = ((F.T * w) @ F / total).tolist()
     mz = mxx + myy

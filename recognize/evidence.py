@@ -107,9 +107,9 @@ def _solve(gram, rhs):
 
 
 def _row_dots(a, b):
-    """``(N, 1)`` dot products of the rows of ``a`` and ``b`` (einsum: numpy's sum
-    along a short axis costs several times more)."""
-    return np.einsum("nd,nd->n", a, b)[:, None]
+    """``(N, 1)`` dot products of the rows of ``a`` and ``b`` (a product with ones:
+    numpy's sum along a short axis costs several times more, einsum twice)."""
+    return ((a * b) @ np.ones(a.shape[1]))[:, None]
 
 
 def force_residual(model, r_star, force, velocity):

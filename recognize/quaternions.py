@@ -45,7 +45,7 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
         quaternion[rows, j] = m[:, j, i] + m[:, i, j]
         quaternion[rows, k] = m[:, k, i] + m[:, i, k]
         quaternion[rows, 3] = m[:, k, j] - m[:, j, k]
-    quaternion /= np.sqrt(np.einsum("ij,ij->i", quaternion, quaternion))[:, None]
+    quaternion /= np.sqrt(np.square(quaternion) @ np.ones(4))[:, None]
     return quaternion.reshape(shape + (4,))
 
 

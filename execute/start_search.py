@@ -157,9 +157,8 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     hint = p0 - arm.shoulder_position
     hint /= np.linalg.norm(hint) + 1e-12
     x = task_progress(btask, strategy, settings)
-    coarse = knot_indices(x, settings.coarse_spacing)
-    coarse_dt = np.diff(np.r_[0.0, np.cumsum(btask.dt)][coarse])
-    path = _CoarsePath(cache, ik, strategy, btask, coarse, coarse_dt, settings, contact)
+    path = _CoarsePath(cache, ik, strategy, btask, knot_indices(x, settings.coarse_spacing),
+                       knot_indices(x), np.r_[0.0, np.cumsum(btask.dt)], settings, contact)
     seed_position_error = np.linalg.norm(P_lib - p0, axis=1)
     R_lib_rows = R_lib.reshape(len(R_lib), 9)  # trace(R_lib^T R0) = R_lib_rows @ R0.ravel()
     best = None
@@ -204,16 +203,29 @@ def _clear(cache, contact, q, k: int) -> bool:
 @dataclass(frozen=True)
 class _CoarsePath:
     """What every candidate's coarse plan shares: the cache and its IK, the
-    strategy, the task in the base frame, the coarse knots (sample indices)
-    and their intervals (s), the settings, the environment's check (or None)."""
+    strategy, the task in the base frame, the coarse knots and the fine pass's
+    knots (sample indices), the sample times (s), the settings, the
+    environment's check (or None)."""
     cache: object
     ik: object
     strategy: Strategy
     btask: BaseTask
     coarse: np.ndarray
-    coarse_dt: np.ndarray
+    fine: np.ndarray
+    t: np.ndarray
     settings: PlanSettings
     contact: object = None
+
+    def track(self, q, targets, knots, q_post):
+        """(Tracked at ``knots`` from ``q`` towards the strategy's ``targets`` (every sample),
+        its position errors (m), its orientation errors (rad))."""
+        ik, strategy, btask = self.ik, self.strategy, self.btask
+        targets = strategy.at(targets, knots)
+        tracked = ik.track(q, strategy, btask.positions[knots], targets, np.diff(self.t[knots]),
+                           self.settings.max_time_scale, q_post=q_post)
+        position_error = np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots], axis=1)
+        return tracked, position_error, strategy.orientation_errors(tracked.poses[:, :3, :3], targets,
+                                                                    ik.tool_slip_axis)
 
 
 def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) -> Start | None:
@@ -223,11 +235,15 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
     far. Every term of the quality is a running minimum (joint-limit margin,
     manipulability, minus the peak speed), so once the path so far scores
     ``beat`` or less, or misses the tolerances, the candidate cannot win and
-    is dropped (None) without tracking the rest. A plan whose configuration
-    at the end of a chunk is not :func:`_clear` never meets the tolerances.
+    is dropped (None) without tracking the rest. A chunk of coarse knots that
+    misses is tracked again at the fine pass's knots before it counts as a
+    miss: a step too long to linearise (a fast turn of the hand, the arm near
+    a singularity) is the coarse plan's own error, not the start's. A plan
+    whose configuration at the end of a chunk is not :func:`_clear` never
+    meets the tolerances.
     """
     cache, ik, strategy, btask, settings = path.cache, path.ik, path.strategy, path.btask, path.settings
-    coarse, coarse_dt, contact = path.coarse, path.coarse_dt, path.contact
+    coarse, contact = path.coarse, path.contact
     arm = cache.arm
     position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
     targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
@@ -235,19 +251,18 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
     ok, clear = True, True
     for begin in range(0, len(coarse) - 1, chunk):
         knots = coarse[begin:begin + chunk + 1]
-        chunk_targets = strategy.at(targets, knots)
-        tracked = ik.track(q, strategy, btask.positions[knots], chunk_targets,
-                           coarse_dt[begin:begin + chunk], settings.max_time_scale, q_post=q0)
+        tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
+        if position_error.max() >= 3 * position_tol or orientation_error.max() >= 3 * orientation_tol:
+            knots = np.union1d(knots, path.fine[(path.fine > knots[0]) & (path.fine < knots[-1])])
+            tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
         q = tracked.Q[-1]
         clear = clear and _clear(cache, contact, q, int(knots[-1]))
-        pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
-                                                    axis=1).max()))
-        orientation_err = max(orientation_err, float(strategy.orientation_errors(
-            tracked.poses[:, :3, :3], chunk_targets, ik.tool_slip_axis).max()))
+        pos_err = max(pos_err, float(position_error.max()))
+        orientation_err = max(orientation_err, float(orientation_error.max()))
         margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
         manipulability = min(manipulability, float(tracked.manipulability().min()))
         speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
-                                  / (coarse_dt[begin:begin + chunk, None] * arm.velocity_limits)).max()))
+                                  / (np.diff(path.t[knots])[:, None] * arm.velocity_limits)).max()))
         ok = clear and pos_err < 3 * position_tol and orientation_err < 3 * orientation_tol
         quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
         if beat is not None and (not ok or quality <= beat):

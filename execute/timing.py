@@ -43,7 +43,8 @@ at joint travel ``p`` along its path from the end, speed at most
 ``sqrt(v1^2 + 2 a (p - p1))``; and zero acceleration at the end itself. Each
 joint's ``|q' s'|`` is held under ``v(p)`` within ``RAMP_TIME_S`` of demonstrated time of
 each end (a velocity limit of the extra "s" coordinate that varies along the path,
-toppra's ``JointVelocityConstraintVarying``, so that TOPP-RA slows down for it in time;
+the bound toppra's ``JointVelocityConstraintVarying`` gives, vectorised: ``_RampedVelocity``),
+so that TOPP-RA slows down for it in time;
 every sample there is a grid point), with ``J`` the jerk
 that reaches the joint's speed near that end (its largest ``|q'|`` within
 ``RAMP_TIME_S`` of demonstrated time, ``v``) in ``RAMP_TIME_S``
@@ -163,12 +164,29 @@ def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
             constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED])]
 
 
+class _RampedVelocity(constraint.LinearConstraint):
+    """toppra's joint velocity constraint ``velocity`` (kept, :func:`_constraints`) with a further
+    bound ``s'^2 <= ramp`` at each grid point (``ramp`` (N,) at the samples ``s``): a velocity
+    limit of the augmented "s" coordinate (whose derivative is 1) that varies along the path,
+    the same bound as toppra's ``JointVelocityConstraintVarying`` gives, without a Python call
+    per grid point."""
+
+    def __init__(self, velocity, s: np.ndarray, ramp: np.ndarray):
+        super().__init__()
+        self.velocity, self.s, self.ramp = velocity, s, ramp
+        self.dof, self._format_string = velocity.dof, velocity._format_string + "    and the ramp\n"
+
+    def compute_constraint_params(self, path, gridpoints):
+        *params, xbound = self.velocity.compute_constraint_params(path, gridpoints)
+        xbound[:, 1] = np.minimum(xbound[:, 1], np.interp(gridpoints, self.s, self.ramp))
+        return (*params, xbound)
+
+
 def _toppra_speed(t_demo, Q, dq, ddq, grid, limits, ends=(0.0, 0.0), ramp=None):
     """s'^2 at the grid points, or None when TOPP-RA fails (or the ``ends`` speeds
     (start, end) are not reachable). ``limits``: (velocity, acceleration), (n,) each.
 
-    ``ramp`` (N,): the largest s'^2 at each sample (:func:`ramp_bound`), a velocity
-    limit of the extra "s" coordinate that varies along the path.
+    ``ramp`` (N,): the largest s'^2 at each sample (:func:`ramp_bound`, :class:`_RampedVelocity`).
     """
     velocity_limit, acceleration_limit = limits
     toppra.setup_logging("WARNING")
@@ -177,15 +195,7 @@ def _toppra_speed(t_demo, Q, dq, ddq, grid, limits, ends=(0.0, 0.0), ramp=None):
                              np.column_stack([dq, np.ones(n)]), np.column_stack([ddq, np.zeros(n)]))
     constraints = _constraints(tuple(velocity_limit), tuple(acceleration_limit))
     if ramp is not None:
-        cap = np.sqrt(np.clip(ramp, 1e-12, 1.0))
-        limits = np.column_stack([-np.r_[velocity_limit, 1.0], np.r_[velocity_limit, 1.0]])
-
-        def varying(s):
-            out = limits.copy()
-            out[-1] = np.array([-1.0, 1.0]) * np.interp(s, t_demo, cap)
-            return out
-
-        constraints = [constraint.JointVelocityConstraintVarying(varying), constraints[1]]
+        constraints = [_RampedVelocity(constraints[0], t_demo, np.clip(ramp, 1e-12, 1.0)), constraints[1]]
     instance = algorithm.TOPPRA(constraints, augmented, gridpoints=grid,
                                 parametrizer="ParametrizeConstAccel", solver_wrapper="seidel")
     _, sd, _ = instance.compute_parameterization(*ends)

@@ -121,3 +121,34 @@ def test_a_path_still_moving_at_its_ends_comes_to_rest_over_a_ramp():
     assert np.max(np.abs(accel)) < 1.0
     # The time a ramp costs: under RAMP_TIME_S at each end.
     assert 5.0 < timing.duration_s < 5.0 + 2 * RAMP_TIME_S
+
+
+def test_ramped_velocity_bound_is_toppras_varying_limit_of_the_s_coordinate():
+    """The ramp as one vectorised bound gives what toppra's JointVelocityConstraintVarying
+    (a velocity limit of the augmented "s" coordinate varying along the path) gives."""
+    from toppra import constraint
+
+    from execute.timing import _constraints, _RampedVelocity, _SampledPath
+
+    rng = np.random.default_rng(3)
+    s = np.linspace(0.0, 2.0, 41)
+    Q = np.cumsum(rng.normal(0, 0.05, (41, 3)), axis=0)
+    dq, ddq = np.gradient(Q, s, axis=0), np.zeros_like(Q)
+    path = _SampledPath(s, np.column_stack([Q, s]), np.column_stack([dq, np.ones(41)]),
+                        np.column_stack([ddq, np.zeros(41)]))
+    velocity = np.array([0.4, 0.5, 0.6])
+    ramp = np.clip(rng.uniform(0.0, 1.5, 41), 1e-12, 1.0)
+    limits = np.column_stack([-np.r_[velocity, 1.0], np.r_[velocity, 1.0]])
+
+    def varying(at):
+        out = limits.copy()
+        out[-1] = np.array([-1.0, 1.0]) * np.interp(at, s, np.sqrt(ramp))
+        return out
+
+    grid = s[::2]
+    expected = constraint.JointVelocityConstraintVarying(varying).compute_constraint_params(path, grid)[-1]
+    ours = _RampedVelocity(_constraints(tuple(velocity), (1.0, 1.0, 1.0))[0], s, ramp)
+    got = ours.compute_constraint_params(path, grid)[-1]
+    # toppra's varying limit passes through single precision (~1e-7); ours stays in double.
+    np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-12)
+    assert (got[:, 1] < 1.0).any()  # the ramp binds somewhere, the joints elsewhere

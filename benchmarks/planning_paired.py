@@ -150,11 +150,14 @@ def main():
     parser.add_argument("--baseline", required=True, type=Path, help="another checkout of slipkit")
     parser.add_argument("--arms", nargs="+", default=["panda", "ur5"])
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--json", type=Path, help="write every trajectory's row here as well")
     args = parser.parse_args()
     trees = {"this tree": HERE, "baseline": args.baseline.resolve()}
     print(f"load average at the start {' '.join(Path('/proc/loadavg').read_text().split()[:3])}")
     rows = paired_rows(trees, args.arms, args.rounds)
     report(rows, args.arms, args.rounds)
+    if args.json:
+        args.json.write_text(json.dumps(rows))
     print(f"load average at the end {' '.join(Path('/proc/loadavg').read_text().split()[:3])}")
 
 

@@ -67,11 +67,13 @@ interpolation between samples.
 from __future__ import annotations
 
 import functools
+import logging
 from dataclasses import dataclass
 
 import numpy as np
-import toppra  # at import, not in the first plan: it takes about 0.35 s, which is no planning time
-from toppra import algorithm, constraint
+from toppra import algorithm, constraint  # at import, not in the first plan: about 0.35 s
+from toppra.algorithm.algorithm import ParameterizationAlgorithm
+from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
 
 from execute.exceptions import ExecuteError
 
@@ -164,6 +166,22 @@ def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
             constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED])]
 
 
+# toppra's warnings only (its own setup_logging adds a new console handler at every call).
+logging.getLogger("toppra").setLevel(logging.WARNING)
+
+
+class _SeidelTOPPRA(algorithm.TOPPRA):
+    """toppra's TOPPRA with the seidel solver wrapper and the constant-acceleration
+    parametrizer, built directly: TOPPRA's own constructor looks its optional solvers up
+    on disk (two ``importlib.util.find_spec``, about 1 ms) every time, which costs as
+    much as a TOPP-RA pass on a door's grid."""
+
+    def __init__(self, constraints, path, gridpoints):
+        ParameterizationAlgorithm.__init__(self, constraints, path, gridpoints=gridpoints,
+                                           parametrizer="ParametrizeConstAccel")
+        self.solver_wrapper = seidelWrapper(self.constraints, self.path, self.gridpoints, solve_lp1d=True)
+
+
 class _RampedVelocity(constraint.LinearConstraint):
     """toppra's joint velocity constraint ``velocity`` (kept, :func:`_constraints`) with a further
     bound ``s'^2 <= ramp`` at each grid point (``ramp`` (N,) at the samples ``s``): a velocity
@@ -189,15 +207,13 @@ def _toppra_speed(t_demo, Q, dq, ddq, grid, limits, ends=(0.0, 0.0), ramp=None):
     ``ramp`` (N,): the largest s'^2 at each sample (:func:`ramp_bound`, :class:`_RampedVelocity`).
     """
     velocity_limit, acceleration_limit = limits
-    toppra.setup_logging("WARNING")
     n = len(t_demo)
     augmented = _SampledPath(t_demo, np.column_stack([Q, t_demo]),
                              np.column_stack([dq, np.ones(n)]), np.column_stack([ddq, np.zeros(n)]))
     constraints = _constraints(tuple(velocity_limit), tuple(acceleration_limit))
     if ramp is not None:
         constraints = [_RampedVelocity(constraints[0], t_demo, np.clip(ramp, 1e-12, 1.0)), constraints[1]]
-    instance = algorithm.TOPPRA(constraints, augmented, gridpoints=grid,
-                                parametrizer="ParametrizeConstAccel", solver_wrapper="seidel")
+    instance = _SeidelTOPPRA(constraints, augmented, grid)
     _, sd, _ = instance.compute_parameterization(*ends)
     if sd is None or not np.all(np.isfinite(sd)):
         return None

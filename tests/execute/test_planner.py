@@ -81,16 +81,23 @@ def test_fast_demonstration_is_slowed_down_not_made_inaccurate(door_result, chec
     assert t[-1] <= timing["uniform_scaling_duration_s"] + 1e-9
 
 
-def test_rigid_vertical_crank_plans_from_a_later_placement(door_result, check_planned, panda,
-                                                           clear_of_the_environment):
-    # The placement search goes on past its first batch while no placement's
-    # coarse plan succeeds: the rigid full-circle crank plans, and passes the
-    # independent checks (it was infeasible when only the first 4 were tried).
-    result = door_result(radius=0.15, degrees=360, interaction="rigid")
+@pytest.mark.parametrize("radius", [0.1, 0.15])
+def test_rigid_vertical_crank_turns_the_hand_a_whole_revolution(radius, door_result, check_planned, panda,
+                                                               clear_of_the_environment):
+    # The hand turns 360 deg about a vertical axis. A coarse chunk of the start search
+    # that cannot be linearised (6 deg and 1 cm a step, the wrist turning fast) is
+    # tracked again at the fine knots, so the placement search finds a rigid start that
+    # holds the whole path (before, no coarse plan met the tolerances anywhere and the
+    # placements were ranked without the rigid plan; the r = 0.1 m crank was refused).
+    result = door_result(radius=radius, degrees=360, interaction="rigid")
     traj = plan(result, panda, "rigid").to_dict()
     assert traj["feasible"], traj.get("infeasible")
-    assert traj["metrics"]["placement"]["evaluated"] > 4
-    check_planned(traj, result)
+    assert traj["metrics"]["placement"]["strategies_ok"] == 1
+    R = check_planned(traj, result)   # the hand turns with the handle at every 7th sample
+    axis = np.asarray(result["parameters"]["axis"])
+    turned = np.unwrap([math.atan2(*(np.cross(R[0][:, 1], Rk[:, 1]) @ axis, R[0][:, 1] @ Rk[:, 1]))
+                        for Rk in R])
+    assert abs(turned[-1]) == pytest.approx(2 * math.pi, abs=math.radians(1))
     clear_of_the_environment(traj, result)
 
 

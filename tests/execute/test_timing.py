@@ -152,3 +152,24 @@ def test_ramped_velocity_bound_is_toppras_varying_limit_of_the_s_coordinate():
     # toppra's varying limit passes through single precision (~1e-7); ours stays in double.
     np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-12)
     assert (got[:, 1] < 1.0).any()  # the ramp binds somewhere, the joints elsewhere
+
+
+def test_seidel_toppra_built_directly_is_toppras_own():
+    """_SeidelTOPPRA (the solver wrapper built without toppra's look-up of optional
+    solvers) gives the same path speeds as toppra's TOPPRA with solver_wrapper="seidel"."""
+    from toppra import algorithm
+
+    from execute.timing import _constraints, _SampledPath, _SeidelTOPPRA
+
+    s = np.linspace(0.0, 1.0, 51)
+    Q = np.column_stack([np.sin(3 * s), s**2, np.cos(2 * s)])
+    dq = np.column_stack([3 * np.cos(3 * s), 2 * s, -2 * np.sin(2 * s)])
+    ddq = np.column_stack([-9 * np.sin(3 * s), 2 * np.ones_like(s), -4 * np.cos(2 * s)])
+    ones, zeros = np.ones((51, 1)), np.zeros((51, 1))  # and the augmented "s" coordinate
+    path = _SampledPath(s, np.hstack([Q, s[:, None]]), np.hstack([dq, ones]), np.hstack([ddq, zeros]))
+    constraints = _constraints((1.0, 1.5, 2.0), (2.0, 3.0, 4.0))
+    theirs = algorithm.TOPPRA(constraints, path, gridpoints=s, parametrizer="ParametrizeConstAccel",
+                              solver_wrapper="seidel").compute_parameterization(0.0, 0.0)[1]
+    ours = _SeidelTOPPRA(constraints, path, s).compute_parameterization(0.0, 0.0)[1]
+    np.testing.assert_array_equal(ours, theirs)
+    assert ours[0] == 0.0 and ours.max() > 0.1

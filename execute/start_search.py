@@ -259,6 +259,20 @@ class _CoarsePath:
                                                                     ik.tool_slip_axis)
 
 
+def _running(path: _CoarsePath, tracked, knots, margin: float, manipulability: float, speed: float):
+    """The running (joint-limit margin / pi, manipulability, peak speed / limit) with the
+    chunk ``tracked`` at ``knots``."""
+    arm = path.cache.arm
+    speeds = np.abs(np.diff(tracked.Q, axis=0)) / (np.diff(path.t[knots])[:, None] * arm.velocity_limits)
+    return (min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi),
+            min(manipulability, float(tracked.manipulability().min())), max(speed, float(speeds.max())))
+
+
+def _score(margin: float, manipulability: float, speed: float) -> float:
+    """A coarse plan's quality from its running terms (:func:`_running`)."""
+    return margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
+
+
 def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) -> Start | None:
     """Track the path from ``q0`` at the coarse knots and score it (a :class:`Start`).
 
@@ -267,8 +281,8 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
     manipulability, minus the peak speed), so once the path so far scores
     ``beat`` or less, or misses the tolerances, the candidate cannot win and
     is dropped (None) without tracking the rest. A chunk of coarse knots that
-    misses is tracked again at the fine pass's knots before it counts as a
-    miss: a step too long to linearise (a fast turn of the hand, the arm near
+    misses is tracked again at the fine pass's knots (while the candidate
+    may still beat ``beat``) before it counts as a miss: a step too long to linearise (a fast turn of the hand, the arm near
     a singularity) is the coarse plan's own error, not the start's. A plan
     whose configuration at the end of a chunk is not :func:`_clear` never
     meets the tolerances.
@@ -283,19 +297,19 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
     for begin in range(0, len(coarse) - 1, chunk):
         knots = coarse[begin:begin + chunk + 1]
         tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
-        if position_error.max() >= 3 * position_tol or orientation_error.max() >= 3 * orientation_tol:
+        running = _running(path, tracked, knots, margin, manipulability, speed)
+        if (position_error.max() >= 3 * position_tol or orientation_error.max() >= 3 * orientation_tol) \
+                and (beat is None or _score(*running) > beat):  # it may still win: look closer
             knots = np.union1d(knots, path.fine[(path.fine > knots[0]) & (path.fine < knots[-1])])
             tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
+            running = _running(path, tracked, knots, margin, manipulability, speed)
+        margin, manipulability, speed = running
         q = tracked.Q[-1]
         clear = clear and _clear(cache, contact, q, int(knots[-1]))
         pos_err = max(pos_err, float(position_error.max()))
         orientation_err = max(orientation_err, float(orientation_error.max()))
-        margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
-        manipulability = min(manipulability, float(tracked.manipulability().min()))
-        speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
-                                  / (np.diff(path.t[knots])[:, None] * arm.velocity_limits)).max()))
         ok = clear and pos_err < 3 * position_tol and orientation_err < 3 * orientation_tol
-        quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
+        quality = _score(margin, manipulability, speed)
         if beat is not None and (not ok or quality <= beat):
             return None
     if len(coarse) == 1:  # a one-sample path: nothing to track

@@ -16,7 +16,7 @@ positions are in the arm's base frame.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -194,8 +194,36 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
         scored.append(candidate)
         if best is None or candidate.key > best.key:
             best = candidate
+    if best is not None and not best.coarse_ok:
+        scored, dropped = _closer_look(path, scored)
     scored.sort(key=lambda start: start.key, reverse=True)  # stable: ties keep the first tried
     return scored + dropped, index
+
+
+def _closer_look(path: _CoarsePath, failed: list[Start]) -> tuple[list[Start], list[Start]]:
+    """(scored, dropped) when no coarse plan met the tolerances: each candidate clear of
+    contacts planned again, a chunk that misses tracked again at the fine pass's knots.
+
+    A coarse step of a fast turn of the hand (6 deg and 1 cm, the wrist turning fast)
+    is too long to linearise: a start that holds the path then misses at the coarse
+    knots only (the Panda's full-revolution vertical crank: every rigid start did).
+    Only then is the closer look paid for.
+    """
+    best, scored, dropped = None, [], []
+    for start in failed:
+        if start.quality <= -1e3:  # in contact: no closer look helps
+            scored.append(start)
+            continue
+        with path.ik.holding(start.tool_slip_axis):
+            candidate = _coarse_plan(path, start.q, start.base_R_tool, best.quality if best is not None
+                                     and best.coarse_ok else None, refine=True)
+        if candidate is None:
+            dropped.append(replace(start, quality=-math.inf))
+            continue
+        scored.append(candidate)
+        if best is None or candidate.key > best.key:
+            best = candidate
+    return scored, dropped
 
 
 def _clear(cache, contact, q, k: int) -> bool:
@@ -273,17 +301,18 @@ def _score(margin: float, manipulability: float, speed: float) -> float:
     return margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
 
 
-def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) -> Start | None:
+def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8,
+                 refine: bool = False) -> Start | None:
     """Track the path from ``q0`` at the coarse knots and score it (a :class:`Start`).
 
     ``beat``: the quality of the best coarse plan that met the tolerances so
     far. Every term of the quality is a running minimum (joint-limit margin,
     manipulability, minus the peak speed), so once the path so far scores
     ``beat`` or less, or misses the tolerances, the candidate cannot win and
-    is dropped (None) without tracking the rest. A chunk of coarse knots that
-    misses is tracked again at the fine pass's knots (while the candidate
-    may still beat ``beat``) before it counts as a miss: a step too long to linearise (a fast turn of the hand, the arm near
-    a singularity) is the coarse plan's own error, not the start's. A plan
+    is dropped (None) without tracking the rest. ``refine``: a chunk of coarse
+    knots that misses is tracked again at the fine pass's knots (while the
+    candidate may still beat ``beat``) before it counts as a miss
+    (:func:`_closer_look`). A plan
     whose configuration at the end of a chunk is not :func:`_clear` never
     meets the tolerances.
     """
@@ -298,7 +327,7 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
         knots = coarse[begin:begin + chunk + 1]
         tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
         running = _running(path, tracked, knots, margin, manipulability, speed)
-        if (position_error.max() >= 3 * position_tol or orientation_error.max() >= 3 * orientation_tol) \
+        if refine and (position_error.max() >= 3 * position_tol or orientation_error.max() >= 3 * orientation_tol) \
                 and (beat is None or _score(*running) > beat):  # it may still win: look closer
             knots = np.union1d(knots, path.fine[(path.fine > knots[0]) & (path.fine < knots[-1])])
             tracked, position_error, orientation_error = path.track(q, targets, knots, q0)

@@ -16,7 +16,7 @@ positions are in the arm's base frame.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -201,29 +201,23 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
 
 
 def _closer_look(path: _CoarsePath, failed: list[Start]) -> tuple[list[Start], list[Start]]:
-    """(scored, dropped) when no coarse plan met the tolerances: each candidate clear of
-    contacts planned again, a chunk that misses tracked again at the fine pass's knots.
+    """(scored, dropped) when no coarse plan met the tolerances: the candidates clear of
+    contacts planned again, smallest errors first, a chunk that misses tracked again at the
+    fine pass's knots, until one meets the tolerances; the others follow as they were.
 
-    A coarse step of a fast turn of the hand (6 deg and 1 cm, the wrist turning fast)
-    is too long to linearise: a start that holds the path then misses at the coarse
-    knots only (the Panda's full-revolution vertical crank: every rigid start did).
-    Only then is the closer look paid for.
+    A coarse step of a fast turn of the hand (6 deg and 1 cm, the wrist turning fast) or
+    of a wipe's turn-round is too long to linearise: a start that holds the path then
+    misses at the coarse knots only (the Panda's full-revolution vertical crank: every
+    rigid start did). Only then is the closer look paid for, and only until it finds one.
     """
-    best, scored, dropped = None, [], []
-    for start in failed:
+    for i, start in enumerate(sorted(failed, key=lambda start: start.quality, reverse=True)):
         if start.quality <= -1e3:  # in contact: no closer look helps
-            scored.append(start)
-            continue
+            break
         with path.ik.holding(start.tool_slip_axis):
-            candidate = _coarse_plan(path, start.q, start.base_R_tool, best.quality if best is not None
-                                     and best.coarse_ok else None, refine=True)
-        if candidate is None:
-            dropped.append(replace(start, quality=-math.inf))
-            continue
-        scored.append(candidate)
-        if best is None or candidate.key > best.key:
-            best = candidate
-    return scored, dropped
+            candidate = _coarse_plan(path, start.q, start.base_R_tool, None, refine=True)
+        if candidate.coarse_ok:
+            return [candidate] + [other for other in failed if other is not start], []
+    return failed, []
 
 
 def _clear(cache, contact, q, k: int) -> bool:

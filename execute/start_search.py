@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from execute.grip import friction_coefficient
 from execute.knots import knot_indices, progress
@@ -159,9 +160,8 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     hint = p0 - arm.shoulder_position
     hint /= np.linalg.norm(hint) + 1e-12
     x = task_progress(btask, strategy, settings)
-    coarse = knot_indices(x, settings.coarse_spacing)
-    coarse_dt = np.diff(np.r_[0.0, np.cumsum(btask.dt)][coarse])
-    path = _CoarsePath(cache, ik, strategy, btask, coarse, coarse_dt, settings, contact)
+    path = _CoarsePath(cache, ik, strategy, btask, knot_indices(x, settings.coarse_spacing),
+                       knot_indices(x), np.r_[0.0, np.cumsum(btask.dt)], settings, contact)
     seed_position_error = np.linalg.norm(P_lib - p0, axis=1)
     R_lib_rows = R_lib.reshape(len(R_lib), 9)  # trace(R_lib^T R0) = R_lib_rows @ R0.ravel()
     best = None
@@ -169,12 +169,15 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     tried = 0
     grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
     if strategy.name == "slip":  # the pull's line within atan(mu) of the finger travel first
-        mu = friction_coefficient(task.mu_k, task.interaction != "rigid", settings.grip)[0]
+        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
         grasps = cone_ranked(grasps, btask, arm.tool_finger_axis, settings.grip, mu)
+    hand = _Hand(contact) if contact is not None else None
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]
         index += 1
+        if hand is not None and hand.touches(p0, R0):
+            continue
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
         distance = seed_position_error / 0.2 + angle / 1.0
         nearest = np.argpartition(distance, 2)[:2]
@@ -196,8 +199,30 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
         scored.append(candidate)
         if best is None or candidate.key > best.key:
             best = candidate
+    if best is not None and not best.coarse_ok:
+        scored, dropped = _closer_look(path, scored)
     scored.sort(key=lambda start: start.key, reverse=True)  # stable: ties keep the first tried
     return scored + dropped, index
+
+
+def _closer_look(path: _CoarsePath, failed: list[Start]) -> tuple[list[Start], list[Start]]:
+    """(scored, dropped) when no coarse plan met the tolerances: the candidates clear of
+    contacts planned again, smallest errors first, a chunk that misses tracked again at the
+    fine pass's knots, until one meets the tolerances; the others follow as they were.
+
+    A coarse step of a fast turn of the hand (6 deg and 1 cm, the wrist turning fast) or
+    of a wipe's turn-round is too long to linearise: a start that holds the path then
+    misses at the coarse knots only (the Panda's full-revolution vertical crank: every
+    rigid start did). Only then is the closer look paid for, and only until it finds one.
+    """
+    for i, start in enumerate(sorted(failed, key=lambda start: start.quality, reverse=True)):
+        if start.quality <= -1e3:  # in contact: no closer look helps
+            break
+        with path.ik.holding(start.tool_slip_axis):
+            candidate = _coarse_plan(path, start.q, start.base_R_tool, None, refine=True)
+        if candidate.coarse_ok:
+            return [candidate] + [other for other in failed if other is not start], []
+    return failed, []
 
 
 def _clear(cache, contact, q, k: int) -> bool:
@@ -206,33 +231,92 @@ def _clear(cache, contact, q, k: int) -> bool:
         contact is not None and contact.in_contact(q, k))
 
 
+class _Hand:
+    """The geometries the arm's last joint carries (the hand, its fingers, a stand-in
+    gripper) against the obstacles at sample 0 of ``contact`` (an
+    :class:`execute.environment_check.EnvironmentCheck`): placed by the tool pose alone,
+    so a grasp whose hand would touch needs no IK to be turned down."""
+
+    def __init__(self, contact):
+        arm = contact.arm
+        tool = arm.model.frames[arm.tool_frame_id]
+        self.joint_T_tool_inverse = tool.placement.inverse()
+        self.model, self.data = contact.geometry_model, contact.geometry_data
+        geometries = self.model.geometryObjects
+        self.hand = [i for i, g in enumerate(geometries) if g.parentJoint == tool.parentJoint]
+        self.pairs = [k for k, pair in enumerate(self.model.collisionPairs) if pair.first in self.hand]
+        self.obstacles = [(j, geometries[j].placement) for j in contact.obstacle_ids]
+        self.obstacles += [(j, pin.SE3(base_T_box[0])) for j, base_T_box in contact.moving]
+
+    def touches(self, base_p_tool: np.ndarray, base_R_tool: np.ndarray) -> bool:
+        """Whether the hand, with the tool at this pose (base frame), is within the clearance of an obstacle."""
+        base_T_joint = pin.SE3(base_R_tool, base_p_tool) * self.joint_T_tool_inverse
+        for i in self.hand:
+            self.data.oMg[i] = base_T_joint * self.model.geometryObjects[i].placement
+        for j, base_T_obstacle in self.obstacles:
+            self.data.oMg[j] = base_T_obstacle
+        return any(pin.computeCollision(self.model, self.data, k) for k in self.pairs)
+
+
 @dataclass(frozen=True)
 class _CoarsePath:
     """What every candidate's coarse plan shares: the cache and its IK, the
-    strategy, the task in the base frame, the coarse knots (sample indices)
-    and their intervals (s), the settings, the environment's check (or None)."""
+    strategy, the task in the base frame, the coarse knots and the fine pass's
+    knots (sample indices), the sample times (s), the settings, the
+    environment's check (or None)."""
     cache: object
     ik: object
     strategy: Strategy
     btask: BaseTask
     coarse: np.ndarray
-    coarse_dt: np.ndarray
+    fine: np.ndarray
+    t: np.ndarray
     settings: PlanSettings
     contact: object = None
 
+    def track(self, q, targets, knots, q_post):
+        """(Tracked at ``knots`` from ``q`` towards the strategy's ``targets`` (every sample),
+        its position errors (m), its orientation errors (rad))."""
+        ik, strategy, btask = self.ik, self.strategy, self.btask
+        targets = strategy.at(targets, knots)
+        tracked = ik.track(q, strategy, btask.positions[knots], targets, np.diff(self.t[knots]),
+                           self.settings.max_time_scale, q_post=q_post)
+        position_error = np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots], axis=1)
+        return tracked, position_error, strategy.orientation_errors(tracked.poses[:, :3, :3], targets,
+                                                                    ik.tool_slip_axis)
 
-def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) -> Start | None:
+
+def _running(path: _CoarsePath, tracked, knots, margin: float, manipulability: float, speed: float):
+    """The running (joint-limit margin / pi, manipulability, peak speed / limit) with the
+    chunk ``tracked`` at ``knots``."""
+    arm = path.cache.arm
+    speeds = np.abs(np.diff(tracked.Q, axis=0)) / (np.diff(path.t[knots])[:, None] * arm.velocity_limits)
+    return (min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi),
+            min(manipulability, float(tracked.manipulability().min())), max(speed, float(speeds.max())))
+
+
+def _score(margin: float, manipulability: float, speed: float) -> float:
+    """A coarse plan's quality from its running terms (:func:`_running`)."""
+    return margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
+
+
+def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8,
+                 refine: bool = False) -> Start | None:
     """Track the path from ``q0`` at the coarse knots and score it (a :class:`Start`).
 
     ``beat``: the quality of the best coarse plan that met the tolerances so
     far. Every term of the quality is a running minimum (joint-limit margin,
     manipulability, minus the peak speed), so once the path so far scores
     ``beat`` or less, or misses the tolerances, the candidate cannot win and
-    is dropped (None) without tracking the rest. A plan whose configuration
-    at the end of a chunk is not :func:`_clear` never meets the tolerances.
+    is dropped (None) without tracking the rest. ``refine``: a chunk of coarse
+    knots that misses is tracked again at the fine pass's knots (while the
+    candidate may still beat ``beat``) before it counts as a miss
+    (:func:`_closer_look`). A plan
+    whose configuration at the end of a chunk is not :func:`_clear` never
+    meets the tolerances.
     """
     cache, ik, strategy, btask, settings = path.cache, path.ik, path.strategy, path.btask, path.settings
-    coarse, coarse_dt, contact = path.coarse, path.coarse_dt, path.contact
+    coarse, contact = path.coarse, path.contact
     arm = cache.arm
     position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
     targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
@@ -240,21 +324,20 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8) 
     ok, clear = True, True
     for begin in range(0, len(coarse) - 1, chunk):
         knots = coarse[begin:begin + chunk + 1]
-        chunk_targets = strategy.at(targets, knots)
-        tracked = ik.track(q, strategy, btask.positions[knots], chunk_targets,
-                           coarse_dt[begin:begin + chunk], settings.max_time_scale, q_post=q0)
+        tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
+        running = _running(path, tracked, knots, margin, manipulability, speed)
+        if refine and (position_error.max() >= 3 * position_tol or orientation_error.max() >= 3 * orientation_tol) \
+                and (beat is None or _score(*running) > beat):  # it may still win: look closer
+            knots = np.union1d(knots, path.fine[(path.fine > knots[0]) & (path.fine < knots[-1])])
+            tracked, position_error, orientation_error = path.track(q, targets, knots, q0)
+            running = _running(path, tracked, knots, margin, manipulability, speed)
+        margin, manipulability, speed = running
         q = tracked.Q[-1]
         clear = clear and _clear(cache, contact, q, int(knots[-1]))
-        pos_err = max(pos_err, float(np.linalg.norm(tracked.poses[:, :3, 3] - btask.positions[knots],
-                                                    axis=1).max()))
-        orientation_err = max(orientation_err, float(strategy.orientation_errors(
-            tracked.poses[:, :3, :3], chunk_targets, ik.tool_slip_axis).max()))
-        margin = min(margin, float(joint_margin(arm, tracked.Q).min()) / math.pi)
-        manipulability = min(manipulability, float(tracked.manipulability().min()))
-        speed = max(speed, float((np.abs(np.diff(tracked.Q, axis=0))
-                                  / (coarse_dt[begin:begin + chunk, None] * arm.velocity_limits)).max()))
+        pos_err = max(pos_err, float(position_error.max()))
+        orientation_err = max(orientation_err, float(orientation_error.max()))
         ok = clear and pos_err < 3 * position_tol and orientation_err < 3 * orientation_tol
-        quality = margin + 5.0 * manipulability - 0.01 * max(speed - 1.0, 0.0)
+        quality = _score(margin, manipulability, speed)
         if beat is not None and (not ok or quality <= beat):
             return None
     if len(coarse) == 1:  # a one-sample path: nothing to track

@@ -50,12 +50,13 @@ from execute.environment import Environment, environment_for
 from execute.environment_check import EnvironmentCheck, stand_in_gripper
 from execute.exceptions import ExecuteError
 from execute.fine_pass import fine_pass
-from execute.grip import grip_profile
+from execute.grip import friction_coefficient, grip_profile
 from execute.metrics import plan_metrics, trajectory_limits
 from execute.no_start import unreachable_start
 from execute.placement import placements
 from execute.planner_cache import PlannerCache
 from execute.problem import Candidate, PlanProblem
+from execute.pull_cone import still_hand_can_hold
 from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
 from execute.start_search import Start, choose_starts
@@ -142,8 +143,11 @@ def plan_searched(task: Task, cache: PlannerCache, strategy: str, settings: Plan
     many were planned.
     """
     ranked = placements(task, cache, [strategy], settings, environment)
+    # A slip plan that no still hand can hold is planned from the best placement only, to be
+    # shown and tried: no other placement or start could make it feasible.
+    attempts = 1 if _slip_refused(task, strategy, settings) else settings.placement_attempts
     first, trajectory, tried, placement_s = None, None, 0, 0.0
-    while tried < settings.placement_attempts:
+    while tried < attempts:
         started = time.perf_counter()
         placed = next(ranked, None)
         placement_s += time.perf_counter() - started
@@ -178,19 +182,21 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
                if environment is not None else None)
     problem = PlanProblem(task, base_task(task, world_T_base), world_T_base, strategy_named(strategy),
                           cache, settings, contact)
+    one_start = _slip_refused(task, strategy, settings)  # no other start could hold it
+    rounds, fine_attempts = (1, 1) if one_start else (settings.start_rounds, settings.fine_attempts)
     starts, next_grasp = choose_starts(cache, task, problem.btask, problem.strategy, settings,
                                        contact=contact)
     start_s = time.perf_counter() - started
     if not starts:
         return unreachable_start(problem, time.perf_counter() - started, placement_s, placement_report)
     first, attempts = None, 0
-    for round_ in range(settings.start_rounds):
+    for round_ in range(rounds):
         if round_:  # every start so far failed: the next grasps
             began = time.perf_counter()
             starts, next_grasp = choose_starts(cache, task, problem.btask, problem.strategy, settings,
                                                next_grasp, contact=contact)
             start_s += time.perf_counter() - began
-        for start in starts[:settings.fine_attempts]:
+        for start in starts[:fine_attempts]:
             attempts += 1
             trajectory = _plan_from(problem, start, full_rate=attempts == 1)
             if trajectory.feasible:
@@ -208,6 +214,15 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
     trajectory.metrics.update({"planning_time_s": elapsed, "placement": placement_report or {},
                                "start_attempts": attempts})
     return trajectory
+
+
+def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:
+    """A slip plan that no still hand can hold (:func:`execute.pull_cone.still_hand_can_hold`);
+    False for the other strategies, which do not let the handle turn between the pads."""
+    if strategy != "slip":
+        return False
+    mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+    return not still_hand_can_hold(task, settings.grip, mu)
 
 
 def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Trajectory:

@@ -161,6 +161,43 @@ def centred(base_R_tool: np.ndarray, handle_axis: np.ndarray, finger_axis: np.nd
     return rotations_about_axis(handle_axis, np.array([delta]))[0] @ base_R_tool
 
 
+@dataclass(frozen=True)
+class StillHandSweep:
+    """The pull on the turning handle as a still hand meets it: the best a slip grasp can do."""
+
+    pulls: np.ndarray    # (M, 3) unit pulls where the handle turns in the hand
+    finger: np.ndarray   # (3,) the centred finger travel (:func:`centred_finger_axis`)
+    sweep: float         # rad, how far the pull's line turns about the handle axis
+    best: float          # rad, the centred grasp's largest angle between the pull and its finger travel
+
+
+def still_hand_sweep(t: np.ndarray, positions: np.ndarray, R_handle: np.ndarray, handle_axis: np.ndarray,
+                     grip: GripSettings) -> StillHandSweep | None:
+    """What a slip grasp (the hand still about the handle axis) meets, in any one frame: ``t`` (N,) s,
+    ``positions`` (N, 3) m the grasp point, ``R_handle`` (N, 3, 3) the handle's rotation,
+    ``handle_axis`` (3,); None where the handle never turns (a drawer, a wipe)."""
+    axis = unit(handle_axis)
+    turning = turning_samples(t, turn_about(R_handle, axis))
+    if not turning.any():
+        return None
+    pulls = unit(pull_forces(t, positions, grip.load_force_N, grip.handle_mass_kg)[turning])
+    finger = centred_finger_axis(pulls, axis)
+    return StillHandSweep(pulls, finger, pull_sweep(pulls, axis), float(line_angles(pulls, finger).max()))
+
+
+def still_hand_can_hold(task, grip: GripSettings, mu: float) -> bool:
+    """Whether some slip grasp can hold ``task`` (an ``execute.task.Task``) between flat pads.
+
+    Decided before any search: a slip plan keeps the hand still about the handle axis, so
+    where even the centred grasp has the pull beyond ``atan(mu)`` somewhere, every start and
+    placement is refused by :class:`~execute.checks.pull_cone.PullConeCheck`.
+    """
+    if task.handle_axis is None or len(task.t) < 2:
+        return True
+    swept = still_hand_sweep(task.t, task.tool_position, task.world_R_handle, task.handle_axis, grip)
+    return swept is None or swept.best <= math.atan(mu)
+
+
 def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float) -> list:
     """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``) ranked by the cone.
 
@@ -177,15 +214,11 @@ def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSet
     """
     if btask.handle_axis is None or len(btask.positions) < 2:
         return grasps
-    axis = unit(btask.handle_axis)
-    t = np.r_[0.0, np.cumsum(btask.dt)]
-    turning = turning_samples(t, turn_about(btask.R_handle, axis))
-    if not turning.any():
+    swept = still_hand_sweep(np.r_[0.0, np.cumsum(btask.dt)], btask.positions, btask.R_handle,
+                             btask.handle_axis, grip)
+    if swept is None or swept.best > math.atan(mu):
         return grasps
-    pulls = unit(pull_forces(t, btask.positions, grip.load_force_N, grip.handle_mass_kg)[turning])
-    finger = centred_finger_axis(pulls, axis)
-    if line_angles(pulls, finger).max() > math.atan(mu):
-        return grasps
+    pulls, finger = swept.pulls, swept.finger
     centred_grasps, seen = [], set()
     for R, tool_axis in grasps:
         handle = R @ tool_axis

@@ -16,14 +16,17 @@ lacks these gufuncs, ``np.linalg`` is called directly.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 try:  # numpy's own LAPACK gufuncs (numpy >= 2.0 names); np.linalg where they are missing
     from numpy.linalg import _umath_linalg as _gufuncs
 
-    _SOLVE, _EIGH, _SVD = _gufuncs.solve1, _gufuncs.eigh_lo, _gufuncs.svd_f
-except (ImportError, AttributeError):  # pragma: no cover - older numpy
+    _SOLVE: Any = _gufuncs.solve1
+    _EIGH: Any = _gufuncs.eigh_lo
+    _SVD: Any = _gufuncs.svd_f
+except (ImportError, AttributeError):  # pragma: no cover - numpy 1.x names its SVD gufuncs otherwise
     _SOLVE = _EIGH = _SVD = None
 
 

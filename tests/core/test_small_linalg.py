@@ -33,3 +33,17 @@ def test_inputs_are_left_as_they_were():
     kept = a.copy()
     small_linalg.solve(a, np.ones(4)), small_linalg.svd(a), small_linalg.eigh(a @ a.T)
     np.testing.assert_array_equal(a, kept)
+
+
+def test_without_numpys_gufuncs_np_linalg_answers(monkeypatch):
+    """numpy 1.x names its SVD gufuncs otherwise: the module then calls np.linalg itself."""
+    rng = np.random.default_rng(11)
+    a = rng.normal(size=(3, 3))
+    expected = small_linalg.solve(a, np.ones(3)), small_linalg.svd(a)[1], small_linalg.eigh(a @ a.T)[0]
+    for name in ("_SOLVE", "_EIGH", "_SVD"):
+        monkeypatch.setattr(small_linalg, name, None)
+    np.testing.assert_allclose(small_linalg.solve(a, np.ones(3)), expected[0], rtol=1e-12)
+    np.testing.assert_allclose(small_linalg.svd(a)[1], expected[1], rtol=1e-12)
+    np.testing.assert_allclose(small_linalg.eigh(a @ a.T)[0], expected[2], rtol=1e-12)
+    with pytest.raises(np.linalg.LinAlgError):
+        small_linalg.solve(np.ones((3, 3)), np.ones(3))

@@ -202,3 +202,15 @@ def test_a_free_demonstrations_friction_ratio_is_only_a_lower_bound(drawer_resul
                "parameters": {**drawer["parameters"], "slip_axis": [0.0, 0.0, 1.0]}}
     grip = plan(slipped, arm, "free").metrics["grip_force_N"]
     assert grip["mu"] == pytest.approx(0.4) and grip["mu_source"] == "recognized"
+
+
+def test_a_slip_plan_no_still_hand_can_hold_is_planned_once_and_refused(door_result, panda):
+    """A 90 deg door sweeps the pull 90 deg past a still hand, beyond 2 atan(mu) (execute.pull_cone):
+    no start or placement can make it feasible, so one is planned, to be shown and tried, and
+    refused by the cone's check, instead of every start of every placement."""
+    result = door_result(radius=0.4, degrees=90.0, center=(0.55, 0.0, 0.45))
+    trajectory = plan(result, panda, "slip", PlanSettings(environment_settings=PULL_BAR)).to_dict()
+    assert not trajectory["feasible"]
+    assert trajectory["infeasible"][0]["why"].startswith("the pull on the turning handle lies")
+    assert trajectory["metrics"]["placement"]["plans"] == 1 and trajectory["metrics"]["start_attempts"] == 1
+    assert len(trajectory["q"]) == len(trajectory["t"]) > 2  # a whole joint path, not the arm held still

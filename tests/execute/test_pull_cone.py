@@ -18,6 +18,7 @@ from execute.pull_cone import (
     line_angles,
     pull_forces,
     pull_sweep,
+    still_hand_can_hold,
     turn_about,
     turning_samples,
 )
@@ -177,3 +178,22 @@ def test_cone_ranked_leaves_the_family_as_it_is_where_no_still_hand_keeps_the_co
     grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
     ranked = cone_ranked(grasps, btask, Y, GripSettings(), mu=mu)
     assert (ranked is not grasps) is centred_first
+
+
+@pytest.mark.parametrize("degrees, mu, holds", [(50.0, 0.58, True), (70.0, 0.58, False), (70.0, 1.0, True),
+                                                 (360.0, 1.0, False)])
+def test_a_still_hand_can_hold_a_door_whose_half_opening_is_within_atan_mu(degrees, mu, holds):
+    """The closed form: the centred grasp has the pull D / 2 off at the ends, so a still hand
+    holds a door of D deg exactly while D / 2 <= atan(mu) (60 deg at mu 0.58, 90 at mu 1);
+    a crank's pull turns all the way round, so none holds it."""
+    t, points, turns, _ = door(degrees)
+    task = SimpleNamespace(t=t, tool_position=points, world_R_handle=turns, handle_axis=AXIS)
+    assert still_hand_can_hold(task, GripSettings(), mu) is holds
+    assert (math.radians(degrees) / 2 <= math.atan(mu)) is holds
+
+
+def test_a_still_hand_can_hold_a_handle_that_does_not_turn():
+    t = np.linspace(0.0, 5.0, 101)
+    task = SimpleNamespace(t=t, tool_position=np.outer(t, [0.05, 0.0, 0.0]),
+                           world_R_handle=np.broadcast_to(np.eye(3), (101, 3, 3)), handle_axis=AXIS)
+    assert still_hand_can_hold(task, GripSettings(), 0.01)

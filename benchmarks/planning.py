@@ -46,7 +46,7 @@ from path_check import FreshModel, Goal, check  # benchmarks/, next to this scri
 from execute.compare import applicable_strategies
 from execute.environment import environment_for
 from execute.placement import placements
-from execute.planner import plan_task
+from execute.planner import placement_attempts, plan_task
 from execute.planner_cache import PlannerCache
 from execute.settings import PlanSettings
 from execute.start_search import grasp_orientations, handle_axis_candidates
@@ -176,7 +176,7 @@ def run(arm_names, repeat, with_environment=True):
                     trajectory = plan_task(task, cache, strategy, world_T_base, settings,
                                            environment=environment)
                     elapsed = time.perf_counter() - began
-                    if trajectory.feasible or index + 1 >= settings.placement_attempts:
+                    if trajectory.feasible or index + 1 >= placement_attempts(task, strategy, settings):
                         break
                     retries_s += elapsed
                     if index + 1 == len(tried):

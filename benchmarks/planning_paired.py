@@ -41,6 +41,11 @@ from execute.compare import applicable_strategies
 from execute.environment import environment_for
 from execute.placement import placements
 from execute.planner import plan_task
+try:  # as slipkit plan: one placement for a slip plan that no still hand can hold
+    from execute.planner import placement_attempts
+except ImportError:  # a checkout from before it
+    def placement_attempts(task, strategy, settings):
+        return settings.placement_attempts
 from execute.task import task_from_result
 from robots.arms import load_arm
 try:
@@ -69,7 +74,7 @@ for line in sys.stdin:
         while True:
             wall, cpu = time.perf_counter(), time.process_time()
             trajectory = plan_task(task, cache, strategy, tried[index][0], settings, environment=environment)
-            if trajectory.feasible or index + 1 >= settings.placement_attempts:
+            if trajectory.feasible or index + 1 >= placement_attempts(task, strategy, settings):
                 break
             retry_wall += time.perf_counter() - wall
             retry_cpu += time.process_time() - cpu

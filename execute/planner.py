@@ -66,7 +66,8 @@ from execute.time_scaling import time_scaling
 from execute.trajectory import Trajectory
 from slipkit.core.result import Result, as_result
 
-__all__ = ["PlanSettings", "PlannerCache", "plan", "plan_searched", "plan_task", "strategy_named"]
+__all__ = ["PlanSettings", "PlannerCache", "placement_attempts", "plan", "plan_searched", "plan_task",
+           "strategy_named"]
 
 
 def strategy_named(name: str) -> Strategy:
@@ -143,9 +144,7 @@ def plan_searched(task: Task, cache: PlannerCache, strategy: str, settings: Plan
     many were planned.
     """
     ranked = placements(task, cache, [strategy], settings, environment)
-    # A slip plan that no still hand can hold is planned from the best placement only, to be
-    # shown and tried: no other placement or start could make it feasible.
-    attempts = 1 if _slip_refused(task, strategy, settings) else settings.placement_attempts
+    attempts = placement_attempts(task, strategy, settings)
     first, trajectory, tried, placement_s = None, None, 0, 0.0
     while tried < attempts:
         started = time.perf_counter()
@@ -214,6 +213,13 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
     trajectory.metrics.update({"planning_time_s": elapsed, "placement": placement_report or {},
                                "start_attempts": attempts})
     return trajectory
+
+
+def placement_attempts(task: Task, strategy: str, settings: PlanSettings) -> int:
+    """How many placements to plan from, best first, while the plan fails: ``settings.placement_attempts``;
+    one for a slip plan that no still hand can hold, to be shown and tried: no other placement or
+    start could make it feasible."""
+    return 1 if _slip_refused(task, strategy, settings) else settings.placement_attempts
 
 
 def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:

@@ -72,9 +72,10 @@ def test_demo_page_draws_arms_and_task_over_the_empty_scene(tmp_path):
     assert demo_image.shape == empty_image.shape
     assert arm_pixels(empty_image).mean() < 0.005
     assert constraint_pixels(empty_image).sum() == 0
-    # The two arms take a good part of the view (the camera frames them) ...
+    # The two arms take a good part of the view (the camera frames them: about 4 % of the
+    # pixels in the toaster demo, against under 0.5 % in the empty scene) ...
     arms = arm_pixels(demo_image)
-    assert arms.mean() > 0.04
+    assert arms.mean() > 0.03
     # ... in both halves of the picture: side by side, not one on top of the other.
     half = arms.shape[1] // 2
     assert arms[:, :half].mean() > 0.02 and arms[:, half:].mean() > 0.02

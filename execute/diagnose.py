@@ -13,8 +13,8 @@ are tried in the order in which they explain one another (docs/execution.md):
    that led to the miss: the QP holds limits hard, so the task gives way;
 4. the strategy's orientation alone missed (the position holds): which strategy and by
    how much;
-5. otherwise the arm near a singularity (manipulability at the sample against
-   the path's start).
+5. otherwise the arm near a singularity (manipulability at the sample below a
+   quarter of the path's start), or, above that, this start's tracking falling behind.
 
 Self-collisions, the time-scale cap and the grip are checked separately.
 """
@@ -28,6 +28,9 @@ import numpy as np
 
 #: A joint this close to a limit (rad) counts as at it (the QP keeps 1e-4 inside).
 AT_LIMIT_RAD = 2e-3
+#: Below this fraction of the start's manipulability the arm counts as near a singularity
+#: (Yoshikawa's measure falls to zero there; a quarter of the start's is well on the way).
+SINGULAR_FRACTION = 0.25
 
 _WHAT_THE_STRATEGY_HOLDS = {"rigid": "the hand turning with the handle",
           "slip": "the tool's slip axis parallel to the world slip axis"}
@@ -81,8 +84,13 @@ def explain(arm, strategy: str, miss: Miss, without_speed_limit=None) -> str:
         return (f"the orientation rule ({_WHAT_THE_STRATEGY_HOLDS[strategy]}) cannot be held here: "
                 f"{math.degrees(miss.orientation_error):.2f} deg off with the position within tolerance")
     ratio = miss.manipulability / max(miss.manipulability_start, 1e-12)
-    return (f"the arm cannot follow the path here (near a singularity: manipulability "
-            f"{miss.manipulability:.4f}, {ratio:.0%} of the start's)")
+    if ratio < SINGULAR_FRACTION:
+        return (f"the arm cannot follow the path here (near a singularity: manipulability "
+                f"{miss.manipulability:.4f}, {ratio:.0%} of the start's)")
+    # Not singular: the tracking from this start fell behind (a coarse start check, a fast
+    # turn of the wrist), which another start or placement may not.
+    return (f"the arm cannot follow the path here from this start (manipulability "
+            f"{miss.manipulability:.4f}, {ratio:.0%} of the start's, far from a singularity)")
 
 
 def _speed(arm, miss: Miss) -> str:

@@ -166,3 +166,20 @@ def test_orientation_rule_alone_is_named_when_the_position_holds(door_result, pa
     why = explain(panda, "slip", miss)
     assert why.startswith("the orientation rule (the tool's slip axis parallel to the world slip axis)")
     assert "2.00 deg off" in why
+
+
+@pytest.mark.parametrize("manipulability, singular", [(0.005, True), (0.05, False)])
+def test_a_miss_is_put_on_a_singularity_only_where_the_manipulability_has_collapsed(door_result, panda,
+                                                                                    manipulability, singular):
+    """Neither reach, speed, a joint limit nor the orientation alone: a singularity if the
+    manipulability fell below a quarter of the start's (0.005 of 0.06), else this start's
+    tracking fell behind (0.05 of 0.06, as the Panda's rigid crank's coarse start check did)."""
+    trajectory = plan(door_result(**DOOR), panda, "rigid", PlanSettings(world_T_base=BASE))
+    Q = trajectory.q
+    miss = Miss(k=100, window=slice(90, 101), Q=Q, limited=np.zeros(len(Q), bool),
+                target_position=trajectory.tool_position_world[100], position_error=5e-3,
+                position_tol=2e-3, orientation_error=0.0, manipulability=manipulability,
+                manipulability_start=0.06, dt=np.diff(trajectory.t), max_time_scale=10.0)
+    why = explain(panda, "rigid", miss)
+    assert ("near a singularity" in why) is singular
+    assert ("from this start" in why) is not singular

@@ -284,10 +284,10 @@ def bag_columns(path, topics: BagTopics) -> dict[str, np.ndarray]:
         RecognizeError: missing topic, wrong message type, no messages, repeated stamps,
             an unreadable, empty or truncated bag; one line naming the file and topic.
     """
-    return _columns_and_frame(path, topics)[0]
+    return bag_columns_and_frame(path, topics)[0]
 
 
-def _columns_and_frame(path, topics: BagTopics) -> tuple[dict[str, np.ndarray], str | None]:
+def bag_columns_and_frame(path, topics: BagTopics) -> tuple[dict[str, np.ndarray], str | None]:
     """:func:`bag_columns` and the one frame every pose is given in (None if they differ)."""
     name = display_name(path)
     samples = _read_messages(Path(path), topics, name)
@@ -339,7 +339,7 @@ def read_bag(path, topics: BagTopics, tongs=None) -> Recording:
         geometry, source = tongs, "flag"
     else:
         geometry, source = resolve_tongs(path, tongs)
-    columns, frame = _columns_and_frame(path, topics)
+    columns, frame = bag_columns_and_frame(path, topics)
     recording = recording_from_columns(columns, geometry, path, geometry_source=source)
     up = frame_up(frame)
     if up is None:

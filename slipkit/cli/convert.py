@@ -55,8 +55,9 @@ def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
     there, or, when the built-in geometry applies, a tongs file left there by an earlier
     conversion is removed, together with writing the CSV (``write_together``)."""
     from recognize.readers.csv_text import columns_csv_text
+    from recognize.readers.frames import frame_up
     from recognize.readers.recording import recording_from_columns
-    from recognize.readers.rosbag import bag_columns, is_bag
+    from recognize.readers.rosbag import bag_columns_and_frame, is_bag
     from recognize.readers.tongs import read_text, resolve_tongs
     from slipkit.core.files import write_together
 
@@ -64,13 +65,18 @@ def convert(bag: str, csv_path: Path, topics, tongs: str | None) -> None:
         raise RecognizeError(f"{bag}: not a ROS bag (.bag, .mcap, .db3 or a ROS 2 bag folder)")
     if csv_path.suffix.lower() != ".csv":
         raise RecognizeError(f"{csv_path}: the recording must be named STEM.csv")
-    columns = bag_columns(bag, topics)
+    columns, frame = bag_columns_and_frame(bag, topics)
     recording_from_columns(columns, resolve_tongs(bag, tongs)[0], bag)  # a recording's checks, before writing
     geometry = _geometry_file(bag, tongs)
     csv = columns_csv_text(columns).encode("utf-8")
     beside = None if geometry is None else read_text(geometry, "tong geometry").encode("utf-8")
     write_together([(csv_path.with_suffix(".tongs.json"), beside),
                     (csv_path, csv)], RecognizeError)
+    up = frame_up(frame)
+    if up is not None:  # the contract's CSV names no frame: say what the bag's frame said
+        print(f"slipkit convert: note: {bag}: the poses' frame '{frame}' has up {' '.join(f'{x:g}' for x in up)}; "
+              f"{csv_path} cannot say it: recognize it with --up {' '.join(f'{x:g}' for x in up)}",
+              file=sys.stderr, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -31,6 +31,9 @@ def test_converted_csv_holds_the_bag_and_recognizes_like_it(bag, tmp_path, capsy
     bag_folder, tongs = bag
     out = tmp_path / "drawer.csv"
     assert main(["convert", str(bag_folder), "-o", str(out), "--tongs", str(tongs), *BAG_FLAGS]) == 0
+    # The bag's poses are in frame 'world' (z up), which the CSV cannot carry: the user is told.
+    assert capsys.readouterr().err.strip() == (f"slipkit convert: note: {bag_folder}: the poses' frame 'world' has "
+                                               f"up 0 0 1; {out} cannot say it: recognize it with --up 0 0 1")
     assert (tmp_path / "drawer.tongs.json").read_text() == tongs.read_text()
     header = out.read_text().splitlines()[0]
     assert header == "t,x,y,z,qx,qy,qz,qw," + ",".join(
@@ -58,7 +61,7 @@ def test_bad_bags_refused_in_one_line_others_converted(bag, tmp_path, capsys):
     outputs = tmp_path / "out"
     status = main(["convert", str(damaged), str(bag_folder), str(tmp_path / "nothing.mcap"), "-o", str(outputs),
                    *BAG_FLAGS])
-    err = capsys.readouterr().err.splitlines()
+    err = [line for line in capsys.readouterr().err.splitlines() if ": note: " not in line]  # the good bag's up
     assert status == 2
     assert len(err) == 2 and err[0].startswith(f"slipkit convert: error: {damaged}: cannot read the bag")
     assert err[1] == f"slipkit convert: error: {tmp_path / 'nothing.mcap'}: cannot read: no such bag"
@@ -135,7 +138,7 @@ def test_outputs_are_checked_before_the_bag_is_read(bag, tmp_path, capsys, monke
     """Issue 19 (6)."""
     from recognize.readers import rosbag
 
-    monkeypatch.setattr(rosbag, "bag_columns", lambda *a, **k: pytest.fail("read before checking"))
+    monkeypatch.setattr(rosbag, "bag_columns_and_frame", lambda *a, **k: pytest.fail("read before checking"))
     output = str(tmp_path / output) if output.startswith("MISSING") else output
     assert main(["convert", str(bag[0]), "-o", output, *BAG_FLAGS]) == 2
     err = capsys.readouterr().err

@@ -104,6 +104,8 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     paced = {s: tr for s, tr in feasible.items() if tr.time_scale <= fastest * 1.05}
     if interaction in paced:
         choice, why = interaction, "it is what the person did"
+    elif len(feasible) == 1:
+        choice, why = next(iter(paced)), "the only one that is"
     else:
         choice = max(paced, key=lambda s: paced[s].metrics["joint_limit_margin_min_rad"])
         why = "it keeps the largest joint-limit margin"

@@ -52,6 +52,7 @@ def test_a_door_slip_cannot_open_gets_rigid_and_says_why(comparison):
     assert not comparison.trajectories["slip"].feasible
     assert comparison.trajectories["slip"].infeasible_reason.startswith("the pull on the turning handle lies")
     assert comparison.recommended == "rigid" and comparison.reason.endswith("slip infeasible")
+    assert comparison.reason.startswith("feasible, the only one that is")  # not a margin it never weighed
     assert "slip: infeasible: the pull on the turning handle" in str(comparison)
 
 

@@ -171,18 +171,32 @@ class StillHandSweep:
     best: float          # rad, the centred grasp's largest angle between the pull and its finger travel
 
 
-def still_hand_sweep(t: np.ndarray, positions: np.ndarray, R_handle: np.ndarray, handle_axis: np.ndarray,
-                     grip: GripSettings) -> StillHandSweep | None:
-    """What a slip grasp (the hand still about the handle axis) meets, in any one frame: ``t`` (N,) s,
-    ``positions`` (N, 3) m the grasp point, ``R_handle`` (N, 3, 3) the handle's rotation,
-    ``handle_axis`` (3,); None where the handle never turns (a drawer, a wipe)."""
-    axis = unit(handle_axis)
-    turning = turning_samples(t, turn_about(R_handle, axis))
-    if not turning.any():
-        return None
-    pulls = unit(pull_forces(t, positions, grip.load_force_N, grip.handle_mass_kg)[turning])
-    finger = centred_finger_axis(pulls, axis)
-    return StillHandSweep(pulls, finger, pull_sweep(pulls, axis), float(line_angles(pulls, finger).max()))
+#: (task, grip, its sweep) of the last :func:`still_hand_sweep`: tasks are frozen, and one
+#: plan asks the same task's sweep once per placement's start search.
+_LAST_SWEEP: list = [None]
+
+
+def still_hand_sweep(task, grip: GripSettings) -> StillHandSweep | None:
+    """What a slip grasp (the hand still about the handle axis) meets along ``task`` (an
+    ``execute.task.Task``: ``t``, ``tool_position``, ``world_R_handle``, ``handle_axis``), in
+    the world frame; None where the handle never turns (a drawer, a wipe) or has no axis.
+
+    The angles do not depend on the frame, and every placement's start search asks for the
+    same task's (:func:`cone_ranked`), so the last task's answer is kept (:data:`_LAST_SWEEP`).
+    """
+    last = _LAST_SWEEP[0]
+    if last is not None and last[0] is task and last[1] == grip:
+        return last[2]
+    swept = None
+    if task.handle_axis is not None and len(task.t) >= 2:
+        axis = unit(task.handle_axis)
+        turning = turning_samples(task.t, turn_about(task.world_R_handle, axis))
+        if turning.any():
+            pulls = unit(pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)[turning])
+            finger = centred_finger_axis(pulls, axis)
+            swept = StillHandSweep(pulls, finger, pull_sweep(pulls, axis), float(line_angles(pulls, finger).max()))
+    _LAST_SWEEP[0] = (task, grip, swept)  # holds the task, so its identity is not reused while kept
+    return swept
 
 
 def still_hand_can_hold(task, grip: GripSettings, mu: float) -> bool:
@@ -192,17 +206,16 @@ def still_hand_can_hold(task, grip: GripSettings, mu: float) -> bool:
     where even the centred grasp has the pull beyond ``atan(mu)`` somewhere, every start and
     placement is refused by :class:`~execute.checks.pull_cone.PullConeCheck`.
     """
-    if task.handle_axis is None or len(task.t) < 2:
-        return True
-    swept = still_hand_sweep(task.t, task.tool_position, task.world_R_handle, task.handle_axis, grip)
+    swept = still_hand_sweep(task, grip)
     return swept is None or swept.best <= math.atan(mu)
 
 
-def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float) -> list:
-    """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``) ranked by the cone.
+def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float) -> list:
+    """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``, base frame) ranked by the cone,
+    for ``task`` seen from the base as ``btask`` (``execute.task.base_task``).
 
     A slip plan keeps the hand still, so the handle turns in it as the mechanism turns
-    (``btask.R_handle``). Where it does, each grasp's largest angle between the pull and
+    (``task.world_R_handle``). Where it does, each grasp's largest angle between the pull and
     its finger travel is what the grasp risks: first every grasp turned about the handle
     to the middle of the pull's sweep (:func:`centred`, in the family's order, repeats
     dropped), then the family by its largest angle (stable: ties keep the family's
@@ -212,13 +225,10 @@ def cone_ranked(grasps: list, btask, tool_finger_axis: np.ndarray, grip: GripSet
     the plan is refused by :class:`~execute.checks.pull_cone.PullConeCheck` whatever the
     grasp, and the other checks judge the grasps they judged before).
     """
-    if btask.handle_axis is None or len(btask.positions) < 2:
-        return grasps
-    swept = still_hand_sweep(np.r_[0.0, np.cumsum(btask.dt)], btask.positions, btask.R_handle,
-                             btask.handle_axis, grip)
+    swept = still_hand_sweep(task, grip)
     if swept is None or swept.best > math.atan(mu):
         return grasps
-    pulls, finger = swept.pulls, swept.finger
+    pulls, finger = swept.pulls @ btask.base_R_world.T, btask.base_R_world @ swept.finger
     centred_grasps, seen = [], set()
     for R, tool_axis in grasps:
         handle = R @ tool_axis

@@ -170,7 +170,7 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
     if strategy.name == "slip":  # the pull's line within atan(mu) of the finger travel first
         mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
-        grasps = cone_ranked(grasps, btask, arm.tool_finger_axis, settings.grip, mu)
+        grasps = cone_ranked(grasps, task, btask, arm.tool_finger_axis, settings.grip, mu)
     hand = _Hand(contact) if contact is not None else None
     index = first
     while index < len(grasps) and tried < settings.start_candidates:

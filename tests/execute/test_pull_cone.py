@@ -8,6 +8,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from execute.grip import GripSettings
 from execute.pull_cone import (
@@ -19,6 +20,7 @@ from execute.pull_cone import (
     pull_forces,
     pull_sweep,
     still_hand_can_hold,
+    still_hand_sweep,
     turn_about,
     turning_samples,
 )
@@ -142,15 +144,18 @@ def test_centred_turns_the_grasp_about_the_handle_onto_the_finger_line_by_the_le
         assert np.arccos(np.clip((np.trace(relative) - 1) / 2, -1, 1)) <= math.pi / 2 + 1e-9
 
 
-def _btask(degrees: float):
+def _tasks(degrees: float):
+    """A door's task and the same seen from a base at the world's origin (``base_task``'s fields)."""
     t, points, R_handle, _ = door(degrees, n=301)
-    return SimpleNamespace(positions=points, R_handle=R_handle, handle_axis=AXIS, dt=np.diff(t))
+    task = SimpleNamespace(t=t, tool_position=points, world_R_handle=R_handle, handle_axis=AXIS)
+    return task, SimpleNamespace(positions=points, R_handle=R_handle, handle_axis=AXIS, dt=np.diff(t),
+                                 base_R_world=np.eye(3))
 
 
 def test_cone_ranked_puts_the_centred_grasps_first_then_the_family_by_its_largest_angle():
-    btask = _btask(50.0)
+    task, btask = _tasks(50.0)
     grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    ranked = cone_ranked(grasps, btask, Y, GripSettings(), mu=0.58)
+    ranked = cone_ranked(grasps, task, btask, Y, GripSettings(), mu=0.58)
     t = np.r_[0.0, np.cumsum(btask.dt)]
     pulls = pull_forces(t, btask.positions, 10.0, 0.5)
     worst = [math.degrees(line_angles(pulls, R @ Y).max()) for R, _ in ranked]
@@ -164,19 +169,20 @@ def test_cone_ranked_puts_the_centred_grasps_first_then_the_family_by_its_larges
 
 def test_cone_ranked_leaves_a_task_whose_handle_does_not_turn_as_it_is():
     t = np.linspace(0.0, 4.0, 201)
-    btask = SimpleNamespace(positions=np.outer(t, [-0.05, 0, 0]), R_handle=np.tile(np.eye(3), (201, 1, 1)),
-                            handle_axis=Y, dt=np.diff(t))
+    task = SimpleNamespace(t=t, tool_position=np.outer(t, [-0.05, 0, 0]), world_R_handle=np.tile(np.eye(3), (201, 1, 1)),
+                           handle_axis=Y)
+    btask = SimpleNamespace(base_R_world=np.eye(3))
     grasps = grasp_family([Y], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    assert cone_ranked(grasps, btask, Y, GripSettings(), mu=0.58) is grasps
+    assert cone_ranked(grasps, task, btask, Y, GripSettings(), mu=0.58) is grasps
 
 
 @pytest.mark.parametrize("mu, centred_first", [(0.58, False), (1.0, True)])
 def test_cone_ranked_leaves_the_family_as_it_is_where_no_still_hand_keeps_the_cone(mu, centred_first):
     """A 70 deg door: its centred grasp has the pull 35 deg off, beyond atan(0.58) = 30.1 deg but
     within atan(1) = 45 deg."""
-    btask = _btask(70.0)
+    task, btask = _tasks(70.0)
     grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    ranked = cone_ranked(grasps, btask, Y, GripSettings(), mu=mu)
+    ranked = cone_ranked(grasps, task, btask, Y, GripSettings(), mu=mu)
     assert (ranked is not grasps) is centred_first
 
 
@@ -197,3 +203,29 @@ def test_a_still_hand_can_hold_a_handle_that_does_not_turn():
     task = SimpleNamespace(t=t, tool_position=np.outer(t, [0.05, 0.0, 0.0]),
                            world_R_handle=np.broadcast_to(np.eye(3), (101, 3, 3)), handle_axis=AXIS)
     assert still_hand_can_hold(task, GripSettings(), 0.01)
+
+
+def test_cone_ranked_from_a_turned_base_ranks_the_same_grasps_turned():
+    """The sweep is the world task's, kept once per task; a base turned by R sees every
+    ranked grasp turned by R^T, as a ranking of the base-frame task itself would."""
+    task, world = _tasks(50.0)
+    R = Rotation.from_rotvec([0.3, -0.5, 1.1]).as_matrix()   # world_R_base
+    turned = SimpleNamespace(base_R_world=R.T)
+    grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+    expected = cone_ranked(grasps, task, world, Y, GripSettings(), mu=0.58)
+    ranked = cone_ranked([(R.T @ G, axis) for G, axis in grasps], task, turned, Y, GripSettings(), mu=0.58)
+    assert len(ranked) == len(expected)
+    for (G, axis), (E, expected_axis) in zip(ranked, expected):
+        np.testing.assert_allclose(G, R.T @ E, atol=1e-9)
+        np.testing.assert_array_equal(axis, expected_axis)
+
+
+def test_the_sweep_is_kept_for_the_last_task_and_grip_only():
+    task, _ = _tasks(50.0)
+    first = still_hand_sweep(task, GripSettings())
+    assert still_hand_sweep(task, GripSettings()) is first                     # asked again: kept
+    heavier = still_hand_sweep(task, GripSettings(handle_mass_kg=5.0))         # another grip: computed
+    assert heavier is not first
+    again, _ = _tasks(50.0)
+    assert still_hand_sweep(again, GripSettings()) is not first                # another task: computed
+    assert still_hand_sweep(again, GripSettings()).best == pytest.approx(first.best, abs=1e-12)

@@ -70,46 +70,52 @@ def _unexplained(jacobian, load, motions):
     ``jacobian`` ``(N, k, d)``, ``load`` ``(N, d)``, ``motions`` a list of
     ``(N, d)`` motion directions (each joint of the model has its own
     friction: the door's hinge, the slip between pads and handle).
+
+    The reaction is the least-squares projection of the load onto the rows'
+    span, friction the projection of what is left onto the motions' parts
+    outside it: both at once by modified Gram-Schmidt over the rows, then
+    the motions, of every sample together (the vectors as columns of one
+    ``(d, columns, N)`` array, so that each step is a few operations on all
+    samples: numpy's stacked products and solves of 5x5 matrices cost two to
+    three times more). A row or motion left shorter than ``_NEGLIGIBLE`` by the
+    ones before it explains nothing.
     """
-    gram = jacobian @ np.swapaxes(jacobian, 1, 2)
-    diagonal = np.arange(gram.shape[1])
-    gram[:, diagonal, diagonal] += 1e-12
-    stacked = np.stack([load, *motions], axis=2)
-    multipliers = _solve(gram, jacobian @ stacked)
-    free = stacked - np.swapaxes(jacobian, 1, 2) @ multipliers
-    left = free[:, :, 0]
-    basis = []
-    for j in range(1, free.shape[2]):  # Gram–Schmidt over the allowed motions
-        direction = free[:, :, j]
-        for b in basis:
-            direction = direction - _row_dots(direction, b) * b
-        size = np.sqrt(_row_dots(direction, direction))
-        direction = np.where(size > 1e-9, direction / np.maximum(size, 1e-300), 0.0)
-        basis.append(direction)
-        left = left - _row_dots(left, direction) * direction
-    return left
+    n, k, d = jacobian.shape
+    vectors = np.empty((d, k + 1 + len(motions), n))
+    vectors[:, :k] = jacobian.transpose(2, 1, 0)
+    vectors[:, k] = load.T
+    for j, motion in enumerate(motions):
+        vectors[:, k + 1 + j] = motion.T
+    return _left_of(vectors, k)
 
 
-def _solve(gram, rhs):
-    """``np.linalg.solve(gram, rhs)`` for stacks of symmetric positive definite
-    ``gram`` ``(N, k, k)``: by the closed-form inverse for k <= 2 (the position
-    constraints of the bases: one LAPACK call per sample costs ten times more),
-    by LAPACK otherwise."""
-    k = gram.shape[1]
-    if k == 1:
-        return rhs / gram
-    if k == 2:
-        a, b, c = gram[:, 0, 0, None], gram[:, 0, 1, None], gram[:, 1, 1, None]
-        determinant = a * c - b * b  # > 0: positive definite (regularised)
-        first, second = rhs[:, 0], rhs[:, 1]
-        return np.stack([(c * first - b * second) / determinant, (a * second - b * first) / determinant], axis=1)
-    return np.linalg.solve(gram, rhs)
+def _left_of(vectors, k):
+    """``_unexplained`` of ``vectors`` ``(d, columns, N)``: ``k`` constraint rows, then
+    the load, then the motions, each a column (overwritten), ``(N, d)``."""
+    for i in range(k):  # each row taken out of the later rows, the load and the motions
+        direction = _unit_columns(vectors[:, i])
+        later = vectors[:, i + 1:]
+        later -= direction[:, None] * np.einsum("dn,dcn->cn", direction, later)
+    left = vectors[:, k]
+    for i in range(k + 1, vectors.shape[1]):  # each motion's part left, out of the load and the later motions
+        direction = _unit_columns(vectors[:, i])
+        left -= direction * np.einsum("dn,dn->n", direction, left)
+        if i + 1 < vectors.shape[1]:
+            later = vectors[:, i + 1:]
+            later -= direction[:, None] * np.einsum("dn,dcn->cn", direction, later)
+    return np.ascontiguousarray(left.T)
 
 
-def _row_dots(a, b):
-    """``(N, 1)`` dot products of the rows of ``a`` and ``b`` (a product with ones:
-    numpy's sum along a short axis costs several times more, einsum twice)."""
-    return ((a * b) @ np.ones(a.shape[1]))[:, None]
+#: A constraint row (of order one) or a motion (m/s) shorter than this after the
+#: ones before it are taken out spans nothing new: a padded zero row, a motion the
+#: constraint forbids.
+_NEGLIGIBLE = 1e-9
+
+
+def _unit_columns(vectors):
+    """``(d, N)`` columns scaled to unit length; zero where shorter than ``_NEGLIGIBLE``."""
+    size = np.sqrt(np.einsum("dn,dn->n", vectors, vectors))
+    return vectors * np.where(size > _NEGLIGIBLE, 1.0 / np.maximum(size, 1e-300), 0.0)
 
 
 def force_residual(model, r_star, force, velocity):
@@ -273,14 +279,14 @@ def add_moment_residuals(residuals, models, evaluation: Evaluation, length_m: fl
 def _batched_unexplained(jacobians: list, load, motions) -> list:
     """``_unexplained`` of one load and motions against each of several models'
     ``jacobians`` ``(N, k_i, d)``, in one batch: a model with fewer constraint rows
-    gets zero rows, which the regularised solve gives zero multipliers (their
-    block of the Gram matrix is 1e-12 I, apart from the others)."""
+    gets zero rows, which span nothing."""
     rows = max(jacobian.shape[1] for jacobian in jacobians)
     n, d = load.shape
-    padded = np.zeros((len(jacobians), n, rows, d))
-    for k, jacobian in enumerate(jacobians):
-        padded[k, :, :jacobian.shape[1]] = jacobian
     repeat = len(jacobians)
-    left = _unexplained(padded.reshape(-1, rows, d), np.tile(load, (repeat, 1)),
-                        [np.tile(motion, (repeat, 1)) for motion in motions])
+    vectors = np.zeros((d, rows + 1 + len(motions), repeat, n))
+    for k, jacobian in enumerate(jacobians):
+        vectors[:, :jacobian.shape[1], k] = jacobian.transpose(2, 1, 0)
+    for j, vector in enumerate([load, *motions]):
+        vectors[:, rows + j] = vector.T[:, None]
+    left = _left_of(vectors.reshape(d, rows + 1 + len(motions), repeat * n), rows)
     return list(left.reshape(repeat, n, d))

@@ -266,12 +266,26 @@ def test_forces_of_the_free_models_in_one_batch_are_each_models_own():
         np.testing.assert_allclose(out[key]["force"], alone / np.linalg.norm(samples.force, axis=1), rtol=1e-9)
 
 
-@pytest.mark.parametrize("k", [1, 2, 3])
-def test_the_small_solve_is_lapacks(k):
-    """evidence._solve's closed forms against np.linalg.solve, also with a zero (padded) row."""
-    rng = np.random.default_rng(k)
-    jacobian = rng.normal(size=(50, k, 3))
-    jacobian[:5, -1] = 0.0  # a padded row: regularised only
-    gram = jacobian @ np.swapaxes(jacobian, 1, 2) + 1e-12 * np.eye(k)
-    rhs = rng.normal(size=(50, k, 2))
-    np.testing.assert_allclose(evidence._solve(gram, rhs), np.linalg.solve(gram, rhs), rtol=1e-9, atol=1e-12)
+@pytest.mark.parametrize("k, d, m", [(1, 3, 1), (2, 6, 2), (3, 6, 2), (4, 6, 1)])
+def test_the_unexplained_part_is_the_projection_off_rows_and_motions(k, d, m):
+    """evidence._unexplained (Gram-Schmidt over all samples at once) against the
+    projection computed per sample by least squares: the load less its projection
+    onto the span of the constraint rows and of the motions' parts off them; a
+    padded zero row and a motion inside the rows' span add nothing."""
+    rng = np.random.default_rng(10 * k + d)
+    jacobian = rng.normal(size=(40, k, d))
+    jacobian[:5, -1] = 0.0  # a padded row
+    load = rng.normal(size=(40, d))
+    motions = [rng.normal(size=(40, d)) for _ in range(m)]
+    motions[-1][5:10] = 0.3 * jacobian[5:10, 0]  # inside the rows' span: no friction direction of its own
+    expected = np.empty_like(load)
+    for i in range(40):
+        span = np.column_stack([*jacobian[i][np.linalg.norm(jacobian[i], axis=1) > 0],
+                                *(m[i] for m in motions)])
+        basis = np.linalg.svd(span, full_matrices=False)[0][:, np.linalg.svd(span, compute_uv=False) > 1e-9]
+        expected[i] = load[i] - basis @ (basis.T @ load[i])
+    assert np.median(np.linalg.norm(expected, axis=1)) > 0.1  # something is left to compare
+    np.testing.assert_allclose(evidence._unexplained(jacobian, load, motions), expected, atol=1e-9)
+    batched = evidence._batched_unexplained([jacobian, jacobian[:, :1]], load, motions)
+    np.testing.assert_allclose(batched[0], expected, atol=1e-9)
+    np.testing.assert_allclose(batched[1], evidence._unexplained(jacobian[:, :1], load, motions), atol=1e-12)

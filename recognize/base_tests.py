@@ -58,11 +58,13 @@ the arc fit fails, the line's alone would hide an arc's curved ends.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from recognize.robust import percentile
+from slipkit.core import small_linalg
 from slipkit.core.rotations import row_norms, unwrapped
 
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
@@ -169,6 +171,18 @@ def hand_score(hand: dict | None, settings) -> float | None:
     return float(np.log10(max(settings.tracker_scale_tolerance, 1e-3) / distance))
 
 
+@functools.lru_cache(maxsize=64)
+def _breaks(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``two_lines_rss``'s breaks for ``n`` points (1 <= breaks < n, increasing), the
+    starts of the segments between them and the count of points before each break
+    and in all (read-only: shared by every recording of ``n`` rows)."""
+    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
+    arrays = (breaks, np.concatenate([[0], breaks]), np.concatenate([breaks, [n]]).astype(float))
+    for array in arrays:
+        array.flags.writeable = False
+    return arrays
+
+
 def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
     """Least squared distances (m^2) of ``r`` ``(N, 3)`` from two lines, one
     through the points before a break and one through those after, the break
@@ -180,16 +194,14 @@ def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
     r = np.take(r, np.argsort(r @ direction), axis=0)
     r = r - np.ones(n) @ r / n
     # Sums of the rows before each break: segment sums up to each break, accumulated.
-    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))  # 1 <= breaks < n, increasing
-    starts = np.concatenate([[0], breaks])
+    breaks, starts, count = _breaks(n)
     first = np.cumsum(np.add.reduceat(r, starts, axis=0), axis=0)  # (k + 1, 3): [0, b_1), ..., [0, n)
     second = np.cumsum(np.add.reduceat(np.einsum("ni,nj->nij", r, r).reshape(n, 9), starts, axis=0), axis=0)
-    count = np.concatenate([breaks, [n]]).astype(float)
     # Before each break (k of them), then after it: totals less the part before.
     c = np.concatenate([count[:-1], n - count[:-1]])[:, None, None]
     f = np.concatenate([first[:-1], first[-1] - first[:-1]])[:, :, None]
     s = np.concatenate([second[:-1], second[-1] - second[:-1]]).reshape(-1, 3, 3)
-    values = np.linalg.eigvalsh(s - f @ np.swapaxes(f, -1, -2) / c)
+    values = small_linalg.eigvalsh(s - f @ np.swapaxes(f, -1, -2) / c)
     rss = values[:, 0] + values[:, 1]  # the two smallest: the spread across each line
     k = len(breaks)
     return float(max((rss[:k] + rss[k:]).min(), 0.0))

@@ -10,6 +10,8 @@ arrays of a few hundred rows, where that cost is most of the time.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -55,6 +57,6 @@ def finite_rows(values: np.ndarray) -> np.ndarray:
     more on the thousand rows of a recording.
     """
     values = np.asarray(values, dtype=float)
-    flat = values.reshape(len(values), int(np.prod(values.shape[1:])))
+    flat = values.reshape(len(values), math.prod(values.shape[1:]))  # (np.prod of a tuple: 3 µs a call)
     with np.errstate(invalid="ignore"):  # inf - inf: a NaN sum, as it should be
         return np.isfinite(flat @ np.ones(flat.shape[1]))

@@ -18,6 +18,7 @@ from recognize.robust import median, percentile
 from slipkit.core.constraints import CONSTRAINTS
 from slipkit.core.demonstration import Demonstration
 from slipkit.core.result import Result
+from slipkit.core.rotations import unwrapped
 
 EVIDENCE_CHANNELS = ("position", "orientation", "force", "moment", "pads")
 
@@ -78,7 +79,7 @@ def _demonstration(base_part, samples, weights) -> Demonstration:
     rows = np.flatnonzero(samples.has_position)[weights > 0]
     coordinate = base_part.coordinate(base_part.closest_point(samples.position[rows]))
     if base_part.base == "axial":
-        coordinate = np.unwrap(coordinate)
+        coordinate = unwrapped(coordinate)
     start = None
     if samples.world_R_tong is not None and samples.has_pose.any():
         first = np.flatnonzero(samples.has_pose)[0]
@@ -92,8 +93,10 @@ def _friction(recording, mu_k):
     valid = mu_k[np.isfinite(mu_k)]
     grip = recording.grip_force[np.isfinite(recording.grip_force)]
     q25, q50, q75 = percentile(valid, [25.0, 50.0, 75.0])  # one partition for the three
-    return {"mu_k_median": float(q50), "mu_k_mean": float(valid.mean()),
-            "mu_k_std": float(valid.std()), "mu_k_q25": float(q25), "mu_k_q75": float(q75),
+    mean = float(valid.sum()) / valid.size  # np.mean and np.std, without their wrappers' cost
+    spread = valid - mean
+    return {"mu_k_median": float(q50), "mu_k_mean": mean,
+            "mu_k_std": float(np.sqrt(spread @ spread / valid.size)), "mu_k_q25": float(q25), "mu_k_q75": float(q75),
             "grip_force_median_N": median(grip) if grip.size else None,
             "samples": int(valid.size)}
 

@@ -7,6 +7,8 @@ loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -49,8 +51,16 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def row_norms(vectors: np.ndarray) -> np.ndarray:
     """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
     # A matrix-vector product sums the squares twice as fast as einsum on (N, 3).
-    norms: np.ndarray = np.sqrt(np.square(vectors) @ np.ones(vectors.shape[1]))
+    norms: np.ndarray = np.sqrt(np.square(vectors) @ _ones(vectors.shape[1]))
     return norms
+
+
+@functools.lru_cache(maxsize=16)
+def _ones(size: int) -> np.ndarray:
+    """A read-only vector of ``size`` ones (for sums as products), made once per size."""
+    ones = np.ones(size)
+    ones.flags.writeable = False
+    return ones
 
 
 def rotate_rows(world_R: np.ndarray, vector: np.ndarray) -> np.ndarray:
@@ -124,7 +134,8 @@ def skew_rows(vectors: np.ndarray) -> np.ndarray:
 def unit(vector: ArrayLike) -> np.ndarray:
     """``vector`` scaled to unit length (rows, for a 2-D array)."""
     array = np.asarray(vector, dtype=float)
-    scaled: np.ndarray = array / np.linalg.norm(array, axis=-1, keepdims=True)
+    # The norms as sums of squares by a product with ones: np.linalg.norm's wrapper costs more.
+    scaled: np.ndarray = array / np.sqrt(np.square(array) @ _ones(array.shape[-1]))[..., None]
     return scaled
 
 

@@ -25,9 +25,10 @@ try:  # numpy's own LAPACK gufuncs (numpy >= 2.0 names); np.linalg where they ar
 
     _SOLVE: Any = _gufuncs.solve1
     _EIGH: Any = _gufuncs.eigh_lo
+    _EIGVALSH: Any = _gufuncs.eigvalsh_lo
     _SVD: Any = _gufuncs.svd_f
 except (ImportError, AttributeError):  # pragma: no cover - numpy 1.x names its SVD gufuncs otherwise
-    _SOLVE = _EIGH = _SVD = None
+    _SOLVE = _EIGH = _EIGVALSH = _SVD = None
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -49,6 +50,17 @@ def eigh(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             return values, vectors
     values, vectors = np.linalg.eigh(a)
     return values, vectors
+
+
+def eigvalsh(a: np.ndarray) -> np.ndarray:
+    """``np.linalg.eigvalsh(a)`` (lower triangle, ascending) for small symmetric ``a``
+    ``(..., k, k)``, a stack of them too."""
+    if _EIGVALSH is not None:
+        with np.errstate(all="ignore"):
+            values: np.ndarray = _EIGVALSH(a, signature="d->d")
+        if math.isfinite(values.sum()):
+            return values
+    return np.linalg.eigvalsh(a)
 
 
 def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -176,7 +176,8 @@ def _breaks(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``two_lines_rss``'s breaks for ``n`` points (1 <= breaks < n, increasing), the
     starts of the segments between them and the count of points before each break
     and in all (read-only: shared by every recording of ``n`` rows)."""
-    breaks = np.unique(np.linspace(0.1 * n, 0.9 * n, 17).astype(int))
+    breaks = np.linspace(0.1 * n, 0.9 * n, 17).astype(int)  # increasing: each once (np.unique imports numpy.ma)
+    breaks = breaks[np.concatenate(([True], breaks[1:] != breaks[:-1]))]
     arrays = (breaks, np.concatenate([[0], breaks]), np.concatenate([breaks, [n]]).astype(float))
     for array in arrays:
         array.flags.writeable = False

@@ -41,8 +41,7 @@ class Samples:
 
     @classmethod
     def of(cls, recording) -> "Samples":
-        world_R_tong = None if recording.quaternion is None else matrices_from_quaternions(recording.quaternion)
-        return cls.build(recording.t, recording.position, world_R_tong, recording.force, recording.moment,
+        return cls.build(recording.t, recording.position, recording.world_R_tong, recording.force, recording.moment,
                          recording.quaternion)
 
     @classmethod

@@ -42,7 +42,9 @@ def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = N
     # samples whenever rounding puts a grid time a hair past its sample.
     after = np.clip(np.searchsorted(t_valid, grid), 1, len(t_valid) - 1)
     nearer_before = grid - t_valid[after - 1] < t_valid[after] - grid
-    return candidates[np.unique(np.where(nearer_before, after - 1, after))]
+    nearest = np.sort(np.where(nearer_before, after - 1, after))
+    # Each row once (np.unique without its cost, nor its import of numpy.ma in every process).
+    return candidates[nearest[np.concatenate(([True], nearest[1:] != nearest[:-1]))]]
 
 
 class QuadraticWindows:

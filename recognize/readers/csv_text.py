@@ -124,7 +124,7 @@ def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
         RecognizeError: empty text, no data rows, duplicate or missing columns,
             incomplete groups, a row of the wrong width, a cell that is not a number.
     """
-    if not text.strip():
+    if not text or text.isspace():  # (strip() would copy the whole text)
         raise RecognizeError(f"{name}: empty file", file=name)
     lines = text.splitlines()
     header = [column.strip() for column in lines[0].split(",")]

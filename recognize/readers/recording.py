@@ -34,6 +34,7 @@ Reading rules, beyond the contract:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -105,6 +106,13 @@ class Recording:
     wrench_source: str | None = None
     notes: tuple[str, ...] = ()
     up: np.ndarray | None = None
+
+    @cached_property
+    def world_R_tong(self) -> np.ndarray | None:
+        """(N, 3, 3) the tongs' rotations of ``quaternion`` (NaN rows where missing), or
+        None without orientation; the reader's own, which placed the grasp point, where
+        it made them (the recording is immutable: they are made once)."""
+        return None if self.quaternion is None else matrices_from_quaternions(self.quaternion)
 
     @property
     def mu_k(self) -> np.ndarray | None:
@@ -212,7 +220,7 @@ def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str
     notes = []
     position, quaternion, world_R_tong = _grasp_pose(columns, geometry, notes)
     _check_pose_count(position, quaternion, name)
-    return Recording(
+    recording = Recording(
         path=name,
         geometry=geometry,
         geometry_source=geometry_source,
@@ -222,6 +230,9 @@ def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str
         **_wrenches(columns, geometry, world_R_tong, notes),
         notes=tuple(notes),
     )
+    if world_R_tong is not None:  # made already for the grasp point: the cached property's value
+        recording.__dict__["world_R_tong"] = world_R_tong
+    return recording
 
 
 def recording_from_columns(

@@ -1,5 +1,6 @@
 """Tests of recognize.readers.recording: the recording CSV (contract §1) and in-memory columns."""
 
+import dataclasses
 import json
 import string
 from pathlib import Path
@@ -122,6 +123,20 @@ def test_grasp_point_in_world_matches_scipy(tmp_path):
         np.zeros(30), abs=1e-7
     )
     np.testing.assert_array_equal(recording.t, columns["t"])
+
+
+def test_the_rotations_are_the_quaternions_made_once(tmp_path):
+    """Recording.world_R_tong: scipy's matrices of the quaternions, the reader's (kept from
+    placing the grasp point), and made afresh for a copy with a field replaced."""
+    columns, rotation = pose_columns(30, seed=4)
+    recording = read_recording(write_csv(tmp_path / "pose.csv", columns))
+    np.testing.assert_allclose(recording.world_R_tong, rotation.as_matrix(), atol=1e-12)
+    assert recording.world_R_tong is recording.world_R_tong
+    copy = dataclasses.replace(recording, up=np.array([0.0, 0.0, 1.0]))
+    assert copy.world_R_tong is not recording.world_R_tong
+    np.testing.assert_allclose(copy.world_R_tong, rotation.as_matrix(), atol=1e-12)
+    without = dataclasses.replace(recording, quaternion=None)
+    assert without.world_R_tong is None
 
 
 def test_sign_flips_are_made_continuous(tmp_path):

@@ -213,12 +213,11 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None):
         J = offsets.jacobian(J)
         JtW = J.T * ww
         H, g = JtW @ J, JtW @ e
-        scale = np.diag(H).copy()
+        scale = np.diag(H.diagonal() + 1e-30)  # Marquardt's: each parameter damped by its own curvature
+        minus_g = -g
         accepted = False
         while damping < 1e8:
-            damped = H.copy()
-            damped.flat[::7] += damping * (scale + 1e-30)
-            step = small_linalg.solve(damped, -g)
+            step = small_linalg.solve(H + damping * scale, minus_g)
             if -(2.0 * (g @ step) + step @ H @ step) <= ROUNDING * cost:
                 # The linearised gain of this step (more damping only shrinks it) is
                 # within the cost's own rounding: no step can lower the cost measurably,

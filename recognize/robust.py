@@ -19,25 +19,36 @@ def robust_scale(residuals: np.ndarray, floor: float) -> float:
     """Normalised median absolute residual, never below ``floor`` (same unit)."""
     if residuals.size == 0:
         return floor
-    return max(1.4826 * median(np.abs(residuals)), floor)
+    # np.abs makes a copy of its own: partitioned in place, not copied again
+    return max(1.4826 * _median_in_place(np.abs(residuals)), floor)
 
 
 def median(values: np.ndarray) -> float:
     """The median of a 1-D array by one partition: what ``np.median`` gives,
     without its fixed cost of tens of microseconds (IRLS calls it every
     iteration of every fit)."""
+    return _median_in_place(values.copy())
+
+
+def _median_in_place(values: np.ndarray) -> float:
+    """``median`` of ``values``, which it partitions in place."""
     n = values.size
     middle = n // 2
     if n % 2:
-        return float(np.partition(values, middle)[middle])
-    low_high = np.partition(values, (middle - 1, middle))
-    return 0.5 * float(low_high[middle - 1] + low_high[middle])
+        values.partition(middle)
+        return float(values[middle])
+    values.partition((middle - 1, middle))
+    return 0.5 * float(values[middle - 1] + values[middle])
 
 
 def tukey_weights(residuals: np.ndarray, scale: float) -> np.ndarray:
     """Bisquare weights in [0, 1] for residuals measured against ``scale``."""
-    x = np.abs(residuals) / (TUKEY_C * scale)
-    return np.where(x < 1.0, (1.0 - x**2) ** 2, 0.0)
+    # (1 - x²)² inside |x| < 1, else 0 (NaN too): fmax(1 - x², 0)² is the same, in four operations.
+    x = residuals * (1.0 / (TUKEY_C * scale))
+    weights = 1.0 - x * x
+    np.fmax(weights, 0.0, out=weights)
+    weights *= weights
+    return weights
 
 
 def percentile(values: np.ndarray, q):

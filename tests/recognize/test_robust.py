@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.stats import norm
 
-from recognize.robust import TUKEY_C, percentile, robust_scale, tukey_weights
+from recognize.robust import TUKEY_C, median, percentile, robust_scale, tukey_weights
 
 
 def test_tukey_weights_closed_form():
@@ -57,3 +57,17 @@ def test_percentile_by_one_partition_is_numpys(n):
     for qs in ([98, 2], (1, 99, 50), np.array([25.0, 75.0])):
         np.testing.assert_allclose(percentile(values, qs), np.percentile(values, qs), atol=1e-15)
     assert np.all(values == np.random.default_rng(n).normal(size=n))  # the input is left as it was
+
+
+def test_tukey_weights_of_missing_or_infinite_residuals_are_zero():
+    weights = tukey_weights(np.array([np.nan, np.inf, -np.inf, 0.0]), 0.002)
+    np.testing.assert_array_equal(weights, [0.0, 0.0, 0.0, 1.0])
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 10])
+def test_median_and_scale_are_numpys_and_leave_the_input_alone(n):
+    values = np.random.default_rng(n).normal(size=n)
+    kept = values.copy()
+    assert median(values) == np.median(values)
+    assert robust_scale(values, 0.0) == pytest.approx(1.4826 * np.median(np.abs(values)), rel=1e-15)
+    np.testing.assert_array_equal(values, kept)

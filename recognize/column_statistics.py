@@ -23,14 +23,21 @@ def _columns_as_rows(values: np.ndarray) -> np.ndarray:
 
 def column_medians(values: np.ndarray) -> np.ndarray:
     """``(d,)`` median of each column of ``values`` ``(N, d)``, ``N >= 1``."""
-    n = len(values)
+    # A copy always (ascontiguousarray would give an (N, 1) column's own memory back).
+    return row_medians_in_place(np.array(np.asarray(values, dtype=float).T, order="C"))
+
+
+def row_medians_in_place(rows: np.ndarray) -> np.ndarray:
+    """``(d,)`` median of each row of ``rows`` ``(d, N)``, ``N >= 1``, which it
+    partitions in place."""
+    n = rows.shape[1]
     middle = n // 2
-    parted = np.partition(_columns_as_rows(values), middle, axis=1)
+    rows.partition(middle, axis=1)
     if n % 2:
-        return parted[:, middle]
+        return rows[:, middle]
     # The other middle one is the largest of those the partition put below: numpy's
     # partition at two places along the rows of a 2-D array costs several times one.
-    return 0.5 * (parted[:, :middle].max(axis=1) + parted[:, middle])
+    return 0.5 * (rows[:, :middle].max(axis=1) + rows[:, middle])
 
 
 def column_percentiles(values: np.ndarray, qs) -> np.ndarray:

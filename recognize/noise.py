@@ -13,11 +13,12 @@ and to glitches.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from recognize.column_statistics import column_medians, finite_rows
+from recognize.column_statistics import column_medians, finite_rows, row_medians_in_place
 from recognize.robust import median
 from recognize.settings import Settings
 from slipkit.core.rotations import angle_between, row_norms
@@ -95,9 +96,7 @@ def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> f
         gapped = _gapped_third_difference_sigma(values, valid, t)
         if gapped is not None or window_ok.sum() < 4:
             return gapped
-    third = values[3:] - 3.0 * values[2:-1] + 3.0 * values[1:-2] - values[:-3]
-    mad = column_medians(np.abs(third[window_ok]))
-    return float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
+    return _rms((1.4826 / THIRD_DIFFERENCE_GAIN) * _third_difference_mads([values], window_ok))
 
 
 def third_difference_sigmas(signals, t: np.ndarray | None = None) -> list:
@@ -112,12 +111,31 @@ def third_difference_sigmas(signals, t: np.ndarray | None = None) -> list:
     window_ok = rows[:-3] & rows[1:-2] & rows[2:-1] & rows[3:]
     if window_ok.sum() < MIN_NOISE_WINDOWS:
         return [None if values is None else third_difference_sigma(values, t) for values in signals]
-    values = np.concatenate(present, axis=1)
-    third = values[3:] - 3.0 * values[2:-1] + 3.0 * values[1:-2] - values[:-3]
-    scaled = (1.4826 / THIRD_DIFFERENCE_GAIN) * column_medians(np.abs(third[window_ok]))
-    ends = np.cumsum([part.shape[1] for part in present])
-    sigmas = iter([float(np.sqrt(np.mean(axes**2))) for axes in np.split(scaled, ends[:-1])])
+    scaled = ((1.4826 / THIRD_DIFFERENCE_GAIN) * _third_difference_mads(present, window_ok)).tolist()
+    ends = np.cumsum([0] + [part.shape[1] for part in present]).tolist()
+    sigmas = iter([_rms(scaled[first:last]) for first, last in zip(ends[:-1], ends[1:])])
     return [None if values is None else next(sigmas) for values in signals]
+
+
+def _third_difference_mads(signals: list, window_ok: np.ndarray) -> np.ndarray:
+    """Median absolute third difference of each column of the ``(N, d_i)``
+    ``signals``, over the windows ``window_ok`` ``(N - 3,)``, all columns in one
+    ``(sum d_i, N)`` array: each column contiguous, so that the differences and
+    the partition run along rows (a partition down a row-major column costs
+    several times the copy)."""
+    columns = np.concatenate([values.T for values in signals], axis=0)
+    third = columns[:, 3:] - 3.0 * columns[:, 2:-1]
+    third += 3.0 * columns[:, 1:-2]
+    third -= columns[:, :-3]
+    np.abs(third, out=third)
+    if not window_ok.all():  # (a recording without dropouts: every window, no copy)
+        third = third[:, window_ok]
+    return row_medians_in_place(third)
+
+
+def _rms(values) -> float:
+    """Root mean square of a few floats (the per-axis sigmas of one signal)."""
+    return math.sqrt(sum(value * value for value in values) / len(values))
 
 
 def _gapped_third_difference_sigma(values, valid, t) -> float | None:

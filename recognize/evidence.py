@@ -44,8 +44,10 @@ def window_indices(t: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarr
     """For each sample, the first and last sample within ±window/2 of it."""
     lower = np.searchsorted(t, t - 0.5 * window_s, side="left")
     upper = np.searchsorted(t, t + 0.5 * window_s, side="right") - 1
-    lower = np.minimum(lower, np.arange(len(t)) - 1).clip(0)
-    upper = np.maximum(upper, np.arange(len(t)) + 1).clip(max=len(t) - 1)
+    rows = np.arange(len(t))
+    # (np.maximum and np.minimum: ndarray.clip's wrapper costs several times either)
+    lower = np.maximum(np.minimum(lower, rows - 1), 0)
+    upper = np.minimum(np.maximum(upper, rows + 1), len(t) - 1)
     return lower, upper
 
 
@@ -269,11 +271,21 @@ def add_moment_residuals(residuals, models, evaluation: Evaluation, length_m: fl
     if use.size == 0:
         return
     samples, motion, at_pose = evaluation.samples, evaluation.motion, evaluation.wrench_among_poses
-    jacobians = [_wrench_jacobian(models[key], *(pose[at_pose] for pose in poses[key]), length_m) for key in models]
-    wrench, translation, rotation = _wrench_motions(samples.force[use], samples.moment[use], motion.velocity[use],
-                                                    motion.omega[use], length_m)
-    for key, left in zip(models, _batched_unexplained(jacobians, wrench, [translation, rotation])):
-        residuals[key]["moment"][use] = row_norms(left[:, 3:] * length_m)
+    blocks = [models[key].jacobians(*(pose[at_pose] for pose in poses[key])) for key in models]  # (Φ_r, Φ_π) each
+    rows, n, repeat = max(phi_r.shape[1] for phi_r, _ in blocks), use.size, len(blocks)
+    # The columns of _left_of written in place: [Φ_r, Φ_π / length] rows of each model (zero
+    # rows below a model's own), the wrench [f, n / length], the motions [v, 0] and [0, ω length].
+    vectors = np.zeros((6, rows + 3, repeat, n))
+    for k, (phi_r, phi_pi) in enumerate(blocks):
+        vectors[:3, :phi_r.shape[1], k] = phi_r.transpose(2, 1, 0)
+        vectors[3:, :phi_pi.shape[1], k] = phi_pi.transpose(2, 1, 0) * (1.0 / length_m)
+    vectors[:3, rows] = samples.force[use].T[:, None]
+    vectors[3:, rows] = (samples.moment[use] * (1.0 / length_m)).T[:, None]
+    vectors[:3, rows + 1] = motion.velocity[use].T[:, None]
+    vectors[3:, rows + 2] = (motion.omega[use] * length_m).T[:, None]
+    left = _left_of(vectors.reshape(6, rows + 3, repeat * n), rows).reshape(repeat, n, 6)
+    for key, moment_left in zip(models, left[:, :, 3:]):
+        residuals[key]["moment"][use] = row_norms(moment_left) * length_m
 
 
 def _batched_unexplained(jacobians: list, load, motions) -> list:

@@ -41,6 +41,9 @@ from slipkit.core.rotations import (
 # weights otherwise dither at 1e-3 for all ten iterations.
 WEIGHTS_CONVERGED = 1e-2
 
+_IDENTITY = np.eye(3)  # made once: np.eye costs more than the 3x3 arithmetic it serves
+_IDENTITY.flags.writeable = False
+
 def _irls(refit, residual, weights, floor, iterations):
     """Alternate ``part = refit(w)`` and ``w = tukey(residual(part))``.
 
@@ -238,7 +241,7 @@ def _pivot(weighted_sums, tong_axis):
     E = orthonormal_frame(tong_axis)[:2]  # rows e1, e2
     UV = E @ S.T  # rows u, v
     p = E @ P
-    normal = (total + 1e-12) * np.eye(3) - UV.T @ UV / total
+    normal = (total + 1e-12) * _IDENTITY - UV.T @ UV / total
     centre = small_linalg.solve(normal, first - UV.T @ p / total)
     return centre, ((UV @ centre - p) / total) @ E
 

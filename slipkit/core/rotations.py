@@ -14,6 +14,10 @@ from numpy.typing import ArrayLike
 
 from slipkit.core import small_linalg
 
+#: The 3x3 identity, made once (np.eye costs a microsecond or two a call in the inner loops); read-only.
+_IDENTITY = np.eye(3)
+_IDENTITY.flags.writeable = False
+
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
     """Rotation matrices ``a_R_b`` ``(..., 3, 3)`` of unit quaternions ``a_q_b``
@@ -108,7 +112,7 @@ def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     K = skew(axis)
     sine = np.sin(angles)[:, None, None]
     versine = (1.0 - np.cos(angles))[:, None, None]
-    world_R_turned: np.ndarray = np.eye(3) + sine * K + versine * (K @ K)
+    world_R_turned: np.ndarray = _IDENTITY + sine * K + versine * (K @ K)
     return world_R_turned
 
 
@@ -143,7 +147,7 @@ def perpendicular(direction: ArrayLike) -> np.ndarray:
     """A unit vector perpendicular to ``direction``: ``direction x helper``
     normalised, with ``helper`` the world axis least aligned with it."""
     along = unit(direction)
-    helper = np.eye(3)[int(np.argmin(np.abs(along)))]
+    helper = _IDENTITY[int(np.argmin(np.abs(along)))]
     return unit(cross(along, helper))
 
 
@@ -186,7 +190,7 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
     cosine = np.minimum(np.maximum(from_vectors @ to_vector, -1.0), 1.0)
     to_R_from: np.ndarray = skew_rows(normal)
     to_R_from += normal[:, :, None] * (normal / (1.0 + np.maximum(cosine, -ALIGN_ALGEBRAIC_MIN_COSINE))[:, None])[:, None, :]
-    to_R_from += cosine[:, None, None] * np.eye(3)
+    to_R_from += cosine[:, None, None] * _IDENTITY
     wide = cosine < -ALIGN_ALGEBRAIC_MIN_COSINE
     if wide.any():
         to_R_from[wide] = _align_by_angle(normal[wide], cosine[wide], to_vector)
@@ -205,7 +209,7 @@ def _align_by_angle(normal: np.ndarray, cosine: np.ndarray, to_vector: np.ndarra
     K = skew_rows(axes)
     s = np.sin(angles)[:, None, None]
     v = (1.0 - np.cos(angles))[:, None, None]
-    to_R_from: np.ndarray = np.eye(3) + s * K + v * (K @ K)
+    to_R_from: np.ndarray = _IDENTITY + s * K + v * (K @ K)
     return to_R_from
 
 

@@ -54,13 +54,27 @@ def tukey_weights(residuals: np.ndarray, scale: float) -> np.ndarray:
 def percentile(values: np.ndarray, q):
     """``np.percentile`` of a 1-D array (linear interpolation) by one
     partition, for a percentile ``q`` or a sequence of them."""
-    single = isinstance(q, (int, float, np.number))
-    qs = [float(q)] if single else [float(x) for x in q]
+    if isinstance(q, (int, float, np.number)):  # one: the two order statistics around it
+        last = values.size - 1
+        position = float(q) / 100.0 * last
+        low = math.floor(position)
+        high = min(low + 1, last)
+        part = np.partition(values, (low, high) if high != low else low)
+        below = part.item(low)
+        return below + (position - low) * (part.item(high) - below)
+    return np.array(_percentiles(values, [float(x) for x in q]))
+
+
+def _percentiles(values: np.ndarray, qs) -> list:
+    """``percentile`` of ``values`` at each of ``qs`` (0 to 100), as floats."""
     last = values.size - 1
     positions = [x / 100.0 * last for x in qs]
     lows = [math.floor(position) for position in positions]
-    kth = sorted({k for low in lows for k in (low, min(low + 1, last))})
-    part = np.partition(values, kth)
-    at = {k: part.item(k) for k in kth}
-    result = [at[low] + (position - low) * (at[min(low + 1, last)] - at[low]) for low, position in zip(lows, positions)]
-    return result[0] if single else np.array(result)
+    highs = [min(low + 1, last) for low in lows]
+    kth = sorted({*lows, *highs})
+    part = np.partition(values, kth if len(kth) > 1 else kth[0])
+    result = []
+    for position, low, high in zip(positions, lows, highs):
+        below = part.item(low)
+        result.append(below + (position - low) * (part.item(high) - below))
+    return result

@@ -92,10 +92,15 @@ class QuadraticWindows:
         average), NaN where the row itself is not valid."""
         valid, at, enough = self.valid, self.at, self.enough
         # np.take and a stacked matrix product: the same sums as fancy indexing and
-        # einsum, in half their time on windows of tens of samples.
-        x = np.take(np.where(valid[:, None], values, 0.0), self.index, axis=0)
+        # einsum, in half their time on windows of tens of samples. (Where every row is
+        # valid and every window full, as in most recordings, no masking is needed.)
+        every_row = bool(valid.all())
+        x = np.take(values if every_row else np.where(valid[:, None], values, 0.0), self.index, axis=0)
+        weighted = (self.kernel[:, None, :] @ x)[:, 0, :]
+        if every_row and enough.all():
+            return weighted, self.gain.copy()
         smoothed = np.where(valid[at, None], values[at], np.nan)
-        smoothed[enough] = (self.kernel[:, None, :] @ x)[enough, 0, :]
+        smoothed[enough] = weighted[enough]
         smoothed[~valid[at]] = np.nan
         return smoothed, self.gain.copy()
 

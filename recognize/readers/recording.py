@@ -144,13 +144,16 @@ def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
     # and squares of ones too small to matter make a norm below MIN_QUATERNION_NORM anyway.
     norm = np.sqrt(np.einsum("ij,ij->i", quaternion, quaternion))
     valid = norm >= MIN_QUATERNION_NORM  # False for NaN rows too
-    unit = quaternion / np.where(valid, norm, 1.0)[:, None]
-    result = np.full_like(quaternion, np.nan)
-    kept = unit[valid]
+    every = bool(valid.all())  # (most recordings: no rows to pick and put back)
+    unit = quaternion / (norm if every else np.where(valid, norm, 1.0))[:, None]
+    kept = unit if every else unit[valid]
     if len(kept) > 1:
         flips = np.einsum("ij,ij->i", kept[1:], kept[:-1]) < 0.0
         signs = np.cumprod(np.where(flips, -1.0, 1.0))
         kept[1:] *= signs[:, None]
+    if every:
+        return kept
+    result = np.full_like(quaternion, np.nan)
     result[valid] = kept
     return result
 

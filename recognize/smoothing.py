@@ -60,10 +60,10 @@ class QuadraticWindows:
         # Window sums taken directly about each sample's own time: sums accumulated
         # over the whole recording and re-centred lose the quadratic to rounding
         # in recordings of a minute or more.
-        width = int(np.max(upper - lower, initial=0)) + 1
+        width = int((upper - lower).max()) + 1 if len(at) else 1
         index = lower[:, None] + np.arange(width)
-        weight = np.where(index <= upper[:, None], valid[np.minimum(index, len(t) - 1)], False).astype(float)
         self.index = np.minimum(index, len(t) - 1)
+        weight = np.where(index <= upper[:, None], valid[self.index], False).astype(float)
         tau = t[self.index] - t[at][:, None]
         # Window moments Σ w (t - t_i)^k, k = 0..4 (and k = 0..2 against the values).
         # Powers by repeated products: libm's pow costs tens of times more.
@@ -83,7 +83,7 @@ class QuadraticWindows:
         # The centre value row0 · b, with b_k = Σ w tau^k x, is one weighted sum of the
         # window's values: its kernel, taken once for every channel smoothed with it.
         self.kernel = row0[:, None] * weight + (c01 / d)[:, None] * weighted[1] + (c02 / d)[:, None] * weighted[2]
-        self.gain = np.where(self.enough, np.sqrt(np.clip(row0, 0.0, 1.0)), 1.0)
+        self.gain = np.where(self.enough, np.sqrt(np.minimum(np.maximum(row0, 0.0), 1.0)), 1.0)  # (no clip's wrapper)
         self.valid, self.at = valid, at
 
     def smooth(self, values: np.ndarray):

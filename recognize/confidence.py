@@ -58,7 +58,7 @@ def runner_up_probability(margin: float, curve: tuple[float, float]) -> float:
     """P(the runner-up is right) for a decision won by ``margin`` (log10) on
     the calibrated ``curve`` = (offset, slope)."""
     offset, slope = curve
-    return float(1.0 / (1.0 + 10.0 ** np.clip(offset + slope * margin, -300.0, 300.0)))
+    return float(1.0 / (1.0 + 10.0 ** min(max(float(offset + slope * margin), -300.0), 300.0)))
 
 
 def base_runner_up_risk(base_decision) -> tuple[float, str]:

@@ -71,8 +71,9 @@ class Samples:
         ``lag_s`` later (a lagging tracker's, aligned to the positions)."""
         rows = self.has_pose
         q = self.quaternion.copy()
-        times = np.clip(self.t[rows] + lag_s, self.t[rows][0], self.t[rows][-1])
-        q[rows] = unit(np.column_stack([np.interp(times, self.t[rows], q[rows, k]) for k in range(4)]))
+        t = self.t[rows]
+        times = np.minimum(np.maximum(t + lag_s, t[0]), t[-1])
+        q[rows] = unit(np.column_stack([np.interp(times, t, q[rows, k]) for k in range(4)]))
         return Samples.build(self.t, self.position, matrices_from_quaternions(q), self.force, self.moment, q)
 
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["Samples", dict[str, float]]:

@@ -40,7 +40,7 @@ def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = N
     grid = np.arange(t_valid[0], t_valid[-1] + 0.5 * step, step)
     # The sample nearest each grid time: the first one at or after it would skip
     # samples whenever rounding puts a grid time a hair past its sample.
-    after = np.clip(np.searchsorted(t_valid, grid), 1, len(t_valid) - 1)
+    after = np.minimum(np.maximum(np.searchsorted(t_valid, grid), 1), len(t_valid) - 1)
     nearer_before = grid - t_valid[after - 1] < t_valid[after] - grid
     nearest = np.sort(np.where(nearer_before, after - 1, after))
     # Each row once (np.unique without its cost, nor its import of numpy.ma in every process).

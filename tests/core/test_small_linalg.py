@@ -22,6 +22,13 @@ def test_solve_eigh_svd_are_numpys(n):
     np.testing.assert_allclose(u.T @ u, np.eye(n), atol=1e-12)
 
 
+@pytest.mark.parametrize("shape", [(3, 3), (34, 3, 3), (5, 4, 4)])
+def test_eigvalsh_is_numpys_on_one_matrix_or_a_stack(shape):
+    a = np.random.default_rng(len(shape)).normal(size=shape)
+    symmetric = a @ np.swapaxes(a, -1, -2)
+    np.testing.assert_allclose(small_linalg.eigvalsh(symmetric), np.linalg.eigvalsh(symmetric), rtol=1e-12, atol=1e-12)
+
+
 def test_a_singular_system_raises_numpys_error():
     with pytest.raises(np.linalg.LinAlgError):
         small_linalg.solve(np.ones((3, 3)), np.ones(3))
@@ -40,10 +47,12 @@ def test_without_numpys_gufuncs_np_linalg_answers(monkeypatch):
     rng = np.random.default_rng(11)
     a = rng.normal(size=(3, 3))
     expected = small_linalg.solve(a, np.ones(3)), small_linalg.svd(a)[1], small_linalg.eigh(a @ a.T)[0]
-    for name in ("_SOLVE", "_EIGH", "_SVD"):
+    expected += (small_linalg.eigvalsh(a @ a.T),)
+    for name in ("_SOLVE", "_EIGH", "_EIGVALSH", "_SVD"):
         monkeypatch.setattr(small_linalg, name, None)
     np.testing.assert_allclose(small_linalg.solve(a, np.ones(3)), expected[0], rtol=1e-12)
     np.testing.assert_allclose(small_linalg.svd(a)[1], expected[1], rtol=1e-12)
     np.testing.assert_allclose(small_linalg.eigh(a @ a.T)[0], expected[2], rtol=1e-12)
+    np.testing.assert_allclose(small_linalg.eigvalsh(a @ a.T), expected[3], rtol=1e-12)
     with pytest.raises(np.linalg.LinAlgError):
         small_linalg.solve(np.ones((3, 3)), np.ones(3))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from recognize.column_statistics import column_medians, column_percentiles, finite_rows
+from recognize.column_statistics import column_medians, column_percentiles, finite_rows, row_medians_in_place
 
 
 @pytest.mark.parametrize("rows", [1, 2, 3, 10, 11, 500, 501])
@@ -39,3 +39,14 @@ def test_finite_rows_are_the_rows_without_nan_or_infinity():
     np.testing.assert_array_equal(finite_rows(flat), expected)
     np.testing.assert_array_equal(finite_rows(flat[::2, 1:4]), np.all(np.isfinite(flat[::2, 1:4]), axis=1))
     assert finite_rows(np.zeros((0, 3))).shape == (0,)
+
+
+@pytest.mark.parametrize("shape", [(1, 7), (4, 10), (9, 1001)])
+def test_row_medians_are_numpys_and_column_medians_leave_their_input_alone(shape):
+    rows = np.random.default_rng(shape[1]).normal(size=shape)
+    expected = np.median(rows, axis=1)
+    column = rows[:1].T.copy()  # (N, 1): its transpose is contiguous already, so it must be copied
+    kept = column.copy()
+    np.testing.assert_array_equal(column_medians(column), np.median(kept, axis=0))
+    np.testing.assert_array_equal(column, kept)
+    np.testing.assert_array_equal(row_medians_in_place(rows), expected)

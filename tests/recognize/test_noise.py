@@ -171,3 +171,19 @@ def test_sigmas_of_signals_valid_together_are_each_ones_own():
             if values is not None:
                 assert sigma == pytest.approx(third_difference_sigma(values, t), rel=1e-12)
     assert third_difference_sigmas([signals[0]], t)[0] == pytest.approx(1e-3, rel=0.15)
+
+
+@pytest.mark.parametrize("gaps", [[], [10, 11, 300]])
+def test_third_difference_sigma_is_the_mad_of_numpys_third_differences(gaps):
+    """Against np.diff(n=3) and np.median over the windows of four valid rows: the
+    per-axis MAD over sqrt(20), as a root mean square over the axes."""
+    rng = np.random.default_rng(8)
+    t = np.arange(500) * 0.005
+    values = np.column_stack([np.sin(t), t**2, np.cos(2 * t)]) + rng.normal(0, [1e-3, 2e-3, 5e-4], (500, 3))
+    values[gaps] = np.nan
+    third = np.diff(values, n=3, axis=0)
+    windows = np.all(np.isfinite(third), axis=1)
+    mad = np.median(np.abs(third[windows]), axis=0)
+    expected = np.sqrt(np.mean((1.4826 * mad / np.sqrt(20.0)) ** 2))
+    assert third_difference_sigma(values, t) == pytest.approx(expected, rel=1e-9)
+    assert third_difference_sigmas([values, None], t)[0] == pytest.approx(expected, rel=1e-9)

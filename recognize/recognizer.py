@@ -44,7 +44,7 @@ class Recognition:
     t: np.ndarray = field(repr=False)
 
 
-def _rigid_axial(arc, r, A, weights, noise, levels, settings, pivot=None):
+def _rigid_axial(arc, poses, weights, noise, levels, settings, pivot=None):
     """The rigid axial model of the chosen arc, and its IRLS iterations.
 
     Tongs and door as one body are first fitted from pose alone (the pivot
@@ -61,18 +61,17 @@ def _rigid_axial(arc, r, A, weights, noise, levels, settings, pivot=None):
     hinge, which ``_interaction_counts`` counts as missing every pose.
     ``pivot``: that fit already made (``_hand``, on the same poses before the
     tracker's scale was taken out, which turns them about the hinge only).
+    ``poses``: the samples with pose (``turning.rigid_hinge`` asks whether
+    their orientation is the tongs' own).
     """
+    r, A = poses.position, poses.world_R_tong
     if pivot is None:
         pivot = fitting.fit_rigid_axial(r, A, weights, max(noise.position_m, 1e-5), levels.orientation_rad,
                                         settings.irls_iterations)
     pivot, _, iterations = pivot
     if _another_hinge(pivot.arc, arc, settings):
         return ConstraintModel(pivot.arc, "rigid", pivot), iterations
-    # The same hinge, about the axis the tongs' rotation gives: a path of a few
-    # tens of degrees with wobble tilts the arc's plane by degrees, the tongs'
-    # rotation tilts it by less than one; the circle is refitted about it.
-    axis = pivot.arc.axis if pivot.arc.axis @ arc.axis >= 0 else -pivot.arc.axis
-    hinge = fitting.arc_about(r, weights, axis)
+    hinge = turning.rigid_hinge(pivot, arc, poses, weights)
     if _another_hinge(hinge, arc, settings):
         hinge = arc
     door = fitting.door_orientation(hinge, r, A, weights, levels.position_m, levels.orientation_rad)
@@ -112,7 +111,7 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
     models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
-        parts["axial"], samples.position[pose_rows], A, wq, noise, levels, settings, pivot)
+        parts["axial"], samples.subset(pose_rows), wq, noise, levels, settings, pivot)
     door = models["axial/rigid"].orientation_part
     special = fitting.slips_holding(fixed, door if isinstance(door, RigidAxial) else None)
     slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it, special)

@@ -19,7 +19,7 @@ from recognize import fitting, tracker
 from recognize.noise import ErrorLevels
 from recognize.robust import median, percentile
 from recognize.samples import Samples
-from slipkit.core.rotations import angle_between, chordal_mean, unwrapped
+from slipkit.core.rotations import angle_between, chordal_mean, rotate_rows, unwrapped
 
 # A door from pose may leave the grasp point this many times the squared distance
 # of the arc from positions alone (the arc minimises that distance, the door from
@@ -27,6 +27,12 @@ from slipkit.core.rotations import angle_between, chordal_mean, unwrapped
 # left of a tracker's lag add to a hinge's one circle, while a hand slipping by a
 # fifth of the door's turn implies an imaginary door whose curvature the path refuses.
 POSE_DOOR_RSS_RATIO = 1.5
+# The most the instrumented tongs' rotation may leave one axis (RMS, deg) for a rigid
+# door's hinge to come from their pose (``rigid_hinge``): the realistic sets' tongs
+# (0.3 deg of noise per axis, smoothed over 0.2 s, a grasp creeping by 0-1 deg) keep
+# within 0.09-0.15 deg, the hard envelope's (up to 1 deg of noise, 2-4 deg of creep)
+# leave it by 0.25-1 deg, and there the path's clean curvature pins the radius better.
+PIVOT_MAX_OFF_AXIS_DEG = 0.2
 
 
 def turn(samples) -> float:
@@ -99,6 +105,63 @@ def hand(samples, arc, noise, levels, settings):
     if measured is None:
         return None
     return {**measured, "radius_m": float(hinge.radius), "hinge": hinge, "pivot": pivot, "on_arc": lagged}
+
+
+def tongs_own_orientation(samples) -> bool:
+    """Whether the orientation is the instrumented tongs' own: the recording
+    carries the pads' (or the net) wrench, so its pose is the tongs' rigid
+    body, tracked with the pads' frame. Such an orientation turns exactly as
+    the tongs do (noise and the grasp's own drift apart); a marker seen by a
+    camera (pose only) may report its rotation scaled by a few percent
+    (``recognize.tracker``), which would scale a door's radius with it."""
+    return bool(samples.has_wrench.any())
+
+
+def rigid_hinge(pivot, arc, poses, weights):
+    """The rigid door's hinge (a circle): the one tongs and door as one body
+    imply (``pivot``, a ``RigidAxial`` from ``fitting.fit_rigid_axial``) where
+    the orientation is the tongs' own and turns about one axis; otherwise the
+    circle closest to the positions about the axis the tongs' rotation gives.
+
+    The physics: a hand that holds the handle rigidly turns with the door, so
+    the tongs' rotation measures the door's angle directly, and the pivot
+    least squares (paper eq. 1) pins the centre by the chords between poses.
+    The positions alone pin it by the path's curvature, which a slow wobble
+    of the hand bends (a bow of the wobble's size on the sagitta
+    ``R (1 - cos(Δ/2))``, and a slow wobble does not average out): on rigid
+    doors with 1-3 mm of it (``random_scenario(realistic=True)``, seeds
+    7000-7059) the circle from positions about the pivot's axis is 3.8 mm from
+    the true centre in the median and 13 mm at the 90th percentile, and the
+    door's angle about it (the rigid hand's turn in a plan) 0.54 deg off in
+    the median, above 1 deg on 19 of 60; the pivot's hinge 2.0 and 6.0 mm,
+    0.21 deg, above 1 deg on 2.
+
+    The tongs' angle is the door's only where nothing else turns them. A
+    camera's marker may report its rotation scaled by a few percent
+    (``recognize.tracker``), which scales the pivot's radius by as much: only
+    the instrumented tongs' orientation (with their pads) is taken. Noise and
+    a grasp that creeps in the hand turn the tongs off the hinge's one axis:
+    the pivot is used while their RMS angle off it (``off_axis_rms``) stays
+    within ``PIVOT_MAX_OFF_AXIS_DEG``. (A creep that follows the door's own
+    progress composes with the door's turn into a turn about one tilted axis
+    and does not show: a creep of D over a swing Δ then scales the radius by D/Δ.)
+    ``poses``: the samples with pose; ``weights``: theirs."""
+    axis = pivot.arc.axis if pivot.arc.axis @ arc.axis >= 0 else -pivot.arc.axis
+    r = poses.position
+    if tongs_own_orientation(poses) and off_axis_rms(poses, pivot) <= np.radians(PIVOT_MAX_OFF_AXIS_DEG):
+        return fitting.arc_from(r, weights, pivot.arc.center, axis, pivot.arc.radius)
+    # About the axis the tongs' rotation gives: a path of a few tens of degrees
+    # with wobble tilts the arc's plane by degrees, the tongs' rotation by less than one.
+    return fitting.arc_about(r, weights, axis)
+
+
+def off_axis_rms(poses, pivot) -> float:
+    """RMS angle (rad) between the ``pivot`` door's hinge axis and the tong-frame
+    axis that door keeps on it, over ``poses``: how far the tongs' rotation
+    leaves one axis."""
+    tong_axis = pivot.door_R_tong.T @ pivot.arc.axis
+    cosine = np.minimum(rotate_rows(poses.world_R_tong, tong_axis) @ pivot.arc.axis, 1.0)
+    return float(np.sqrt(np.mean(np.arccos(np.maximum(cosine, -1.0)) ** 2)))
 
 
 def door_from_pose(parts, decision, turned):

@@ -110,13 +110,15 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
     it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
-    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(
-        parts["axial"], samples.subset(pose_rows), wq, noise, levels, settings, pivot)
+    poses = samples.subset(pose_rows)
+    models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(parts["axial"], poses, wq, noise, levels,
+                                                                    settings, pivot)
     door = models["axial/rigid"].orientation_part
     special = fitting.slips_holding(fixed, door if isinstance(door, RigidAxial) else None)
     slip, _, iterations["slip"] = fitting.fit_slip_axis(A, wq, q_floor, it, special)
+    slip_parts = {**parts, "axial": turning.slip_hinge(slip, parts["axial"], poses, wq)}
     for b in BASES:
-        models[f"{b}/slip"] = ConstraintModel(parts[b], "slip", slip)
+        models[f"{b}/slip"] = ConstraintModel(slip_parts[b], "slip", slip)
         iterations[f"{b}/slip"] = iterations["slip"]
         if b != "axial":
             models[f"{b}/rigid"] = ConstraintModel(parts[b], "rigid", fixed)

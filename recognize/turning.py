@@ -33,6 +33,12 @@ POSE_DOOR_RSS_RATIO = 1.5
 # within 0.09-0.15 deg, the hard envelope's (up to 1 deg of noise, 2-4 deg of creep)
 # leave it by 0.25-1 deg, and there the path's clean curvature pins the radius better.
 PIVOT_MAX_OFF_AXIS_DEG = 0.2
+# A slipping door's hinge about the slip axis (``slip_hinge``) where the tongs turn about
+# it by at least this much (deg: ten times the orientation's noise over the turn leaves
+# the axis within a tenth of a degree) and it lies this close to the arc's axis (deg: the
+# arc's plane tilts by up to about two with wobble; a slip axis further off is no hinge's).
+SLIP_HINGE_MIN_TURN_DEG = 5.0
+SLIP_HINGE_MAX_TILT_DEG = 5.0
 
 
 def turn(samples) -> float:
@@ -153,6 +159,31 @@ def rigid_hinge(pivot, arc, poses, weights):
     # About the axis the tongs' rotation gives: a path of a few tens of degrees
     # with wobble tilts the arc's plane by degrees, the tongs' rotation by less than one.
     return fitting.arc_about(r, weights, axis)
+
+
+def slip_hinge(slip, arc, poses, weights):
+    """The slipping door's hinge: the circle closest to the positions about the
+    world axis the handle slips about (``slip``, a ``SlipAxis``), where the
+    tongs turn about it by at least ``SLIP_HINGE_MIN_TURN_DEG`` and it lies
+    within ``SLIP_HINGE_MAX_TILT_DEG`` of the arc's own axis; otherwise ``arc``.
+
+    The physics: the handle is carried about the hinge, so the one world axis
+    it can slip about is parallel to the hinge, and the tongs, turning with
+    the handle less its slip, turn about that axis too. Their rotation gives
+    the direction as precisely as the orientation is measured, while the arc's
+    plane tilts with the hand's slow wobble: on slip doors with 1-3 mm of it
+    (``random_scenario(realistic=True)``, seeds 7000-7059) the arc's axis is
+    0.59 deg from the true hinge in the median, the slip axis 0.09 deg, and
+    the circle about it keeps closer to the true one (largest distance over
+    the demonstration 1.18 -> 0.95 mm median). A hand that barely turns
+    leaves the axis undetermined; an axis far from the arc's is not a door's
+    slip. ``poses``: the samples with pose; ``weights``: theirs."""
+    axis = slip.world_axis if slip.world_axis @ arc.axis >= 0 else -slip.world_axis
+    if np.degrees(np.arccos(min(float(axis @ arc.axis), 1.0))) > SLIP_HINGE_MAX_TILT_DEG:
+        return arc
+    if np.ptp(tracker.turn_about(poses.world_R_tong, axis)) < np.radians(SLIP_HINGE_MIN_TURN_DEG):
+        return arc
+    return fitting.arc_about(poses.position, weights, axis)
 
 
 def off_axis_rms(poses, pivot) -> float:

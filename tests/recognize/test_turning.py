@@ -101,3 +101,30 @@ def test_off_axis_rms_is_the_rms_angle_of_a_known_tilt():
     arc = Arc(center=np.zeros(3), axis=np.array([0.0, 0.0, 1.0]), radius=0.3, zero_direction=np.array([1.0, 0, 0]))
     door = RigidAxial(arc, np.eye(3), 1e-3, 0.01)
     assert abs(np.degrees(turning.off_axis_rms(samples, door)) - 0.3) < 1e-9
+
+
+def test_the_slip_hinge_is_about_the_axis_the_handle_slips_about_where_the_tongs_turn():
+    # A door turning 60 deg while the handle slips 30 deg in the grasp: the tongs turn 30 deg about
+    # the hinge; the path wobbles by 3 mm. The slip axis gives the hinge's direction, not the arc's
+    # tilted plane; where the hand stays still (slip = the door's turn) the axis says nothing.
+    from recognize import fitting
+    from recognize.models import SlipAxis
+
+    rng = np.random.default_rng(7)
+    n, hinge = 600, np.array([0.0, 0.0, 1.0])
+    t = np.linspace(0.0, 5.0, n)
+    theta = np.radians(60.0) * 0.5 * (1.0 - np.cos(np.pi * t / 5.0))
+    position = np.array([0.6, 0.4, 0.9]) + 0.4 * np.column_stack([np.cos(theta), np.sin(theta), np.zeros(n)])
+    position += 3e-3 * np.sin(2 * np.pi * np.outer(t, [0.15, 0.23, 0.31]) + rng.uniform(0, 6, 3))
+    weights = np.ones(n)
+    arc, _, _ = fitting.fit_arc(position, weights, 1e-4, 10)
+    for hand_turn, about_slip_axis in ((0.5, True), (0.0, False)):
+        world_R_tong = Rotation.from_rotvec(np.outer(hand_turn * theta, hinge)).as_matrix()
+        samples = Samples.build(t, position, world_R_tong, None, None, Rotation.from_matrix(world_R_tong).as_quat())
+        got = turning.slip_hinge(SlipAxis(tong_axis=hinge, world_axis=-hinge), arc, samples, weights)
+        if about_slip_axis:
+            assert abs(got.axis @ hinge) > 1.0 - 1e-12 and got.axis @ arc.axis > 0
+            assert np.arccos(abs(arc.axis @ hinge)) > 1e-3  # the arc's own plane is tilted by the wobble
+            np.testing.assert_allclose(got.center[:2], fitting.arc_about(position, weights, got.axis).center[:2])
+        else:
+            assert got is arc

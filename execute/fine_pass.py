@@ -24,6 +24,11 @@ def fine_pass(problem: PlanProblem, q_start, targets, full_rate: bool = True, av
     ``problem`` gives the IK (``problem.ik``, at its settings' tolerances), the
     kinematics, the strategy, the base-frame task and the settings; ``targets``
     are the strategy's targets from the start ``q_start``.
+    Knots are refined where samples miss the settings' tracking targets
+    (``tracking_position_m``, ``tracking_orientation_deg``, a quarter of the
+    tolerances: the rest of the budget is recognition's); the QP per sample,
+    the last resort, only where samples still miss the tolerances
+    (``position_tol``, ``orientation_tol_deg``), which the plan is judged by.
     A refinement re-tracks only from the knot before the first interval it
     splits. ``full_rate`` False: no QP-per-sample pass at the end (for
     fallback starts, after the best start's plan had one). ``avoidance``: the
@@ -35,6 +40,9 @@ def fine_pass(problem: PlanProblem, q_start, targets, full_rate: bool = True, av
     t = np.r_[0.0, np.cumsum(btask.dt)]
     x = task_progress(btask, strategy, settings)
     position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
+    # (a target looser than the tolerance would let the tolerance refine no more)
+    target_m = min(settings.tracking_position_m, position_tol)
+    target_rad = min(math.radians(settings.tracking_orientation_deg), orientation_tol)
 
     def follow(q, knots, q_post):
         return ik.track(q, strategy, btask.positions[knots], strategy.at(targets, knots), np.diff(t[knots]),
@@ -51,14 +59,14 @@ def fine_pass(problem: PlanProblem, q_start, targets, full_rate: bool = True, av
     knots = knot_indices(x)
     result = evaluate(knots, follow(q_start, knots, q_start), len(knots) - 1)
     for attempt in range(settings.refinements + 1):
-        bad = np.flatnonzero((result.position_error > position_tol)
-                             | (result.orientation_error > orientation_tol))
+        bad = np.flatnonzero((result.position_error > target_m) | (result.orientation_error > target_rad))
         if not len(bad) or len(result.knots) == n:
             return result
         finer = refine(result.knots, x, bad) if attempt < settings.refinements else np.arange(n)
         if len(finer) == len(result.knots):
             finer = np.arange(n)
-        if len(finer) == n and not full_rate:
+        within = (result.position_error.max() <= position_tol and result.orientation_error.max() <= orientation_tol)
+        if len(finer) == n and (within or not full_rate):
             return result
         # Knots before the first new one are unchanged, and so is the path up to them.
         first_new = int(np.argmax(~np.isin(finer, result.knots)))

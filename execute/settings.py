@@ -25,8 +25,14 @@ class PlanSettings:
     coordinate_range: tuple | None = None    # replaces the demonstrated range
     duration: float | None = None            # s, with coordinate_range
     world_T_base: object | None = None       # pin.SE3; None: placement search
-    position_tol: float = 2e-3               # m
+    position_tol: float = 2e-3               # m: the most a feasible plan may miss the constraint by
     orientation_tol_deg: float = 1.0
+    # What the fine pass tracks to where the arm can (it refines knots where samples miss
+    # these), a quarter of the tolerances: the rest of the budget is recognition's,
+    # whose constraint lies 1-3 mm and up to 1 deg from the true one on realistic
+    # demonstrations. A plan that meets the tolerances but not these is still feasible.
+    tracking_position_m: float = 0.5e-3
+    tracking_orientation_deg: float = 0.25
     max_time_scale: float = 10.0             # slowest allowed vs the demonstration
     start_candidates: int = 4                # grasp orientations tracked over the whole path
     knot_length_m: float = 0.015             # QP knots: one per this much tool travel,

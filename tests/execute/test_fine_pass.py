@@ -46,3 +46,22 @@ def test_tighter_tolerances_refine_the_knots(candidate):
     assert len(full.knots) > len(candidate.fine.knots)
     assert len(short.knots) < len(short.Q)   # no QP per sample without the full-rate pass
     assert full.position_error.max() <= short.position_error.max() + 1e-12
+
+
+def test_the_fine_pass_tracks_to_its_targets_where_the_arm_can_and_is_judged_by_the_tolerances(candidate):
+    # The door is easy for the Panda: every sample within the tracking targets (a quarter of the
+    # tolerances), by more knots than tracking to the tolerances themselves needs; those knots leave
+    # samples beyond the targets that the tolerances accept, with no QP per sample.
+    problem = candidate.problem
+    settings = problem.settings
+    fine = candidate.fine
+    assert fine.position_error.max() <= settings.tracking_position_m
+    assert fine.orientation_error.max() <= math.radians(settings.tracking_orientation_deg)
+    loose = replace(problem, settings=replace(settings, tracking_position_m=settings.position_tol,
+                                              tracking_orientation_deg=settings.orientation_tol_deg))
+    old = fine_pass(loose, candidate.start.q, candidate.targets, full_rate=True)
+    assert len(old.knots) < len(fine.knots) < len(fine.Q)
+    assert old.position_error.max() > settings.tracking_position_m or old.orientation_error.max() > math.radians(
+        settings.tracking_orientation_deg)
+    assert old.position_error.max() <= settings.position_tol and old.orientation_error.max() <= math.radians(
+        settings.orientation_tol_deg)

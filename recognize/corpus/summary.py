@@ -41,9 +41,16 @@ def _course(values: np.ndarray, unit: str, fmt: str, turn_back: float) -> str:
     its end by more than ``turn_back``) and ends, and how far it travelled in all."""
     start, end = values[0], values[-1]
     farthest = values[np.argmax(np.abs(values - start))]
-    way = f" by way of {farthest:+{fmt}}" if abs(farthest - end) > turn_back else ""
+    way = f" by way of {_signed(farthest, fmt)}" if abs(farthest - end) > turn_back else ""
     travelled = float(np.abs(np.diff(values)).sum())
-    return f"from {start:+{fmt}} to {end:+{fmt}} {unit}{way} ({travelled:{fmt}} {unit} travelled)"
+    return f"from {_signed(start, fmt)} to {_signed(end, fmt)} {unit}{way} ({travelled:{fmt}} {unit} travelled)"
+
+
+def _signed(value: float, fmt: str) -> str:
+    """``value`` with its sign, a rounding-level one shown as +0 (the angle at the first
+    inlier is zero by construction, give or take 1e-16 of either sign)."""
+    text = f"{value:+{fmt}}"
+    return "+" + text[1:] if float(text) == 0.0 else text
 
 
 def _probabilities(result) -> list[str]:

@@ -79,3 +79,10 @@ def test_a_door_opened_and_closed_again_is_said_to_turn_back(kitchen_result, sli
     assert f"({np.abs(np.diff(angles)).sum():.1f} deg travelled)" in line
     toaster = _line(slip_result, "demonstrated:")
     assert "by way of" not in toaster and toaster.startswith("demonstrated: from +0.0 to +80.0 deg")
+
+
+def test_a_coordinate_that_rounds_to_zero_is_shown_without_a_minus():
+    from recognize.corpus.summary import _signed
+
+    assert _signed(-1e-17, ".1f") == "+0.0" and _signed(-0.0, ".3f") == "+0.000"
+    assert _signed(-0.06, ".1f") == "-0.1" and _signed(0.04, ".1f") == "+0.0" and _signed(12.0, ".1f") == "+12.0"

@@ -40,9 +40,11 @@ def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = N
     grid = np.arange(t_valid[0], t_valid[-1] + 0.5 * step, step)
     # The sample nearest each grid time: the first one at or after it would skip
     # samples whenever rounding puts a grid time a hair past its sample.
-    after = np.clip(np.searchsorted(t_valid, grid), 1, len(t_valid) - 1)
+    after = np.minimum(np.maximum(np.searchsorted(t_valid, grid), 1), len(t_valid) - 1)
     nearer_before = grid - t_valid[after - 1] < t_valid[after] - grid
-    return candidates[np.unique(np.where(nearer_before, after - 1, after))]
+    nearest = np.sort(np.where(nearer_before, after - 1, after))
+    # Each row once (np.unique without its cost, nor its import of numpy.ma in every process).
+    return candidates[nearest[np.concatenate(([True], nearest[1:] != nearest[:-1]))]]
 
 
 class QuadraticWindows:
@@ -58,10 +60,10 @@ class QuadraticWindows:
         # Window sums taken directly about each sample's own time: sums accumulated
         # over the whole recording and re-centred lose the quadratic to rounding
         # in recordings of a minute or more.
-        width = int(np.max(upper - lower, initial=0)) + 1
+        width = int((upper - lower).max()) + 1 if len(at) else 1
         index = lower[:, None] + np.arange(width)
-        weight = np.where(index <= upper[:, None], valid[np.minimum(index, len(t) - 1)], False).astype(float)
         self.index = np.minimum(index, len(t) - 1)
+        weight = np.where(index <= upper[:, None], valid[self.index], False).astype(float)
         tau = t[self.index] - t[at][:, None]
         # Window moments Σ w (t - t_i)^k, k = 0..4 (and k = 0..2 against the values).
         # Powers by repeated products: libm's pow costs tens of times more.
@@ -81,7 +83,7 @@ class QuadraticWindows:
         # The centre value row0 · b, with b_k = Σ w tau^k x, is one weighted sum of the
         # window's values: its kernel, taken once for every channel smoothed with it.
         self.kernel = row0[:, None] * weight + (c01 / d)[:, None] * weighted[1] + (c02 / d)[:, None] * weighted[2]
-        self.gain = np.where(self.enough, np.sqrt(np.clip(row0, 0.0, 1.0)), 1.0)
+        self.gain = np.where(self.enough, np.sqrt(np.minimum(np.maximum(row0, 0.0), 1.0)), 1.0)  # (no clip's wrapper)
         self.valid, self.at = valid, at
 
     def smooth(self, values: np.ndarray):
@@ -90,10 +92,15 @@ class QuadraticWindows:
         average), NaN where the row itself is not valid."""
         valid, at, enough = self.valid, self.at, self.enough
         # np.take and a stacked matrix product: the same sums as fancy indexing and
-        # einsum, in half their time on windows of tens of samples.
-        x = np.take(np.where(valid[:, None], values, 0.0), self.index, axis=0)
+        # einsum, in half their time on windows of tens of samples. (Where every row is
+        # valid and every window full, as in most recordings, no masking is needed.)
+        every_row = bool(valid.all())
+        x = np.take(values if every_row else np.where(valid[:, None], values, 0.0), self.index, axis=0)
+        weighted = (self.kernel[:, None, :] @ x)[:, 0, :]
+        if every_row and enough.all():
+            return weighted, self.gain.copy()
         smoothed = np.where(valid[at, None], values[at], np.nan)
-        smoothed[enough] = (self.kernel[:, None, :] @ x)[enough, 0, :]
+        smoothed[enough] = weighted[enough]
         smoothed[~valid[at]] = np.nan
         return smoothed, self.gain.copy()
 

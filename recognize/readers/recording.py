@@ -34,6 +34,7 @@ Reading rules, beyond the contract:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -106,6 +107,13 @@ class Recording:
     notes: tuple[str, ...] = ()
     up: np.ndarray | None = None
 
+    @cached_property
+    def world_R_tong(self) -> np.ndarray | None:
+        """(N, 3, 3) the tongs' rotations of ``quaternion`` (NaN rows where missing), or
+        None without orientation; the reader's own, which placed the grasp point, where
+        it made them (the recording is immutable: they are made once)."""
+        return None if self.quaternion is None else matrices_from_quaternions(self.quaternion)
+
     @property
     def mu_k(self) -> np.ndarray | None:
         """(N,) F_f / F_g; NaN where F_g < :data:`MIN_GRIP_FORCE_N` or missing; None without pads."""
@@ -136,13 +144,16 @@ def _continuous_unit_quaternions(quaternion: np.ndarray) -> np.ndarray:
     # and squares of ones too small to matter make a norm below MIN_QUATERNION_NORM anyway.
     norm = np.sqrt(np.einsum("ij,ij->i", quaternion, quaternion))
     valid = norm >= MIN_QUATERNION_NORM  # False for NaN rows too
-    unit = quaternion / np.where(valid, norm, 1.0)[:, None]
-    result = np.full_like(quaternion, np.nan)
-    kept = unit[valid]
+    every = bool(valid.all())  # (most recordings: no rows to pick and put back)
+    unit = quaternion / (norm if every else np.where(valid, norm, 1.0))[:, None]
+    kept = unit if every else unit[valid]
     if len(kept) > 1:
         flips = np.einsum("ij,ij->i", kept[1:], kept[:-1]) < 0.0
         signs = np.cumprod(np.where(flips, -1.0, 1.0))
         kept[1:] *= signs[:, None]
+    if every:
+        return kept
+    result = np.full_like(quaternion, np.nan)
     result[valid] = kept
     return result
 
@@ -212,7 +223,7 @@ def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str
     notes = []
     position, quaternion, world_R_tong = _grasp_pose(columns, geometry, notes)
     _check_pose_count(position, quaternion, name)
-    return Recording(
+    recording = Recording(
         path=name,
         geometry=geometry,
         geometry_source=geometry_source,
@@ -222,6 +233,9 @@ def _build_recording(columns: dict, geometry: TongGeometry, geometry_source: str
         **_wrenches(columns, geometry, world_R_tong, notes),
         notes=tuple(notes),
     )
+    if world_R_tong is not None:  # made already for the grasp point: the cached property's value
+        recording.__dict__["world_R_tong"] = world_R_tong
+    return recording
 
 
 def recording_from_columns(

@@ -7,10 +7,16 @@ loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from slipkit.core import small_linalg
+
+#: The 3x3 identity, made once (np.eye costs a microsecond or two a call in the inner loops); read-only.
+_IDENTITY = np.eye(3)
+_IDENTITY.flags.writeable = False
 
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
@@ -49,8 +55,16 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def row_norms(vectors: np.ndarray) -> np.ndarray:
     """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
     # A matrix-vector product sums the squares twice as fast as einsum on (N, 3).
-    norms: np.ndarray = np.sqrt(np.square(vectors) @ np.ones(vectors.shape[1]))
+    norms: np.ndarray = np.sqrt(np.square(vectors) @ _ones(vectors.shape[1]))
     return norms
+
+
+@functools.lru_cache(maxsize=16)
+def _ones(size: int) -> np.ndarray:
+    """A read-only vector of ``size`` ones (for sums as products), made once per size."""
+    ones = np.ones(size)
+    ones.flags.writeable = False
+    return ones
 
 
 def rotate_rows(world_R: np.ndarray, vector: np.ndarray) -> np.ndarray:
@@ -98,7 +112,7 @@ def rotations_about_axis(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     K = skew(axis)
     sine = np.sin(angles)[:, None, None]
     versine = (1.0 - np.cos(angles))[:, None, None]
-    world_R_turned: np.ndarray = np.eye(3) + sine * K + versine * (K @ K)
+    world_R_turned: np.ndarray = _IDENTITY + sine * K + versine * (K @ K)
     return world_R_turned
 
 
@@ -124,7 +138,8 @@ def skew_rows(vectors: np.ndarray) -> np.ndarray:
 def unit(vector: ArrayLike) -> np.ndarray:
     """``vector`` scaled to unit length (rows, for a 2-D array)."""
     array = np.asarray(vector, dtype=float)
-    scaled: np.ndarray = array / np.linalg.norm(array, axis=-1, keepdims=True)
+    # The norms as sums of squares by a product with ones: np.linalg.norm's wrapper costs more.
+    scaled: np.ndarray = array / np.sqrt(np.square(array) @ _ones(array.shape[-1]))[..., None]
     return scaled
 
 
@@ -132,7 +147,7 @@ def perpendicular(direction: ArrayLike) -> np.ndarray:
     """A unit vector perpendicular to ``direction``: ``direction x helper``
     normalised, with ``helper`` the world axis least aligned with it."""
     along = unit(direction)
-    helper = np.eye(3)[int(np.argmin(np.abs(along)))]
+    helper = _IDENTITY[int(np.argmin(np.abs(along)))]
     return unit(cross(along, helper))
 
 
@@ -175,7 +190,7 @@ def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarr
     cosine = np.minimum(np.maximum(from_vectors @ to_vector, -1.0), 1.0)
     to_R_from: np.ndarray = skew_rows(normal)
     to_R_from += normal[:, :, None] * (normal / (1.0 + np.maximum(cosine, -ALIGN_ALGEBRAIC_MIN_COSINE))[:, None])[:, None, :]
-    to_R_from += cosine[:, None, None] * np.eye(3)
+    to_R_from += cosine[:, None, None] * _IDENTITY
     wide = cosine < -ALIGN_ALGEBRAIC_MIN_COSINE
     if wide.any():
         to_R_from[wide] = _align_by_angle(normal[wide], cosine[wide], to_vector)
@@ -194,7 +209,7 @@ def _align_by_angle(normal: np.ndarray, cosine: np.ndarray, to_vector: np.ndarra
     K = skew_rows(axes)
     s = np.sin(angles)[:, None, None]
     v = (1.0 - np.cos(angles))[:, None, None]
-    to_R_from: np.ndarray = np.eye(3) + s * K + v * (K @ K)
+    to_R_from: np.ndarray = _IDENTITY + s * K + v * (K @ K)
     return to_R_from
 
 

@@ -37,7 +37,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize import base_tests, fitting
+from recognize.column_statistics import column_percentiles
 from recognize.exceptions import RecognizeError
+from recognize.robust import percentile
 from recognize.robust import robust_scale
 from slipkit.core.rotations import row_norms
 
@@ -98,7 +100,7 @@ def from_grip(t: np.ndarray, grip_force_N: np.ndarray, grip_noise_N: float, sett
     valid = np.isfinite(grip_force_N)
     if valid.sum() < 10:
         return None
-    typical = float(np.percentile(grip_force_N[valid], 75))
+    typical = float(percentile(grip_force_N[valid], 75))
     level = max(settings.engaged_grip_fraction * typical, settings.engaged_grip_sigmas * grip_noise_N,
                 settings.engaged_min_grip_N)
     run = longest_run(t, valid & (grip_force_N > level), settings.engaged_gap_s)
@@ -161,7 +163,7 @@ def _needs_plane(r, valid, settings) -> bool:
     weights = np.ones(len(r))
     fits = [fit(r, weights, 1e-5, settings.irls_iterations)[0] for fit in (fitting.fit_line, fitting.fit_arc)]
     plane = fitting.fit_plane(r, weights, 1e-5, settings.irls_iterations)[0]
-    extent = float(np.linalg.norm(np.subtract(*np.percentile(r, [99, 1], axis=0))))
+    extent = float(np.linalg.norm(np.subtract(*column_percentiles(r, [99, 1]))))
     test = base_tests.planar_test([part.closest_point(r) - r for part in fits], (r - plane.origin) @ plane.normal,
                                   plane.normal, 0.0, extent, settings)
     return test["score"] > 0
@@ -176,7 +178,7 @@ def _stroke_end(t, r, valid, order, trimmed, settings):
     if rows.size < 4:
         return None
     step = np.linalg.norm(np.diff(r[rows], axis=0), axis=1) / np.abs(np.diff(t[rows]))
-    slow = np.concatenate([step < settings.engaged_pause_fraction * np.percentile(step, 90), [False]])
+    slow = np.concatenate([step < settings.engaged_pause_fraction * percentile(step, 90), [False]])
     travel = np.linalg.norm(r[rows] - r[rows[0]], axis=1)
     moved = False
     for k in range(1, rows.size):
@@ -189,7 +191,7 @@ def _stroke_end(t, r, valid, order, trimmed, settings):
             if abs(t[rows[min(k + length, rows.size - 1)]] - t[rows[k]]) >= settings.engaged_pause_min_s:
                 # The stroke's own deceleration ends where the hand is stiller still.
                 stiller = np.flatnonzero(step[k:k + length] < 0.5 * settings.engaged_pause_fraction
-                                         * np.percentile(step, 90))
+                                         * percentile(step, 90))
                 k += int(stiller[0]) if stiller.size else 0
                 # An approach is followed by more motion than itself; a small door's
                 # whole swing ending in the final rest is not an approach.

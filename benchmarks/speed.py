@@ -16,12 +16,18 @@ the same load:
   recordings (4-6 s, 200 Hz, pads, the nine models in turn), one worker, in
   recordings per CPU second of the process and per wall second.
 
+Both trees are byte-compiled first (``compileall``), as ``pip install`` leaves a
+package: where ``PYTHONDONTWRITEBYTECODE`` is set, every timed process would
+otherwise compile each tree's modules again (about 80 ms a process), which
+no installed slipkit pays.
+
 The load average is printed with each round. Run by hand; nothing here is a test.
 """
 
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import os
 import subprocess
@@ -170,6 +176,13 @@ def write_batch(folder: Path, count: int) -> list[str]:
     return files
 
 
+def byte_compile(tree: Path) -> None:
+    """Write the ``__pycache__`` of ``tree``'s packages (module docstring)."""
+    for package in ("recognize", "execute", "robots", "slipkit"):
+        if (tree / package).is_dir():
+            compileall.compile_dir(str(tree / package), quiet=1)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--baseline", required=True, type=Path, help="another checkout of slipkit")
@@ -179,6 +192,8 @@ def main():
                         help="only recognize(), TURNS alternating turns of two persistent processes")
     args = parser.parse_args()
     trees = {"this tree": HERE, "baseline": args.baseline.resolve()}
+    for tree in trees.values():
+        byte_compile(tree)
     if args.paired:
         report_paired(trees, args.paired)
         return

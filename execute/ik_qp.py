@@ -86,7 +86,7 @@ class DiffIK:
 
     def orientation_term(self, strategy: Strategy):
         """(the strategy's rotation cost term, the weights (6, 1) of position and rotation rows)."""
-        key = (strategy, self.tool_slip_axis.tobytes())
+        key = (type(strategy), self.tool_slip_axis.tobytes())  # a BoundedSlip per task: one term
         if key not in self._orientation:
             term = strategy.orientation_cost(self.orientation_tol, self.still_weight, self.tool_slip_axis)
             self._orientation[key] = term, np.r_[self.position.weights, term.weights][:, None]
@@ -213,7 +213,7 @@ class DiffIK:
         q = np.array(q_start, dtype=float)
         Q[0] = q
         step_max = self.step_limit.bounds_along(dt, max_time_scale)
-        per_sample = strategy.turns_with_handle
+        per_sample = strategy.hand_turns
         for k in range(1, n_samples):
             target = targets[k] if per_sample else targets
             bound = step_max[k - 1]

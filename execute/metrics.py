@@ -6,7 +6,9 @@ import math
 
 import numpy as np
 
+from execute.checks.pull_cone import plan_cone, turn_in_hand
 from execute.problem import Candidate
+from execute.pull_cone import turn_about
 from execute.start_search import joint_margin
 from execute.time_scaling import jerk
 from slipkit.core.rotations import perpendicular
@@ -54,6 +56,26 @@ def plan_metrics(candidate: Candidate, world_R_tool: np.ndarray, turn_axis, self
                    "margin": settings.timing_margin},
         "start_search_coarse_ok": candidate.start.coarse_ok,
     }
+
+
+def slip_metrics(candidate: Candidate) -> dict | None:
+    """What a slip plan did with the handle (trajectory key ``metrics.slip``; None for rigid and free):
+    ``hand_turn_deg`` the angle the hand travels about the slip axis, summed sample to sample;
+    ``slip_in_fingers_deg`` the angle the handle travels in the fingers, likewise; ``bounded_by_cone``
+    whether the hand turns by the slip schedule (:mod:`execute.slip_schedule`: no still hand holds
+    the pull) rather than keeping still; ``cone_half_width_deg`` the schedule's ``alpha`` (None
+    for a still hand); ``pull_sweep_deg`` how far the pull's line turns (0: the handle never turns)."""
+    strategy = candidate.problem.strategy
+    if strategy.name != "slip":
+        return None
+    R = candidate.fine.R
+    axis = R[0] @ np.asarray(candidate.start.tool_slip_axis, float)
+    schedule = getattr(strategy, "schedule", None)
+    return {"hand_turn_deg": float(np.degrees(np.abs(np.diff(turn_about(R, axis / np.linalg.norm(axis)))).sum())),
+            "slip_in_fingers_deg": float(np.degrees(np.abs(np.diff(turn_in_hand(candidate))).sum())),
+            "bounded_by_cone": schedule is not None,
+            "cone_half_width_deg": None if schedule is None else float(math.degrees(schedule.alpha)),
+            "pull_sweep_deg": float(math.degrees(plan_cone(candidate).sweep))}
 
 
 def trajectory_limits(arm, settings) -> dict:

@@ -11,7 +11,7 @@ import numpy as np
 
 from execute.environment_check import stand_in_gripper
 from execute.problem import PlanProblem
-from execute.start_search import grasp_orientations, handle_axis_candidates
+from execute.start_search import grasp_orientations, handle_axis_candidates, strategy_grasps
 from execute.trajectory import Failure, Trajectory
 
 
@@ -22,17 +22,22 @@ def start_blocker(problem: PlanProblem) -> str | None:
     hint = btask.positions[0] - arm.shoulder_position
     hint /= np.linalg.norm(hint) + 1e-12
     seeds = np.argsort(np.linalg.norm(P_lib - btask.positions[0], axis=1))[:2]
-    for R0 in grasp_orientations(handle_axis_candidates(problem.task, btask), hint):
+    grasps, holds = grasp_orientations(handle_axis_candidates(problem.task, btask), hint), "holds the handle"
+    if problem.strategy.name == "slip" and problem.strategy.hand_turns:  # only the cone's grasps are tried
+        grasps = [R for R, _ in strategy_grasps(problem.task, btask, problem.strategy, problem.settings, arm,
+                                                hint, problem.ik.tool_slip_axis)]
+        holds = "keeps the pull on the turning handle within the friction cone"
+    for R0 in grasps:
         for seed in seeds:
             q, converged = problem.ik.solve_pose(Q_lib[seed], btask.positions[0], R0)
             if not converged:
                 continue
             pair = problem.contact.contact(q, 0) if problem.contact is not None else None
             if pair is not None:
-                return f"every grasp that holds the handle puts {pair[0]} against the {pair[1]}"
+                return f"every grasp that {holds} puts {pair[0]} against the {pair[1]}"
             if cache.self_collision.in_collision(q):
                 first, second = cache.self_collision.colliding_pair(q)
-                return f"every grasp that holds the handle is in self-collision ({first} and {second})"
+                return f"every grasp that {holds} is in self-collision ({first} and {second})"
     return None
 
 

@@ -46,7 +46,7 @@ import pinocchio as pin
 
 from execute.environment_check import EnvironmentCheck
 from execute.start_search import choose_start
-from execute.strategies import BY_NAME
+from execute.strategies import strategy_for
 from execute.task import base_task
 
 RHO_FRACTIONS = (0.35, 0.5, 0.65)
@@ -139,7 +139,7 @@ def placements(task, cache, strategies, settings, environment=None):
         yield (_base_for_shoulder(arm, centroid + 0.5 * arm.reach_m * side, task.up,
                                   math.atan2(-side @ h1, -side @ h0)), {**report, "evaluated": 0})
         return
-    chosen = [BY_NAME[name] for name in strategies]
+    chosen = [strategy_for(name, task, settings) for name in strategies]
     evaluated, pending = 0, []   # pending: evaluated, not yet yielded: ((ok count, quality), pose)
     while pending or evaluated < len(candidates):
         if evaluated < len(candidates) and not any(key[0] == len(chosen) for key, _ in pending):

@@ -32,6 +32,7 @@ the handle, :mod:`execute.no_start` says why.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import replace
 
@@ -43,7 +44,7 @@ from execute.checks.grip import GripCheck
 from execute.checks.joint_limits import JointLimitCheck
 from execute.checks.pull_cone import PullConeCheck
 from execute.checks.self_collision import SelfCollisionCheck
-from execute.checks.slip_hand import SlipHandStillCheck
+from execute.checks.slip_hand import SlipHandCheck
 from execute.checks.timing import TimingCheck
 from execute.constraint_check import checked_against_result
 from execute.environment import Environment, environment_for
@@ -51,16 +52,16 @@ from execute.environment_check import EnvironmentCheck, stand_in_gripper
 from execute.exceptions import ExecuteError
 from execute.fine_pass import fine_pass
 from execute.grip import friction_coefficient, grip_profile
-from execute.metrics import plan_metrics, trajectory_limits
+from execute.metrics import plan_metrics, slip_metrics, trajectory_limits
 from execute.no_start import unreachable_start
 from execute.placement import placements
 from execute.planner_cache import PlannerCache
 from execute.problem import Candidate, PlanProblem
-from execute.pull_cone import still_hand_can_hold
+from execute.pull_cone import slip_sweep, still_hand_can_hold
 from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
 from execute.start_search import Start, choose_starts
-from execute.strategies import BY_NAME, Strategy
+from execute.strategies import BY_NAME, Strategy, strategy_for
 from execute.task import Task, base_task, task_from_result
 from execute.time_scaling import time_scaling
 from execute.trajectory import Trajectory
@@ -179,7 +180,8 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
     started = time.perf_counter()
     contact = (EnvironmentCheck(cache.arm, environment, world_T_base)
                if environment is not None else None)
-    problem = PlanProblem(task, base_task(task, world_T_base), world_T_base, strategy_named(strategy),
+    strategy_named(strategy)
+    problem = PlanProblem(task, base_task(task, world_T_base), world_T_base, strategy_for(strategy, task, settings),
                           cache, settings, contact)
     one_start = _slip_refused(task, strategy, settings)  # no other start could hold it
     rounds, fine_attempts = (1, 1) if one_start else (settings.start_rounds, settings.fine_attempts)
@@ -217,18 +219,22 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
 
 def placement_attempts(task: Task, strategy: str, settings: PlanSettings) -> int:
     """How many placements to plan from, best first, while the plan fails: ``settings.placement_attempts``;
-    one for a slip plan that no still hand can hold, to be shown and tried: no other placement or
-    start could make it feasible."""
+    one for a slip plan that no slip grasp can hold, still or turning by the cone's schedule, to be
+    shown and tried: no other placement or start could make it feasible."""
     return 1 if _slip_refused(task, strategy, settings) else settings.placement_attempts
 
 
 def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:
-    """A slip plan that no still hand can hold (:func:`execute.pull_cone.still_hand_can_hold`);
-    False for the other strategies, which do not let the handle turn between the pads."""
+    """A slip plan whose pull leaves the cone whatever the grasp (:func:`execute.pull_cone.slip_sweep`:
+    a pull with a large part along the handle axis); False for the other strategies, which do not
+    let the handle turn between the pads, and for the doors and cranks the bounded slip schedule holds."""
     if strategy != "slip":
         return False
     mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
-    return not still_hand_can_hold(task, settings.grip, mu)
+    if not settings.bounded_slip:
+        return not still_hand_can_hold(task, settings.grip, mu)
+    swept = slip_sweep(task, settings.grip, mu)
+    return swept is not None and swept.best > math.atan(mu)
 
 
 def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Trajectory:
@@ -245,7 +251,7 @@ def _plan_from(problem: PlanProblem, start: Start, full_rate: bool = True) -> Tr
 def _steered_if_touching(problem: PlanProblem, start: Start, full_rate: bool) -> Trajectory:
     started = time.perf_counter()
     strategy, settings = problem.strategy, problem.settings
-    targets = strategy.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
+    targets = strategy.targets(strategy.turn(problem.btask), start.base_R_tool, problem.ik.tool_slip_axis)
     fine = fine_pass(problem, start.q, targets, full_rate)
     trajectory, touches = _judged(problem, start, targets, fine, started)
     if not touches or not settings.collision_avoidance:
@@ -270,7 +276,7 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
     timing = time_scaling(task.t, fine.Q, arm, settings.timing_margin)
     timed_s = time.perf_counter() - started
     world_R_base = world_T_base.rotation
-    world_slip_axis = strategy.world_slip_axis(world_R_base, targets)
+    world_slip_axis = strategy.world_slip_axis(world_R_base, targets, problem.ik.tool_slip_axis)
     world_positions = fine.P @ world_R_base.T + world_T_base.translation
     grip_settings = replace(settings.grip, min_force_N=arm.limits.grip_min_N,
                             max_force_N=arm.limits.grip_continuous_N)
@@ -281,13 +287,15 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
     environment = EnvironmentClearanceCheck(settings.collision_resolution_rad)
     contacts = self_collision.failures(candidate) + environment.failures(candidate)
     failures = sorted(contacts + [failure for check in (ConstraintCheck(), TimingCheck(), JointLimitCheck(),
-                                                        GripCheck(), PullConeCheck(), SlipHandStillCheck())
+                                                        GripCheck(), PullConeCheck(), SlipHandCheck())
                                    for failure in check.failures(candidate)],
                       key=lambda failure: failure.sample)
     checked_s = time.perf_counter() - started
 
     turn_axis = world_slip_axis if world_slip_axis is not None else task.handle_axis
     metrics = plan_metrics(candidate, world_R_base @ fine.R, turn_axis, self_collision.checks)
+    if strategy.name == "slip":
+        metrics["slip"] = slip_metrics(candidate)
     metrics["environment_checks"] = int(environment.checks)
     metrics["environment"] = (problem.contact.environment.describe()
                               if problem.contact is not None else None)

@@ -17,12 +17,14 @@ handle's inertia along the path's acceleration ``a`` (its centripetal part is be
 of ``F_load`` at the benchmark's speeds). Only the pull's line matters: a pull along
 ``-y`` is carried by the other pad.
 
-A slip plan keeps the hand still while a door turns the pull with it, so the pull sweeps
-the door's opening ``D`` past a finger travel that stays put: the best grasp
+A still hand meets a door that turns the pull with it, so the pull sweeps the door's
+opening ``D`` past a finger travel that stays put: the best grasp
 (:func:`centred_finger_axis`) puts the finger travel in the middle of the sweep and still
-has the pull ``D / 2`` off it at the ends. A door opening more than ``2 atan(mu)``
-(60 deg at mu 0.58) or a crank (the pull sweeps 360 deg) cannot be turned by slip between
-flat pads; a drawer's pull does not turn (and its handle does not turn in the hand).
+has the pull ``D / 2`` off it at the ends. Where that is beyond ``atan(mu)`` (a door opening
+more than ``2 atan(mu)``, 60 deg at mu 0.58, or a crank, whose pull sweeps 360 deg) the slip
+plan's hand turns about the slip axis, but only as far as keeps the pull inside the cone
+(:func:`slip_schedule`, :mod:`execute.slip_schedule`); a drawer's pull does not turn (and
+its handle does not turn in the hand).
 
 Vectors are in one frame (the arm's base frame in the planner); angles in rad.
 """
@@ -35,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from execute.grip import GripSettings
+from execute.slip_schedule import SlipSchedule, half_width, hand_schedule, line_angles_about
 from slipkit.core.rotations import cross, perpendicular, rotations_about_axis, unit
 
 #: Slower than this the handle's turn in the hand (rad/s) counts as held, not turning:
@@ -119,12 +122,9 @@ def pull_sweep(pulls: np.ndarray, axis: np.ndarray) -> float:
     range of its unwrapped angle about it (a door turning D: D; a drawer: 0; a crank: 2 pi).
     Lines, not vectors: a mechanism that stops and reverses flips the pull, not its line."""
     u = perpendicular(axis)
-    w = cross(axis, u)
-    across = np.hypot(pulls @ u, pulls @ w) > 1e-12
-    if across.sum() < 2:
+    if (np.hypot(pulls @ u, pulls @ cross(axis, u)) > 1e-12).sum() < 2:
         return 0.0
-    doubled = np.unwrap(2 * np.arctan2(pulls[across] @ w, pulls[across] @ u))
-    return float(min(np.ptp(doubled) / 2, 2 * math.pi))
+    return float(min(np.ptp(line_angles_about(pulls, axis)), 2 * math.pi))
 
 
 def centred_finger_axis(pulls: np.ndarray, axis: np.ndarray) -> np.ndarray:
@@ -162,70 +162,117 @@ def centred(base_R_tool: np.ndarray, handle_axis: np.ndarray, finger_axis: np.nd
 
 
 @dataclass(frozen=True)
-class StillHandSweep:
-    """The pull on the turning handle as a still hand meets it: the best a slip grasp can do."""
+class HandSweep:
+    """The pull on the turning handle as a slip plan's hand meets it: still, or turning by
+    its :class:`~execute.slip_schedule.SlipSchedule` (then the pulls are turned back by the
+    hand's turn: against them the hand is still)."""
 
-    pulls: np.ndarray    # (M, 3) unit pulls where the handle turns in the hand
-    finger: np.ndarray   # (3,) the centred finger travel (:func:`centred_finger_axis`)
+    pulls: np.ndarray    # (M, 3) unit pulls where the handle turns, as the hand sees them
+    finger: np.ndarray   # (3,) the centred finger travel (:func:`centred_finger_axis`), at the start
     sweep: float         # rad, how far the pull's line turns about the handle axis
     best: float          # rad, the centred grasp's largest angle between the pull and its finger travel
+    schedule: SlipSchedule | None = None   # None: the hand keeps still
 
 
-#: (task, grip, its sweep) of the last :func:`still_hand_sweep`: tasks are frozen, and one
-#: plan asks the same task's sweep once per placement's start search.
-_LAST_SWEEP: list = [None]
+class _LastAnswer:
+    """The last answer of a function of a task (and settings): tasks are frozen, and one plan
+    asks the same task's once per placement's start search. Holds the task, so its identity
+    is not reused while kept."""
+
+    def __init__(self):
+        self.key, self.value = None, None
+
+    def get(self, task, settings, compute):
+        if self.key is None or self.key[0] is not task or self.key[1] != settings:
+            self.key, self.value = (task, settings), compute()
+        return self.value
 
 
-def still_hand_sweep(task, grip: GripSettings) -> StillHandSweep | None:
-    """What a slip grasp (the hand still about the handle axis) meets along ``task`` (an
-    ``execute.task.Task``: ``t``, ``tool_position``, ``world_R_handle``, ``handle_axis``), in
-    the world frame; None where the handle never turns (a drawer, a wipe) or has no axis.
+_STILL, _SCHEDULE, _SLIP = _LastAnswer(), _LastAnswer(), _LastAnswer()
 
-    The angles do not depend on the frame, and every placement's start search asks for the
-    same task's (:func:`cone_ranked`), so the last task's answer is kept (:data:`_LAST_SWEEP`).
-    """
-    last = _LAST_SWEEP[0]
-    if last is not None and last[0] is task and last[1] == grip:
-        return last[2]
-    swept = None
-    if task.handle_axis is not None and len(task.t) >= 2:
-        axis = unit(task.handle_axis)
-        turning = turning_samples(task.t, turn_about(task.world_R_handle, axis))
-        if turning.any():
-            pulls = unit(pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)[turning])
-            finger = centred_finger_axis(pulls, axis)
-            swept = StillHandSweep(pulls, finger, pull_sweep(pulls, axis), float(line_angles(pulls, finger).max()))
-    _LAST_SWEEP[0] = (task, grip, swept)  # holds the task, so its identity is not reused while kept
-    return swept
+
+def _turning(task) -> np.ndarray | None:
+    """(N,) bool where ``task``'s handle turns (in the world), None where it never does or has no axis."""
+    if task.handle_axis is None or len(task.t) < 2:
+        return None
+    turning = turning_samples(task.t, turn_about(task.world_R_handle, unit(task.handle_axis)))
+    return turning if turning.any() else None
+
+
+def _sweep(pulls: np.ndarray, axis: np.ndarray, schedule: SlipSchedule | None = None) -> HandSweep:
+    finger = centred_finger_axis(pulls, axis)
+    return HandSweep(pulls, finger, pull_sweep(pulls, axis), float(line_angles(pulls, finger).max()), schedule)
+
+
+def still_hand_sweep(task, grip: GripSettings) -> HandSweep | None:
+    """What a still slip grasp meets along ``task`` (an ``execute.task.Task``: ``t``,
+    ``tool_position``, ``world_R_handle``, ``handle_axis``), in the world frame; None where the
+    handle never turns (a drawer, a wipe) or has no axis. The last task's answer is kept."""
+    def compute():
+        turning = _turning(task)
+        if turning is None:
+            return None
+        pulls = pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)
+        return _sweep(unit(pulls[turning]), unit(task.handle_axis))
+    return _STILL.get(task, grip, compute)
 
 
 def still_hand_can_hold(task, grip: GripSettings, mu: float) -> bool:
-    """Whether some slip grasp can hold ``task`` (an ``execute.task.Task``) between flat pads.
-
-    Decided before any search: a slip plan keeps the hand still about the handle axis, so
-    where even the centred grasp has the pull beyond ``atan(mu)`` somewhere, every start and
-    placement is refused by :class:`~execute.checks.pull_cone.PullConeCheck`.
-    """
+    """Whether a slip grasp whose hand keeps still about the handle axis can hold ``task``
+    between flat pads: the centred grasp has the pull within ``atan(mu)`` everywhere."""
     swept = still_hand_sweep(task, grip)
     return swept is None or swept.best <= math.atan(mu)
 
 
-def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float) -> list:
+def slip_schedule(task, grip: GripSettings, mu: float) -> SlipSchedule | None:
+    """The hand's turn about the handle axis that keeps ``task``'s pull within
+    ``alpha = CONE_FRACTION atan(mu)`` of the finger travel (:func:`execute.slip_schedule.hand_schedule`
+    on the pull line's angle at every sample, world frame); None where a still hand holds
+    (:func:`still_hand_can_hold`: nothing changes there) or the handle never turns."""
+    def compute():
+        if still_hand_can_hold(task, grip, mu):
+            return None
+        axis = unit(task.handle_axis)
+        pulls = pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)
+        h = hand_schedule(line_angles_about(pulls, axis), half_width(mu))
+        return SlipSchedule(axis, h - h[0], half_width(mu), still_hand_sweep(task, grip).sweep)
+    return _SCHEDULE.get(task, (grip, mu), compute)
+
+
+def slip_sweep(task, grip: GripSettings, mu: float) -> HandSweep | None:
+    """What the slip plan's hand meets along ``task``: the still hand's sweep where it holds,
+    else the pulls as the hand turning by :func:`slip_schedule` sees them (turned back by
+    its turn), their centred finger travel and largest angle (within ``alpha`` where the
+    pull is across the handle axis). None where the handle never turns."""
+    def compute():
+        still, schedule = still_hand_sweep(task, grip), slip_schedule(task, grip, mu)
+        if still is None or schedule is None:
+            return still
+        turning = np.flatnonzero(_turning(task))
+        pulls = pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)[turning]
+        return _sweep(unit(schedule.counter_rotated(pulls, turning)), schedule.axis, schedule)
+    return _SLIP.get(task, (grip, mu), compute)
+
+
+def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float,
+                bounded: bool = True) -> list:
     """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``, base frame) ranked by the cone,
     for ``task`` seen from the base as ``btask`` (``execute.task.base_task``).
 
-    A slip plan keeps the hand still, so the handle turns in it as the mechanism turns
-    (``task.world_R_handle``). Where it does, each grasp's largest angle between the pull and
-    its finger travel is what the grasp risks: first every grasp turned about the handle
+    The handle turns in the slip plan's hand as the mechanism turns (``task.world_R_handle``)
+    less the hand's own turn (none, or :func:`slip_schedule`'s). Where it does, each grasp's
+    largest angle between the pull and its finger travel (:func:`slip_sweep`: the pulls as
+    the hand sees them) is what the grasp risks: first every grasp turned about the handle
     to the middle of the pull's sweep (:func:`centred`, in the family's order, repeats
-    dropped), then the family by its largest angle (stable: ties keep the family's
-    order). The pull is :func:`pull_forces` at the demonstrated pace with ``grip``'s load
-    and handle mass. The family stays as it is where the handle does not turn, and where
-    even the centred grasp has the pull beyond ``atan(mu)`` (no still hand holds it:
-    the plan is refused by :class:`~execute.checks.pull_cone.PullConeCheck` whatever the
-    grasp, and the other checks judge the grasps they judged before).
+    dropped), then the family by its largest angle (stable: ties keep the family's order;
+    where the hand turns by the schedule, only those within ``atan(mu)``).
+    The pull is :func:`pull_forces` at the demonstrated pace with ``grip``'s load and handle
+    mass. The family stays as it is where the handle does not turn, and where even the
+    centred grasp has the pull beyond ``atan(mu)`` (a pull along the handle axis: no grasp
+    holds it; the plan is refused by :class:`~execute.checks.pull_cone.PullConeCheck`).
+    ``bounded`` False: the hand keeps still whatever the sweep (``PlanSettings.bounded_slip``).
     """
-    swept = still_hand_sweep(task, grip)
+    swept = slip_sweep(task, grip, mu) if bounded else still_hand_sweep(task, grip)
     if swept is None or swept.best > math.atan(mu):
         return grasps
     pulls, finger = swept.pulls @ btask.base_R_world.T, btask.base_R_world @ swept.finger
@@ -240,4 +287,6 @@ def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: G
     fingers = np.array([R @ tool_finger_axis for R, _ in grasps])              # (m, 3)
     worst = np.arccos(np.clip(np.abs(pulls @ fingers.T).min(axis=0), 0.0, 1.0))
     order = np.argsort(np.round(worst, 6), kind="stable")
+    if swept.schedule is not None:  # a turning hand's plan is new: no grasp the cone refuses is tried
+        order = [i for i in order if worst[i] <= math.atan(mu)]
     return centred_grasps + [grasps[i] for i in order]

@@ -38,6 +38,9 @@ class PlanSettings:
     start_rounds: int = 2                    #   in rounds of start_candidates grasps
     collision_resolution_rad: float = 0.05   # self-collision checked at this joint motion
     collision_avoidance: bool = True         # a path that touches is tracked again, steering round
+    bounded_slip: bool = True                # slip: the hand turns as the friction cone asks where a
+                                             #   still hand cannot hold (execute.slip_schedule); False:
+                                             #   it keeps still everywhere (the plan before issue 16)
     grip: GripSettings = field(default_factory=GripSettings)
     environment: bool = True                 # check the environment the constraint implies
     environment_settings: EnvironmentSettings = field(default_factory=EnvironmentSettings)

@@ -46,10 +46,10 @@ class Start:
 
 
 def task_progress(btask: BaseTask, strategy: Strategy, settings: PlanSettings) -> np.ndarray:
-    """Progress along the path at each sample (execute.knots): travel, the handle's
-    turn when the hand turns with it, time."""
+    """Progress along the path at each sample (execute.knots): travel, the hand's
+    turn where it turns (with the handle, or by a slip schedule), time."""
     return progress(btask.positions, btask.dt, settings.knot_length_m, settings.knot_period_s,
-                    btask.R_handle if strategy.turns_with_handle else None,
+                    strategy.turn(btask) if strategy.hand_turns else None,
                     math.radians(settings.knot_angle_deg))
 
 
@@ -135,6 +135,18 @@ def grasp_family(axes, approach_hint: np.ndarray, tool_slip_axis: np.ndarray):
     return untilted[:4] + [(tilted[i], axis[i]) for i in order] + untilted[4:]
 
 
+def strategy_grasps(task: Task, btask: BaseTask, strategy: Strategy, settings: PlanSettings, arm,
+                    hint: np.ndarray, tool_slip_axis: np.ndarray) -> list:
+    """The grasps ``strategy`` tries, in order: :func:`grasp_family`; for slip, the pull's line
+    within atan(mu) of the finger travel first (:func:`execute.pull_cone.cone_ranked`)."""
+    grasps = grasp_family(handle_axis_candidates(task, btask), hint, tool_slip_axis)
+    if strategy.name == "slip":
+        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+        grasps = cone_ranked(grasps, task, btask, arm.tool_finger_axis, settings.grip, mu,
+                             bounded=strategy.hand_turns)
+    return grasps
+
+
 def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,
                  settings: PlanSettings, contact=None) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
@@ -167,10 +179,7 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     best = None
     scored, dropped = [], []
     tried = 0
-    grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
-    if strategy.name == "slip":  # the pull's line within atan(mu) of the finger travel first
-        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
-        grasps = cone_ranked(grasps, task, btask, arm.tool_finger_axis, settings.grip, mu)
+    grasps = strategy_grasps(task, btask, strategy, settings, arm, hint, ik.tool_slip_axis)
     hand = _Hand(contact) if contact is not None else None
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
@@ -319,7 +328,7 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8,
     coarse, contact = path.coarse, path.contact
     arm = cache.arm
     position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
-    targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
+    targets = strategy.targets(strategy.turn(btask), R0, ik.tool_slip_axis)
     q, pos_err, orientation_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
     ok, clear = True, True
     for begin in range(0, len(coarse) - 1, chunk):

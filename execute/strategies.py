@@ -12,6 +12,10 @@ which rotation cost term it puts in the differential-IK QP (:mod:`execute.qp`):
   frame, signed as the tool's slip axis at the start (3,). QP term:
   :class:`~execute.qp.slip_axis_alignment.SlipAxisAlignment`, the tool's slip
   axis ``a = R a_tool`` onto it, rotation about ``a`` kept light.
+- :class:`BoundedSlip` (named ``"slip"`` too): slip where no still hand holds the
+  pull (:mod:`execute.slip_schedule`): the hand turns about the slip axis by the
+  schedule, ``base_R_tool[k] = Rot(axis, h(k) - h(0)) base_R_tool[0]`` (N, 3, 3), and
+  the handle turns in the fingers for the rest. QP term: the full orientation, as rigid.
 - :data:`FREE`: the orientation is the arm's to choose. No target; QP term:
   :class:`~execute.qp.wrist_still.WristStill`, a light cost on turning.
 
@@ -22,6 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from execute.grip import friction_coefficient
+from execute.pull_cone import slip_schedule
 from execute.qp.rigid_rotation import RigidRotation
 from execute.qp.slip_axis_alignment import SlipAxisAlignment
 from execute.qp.wrist_still import WristStill
@@ -32,17 +38,23 @@ class Strategy:
 
     #: ``"rigid"``, ``"slip"`` or ``"free"`` (slipkit.core.vocabulary.STRATEGIES).
     name: str = ""
-    #: The hand turns with the handle: targets are per sample, and the handle's
-    #: turn counts as progress along the path (execute.knots).
-    turns_with_handle: bool = False
+    #: The hand turns (with the handle, or by a slip schedule): targets are per sample,
+    #: and the hand's turn counts as progress along the path (execute.knots).
+    hand_turns: bool = False
 
-    def targets(self, base_R_handle: np.ndarray, base_R_tool0: np.ndarray, tool_slip_axis: np.ndarray):
-        """The orientation targets along the path, from the start's tool rotation."""
+    def turn(self, btask) -> np.ndarray | None:
+        """(N, 3, 3) how the hand turns from the start, base frame (``btask``: an
+        ``execute.task.BaseTask``); None where it does not follow a turn."""
+        return None
+
+    def targets(self, base_R_turn: np.ndarray | None, base_R_tool0: np.ndarray, tool_slip_axis: np.ndarray):
+        """The orientation targets along the path, from the start's tool rotation
+        (``base_R_turn``: :meth:`turn`)."""
         return None
 
     def at(self, targets, samples):
         """The targets at ``samples`` (indices), in the form :meth:`DiffIK.track` takes."""
-        return targets[samples] if self.turns_with_handle else targets
+        return targets[samples] if self.hand_turns else targets
 
     def orientation_errors(self, base_R_tool: np.ndarray, targets, tool_slip_axis: np.ndarray) -> np.ndarray:
         """(N,) how far each tool rotation (N, 3, 3) misses what the strategy asks, rad."""
@@ -52,7 +64,7 @@ class Strategy:
         """The QP's rotation term (:mod:`execute.qp`) for this strategy."""
         return WristStill(orientation_tol, still_weight)
 
-    def world_slip_axis(self, world_R_base: np.ndarray, targets) -> np.ndarray | None:
+    def world_slip_axis(self, world_R_base: np.ndarray, targets, tool_slip_axis: np.ndarray) -> np.ndarray | None:
         """The world axis the tool's slip axis is kept parallel to (slip only)."""
         return None
 
@@ -62,10 +74,13 @@ class Strategy:
 
 class Rigid(Strategy):
     name = "rigid"
-    turns_with_handle = True
+    hand_turns = True
 
-    def targets(self, base_R_handle, base_R_tool0, tool_slip_axis):
-        return base_R_handle @ base_R_tool0
+    def turn(self, btask):
+        return btask.R_handle
+
+    def targets(self, base_R_turn, base_R_tool0, tool_slip_axis):
+        return base_R_turn @ base_R_tool0
 
     def orientation_errors(self, base_R_tool, targets, tool_slip_axis):
         relative = np.einsum("nji,njk->nik", targets, base_R_tool)
@@ -79,7 +94,7 @@ class Rigid(Strategy):
 class Slip(Strategy):
     name = "slip"
 
-    def targets(self, base_R_handle, base_R_tool0, tool_slip_axis):
+    def targets(self, base_R_turn, base_R_tool0, tool_slip_axis):
         return base_R_tool0 @ tool_slip_axis
 
     def orientation_errors(self, base_R_tool, targets, tool_slip_axis):
@@ -89,8 +104,30 @@ class Slip(Strategy):
     def orientation_cost(self, orientation_tol, still_weight, tool_slip_axis):
         return SlipAxisAlignment(orientation_tol, still_weight, tool_slip_axis)
 
-    def world_slip_axis(self, world_R_base, targets):
+    def world_slip_axis(self, world_R_base, targets, tool_slip_axis):
         return world_R_base @ targets
+
+
+class BoundedSlip(Slip):
+    """Slip whose hand turns about the slip axis by ``schedule`` (an
+    :class:`~execute.slip_schedule.SlipSchedule`: the least turn that keeps the pull within
+    the friction cone), tracked in full like :class:`Rigid`; the handle turns in the fingers
+    by the rest of the mechanism's turn."""
+
+    hand_turns = True
+
+    def __init__(self, schedule):
+        self.schedule = schedule
+
+    def turn(self, btask):
+        return self.schedule.rotations(btask.base_R_world)
+
+    targets = Rigid.targets
+    orientation_errors = Rigid.orientation_errors
+    orientation_cost = Rigid.orientation_cost
+
+    def world_slip_axis(self, world_R_base, targets, tool_slip_axis):
+        return world_R_base @ targets[0] @ tool_slip_axis
 
 
 class Free(Strategy):
@@ -101,4 +138,17 @@ RIGID, SLIP, FREE = Rigid(), Slip(), Free()
 
 #: The strategies by name.
 BY_NAME = {strategy.name: strategy for strategy in (RIGID, SLIP, FREE)}
+
+
+def strategy_for(name: str, task, settings) -> Strategy:
+    """The strategy ``name`` plans ``task`` (an ``execute.task.Task``) with under ``settings``
+    (``execute.settings.PlanSettings``): :data:`BY_NAME`'s, except slip where no still hand
+    holds the pull (:func:`execute.pull_cone.slip_schedule`) and ``settings.bounded_slip``:
+    a :class:`BoundedSlip`."""
+    if name == "slip" and settings.bounded_slip:
+        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+        schedule = slip_schedule(task, settings.grip, mu)
+        if schedule is not None:
+            return BoundedSlip(schedule)
+    return BY_NAME[name]
 

@@ -14,7 +14,7 @@ from execute.planner_cache import PlannerCache
 from execute.problem import Candidate, PlanProblem
 from execute.settings import PlanSettings
 from execute.start_search import choose_starts
-from execute.strategies import BY_NAME
+from execute.strategies import BY_NAME, strategy_for
 from execute.task import base_task, task_from_result
 from execute.time_scaling import time_scaling
 
@@ -24,19 +24,22 @@ DOOR = dict(radius=0.3, degrees=90, center=(0.55, 0.0, 0.45))
 
 
 def door_candidate(arm, strategy: str = "slip", settings: PlanSettings | None = None,
-                   environment: bool = True, door: dict | None = None) -> Candidate:
+                   environment: bool = True, door: dict | None = None, bounded: bool = False) -> Candidate:
     """The door (slip by default; :data:`DOOR` unless ``door`` says otherwise) planned from
-    its best start with the base at :data:`BASE`."""
+    its best start with the base at :data:`BASE`; ``bounded``: the strategy the planner uses
+    (a slip hand that turns as the friction cone asks, where a still one cannot hold), else
+    the still-hand slip plan."""
     settings = settings or PlanSettings(world_T_base=BASE)
     result = make_door_result(**(door or DOOR))
     task = task_from_result(result, settings.rate_hz)
     contact = (EnvironmentCheck(arm, environment_for(task, result, settings.environment_settings), BASE)
                if environment else None)
-    problem = PlanProblem(task, base_task(task, BASE), BASE, BY_NAME[strategy], PlannerCache(arm),
-                          settings, contact)
+    chosen = strategy_for(strategy, task, settings) if bounded else BY_NAME[strategy]
+    problem = PlanProblem(task, base_task(task, BASE), BASE, chosen, PlannerCache(arm), settings, contact)
     starts, _ = choose_starts(problem.cache, task, problem.btask, problem.strategy, settings, contact=contact)
     start = starts[0]
-    targets = problem.strategy.targets(problem.btask.R_handle, start.base_R_tool, problem.ik.tool_slip_axis)
+    targets = problem.strategy.targets(problem.strategy.turn(problem.btask), start.base_R_tool,
+                                       problem.ik.tool_slip_axis)
     fine = fine_pass(problem, start.q, targets)
     timing = time_scaling(task.t, fine.Q, arm, settings.timing_margin)
     world_positions = fine.P @ BASE.rotation.T + BASE.translation

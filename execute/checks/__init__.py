@@ -14,7 +14,8 @@ s it finds, first sample first; empty when it passes:
 - :class:`~execute.checks.grip.GripCheck` a grip force that holds the handle, within the rating;
 - :class:`~execute.checks.pull_cone.PullConeCheck` (slip) the pull within ``atan(mu)`` of the finger
   travel wherever the handle turns in the hand (:mod:`execute.pull_cone`);
-- :class:`~execute.checks.slip_hand.SlipHandStillCheck` (slip) the hand still about the slip axis.
+- :class:`~execute.checks.slip_hand.SlipHandCheck` (slip) the hand follows its slip schedule about the slip axis
+  (still, or bounded by the cone), and the handle does turn in the fingers.
 
 The last check, against the result's own constraint, is
 :mod:`execute.constraint_check`.

@@ -24,12 +24,30 @@ def plan_cone(candidate: Candidate) -> PullCone:
     problem, fine, grip = candidate.problem, candidate.fine, candidate.grip
     arm, settings = problem.arm, problem.settings.grip
     tool_slip_axis = np.asarray(candidate.start.tool_slip_axis, float)
-    tool_R_handle = fine.R.transpose(0, 2, 1) @ problem.btask.R_handle @ fine.R[0]
-    turning = turning_samples(candidate.t, turn_about(tool_R_handle, tool_slip_axis))
+    turning = turning_samples(candidate.t, turn_in_hand(candidate))
     pulls = pull_forces(candidate.t, problem.btask.positions, settings.load_force_N, settings.handle_mass_kg)
     angle = line_angles(pulls, fine.R @ arm.tool_finger_axis)
     sweep = pull_sweep(pulls[turning], fine.R[0] @ tool_slip_axis)
     return PullCone(angle, turning, grip.mu, sweep)
+
+
+def turn_in_hand(candidate: Candidate) -> np.ndarray:
+    """(N,) rad: the handle's turn in the hand about the tool's slip axis since the start, the
+    twist of ``tool_R_handle[k] = R_tool[k]^T R_handle[k] R_tool[0]`` (base frame rotations of
+    the fine pass and the task; the handle held along the slip axis at the start)."""
+    fine = candidate.fine
+    tool_R_handle = fine.R.transpose(0, 2, 1) @ candidate.problem.btask.R_handle @ fine.R[0]
+    return turn_about(tool_R_handle, np.asarray(candidate.start.tool_slip_axis, float))
+
+
+def _what_holds(candidate: Candidate, cone: PullCone) -> str:
+    """The end of the cone's refusal: what would hold the pull."""
+    schedule = getattr(candidate.problem.strategy, "schedule", None)
+    if schedule is None:
+        return (f"the pull sweeps {math.degrees(cone.sweep):.0f} deg, a still hand holds at most "
+                f"2 atan(mu) = {math.degrees(2 * cone.limit):.0f} deg")
+    return (f"the hand turns by the slip schedule, which keeps the pull within {math.degrees(schedule.alpha):.1f} "
+            f"deg of the finger travel of a grasp turned onto the schedule's start, and this grasp is not")
 
 
 class PullConeCheck:
@@ -48,6 +66,5 @@ class PullConeCheck:
         why = (f"the pull on the turning handle lies {math.degrees(cone.angle[k]):.1f} deg from the finger "
                f"travel (up to {math.degrees(angle):.1f} deg, at {percent:.0f}% of the path), beyond "
                f"atan(mu) = {math.degrees(cone.limit):.1f} deg (mu {cone.mu:.3g}, {candidate.grip.mu_source}): "
-               f"flat pads let it slide out; the pull sweeps {math.degrees(cone.sweep):.0f} deg, a still hand "
-               f"holds at most 2 atan(mu) = {math.degrees(2 * cone.limit):.0f} deg")
+               f"flat pads let it slide out; {_what_holds(candidate, cone)}")
         return [Failure(k, float(candidate.t[k]), task.describe_sample(k), why)]

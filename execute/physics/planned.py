@@ -40,6 +40,7 @@ class PlannedMotion:
     tool_frame: str
     frame_T_tool: np.ndarray      # (4, 4)
     tool_slip_axis: np.ndarray    # (3,) tool frame: the handle's axis across the fingers
+    slip_bounded: bool = False    # slip: the hand turns by the cone's schedule (``metrics.slip.bounded_by_cone``)
 
     @property
     def world_handle_axis(self) -> np.ndarray:
@@ -116,14 +117,16 @@ def planned_motion(trajectory: dict, source: str = "trajectory") -> PlannedMotio
                            file=source, key="grip_force_N")
     path = urdf_path(trajectory, source)
     t = np.asarray(trajectory["t"], float)
-    mu = ((trajectory.get("metrics") or {}).get("grip_force_N") or {}).get("mu")
+    metrics = trajectory.get("metrics") or {}
+    mu = (metrics.get("grip_force_N") or {}).get("mu")
     return PlannedMotion(
         strategy=trajectory["strategy"], t=t - t[0], q=np.asarray(trajectory["q"], float),
         joint_names=list(trajectory["joint_names"]), world_T_tool=tool_poses(path, trajectory, source),
         world_T_base=_pose(trajectory["base_placement"]),
         grip_force_N=np.asarray(trajectory["grip_force_N"], float),
         mu=float(mu) if mu else None, urdf_path=path, tool_frame=trajectory["tool"]["frame"],
-        frame_T_tool=_pose(trajectory["tool"]), tool_slip_axis=_slip_axis(trajectory, source))
+        frame_T_tool=_pose(trajectory["tool"]), tool_slip_axis=_slip_axis(trajectory, source),
+        slip_bounded=bool((metrics.get("slip") or {}).get("bounded_by_cone")))
 
 
 def _slip_axis(trajectory: dict, source: str) -> np.ndarray:

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from execute.checks.slip_hand import HAND_STILL_TOLERANCE_DEG
+from execute.checks.slip_hand import HAND_TURN_TOLERANCE_DEG
 
 #: The two ways of moving the hand: a weld to a mocap body, or the whole arm.
 MODES = ("hand", "arm")
@@ -67,7 +67,7 @@ class RolloutSettings:
     travel_tolerance_m: float = 0.005    # drawer travel or wiped position against the plan
     slip_tolerance_deg: float = 5.0      # handle turn in the hand against the plan (slip)
     rigid_tolerance_deg: float = 2.0     # handle turn in the hand (rigid: near zero)
-    hand_turn_tolerance_deg: float = HAND_STILL_TOLERANCE_DEG  # slip: the hand's own turn about the slip axis
+    hand_turn_tolerance_deg: float = HAND_TURN_TOLERANCE_DEG  # slip: the hand's own turn about the slip axis
     drift_tolerance_m: float = 0.01      # handle drift along its axis in the hand
     environment_tolerance_N: float = 5.0  # the robot touching the door, frame, drawer, cabinet, surface
     lost_distance_m: float = 0.01        # handle axis this far from the grasp point: lost

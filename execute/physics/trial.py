@@ -130,7 +130,7 @@ def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: Rollou
     record = ran.arrays()
     figures, series = figures_of(motion, mechanism, record, settings)
     arm = driver.summary(record) if mode == "arm" else None
-    reasons = reasons_of(motion.strategy, mechanism.kind, figures, settings, arm)
+    reasons = reasons_of(motion.strategy, mechanism.kind, figures, settings, arm, motion.slip_bounded)
     run_s = ran.wall_s
     speed = {"simulated_s": float(times[-1]), "wall_s": run_s, "cpu_s": ran.cpu_s, "build_s": build_s,
              "real_time_factor": float(times[-1]) / max(run_s, 1e-9),

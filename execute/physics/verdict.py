@@ -12,7 +12,9 @@ A rollout succeeds when none of these holds (each gives one reason):
   ``handle_torque_Nm`` the plan's grip assumes (the couple's 95th percentile): the handle locks and the door
   fights the hand;
 - the plan breaks its own strategy: a slip plan whose hand turns about the
-  slip axis by more than ``hand_turn_tolerance_deg``, a rigid one whose hand
+  slip axis by more than ``hand_turn_tolerance_deg`` (unless the plan says its hand
+  turns by the friction cone's schedule, ``metrics.slip.bounded_by_cone``: then one
+  whose handle is planned to turn in the hand by no more than that), a rigid one whose hand
   does not turn with the handle (planned turn in hand beyond ``rigid_tolerance_deg``);
 - the handle slid along its axis by more than ``drift_tolerance_m``;
 - the gripper (arm mode: the arm) pressed on the door, frame, drawer, cabinet or
@@ -24,7 +26,8 @@ A rollout succeeds when none of these holds (each gives one reason):
 from __future__ import annotations
 
 
-def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None = None) -> list[str]:
+def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None = None,
+            slip_bounded: bool = False) -> list[str]:
     """The failures of a rollout in words; empty when it succeeded."""
     out = []
     if figures["grasp_lost"]:
@@ -45,7 +48,7 @@ def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None 
     if strategy != "rigid" and couple["p95"] > couple["allowed"]:
         out.append(f"the handle locks: turning it in the fingers took {couple['p95']:.2f} N·m, more than the "
                    f"{couple['allowed']:.2f} N·m the plan's grip allows (the door fights the hand)")
-    out += _strategy_broken(strategy, figures, settings)
+    out += _strategy_broken(strategy, figures, settings, slip_bounded)
     if figures["drift_along_axis_m"] > settings.drift_tolerance_m:
         out.append(f"the handle slid {figures['drift_along_axis_m'] * 1e3:.1f} mm along its axis "
                    f"(tolerance {settings.drift_tolerance_m * 1e3:g} mm)")
@@ -57,8 +60,15 @@ def reasons(strategy: str, kind: str, figures: dict, settings, arm: dict | None 
     return out
 
 
-def _strategy_broken(strategy: str, figures: dict, settings) -> list[str]:
+def _strategy_broken(strategy: str, figures: dict, settings, slip_bounded: bool) -> list[str]:
     hand_turn = figures["hand_turn_planned_deg"]
+    planned_slip = abs(figures["turn_in_hand_deg"]["planned_end"])
+    if strategy == "slip" and slip_bounded:
+        if planned_slip > settings.hand_turn_tolerance_deg:
+            return []
+        return [f"the planned hand turns {hand_turn:.1f} deg about the slip axis and the handle only "
+                f"{planned_slip:.1f} deg in it: a rigid plan at a slip plan's grip "
+                f"(tolerance {settings.hand_turn_tolerance_deg:g} deg)"]
     if strategy == "slip" and hand_turn > settings.hand_turn_tolerance_deg:
         return [f"the planned hand turns {hand_turn:.1f} deg about the slip axis; a slip plan keeps it "
                 f"still (tolerance {settings.hand_turn_tolerance_deg:g} deg)"]

@@ -64,10 +64,10 @@ def test_joint_position_limit_names_the_joint_that_is_at_it(door_result, panda, 
 
 
 def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, panda):
-    settings = PlanSettings(world_T_base=BASE)
+    settings = PlanSettings(world_T_base=BASE, bounded_slip=False)
     result = door_result(**DOOR)
-    # The path itself is fine; the 90 deg door's slip plan is refused only by the cone, which no
-    # speed changes (execute.pull_cone): the cause asked about is the first of the others.
+    # The path itself is fine; the 90 deg door's still-hand slip plan is refused only by the cone,
+    # which no speed changes (execute.pull_cone): the cause asked about is the first of the others.
     assert all(f.why.startswith("the pull on the turning handle") for f in plan(result, panda, "slip", settings).failures)
     slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.004)
     trajectory = plan(result, slow, "slip", settings)
@@ -87,7 +87,8 @@ def test_speed_that_no_time_scale_allows_names_the_velocity_limit(door_result, p
 
 def test_time_scale_cap_reports_the_factor_the_path_needs(door_result, panda):
     slow = _variant(panda, velocity_limits=panda.velocity_limits * 0.02)
-    trajectory = plan(door_result(**DOOR), slow, "slip", PlanSettings(world_T_base=BASE))
+    # the still hand's path (its cone aside): the timing is what is asked about
+    trajectory = plan(door_result(**DOOR), slow, "slip", PlanSettings(world_T_base=BASE, bounded_slip=False))
     failure = next(f for f in trajectory.failures if "the path needs" in f.why)
     match = re.search(r"joint (\S+) velocity limit .* needs (\d+\.\d)x the demonstrated time, "
                       r"more than the 10x allowed", failure.why)

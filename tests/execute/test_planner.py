@@ -204,13 +204,37 @@ def test_a_free_demonstrations_friction_ratio_is_only_a_lower_bound(drawer_resul
     assert grip["mu"] == pytest.approx(0.4) and grip["mu_source"] == "recognized"
 
 
-def test_a_slip_plan_no_still_hand_can_hold_is_planned_once_and_refused(door_result, panda):
-    """A 90 deg door sweeps the pull 90 deg past a still hand, beyond 2 atan(mu) (execute.pull_cone):
-    no start or placement can make it feasible, so one is planned, to be shown and tried, and
-    refused by the cone's check, instead of every start of every placement."""
+def test_a_slip_plan_no_still_hand_can_hold_turns_the_hand_as_the_cone_asks(door_result, panda,
+                                                                            independent_tool_poses):
+    """A 90 deg door sweeps the pull 90 deg past a still hand, beyond 2 atan(mu): the slip plan's
+    hand turns about the slip axis by the schedule (execute.slip_schedule), about 90 - 2 alpha deg,
+    and the handle turns 2 alpha in the fingers; the hand's turn by FK of the written joints."""
+    from execute.pull_cone import turn_about as twist
+    from execute.slip_schedule import half_width
+
     result = door_result(radius=0.4, degrees=90.0, center=(0.55, 0.0, 0.45))
     trajectory = plan(result, panda, "slip", PlanSettings(environment_settings=PULL_BAR)).to_dict()
+    assert trajectory["feasible"], trajectory["infeasible"]
+    assert trajectory["strategy"] == "slip"
+    slip = trajectory["metrics"]["slip"]
+    alpha = math.degrees(half_width(trajectory["metrics"]["grip_force_N"]["mu"]))
+    assert slip["bounded_by_cone"] and slip["cone_half_width_deg"] == pytest.approx(alpha)
+    _, R, _, _ = independent_tool_poses(trajectory)
+    hand = np.degrees(np.ptp(twist(R, np.asarray(trajectory["world_slip_axis"]))))
+    assert hand == pytest.approx(90.0 - 2 * alpha, abs=3.0)
+    assert hand == pytest.approx(slip["hand_turn_deg"], abs=1.0)
+    assert slip["slip_in_fingers_deg"] == pytest.approx(2 * alpha, abs=3.0)
+
+
+def test_a_still_hand_slip_plan_no_still_hand_can_hold_is_planned_once_and_refused(door_result, panda):
+    """``bounded_slip=False``: the hand kept still, as before the schedule; no start or placement
+    can make it feasible, so one is planned, to be shown and tried, and refused by the cone's check."""
+    result = door_result(radius=0.4, degrees=90.0, center=(0.55, 0.0, 0.45))
+    settings = PlanSettings(environment_settings=PULL_BAR, bounded_slip=False)
+    trajectory = plan(result, panda, "slip", settings).to_dict()
     assert not trajectory["feasible"]
     assert trajectory["infeasible"][0]["why"].startswith("the pull on the turning handle lies")
+    assert "a still hand holds at most 2 atan(mu)" in trajectory["infeasible"][0]["why"]
     assert trajectory["metrics"]["placement"]["plans"] == 1 and trajectory["metrics"]["start_attempts"] == 1
+    assert not trajectory["metrics"]["slip"]["bounded_by_cone"]
     assert len(trajectory["q"]) == len(trajectory["t"]) > 2  # a whole joint path, not the arm held still

@@ -19,11 +19,14 @@ from execute.pull_cone import (
     line_angles,
     pull_forces,
     pull_sweep,
+    slip_schedule,
+    slip_sweep,
     still_hand_can_hold,
     still_hand_sweep,
     turn_about,
     turning_samples,
 )
+from execute.slip_schedule import half_width
 from execute.start_search import grasp_family
 from slipkit.core.constraints import Hinge
 from slipkit.core.rotations import rotations_about_axis
@@ -176,14 +179,56 @@ def test_cone_ranked_leaves_a_task_whose_handle_does_not_turn_as_it_is():
     assert cone_ranked(grasps, task, btask, Y, GripSettings(), mu=0.58) is grasps
 
 
-@pytest.mark.parametrize("mu, centred_first", [(0.58, False), (1.0, True)])
-def test_cone_ranked_leaves_the_family_as_it_is_where_no_still_hand_keeps_the_cone(mu, centred_first):
+@pytest.mark.parametrize("mu", [0.58, 1.0])
+def test_cone_ranked_leaves_the_family_as_it_is_for_a_still_hand_that_cannot_keep_the_cone(mu):
     """A 70 deg door: its centred grasp has the pull 35 deg off, beyond atan(0.58) = 30.1 deg but
-    within atan(1) = 45 deg."""
+    within atan(1) = 45 deg. A hand kept still (``bounded=False``) holds it at mu 1 only."""
     task, btask = _tasks(70.0)
     grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    ranked = cone_ranked(grasps, task, btask, Y, GripSettings(), mu=mu)
-    assert (ranked is not grasps) is centred_first
+    ranked = cone_ranked(grasps, task, btask, Y, GripSettings(), mu=mu, bounded=False)
+    assert (ranked is not grasps) is (mu == 1.0)
+
+
+@pytest.mark.parametrize("degrees", [70.0, 120.0, 360.0])
+def test_cone_ranked_turns_the_grasps_onto_the_slip_schedules_start_where_a_still_hand_cannot_hold(degrees):
+    """Where the hand turns by the schedule, the first grasps' finger travel keeps the pull within
+    alpha of it all along, turned by the schedule: the pull as that hand meets it, by closed forms
+    (the door's tangent against the finger travel turned about the hinge)."""
+    task, btask = _tasks(degrees)
+    grip = GripSettings(handle_mass_kg=0.0)
+    grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+    ranked = cone_ranked(grasps, task, btask, Y, grip, mu=0.58)
+    schedule = slip_schedule(task, grip, 0.58)
+    assert ranked is not grasps and schedule is not None
+    _, _, _, tangent = door(degrees, n=301)
+    fingers = rotations_about_axis(AXIS, schedule.hand_turn) @ (ranked[0][0] @ Y)
+    angles = np.degrees(np.arccos(np.clip(np.abs(np.sum(tangent * fingers, axis=1)), 0.0, 1.0)))
+    alpha = math.degrees(half_width(0.58))
+    assert angles.max() == pytest.approx(alpha, abs=0.7)        # the one-sided differences at the ends
+    assert slip_sweep(task, grip, 0.58).best <= math.radians(alpha) + 0.01
+
+
+@pytest.mark.parametrize("degrees", [90.0, 120.0, 360.0])
+def test_the_slip_schedule_of_a_door_turns_the_hand_d_minus_2_alpha(degrees):
+    task, _ = _tasks(degrees)
+    grip = GripSettings(handle_mass_kg=0.0)               # the pull along the tangent: closed form
+    schedule = slip_schedule(task, grip, 0.58)
+    alpha = half_width(0.58)
+    swept = math.radians(degrees) * (1 - 1 / 300)        # the one-sided differences at the ends lag a half step
+    assert schedule.alpha == alpha
+    assert abs(schedule.hand_turn[-1]) == pytest.approx(swept - 2 * alpha, abs=1e-6)
+    assert schedule.total_turn == pytest.approx(swept - 2 * alpha, abs=1e-6)
+    assert schedule.sweep == pytest.approx(min(swept, 2 * math.pi - math.radians(degrees) / 300), abs=1e-6)
+
+
+def test_no_slip_schedule_where_a_still_hand_holds_or_the_handle_does_not_turn():
+    task, _ = _tasks(50.0)
+    assert slip_schedule(task, GripSettings(), 0.58) is None
+    assert slip_sweep(task, GripSettings(), 0.58) is still_hand_sweep(task, GripSettings())
+    t = np.linspace(0.0, 5.0, 101)
+    drawer = SimpleNamespace(t=t, tool_position=np.outer(t, [0.05, 0.0, 0.0]),
+                             world_R_handle=np.broadcast_to(np.eye(3), (101, 3, 3)), handle_axis=AXIS)
+    assert slip_schedule(drawer, GripSettings(), 0.01) is None and slip_sweep(drawer, GripSettings(), 0.01) is None
 
 
 @pytest.mark.parametrize("degrees, mu, holds", [(50.0, 0.58, True), (70.0, 0.58, False), (70.0, 1.0, True),

@@ -21,7 +21,9 @@ def test_defaults_are_the_documented_ones_and_settings_are_frozen():
 
 
 def test_a_plan_keeps_to_the_tolerance_it_is_given(door_result, panda):
-    settings = PlanSettings(world_T_base=BASE, position_tol=1e-3, orientation_tol_deg=0.5)
+    # the still hand: from this base the bounded slip hand meets a joint limit, and a plan that
+    # fails there is not held to any tolerance
+    settings = PlanSettings(world_T_base=BASE, position_tol=1e-3, orientation_tol_deg=0.5, bounded_slip=False)
     metrics = plan(door_result(**DOOR), panda, "slip", settings).metrics
     assert metrics["position_tolerance_mm"] == pytest.approx(1.0)
     assert metrics["orientation_tolerance_deg"] == pytest.approx(0.5)

@@ -44,11 +44,11 @@ def test_slip_target_is_the_start_slip_axis_and_turning_about_it_costs_nothing()
     flipped = Rotation.from_rotvec(math.pi * R0[:, 2]).as_matrix() @ R0
     assert SLIP.orientation_errors(flipped[None], target, TOOL_SLIP_AXIS)[0] < 1e-7
     world_R_base = Rotation.random(random_state=2).as_matrix()
-    np.testing.assert_allclose(SLIP.world_slip_axis(world_R_base, target), world_R_base @ target)
+    np.testing.assert_allclose(SLIP.world_slip_axis(world_R_base, target, TOOL_SLIP_AXIS), world_R_base @ target)
 
 
 def test_free_has_no_rule():
     rotations = Rotation.random(10, random_state=3).as_matrix()
     assert FREE.targets(None, R0, TOOL_SLIP_AXIS) is None
     assert np.all(FREE.orientation_errors(rotations, None, TOOL_SLIP_AXIS) == 0.0)
-    assert FREE.world_slip_axis(np.eye(3), None) is None and RIGID.world_slip_axis(np.eye(3), None) is None
+    assert FREE.world_slip_axis(np.eye(3), None, TOOL_SLIP_AXIS) is None and RIGID.world_slip_axis(np.eye(3), None, TOOL_SLIP_AXIS) is None

@@ -58,3 +58,20 @@ def test_rigid_plans_are_not_judged_by_the_cone(panda):
     angles = independent_angles(candidate)
     assert np.ptp(angles) < 1.0 and angles.min() > math.degrees(math.atan(candidate.grip.mu))
     assert PullConeCheck().failures(candidate) == []
+
+
+def test_a_wide_doors_bounded_slip_plan_keeps_the_pull_within_alpha_of_the_turning_finger_travel(panda):
+    """The 90 deg door, beyond a still hand: the hand turns by the schedule, so the pull (the door's
+    tangent, closed form) stays within alpha = CONE_FRACTION atan(mu) of the finger travel (FK of the
+    URDF) to the fine pass's tolerance, inside atan(mu); the handle still turns in the fingers."""
+    from execute.checks.pull_cone import turn_in_hand
+    from execute.slip_schedule import half_width
+
+    candidate = door_candidate(panda, environment=False, bounded=True)
+    assert PullConeCheck().failures(candidate) == []
+    alpha = math.degrees(half_width(candidate.grip.mu))
+    angles = independent_angles(candidate)
+    assert angles.max() < alpha + 1.5 < math.degrees(math.atan(candidate.grip.mu))
+    assert angles.max() > alpha - 1.5                    # on the cone's edge while the hand follows
+    slip = np.degrees(np.ptp(turn_in_hand(candidate)))
+    assert slip == pytest.approx(2 * alpha, abs=3.0)      # the handle turns 2 alpha in the fingers

@@ -1,17 +1,25 @@
 """The plan when no start holds the handle: infeasible, with the reason.
 
 The reason, in the order that explains most: the start out of the arm's
-reach; every grasp IK reaches against the environment or in self-collision;
-otherwise no configuration within the joint limits.
+reach; every grasp IK reaches against the environment or in self-collision
+(a slip hand turned by the friction cone's schedule: every grasp the cone allows
+meeting an obstacle on the way); otherwise no configuration within the joint limits.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from execute.environment_check import stand_in_gripper
+from execute.hand_contact import HAND_SWEEPS, HandContact
 from execute.problem import PlanProblem
-from execute.start_search import grasp_orientations, handle_axis_candidates, strategy_grasps
+from execute.start_search import (
+    grasp_orientations,
+    handle_axis_candidates,
+    strategy_grasps,
+)
 from execute.trajectory import Failure, Trajectory
 
 
@@ -22,23 +30,41 @@ def start_blocker(problem: PlanProblem) -> str | None:
     hint = btask.positions[0] - arm.shoulder_position
     hint /= np.linalg.norm(hint) + 1e-12
     seeds = np.argsort(np.linalg.norm(P_lib - btask.positions[0], axis=1))[:2]
-    grasps, holds = grasp_orientations(handle_axis_candidates(problem.task, btask), hint), "holds the handle"
     if problem.strategy.name == "slip" and problem.strategy.hand_turns:  # only the cone's grasps are tried
-        grasps = [R for R, _ in strategy_grasps(problem.task, btask, problem.strategy, problem.settings, arm,
-                                                hint, problem.ik.tool_slip_axis)]
-        holds = "keeps the pull on the turning handle within the friction cone"
-    for R0 in grasps:
+        return _turning_hand_blocker(problem, hint)
+    for R0 in grasp_orientations(handle_axis_candidates(problem.task, btask), hint):
         for seed in seeds:
             q, converged = problem.ik.solve_pose(Q_lib[seed], btask.positions[0], R0)
             if not converged:
                 continue
             pair = problem.contact.contact(q, 0) if problem.contact is not None else None
             if pair is not None:
-                return f"every grasp that {holds} puts {pair[0]} against the {pair[1]}"
+                return f"every grasp that holds the handle puts {pair[0]} against the {pair[1]}"
             if cache.self_collision.in_collision(q):
                 first, second = cache.self_collision.colliding_pair(q)
-                return f"every grasp that {holds} is in self-collision ({first} and {second})"
+                return f"every grasp that holds the handle is in self-collision ({first} and {second})"
     return None
+
+
+def _turning_hand_blocker(problem: PlanProblem, hint: np.ndarray) -> str | None:
+    """Why no grasp of a slip plan whose hand turns by the cone's schedule was tried: each one's
+    hand meets an obstacle on the way (:class:`execute.start_search.HandSweeps`), where the
+    first of them does."""
+    if problem.contact is None:
+        return None
+    btask, strategy = problem.btask, problem.strategy
+    grasps = strategy_grasps(problem.task, btask, strategy, problem.settings, problem.arm, hint,
+                             problem.ik.tool_slip_axis)
+    hand, turn = HandContact(problem.contact), strategy.turn(btask)
+    touches = [HAND_SWEEPS.touching(problem.task, btask, hand, turn, R0) for R0, _ in grasps]
+    if not grasps or any(touch is None for touch in touches):
+        return None
+    k, (link, obstacle) = max(touches, key=lambda touch: touch[0])   # the grasp that gets furthest
+    where = ("at the start" if k == 0 else
+             f"as the slip schedule turns the hand (the furthest at {problem.task.describe_sample(k)})")
+    return (f"every grasp that keeps the pull on the turning handle within the friction cone puts {link} "
+            f"against the {obstacle} {where}; the handle would turn up to "
+            f"{math.degrees(2 * strategy.schedule.alpha):.0f} deg in the fingers")
 
 
 def unreachable_start(problem: PlanProblem, elapsed: float, placement_s: float,

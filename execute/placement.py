@@ -45,7 +45,7 @@ import numpy as np
 import pinocchio as pin
 
 from execute.environment_check import EnvironmentCheck
-from execute.start_search import choose_start
+from execute.start_search import choose_start, hand_blocked
 from execute.strategies import strategy_for
 from execute.task import base_task
 
@@ -139,7 +139,13 @@ def placements(task, cache, strategies, settings, environment=None):
         yield (_base_for_shoulder(arm, centroid + 0.5 * arm.reach_m * side, task.up,
                                   math.atan2(-side @ h1, -side @ h0)), {**report, "evaluated": 0})
         return
-    chosen = [strategy_for(name, task, settings) for name in strategies]
+    # a strategy that no grasp starts from anywhere (execute.start_search.hand_blocked) is not searched for
+    chosen = [strategy for strategy in (strategy_for(name, task, settings) for name in strategies)
+              if not hand_blocked(task, arm, strategy, settings, environment)]
+    if not chosen:
+        for _, world_T_base in candidates:
+            yield world_T_base, {**report, "evaluated": 0}
+        return
     evaluated, pending = 0, []   # pending: evaluated, not yet yielded: ((ok count, quality), pose)
     while pending or evaluated < len(candidates):
         if evaluated < len(candidates) and not any(key[0] == len(chosen) for key, _ in pending):

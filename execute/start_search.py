@@ -19,9 +19,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 
 from execute.grip import friction_coefficient
+from execute.hand_contact import HAND_SWEEPS, HandContact
 from execute.knots import knot_indices, progress
 from execute.pull_cone import cone_ranked
 from execute.settings import PlanSettings
@@ -147,6 +147,18 @@ def strategy_grasps(task: Task, btask: BaseTask, strategy: Strategy, settings: P
     return grasps
 
 
+def hand_blocked(task: Task, arm, strategy: Strategy, settings: PlanSettings, environment) -> bool:
+    """Whether a slip hand turned by the friction cone's schedule meets ``environment``'s obstacles
+    (world frame; None: none) from every grasp the cone allows, wherever the base stands
+    (:meth:`execute.hand_contact.HandSweeps.every_grasp_blocked`); False for other strategies."""
+    if environment is None or strategy.name != "slip" or not strategy.hand_turns:
+        return False
+    hint = np.array([1.0, 0.0, 0.0])  # the order of the grasps does not matter here, only the set
+    return HAND_SWEEPS.every_grasp_blocked(
+        task, arm, environment, lambda btask: strategy_grasps(task, btask, strategy, settings, arm, hint,
+                                                               arm.tool_slip_axis), strategy.turn)
+
+
 def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,
                  settings: PlanSettings, contact=None) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
@@ -180,12 +192,15 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     scored, dropped = [], []
     tried = 0
     grasps = strategy_grasps(task, btask, strategy, settings, arm, hint, ik.tool_slip_axis)
-    hand = _Hand(contact) if contact is not None else None
+    hand = HandContact(contact) if contact is not None else None
+    # a slip hand turned by the cone's schedule meets a moving leaf or crank arm wherever it stands
+    turn = strategy.turn(btask) if strategy.name == "slip" and strategy.hand_turns else None
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]
         index += 1
-        if hand is not None and hand.touches(p0, R0):
+        if hand is not None and (hand.touches(p0, R0) or (
+                turn is not None and HAND_SWEEPS.touching(task, btask, hand, turn, R0) is not None)):
             continue
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
         distance = seed_position_error / 0.2 + angle / 1.0
@@ -238,33 +253,6 @@ def _clear(cache, contact, q, k: int) -> bool:
     """Whether ``q`` at sample ``k`` touches neither the arm itself nor the environment."""
     return not cache.self_collision.in_collision(q) and not (
         contact is not None and contact.in_contact(q, k))
-
-
-class _Hand:
-    """The geometries the arm's last joint carries (the hand, its fingers, a stand-in
-    gripper) against the obstacles at sample 0 of ``contact`` (an
-    :class:`execute.environment_check.EnvironmentCheck`): placed by the tool pose alone,
-    so a grasp whose hand would touch needs no IK to be turned down."""
-
-    def __init__(self, contact):
-        arm = contact.arm
-        tool = arm.model.frames[arm.tool_frame_id]
-        self.joint_T_tool_inverse = tool.placement.inverse()
-        self.model, self.data = contact.geometry_model, contact.geometry_data
-        geometries = self.model.geometryObjects
-        self.hand = [i for i, g in enumerate(geometries) if g.parentJoint == tool.parentJoint]
-        self.pairs = [k for k, pair in enumerate(self.model.collisionPairs) if pair.first in self.hand]
-        self.obstacles = [(j, geometries[j].placement) for j in contact.obstacle_ids]
-        self.obstacles += [(j, pin.SE3(base_T_box[0])) for j, base_T_box in contact.moving]
-
-    def touches(self, base_p_tool: np.ndarray, base_R_tool: np.ndarray) -> bool:
-        """Whether the hand, with the tool at this pose (base frame), is within the clearance of an obstacle."""
-        base_T_joint = pin.SE3(base_R_tool, base_p_tool) * self.joint_T_tool_inverse
-        for i in self.hand:
-            self.data.oMg[i] = base_T_joint * self.model.geometryObjects[i].placement
-        for j, base_T_obstacle in self.obstacles:
-            self.data.oMg[j] = base_T_obstacle
-        return any(pin.computeCollision(self.model, self.data, k) for k in self.pairs)
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,8 @@ def test_table_rows_come_from_the_trajectories(comparison):
     text = str(comparison)
     rows = dict(comparison.rows())
     for strategy, trajectory in comparison.trajectories.items():
-        assert rows["hand turn (deg)"][strategy] == f"{trajectory.metrics['hand_turn_deg']:.1f}"
+        turn = trajectory.metrics.get("hand_turn_deg")   # none where no start was found
+        assert rows["hand turn (deg)"][strategy] == ("-" if turn is None else f"{turn:.1f}")
     assert rows["hand turn (deg)"]["rigid"] == "90.0"
     # A slip result: free is planned and shown, but not offered, and the table says why.
     assert text.splitlines()[0].split()[-1] == "free*" and "n/a" not in text
@@ -47,13 +48,17 @@ def test_recommends_the_demonstrated_slip_when_feasible(slip_door_comparison):
 
 def test_a_door_slip_cannot_open_gets_rigid_and_says_why(comparison):
     """The 90 deg door sweeps the pull 90 deg past a still hand's finger travel, beyond
-    2 atan(mu) = 60 deg: the slip plan is refused by the cone (physics loses its grasp,
-    tests/execute/physics/test_pull_cone.py); before, slip was recommended here."""
+    2 atan(mu) = 60 deg (physics loses a still hand's grasp, tests/execute/physics/test_pull_cone.py):
+    the slip hand must turn by the cone's schedule, and the handle turn 2 alpha in the fingers, so
+    the door leaf 5 cm behind the handle swings into the Panda's hand from every grasp the cone
+    allows; before issue 16's first change, slip was recommended here."""
+    why = ("every grasp that keeps the pull on the turning handle within the friction cone puts panda_")
     assert not comparison.trajectories["slip"].feasible
-    assert comparison.trajectories["slip"].infeasible_reason.startswith("the pull on the turning handle lies")
+    assert comparison.trajectories["slip"].infeasible_reason.startswith(why)
+    assert "against the door leaf" in comparison.trajectories["slip"].infeasible_reason
     assert comparison.recommended == "rigid" and comparison.reason.endswith("slip infeasible")
     assert comparison.reason.startswith("feasible, the only one that is")  # not a margin it never weighed
-    assert "slip: infeasible: the pull on the turning handle" in str(comparison)
+    assert f"slip: infeasible: {why}" in str(comparison)
 
 
 def test_the_recommendation_says_the_pace_as_it_is():

@@ -12,7 +12,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from execute.planner import plan
+from conftest import PULL_BAR_STANDOFF_M
+
+from execute.environment import EnvironmentSettings
+from execute.planner import PlanSettings, plan
+from execute.slip_schedule import half_width
 from recognize import recognize, recording_from_columns
 from recognize.readers.tongs import DEFAULT_TONGS
 from recognize.simulation.scenario import toaster_door_slip
@@ -33,11 +37,16 @@ def _recognized(scenario, seed):
 
 @pytest.fixture(scope="module")
 def door():
-    """The toaster door (slip), recognized, and its slip and rigid plans on the Panda."""
+    """The toaster door (slip), recognized, and its plans on the Panda: rigid with the default
+    environment, slip with the handle on a 15 cm pull bar (``"slip"``) and at the default 5 cm
+    standoff (``"slip at 5 cm"``)."""
     result = _recognized(toaster_door_slip(), seed=1)
     assert result["base"] == "axial" and result["interaction"] == "slip"
     panda = load_arm("panda")
-    return result, {s: plan(result, panda, s).to_dict() for s in ("slip", "rigid")}
+    pull_bar = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M))
+    return result, {"rigid": plan(result, panda, "rigid").to_dict(),
+                    "slip": plan(result, panda, "slip", pull_bar).to_dict(),
+                    "slip at 5 cm": plan(result, panda, "slip").to_dict()}
 
 
 @pytest.fixture(scope="module")
@@ -69,14 +78,7 @@ def _door_angles(P, params):
 def test_door_tool_point_follows_the_recognized_arc(independent_tool_poses, door, strategy):
     result, plans = door
     traj = plans[strategy]
-    if strategy == "slip":
-        # The toaster door opens 80 deg, beyond 2 atan(mu) = 64 deg: no still hand keeps the pull
-        # within atan(mu) of the finger travel (execute.pull_cone; physics loses the grasp), so the
-        # cone alone refuses the slip plan, which is still a whole plan on the arc.
-        assert not traj["feasible"]
-        assert all(f["why"].startswith("the pull on the turning handle lies") for f in traj["infeasible"])
-    else:
-        assert traj["feasible"], traj.get("infeasible")
+    assert traj["feasible"], traj.get("infeasible")
     P, R, model, index = independent_tool_poses(traj)
     params = result["parameters"]
     angle, radial, axis = _door_angles(P, params)
@@ -94,7 +96,20 @@ def test_door_tool_point_follows_the_recognized_arc(independent_tool_poses, door
     _limits_and_speeds_hold(traj, model, index)
 
 
-def test_door_slip_rule_holds_and_the_hand_barely_turns(independent_tool_poses, door):
+def test_the_door_leaf_5_cm_behind_the_handle_meets_the_bounded_slip_hand(door):
+    """The toaster door opens 80 deg, beyond 2 atan(mu): no still hand keeps the pull within atan(mu)
+    of the finger travel (physics loses the grasp), so the slip hand turns by the cone's schedule and
+    the handle turns 2 alpha in the fingers; with the handle 5 cm off the leaf every grasp the cone
+    allows puts the Panda's hand against the leaf, and the plan says so before tracking anything."""
+    _, plans = door
+    traj = plans["slip at 5 cm"]
+    assert not traj["feasible"]
+    why = traj["infeasible"][0]["why"]
+    assert why.startswith("every grasp that keeps the pull on the turning handle within the friction cone puts panda_")
+    assert "against the door leaf" in why
+
+
+def test_door_slip_rule_holds(independent_tool_poses, door):
     result, plans = door
     _, R, _, _ = independent_tool_poses(plans["slip"])
     slip_world = np.asarray(result["parameters"]["slip_axis"])
@@ -112,17 +127,21 @@ def test_door_rigid_rule_holds(independent_tool_poses, door):
     assert error.max() < ORIENTATION_TOL
 
 
-def test_door_slip_turns_the_hand_much_less_than_rigid(independent_tool_poses, door):
+def test_door_slip_turns_the_hand_2_alpha_less_than_rigid(independent_tool_poses, door):
+    """The rigid hand turns the door's swing; the bounded slip hand the swing less 2 alpha (the turn
+    the handle makes in the fingers, alpha = CONE_FRACTION atan(mu)), by FK of the written joints."""
     result, plans = door
     axis = np.asarray(result["parameters"]["slip_axis"])
     turns = {}
-    for strategy, traj in plans.items():
-        _, R, _, _ = independent_tool_poses(traj)
+    for strategy in ("rigid", "slip"):
+        _, R, _, _ = independent_tool_poses(plans[strategy])
         rotvec = Rotation.from_matrix(R @ R[0].T).as_rotvec()
         turns[strategy] = np.abs(rotvec @ axis).max()
     swing = abs(result["demonstration"]["coordinate"][-1] - result["demonstration"]["coordinate"][0])
+    alpha = half_width(plans["slip"]["metrics"]["grip_force_N"]["mu"])
+    assert plans["slip"]["feasible"] and plans["slip"]["metrics"]["slip"]["bounded_by_cone"]
     assert turns["rigid"] == pytest.approx(swing, abs=math.radians(1.5))
-    assert turns["slip"] < 0.1 * turns["rigid"]
+    assert turns["slip"] == pytest.approx(swing - 2 * alpha, abs=math.radians(3.0))
 
 
 def test_drawer_rigid_follows_the_recognized_line_and_keeps_the_hand_still(independent_tool_poses, drawer):

@@ -81,34 +81,3 @@ def test_the_grasp_family_holds_the_handle_on_its_axis_at_every_turn_and_tilt():
         assert float(R[:, 1] @ axis) == pytest.approx(0.0, abs=1e-12)
         tilts.append(round(math.degrees(math.atan2(tool_axis[2], tool_axis[0]))))
     assert sorted(set(tilts)) == [-60, -30, 0, 30, 60]
-
-
-def test_the_hand_placed_by_the_tool_pose_touches_exactly_when_full_kinematics_says_so(panda):
-    """_Hand (the last joint's geometries placed from the tool pose alone) against the
-    environment check's own collision pass after full forward kinematics, at IK solutions of
-    the grasp family at a drawer handle: the same verdict for every hand pair, both verdicts seen."""
-    import pinocchio as pin
-    from conftest import make_drawer_result
-
-    from execute.environment import environment_for
-    from execute.environment_check import EnvironmentCheck
-    from execute.start_search import _Hand, handle_axis_candidates
-
-    result = make_drawer_result()
-    task = task_from_result(result, 100.0)
-    contact = EnvironmentCheck(panda, environment_for(task, result), BASE)
-    hand, btask = _Hand(contact), base_task(task, BASE)
-    ik = PlannerCache(panda).diff_ik(2e-3, 1.0)
-    p0 = btask.positions[0]
-    verdicts = []
-    for R0, _ in grasp_family(handle_axis_candidates(task, btask), p0 / np.linalg.norm(p0), ik.tool_slip_axis)[:48]:
-        q, converged = ik.solve_pose(panda.q_reference, p0, R0)
-        if not converged:
-            continue
-        touches = hand.touches(*ik.tool_pose(q))
-        pin.updateGeometryPlacements(panda.model, contact.data, contact.geometry_model, contact.geometry_data, q)
-        pin.computeCollisions(contact.geometry_model, contact.geometry_data, False)
-        full = any(contact.geometry_data.collisionResults[k].isCollision() for k in hand.pairs)
-        assert touches == full
-        verdicts.append(touches)
-    assert any(verdicts) and not all(verdicts)

@@ -10,9 +10,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from conftest import PULL_BAR_STANDOFF_M
+from scipy.spatial.transform import Rotation
 
 from execute.environment import EnvironmentSettings
 from execute.planner import PlanSettings, plan

@@ -231,20 +231,25 @@ def skip_while_front_door_pending():
 @pytest.fixture(scope="session")
 def toaster():
     """``{"result": dict, "rigid": dict, "slip": dict}``: the toaster demo's result and its rigid
-    and slip plans on the Panda (simulated, recognized and compared as ``slipkit demo`` does)."""
+    and still-hand slip plans on the Panda (simulated, recognized and compared as ``slipkit demo``
+    does, the slip hand kept still: ``PlanSettings(bounded_slip=False)``)."""
     import slipkit
+    from execute.settings import PlanSettings
     from recognize.readers.recording import recording_from_columns
     from recognize.simulation.scenario import toaster_door_slip
 
     demonstration = slipkit.simulate(toaster_door_slip(), 0)
     recording = recording_from_columns(demonstration.columns, demonstration.geometry, path="<simulated>")
     result = slipkit.recognize(recording).result
-    comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+    comparison = slipkit.compare(result, slipkit.load_arm("panda"), PlanSettings(bounded_slip=False),
+                                 strategies=("rigid", "slip"))
     plans = {s: tr.to_dict() for s, tr in comparison.trajectories.items()}
     # The door opens 80 deg, more than 2 atan(mu) = 64 deg: no still hand keeps the pull within
-    # atan(mu) of the finger travel while the handle turns, so the planner refuses slip
-    # (execute.pull_cone); physics agrees (tests/execute/physics/test_trial.py). The refused
-    # plan is still written whole, to be tried and shown.
+    # atan(mu) of the finger travel while the handle turns, so the cone refuses the still hand's
+    # plan (execute.pull_cone); physics agrees (tests/execute/physics/test_trial.py). It is still
+    # written whole, to be tried and shown. (The planner's own slip plan turns the hand by the
+    # cone's schedule, which puts the Panda's hand against the door leaf 5 cm behind the handle:
+    # no grasp starts it, tests/execute/test_end_to_end.py.)
     assert plans["rigid"]["feasible"] and not plans["slip"]["feasible"]
     assert plans["slip"]["infeasible"][0]["why"].startswith("the pull on the turning handle lies")
     return {"result": result.to_dict(), **plans}

@@ -1,16 +1,18 @@
-"""A crank turned a full circle (axial, slip): what slip between flat pads cannot do.
+"""A crank turned a full circle (axial, slip): slip bounded by the friction cone.
 
 The person holds the crank's handle loosely: it turns in the hand while the
 hand goes round once, keeping its orientation; holding it rigidly, they would
 have to turn the hand a whole revolution, which no human wrist does. The robot
-plans both. Letting the handle slip, its hand would keep still while the pull
-on the handle turns a full circle about it; a handle turning between two flat
-pads passes a pull only within atan(mu) of the finger travel (the pads'
-friction goes into the turn), so the slip plan is refused, as physics refuses
-it (the grasp is lost in `slipkit rollout`). What the robot can do is what a
-wrist cannot: hold the handle rigidly and turn the hand the whole revolution
-with the crank (the hand-turn row), the arm winding round for it (the
-joint-path row), with a firmer grip; the table says whether this arm can.
+plans both. A handle turning between two flat pads passes a pull only within
+atan(mu) of the finger travel (the pads' friction goes into the turn), and the
+pull on a crank's handle turns a full circle about it: a hand kept still loses
+the grasp (`slipkit rollout`). So the slip plan's hand turns about the handle
+only as far as keeps the pull inside the cone, 360 deg less 2 alpha (alpha =
+0.8 atan(mu)), and the handle turns the 2 alpha in the fingers (the line
+printed before the table; physics keeps the grasp). Rigid turns the hand the
+whole revolution with the crank, the arm winding round for it (the joint-path
+row), with a firmer grip. The table says what each costs on this arm; the
+recommendation below it is the comparison's own.
 """
 
 import numpy as np
@@ -34,4 +36,10 @@ result = recognition.result
 print(f"recognized: {result.base}, interaction {result.interaction}, "
       f"crank radius {result.constraint.radius * 100:.1f} cm")
 comparison = slipkit.compare(result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+slip = comparison.trajectories["slip"]
+if slip.metrics.get("slip"):
+    bounded = slip.metrics["slip"]
+    print(f"slip: {'feasible' if slip.feasible else 'refused'}; the hand turns {bounded['hand_turn_deg']:.0f} deg "
+          f"about the handle, the handle {bounded['slip_in_fingers_deg']:.0f} deg in the fingers "
+          f"(alpha {bounded['cone_half_width_deg'] or 0:.1f} deg)")
 show(args, result, comparison, recording, "crank, a full turn: rigid vs slip", recognition)

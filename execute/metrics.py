@@ -60,8 +60,10 @@ def plan_metrics(candidate: Candidate, world_R_tool: np.ndarray, turn_axis, self
 
 def slip_metrics(candidate: Candidate) -> dict | None:
     """What a slip plan did with the handle (trajectory key ``metrics.slip``; None for rigid and free):
-    ``hand_turn_deg`` the angle the hand travels about the slip axis, summed sample to sample;
-    ``slip_in_fingers_deg`` the angle the handle travels in the fingers, likewise; ``bounded_by_cone``
+    ``hand_turn_deg`` the range of the hand's turn about the slip axis (unwrapped: a crank's hand
+    turning 330 deg and back to its start turns 330); ``slip_in_fingers_deg`` the range of the
+    handle's turn in the fingers (ranges, not sums: the fine pass's sub-degree tracking adds up
+    along a path, its range does not); ``bounded_by_cone``
     whether the hand turns by the slip schedule (:mod:`execute.slip_schedule`: no still hand holds
     the pull) rather than keeping still; ``cone_half_width_deg`` the schedule's ``alpha`` (None
     for a still hand); ``pull_sweep_deg`` how far the pull's line turns (0: the handle never turns)."""
@@ -71,8 +73,8 @@ def slip_metrics(candidate: Candidate) -> dict | None:
     R = candidate.fine.R
     axis = R[0] @ np.asarray(candidate.start.tool_slip_axis, float)
     schedule = getattr(strategy, "schedule", None)
-    return {"hand_turn_deg": float(np.degrees(np.abs(np.diff(turn_about(R, axis / np.linalg.norm(axis)))).sum())),
-            "slip_in_fingers_deg": float(np.degrees(np.abs(np.diff(turn_in_hand(candidate))).sum())),
+    return {"hand_turn_deg": float(np.degrees(np.ptp(turn_about(R, axis / np.linalg.norm(axis))))),
+            "slip_in_fingers_deg": float(np.degrees(np.ptp(turn_in_hand(candidate)))),
             "bounded_by_cone": schedule is not None,
             "cone_half_width_deg": None if schedule is None else float(math.degrees(schedule.alpha)),
             "pull_sweep_deg": float(math.degrees(plan_cone(candidate).sweep))}

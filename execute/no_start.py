@@ -60,8 +60,9 @@ def _turning_hand_blocker(problem: PlanProblem, hint: np.ndarray) -> str | None:
     if not grasps or any(touch is None for touch in touches):
         return None
     k, (link, obstacle) = max(touches, key=lambda touch: touch[0])   # the grasp that gets furthest
+    percent = 100.0 * k / max(len(btask.positions) - 1, 1)
     where = ("at the start" if k == 0 else
-             f"as the slip schedule turns the hand (the furthest at {problem.task.describe_sample(k)})")
+             f"as the slip schedule turns the hand (the furthest by {percent:.0f}% of the path)")
     return (f"every grasp that keeps the pull on the turning handle within the friction cone puts {link} "
             f"against the {obstacle} {where}; the handle would turn up to "
             f"{math.degrees(2 * strategy.schedule.alpha):.0f} deg in the fingers")

@@ -256,7 +256,10 @@ def _draw_copy(node, path: arm_view.ArmPath, placement, coordinates, task: _Task
 
 
 def _draw_tool_path(node, path: arm_view.ArmPath) -> None:
-    """The path of the robot's grasp point, coloured by grip force when there is one."""
+    """The path of the robot's grasp point, coloured by grip force when there is one; none for a
+    plan that no start holds (the arm written still at its reference: a tube needs a length)."""
+    if np.ptp(np.asarray(path.tool_position_world, float), axis=0).max() < 1e-9:
+        return
     colors = None
     if path.grip_force_N is not None:
         colors = grip_colors(path.grip_force_N, max(float(np.max(path.grip_force_N)), 1e-9))

@@ -17,12 +17,16 @@ DEMOS = {
     "real_kitchen_door": "recognized: axial, interaction rigid",
 }
 
-#: What a demo's own text says of its table (the docstring, printed first): the door and the
-#: crank turn the pull past a still hand further than 2 atan(mu), so slip between flat pads is
-#: refused (execute.pull_cone; physics loses the grasp, tests/execute/physics) and rigid is used.
+#: What a demo's own text says of its table (the docstring, printed first). A door or crank turns
+#: the pull past a still hand further than 2 atan(mu), so the slip hand turns by the friction cone's
+#: schedule (execute.slip_schedule; physics keeps the grasp, tests/execute/physics/test_pull_cone.py):
+#: the crank's slip plan is feasible and recommended; the toaster door's leaf, 5 cm behind its handle,
+#: meets the Panda's hand from every grasp the cone allows, so rigid is used, and on a pull bar slip plans.
 SAID = {
-    "toaster_door": ("slip: refused", "slip: infeasible: the pull on the turning handle", "recommended: rigid"),
-    "crank": ("slip: infeasible: the pull on the turning handle", "the pull sweeps 360 deg", "recommended: rigid"),
+    "toaster_door": ("slip: refused", "slip: infeasible: every grasp that keeps the pull on the turning handle "
+                     "within the friction cone puts panda_", "against the door leaf",
+                     "on a 15 cm pull bar: slip feasible", "recommended: rigid"),
+    "crank": ("slip: feasible; the hand turns", "recommended: slip: feasible, it is what the person did"),
 }
 
 

@@ -18,7 +18,9 @@ import pytest
 from browser import offline_page
 
 import slipkit
+from execute.environment import EnvironmentSettings
 from execute.grip import GripSettings, grip_profile, path_acceleration
+from execute.settings import PlanSettings
 from recognize.simulation.scenario import toaster_door_slip
 from slipkit.viewer.lesson import read_rollout, write_lesson
 from slipkit.viewer.lesson.plans import tool_path_world
@@ -33,7 +35,10 @@ def lesson(tmp_path_factory):
     folder = tmp_path_factory.mktemp("lesson")
     recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
     recognition = slipkit.recognize(recording)
-    comparison = slipkit.compare(recognition.result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+    # the handle on a 15 cm pull bar: the slip hand turns by the friction cone's schedule clear of the
+    # door leaf (at the default 5 cm no grasp starts it), so the slip panel has a plan and a grip profile
+    settings = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=0.15))
+    comparison = slipkit.compare(recognition.result, slipkit.load_arm("panda"), settings, strategies=("rigid", "slip"))
     trajectories = [t.to_dict() for t in comparison.trajectories.values()]
     rollout_path = folder / "rollout.json"
     rollout_path.write_text(json.dumps(ROLLOUT))
@@ -85,7 +90,8 @@ def test_time_slider_moves_the_scene_and_every_cursor(page, lesson):
                     svg.getAttribute('aria-label')];
         })"""))
     changed = np.abs(images[0] - images[1]).sum(axis=2) > 40
-    assert changed.mean() > 0.01, "the arms, handle and tongs did not move"
+    # (0.9 % of the pixels change on this pull-bar scene between its first and last instant)
+    assert changed.mean() > 0.005, "the arms, handle and tongs did not move"
     # Both arms are drawn (the second one's meshes are copies of the first's): white shells in each half.
     white = (images[1].min(axis=2) > 170) & (np.ptp(images[1], axis=2) < 30)
     half = white.shape[1] // 2

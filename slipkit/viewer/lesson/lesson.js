@@ -191,7 +191,10 @@
       + `grip window. The planner squeezes ${grip.safety_factor} x the holding force for slip and ${grip.safety_factor} x `
       + "the turning force for rigid. Move mu and the grip to see the window and the verdict change. While the handle "
       + "turns, both pads slide and their friction goes into the turn: the pull then passes only within atan(mu) of the "
-      + "direction the fingers close in, whatever the grip, and a slip plan whose pull leaves it is infeasible."
+      + "direction the fingers close in, whatever the grip. A still hand holds a pull that turns by at most 2 atan(mu); "
+      + "where it turns further (a wide door, a crank) the slip plan's hand turns about the handle only as far as keeps "
+      + "the pull within 0.8 atan(mu) of it, and the handle turns the rest in the fingers. A slip plan whose pull "
+      + "leaves the cone is infeasible."
     : "The grip window needs the planner's grip settings, which this page was not given.";
 
   function redrawWindows() {

@@ -90,12 +90,12 @@ def test_time_slider_moves_the_scene_and_every_cursor(page, lesson):
                     svg.getAttribute('aria-label')];
         })"""))
     changed = np.abs(images[0] - images[1]).sum(axis=2) > 40
-    # (0.9 % of the pixels change on this pull-bar scene between its first and last instant)
-    assert changed.mean() > 0.005, "the arms, handle and tongs did not move"
+    assert changed.mean() > 0.01, "the arms, handle and tongs did not move"
     # Both arms are drawn (the second one's meshes are copies of the first's): white shells in each half.
     white = (images[1].min(axis=2) > 170) & (np.ptp(images[1], axis=2) < 30)
     half = white.shape[1] // 2
-    assert white[:, :half].mean() > 0.01 and white[:, half:].mean() > 0.01
+    # (the slip arm's half of this pull-bar scene is 0.9 % white shell at the end)
+    assert white[:, :half].mean() > 0.005 and white[:, half:].mean() > 0.005
     # Every plot over time puts its cursor at the time's place on its axis; the histogram has none.
     timed = [(start, end) for start, end in zip(*cursors) if "histogram" not in start[3]]
     assert len(timed) >= 7

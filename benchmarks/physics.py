@@ -53,7 +53,7 @@ def sabotage(result, trajectory: dict, mode: str) -> list[dict]:
 
 
 #: How a slip plan refused by the pull's cone, or for a hand that turns, says so (execute.checks).
-CONE_REASONS = ("the pull on the turning handle", "the hand turns")
+CONE_REASONS = ("the pull on the turning handle", "the hand turns", "the handle never turns in the fingers")
 
 
 def refused_by_the_cone(trajectory) -> bool:

@@ -9,7 +9,8 @@ made among the applicable ones:
 
 1. only feasible plans (a slip plan is feasible only where the pull on the turning handle
    stays within atan(mu) of the finger travel, :mod:`execute.pull_cone`: for a door
-   opening more than 2 atan(mu), or a crank, slip between flat pads is refused);
+   opening more than 2 atan(mu), or a crank, the slip hand turns by the cone's schedule,
+   :mod:`execute.slip_schedule`, and is refused where that hand meets the door leaf);
 2. the one that keeps the demonstrated pace best (smallest time scale, within 5 %);
 3. then the demonstrated interaction, if it is among them;
 4. then the largest joint-limit margin.

@@ -72,7 +72,7 @@ def slip_metrics(candidate: Candidate) -> dict | None:
         return None
     R = candidate.fine.R
     axis = R[0] @ np.asarray(candidate.start.tool_slip_axis, float)
-    schedule = getattr(strategy, "schedule", None)
+    schedule = strategy.schedule
     return {"hand_turn_deg": float(np.degrees(np.ptp(turn_about(R, axis / np.linalg.norm(axis))))),
             "slip_in_fingers_deg": float(np.degrees(np.ptp(turn_in_hand(candidate)))),
             "bounded_by_cone": schedule is not None,

@@ -41,6 +41,8 @@ class Strategy:
     #: The hand turns (with the handle, or by a slip schedule): targets are per sample,
     #: and the hand's turn counts as progress along the path (execute.knots).
     hand_turns: bool = False
+    #: The friction cone's schedule a slip hand turns by (:class:`BoundedSlip`), else None.
+    schedule = None
 
     def turn(self, btask) -> np.ndarray | None:
         """(N, 3, 3) how the hand turns from the start, base frame (``btask``: an

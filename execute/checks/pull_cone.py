@@ -42,7 +42,7 @@ def turn_in_hand(candidate: Candidate) -> np.ndarray:
 
 def _what_holds(candidate: Candidate, cone: PullCone) -> str:
     """The end of the cone's refusal: what would hold the pull."""
-    schedule = getattr(candidate.problem.strategy, "schedule", None)
+    schedule = candidate.problem.strategy.schedule
     if schedule is None:
         return (f"the pull sweeps {math.degrees(cone.sweep):.0f} deg, a still hand holds at most "
                 f"2 atan(mu) = {math.degrees(2 * cone.limit):.0f} deg")

@@ -32,6 +32,7 @@ class HandContact:
         self.pairs = [k for k, pair in enumerate(self.model.collisionPairs) if pair.first in self.hand]
         self.fixed = [(j, geometries[j].placement) for j in contact.obstacle_ids]
         self.moving = contact.moving
+        self.arm, self.environment = arm, contact.environment
 
     def touching(self, base_p_tool: np.ndarray, base_R_tool: np.ndarray, k: int = 0) -> tuple[str, str] | None:
         """The first (hand geometry, obstacle) pair within the clearance with the tool at this pose
@@ -70,35 +71,37 @@ class HandSweeps:
     """Which grasps' hands meet an obstacle as a slip schedule turns them (:meth:`HandContact.touching_along`),
     kept per task: the hand's pose against a moving door leaf does not depend on where the base
     stands, and the placement search asks the same grasps from every placement. Keyed by the
-    grasp's world rotation (rounded); holds the last task only."""
+    grasp's world rotation (rounded); holds the answers for the last (task, arm, environment,
+    turn) only, compared by identity (tasks, environments and slip schedules are not changed
+    once made)."""
 
     def __init__(self):
-        self.task, self.answers, self.blocked = None, {}, None
+        self.key, self.answers, self.blocked = None, {}, None
 
-    def _for(self, task: Task) -> None:
-        if self.task is not task:
-            self.task, self.answers, self.blocked = task, {}, None
+    def _for(self, task: Task, arm, environment, strategy) -> None:
+        key = (task, arm, environment, strategy.schedule)
+        if self.key is None or any(a is not b for a, b in zip(self.key, key)):
+            self.key, self.answers, self.blocked = key, {}, None
 
-    def touching(self, task: Task, btask: BaseTask, hand: HandContact, base_R_turn: np.ndarray, base_R_tool0: np.ndarray):
-        """:meth:`HandContact.touching_along` of this grasp, computed once per task."""
-        self._for(task)
+    def touching(self, task: Task, btask: BaseTask, hand: HandContact, strategy, base_R_tool0: np.ndarray):
+        """:meth:`HandContact.touching_along` of this grasp turned by ``strategy.turn(btask)`` (an
+        :mod:`execute.strategies` strategy whose hand turns by its ``schedule``), once per task."""
+        self._for(task, hand.arm, hand.environment, strategy)
         key = np.round(btask.base_R_world.T @ base_R_tool0, 6).tobytes()
         if key not in self.answers:
-            self.answers[key] = hand.touching_along(btask, base_R_turn, base_R_tool0)
+            self.answers[key] = hand.touching_along(btask, strategy.turn(btask), base_R_tool0)
         return self.answers[key]
 
-
-    def every_grasp_blocked(self, task: Task, arm, environment, grasps_of, turn_of) -> bool:
+    def every_grasp_blocked(self, task: Task, arm, environment, grasps_of, strategy) -> bool:
         """Whether every grasp ``grasps_of(btask)`` lists (``[(base_R_tool, axis)]``) has its hand meet
-        an obstacle of ``environment`` (world frame) at the start or as ``turn_of(btask)`` (N, 3, 3)
+        an obstacle of ``environment`` (world frame) at the start or as ``strategy.turn(btask)``
         turns it, seen from a base at the world's origin; once per task."""
-        self._for(task)
+        self._for(task, arm, environment, strategy)
         if self.blocked is None:
             btask = base_task(task, pin.SE3.Identity())
             hand = HandContact(EnvironmentCheck(arm, environment, pin.SE3.Identity()))
-            turn = turn_of(btask)
             self.blocked = all(hand.touches(btask.positions[0], R0)
-                               or self.touching(task, btask, hand, turn, R0) is not None
+                               or self.touching(task, btask, hand, strategy, R0) is not None
                                for R0, _ in grasps_of(btask))
         return self.blocked
 

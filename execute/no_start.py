@@ -55,8 +55,8 @@ def _turning_hand_blocker(problem: PlanProblem, hint: np.ndarray) -> str | None:
     btask, strategy = problem.btask, problem.strategy
     grasps = strategy_grasps(problem.task, btask, strategy, problem.settings, problem.arm, hint,
                              problem.ik.tool_slip_axis)
-    hand, turn = HandContact(problem.contact), strategy.turn(btask)
-    touches = [HAND_SWEEPS.touching(problem.task, btask, hand, turn, R0) for R0, _ in grasps]
+    hand = HandContact(problem.contact)
+    touches = [HAND_SWEEPS.touching(problem.task, btask, hand, strategy, R0) for R0, _ in grasps]
     if not grasps or any(touch is None for touch in touches):
         return None
     k, (link, obstacle) = max(touches, key=lambda touch: touch[0])   # the grasp that gets furthest

@@ -156,7 +156,7 @@ def hand_blocked(task: Task, arm, strategy: Strategy, settings: PlanSettings, en
     hint = np.array([1.0, 0.0, 0.0])  # the order of the grasps does not matter here, only the set
     return HAND_SWEEPS.every_grasp_blocked(
         task, arm, environment, lambda btask: strategy_grasps(task, btask, strategy, settings, arm, hint,
-                                                               arm.tool_slip_axis), strategy.turn)
+                                                               arm.tool_slip_axis), strategy)
 
 
 def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,
@@ -194,13 +194,13 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     grasps = strategy_grasps(task, btask, strategy, settings, arm, hint, ik.tool_slip_axis)
     hand = HandContact(contact) if contact is not None else None
     # a slip hand turned by the cone's schedule meets a moving leaf or crank arm wherever it stands
-    turn = strategy.turn(btask) if strategy.name == "slip" and strategy.hand_turns else None
+    turning_hand = strategy.name == "slip" and strategy.hand_turns
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]
         index += 1
         if hand is not None and (hand.touches(p0, R0) or (
-                turn is not None and HAND_SWEEPS.touching(task, btask, hand, turn, R0) is not None)):
+                turning_hand and HAND_SWEEPS.touching(task, btask, hand, strategy, R0) is not None)):
             continue
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
         distance = seed_position_error / 0.2 + angle / 1.0

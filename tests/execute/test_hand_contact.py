@@ -2,6 +2,8 @@
 says so; swept along a slip schedule it finds the first sample that touches, and the answer is kept
 per task and grasp in the world, whatever the base."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pinocchio as pin
 from conftest import make_door_result
@@ -69,9 +71,19 @@ def test_a_hand_swept_along_a_turn_touches_first_where_its_pose_at_that_sample_d
         assert all(hand.touching(btask.positions[j], turn[j] @ R0, j) is None for j in range(0, k, 10))
         found.append(k)
     assert found and max(found) > 0
-    sweeps = HandSweeps()
+    sweeps, world_axis = HandSweeps(), task.handle_axis / np.linalg.norm(task.handle_axis)
+    strategy = SimpleNamespace(schedule=object(),   # a strategy whose hand turns as above, in any base
+                               turn=lambda b: rotations_about_axis(b.base_R_world @ world_axis,
+                                                                   np.linspace(0.0, -0.6, len(b.positions))))
     R0 = grasp_family([axis], p0 / np.linalg.norm(p0), np.array([1.0, 0.0, 0.0]))[0][0]
-    first = sweeps.touching(task, btask, hand, turn, R0)
+    first = sweeps.touching(task, btask, hand, strategy, R0)
+    assert first == hand.touching_along(btask, turn, R0)
     turned_base = pin.SE3(rotations_about_axis(np.array([0.0, 0.0, 1.0]), np.array([0.4]))[0], np.zeros(3))
     other = base_task(task, turned_base)
-    assert sweeps.touching(task, other, None, None, other.base_R_world @ R0) == first   # kept: no hand needed
+    elsewhere = HandContact(EnvironmentCheck(panda, environment, turned_base))
+    assert elsewhere.touching_along(other, strategy.turn(other), other.base_R_world @ R0) == first  # the same
+    sweeps.answers = {key: "kept" for key in sweeps.answers}
+    assert sweeps.touching(task, other, elsewhere, strategy, other.base_R_world @ R0) == "kept"   # not redone
+    bar = environment_for(task, result, EnvironmentSettings(handle_standoff_m=0.15))
+    on_bar = HandContact(EnvironmentCheck(panda, bar, BASE))
+    assert sweeps.touching(task, btask, on_bar, strategy, R0) == on_bar.touching_along(btask, turn, R0)  # redone

@@ -84,3 +84,30 @@ def test_a_camera_frame_door_plans_as_the_z_up_one_turned(door_result):
     # Without up, the base would stand on a floor that is not there: z' is the camera's forward.
     unaware = plan({**_rotated(result, R, up), "up": None}, arm, "slip")
     assert not np.allclose(unaware.world_T_base.rotation[:, 2], up, atol=0.1)
+
+
+def test_a_slip_plan_no_grasp_starts_from_anywhere_is_not_searched_for(panda):
+    """A 90 deg door at the default 5 cm standoff: the bounded slip hand meets the leaf from every
+    grasp the cone allows, whatever the placement (execute.hand_contact), so the search evaluates
+    nothing for slip alone, and for rigid and slip together it ranks as it does for rigid alone."""
+    from execute.environment import environment_for
+    from execute.placement import placements
+    from execute.start_search import hand_blocked
+    from execute.strategies import strategy_for
+
+    result = make_door_result(radius=0.4, degrees=90.0, center=(0.55, 0.0, 0.45))
+    settings = PlanSettings()
+    task = task_from_result(result, settings.rate_hz)
+    environment = environment_for(task, result, settings.environment_settings)
+    cache = PlannerCache(panda)
+    assert hand_blocked(task, panda, strategy_for("slip", task, settings), settings, environment)
+    assert not hand_blocked(task, panda, strategy_for("rigid", task, settings), settings, environment)
+    first, report = next(placements(task, cache, ["slip"], settings, environment))
+    assert report["evaluated"] == 0
+    both = next(placements(task, cache, ["rigid", "slip"], settings, environment))
+    rigid = next(placements(task, cache, ["rigid"], settings, environment))
+    np.testing.assert_allclose(both[0].homogeneous, rigid[0].homogeneous)
+    assert both[1] == rigid[1]
+    pull_bar = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M))
+    bar = environment_for(task, result, pull_bar.environment_settings)
+    assert not hand_blocked(task, panda, strategy_for("slip", task, pull_bar), pull_bar, bar)

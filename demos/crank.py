@@ -11,8 +11,10 @@ only as far as keeps the pull inside the cone, 360 deg less 2 alpha (alpha =
 0.8 atan(mu)), and the handle turns the 2 alpha in the fingers (the line
 printed before the table; physics keeps the grasp). Rigid turns the hand the
 whole revolution with the crank, the arm winding round for it (the joint-path
-row), with a firmer grip. The table says what each costs on this arm; the
-recommendation below it is the comparison's own.
+row), with a firmer grip. Both are planned from one base placement, and the
+table says what each costs there; the recommendation below it is the
+comparison's own (the pace first: the time-scale row). The last line plans
+slip alone, from the placement best for it, to show what the shared one cost it.
 """
 
 import numpy as np
@@ -43,3 +45,6 @@ if slip.metrics.get("slip"):
           f"about the handle, the handle {bounded['slip_in_fingers_deg']:.0f} deg in the fingers "
           f"(alpha {bounded['cone_half_width_deg'] or 0:.1f} deg)")
 show(args, result, comparison, recording, "crank, a full turn: rigid vs slip", recognition)
+alone = slipkit.plan(result, slipkit.load_arm("panda"), "slip")
+print(f"slip planned alone (its own placement): {'feasible' if alone.feasible else 'refused'}, "
+      f"{alone.time_scale:.2f} times the demonstrated time, hand turns {alone.metrics.get('hand_turn_deg') or 0:.0f} deg")

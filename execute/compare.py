@@ -107,6 +107,10 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
         choice, why = interaction, "it is what the person did"
     elif len(feasible) == 1:
         choice, why = next(iter(paced)), "the only one that is"
+    elif len(paced) == 1:  # the pace decided, not a margin it never weighed
+        choice = next(iter(paced))
+        slower = ", ".join(f"{s} {pace_text(tr.time_scale)}" for s, tr in feasible.items() if s != choice)
+        why = f"it keeps the demonstrated pace best ({slower})"
     else:
         choice = max(paced, key=lambda s: paced[s].metrics["joint_limit_margin_min_rad"])
         why = "it keeps the largest joint-limit margin"

@@ -106,3 +106,18 @@ def test_a_strategy_infeasible_everywhere_does_not_cost_the_others_their_placeme
     comparison = compare(door_result(duration=1.0), load_arm("panda"), strategies=("rigid", "slip"))
     assert {s: tr.metrics["placement"] for s, tr in comparison.trajectories.items()} == {"rigid": 1, "slip": 1}
     assert comparison.recommended == "rigid"
+
+
+def test_a_recommendation_the_pace_decides_says_so(comparison):
+    """Two feasible plans, only one within 5 % of the faster pace and not the demonstrated one: the
+    reason is the pace, with the other's, not the joint-limit margin (which was never weighed)."""
+    from dataclasses import replace
+
+    from execute.compare import recommend
+
+    rigid = comparison.trajectories["rigid"]
+    slow = replace(rigid, strategy="slip", time_scale=1.38)
+    choice, reason = recommend({"rigid": replace(rigid, time_scale=1.01), "slip": slow}, ("rigid", "slip"), "free")
+    assert choice == "rigid"
+    assert reason.startswith("feasible, it keeps the demonstrated pace best (slip taking 1.38 times the demonstrated time)")
+    assert "margin" not in reason

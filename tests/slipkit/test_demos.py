@@ -20,13 +20,14 @@ DEMOS = {
 #: What a demo's own text says of its table (the docstring, printed first). A door or crank turns
 #: the pull past a still hand further than 2 atan(mu), so the slip hand turns by the friction cone's
 #: schedule (execute.slip_schedule; physics keeps the grasp, tests/execute/physics/test_pull_cone.py):
-#: the crank's slip plan is feasible and recommended; the toaster door's leaf, 5 cm behind its handle,
+#: the crank's slip plan is feasible (recommended or not by the pace, as the table says, from the
+#: placement it shares with rigid; alone, from its own); the toaster door's leaf, 5 cm behind its handle,
 #: meets the Panda's hand from every grasp the cone allows, so rigid is used, and on a pull bar slip plans.
 SAID = {
     "toaster_door": ("slip: refused", "slip: infeasible: every grasp that keeps the pull on the turning handle "
                      "within the friction cone puts panda_", "against the door leaf",
                      "on a 15 cm pull bar: slip feasible", "recommended: rigid"),
-    "crank": ("slip: feasible; the hand turns", "recommended: slip: feasible, it is what the person did"),
+    "crank": ("slip: feasible; the hand turns", "slip planned alone (its own placement): feasible"),
 }
 
 

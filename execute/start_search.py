@@ -19,9 +19,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 
 from execute.grip import friction_coefficient
+from execute.hand_contact import HAND_SWEEPS, HandContact
 from execute.knots import knot_indices, progress
 from execute.pull_cone import cone_ranked
 from execute.settings import PlanSettings
@@ -46,10 +46,10 @@ class Start:
 
 
 def task_progress(btask: BaseTask, strategy: Strategy, settings: PlanSettings) -> np.ndarray:
-    """Progress along the path at each sample (execute.knots): travel, the handle's
-    turn when the hand turns with it, time."""
+    """Progress along the path at each sample (execute.knots): travel, the hand's
+    turn where it turns (with the handle, or by a slip schedule), time."""
     return progress(btask.positions, btask.dt, settings.knot_length_m, settings.knot_period_s,
-                    btask.R_handle if strategy.turns_with_handle else None,
+                    strategy.turn(btask) if strategy.hand_turns else None,
                     math.radians(settings.knot_angle_deg))
 
 
@@ -135,6 +135,30 @@ def grasp_family(axes, approach_hint: np.ndarray, tool_slip_axis: np.ndarray):
     return untilted[:4] + [(tilted[i], axis[i]) for i in order] + untilted[4:]
 
 
+def strategy_grasps(task: Task, btask: BaseTask, strategy: Strategy, settings: PlanSettings, arm,
+                    hint: np.ndarray, tool_slip_axis: np.ndarray) -> list:
+    """The grasps ``strategy`` tries, in order: :func:`grasp_family`; for slip, the pull's line
+    within atan(mu) of the finger travel first (:func:`execute.pull_cone.cone_ranked`)."""
+    grasps = grasp_family(handle_axis_candidates(task, btask), hint, tool_slip_axis)
+    if strategy.name == "slip":
+        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+        grasps = cone_ranked(grasps, task, btask, arm.tool_finger_axis, settings.grip, mu,
+                             bounded=strategy.hand_turns)
+    return grasps
+
+
+def hand_blocked(task: Task, arm, strategy: Strategy, settings: PlanSettings, environment) -> bool:
+    """Whether a slip hand turned by the friction cone's schedule meets ``environment``'s obstacles
+    (world frame; None: none) from every grasp the cone allows, wherever the base stands
+    (:meth:`execute.hand_contact.HandSweeps.every_grasp_blocked`); False for other strategies."""
+    if environment is None or strategy.name != "slip" or not strategy.hand_turns:
+        return False
+    hint = np.array([1.0, 0.0, 0.0])  # the order of the grasps does not matter here, only the set
+    return HAND_SWEEPS.every_grasp_blocked(
+        task, arm, environment, lambda btask: strategy_grasps(task, btask, strategy, settings, arm, hint,
+                                                               arm.tool_slip_axis), strategy)
+
+
 def choose_start(cache, task: Task, btask: BaseTask, strategy: Strategy,
                  settings: PlanSettings, contact=None) -> Start | None:
     """The start configuration whose coarse plan of the whole path scores best."""
@@ -167,16 +191,16 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     best = None
     scored, dropped = [], []
     tried = 0
-    grasps = grasp_family(handle_axis_candidates(task, btask), hint, ik.tool_slip_axis)
-    if strategy.name == "slip":  # the pull's line within atan(mu) of the finger travel first
-        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
-        grasps = cone_ranked(grasps, task, btask, arm.tool_finger_axis, settings.grip, mu)
-    hand = _Hand(contact) if contact is not None else None
+    grasps = strategy_grasps(task, btask, strategy, settings, arm, hint, ik.tool_slip_axis)
+    hand = HandContact(contact) if contact is not None else None
+    # a slip hand turned by the cone's schedule meets a moving leaf or crank arm wherever it stands
+    turning_hand = strategy.name == "slip" and strategy.hand_turns
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]
         index += 1
-        if hand is not None and hand.touches(p0, R0):
+        if hand is not None and (hand.touches(p0, R0) or (
+                turning_hand and HAND_SWEEPS.touching(task, btask, hand, strategy, R0) is not None)):
             continue
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
         distance = seed_position_error / 0.2 + angle / 1.0
@@ -229,33 +253,6 @@ def _clear(cache, contact, q, k: int) -> bool:
     """Whether ``q`` at sample ``k`` touches neither the arm itself nor the environment."""
     return not cache.self_collision.in_collision(q) and not (
         contact is not None and contact.in_contact(q, k))
-
-
-class _Hand:
-    """The geometries the arm's last joint carries (the hand, its fingers, a stand-in
-    gripper) against the obstacles at sample 0 of ``contact`` (an
-    :class:`execute.environment_check.EnvironmentCheck`): placed by the tool pose alone,
-    so a grasp whose hand would touch needs no IK to be turned down."""
-
-    def __init__(self, contact):
-        arm = contact.arm
-        tool = arm.model.frames[arm.tool_frame_id]
-        self.joint_T_tool_inverse = tool.placement.inverse()
-        self.model, self.data = contact.geometry_model, contact.geometry_data
-        geometries = self.model.geometryObjects
-        self.hand = [i for i, g in enumerate(geometries) if g.parentJoint == tool.parentJoint]
-        self.pairs = [k for k, pair in enumerate(self.model.collisionPairs) if pair.first in self.hand]
-        self.obstacles = [(j, geometries[j].placement) for j in contact.obstacle_ids]
-        self.obstacles += [(j, pin.SE3(base_T_box[0])) for j, base_T_box in contact.moving]
-
-    def touches(self, base_p_tool: np.ndarray, base_R_tool: np.ndarray) -> bool:
-        """Whether the hand, with the tool at this pose (base frame), is within the clearance of an obstacle."""
-        base_T_joint = pin.SE3(base_R_tool, base_p_tool) * self.joint_T_tool_inverse
-        for i in self.hand:
-            self.data.oMg[i] = base_T_joint * self.model.geometryObjects[i].placement
-        for j, base_T_obstacle in self.obstacles:
-            self.data.oMg[j] = base_T_obstacle
-        return any(pin.computeCollision(self.model, self.data, k) for k in self.pairs)
 
 
 @dataclass(frozen=True)
@@ -319,7 +316,7 @@ def _coarse_plan(path: _CoarsePath, q0, R0, beat: float | None, chunk: int = 8,
     coarse, contact = path.coarse, path.contact
     arm = cache.arm
     position_tol, orientation_tol = settings.position_tol, math.radians(settings.orientation_tol_deg)
-    targets = strategy.targets(btask.R_handle, R0, ik.tool_slip_axis)
+    targets = strategy.targets(strategy.turn(btask), R0, ik.tool_slip_axis)
     q, pos_err, orientation_err, margin, manipulability, speed = q0, 0.0, 0.0, math.inf, math.inf, 0.0
     ok, clear = True, True
     for begin in range(0, len(coarse) - 1, chunk):

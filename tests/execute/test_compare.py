@@ -34,7 +34,8 @@ def test_table_rows_come_from_the_trajectories(comparison):
     text = str(comparison)
     rows = dict(comparison.rows())
     for strategy, trajectory in comparison.trajectories.items():
-        assert rows["hand turn (deg)"][strategy] == f"{trajectory.metrics['hand_turn_deg']:.1f}"
+        turn = trajectory.metrics.get("hand_turn_deg")   # none where no start was found
+        assert rows["hand turn (deg)"][strategy] == ("-" if turn is None else f"{turn:.1f}")
     assert rows["hand turn (deg)"]["rigid"] == "90.0"
     # A slip result: free is planned and shown, but not offered, and the table says why.
     assert text.splitlines()[0].split()[-1] == "free*" and "n/a" not in text
@@ -47,13 +48,17 @@ def test_recommends_the_demonstrated_slip_when_feasible(slip_door_comparison):
 
 def test_a_door_slip_cannot_open_gets_rigid_and_says_why(comparison):
     """The 90 deg door sweeps the pull 90 deg past a still hand's finger travel, beyond
-    2 atan(mu) = 60 deg: the slip plan is refused by the cone (physics loses its grasp,
-    tests/execute/physics/test_pull_cone.py); before, slip was recommended here."""
+    2 atan(mu) = 60 deg (physics loses a still hand's grasp, tests/execute/physics/test_pull_cone.py):
+    the slip hand must turn by the cone's schedule, and the handle turn 2 alpha in the fingers, so
+    the door leaf 5 cm behind the handle swings into the Panda's hand from every grasp the cone
+    allows; before issue 16's first change, slip was recommended here."""
+    why = ("every grasp that keeps the pull on the turning handle within the friction cone puts panda_")
     assert not comparison.trajectories["slip"].feasible
-    assert comparison.trajectories["slip"].infeasible_reason.startswith("the pull on the turning handle lies")
+    assert comparison.trajectories["slip"].infeasible_reason.startswith(why)
+    assert "against the door leaf" in comparison.trajectories["slip"].infeasible_reason
     assert comparison.recommended == "rigid" and comparison.reason.endswith("slip infeasible")
     assert comparison.reason.startswith("feasible, the only one that is")  # not a margin it never weighed
-    assert "slip: infeasible: the pull on the turning handle" in str(comparison)
+    assert f"slip: infeasible: {why}" in str(comparison)
 
 
 def test_the_recommendation_says_the_pace_as_it_is():
@@ -101,3 +106,18 @@ def test_a_strategy_infeasible_everywhere_does_not_cost_the_others_their_placeme
     comparison = compare(door_result(duration=1.0), load_arm("panda"), strategies=("rigid", "slip"))
     assert {s: tr.metrics["placement"] for s, tr in comparison.trajectories.items()} == {"rigid": 1, "slip": 1}
     assert comparison.recommended == "rigid"
+
+
+def test_a_recommendation_the_pace_decides_says_so(comparison):
+    """Two feasible plans, only one within 5 % of the faster pace and not the demonstrated one: the
+    reason is the pace, with the other's, not the joint-limit margin (which was never weighed)."""
+    from dataclasses import replace
+
+    from execute.compare import recommend
+
+    rigid = comparison.trajectories["rigid"]
+    slow = replace(rigid, strategy="slip", time_scale=1.38)
+    choice, reason = recommend({"rigid": replace(rigid, time_scale=1.01), "slip": slow}, ("rigid", "slip"), "free")
+    assert choice == "rigid"
+    assert reason.startswith("feasible, it keeps the demonstrated pace best (slip taking 1.38 times the demonstrated time)")
+    assert "margin" not in reason

@@ -18,7 +18,9 @@ import pytest
 from browser import offline_page
 
 import slipkit
+from execute.environment import EnvironmentSettings
 from execute.grip import GripSettings, grip_profile, path_acceleration
+from execute.settings import PlanSettings
 from recognize.simulation.scenario import toaster_door_slip
 from slipkit.viewer.lesson import read_rollout, write_lesson
 from slipkit.viewer.lesson.plans import tool_path_world
@@ -33,7 +35,10 @@ def lesson(tmp_path_factory):
     folder = tmp_path_factory.mktemp("lesson")
     recording = slipkit.simulate(toaster_door_slip(), seed=0).to_recording()
     recognition = slipkit.recognize(recording)
-    comparison = slipkit.compare(recognition.result, slipkit.load_arm("panda"), strategies=("rigid", "slip"))
+    # the handle on a 15 cm pull bar: the slip hand turns by the friction cone's schedule clear of the
+    # door leaf (at the default 5 cm no grasp starts it), so the slip panel has a plan and a grip profile
+    settings = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=0.15))
+    comparison = slipkit.compare(recognition.result, slipkit.load_arm("panda"), settings, strategies=("rigid", "slip"))
     trajectories = [t.to_dict() for t in comparison.trajectories.values()]
     rollout_path = folder / "rollout.json"
     rollout_path.write_text(json.dumps(ROLLOUT))
@@ -89,7 +94,8 @@ def test_time_slider_moves_the_scene_and_every_cursor(page, lesson):
     # Both arms are drawn (the second one's meshes are copies of the first's): white shells in each half.
     white = (images[1].min(axis=2) > 170) & (np.ptp(images[1], axis=2) < 30)
     half = white.shape[1] // 2
-    assert white[:, :half].mean() > 0.01 and white[:, half:].mean() > 0.01
+    # (the slip arm's half of this pull-bar scene is 0.9 % white shell at the end)
+    assert white[:, :half].mean() > 0.005 and white[:, half:].mean() > 0.005
     # Every plot over time puts its cursor at the time's place on its axis; the histogram has none.
     timed = [(start, end) for start, end in zip(*cursors) if "histogram" not in start[3]]
     assert len(timed) >= 7

@@ -79,18 +79,24 @@ def fit_line(r, weights, floor_m, iterations):
     return _irls(refit, lambda line: row_norms(line.constraints(r)), weights, floor_m, iterations)
 
 
-def _keep_cheapest(fit, special, residuals, allowed, floor):
+def _keep_cheapest(fit, special, residuals, allowed, floor, bounds=()):
     """``fit`` = (part, weights, iterations), or one of the ``special``
     candidate parts if it costs less on the ``allowed`` rows
     (``recognize.nesting``; the scale is the first special one's), with
     Tukey weights of its own residuals. ``residuals(parts)``: the per-row
-    residuals of each part, ``(k, N)``."""
+    residuals of each part, ``(k, N)``. ``bounds``: ``nesting.Bound`` of the
+    special models, each under its own scale; the cheapest candidate that
+    meets them all is kept, the cheapest of all where none does."""
     part, weights, iterations = fit
     if not special:
         return fit
     candidates = [part, *special]
     errors = residuals(candidates)
-    best = int(np.argmin(nesting.costs(errors, allowed, nesting.common_scale(errors[1], allowed, floor))))
+    # Tukey's loss is bounded, so one scale can rank the candidates otherwise than a special
+    # model's own scale does (a glitch that costs every candidate c^2/6 under a small scale
+    # weighs less under a large one): the ranking by the common scale is checked against each.
+    order = np.argsort(nesting.costs(errors, allowed, nesting.common_scale(errors[1], allowed, floor)), kind="stable")
+    best = next((int(k) for k in order if all(bound.holds(errors[k], allowed) for bound in bounds)), int(order[0]))
     if best == 0:
         return fit
     errors = errors[best]
@@ -99,7 +105,8 @@ def _keep_cheapest(fit, special, residuals, allowed, floor):
 
 def fit_plane(r, weights, floor_m, iterations, special=()):
     """Plane by weighted principal axes and IRLS; ``special``: planes that
-    hold the line or the arc (``planes_holding``), kept if they cost less."""
+    hold the line or the arc, each with the line's or the arc's
+    ``nesting.Bound`` (``planes_holding``), kept if they cost less."""
     def refit(w):
         centroid, axes = principal_axes(r, w)
         return Plane(origin=centroid, normal=axes[:, 0])
@@ -112,19 +119,24 @@ def fit_plane(r, weights, floor_m, iterations, special=()):
     def residual(plane):
         return np.abs((r - plane.origin) @ plane.normal)
 
-    return _keep_cheapest(_irls(refit, residual, weights, floor_m, iterations), list(special), residuals, weights,
-                          floor_m)
+    planes = [plane for plane, _ in special]
+    bounds = [bound for _, bound in special]
+    return _keep_cheapest(_irls(refit, residual, weights, floor_m, iterations), planes, residuals, weights, floor_m,
+                          bounds)
 
 
-def planes_holding(r, weights, line, arc) -> list:
-    """The arc's plane and the plane through the line closest to the points:
-    the planar base's special cases."""
+def planes_holding(r, weights, line, arc, floor_m) -> list:
+    """The plane through the line closest to the points and the arc's plane
+    (the planar base's special cases), each with the ``nesting.Bound`` of its
+    path: the distances of the points from the line or the arc (m)."""
     centred = r - line.origin
     off_line = centred - np.outer(centred @ line.direction, line.direction)
     scatter = (off_line * weights[:, None]).T @ off_line
     _, vectors = small_linalg.eigh(scatter + 1e-12 * np.outer(line.direction, line.direction))
     normal = next(v for v in vectors.T if abs(v @ line.direction) < 0.5)  # smallest spread across the line
-    return [Plane(origin=line.origin, normal=normal), Plane(origin=arc.center, normal=arc.axis)]
+    planes = [Plane(origin=line.origin, normal=normal), Plane(origin=arc.center, normal=arc.axis)]
+    return [(plane, nesting.Bound.of(row_norms(path.closest_point(r) - r), weights, floor_m))
+            for plane, path in zip(planes, (line, arc))]
 
 
 def arc_from(r, w, centre, axis, radius):

@@ -12,15 +12,27 @@ with, its special cases, and the one with the lower robust cost is kept.
 The cost is Tukey's bisquare loss ``sum w rho(e / s)`` with one scale ``s``
 for all the candidates (the special model's robust scale): the candidates are
 judged by the same rule, and a glitch costs every one of them the same.
+Where there are several special models (the plane holds the line and the
+arc), each has a scale of its own, and a bounded loss can rank two candidates
+one way under one scale and the other way under another; so the candidate
+kept must also cost no more than each special model under that model's own
+scale (``Bound``). A special model's own plane (or axis) is within every
+residual of the model itself, so it always meets its own bound, and the
+general model then never costs more than its special cases wherever any
+candidate meets all the bounds.
 Units: those of the residuals (m, rad).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from recognize.robust import TUKEY_C, robust_scale
 from slipkit.core.rotations import orthonormal_frame
+
+ROUNDING = 1e-9  # relative (and absolute, in loss units) slack of Bound.holds
 
 
 def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
@@ -46,6 +58,28 @@ def cost(residuals: np.ndarray, weights: np.ndarray, scale: float) -> float:
 def costs(residuals: np.ndarray, weights: np.ndarray, scale: float) -> np.ndarray:
     """``cost`` of each candidate's per-row residual sizes, ``(k, N)`` -> ``(k,)``."""
     return tukey_loss(residuals, scale) @ (weights > 0).astype(float)
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A special model's robust cost under its own scale (``common_scale`` of
+    its residuals; ``scale`` in the residuals' unit): what a general model
+    kept in its place may cost under that scale at most."""
+
+    scale: float
+    cost: float
+
+    @classmethod
+    def of(cls, residuals: np.ndarray, weights: np.ndarray, floor: float) -> "Bound":
+        """The bound of a special model's per-row residual sizes ``(N,)``."""
+        scale = common_scale(residuals, weights, floor)
+        return cls(scale, cost(residuals, weights, scale))
+
+    def holds(self, residuals: np.ndarray, weights: np.ndarray) -> bool:
+        """Whether per-row residual sizes ``(N,)`` cost no more than the bound
+        (up to rounding: a special model's plane is within its residuals only to
+        the last bits of the distances, computed another way)."""
+        return cost(residuals, weights, self.scale) <= self.cost * (1.0 + ROUNDING) + ROUNDING
 
 
 def circle_distances(r, circles) -> np.ndarray:

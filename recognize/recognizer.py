@@ -93,7 +93,7 @@ def _fit_bases(samples, noise, settings):
     it = settings.irls_iterations
     fits = {"prismatic": fitting.fit_line(r, w0, floor, it)}
     fits["axial"] = fitting.fit_arc(r, w0, floor, it, fits["prismatic"])
-    special = fitting.planes_holding(r, w0, fits["prismatic"][0], fits["axial"][0])
+    special = fitting.planes_holding(r, w0, fits["prismatic"][0], fits["axial"][0], floor)
     fits["planar"] = fitting.fit_plane(r, w0, floor, it, special)
     return ({b: fit[0] for b, fit in fits.items()}, {b: fit[1] for b, fit in fits.items()},
             {f"{b}/free": fit[2] for b, fit in fits.items()})

@@ -7,9 +7,20 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import settings
 from scipy.spatial.transform import Rotation
 
 from robots.arms import load_arm
+
+# Property tests draw the same examples on every run and every machine (derandomize: each
+# test's examples follow from the test itself), so CI cannot turn red on a lucky draw and a
+# failure is one anyone reproduces; no example database is read or written (database=None),
+# so no run replays what another run once found on that machine alone. A case that a random
+# search finds goes into its test as @example. `pytest --hypothesis-profile=random` searches
+# afresh (its failures are saved in .hypothesis/, which git ignores).
+settings.register_profile("reproducible", derandomize=True, database=None)
+settings.register_profile("random", derandomize=False)
+settings.load_profile("reproducible")
 
 POSITION_TOL = 2e-3
 ORIENTATION_TOL = math.radians(1.0)

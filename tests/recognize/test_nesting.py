@@ -6,7 +6,7 @@ arcs from 2 deg to a full turn, lines with a bent approach, noise from 0.1 to
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -65,13 +65,27 @@ def test_the_arc_never_costs_more_than_the_line(path):
     assert general <= special * (1 + RELATIVE) + 1e-9
 
 
+#: An arc of 0.2 m radius with a glitch of 8 cm at row 2 that no screen caught (found by
+#: hypothesis): the IRLS plane, tilted by the glitch, cost less than the arc's plane under the
+#: scale of the line's plane (8 mm) but 13.9 against the arc's 6.8 under the arc's own (3.6 mm).
+GLITCHED_ARC = np.array([
+    [-0.21013834, -1.27714428, -0.07258232], [-0.21449551, -1.28760004, -0.07120798],
+    [-0.12642447, -1.28589728, -0.0427235], [-0.23397179, -1.31391204, -0.08533706],
+    [-0.24376583, -1.32170369, -0.09350403], [-0.26082154, -1.33853303, -0.09242733],
+    [-0.266611, -1.34414056, -0.09846956], [-0.28186184, -1.35981491, -0.10066221],
+    [-0.29137444, -1.36340905, -0.10454955], [-0.30535841, -1.37153602, -0.10515168],
+    [-0.31735695, -1.37763531, -0.10899708], [-0.33807376, -1.38405789, -0.10613697],
+    [-0.34915204, -1.39066648, -0.1111036], [-0.36577349, -1.39020908, -0.10792789]])
+
+
 @settings(max_examples=40, deadline=None)
 @given(paths())
+@example((GLITCHED_ARC, np.ones(len(GLITCHED_ARC))))
 def test_the_plane_never_costs_more_than_the_line_or_the_arc(path):
     r, weights = path
     line = fitting.fit_line(r, weights, 1e-5, 10)[0]
     arc = fitting.fit_arc(r, weights, 1e-5, 10)[0]
-    plane = fitting.fit_plane(r, weights, 1e-5, 10, fitting.planes_holding(r, weights, line, arc))[0]
+    plane = fitting.fit_plane(r, weights, 1e-5, 10, fitting.planes_holding(r, weights, line, arc, 1e-5))[0]
     off_plane = np.abs(plane.constraints(r)[:, 0])
     for special in (line, arc):
         distance = row_norms(special.closest_point(r) - r)

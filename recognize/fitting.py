@@ -85,16 +85,17 @@ def _keep_cheapest(fit, special, residuals, allowed, floor, bounds=()):
     (``recognize.nesting``; the scale is the first special one's), with
     Tukey weights of its own residuals. ``residuals(parts)``: the per-row
     residuals of each part, ``(k, N)``. ``bounds``: ``nesting.Bound`` of the
-    special models, each under its own scale; the cheapest candidate that
-    meets them all is kept, the cheapest of all where none does."""
+    special models, each under its own scale; the cheapest candidate (by the
+    common scale) that meets them all is kept, the cheapest of all where none does."""
     part, weights, iterations = fit
     if not special:
         return fit
     candidates = [part, *special]
     errors = residuals(candidates)
     # Tukey's loss is bounded, so one scale can rank the candidates otherwise than a special
-    # model's own scale does (a glitch that costs every candidate c^2/6 under a small scale
-    # weighs less under a large one): the ranking by the common scale is checked against each.
+    # model's own scale does (under a small scale a glitch costs every candidate the ceiling
+    # c^2/6, under a large one it costs each by its distance): the ranking by the common scale
+    # is checked against each special model's bound.
     order = np.argsort(nesting.costs(errors, allowed, nesting.common_scale(errors[1], allowed, floor)), kind="stable")
     best = next((int(k) for k in order if all(bound.holds(errors[k], allowed) for bound in bounds)), int(order[0]))
     if best == 0:

@@ -16,10 +16,12 @@ Where there are several special models (the plane holds the line and the
 arc), each has a scale of its own, and a bounded loss can rank two candidates
 one way under one scale and the other way under another; so the candidate
 kept must also cost no more than each special model under that model's own
-scale (``Bound``). A special model's own plane (or axis) is within every
-residual of the model itself, so it always meets its own bound, and the
-general model then never costs more than its special cases wherever any
-candidate meets all the bounds.
+scale (``Bound``). The plane that holds a special path is nearer every
+point than the path is, row by row, so it meets that path's bound under any
+scale, and the general model then never costs more than its special cases
+wherever any candidate meets all the bounds (on 1000 random paths one always
+did). The slip axis, whose special cases share the fixed orientation's
+scale, is judged by one scale as before.
 Units: those of the residuals (m, rad).
 """
 

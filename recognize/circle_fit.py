@@ -37,6 +37,8 @@ CONVERGED = 1e-10  # the refinement stops at a relative gain in cost no larger t
 # rounding (a sum of 2N squares, seen at 1e-14 of it).
 ROUNDING = 1e-13
 # The inverse of Pratt's constraint matrix N = [[0, 0, 0, -2], [0, 1, 0, 0], [0, 0, 1, 0], [-2, 0, 0, 0]].
+_IDENTITY_6 = np.eye(6)  # made once, for the damping
+_IDENTITY_6.flags.writeable = False
 _PRATT_CONSTRAINT_INVERSE = np.array([[0, 0, 0, -0.5], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [-0.5, 0, 0, 0]])
 
 
@@ -57,32 +59,34 @@ def distances(r, centre, axis, radius):
 
 class _Offsets:
     """``r - centre`` in the frame ``(e1, e2, axis)`` of ``orthonormal_basis(axis)``:
-    ``local`` ``(N, 3)``, ``rho`` the in-plane distance from the axis (m). One
-    product with the frame gives what the residuals and the Jacobian of a
-    circle both need."""
+    ``local`` ``(3, N)`` (one row per frame axis), ``rho`` the in-plane distance
+    from the axis (m). One product with the frame gives what the residuals and
+    the Jacobian of a circle both need; as rows, every later operation runs
+    along contiguous memory (columns of an ``(N, 3)`` array are strided)."""
 
     def __init__(self, r, centre, axis):
         self.frame = orthonormal_frame(axis)  # rows e1, e2, axis
-        self.local = (r - centre) @ self.frame.T
-        self.rho = np.hypot(self.local[:, 0], self.local[:, 1])
+        self.local = self.frame @ (r - centre).T
+        self.rho = np.hypot(self.local[0], self.local[1])
 
     def distances(self, radius):
-        return np.concatenate([self.local[:, 2], self.rho - radius])
+        return np.concatenate([self.local[2], self.rho - radius])
 
-    def jacobian(self, out=None):
-        """d distances / d (centre (3), axis tilt along e1 and e2, radius), ``(2N, 6)``
-        (tilt: ``axis + a e1 + b e2`` normalised); ``out``: an earlier Jacobian
-        of the same points to write it into (its constant column is kept)."""
-        n = len(self.rho)
-        xy, h = self.local[:, :2], self.local[:, 2:]
-        u = xy / np.maximum(self.rho, 1e-12)[:, None]  # in-plane unit direction, (e1, e2) coordinates
-        J = out
-        if J is None:
-            J = np.empty((2 * n, 6))
-            J[:n, 5], J[n:, 5] = 0.0, -1.0
-        J[:n, :3], J[:n, 3:5] = -self.frame[2], xy
-        J[n:, :3], J[n:, 3:5] = u @ -self.frame[:2], -h * u
-        return J
+    def jacobian_rows(self, out=None):
+        """The transposed Jacobian: d distances / d (centre (3), axis tilt along e1
+        and e2, radius) as rows, ``(6, 2N)`` (tilt: ``axis + a e1 + b e2``
+        normalised); ``out``: an earlier one of the same points to write it into
+        (its constant row is kept)."""
+        n = self.rho.size
+        xy, h = self.local[:2], self.local[2]
+        u = xy / np.maximum(self.rho, 1e-12)  # in-plane unit direction, (e1, e2) coordinates, (2, N)
+        J_rows = out
+        if J_rows is None:
+            J_rows = np.empty((6, 2 * n))
+            J_rows[5, :n], J_rows[5, n:] = 0.0, -1.0
+        J_rows[:3, :n], J_rows[3:5, :n] = -self.frame[2][:, None], xy
+        J_rows[:3, n:], J_rows[3:5, n:] = -self.frame[:2].T @ u, -h * u
+        return J_rows
 
 
 def kasa(xy, w):
@@ -208,12 +212,14 @@ def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None):
     e = offsets.distances(radius)
     cost = float(ww @ (e * e))
     damping = 1e-6
-    J = None
+    J_rows = None
     for _ in range(steps):
-        J = offsets.jacobian(J)
-        JtW = J.T * ww
-        H, g = JtW @ J, JtW @ e
-        scale = np.diag(H.diagonal() + 1e-30)  # Marquardt's: each parameter damped by its own curvature
+        J_rows = offsets.jacobian_rows(J_rows)
+        JtW = J_rows * ww
+        H, g = JtW @ J_rows.T, JtW @ e
+        # Marquardt's: each parameter damped by its own curvature (a diagonal matrix
+        # as a row times the identity: np.diag's wrapper costs more than the product)
+        scale = (H.diagonal() + 1e-30) * _IDENTITY_6
         minus_g = -g
         accepted = False
         while damping < 1e8:

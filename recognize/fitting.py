@@ -172,13 +172,15 @@ def fit_arc(r, weights, floor_m, iterations, line=None):
         state[0] = circle_fit.refined(r, w, state[0][:3], steps=2, offsets=state[0][4])
         return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
+    n = len(r)
+
     def residual(arc):  # |Φ| of the arc (eqs. 5-6) from the last refinement's [h, rho - R]
-        h, in_plane = np.split(state[0][3], 2)
+        h, in_plane = state[0][3][:n], state[0][3][n:]
         return np.hypot(h, np.hypot(in_plane + arc.radius, h) - arc.radius)
 
     arc, weights, iterations = _irls(refit, residual, weights, floor_m, iterations)
     fitted = (arc.center, arc.axis, arc.radius)
-    if line_cost < nesting.cost(np.hypot(*np.split(state[0][3], 2)), allowed, scale):
+    if line_cost < nesting.cost(np.hypot(state[0][3][:n], state[0][3][n:]), allowed, scale):
         fitted, weights = line, line_weights
     return arc_from(r, weights, *fitted), weights, iterations
 

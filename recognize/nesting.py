@@ -25,8 +25,17 @@ from slipkit.core.rotations import orthonormal_frame
 
 def tukey_loss(residuals: np.ndarray, scale: float) -> np.ndarray:
     """Tukey's bisquare loss of each residual (dimensionless, at most c^2/6)."""
-    x = np.minimum(np.abs(residuals) / (TUKEY_C * scale), 1.0)
-    return TUKEY_C**2 / 6.0 * (1.0 - (1.0 - x**2) ** 3)
+    # c²/6 (1 - (1 - x²)³), x = min(|r| / (c s), 1), in place on one copy: ``** 3`` is a
+    # general power (numpy's fast paths stop at squares), several times a product's cost.
+    x = np.abs(residuals) * (1.0 / (TUKEY_C * scale))
+    np.minimum(x, 1.0, out=x)
+    x *= x
+    np.subtract(1.0, x, out=x)
+    loss = x * x
+    loss *= x
+    np.subtract(1.0, loss, out=loss)
+    loss *= TUKEY_C**2 / 6.0
+    return loss
 
 
 def common_scale(residuals: np.ndarray, weights: np.ndarray, floor: float) -> float:

@@ -56,6 +56,18 @@ class Samples:
         return cls(t, position, world_R_tong, force, moment, has_position, has_pose, has_force, has_wrench,
                    quaternion)
 
+    def with_orientation(self, world_R_tong: np.ndarray, quaternion: np.ndarray) -> "Samples":
+        """These samples with another orientation ``(N, 3, 3)`` (and its quaternions)
+        at the same times: only the pose rows are checked again (the positions
+        and forces are these), and the wrench rows too where those change."""
+        n = len(self.t)
+        has_pose = self.has_position & rows_finite(world_R_tong.reshape(n, 9), n)
+        has_wrench = self.has_wrench
+        if not np.array_equal(has_pose, self.has_pose):
+            has_wrench = has_pose & self.has_force & rows_finite(self.moment, n)
+        return Samples(self.t, self.position, world_R_tong, self.force, self.moment, self.has_position, has_pose,
+                       self.has_force, has_wrench, quaternion)
+
     def subset(self, rows: np.ndarray) -> "Samples":
         """These samples at the boolean ``rows`` only."""
         def pick(values):
@@ -74,7 +86,7 @@ class Samples:
         t = self.t[rows]
         times = np.minimum(np.maximum(t + lag_s, t[0]), t[-1])
         q[rows] = unit(np.column_stack([np.interp(times, t, q[rows, k]) for k in range(4)]))
-        return Samples.build(self.t, self.position, matrices_from_quaternions(q), self.force, self.moment, q)
+        return self.with_orientation(matrices_from_quaternions(q), q)
 
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["Samples", dict[str, float]]:
         """These samples smoothed (``recognize.smoothing``) at the evaluation

@@ -18,7 +18,6 @@ import numpy as np
 from recognize import fitting, tracker
 from recognize.noise import ErrorLevels
 from recognize.robust import median, percentile
-from recognize.samples import Samples
 from slipkit.core.rotations import angle_between, chordal_mean, rotate_rows, unwrapped
 
 # A door from pose may leave the grasp point this many times the squared distance
@@ -79,8 +78,7 @@ def allow_for_tracker(samples, measured, arc, noise, extent, settings):
         world_R_tong = samples.world_R_tong.copy()
         angle = unwrapped(arc.coordinate(samples.position[rows]))
         world_R_tong[rows] = tracker.corrected(world_R_tong[rows], angle, arc.axis, measured["scale"])
-        samples = Samples.build(samples.t, samples.position, world_R_tong, samples.force, samples.moment,
-                                 samples.quaternion)
+        samples = samples.with_orientation(world_R_tong, samples.quaternion)
     return samples, ErrorLevels.from_noise(noise, extent, turn(samples), settings)
 
 

@@ -65,7 +65,7 @@ def test_the_jacobian_is_the_derivative_of_the_distances():
     r = rng.normal(scale=0.3, size=(30, 3))
     centre, axis, radius = rng.normal(scale=0.1, size=3), np.array([0.2, -0.3, 0.93]), 0.4
     axis = axis / np.linalg.norm(axis)
-    J = circle_fit._Offsets(r, centre, axis).jacobian()
+    J = circle_fit._Offsets(r, centre, axis).jacobian_rows().T
     e1, e2 = orthonormal_basis(axis)
     h = 1e-7
 

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from recognize import circle_fit, fitting, nesting
+from recognize.robust import TUKEY_C
 from slipkit.core.rotations import row_norms
 
 RELATIVE = 1e-5  # the line's limit is a circle of 10^6 extents: its distances differ by < 1 um per m
@@ -121,3 +122,23 @@ def test_circle_distances_of_several_circles_are_each_circles_own():
         np.testing.assert_allclose(distances[k], expected, rtol=1e-12, atol=1e-9)
         assert nesting.costs(distances, weights, 0.01)[k] == pytest.approx(nesting.cost(expected, weights, 0.01),
                                                                               rel=1e-12)
+
+
+def test_tukey_loss_is_the_bisquare_rho_function():
+    # Tukey's rho, c²/6 (1 - (1 - (r / c s)²)³) inside |r| < c s and c²/6 outside, written
+    # here with Python floats and a cubic power; NaN stays NaN, the input is left alone.
+    scale = 0.002
+    residuals = np.array([0.0, 1e-4, -3e-3, 9.3e-3, -9.4e-3, 0.5, np.nan])
+    kept = residuals.copy()
+    c = TUKEY_C
+
+    def rho(r):
+        x = min(abs(r) / (c * scale), 1.0)
+        return c * c / 6.0 * (1.0 - (1.0 - x * x) ** 3)
+
+    loss = nesting.tukey_loss(residuals, scale)
+    np.testing.assert_allclose(loss[:-1], [rho(r) for r in residuals[:-1]], rtol=1e-14, atol=0)
+    assert loss[-2] == pytest.approx(c * c / 6.0, rel=1e-15) and np.isnan(loss[-1])
+    np.testing.assert_array_equal(residuals, kept)
+    stacked = nesting.tukey_loss(np.vstack([residuals[:-1], -residuals[:-1]]), scale)
+    np.testing.assert_allclose(stacked, np.vstack([loss[:-1], loss[:-1]]), rtol=1e-15, atol=0)

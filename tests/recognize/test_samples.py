@@ -44,6 +44,23 @@ def test_each_kind_of_evidence_uses_only_rows_it_has_whole():
     np.testing.assert_array_equal(picked.has_wrench, [0, 0, 1, 1, 1])
 
 
+def test_another_orientation_marks_the_rows_a_fresh_build_marks():
+    t, position, rotation = _turning_samples(8)
+    force, moment = np.ones((8, 3)), np.ones((8, 3))
+    position[1], force[3, 2], moment[4, 1] = np.nan, np.nan, np.nan
+    samples = Samples.build(t, position, rotation.as_matrix(), force, moment, rotation.as_quat())
+    same_rows = rotation.as_matrix() @ rotation[0].inv().as_matrix()  # finite wherever the old one was
+    fewer_rows = rotation.as_matrix()
+    fewer_rows[5, 1, 1], fewer_rows[6, 0, 2] = np.nan, np.inf
+    for world_R_tong in (same_rows, fewer_rows):
+        changed = samples.with_orientation(world_R_tong, rotation.as_quat())
+        rebuilt = Samples.build(t, position, world_R_tong, force, moment, rotation.as_quat())
+        for mask in ("has_position", "has_pose", "has_force", "has_wrench"):
+            np.testing.assert_array_equal(getattr(changed, mask), getattr(rebuilt, mask))
+        assert changed.world_R_tong is world_R_tong
+    np.testing.assert_array_equal(changed.has_wrench, [1, 0, 1, 0, 0, 0, 0, 1])
+
+
 def test_a_lagging_orientation_is_advanced_to_the_positions_clock():
     t, position, rotation = _turning_samples()
     lag = 0.03  # three rows

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from slipkit.core import small_linalg
-from slipkit.core.rotations import cross, orthonormal_frame
+from slipkit.core.rotations import cross, ones_vector, orthonormal_frame
 
 LINE_LIMIT_RADIUS_FACTOR = 1e6
 MAX_REFINE_STEPS = 4
@@ -99,7 +99,7 @@ def kasa(xy, w):
     total = w.sum()
     mean = w @ xy / total
     p = xy - mean
-    z = np.square(p) @ np.ones(p.shape[1])
+    z = np.square(p) @ ones_vector(p.shape[1])
     weighted = p.T * w
     # x² + y² + B x + C y + D = 0 in least squares: [B, C] from the centred 2x2 system, D = -mean z.
     normal = weighted @ p
@@ -129,7 +129,7 @@ def pratt(xy, w):
     total = w.sum()
     mean = w @ xy / total
     p = xy - mean
-    z = np.square(p) @ np.ones(p.shape[1])
+    z = np.square(p) @ ones_vector(p.shape[1])
     F = np.column_stack([p, z])
     (mxx, mxy, mxz), (_, myy, myz), (_, _, mzz) = ((F.T * w) @ F / total).tolist()
     mz = mxx + myy

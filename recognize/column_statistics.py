@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from slipkit.core.rotations import ones_vector
+
 
 def _columns_as_rows(values: np.ndarray) -> np.ndarray:
     """``values.T``, each column contiguous: a partition along strided columns of a
@@ -66,4 +68,4 @@ def finite_rows(values: np.ndarray) -> np.ndarray:
     values = np.asarray(values, dtype=float)
     flat = values.reshape(len(values), math.prod(values.shape[1:]))  # (np.prod of a tuple: 3 µs a call)
     with np.errstate(invalid="ignore"):  # inf - inf: a NaN sum, as it should be
-        return np.isfinite(flat @ np.ones(flat.shape[1]))
+        return np.isfinite(flat @ ones_vector(flat.shape[1]))

@@ -21,7 +21,7 @@ import numpy as np
 from recognize.column_statistics import column_medians, finite_rows, row_medians_in_place
 from recognize.robust import median
 from recognize.settings import Settings
-from slipkit.core.rotations import angle_between, row_norms
+from slipkit.core.rotations import angle_between, ones_vector, row_norms
 
 THIRD_DIFFERENCE_GAIN = np.sqrt(20.0)
 
@@ -173,9 +173,13 @@ def _orientation_increments(world_R_tong: np.ndarray) -> np.ndarray:
     rotation vector times sin(angle)/angle: exact enough for the small
     sample-to-sample turns whose noise is measured here, and cheap.
     """
-    relative = np.swapaxes(world_R_tong[:-1], 1, 2) @ world_R_tong[1:]
-    return 0.5 * np.stack([relative[:, 2, 1] - relative[:, 1, 2], relative[:, 0, 2] - relative[:, 2, 0],
-                           relative[:, 1, 0] - relative[:, 0, 1]], axis=1)
+    # vee(Aᵀ B - Bᵀ A) / 2 is half the sum of b_k x a_k over the rows k of A and B: the
+    # three components as row sums, no batched 3x3 product (several times the cost).
+    a, b = world_R_tong[:-1], world_R_tong[1:]
+    ones = ones_vector(3)
+    return 0.5 * np.stack([(b[:, :, 1] * a[:, :, 2] - b[:, :, 2] * a[:, :, 1]) @ ones,
+                           (b[:, :, 2] * a[:, :, 0] - b[:, :, 0] * a[:, :, 2]) @ ones,
+                           (b[:, :, 0] * a[:, :, 1] - b[:, :, 1] * a[:, :, 0]) @ ones], axis=1)
 
 
 def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels:

@@ -55,13 +55,14 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def row_norms(vectors: np.ndarray) -> np.ndarray:
     """Euclidean norm of each row of ``(N, d)`` (``np.linalg.norm(axis=1)``, cheaper)."""
     # A matrix-vector product sums the squares twice as fast as einsum on (N, 3).
-    norms: np.ndarray = np.sqrt(np.square(vectors) @ _ones(vectors.shape[1]))
+    norms: np.ndarray = np.sqrt(np.square(vectors) @ ones_vector(vectors.shape[1]))
     return norms
 
 
 @functools.lru_cache(maxsize=16)
-def _ones(size: int) -> np.ndarray:
-    """A read-only vector of ``size`` ones (for sums as products), made once per size."""
+def ones_vector(size: int) -> np.ndarray:
+    """A read-only vector of ``size`` ones (for row sums as products), made once per
+    size: ``np.ones`` of a few entries costs about 1 µs, more than a short product."""
     ones = np.ones(size)
     ones.flags.writeable = False
     return ones
@@ -139,7 +140,7 @@ def unit(vector: ArrayLike) -> np.ndarray:
     """``vector`` scaled to unit length (rows, for a 2-D array)."""
     array = np.asarray(vector, dtype=float)
     # The norms as sums of squares by a product with ones: np.linalg.norm's wrapper costs more.
-    scaled: np.ndarray = array / np.sqrt(np.square(array) @ _ones(array.shape[-1]))[..., None]
+    scaled: np.ndarray = array / np.sqrt(np.square(array) @ ones_vector(array.shape[-1]))[..., None]
     return scaled
 
 

@@ -36,7 +36,7 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     if _SOLVE is not None and b.ndim == 1:
         with np.errstate(all="ignore"):
             x: np.ndarray = _SOLVE(a, b, signature="dd->d")
-        if math.isfinite(x.sum()):  # NaN where LAPACK failed
+        if math.isfinite(sum(x.tolist())):  # NaN where LAPACK failed (floats: ndarray.sum's wrapper costs more)
             return x
     return np.linalg.solve(a, b)
 
@@ -46,7 +46,7 @@ def eigh(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if _EIGH is not None:
         with np.errstate(all="ignore"):
             values, vectors = _EIGH(a, signature="d->dd")
-        if math.isfinite(values.sum()):
+        if math.isfinite(sum(values.tolist())):
             return values, vectors
     values, vectors = np.linalg.eigh(a)
     return values, vectors
@@ -68,7 +68,7 @@ def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if _SVD is not None:
         with np.errstate(all="ignore"):
             u, s, vt = _SVD(a, signature="d->ddd")
-        if math.isfinite(s.sum()):
+        if math.isfinite(sum(s.tolist())):
             return u, s, vt
     u, s, vt = np.linalg.svd(a)
     return u, s, vt

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from recognize import noise
 from recognize.noise import (
     NoiseLevels,
     estimate_noise,
@@ -187,3 +188,21 @@ def test_third_difference_sigma_is_the_mad_of_numpys_third_differences(gaps):
     expected = np.sqrt(np.mean((1.4826 * mad / np.sqrt(20.0)) ** 2))
     assert third_difference_sigma(values, t) == pytest.approx(expected, rel=1e-9)
     assert third_difference_sigmas([values, None], t)[0] == pytest.approx(expected, rel=1e-9)
+
+
+def test_orientation_increments_are_half_the_vee_of_each_relative_rotation():
+    # Reference: the relative rotation A_iᵀ A_(i+1) as a matrix product, vee((R - Rᵀ) / 2),
+    # which is sin(angle) times the unit axis of the step's rotation vector (scipy).
+    steps = Rotation.from_rotvec(np.random.default_rng(11).normal(scale=0.2, size=(50, 3)))
+    rotations = [Rotation.random(random_state=4)]
+    for step in steps:
+        rotations.append(rotations[-1] * step)  # body-frame steps
+    world_R_tong = Rotation.concatenate(rotations).as_matrix()
+    increments = noise._orientation_increments(world_R_tong)
+    relative = np.swapaxes(world_R_tong[:-1], 1, 2) @ world_R_tong[1:]
+    expected = 0.5 * np.stack([relative[:, 2, 1] - relative[:, 1, 2], relative[:, 0, 2] - relative[:, 2, 0],
+                               relative[:, 1, 0] - relative[:, 0, 1]], axis=1)
+    np.testing.assert_allclose(increments, expected, rtol=0, atol=1e-15)
+    rotvec = steps.as_rotvec()
+    angle = np.linalg.norm(rotvec, axis=1)
+    np.testing.assert_allclose(increments, rotvec * (np.sin(angle) / angle)[:, None], rtol=0, atol=1e-14)

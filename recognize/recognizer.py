@@ -105,12 +105,13 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
     if samples.world_R_tong is None or samples.has_pose.sum() < 4:
         return models
     pose_rows = samples.has_pose
-    A = samples.world_R_tong[pose_rows]
+    # Every row with pose (the usual case): the samples themselves, which nothing here writes to.
+    poses = samples if bool(pose_rows.all()) else samples.subset(pose_rows)
+    A = poses.world_R_tong
     wq = np.ones(int(pose_rows.sum()))
     it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
-    poses = samples.subset(pose_rows)
     models["axial/rigid"], iterations["axial/rigid"] = _rigid_axial(parts["axial"], poses, wq, noise, levels,
                                                                     settings, pivot)
     door = models["axial/rigid"].orientation_part

@@ -134,7 +134,7 @@ class Recording:
             "pads": self.grip_force,
         }
         return tuple(
-            kind for kind, values in arrays.items() if values is not None and np.any(np.isfinite(values))
+            kind for kind, values in arrays.items() if values is not None and np.isfinite(values).any()
         )
 
 

@@ -39,8 +39,7 @@ import numpy as np
 from recognize import base_tests, fitting
 from recognize.column_statistics import column_percentiles
 from recognize.exceptions import RecognizeError
-from recognize.robust import percentile
-from recognize.robust import robust_scale
+from recognize.robust import percentile, robust_scale
 from slipkit.core.rotations import row_norms
 
 METHODS = ("grip", "motion", "given", "whole")

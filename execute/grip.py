@@ -19,6 +19,14 @@ the hand (rigid) involves (``handle_torque_Nm``).
   ``N_slip < N_turn`` must be non-empty.
 - rigid: keep the handle from turning as well:
   ``N_rigid = s sqrt(f_t^2 + (tau / r)^2) / (2 mu)``.
+- every strategy, where the mechanism's joint holds the handle on its path (a hinge, a
+  slide): the plan's own departure from that path across its free direction, ``e`` (within
+  the position tolerance), is pressed into the handle by the arm's stiffness ``K``, the
+  joint pressing back. Along the finger travel ``y`` the pads' normal forces carry it, the
+  far pad keeping contact while ``N >= s K |e . y| / 2`` (``travel_departure``). A rigid
+  plan 1.46 mm off a door's circle along a radial finger travel opens a 29 N pinch in
+  MuJoCo (52 N measured statically against the pinch's 58, the door's stutter adding
+  the rest); it holds from 35 N, and this asks 44 N (docs/physics.md).
 
 While the handle turns between the pads, both slide and their friction is spent on the
 couple: the pull passes only where it lies within ``atan(mu)`` of the finger travel (the
@@ -71,6 +79,9 @@ class GripSettings:
     mu: float | None = None              # given by hand: overrides the recognized mu_k
     min_force_N: float = 0.0             # the gripper's range (robots.limits)
     max_force_N: float = float("inf")    #   continuous rating
+    # the arm's stiffness pressing a held handle across the mechanism's path: the rollout's
+    # hand against a held handle, 18-37 kN/m secant for 0.25-1.5 mm (measured), rounded up
+    arm_stiffness_N_m: float = 40000.0
 
 
 @dataclass(frozen=True)
@@ -112,24 +123,40 @@ def friction_coefficient(ratio: float | None, slid: bool, settings: GripSettings
     return float(settings.default_mu), "default", bound
 
 
+def travel_departure(positions: np.ndarray, targets: np.ndarray, finger_axes: np.ndarray) -> np.ndarray:
+    """(N,) m: the planned grasp points ``positions`` (N, 3) off the mechanism's path
+    ``targets`` (N, 3) along the finger travel ``finger_axes`` (N, 3, unit), the error's
+    part along the path's tangent (the joint's free direction) left out (one frame for all)."""
+    if len(targets) < 3:
+        return np.zeros(len(targets))
+    tangent = np.gradient(targets, axis=0, edge_order=2)
+    size = np.linalg.norm(tangent, axis=1, keepdims=True)
+    tangent = np.divide(tangent, size, out=np.zeros_like(tangent), where=size > 1e-12)
+    error = positions - targets
+    across = error - np.sum(error * tangent, axis=1, keepdims=True) * tangent
+    return np.abs(np.sum(across * finger_axes, axis=1))
+
+
 def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
                  mu_k: float | None, settings: GripSettings = GripSettings(),
-                 slid: bool = True) -> GripProfile:
+                 slid: bool = True, departure_m: np.ndarray | None = None) -> GripProfile:
     """Grip force (N) per sample for ``strategy`` along the time-scaled path.
 
     ``mu_k``: the demonstration's friction-to-grip ratio, measured while the
     handle ``slid`` in the grasp (the kinetic coefficient) or not (a rigid
-    demonstration: a lower bound only).
+    demonstration: a lower bound only). ``departure_m``: the plan's departure from a
+    held path along the finger travel (:func:`travel_departure`; None: none held).
     """
     mu, source, bound = friction_coefficient(mu_k, slid, settings)
     f_t = settings.load_force_N + settings.handle_mass_kg * path_acceleration(t, positions)
     turn_limit = np.hypot(f_t, settings.handle_torque_Nm / settings.handle_radius_m) / (2 * mu)
     if strategy == "rigid":
         force = np.maximum(settings.safety_factor * turn_limit, settings.min_force_N)
-        window_ok = True
     else:
         force = np.maximum(settings.safety_factor * f_t / (2 * mu), settings.min_force_N)
-        window_ok = bool(np.all(force < turn_limit))
+    if departure_m is not None:     # the far pad keeps contact against the arm's squeeze
+        force = np.maximum(force, settings.safety_factor * settings.arm_stiffness_N_m * departure_m / 2)
+    window_ok = True if strategy == "rigid" else bool(np.all(force < turn_limit))
     return GripProfile(force_N=force, turn_limit_N=turn_limit, mu=mu, mu_source=source,
                        mu_lower_bound=bound,
                        window_ok=window_ok, max_force_N=float(settings.max_force_N),

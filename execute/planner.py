@@ -51,7 +51,7 @@ from execute.environment import Environment, environment_for
 from execute.environment_check import EnvironmentCheck, stand_in_gripper
 from execute.exceptions import ExecuteError
 from execute.fine_pass import fine_pass
-from execute.grip import friction_coefficient, grip_profile
+from execute.grip import friction_coefficient, grip_profile, travel_departure
 from execute.metrics import plan_metrics, slip_metrics, trajectory_limits
 from execute.no_start import unreachable_start
 from execute.placement import placements
@@ -280,8 +280,11 @@ def _judged(problem: PlanProblem, start: Start, targets, fine, started: float):
     world_positions = fine.P @ world_R_base.T + world_T_base.translation
     grip_settings = replace(settings.grip, min_force_N=arm.limits.grip_min_N,
                             max_force_N=arm.limits.grip_continuous_N)
+    held = task.base != "planar"    # a hinge or slide holds the handle on its path; a block follows the hand
+    departure = (travel_departure(fine.P, problem.btask.positions, fine.R @ arm.tool_finger_axis)
+                 if held else None)
     grip = grip_profile(strategy.name, timing.t, world_positions, task.mu_k, grip_settings,
-                        slid=task.pads_slid)
+                        slid=task.pads_slid, departure_m=departure)
     candidate = Candidate(problem, start, targets, fine, timing, grip)
     self_collision = SelfCollisionCheck(settings.collision_resolution_rad)
     environment = EnvironmentClearanceCheck(settings.collision_resolution_rad)

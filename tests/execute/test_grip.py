@@ -86,3 +86,33 @@ def test_a_lower_bound_above_the_default_is_used_and_labelled():
     assert grip.mu == 0.9 and grip.mu_source == "recognized lower bound"
     given = grip_profile("rigid", t, p, mu_k=0.9, slid=False, settings=GripSettings(mu=0.3))
     assert given.mu == 0.3 and given.mu_source == "given" and given.summary()["mu_lower_bound"] == 0.9
+
+
+def test_travel_departure_is_the_error_across_the_path_along_the_finger_travel():
+    # a door's circle (r 0.3 m about z); the plan 1 mm outside it and 3 mm ahead along it
+    angle = np.linspace(0.0, np.radians(110), 111)
+    radial = np.column_stack([np.cos(angle), np.sin(angle), np.zeros_like(angle)])
+    tangent = np.column_stack([-np.sin(angle), np.cos(angle), np.zeros_like(angle)])
+    targets = 0.3 * radial
+    planned = targets + 1e-3 * radial + 3e-3 * tangent
+    from execute.grip import travel_departure
+
+    assert np.allclose(travel_departure(planned, targets, radial), 1e-3, atol=1e-6)   # radial travel: all of it
+    assert np.allclose(travel_departure(planned, targets, tangent), 0.0, atol=1e-6)   # the door's free direction
+    oblique = (radial + tangent) / np.sqrt(2)
+    assert np.allclose(travel_departure(planned, targets, oblique), 1e-3 / np.sqrt(2), atol=1e-6)
+
+
+def test_the_grip_keeps_the_far_pad_on_against_the_arms_squeeze():
+    s = GripSettings()
+    t, p = path()
+    departure = np.linspace(0.0, 2e-3, len(t))        # up to the 2 mm position tolerance
+    for strategy in ("rigid", "slip"):
+        plain = grip_profile(strategy, t, p, mu_k=None, settings=s)
+        squeezed = grip_profile(strategy, t, p, mu_k=None, settings=s, departure_m=departure)
+        # the far pad keeps contact: 2 N >= s K |e|, and never less than without the squeeze
+        assert np.all(2 * squeezed.force_N >= s.safety_factor * s.arm_stiffness_N_m * departure - 1e-9)
+        assert np.all(squeezed.force_N >= plain.force_N)
+        assert np.allclose(squeezed.force_N[:5], plain.force_N[:5])   # a plan on the path: as before
+    slip = grip_profile("slip", t, p, mu_k=None, settings=s, departure_m=departure)
+    assert not slip.window_ok          # at 2 mm the squeeze's grip no longer lets the handle turn

@@ -94,12 +94,14 @@ class GripProfile:
     window_ok: bool            # slip/free: force < turn_limit at every sample
     max_force_N: float         # the gripper's continuous rating
     within_rating: bool        # force <= max_force_N at every sample
+    departure_max_m: float = 0.0  # the plan off a held path along the finger travel (travel_departure)
 
     def summary(self) -> dict:
         return {"min_N": float(self.force_N.min()), "max_N": float(self.force_N.max()),
                 "mu": self.mu, "mu_source": self.mu_source, "mu_lower_bound": self.mu_lower_bound,
                 "window_ok": self.window_ok,
-                "gripper_max_N": self.max_force_N, "within_rating": self.within_rating}
+                "gripper_max_N": self.max_force_N, "within_rating": self.within_rating,
+                "departure_max_mm": 1e3 * self.departure_max_m}
 
 
 def path_acceleration(t: np.ndarray, positions: np.ndarray) -> np.ndarray:
@@ -160,4 +162,5 @@ def grip_profile(strategy: str, t: np.ndarray, positions: np.ndarray,
     return GripProfile(force_N=force, turn_limit_N=turn_limit, mu=mu, mu_source=source,
                        mu_lower_bound=bound,
                        window_ok=window_ok, max_force_N=float(settings.max_force_N),
-                       within_rating=bool(np.all(force <= settings.max_force_N)))
+                       within_rating=bool(np.all(force <= settings.max_force_N)),
+                       departure_max_m=float(np.max(departure_m)) if departure_m is not None and len(t) else 0.0)

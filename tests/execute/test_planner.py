@@ -238,3 +238,31 @@ def test_a_still_hand_slip_plan_no_still_hand_can_hold_is_planned_once_and_refus
     assert trajectory["metrics"]["placement"]["plans"] == 1 and trajectory["metrics"]["start_attempts"] == 1
     assert not trajectory["metrics"]["slip"]["bounded_by_cone"]
     assert len(trajectory["q"]) == len(trajectory["t"]) > 2  # a whole joint path, not the arm held still
+
+
+def test_the_grip_keeps_the_far_pad_on_against_the_plans_own_departure_from_the_hinge(
+        door_result, independent_tool_poses, panda):
+    # execute.grip: the hinge presses back on the plan's error across the door's circle, K e;
+    # a very stiff arm (2 MN/m) makes that the largest term. Computed here from FK of the JSON alone.
+    from dataclasses import replace
+
+    from execute.grip import GripSettings
+
+    result = door_result(degrees=90, interaction="rigid")
+    grip = GripSettings(arm_stiffness_N_m=2e6)
+    traj = plan(result, panda, "rigid", replace(PlanSettings(), grip=grip)).to_dict()
+    P, R, _, _ = independent_tool_poses(traj)
+    axis, center = np.asarray(result["parameters"]["axis"]), np.asarray(result["parameters"]["center"])
+    offset = P - center
+    along = offset @ axis
+    radial = offset - np.outer(along, axis)
+    radius = np.linalg.norm(radial, axis=1)
+    off_circle = radial / radius[:, None] * (radius - result["parameters"]["radius"])[:, None]
+    off_circle += np.outer(along - along[0], axis)           # the handle's height is the start's
+    departure = np.abs(np.einsum("ij,ij->i", off_circle, R[:, :, 1]))   # along the finger travel
+    force = np.asarray(traj["grip_force_N"])
+    assert departure.max() > 1e-4                              # the plan is off the circle somewhere ...
+    required = grip.safety_factor * grip.arm_stiffness_N_m * departure / 2
+    assert np.all(force >= 0.95 * required - 0.05)             # ... and the grip covers it (5 %: targets vs circle)
+    assert force.max() > 1.05 * np.hypot(10.0, 20.0) * 1.5 / (2 * 0.58)   # above the plain rigid grip
+    assert traj["metrics"]["grip_force_N"]["departure_max_mm"] == pytest.approx(1e3 * departure.max(), rel=0.1)

@@ -16,9 +16,11 @@ class GripCheck:
         failures = []
         if not grip.window_ok:
             k = int(np.argmax(grip.force_N >= grip.turn_limit_N))
+            off = (f"; the plan is up to {grip.departure_max_m * 1e3:.2f} mm off the mechanism's path along "
+                   "the finger travel, which the grip must also hold" if grip.departure_max_m > 0 else "")
             failures.append(Failure(k, float(t[k]), task.describe_sample(k),
                                     "no grip force both holds the handle and lets it turn "
-                                    "(load too high for the handle torque)"))
+                                    f"(load too high for the handle torque{off})"))
         if not grip.within_rating:
             k = int(np.argmax(grip.force_N > grip.max_force_N))
             failures.append(Failure(k, float(t[k]), task.describe_sample(k),

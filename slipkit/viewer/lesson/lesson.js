@@ -239,13 +239,20 @@
         text("p", `At t = ${state.time.toFixed(2)} s the pads must pass ${ft.toFixed(2)} N: held from `
           + `${hold.toFixed(2)} N, turning until ${turn.toFixed(2)} N (mu = ${state.mu.toFixed(2)}).`),
         text("p", `With ${state.force.toFixed(2)} N the handle ${VERDICT_WORDS[verdict]}.`, "says"),
-        text("p", `The plan squeezes ${planned.toFixed(2)} N at this mu, so the handle `
-          + `${{ lost: "would be lost", turns: "turns in the fingers", locks: "locks" }[plannedVerdict]}; its hand turns ${plan.hand_turn_total_deg === null || plan.hand_turn_total_deg === undefined
-          ? "?" : Math.abs(plan.hand_turn_total_deg).toFixed(0)} deg in all.`
-          + (plan.feasible === false ? ` Infeasible: ${plan.infeasible || "see the plan"}.` : "")));
+        plannedText(plan, planned, plannedVerdict));
       appendRollouts(card, plan.strategy);
       box.appendChild(card);
     }
+  }
+
+  // What the plan squeezes and where that leaves the handle. The hand's turn is told only
+  // where the trajectory has it (a plan that no start holds has none: its arm stays at rest).
+  function plannedText(plan, planned, plannedVerdict) {
+    const turn = plan.hand_turn_total_deg === null || plan.hand_turn_total_deg === undefined
+      ? "" : `; its hand turns ${Math.abs(plan.hand_turn_total_deg).toFixed(0)} deg in all`;
+    const infeasible = plan.feasible === false ? ` Infeasible: ${plan.infeasible || "see the plan"}.` : "";
+    return text("p", `The plan squeezes ${planned.toFixed(2)} N at this mu, so the handle `
+      + `${{ lost: "would be lost", turns: "turns in the fingers", locks: "locks" }[plannedVerdict]}${turn}.${infeasible}`);
   }
 
   function appendRollouts(card, strategy) {

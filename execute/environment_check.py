@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from execute.checked_samples import checked_samples
 from execute.environment import Environment
 
 #: Name of the modelled gripper geometry, for arms whose URDF has none.
@@ -102,13 +103,7 @@ class EnvironmentCheck:
         check.
         """
         moved = [np.asarray(base_T[:, :3, 3]) for _, base_T in self.moving]
-        indices = [0]
-        while indices[-1] < len(Q) - 1:
-            c = indices[-1]
-            far = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
-            for positions in moved:
-                far |= np.linalg.norm(positions[c + 1:] - positions[c], axis=1) >= step_m
-            indices.append(c + 1 + int(np.argmax(far)) if far.any() else len(Q) - 1)
+        indices = checked_samples(Q, resolution, moved, step_m)
         for k in indices:
             if self.in_contact(Q[k], k):
                 return int(k), self.contact(Q[k], k), len(indices)

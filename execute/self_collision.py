@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from execute.checked_samples import checked_samples
+
 
 class SelfCollision:
     """Self-collision checks for one arm, with their own Pinocchio data and broad phase.
@@ -45,11 +47,7 @@ class SelfCollision:
         """(first colliding sample or None, its pair or None, checks made): checking the
         first and last samples and every sample where some joint has moved
         ``resolution`` (rad) since the last check."""
-        indices = [0]
-        while indices[-1] < len(Q) - 1:
-            c = indices[-1]
-            moved = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
-            indices.append(c + 1 + int(np.argmax(moved)) if moved.any() else len(Q) - 1)
+        indices = checked_samples(Q, resolution)
         for k in indices:
             if self.in_collision(Q[k]):
                 return int(k), self.colliding_pair(Q[k]), len(indices)

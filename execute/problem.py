@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -69,6 +69,17 @@ class Candidate:
     fine: FinePass
     timing: TimeScaling
     grip: GripProfile
+    # What the checks and the metrics derive from the plan, by name, kept from the first
+    # derivation: several of them ask for the same (the pull cone, the turn in the hand);
+    # not an argument, so that a candidate made by dataclasses.replace derives afresh.
+    derived: dict = field(default_factory=dict, init=False, compare=False, repr=False)
+
+    def once(self, name: str, derive):
+        """``derive(self)``, computed on the first call for ``name`` and kept (callers must
+        not change what it returns)."""
+        if name not in self.derived:
+            self.derived[name] = derive(self)
+        return self.derived[name]
 
     @property
     def t(self) -> np.ndarray:

@@ -12,6 +12,13 @@ from execute.trajectory import Failure
 
 
 def plan_cone(candidate: Candidate) -> PullCone:
+    """The pull against the finger travel along ``candidate``'s timed path (:mod:`execute.pull_cone`),
+    derived once per candidate (:meth:`~execute.problem.Candidate.once`): the check and the metrics
+    both ask. See :func:`derive_cone`."""
+    return candidate.once("pull_cone", derive_cone)
+
+
+def derive_cone(candidate: Candidate) -> PullCone:
     """The pull against the finger travel along ``candidate``'s timed path (:mod:`execute.pull_cone`).
 
     Base frame throughout: the pull from the task's path (the mechanism's motion; the fine
@@ -34,7 +41,13 @@ def plan_cone(candidate: Candidate) -> PullCone:
 def turn_in_hand(candidate: Candidate) -> np.ndarray:
     """(N,) rad: the handle's turn in the hand about the tool's slip axis since the start, the
     twist of ``tool_R_handle[k] = R_tool[k]^T R_handle[k] R_tool[0]`` (base frame rotations of
-    the fine pass and the task; the handle held along the slip axis at the start)."""
+    the fine pass and the task; the handle held along the slip axis at the start); derived once
+    per candidate."""
+    return candidate.once("turn_in_hand", derive_turn_in_hand)
+
+
+def derive_turn_in_hand(candidate: Candidate) -> np.ndarray:
+    """:func:`turn_in_hand`, computed."""
     fine = candidate.fine
     tool_R_handle = fine.R.transpose(0, 2, 1) @ candidate.problem.btask.R_handle @ fine.R[0]
     return turn_about(tool_R_handle, np.asarray(candidate.start.tool_slip_axis, float))

@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from execute.checks.pull_cone import plan_cone, turn_in_hand
+from execute.checks.slip_hand import slip_axis_turn
 from execute.problem import Candidate
-from execute.pull_cone import turn_about
 from execute.start_search import joint_margin
 from execute.time_scaling import jerk
 from slipkit.core.rotations import perpendicular
@@ -70,10 +70,8 @@ def slip_metrics(candidate: Candidate) -> dict | None:
     strategy = candidate.problem.strategy
     if strategy.name != "slip":
         return None
-    R = candidate.fine.R
-    axis = R[0] @ np.asarray(candidate.start.tool_slip_axis, float)
     schedule = strategy.schedule
-    return {"hand_turn_deg": float(np.degrees(np.ptp(turn_about(R, axis / np.linalg.norm(axis))))),
+    return {"hand_turn_deg": float(np.degrees(np.ptp(slip_axis_turn(candidate)[0]))),
             "slip_in_fingers_deg": float(np.degrees(np.ptp(turn_in_hand(candidate)))),
             "bounded_by_cone": schedule is not None,
             "cone_half_width_deg": None if schedule is None else float(math.degrees(schedule.alpha)),

@@ -17,6 +17,21 @@ from execute.trajectory import Failure
 HAND_TURN_TOLERANCE_DEG = 5.0
 
 
+def slip_axis_turn(candidate: Candidate) -> tuple[np.ndarray, np.ndarray]:
+    """((N,) rad the hand's turn about the slip axis since the start, that axis (3,), base frame,
+    unit: the tool's slip axis at the start); derived once per candidate (the check and the
+    slip metrics both ask)."""
+    return candidate.once("slip_axis_turn", derive_slip_axis_turn)
+
+
+def derive_slip_axis_turn(candidate: Candidate) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`slip_axis_turn`, computed."""
+    R = candidate.fine.R
+    axis = R[0] @ np.asarray(candidate.start.tool_slip_axis, float)
+    axis = axis / np.linalg.norm(axis)
+    return turn_about(R, axis), axis
+
+
 def planned_hand_turn(candidate: Candidate, axis: np.ndarray) -> np.ndarray:
     """(N,) rad: the slip plan's own turn of the hand about ``axis`` (base frame, unit): its
     targets' where the strategy turns the hand (:class:`~execute.strategies.BoundedSlip`), else 0."""
@@ -35,10 +50,9 @@ class SlipHandCheck:
     def failures(self, candidate: Candidate) -> list[Failure]:
         if candidate.problem.strategy.name != "slip":
             return []
-        R, task, t = candidate.fine.R, candidate.problem.task, candidate.t
-        axis = R[0] @ np.asarray(candidate.start.tool_slip_axis, float)
-        axis = axis / np.linalg.norm(axis)
-        turn, planned = turn_about(R, axis), planned_hand_turn(candidate, axis)
+        task, t = candidate.problem.task, candidate.t
+        turn, axis = slip_axis_turn(candidate)
+        planned = planned_hand_turn(candidate, axis)
         off = np.degrees(np.abs(turn - planned))
         beyond = np.flatnonzero(off > HAND_TURN_TOLERANCE_DEG)
         if len(beyond):

@@ -1,5 +1,6 @@
-"""Candidate.once: what the checks and metrics derive from a plan is derived once, equals a fresh
-derivation, and a candidate changed by dataclasses.replace derives its own."""
+"""Candidate.once: what the checks and metrics derive from a plan (the pull cone, the turn in the
+hand, the hand's turn) is derived once, equals a fresh derivation, and a candidate changed by
+dataclasses.replace derives its own."""
 
 from dataclasses import replace
 
@@ -28,3 +29,15 @@ def test_a_replaced_candidate_derives_its_own(panda):
     changed = replace(candidate, fine=replace(candidate.fine, R=with_handle))
     np.testing.assert_array_equal(turn_in_hand(changed), derive_turn_in_hand(changed))
     assert np.ptp(turn) > 1.0 and np.ptp(turn_in_hand(changed)) < 1e-6   # the still hand's 90 deg, then none
+
+
+def test_the_kept_hand_turn_equals_a_fresh_one_and_the_metrics_report_it(panda):
+    from execute.checks.slip_hand import derive_slip_axis_turn, slip_axis_turn
+    from execute.metrics import slip_metrics
+
+    candidate = door_candidate(panda)
+    turn, axis = slip_axis_turn(candidate)
+    fresh_turn, fresh_axis = derive_slip_axis_turn(candidate)
+    np.testing.assert_array_equal(turn, fresh_turn)
+    np.testing.assert_array_equal(axis, fresh_axis)
+    assert slip_metrics(candidate)["hand_turn_deg"] == float(np.degrees(np.ptp(fresh_turn)))

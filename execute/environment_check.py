@@ -95,15 +95,17 @@ class EnvironmentCheck:
                 return geometries[pair.first].name, geometries[pair.second].name
         return None
 
-    def first_along(self, Q: np.ndarray, resolution: float, step_m: float = 0.01):
+    def first_along(self, Q: np.ndarray, resolution: float, step_m: float = 0.01,
+                    indices: list[int] | None = None):
         """(sample, pair, checks) of the first contact along ``Q``, or (None, None, checks).
 
         Checked at the first and last samples and wherever some joint moved
         ``resolution`` (rad) or a moving obstacle ``step_m`` (m) since the last
-        check.
+        check (``indices``: those samples, when known).
         """
-        moved = [np.asarray(base_T[:, :3, 3]) for _, base_T in self.moving]
-        indices = checked_samples(Q, resolution, moved, step_m)
+        if indices is None:
+            moved = [np.asarray(base_T[:, :3, 3]) for _, base_T in self.moving]
+            indices = checked_samples(Q, resolution, moved, step_m)
         for k in indices:
             if self.in_contact(Q[k], k):
                 return int(k), self.contact(Q[k], k), len(indices)

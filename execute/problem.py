@@ -74,8 +74,8 @@ class Candidate:
     # not an argument, so that a candidate made by dataclasses.replace derives afresh.
     derived: dict = field(default_factory=dict, init=False, compare=False, repr=False)
 
-    def once(self, name: str, derive):
-        """``derive(self)``, computed on the first call for ``name`` and kept (callers must
+    def once(self, name, derive):
+        """``derive(self)``, computed on the first call for ``name`` (hashable) and kept (callers must
         not change what it returns)."""
         if name not in self.derived:
             self.derived[name] = derive(self)

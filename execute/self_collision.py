@@ -43,11 +43,11 @@ class SelfCollision:
                         geometry_model.geometryObjects[pair.second].name)
         return ("?", "?")
 
-    def first_along(self, Q: np.ndarray, resolution: float):
+    def first_along(self, Q: np.ndarray, resolution: float, indices: list[int] | None = None):
         """(first colliding sample or None, its pair or None, checks made): checking the
         first and last samples and every sample where some joint has moved
-        ``resolution`` (rad) since the last check."""
-        indices = checked_samples(Q, resolution)
+        ``resolution`` (rad) since the last check (``indices``: those samples, when known)."""
+        indices = checked_samples(Q, resolution) if indices is None else indices
         for k in indices:
             if self.in_collision(Q[k]):
                 return int(k), self.colliding_pair(Q[k]), len(indices)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from execute.checks.self_collision import joint_samples
 from execute.problem import Candidate
 from execute.trajectory import Failure
 
@@ -23,7 +24,9 @@ class EnvironmentClearanceCheck:
         if contact is None:
             self.checks = 0
             return []
-        k, pair, self.checks = contact.first_along(candidate.fine.Q, self.resolution_rad)
+        # with no obstacle moving, the self-collision check's samples
+        known = joint_samples(candidate, self.resolution_rad) if not contact.moving else None
+        k, pair, self.checks = contact.first_along(candidate.fine.Q, self.resolution_rad, indices=known)
         if k is None:
             return []
         return [Failure(k, float(candidate.t[k]), candidate.problem.task.describe_sample(k),

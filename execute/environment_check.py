@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from execute.checked_samples import checked_samples
 from execute.environment import Environment
 
 #: Name of the modelled gripper geometry, for arms whose URDF has none.
@@ -94,21 +95,17 @@ class EnvironmentCheck:
                 return geometries[pair.first].name, geometries[pair.second].name
         return None
 
-    def first_along(self, Q: np.ndarray, resolution: float, step_m: float = 0.01):
+    def first_along(self, Q: np.ndarray, resolution: float, step_m: float = 0.01,
+                    indices: list[int] | None = None):
         """(sample, pair, checks) of the first contact along ``Q``, or (None, None, checks).
 
         Checked at the first and last samples and wherever some joint moved
         ``resolution`` (rad) or a moving obstacle ``step_m`` (m) since the last
-        check.
+        check (``indices``: those samples, when known).
         """
-        moved = [np.asarray(base_T[:, :3, 3]) for _, base_T in self.moving]
-        indices = [0]
-        while indices[-1] < len(Q) - 1:
-            c = indices[-1]
-            far = np.abs(Q[c + 1:] - Q[c]).max(axis=1) >= resolution
-            for positions in moved:
-                far |= np.linalg.norm(positions[c + 1:] - positions[c], axis=1) >= step_m
-            indices.append(c + 1 + int(np.argmax(far)) if far.any() else len(Q) - 1)
+        if indices is None:
+            moved = [np.asarray(base_T[:, :3, 3]) for _, base_T in self.moving]
+            indices = checked_samples(Q, resolution, moved, step_m)
         for k in indices:
             if self.in_contact(Q[k], k):
                 return int(k), self.contact(Q[k], k), len(indices)

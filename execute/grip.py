@@ -125,6 +125,12 @@ def friction_coefficient(ratio: float | None, slid: bool, settings: GripSettings
     return float(settings.default_mu), "default", bound
 
 
+def task_mu(task, settings: GripSettings) -> float:
+    """The pads' friction coefficient a plan of ``task`` (an ``execute.task.Task``: its
+    ``mu_k`` and ``pads_slid``) uses: :func:`friction_coefficient`'s ``mu``."""
+    return friction_coefficient(task.mu_k, task.pads_slid, settings)[0]
+
+
 def travel_departure(positions: np.ndarray, targets: np.ndarray, finger_axes: np.ndarray) -> np.ndarray:
     """(N,) m: the planned grasp points ``positions`` (N, 3) off the mechanism's path
     ``targets`` (N, 3) along the finger travel ``finger_axes`` (N, 3, unit), the error's

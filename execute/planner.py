@@ -51,7 +51,7 @@ from execute.environment import Environment, environment_for
 from execute.environment_check import EnvironmentCheck, stand_in_gripper
 from execute.exceptions import ExecuteError
 from execute.fine_pass import fine_pass
-from execute.grip import friction_coefficient, grip_profile, travel_departure
+from execute.grip import grip_profile, task_mu, travel_departure
 from execute.metrics import plan_metrics, slip_metrics, trajectory_limits
 from execute.no_start import unreachable_start
 from execute.placement import placements
@@ -230,7 +230,7 @@ def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:
     let the handle turn between the pads, and for the doors and cranks the bounded slip schedule holds."""
     if strategy != "slip":
         return False
-    mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+    mu = task_mu(task, settings.grip)
     if not settings.bounded_slip:
         return not still_hand_can_hold(task, settings.grip, mu)
     swept = slip_sweep(task, settings.grip, mu)

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from execute.grip import friction_coefficient
+from execute.grip import task_mu
 from execute.hand_contact import HAND_SWEEPS, HandContact
 from execute.knots import knot_indices, progress
 from execute.pull_cone import cone_ranked
@@ -141,7 +141,7 @@ def strategy_grasps(task: Task, btask: BaseTask, strategy: Strategy, settings: P
     within atan(mu) of the finger travel first (:func:`execute.pull_cone.cone_ranked`)."""
     grasps = grasp_family(handle_axis_candidates(task, btask), hint, tool_slip_axis)
     if strategy.name == "slip":
-        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+        mu = task_mu(task, settings.grip)
         grasps = cone_ranked(grasps, task, btask, arm.tool_finger_axis, settings.grip, mu,
                              bounded=strategy.hand_turns)
     return grasps

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from execute.grip import friction_coefficient
+from execute.grip import task_mu
 from execute.pull_cone import slip_schedule
 from execute.qp.rigid_rotation import RigidRotation
 from execute.qp.slip_axis_alignment import SlipAxisAlignment
@@ -148,7 +148,7 @@ def strategy_for(name: str, task, settings) -> Strategy:
     holds the pull (:func:`execute.pull_cone.slip_schedule`) and ``settings.bounded_slip``:
     a :class:`BoundedSlip`."""
     if name == "slip" and settings.bounded_slip:
-        mu = friction_coefficient(task.mu_k, task.pads_slid, settings.grip)[0]
+        mu = task_mu(task, settings.grip)
         schedule = slip_schedule(task, settings.grip, mu)
         if schedule is not None:
             return BoundedSlip(schedule)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from execute.grip import GripSettings, grip_profile, path_acceleration
+from execute.grip import GripSettings, grip_profile, path_acceleration, task_mu
 
 
 def path(n=201, duration=2.0):
@@ -86,6 +86,19 @@ def test_a_lower_bound_above_the_default_is_used_and_labelled():
     assert grip.mu == 0.9 and grip.mu_source == "recognized lower bound"
     given = grip_profile("rigid", t, p, mu_k=0.9, slid=False, settings=GripSettings(mu=0.3))
     assert given.mu == 0.3 and given.mu_source == "given" and given.summary()["mu_lower_bound"] == 0.9
+
+
+def test_a_tasks_mu_is_the_grip_profiles():
+    """The planner, the grasp ranking and the slip schedule take a task's mu by task_mu: the
+    same coefficient the grip profile of that task's demonstration uses."""
+    from types import SimpleNamespace
+
+    t, p = path()
+    for mu_k, slid, settings in ((0.4, True, GripSettings()), (0.019, False, GripSettings()),
+                                 (0.9, False, GripSettings()), (0.4, True, GripSettings(mu=0.3))):
+        task = SimpleNamespace(mu_k=mu_k, pads_slid=slid)
+        assert task_mu(task, settings) == grip_profile("slip", t, p, mu_k=mu_k, slid=slid, settings=settings).mu
+    assert task_mu(SimpleNamespace(mu_k=0.019, pads_slid=False), GripSettings()) == pytest.approx(0.58)
 
 
 def test_travel_departure_is_the_error_across_the_path_along_the_finger_travel():

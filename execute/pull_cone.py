@@ -188,7 +188,7 @@ class _LastAnswer:
         return self.value
 
 
-_STILL, _SCHEDULE, _SLIP = _LastAnswer(), _LastAnswer(), _LastAnswer()
+_PULLS, _STILL, _SCHEDULE, _SLIP = _LastAnswer(), _LastAnswer(), _LastAnswer(), _LastAnswer()
 
 
 def _turning(task) -> np.ndarray | None:
@@ -197,6 +197,13 @@ def _turning(task) -> np.ndarray | None:
         return None
     turning = turning_samples(task.t, turn_about(task.world_R_handle, unit(task.handle_axis)))
     return turning if turning.any() else None
+
+
+def _task_pulls(task, grip: GripSettings) -> np.ndarray:
+    """(N, 3) :func:`pull_forces` along ``task``'s grasp path with ``grip``'s load and handle mass
+    (world frame, N); the last task's are kept (the sweeps and the schedule all ask)."""
+    return _PULLS.get(task, grip, lambda: pull_forces(task.t, task.tool_position, grip.load_force_N,
+                                                      grip.handle_mass_kg))
 
 
 def _sweep(pulls: np.ndarray, axis: np.ndarray, schedule: SlipSchedule | None = None) -> HandSweep:
@@ -212,7 +219,7 @@ def still_hand_sweep(task, grip: GripSettings) -> HandSweep | None:
         turning = _turning(task)
         if turning is None:
             return None
-        pulls = pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)
+        pulls = _task_pulls(task, grip)
         return _sweep(unit(pulls[turning]), unit(task.handle_axis))
     return _STILL.get(task, grip, compute)
 
@@ -233,7 +240,7 @@ def slip_schedule(task, grip: GripSettings, mu: float) -> SlipSchedule | None:
         if still_hand_can_hold(task, grip, mu):
             return None
         axis = unit(task.handle_axis)
-        pulls = pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)
+        pulls = _task_pulls(task, grip)
         h = hand_schedule(line_angles_about(pulls, axis), half_width(mu))
         return SlipSchedule(axis, h - h[0], half_width(mu), still_hand_sweep(task, grip).sweep)
     return _SCHEDULE.get(task, (grip, mu), compute)
@@ -249,7 +256,7 @@ def slip_sweep(task, grip: GripSettings, mu: float) -> HandSweep | None:
         if still is None or schedule is None:
             return still
         turning = np.flatnonzero(_turning(task))
-        pulls = pull_forces(task.t, task.tool_position, grip.load_force_N, grip.handle_mass_kg)[turning]
+        pulls = _task_pulls(task, grip)[turning]
         return _sweep(unit(schedule.counter_rotated(pulls, turning)), schedule.axis, schedule)
     return _SLIP.get(task, (grip, mu), compute)
 

@@ -48,7 +48,7 @@ def start_blocker(problem: PlanProblem) -> str | None:
 
 def _turning_hand_blocker(problem: PlanProblem, hint: np.ndarray) -> str | None:
     """Why no grasp of a slip plan whose hand turns by the cone's schedule was tried: each one's
-    hand meets an obstacle on the way (:class:`execute.start_search.HandSweeps`), where the
+    hand meets an obstacle on the way (:class:`execute.hand_contact.HandSweeps`), where the
     first of them does."""
     if problem.contact is None:
         return None

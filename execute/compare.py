@@ -14,6 +14,13 @@ made among the applicable ones:
 2. the one that keeps the demonstrated pace best (smallest time scale, within 5 %);
 3. then the demonstrated interaction, if it is among them;
 4. then the largest joint-limit margin.
+
+The base placement they share is chosen for all of them (:func:`shared_placement`):
+every strategy is planned from each of the search's first ``placement_attempts``
+placements, and the one where the most applicable strategies are feasible and the
+slowest of them keeps the demonstrated pace best (within 5 %), then the largest
+joint-limit margin, is kept. The table shows that placement's plans; the line under
+it what the others came to.
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ import time
 from dataclasses import dataclass
 
 from execute.constraint_check import checked_against_result
+from execute.exceptions import ExecuteError
 from execute.placement import placements
 from execute.planner import plan_task, prepare
 from execute.planner_cache import PlannerCache
@@ -37,6 +45,8 @@ class Comparison:
     recommended: str | None
     reason: str
     placement_time_s: float
+    placements: list            # PlacementSummary per base placement planned, in the order planned
+    chosen: int                 # the index of the shared one (shared_placement)
 
     def rows(self):
         """(label, {strategy: text}) rows of the table."""
@@ -64,6 +74,15 @@ class Comparison:
         ]
         return [(label, {s: f(tr) for s, tr in self.trajectories.items()}) for label, f in rows]
 
+    def placement_text(self) -> str:
+        """Which of the planned base placements the strategies share, and what the others came to."""
+        if len(self.placements) == 1:
+            return "one base placement planned"
+        others = "; ".join(f"#{i + 1}: {p.text()}" for i, p in enumerate(self.placements)
+                           if i != self.chosen)
+        return (f"shared base placement #{self.chosen + 1} of {len(self.placements)} planned "
+                f"({self.placements[self.chosen].text()}; {others})")
+
     def __str__(self) -> str:
         strategies = list(self.trajectories)
         header = ["", *[s + ("" if s in self.applicable else "*") for s in strategies]]
@@ -78,10 +97,13 @@ class Comparison:
         for strategy, trajectory in self.trajectories.items():
             if not trajectory.feasible:
                 lines.append(f"{strategy}: infeasible: {trajectory.infeasible_reason}")
-        lines.append(f"placement search: {self.placement_time_s * 1e3:.0f} ms")
+        lines.append(f"placement search: {self.placement_time_s * 1e3:.0f} ms; {self.placement_text()}")
         lines.append(f"recommended: {self.recommended or 'none'}: {self.reason}")
         return "\n".join(lines)
 
+
+#: Time scales within this factor of the best keep the demonstrated pace equally well.
+PACE_TOLERANCE = 1.05
 
 #: Why a strategy is not offered for a rigid or slip result (see the module docstring).
 NOT_APPLICABLE = {"free": "a handle held across the fingers can turn about one axis, not every way"}
@@ -102,7 +124,7 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
     if not feasible:
         return None, "no applicable strategy is feasible for this arm and placement"
     fastest = min(tr.time_scale for tr in feasible.values())
-    paced = {s: tr for s, tr in feasible.items() if tr.time_scale <= fastest * 1.05}
+    paced = {s: tr for s, tr in feasible.items() if tr.time_scale <= fastest * PACE_TOLERANCE}
     if interaction in paced:
         choice, why = interaction, "it is what the person did"
     elif len(feasible) == 1:
@@ -127,39 +149,87 @@ def recommend(trajectories: dict, applicable, interaction) -> tuple[str | None, 
 
 
 def compare(result: Result | dict, arm, settings: PlanSettings | None = None, strategies=STRATEGIES,
-            source: str = "result", cache: PlannerCache | None = None) -> Comparison:
+            source: str = "result", cache: PlannerCache | None = None,
+            world_T_bases=None) -> Comparison:
     """Plan ``strategies`` for ``result`` on ``arm`` from one shared base placement
-    (``cache``: the arm's :class:`~execute.planner_cache.PlannerCache` to reuse)."""
+    (``cache``: the arm's :class:`~execute.planner_cache.PlannerCache` to reuse).
+
+    ``world_T_bases``: the base placements (``pin.SE3``, world frame) to choose the
+    shared one among; None: ``settings.world_T_base`` where given, else the placement
+    search's first ``settings.placement_attempts``. Every strategy is planned from
+    each, and :func:`shared_placement` chooses.
+    """
     result, settings, cache, task, environment = prepare(result, arm, settings, cache, source)
     applicable = tuple(s for s in strategies if s in applicable_strategies(task.interaction))
-    if settings.world_T_base is not None:
+    if world_T_bases is not None:
+        ranked = iter([(pose, {"source": "given"}) for pose in world_T_bases])
+    elif settings.world_T_base is not None:
         ranked = iter([(settings.world_T_base, {"source": "given"})])
     else:
         ranked = placements(task, cache, list(applicable) or list(strategies), settings,
                             environment)
-    # One placement for all strategies: the first from which every applicable
-    # one is feasible (up to settings.placement_attempts), else the first of those
-    # from which the most are (a strategy infeasible from every placement, such as
-    # slip on a door it cannot open, must not cost the others theirs).
-    best, placement_s = None, 0.0
-    for _ in range(settings.placement_attempts):
+    planned, placement_s = [], 0.0
+    while world_T_bases is not None or len(planned) < settings.placement_attempts:
         started = time.perf_counter()
         placed = next(ranked, None)
         placement_s += time.perf_counter() - started
         if placed is None:
             break
         world_T_base, report = placed
-        trajectories = {s: checked_against_result(
+        planned.append({s: checked_against_result(
             plan_task(task, cache, s, world_T_base, settings, placement_s, report,
-                      environment=environment), result, arm, settings) for s in strategies}
-        if best is None or _feasible_count(trajectories, applicable) > _feasible_count(best, applicable):
-            best = trajectories
-        if _feasible_count(trajectories, applicable) == len(applicable):
-            break
-    trajectories = best
+                      environment=environment), result, arm, settings) for s in strategies})
+    if not planned:
+        raise ExecuteError(f"{source}: no base placement to compare the strategies from")
+    chosen = shared_placement(planned, applicable)
+    trajectories = planned[chosen]
+    for trajectory in trajectories.values():
+        trajectory.metrics.setdefault("placement", {})["shared"] = {"planned": len(planned), "chosen": chosen}
     choice, reason = recommend(trajectories, applicable, task.interaction)
-    return Comparison(trajectories, applicable, choice, reason, placement_s)
+    return Comparison(trajectories, applicable, choice, reason, placement_s,
+                      [PlacementSummary.of(p, applicable) for p in planned], chosen)
 
 
-def _feasible_count(trajectories: dict, applicable) -> int:
-    return sum(trajectories[s].feasible for s in applicable)
+@dataclass(frozen=True)
+class PlacementSummary:
+    """What the applicable strategies' plans from one base placement came to."""
+    time_scales: dict                 # strategy -> time scale, None where infeasible
+    slowest_time_scale: float | None  # the largest of the feasible ones (None: none feasible)
+    margin_rad: float | None          # the smallest joint-limit margin of the feasible ones, rad
+
+    @classmethod
+    def of(cls, trajectories: dict, applicable) -> PlacementSummary:
+        scales = {s: trajectories[s].time_scale if trajectories[s].feasible else None
+                  for s in applicable if s in trajectories}
+        feasible = [trajectories[s] for s, scale in scales.items() if scale is not None]
+        if not feasible:
+            return cls(scales, None, None)
+        return cls(scales, max(tr.time_scale for tr in feasible),
+                   min(tr.metrics["joint_limit_margin_min_rad"] for tr in feasible))
+
+    @property
+    def feasible(self) -> int:
+        return sum(scale is not None for scale in self.time_scales.values())
+
+    def text(self) -> str:
+        plans = ", ".join(f"{s} {'infeasible' if scale is None else f'{scale:.2f}x'}"
+                          for s, scale in self.time_scales.items())
+        return plans if self.margin_rad is None else f"{plans}, margin {self.margin_rad:.3f} rad"
+
+
+def shared_placement(planned: list[dict], applicable) -> int:
+    """Index into ``planned`` (per placement: strategy -> trajectory) of the placement the
+    strategies share: the most applicable strategies feasible; among those, the one whose
+    slowest feasible applicable plan keeps the demonstrated pace best (the smallest largest
+    time scale, within :data:`PACE_TOLERANCE`, as :func:`recommend` weighs a pace); then
+    the largest smallest joint-limit margin; then the first. One base serves every plan,
+    so the worst of them is what the placement costs; the order the search found them
+    in does not decide."""
+    summaries = [PlacementSummary.of(p, applicable) for p in planned]
+    most = max(s.feasible for s in summaries)
+    eligible = [i for i, s in enumerate(summaries) if s.feasible == most]
+    if most == 0:
+        return eligible[0]
+    best = min(summaries[i].slowest_time_scale for i in eligible)
+    paced = [i for i in eligible if summaries[i].slowest_time_scale <= best * PACE_TOLERANCE]
+    return max(paced, key=lambda i: (summaries[i].margin_rad, -i))

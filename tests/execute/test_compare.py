@@ -59,6 +59,10 @@ def test_a_door_slip_cannot_open_gets_rigid_and_says_why(comparison):
     assert comparison.recommended == "rigid" and comparison.reason.endswith("slip infeasible")
     assert comparison.reason.startswith("feasible, the only one that is")  # not a margin it never weighed
     assert f"slip: infeasible: {why}" in str(comparison)
+    # Slip is infeasible from every placement planned; that must not cost rigid its placement.
+    assert len(comparison.placements) == 3
+    assert all(p.time_scales["slip"] is None for p in comparison.placements)
+    assert comparison.placements[comparison.chosen].time_scales["rigid"] is not None
 
 
 def test_the_recommendation_says_the_pace_as_it_is():
@@ -86,28 +90,6 @@ def test_infeasible_everywhere_recommends_nothing(door_result):
 
 
 
-def test_a_strategy_infeasible_everywhere_does_not_cost_the_others_their_placement(monkeypatch, door_result):
-    """Placements planned in turn: none makes rigid and slip both feasible (slip on a door it
-    cannot open); the comparison keeps the first from which the most are, not the first tried."""
-    from types import SimpleNamespace
-
-    import execute.compare as module
-
-    feasible_at = {0: set(), 1: {"rigid"}, 2: set()}       # placement index -> feasible strategies
-
-    def fake_plan_task(task, cache, strategy, world_T_base, *args, **kwargs):
-        return SimpleNamespace(feasible=strategy in feasible_at[world_T_base], time_scale=1.0,
-                               metrics={"placement": world_T_base, "joint_limit_margin_min_rad": 0.1,
-                                        "hand_turn_deg": 0.0})
-
-    monkeypatch.setattr(module, "placements", lambda *args, **kwargs: iter([(i, {}) for i in range(3)]))
-    monkeypatch.setattr(module, "plan_task", fake_plan_task)
-    monkeypatch.setattr(module, "checked_against_result", lambda trajectory, *args: trajectory)
-    comparison = compare(door_result(duration=1.0), load_arm("panda"), strategies=("rigid", "slip"))
-    assert {s: tr.metrics["placement"] for s, tr in comparison.trajectories.items()} == {"rigid": 1, "slip": 1}
-    assert comparison.recommended == "rigid"
-
-
 def test_a_recommendation_the_pace_decides_says_so(comparison):
     """Two feasible plans, only one within 5 % of the faster pace and not the demonstrated one: the
     reason is the pace, with the other's, not the joint-limit margin (which was never weighed)."""
@@ -121,3 +103,75 @@ def test_a_recommendation_the_pace_decides_says_so(comparison):
     assert choice == "rigid"
     assert reason.startswith("feasible, it keeps the demonstrated pace best (slip taking 1.38 times the demonstrated time)")
     assert "margin" not in reason
+
+
+@pytest.fixture(scope="module")
+def two_placements(door_result):
+    """The pull-bar slip door opened in 1 s, and the placement search's first two base
+    placements for rigid and slip, each planned on its own (``plan`` with the base given):
+    (result, settings, [(world_T_base, {strategy: trajectory})] worse placement first)."""
+    from dataclasses import replace
+    from itertools import islice
+
+    from execute.placement import placements
+    from execute.planner import plan, prepare
+
+    arm = load_arm("panda")
+    settings = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=PULL_BAR_STANDOFF_M))
+    result = door_result(duration=1.0, **SLIP_DOOR)
+    _, prepared, cache, task, environment = prepare(result, arm, settings, None, "door")
+    found = [pose for pose, _ in islice(placements(task, cache, ["rigid", "slip"], prepared, environment), 2)]
+    planned = [(pose, {s: plan(result, arm, s, replace(settings, world_T_base=pose), cache=cache)
+                       for s in ("rigid", "slip")}) for pose in found]
+    planned.sort(key=lambda item: -max(tr.time_scale for tr in item[1].values()))
+    return result, settings, planned
+
+
+def test_the_shared_placement_is_the_one_whose_slowest_plan_keeps_the_pace_best(two_placements):
+    """Two real placements: from the one given first, one strategy's plan is much slower (its slowest
+    plan more than 5 % slower than the other placement's slowest), so the pace, not the margin or the
+    order, decides: the comparison shares the other, whichever order they come in, and its table and
+    recommendation are that placement's plans and the rule applied to them."""
+    from execute.compare import PACE_TOLERANCE
+
+    result, settings, planned = two_placements
+    (worse, worse_plans), (better, better_plans) = planned
+    assert all(tr.feasible for _, plans in planned for tr in plans.values())
+    slowest = [max(tr.time_scale for tr in plans.values()) for _, plans in planned]
+    assert slowest[0] > PACE_TOLERANCE * slowest[1]          # the premise: the pace decides
+    for order in ([worse, better], [better, worse]):
+        comparison = compare(result, load_arm("panda"), settings, strategies=("rigid", "slip"), world_T_bases=order)
+        assert comparison.chosen == order.index(better) and len(comparison.placements) == 2
+        for strategy, trajectory in comparison.trajectories.items():
+            assert np.allclose(trajectory.world_T_base.homogeneous, better.homogeneous)
+            assert trajectory.time_scale == pytest.approx(better_plans[strategy].time_scale, rel=1e-9)
+            assert trajectory.metrics["placement"]["shared"] == {"planned": 2, "chosen": comparison.chosen}
+        # The recommendation follows the table: the fastest feasible plan and those within 5 % of it,
+        # then the demonstrated interaction (slip) among them.
+        scales = {s: tr.time_scale for s, tr in comparison.trajectories.items()}
+        paced = {s for s, scale in scales.items() if scale <= PACE_TOLERANCE * min(scales.values())}
+        assert comparison.recommended == ("slip" if "slip" in paced else min(scales, key=scales.get))
+        rows = dict(comparison.rows())
+        assert rows["time scale"] == {s: f"{scale:.2f}" for s, scale in scales.items()}
+        assert f"shared base placement #{comparison.chosen + 1} of 2 planned" in str(comparison)
+        assert f"rigid {worse_plans['rigid'].time_scale:.2f}x" in str(comparison)
+
+
+def test_placements_equally_paced_share_the_one_with_the_larger_joint_limit_margin(two_placements):
+    """Within 5 % of the best pace, the joint-limit margin decides (the same real plans, the worse
+    one's time scales brought within the tolerance: a margin the pace does not weigh)."""
+    from dataclasses import replace
+
+    from execute.compare import shared_placement
+
+    _, _, planned = two_placements
+    (_, worse_plans), (_, better_plans) = planned
+    margins = [min(tr.metrics["joint_limit_margin_min_rad"] for tr in plans.values()) for _, plans in planned]
+    slowest = max(tr.time_scale for tr in better_plans.values())
+    paced_worse = {s: replace(tr, time_scale=min(tr.time_scale, 1.04 * slowest)) for s, tr in worse_plans.items()}
+    expected = 0 if margins[0] > margins[1] else 1
+    assert shared_placement([paced_worse, better_plans], ("rigid", "slip")) == expected
+    assert margins[0] != margins[1]
+    # An infeasible strategy: the placement where more are feasible, whatever their pace.
+    refused = {**better_plans, "slip": replace(better_plans["slip"], feasible=False)}
+    assert shared_placement([refused, worse_plans], ("rigid", "slip")) == 1

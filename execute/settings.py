@@ -51,4 +51,5 @@ class PlanSettings:
     environment: bool = True                 # check the environment the constraint implies
     environment_settings: EnvironmentSettings = field(default_factory=EnvironmentSettings)
     timing_margin: float = 0.03              # limits applied this far below (execute.timing)
-    placement_attempts: int = 3              # searched placements planned in turn until feasible
+    placement_attempts: int = 3              # searched placements: plan tries them in turn until feasible,
+                                             #   compare plans every strategy from each (the best shared)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 
@@ -21,7 +22,7 @@ DEMOS = {
 #: the pull past a still hand further than 2 atan(mu), so the slip hand turns by the friction cone's
 #: schedule (execute.slip_schedule; physics keeps the grasp, tests/execute/physics/test_pull_cone.py):
 #: the crank's slip plan is feasible (recommended or not by the pace, as the table says, from the
-#: placement it shares with rigid; alone, from its own); the toaster door's leaf, 5 cm behind its handle,
+#: placement it shares with rigid, the best of three for both; alone, from its own); the toaster door's leaf, 5 cm behind its handle,
 #: meets the Panda's hand from every grasp the cone allows, so rigid is used, and on a pull bar slip plans.
 SAID = {
     "toaster_door": ("slip: refused", "slip: infeasible: every grasp that keeps the pull on the turning handle "
@@ -29,6 +30,26 @@ SAID = {
                      "on a 15 cm pull bar: slip feasible", "recommended: rigid"),
     "crank": ("slip: feasible; the hand turns", "slip planned alone (its own placement): feasible"),
 }
+
+
+def assert_crank_text_true_to_its_table(stdout: str) -> None:
+    """The crank's lines under the table say the table's time scales, and the step of compare's rule
+    that the table's numbers make decide (the pace beyond 5 %, else the demonstrated slip) is the
+    one the line names and the recommendation follows."""
+    rigid, slip = map(float, re.search(r"^time scale +([0-9.]+) +([0-9.]+)$", stdout, re.M).groups())
+    assert "shared base placement #" in stdout and f"planned (rigid {rigid:.2f}x, slip {slip:.2f}x" in stdout
+    recommended = re.search(r"^recommended: (\w+):", stdout, re.M).group(1)
+    said = f"from the shared placement slip takes {slip:.2f} times the demonstrated time, rigid {rigid:.2f}: "
+    assert said in stdout
+    if max(rigid, slip) / min(rigid, slip) <= 1.05:
+        assert f"{said}within 5 % of each other, so the demonstrated interaction decides: slip" in stdout
+        assert recommended == "slip"
+    else:
+        faster, longer = ("rigid", "slip") if rigid < slip else ("slip", "rigid")
+        percent = 100 * (max(rigid, slip) / min(rigid, slip) - 1)
+        assert f"{said}{longer} takes " in stdout and f"so the pace decides: {faster}" in stdout
+        assert abs(float(re.search(rf"{longer} takes (\d+) % longer", stdout).group(1)) - percent) < 1.5
+        assert recommended == faster
 
 
 def test_there_are_at_least_five_demos_and_the_real_data_keeps_its_licence():
@@ -51,6 +72,8 @@ def test_demo_runs_and_writes_its_page(name, tmp_path):
     assert "recommended:" in completed.stdout
     for said in SAID.get(name, ()):
         assert said in completed.stdout, said
+    if name == "crank":
+        assert_crank_text_true_to_its_table(completed.stdout)
     text = page.read_text()
     assert text.lstrip().startswith("<!DOCTYPE html>") and len(text) > 1_000_000   # meshes inlined
     # The lesson: one page with the scene, the evidence and both plans, smaller than the plain page

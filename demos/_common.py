@@ -37,7 +37,8 @@ def show(args, result, comparison, recording, title: str, recognition=None) -> N
     trajectories = [trajectory.to_dict() for trajectory in comparison.trajectories.values()]
     if args.lesson:
         written = write_lesson_file(args.lesson, result, trajectories, recognition=recognition, recording=recording,
-                                    title=f"slipkit lesson: {title}", sources=Sources(str(recording.path)))
+                                    title=f"slipkit lesson: {title}", sources=Sources(str(recording.path)),
+                                    comparison=comparison.summary())
         print(written, flush=True)
         if not args.html:
             return

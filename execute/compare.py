@@ -74,6 +74,10 @@ class Comparison:
         ]
         return [(label, {s: f(tr) for s, tr in self.trajectories.items()}) for label, f in rows]
 
+    def summary(self) -> dict:
+        """What the comparison says in words: the recommendation, why, and the shared placement."""
+        return {"recommended": self.recommended, "reason": self.reason, "placement": self.placement_text()}
+
     def placement_text(self) -> str:
         """Which of the planned base placements the strategies share, and what the others came to."""
         if len(self.placements) == 1:

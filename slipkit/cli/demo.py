@@ -130,7 +130,7 @@ def run_pipeline(*, scenario=None, seed: int = 0, recording_path: str | None = N
         with progress.step(f"writing the lesson {lesson_path}"):
             written = write_lesson_file(lesson_path, result, list(trajectories.values()), recognition=recognition,
                                         recording=recording, title=title.replace("slipkit demo", "slipkit lesson"),
-                                        sources=Sources(source))
+                                        sources=Sources(source), comparison=comparison.summary())
         print(written, file=stream)
         if not html_path:
             return {"result": result, "trajectories": trajectories, "comparison": comparison}

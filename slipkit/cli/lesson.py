@@ -57,7 +57,8 @@ def run(args) -> int:
                                  source=args.input)
     trajectories = [t.to_dict() for t in comparison.trajectories.values()]
     print(write_lesson_file(args.output, result, trajectories, recognition=recognition, recording=recording,
-                            rollouts=rollouts, title=f"slipkit lesson: {args.input}", sources=Sources(args.input)))
+                            rollouts=rollouts, title=f"slipkit lesson: {args.input}", sources=Sources(args.input),
+                            comparison=comparison.summary()))
     return 0
 
 

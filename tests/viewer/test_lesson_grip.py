@@ -64,6 +64,13 @@ EVALUATE = """([t, positions, mu, settings]) => {
   };
 }"""
 
+SQUEEZED = """([t, positions, mu, settings, departureMm]) => {
+  const ft = SlipkitGrip.tangentialForce(t, positions, settings);
+  const squeeze = SlipkitGrip.squeezeForce(departureMm, settings);
+  return ["rigid", "slip"].map((strategy) => ft.map((f) => SlipkitGrip.plannedForce(strategy, f, mu, settings,
+    settings.min_force_N, squeeze)));
+}"""
+
 
 def test_grip_js_equals_execute_grip_at_many_points(grip_page):
     compared = 0
@@ -98,3 +105,23 @@ def test_verdict_changes_exactly_at_the_holding_and_turning_forces(grip_page):
         if turn <= hold:  # no window at all (no torque): held means locked
             expected[1] = expected[2] = "locks"
         assert verdicts == expected, (hold, turn)
+
+
+def test_the_squeeze_raises_the_planned_force_as_execute_grip_does(grip_page):
+    """The arm's squeeze across the finger travel (``departure_m``, here the same at every sample,
+    as the page knows only the largest): grip.js's floor s K d / 2 gives the planner's force, below,
+    at and above the formula's."""
+    raised = 0
+    for k, (t, positions, mu, settings) in enumerate(cases(12)):
+        given = dataclasses.replace(settings, mu=mu)
+        plain = grip_profile("rigid", t, positions, None, given).force_N
+        # departures whose squeeze lies below, across and above the rigid formula's range
+        departure_m = (0.2, 1.0, 3.0)[k % 3] * 2 * float(np.median(plain)) / (settings.safety_factor
+                                                                               * settings.arm_stiffness_N_m)
+        js = grip_page.evaluate(SQUEEZED, [t.tolist(), positions.tolist(), mu, dataclasses.asdict(settings),
+                                           1e3 * departure_m])
+        for strategy, forces in zip(("rigid", "slip"), js):
+            profile = grip_profile(strategy, t, positions, None, given, departure_m=np.full(len(t), departure_m))
+            np.testing.assert_allclose(forces, profile.force_N, rtol=1e-12)
+            raised += int(np.sum(profile.force_N > grip_profile(strategy, t, positions, None, given).force_N))
+    assert raised > 100

@@ -45,8 +45,9 @@ def lesson(tmp_path_factory):
     path = folder / "toaster.lesson.html"
     size = write_lesson(str(path), recognition.result, trajectories, recognition=recognition, recording=recording,
                         rollouts=read_rollout(str(rollout_path)), grip=dataclasses.asdict(GripSettings()),
-                        title="toaster lesson")
-    return {"path": path, "size": size, "trajectories": trajectories, "result": recognition.result.to_dict()}
+                        title="toaster lesson", comparison=comparison.summary())
+    return {"path": path, "size": size, "trajectories": trajectories, "result": recognition.result.to_dict(),
+            "comparison": comparison}
 
 
 @pytest.fixture(scope="module")
@@ -128,6 +129,20 @@ def test_grip_slider_verdict_changes_at_the_planners_thresholds(page, lesson):
         seen.append(page.get_attribute("#verdict-slip", "data-verdict"))
     assert seen == ["lost", "turns", "turns", "locks"]
     assert "locks" in page.inner_text("#verdict-slip")
+    # The card's planned grip is the planner's own number at that sample, planned at the plan's mu.
+    assert (f"The plan squeezes {slip['grip_force_N'][sample]:.2f} N (planned at mu = {mu_planned:.2f}), so at this "
+            "mu the handle") in page.inner_text("#verdict-slip")
+
+
+def test_the_page_says_what_the_comparison_recommends(page, lesson):
+    comparison = lesson["comparison"]
+    said = page.inner_text("#recommendation")
+    assert said.startswith(f"The comparison (slipkit compare) recommends {comparison.recommended}: {comparison.reason}.")
+    assert comparison.placement_text() in said
+    for trajectory in comparison.trajectories.values():   # each card, its plan's pace as the table has it
+        if trajectory.feasible:
+            assert f"It takes {trajectory.time_scale:.2f} times the demonstrated time." in page.inner_text(
+                f"#verdict-{trajectory.strategy}")
 
 
 def test_the_rollouts_verdict_stands_beside_the_slip_plans(page):
@@ -148,3 +163,4 @@ def test_the_page_shows_the_decision_and_the_evidence(page, lesson):
     titles = page.eval_on_selector_all("figure.plot svg", "nodes => nodes.map((n) => n.getAttribute('aria-label'))")
     assert any("position residual" in t for t in titles) and any("histogram" in t for t in titles)
     assert page.eval_on_selector_all("#legend li", "nodes => nodes.length") >= 10
+

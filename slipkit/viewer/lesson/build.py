@@ -38,7 +38,7 @@ def hex_color(rgb) -> str:
 
 def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, recording=None,
                 rollouts: list[dict] | None = None, grip: dict | None = None, title: str = "slipkit lesson",
-                sources: Sources | None = None) -> dict:
+                sources: Sources | None = None, comparison: dict | None = None) -> dict:
     """What the page holds (see :mod:`slipkit.viewer.lesson`).
 
     Args:
@@ -50,6 +50,9 @@ def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, rec
         grip: the planner's grip settings (``execute.grip.GripSettings`` as a dict), or None
             (then the page draws no grip window).
         sources: names for messages (default: ``result`` and ``<rigid plan>`` by strategy).
+        comparison: what the comparison that made ``trajectories`` says
+            (``execute.compare.Comparison.summary()``: ``recommended``, ``reason``,
+            ``placement``, text), or None (then the page recommends nothing).
     """
     from slipkit.viewer.show import demonstration_of
 
@@ -74,6 +77,8 @@ def lesson_data(result: dict, trajectories: list[dict], *, recognition=None, rec
         "plans": [plans.plan_data(t, s, start, grip) for t, s in zip(trajectories, sources.trajectories)],
         "grip": plans.grip_settings(grip),
         "rollouts": rollouts,
+        "comparison": None if comparison is None else {key: comparison.get(key)
+                                                       for key in ("recommended", "reason", "placement")},
     }
 
 

@@ -13,7 +13,10 @@
 //   above it the handle turns with the hand (locks).
 // The planner squeezes s N_hold for slip and free (inside the window when it is
 // below N_turn) and s N_turn for rigid, s the safety factor, at least the
-// gripper's minimum.
+// gripper's minimum, and at least s K |e . y| / 2 where the plan runs e off the
+// mechanism's path along the finger travel y (the arm's stiffness K pressing
+// the handle into the far pad: the squeeze). The page shows the planner's own
+// force; these formulas draw the window and check that force.
 const SlipkitGrip = (() => {
   // numpy.gradient of 1-D `values` at coordinates `t` (edge_order 1): uniform
   // spacing is numpy's scalar case, whose formula differs in rounding.
@@ -59,11 +62,18 @@ const SlipkitGrip = (() => {
     return Math.hypot(ft, settings.handle_torque_Nm / settings.handle_radius_m) / (2 * mu);
   }
 
-  // The force the planner commands for `strategy` at tangential force ft, N.
-  function plannedForce(strategy, ft, mu, settings, minForce) {
+  // The grip that keeps the far pad pressed against the arm's squeeze for a plan
+  // `departureMm` off the mechanism's path along the finger travel, N.
+  function squeezeForce(departureMm, settings) {
+    return settings.safety_factor * settings.arm_stiffness_N_m * (departureMm / 1000) / 2;
+  }
+
+  // The force the planner commands for `strategy` at tangential force ft, N, with the
+  // squeeze's force `squeezeN` at that sample (0: none).
+  function plannedForce(strategy, ft, mu, settings, minForce, squeezeN = 0) {
     const force = strategy === "rigid" ? settings.safety_factor * turningForce(ft, mu, settings)
       : settings.safety_factor * ft / (2 * mu);
-    return Math.max(force, minForce);
+    return Math.max(Math.max(force, minForce), squeezeN);
   }
 
   // What a grip of `force` N does at tangential force ft: "lost", "turns" or "locks".
@@ -73,5 +83,6 @@ const SlipkitGrip = (() => {
     return "locks";
   }
 
-  return { gradient, pathAcceleration, tangentialForce, holdingForce, turningForce, plannedForce, verdict };
+  return { gradient, pathAcceleration, tangentialForce, holdingForce, turningForce, squeezeForce, plannedForce,
+    verdict };
 })();

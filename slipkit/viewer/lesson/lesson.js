@@ -182,20 +182,33 @@
     return plot;
   });
   const slipPlan = plans.find((p) => p.strategy === "slip" && p.ft);
-  state.force = slipPlan ? SlipkitGrip.plannedForce("slip", slipPlan.ft[0], state.mu, grip, slipPlan.min_force_N) : 10;
+  state.force = !slipPlan ? 10 : slipPlan.window_force_N ? slipPlan.window_force_N[0]
+    : SlipkitGrip.plannedForce("slip", slipPlan.ft[0], state.mu, grip, slipPlan.min_force_N);
   forceSlider.value = state.force;
   byId("grip-lead").textContent = grip
     ? "Two pads squeeze the handle with force N. They can pass a pull of up to 2 mu N along themselves, so below the "
       + "holding force the handle slides out. A twist tau about the handle also needs friction: up to the turning force "
       + "the handle turns between the pads (slip), above it the handle turns with the hand (rigid). Between the two is the "
       + `grip window. The planner squeezes ${grip.safety_factor} x the holding force for slip and ${grip.safety_factor} x `
-      + "the turning force for rigid. Move mu and the grip to see the window and the verdict change. While the handle "
+      + "the turning force for rigid, and never less than what keeps the far pad pressed where the plan runs off the "
+      + `mechanism's path along the finger travel (${grip.safety_factor} x K |e| / 2, K = ${(grip.arm_stiffness_N_m / 1000).toFixed(0)} `
+      + "kN/m the arm's stiffness pressing the handle across it). Each plan's card says what its planner commanded. "
+      + "Move mu and the grip to see the window and the verdict change. While the handle "
       + "turns, both pads slide and their friction goes into the turn: the pull then passes only within atan(mu) of the "
       + "direction the fingers close in, whatever the grip. A still hand holds a pull that turns by at most 2 atan(mu); "
       + "where it turns further (a wide door, a crank) the slip plan's hand turns about the handle only as far as keeps "
       + "the pull within 0.8 atan(mu) of it, and the handle turns the rest in the fingers. A slip plan whose pull "
       + "leaves the cone is infeasible."
     : "The grip window needs the planner's grip settings, which this page was not given.";
+
+  // What the comparison that made these plans recommends, in its own words.
+  const recommendation = byId("recommendation");
+  if (data.comparison) {
+    recommendation.textContent = `The comparison (slipkit compare) recommends ${data.comparison.recommended || "none"}: `
+      + `${data.comparison.reason}. The plans share one base placement: ${data.comparison.placement}.`;
+  } else {
+    recommendation.remove();
+  }
 
   function redrawWindows() {
     plans.forEach((plan, index) => {
@@ -230,8 +243,8 @@
       const ft = plan.ft[i];
       const hold = SlipkitGrip.holdingForce(ft, state.mu), turn = SlipkitGrip.turningForce(ft, state.mu, grip);
       const verdict = SlipkitGrip.verdict(state.force, ft, state.mu, grip);
-      const planned = SlipkitGrip.plannedForce(plan.strategy, ft, state.mu, grip, plan.min_force_N);
-      const plannedVerdict = SlipkitGrip.verdict(planned, ft, state.mu, grip);
+      const planned = plan.window_force_N ? plan.window_force_N[i] : null;   // the planner's own number
+      const plannedVerdict = planned === null ? null : SlipkitGrip.verdict(planned, ft, state.mu, grip);
       card.dataset.verdict = verdict;
       card.dataset.sample = i;
       card.classList.add(verdict);
@@ -245,14 +258,19 @@
     }
   }
 
-  // What the plan squeezes and where that leaves the handle. The hand's turn is told only
-  // where the trajectory has it (a plan that no start holds has none: its arm stays at rest).
+  // What the plan squeezes (the planner's force at this sample, planned at the plan's mu) and
+  // where that leaves the handle at the slider's mu. The hand's turn is told only where the
+  // trajectory has it (a plan that no start holds has none: its arm stays at rest).
   function plannedText(plan, planned, plannedVerdict) {
     const turn = plan.hand_turn_total_deg === null || plan.hand_turn_total_deg === undefined
       ? "" : `; its hand turns ${Math.abs(plan.hand_turn_total_deg).toFixed(0)} deg in all`;
+    const pace = typeof plan.time_scale === "number" && plan.feasible !== false
+      ? ` It takes ${plan.time_scale.toFixed(2)} times the demonstrated time.` : "";
     const infeasible = plan.feasible === false ? ` Infeasible: ${plan.infeasible || "see the plan"}.` : "";
-    return text("p", `The plan squeezes ${planned.toFixed(2)} N at this mu, so the handle `
-      + `${{ lost: "would be lost", turns: "turns in the fingers", locks: "locks" }[plannedVerdict]}${turn}.${infeasible}`);
+    if (planned === null) return text("p", `The plan commands no grip force${turn}.${infeasible}`);
+    const at = typeof plan.mu === "number" ? ` (planned at mu = ${plan.mu.toFixed(2)})` : "";
+    return text("p", `The plan squeezes ${planned.toFixed(2)} N${at}, so at this mu the handle `
+      + `${{ lost: "would be lost", turns: "turns in the fingers", locks: "locks" }[plannedVerdict]}${turn}.${pace}${infeasible}`);
   }
 
   function appendRollouts(card, strategy) {
@@ -286,15 +304,23 @@
   muSlider.addEventListener("input", () => setMu(parseFloat(muSlider.value)));
   forceSlider.addEventListener("input", () => setForce(parseFloat(forceSlider.value)));
 
-  // The planned forces recomputed here must be the plan's own, or the page says so.
+  // The planner's forces, which the cards show, must be this window's formula at the plan's mu,
+  // raised only by the arm's squeeze (at most its largest, from the plan's largest departure), or
+  // the page says so.
   for (const plan of plans) {
-    if (!plan.ft || !plan.grip_force_N || typeof plan.mu !== "number") continue;
+    if (!plan.ft || !plan.window_force_N || typeof plan.mu !== "number") continue;
+    const squeeze = SlipkitGrip.squeezeForce(plan.departure_max_mm || 0, grip);
     const own = plan.window_t.map((_, i) => SlipkitGrip.plannedForce(plan.strategy, plan.ft[i], plan.mu, grip, plan.min_force_N));
-    const planned = plan.grip_force_N;
-    const worst = Math.max(...planned.map((f, k) => Math.abs(f - own[Math.round(k * (own.length - 1) / Math.max(planned.length - 1, 1))]) / Math.max(f, 1e-9)));
+    const off = plan.window_force_N.map((f, i) => f < own[i] ? (own[i] - f) / Math.max(own[i], 1e-9)
+      : Math.max(0, f - Math.max(own[i], squeeze)) / Math.max(f, 1e-9));
+    const worst = Math.max(...off);
     plan.matches = worst < 1e-3;
+    plan.squeezed = plan.window_force_N.some((f, i) => f > own[i] * (1 + 1e-3));
     if (!plan.matches) byId("grip-lead").textContent += ` Note: the ${plan.strategy} plan's grip force differs from this `
       + "window's formula by up to " + (100 * worst).toFixed(1) + " % (it was planned with other grip settings than the defaults shown here).";
+    else if (plan.squeezed) byId("grip-lead").textContent += ` The ${plan.strategy} plan runs up to `
+      + `${plan.departure_max_mm.toFixed(2)} mm off the mechanism's path along the finger travel, so its planner squeezes up to `
+      + `${squeeze.toFixed(1)} N, above the window's formula.`;
   }
 
   byId("footer").textContent = "Made by slipkit (slipkit lesson). Formulas: execute/grip.py; method: Hagenow et al., "

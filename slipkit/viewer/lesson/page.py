@@ -72,6 +72,7 @@ def lesson_page(lesson: dict) -> str:
 <section id="evidence"><h2>The evidence over time</h2><p class="lead" id="evidence-lead"></p>
   <div id="evidence-panels" class="panels"></div></section>
 <section id="grip"><h2>Rigid against slip: how hard to squeeze</h2><p class="lead" id="grip-lead"></p>
+  <p id="recommendation"></p>
   <div id="grip-controls">
     <label for="mu">friction coefficient &mu; <output id="mu-readout" for="mu"></output></label>
     <input id="mu" type="range" min="0.05" max="1.5" step="any">

@@ -4,7 +4,10 @@ Per trajectory (a dict, contract §4 plus ``grip_force_N``, ``limits``,
 ``metrics``, ``task.tool_position_world``): its times on the page's clock
 (``plan_start`` + the plan's own ``t``), the hand's turn over time (the
 angle of the tool frame's rotation from its first sample, deg, by forward
-kinematics of the arm the trajectory names), the planned grip force, and
+kinematics of the arm the trajectory names), the planned grip force (the
+planner's numbers, which the page shows as the plan's; it recomputes only the
+window and checks the planner's force against its formulas and the arm's
+squeeze, ``metrics.grip_force_N.departure_max_mm``), its time scale, and
 what the page needs to compute the grip window itself with the formulas of
 ``execute/grip.py`` (the grasp point's path and times, mu and the grip
 settings). The viewer does not import the planner; the caller passes the
@@ -19,7 +22,8 @@ from slipkit.viewer import arm_view
 from slipkit.viewer.lesson.evidence import finite_list, thinned
 
 #: The grip settings the page needs, and the keys ``execute.grip.GripSettings`` names them by.
-GRIP_KEYS = ("load_force_N", "handle_mass_kg", "handle_torque_Nm", "handle_radius_m", "safety_factor", "default_mu")
+GRIP_KEYS = ("load_force_N", "handle_mass_kg", "handle_torque_Nm", "handle_radius_m", "safety_factor", "default_mu",
+             "arm_stiffness_N_m")
 
 
 def hand_turn_deg(trajectory: dict, source: str) -> tuple[np.ndarray, np.ndarray]:
@@ -82,14 +86,20 @@ def plan_data(trajectory: dict, source: str, plan_start: float, grip: dict | Non
         "mu": grip_metrics.get("mu"), "mu_source": grip_metrics.get("mu_source"),
         "gripper_max_N": grip_metrics.get("gripper_max_N", limits.get("continuous")),
         "min_force_N": float(limits.get("min", 0.0) or 0.0),
+        # the arm's squeeze across the finger travel raises the planner's grip above the
+        # window's formula where the plan runs off the mechanism's path (execute.grip)
+        "departure_max_mm": grip_metrics.get("departure_max_mm"),
+        "time_scale": trajectory.get("time_scale"),
         # The window's formulas need the path at full resolution: accelerations
         # by finite differences over the planner's own samples, at full precision
         # (second differences of rounded positions would not be the planner's).
-        "window_t": None, "window_positions": None,
+        # The planner's own grip force at the same samples, which the page shows as the plan's.
+        "window_t": None, "window_positions": None, "window_force_N": None,
     }
     if grip is not None:
         data["window_t"] = [float(v) for v in t_given]
         data["window_positions"] = tool_path_world(trajectory, source).tolist()
+        data["window_force_N"] = None if force is None else [float(v) for v in force]
     return data
 
 

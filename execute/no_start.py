@@ -14,6 +14,7 @@ import numpy as np
 
 from execute.environment_check import stand_in_gripper
 from execute.hand_contact import HAND_SWEEPS, HandContact
+from execute.metrics import trajectory_limits
 from execute.problem import PlanProblem
 from execute.start_search import (
     grasp_orientations,
@@ -70,7 +71,11 @@ def _turning_hand_blocker(problem: PlanProblem, hint: np.ndarray) -> str | None:
 
 def unreachable_start(problem: PlanProblem, elapsed: float, placement_s: float,
                       placement_report: dict | None) -> Trajectory:
-    """The infeasible trajectory (the arm held at its reference) when no start was found."""
+    """The infeasible trajectory (the arm held at its reference) when no start was found.
+
+    Its ``limits`` are the arm's and the settings' that a plan from this start would have been
+    timed and checked with (nothing was timed: ``qd`` and ``qdd`` are left out), so that
+    every trajectory says the limits and grip range its arm has."""
     task, arm, btask = problem.task, problem.arm, problem.btask
     distance = float(np.linalg.norm(btask.positions[0] - arm.shoulder_position))
     why = (f"out of reach ({distance:.3f} m from the shoulder, reach {arm.reach_m:.3f} m)"
@@ -88,5 +93,5 @@ def unreachable_start(problem: PlanProblem, elapsed: float, placement_s: float,
         tool_slip_axis=np.array(arm.tool_slip_axis) if problem.strategy.name == "slip" else None,
         world_slip_axis=None, feasible=False, failures=[Failure(0, 0.0, task.describe_sample(0), why)],
         time_scale=1.0, grip_force_N=np.zeros(n), metrics=metrics, tool_position_world=task.tool_position,
-        base=task.base, interaction=task.interaction,
+        base=task.base, interaction=task.interaction, limits=trajectory_limits(arm, problem.settings),
         gripper=stand_in_gripper(arm, problem.settings.environment_settings))

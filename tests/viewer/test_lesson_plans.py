@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import pinocchio as pin
 from browser import offline_page
 
 import slipkit
@@ -33,8 +34,12 @@ def test_the_card_shows_the_planners_grip_where_the_arms_squeeze_raises_it(tmp_p
     planned = np.asarray(rigid["grip_force_N"], float)
     sample = int(np.argmax(planned / formula))
     assert rigid["feasible"] and planned[sample] > 1.2 * formula[sample]     # the squeeze decides here
+    # and a slip plan that no start holds (its base 5 m away): it plans no grip, and its card says so
+    far = PlanSettings(grip=grip, world_T_base=pin.SE3(np.eye(3), np.array([5.0, 0.0, 0.0])))
+    unheld = slipkit.plan(result, slipkit.load_arm("panda"), "slip", far).to_dict()
+    assert not unheld["feasible"] and "grip_force_N" not in unheld["metrics"]
     path = tmp_path / "drawer.lesson.html"
-    write_lesson(str(path), result, [rigid], grip=dataclasses.asdict(grip), title="stiff drawer")
+    write_lesson(str(path), result, [rigid, unheld], grip=dataclasses.asdict(grip), title="stiff drawer")
     with offline_page() as (browser_page, log):
         browser_page.goto(f"file://{path}")
         start = browser_page.evaluate("slipkitLesson.plans[0].start")
@@ -47,6 +52,8 @@ def test_the_card_shows_the_planners_grip_where_the_arms_squeeze_raises_it(tmp_p
         assert f"so its planner squeezes up to {squeeze:.1f} N, above the window's formula" in lead
         assert "differs from this window's formula" not in lead
         assert browser_page.query_selector("#recommendation") is None   # no comparison given
+        unheld_card = browser_page.inner_text("#verdict-slip")
+        assert "The plan commands no grip force. Infeasible: " in unheld_card and "out of reach" in unheld_card
     assert log.errors == [] and log.refused == []
 
 

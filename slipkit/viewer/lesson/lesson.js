@@ -243,7 +243,8 @@
       const ft = plan.ft[i];
       const hold = SlipkitGrip.holdingForce(ft, state.mu), turn = SlipkitGrip.turningForce(ft, state.mu, grip);
       const verdict = SlipkitGrip.verdict(state.force, ft, state.mu, grip);
-      const planned = plan.window_force_N ? plan.window_force_N[i] : null;   // the planner's own number
+      // the planner's own number; none where it planned no grip (no start held the handle)
+      const planned = plan.window_force_N && typeof plan.mu === "number" ? plan.window_force_N[i] : null;
       const plannedVerdict = planned === null ? null : SlipkitGrip.verdict(planned, ft, state.mu, grip);
       card.dataset.verdict = verdict;
       card.dataset.sample = i;
@@ -268,8 +269,7 @@
       ? ` It takes ${plan.time_scale.toFixed(2)} times the demonstrated time.` : "";
     const infeasible = plan.feasible === false ? ` Infeasible: ${plan.infeasible || "see the plan"}.` : "";
     if (planned === null) return text("p", `The plan commands no grip force${turn}.${infeasible}`);
-    const at = typeof plan.mu === "number" ? ` (planned at mu = ${plan.mu.toFixed(2)})` : "";
-    return text("p", `The plan squeezes ${planned.toFixed(2)} N${at}, so at this mu the handle `
+    return text("p", `The plan squeezes ${planned.toFixed(2)} N (planned at mu = ${plan.mu.toFixed(2)}), so at this mu the handle `
       + `${{ lost: "would be lost", turns: "turns in the fingers", locks: "locks" }[plannedVerdict]}${turn}.${pace}${infeasible}`);
   }
 

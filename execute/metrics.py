@@ -55,7 +55,21 @@ def plan_metrics(candidate: Candidate, world_R_tool: np.ndarray, turn_axis, self
                                                        if retimed is not None else 1.0),
                    "margin": settings.timing_margin},
         "start_search_coarse_ok": candidate.start.coarse_ok,
+        "grasp": grasp_metrics(candidate.start.tool_slip_axis, arm.tool_slip_axis),
     }
+
+
+def grasp_metrics(tool_handle_axis, tool_nominal_axis) -> dict:
+    """How the pads hold the handle (trajectory key ``metrics.grasp``), for every strategy:
+    ``tool_handle_axis`` the handle's axis in the tool frame (unit), and ``handle_tilt_deg``
+    its angle from the tool's own handle axis (``robots.arms.Arm.tool_slip_axis``, the
+    Panda's x). The grasp family (:func:`execute.start_search.grasp_family`) tilts the hand
+    about the closing axis by 0, 30 or 60 deg: flat pads hold a cylinder along a line at any
+    such tilt, so a tool x 30 deg off a door's hinge is a grasp chosen, not a miss."""
+    axis = np.asarray(tool_handle_axis, float)
+    nominal = np.asarray(tool_nominal_axis, float)
+    return {"tool_handle_axis": axis.tolist(),
+            "handle_tilt_deg": float(np.degrees(np.arccos(np.clip(axis @ nominal, -1.0, 1.0))))}
 
 
 def slip_metrics(candidate: Candidate) -> dict | None:

@@ -40,3 +40,43 @@ def test_a_plans_metrics_match_independent_computations(panda):
     assert metrics["joint_limit_margin_min_rad"] == pytest.approx(margin)
     assert metrics["timing"]["duration_s"] == pytest.approx(timing.t[-1])
     assert metrics["self_collision_checks"] == 7 and metrics["knots"] == len(fine.knots)
+
+
+@pytest.mark.parametrize("tilt_deg", [0.0, 30.0, -30.0, 60.0])
+def test_grasp_tilt_is_the_turn_about_the_closing_axis(tilt_deg):
+    """A grasp of the family, ``base_R_tool = R R_y(phi)``, holds the handle along ``R_y(-phi) x``
+    in the tool frame: its tilt is |phi| (closed form)."""
+    from execute.metrics import grasp_metrics
+
+    axis = Rotation.from_euler("y", -tilt_deg, degrees=True).as_matrix() @ np.array([1.0, 0.0, 0.0])
+    grasp = grasp_metrics(axis, np.array([1.0, 0.0, 0.0]))
+    assert grasp["handle_tilt_deg"] == pytest.approx(abs(tilt_deg), abs=1e-9)
+    np.testing.assert_allclose(grasp["tool_handle_axis"], axis)
+
+
+def test_a_tilted_rigid_door_grasp_holds_the_handle_on_the_hinge(panda, independent_tool_poses):
+    """The real kitchen door (demos/data), planned rigid: its grasp's tool x lies off the hinge by the
+    tilt metrics.grasp says (30 deg: the tilted grasp keeps 0.87 rad of joint-limit margin, the best
+    untilted 0.73), and the handle axis it reports, taken through forward kinematics from the JSON
+    alone, lies along the hinge at every sample with the closing axis across it: the handle lies in
+    the pads' plane, which flat pads hold at any tilt. A choice, not a miss."""
+    import os
+
+    import slipkit
+
+    data = os.path.join(os.path.dirname(__file__), "..", "..", "demos", "data", "kitchen-M2U00389.csv")
+    result = slipkit.recognize(slipkit.read_recording(data)).result
+    trajectory = slipkit.plan(result, panda, "rigid").to_dict()
+    assert trajectory["feasible"]
+    hinge = np.asarray(result.constraint.axis, float) / np.linalg.norm(result.constraint.axis)
+    _, R, _, _ = independent_tool_poses(trajectory)
+    grasp = trajectory["metrics"]["grasp"]
+
+    def degrees_off_hinge(tool_vectors):
+        return np.degrees(np.arccos(np.clip(np.abs(tool_vectors @ hinge), 0.0, 1.0)))
+
+    assert min(abs(grasp["handle_tilt_deg"] - family) for family in (0.0, 30.0, 60.0)) < 1e-6
+    assert grasp["handle_tilt_deg"] > 1.0                                    # this door's grasp is tilted
+    assert degrees_off_hinge(R @ np.asarray(grasp["tool_handle_axis"])).max() < 1.0   # the handle on the hinge
+    assert np.abs(degrees_off_hinge(R[:, :, 0]) - grasp["handle_tilt_deg"]).max() < 1.0  # tool x off it
+    assert degrees_off_hinge(R @ panda.tool_finger_axis).min() > 89.0       # closing across it

@@ -185,13 +185,13 @@ def compare(result: Result | dict, arm, settings: PlanSettings | None = None, st
                       environment=environment), result, arm, settings) for s in strategies})
     if not planned:
         raise ExecuteError(f"{source}: no base placement to compare the strategies from")
-    chosen = shared_placement(planned, applicable)
+    summaries = [PlacementSummary.of(p, applicable) for p in planned]
+    chosen = shared_placement(summaries)
     trajectories = planned[chosen]
     for trajectory in trajectories.values():
         trajectory.metrics.setdefault("placement", {})["shared"] = {"planned": len(planned), "chosen": chosen}
     choice, reason = recommend(trajectories, applicable, task.interaction)
-    return Comparison(trajectories, applicable, choice, reason, placement_s,
-                      [PlacementSummary.of(p, applicable) for p in planned], chosen)
+    return Comparison(trajectories, applicable, choice, reason, placement_s, summaries, chosen)
 
 
 @dataclass(frozen=True)
@@ -221,15 +221,14 @@ class PlacementSummary:
         return plans if self.margin_rad is None else f"{plans}, margin {self.margin_rad:.3f} rad"
 
 
-def shared_placement(planned: list[dict], applicable) -> int:
-    """Index into ``planned`` (per placement: strategy -> trajectory) of the placement the
+def shared_placement(summaries: list[PlacementSummary]) -> int:
+    """Index into ``summaries`` (one per placement planned) of the placement the
     strategies share: the most applicable strategies feasible; among those, the one whose
     slowest feasible applicable plan keeps the demonstrated pace best (the smallest largest
     time scale, within :data:`PACE_TOLERANCE`, as :func:`recommend` weighs a pace); then
     the largest smallest joint-limit margin; then the first. One base serves every plan,
     so the worst of them is what the placement costs; the order the search found them
     in does not decide."""
-    summaries = [PlacementSummary.of(p, applicable) for p in planned]
     most = max(s.feasible for s in summaries)
     eligible = [i for i, s in enumerate(summaries) if s.feasible == most]
     if most == 0:

@@ -82,6 +82,13 @@ def test_recommendation_names_the_pace(slip_door_comparison):
     assert f"the hand turns {turns['slip']} deg, where rigid turns it {turns['rigid']} deg" in comparison.reason
 
 
+def test_no_base_placement_to_compare_from_is_an_error(door_result):
+    from execute.exceptions import ExecuteError
+
+    with pytest.raises(ExecuteError, match="door: no base placement to compare the strategies from"):
+        compare(door_result(duration=1.0), load_arm("panda"), source="door", world_T_bases=[])
+
+
 def test_infeasible_everywhere_recommends_nothing(door_result):
     settings = PlanSettings(world_T_base=pin.SE3(np.eye(3), np.array([5.0, 0, 0])))
     result = compare(door_result(duration=1.0), load_arm("panda"), settings)
@@ -162,7 +169,10 @@ def test_placements_equally_paced_share_the_one_with_the_larger_joint_limit_marg
     one's time scales brought within the tolerance: a margin the pace does not weigh)."""
     from dataclasses import replace
 
-    from execute.compare import shared_placement
+    from execute.compare import PlacementSummary, shared_placement
+
+    def shared(*planned):
+        return shared_placement([PlacementSummary.of(p, ("rigid", "slip")) for p in planned])
 
     _, _, planned = two_placements
     (_, worse_plans), (_, better_plans) = planned
@@ -170,8 +180,8 @@ def test_placements_equally_paced_share_the_one_with_the_larger_joint_limit_marg
     slowest = max(tr.time_scale for tr in better_plans.values())
     paced_worse = {s: replace(tr, time_scale=min(tr.time_scale, 1.04 * slowest)) for s, tr in worse_plans.items()}
     expected = 0 if margins[0] > margins[1] else 1
-    assert shared_placement([paced_worse, better_plans], ("rigid", "slip")) == expected
+    assert shared(paced_worse, better_plans) == expected
     assert margins[0] != margins[1]
     # An infeasible strategy: the placement where more are feasible, whatever their pace.
     refused = {**better_plans, "slip": replace(better_plans["slip"], feasible=False)}
-    assert shared_placement([refused, worse_plans], ("rigid", "slip")) == 1
+    assert shared(refused, worse_plans) == 1

@@ -227,6 +227,16 @@ class Evaluation:
         r_star, A_star = self._memo[key][1]
         return (self.points(model.base_part)[self.pose_among_positions] if r_star is None else r_star), A_star
 
+    def angles(self, model) -> np.ndarray:
+        """E_q at the pose rows (rad): the angle of each measured orientation from
+        the closest consistent one of ``model``'s orientation part (the three slip
+        models share one, the prismatic and planar rigid ones another)."""
+        part = model.orientation_part
+        key = ("angles", id(part))
+        if key not in self._memo:
+            self._memo[key] = (part, angle_between(self.A, self.pose(model)[1]))
+        return self._memo[key][1]
+
 
 def residuals(models: dict, evaluation: Evaluation, poses: dict | None = None) -> dict:
     """Per-sample E_r, E_f (free models: the base's evidence) and E_q of each of
@@ -259,7 +269,7 @@ def residuals(models: dict, evaluation: Evaluation, poses: dict | None = None) -
             channels["position"][evaluation.pose_rows] = row_norms(r_star - evaluation.r)
             # The free models keep the measured orientation: no angle to measure.
             channels["orientation"][evaluation.pose_rows] = (0.0 if model.orientation_part is None
-                                                             else angle_between(evaluation.A, A_star))
+                                                             else evaluation.angles(model))
     return out
 
 

@@ -68,9 +68,17 @@ def _irls(refit, residual, weights, floor, iterations):
     return part, weights, iterations
 
 
-def fit_line(r, weights, floor_m, iterations):
+def _axes(r, w, weights, frame):
+    """``principal_axes(r, w)``, or ``frame`` where ``w`` is the initial ``weights``
+    whose principal axes it is (the line, arc and plane fits all start from them)."""
+    return frame if frame is not None and w is weights else principal_axes(r, w)
+
+
+def fit_line(r, weights, floor_m, iterations, frame=None):
+    """Line by weighted principal axes and IRLS; ``frame``: ``principal_axes(r,
+    weights)`` when computed already."""
     def refit(w):
-        centroid, axes = principal_axes(r, w)
+        centroid, axes = _axes(r, w, weights, frame)
         # The way the handle went, first sample to last: an eigenvector's sign is LAPACK's
         # whim, and a rounding-level change of the scatter would flip the result's direction.
         direction = axes[:, 2] if (r[-1] - r[0]) @ axes[:, 2] >= 0 else -axes[:, 2]
@@ -104,12 +112,13 @@ def _keep_cheapest(fit, special, residuals, allowed, floor, bounds=()):
     return candidates[best], tukey_weights(errors, robust_scale(errors[allowed > 0], floor)) * (allowed > 0), iterations
 
 
-def fit_plane(r, weights, floor_m, iterations, special=()):
+def fit_plane(r, weights, floor_m, iterations, special=(), frame=None):
     """Plane by weighted principal axes and IRLS; ``special``: planes that
     hold the line or the arc, each with the line's or the arc's
-    ``nesting.Bound`` (``planes_holding``), kept if they cost less."""
+    ``nesting.Bound`` (``planes_holding``), kept if they cost less; ``frame``:
+    ``principal_axes(r, weights)`` when computed already."""
     def refit(w):
-        centroid, axes = principal_axes(r, w)
+        centroid, axes = _axes(r, w, weights, frame)
         return Plane(origin=centroid, normal=axes[:, 0])
 
     def residuals(planes):  # |n·(r - o)| of each plane, (k, N)
@@ -148,11 +157,12 @@ def arc_from(r, w, centre, axis, radius):
 
 def _oriented_arc(r, w, centre, axis, radius):
     """``arc_from``'s arc and the angle (rad) of every row of ``r`` on it."""
-    offset = r[int(np.argmax(w > 0))] - centre
+    inlier = w > 0
+    offset = r[int(inlier.argmax())] - centre
     radial = offset - (offset @ axis) * axis
     arc = Arc(center=centre, axis=axis, radius=radius, zero_direction=radial / np.sqrt(radial @ radial))
     theta = arc.coordinate(r)
-    inliers = theta[w > 0]
+    inliers = theta[inlier]
     steps = inliers[1:] - inliers[:-1]
     if ((steps + np.pi) % (2.0 * np.pi) - np.pi).sum() < 0:  # the net turn, unwrapped
         # About the reversed axis every angle changes sign.
@@ -160,19 +170,20 @@ def _oriented_arc(r, w, centre, axis, radius):
     return arc, theta
 
 
-def fit_arc(r, weights, floor_m, iterations, line=None):
+def fit_arc(r, weights, floor_m, iterations, line=None, frame=None):
     """Circle in 3-D (``recognize.circle_fit``): the closed-form starts on all
     rows and on the robust line's inliers, each refined, the best by robust
     cost; then IRLS with damped geometric steps. The limit of the robust line
     competes at the end, so the arc never costs more than the line
     (``recognize.nesting``). ``line``: the line fit (part, weights,
-    iterations) of the same rows, when made already."""
+    iterations) of the same rows, when made already; ``frame``: ``principal_axes(r,
+    weights)`` likewise."""
     allowed = weights
-    line_part, line_weights, _ = fit_line(r, weights, floor_m, iterations) if line is None else line
+    line_part, line_weights, _ = fit_line(r, weights, floor_m, iterations, frame) if line is None else line
     line_frame = principal_axes(r, line_weights)
     line = line_limit(r, line_weights, line_frame)
     scale = nesting.common_scale(row_norms(line_part.constraints(r)), line_weights, floor_m)
-    starts = circle_fit.starts(r, weights) + circle_fit.starts(r, line_weights, line_frame)
+    starts = circle_fit.starts(r, weights, frame) + circle_fit.starts(r, line_weights, line_frame)
     # The closed forms ranked as they are (refining each first changes the order of
     # none but costs four times as much), the line's limit among them.
     candidates = [*starts, line]
@@ -266,7 +277,12 @@ def _door_R_tong(A, weights, axis, theta):
     ``Rot = I + sin θ K + (1 - cos θ) K²`` (``K = [axis]x``), the weighted sum
     is ``Σ w A - K Σ w sin θ A + K² Σ w (1 - cos θ) A``: three weighted
     sums of the orientations, no rotation per sample."""
-    sums = (np.array([weights, weights * np.sin(theta), weights * (1.0 - np.cos(theta))]) @ A.reshape(-1, 9))
+    rows = np.empty((3, len(theta)))  # w, w sin θ, w (1 - cos θ), written in place (np.array of a list copies)
+    rows[0] = weights
+    np.multiply(weights, np.sin(theta), out=rows[1])
+    np.subtract(1.0, np.cos(theta), out=rows[2])
+    rows[2] *= weights
+    sums = rows @ A.reshape(-1, 9)
     K = skew(axis)
     return nearest_rotation(sums[0].reshape(3, 3) + K @ (K @ sums[2].reshape(3, 3) - sums[1].reshape(3, 3)))
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from recognize import base_tests, evidence, fitting, selection, tracker, turning
+from recognize.circle_fit import principal_axes
 from recognize.confidence import confidence
 from recognize.exceptions import RecognizeError
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, ConstraintModel, RigidAxial
@@ -91,10 +92,11 @@ def _fit_bases(samples, noise, settings):
     w0 = np.ones(len(r))
     floor = max(noise.position_m, 1e-5)
     it = settings.irls_iterations
-    fits = {"prismatic": fitting.fit_line(r, w0, floor, it)}
-    fits["axial"] = fitting.fit_arc(r, w0, floor, it, fits["prismatic"])
+    frame = principal_axes(r, w0)  # where the line, the arc's first starts and the plane begin
+    fits = {"prismatic": fitting.fit_line(r, w0, floor, it, frame)}
+    fits["axial"] = fitting.fit_arc(r, w0, floor, it, fits["prismatic"], frame)
     special = fitting.planes_holding(r, w0, fits["prismatic"][0], fits["axial"][0], floor)
-    fits["planar"] = fitting.fit_plane(r, w0, floor, it, special)
+    fits["planar"] = fitting.fit_plane(r, w0, floor, it, special, frame)
     return ({b: fit[0] for b, fit in fits.items()}, {b: fit[1] for b, fit in fits.items()},
             {f"{b}/free": fit[2] for b, fit in fits.items()})
 

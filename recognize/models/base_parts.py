@@ -27,6 +27,21 @@ from slipkit.core.constraints import Plane as SurfacePlane
 from slipkit.core.rotations import orthonormal_frame, row_norms
 
 
+def _remembered(part, r, compute):
+    """``compute(r)``, or the last answer of ``part`` where ``r`` equals the points it
+    was for: the base test, the evidence and the result each ask a fitted part for
+    the closest points of the same evaluation rows. The answer is read-only (it is
+    handed out again), with a copy of its points."""
+    r = np.asarray(r, dtype=float)
+    last = part.__dict__.get("_last_closest")
+    if last is not None and last[0].shape == r.shape and np.array_equal(last[0], r):
+        return last[1]
+    points = compute(r)
+    points.setflags(write=False)
+    object.__setattr__(part, "_last_closest", (r.copy(), points))
+    return points
+
+
 @dataclass(frozen=True)
 class Arc(Hinge):
     """Axial base: the point turns about ``axis`` through ``center`` at ``radius``.
@@ -55,7 +70,7 @@ class Arc(Hinge):
         return radial / row_norms(radial)[:, None]
 
     def closest_point(self, r):
-        return self.center + self.radius * self.in_plane_direction(r)
+        return _remembered(self, r, lambda r: self.center + self.radius * self.in_plane_direction(r))
 
 
 @dataclass(frozen=True)
@@ -77,7 +92,7 @@ class Line(Rail):
         return np.broadcast_to(self._normals, (len(r), 2, 3))
 
     def closest_point(self, r):
-        return self.origin + self.coordinate(r)[:, None] * self.direction
+        return _remembered(self, r, lambda r: self.origin + self.coordinate(r)[:, None] * self.direction)
 
 
 @dataclass(frozen=True)

@@ -78,7 +78,8 @@ def rotate_rows(world_R: np.ndarray, vector: np.ndarray) -> np.ndarray:
 
 def skew(vector: np.ndarray) -> np.ndarray:
     """Cross-product matrix ``[v]x`` of a 3-vector, so ``skew(a) @ b == a x b``."""
-    x, y, z = vector
+    # As floats: unpacking an array makes three numpy scalars, each slower to place in the matrix.
+    x, y, z = vector.tolist() if isinstance(vector, np.ndarray) else vector
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 

@@ -30,12 +30,35 @@ try:  # numpy's own LAPACK gufuncs (numpy >= 2.0 names); np.linalg where they ar
 except (ImportError, AttributeError):  # pragma: no cover - numpy 1.x names its SVD gufuncs otherwise
     _SOLVE = _EIGH = _EIGVALSH = _SVD = None
 
+try:  # the floating-point error state that np.errstate(all="ignore") sets, made once
+    from numpy._core._ufunc_config import _extobj_contextvar as _ERROR_STATE
+
+    with np.errstate(all="ignore"):
+        _IGNORE_ALL: Any = _ERROR_STATE.get()
+except (ImportError, AttributeError):  # pragma: no cover - a numpy without it: np.errstate each call
+    _ERROR_STATE = None
+
+
+def _quietly(gufunc, a, signature):
+    """``gufunc(a, signature=...)`` with floating-point errors ignored (a failed LAPACK
+    call fills NaN and raises the invalid flag: the callers check for NaN themselves).
+    The error state is set through numpy's own context variable, as ``np.errstate``
+    does, without building it anew: ``np.errstate`` costs about 2 us a call, as much as
+    the 3x3 routine."""
+    if _ERROR_STATE is None:
+        with np.errstate(all="ignore"):
+            return gufunc(*a, signature=signature)
+    token = _ERROR_STATE.set(_IGNORE_ALL)
+    try:
+        return gufunc(*a, signature=signature)
+    finally:
+        _ERROR_STATE.reset(token)
+
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``np.linalg.solve(a, b)`` for one small square ``a`` and vector ``b`` (LU, partial pivoting)."""
     if _SOLVE is not None and b.ndim == 1:
-        with np.errstate(all="ignore"):
-            x: np.ndarray = _SOLVE(a, b, signature="dd->d")
+        x: np.ndarray = _quietly(_SOLVE, (a, b), "dd->d")
         if math.isfinite(sum(x.tolist())):  # NaN where LAPACK failed (floats: ndarray.sum's wrapper costs more)
             return x
     return np.linalg.solve(a, b)
@@ -44,8 +67,7 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def eigh(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.linalg.eigh(a)`` (lower triangle, ascending eigenvalues) for one small symmetric ``a``."""
     if _EIGH is not None:
-        with np.errstate(all="ignore"):
-            values, vectors = _EIGH(a, signature="d->dd")
+        values, vectors = _quietly(_EIGH, (a,), "d->dd")
         if math.isfinite(sum(values.tolist())):
             return values, vectors
     values, vectors = np.linalg.eigh(a)
@@ -56,8 +78,7 @@ def eigvalsh(a: np.ndarray) -> np.ndarray:
     """``np.linalg.eigvalsh(a)`` (lower triangle, ascending) for small symmetric ``a``
     ``(..., k, k)``, a stack of them too."""
     if _EIGVALSH is not None:
-        with np.errstate(all="ignore"):
-            values: np.ndarray = _EIGVALSH(a, signature="d->d")
+        values: np.ndarray = _quietly(_EIGVALSH, (a,), "d->d")
         if math.isfinite(values.sum()):
             return values
     return np.linalg.eigvalsh(a)
@@ -66,8 +87,7 @@ def eigvalsh(a: np.ndarray) -> np.ndarray:
 def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``np.linalg.svd(a)`` (``U``, descending singular values, ``Vt``) for one small ``a``."""
     if _SVD is not None:
-        with np.errstate(all="ignore"):
-            u, s, vt = _SVD(a, signature="d->ddd")
+        u, s, vt = _quietly(_SVD, (a,), "d->ddd")
         if math.isfinite(sum(s.tolist())):
             return u, s, vt
     u, s, vt = np.linalg.svd(a)

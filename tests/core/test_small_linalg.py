@@ -56,3 +56,22 @@ def test_without_numpys_gufuncs_np_linalg_answers(monkeypatch):
     np.testing.assert_allclose(small_linalg.eigvalsh(a @ a.T), expected[3], rtol=1e-12)
     with pytest.raises(np.linalg.LinAlgError):
         small_linalg.solve(np.ones((3, 3)), np.ones(3))
+
+
+def test_a_failed_call_warns_nothing_and_leaves_the_error_state_as_it_was():
+    """The gufuncs run with floating-point errors ignored (set through numpy's own
+    context variable, as np.errstate does), and the caller's error state comes back."""
+    import warnings
+
+    before = np.geterr()
+    with np.errstate(invalid="raise"), warnings.catch_warnings():
+        warnings.simplefilter("error")
+        inner = np.geterr()
+        with pytest.raises(np.linalg.LinAlgError):
+            small_linalg.solve(np.ones((3, 3)), np.ones(3))
+        # LAPACK's failure raises the invalid flag, which "raise" would turn into an error here
+        assert np.isnan(small_linalg._quietly(small_linalg._SOLVE, (np.ones((3, 3)), np.ones(3)), "dd->d")).all()
+        assert np.geterr() == inner
+        with pytest.raises(FloatingPointError):  # the caller's "raise" still holds outside the call
+            np.sqrt(np.array([-1.0]))
+    assert np.geterr() == before

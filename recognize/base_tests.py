@@ -228,7 +228,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     ``hand`` (see ``arc_test``)."""
     noise_m, raw_noise_m = noise_m
     rows = (weights["prismatic"] > 0) | (weights["axial"] > 0)
-    if rows.sum() < 8:
+    if np.count_nonzero(rows) < 8:
         rows = np.ones(len(r), dtype=bool)
     arc_part = parts["axial"]
     angles = unwrapped(arc_part.coordinate(r[rows]))
@@ -240,7 +240,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
     e = {b: parts[b].closest_point(r) - r for b in ("prismatic", "axial")}
     plane = parts["planar"]
     on_plane = weights["planar"] > 0
-    if on_plane.sum() < 8:
+    if np.count_nonzero(on_plane) < 8:
         on_plane = np.ones(len(r), dtype=bool)
     planar = planar_test([e["prismatic"][on_plane], e["axial"][on_plane]], (r[on_plane] - plane.origin) @ plane.normal,
                          plane.normal, noise_m, extent_m, settings)

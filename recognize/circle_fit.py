@@ -130,7 +130,8 @@ def pratt(xy, w):
     mean = w @ xy / total
     p = xy - mean
     z = np.square(p) @ ones_vector(p.shape[1])
-    F = np.column_stack([p, z])
+    F = np.empty((len(p), 3))  # columns x, y, z (np.column_stack's wrapper costs more than the copy)
+    F[:, :2], F[:, 2] = p, z
     (mxx, mxy, mxz), (_, myy, myz), (_, _, mzz) = ((F.T * w) @ F / total).tolist()
     mz = mxx + myy
     cov_xy = mxx * myy - mxy * mxy
@@ -182,7 +183,8 @@ def line_limit(r, weights, frame=None):
     second principal axis: (centre, axis, radius). ``frame``:
     ``principal_axes(r, weights)`` when computed already."""
     centroid, axes = principal_axes(r, weights) if frame is None else frame
-    extent = float(np.ptp((r - centroid) @ axes[:, 2])) or 1.0
+    travel = (r - centroid) @ axes[:, 2]
+    extent = float(travel.max() - travel.min()) or 1.0  # np.ptp, without its wrapper
     radius = LINE_LIMIT_RADIUS_FACTOR * extent
     return centroid + radius * axes[:, 1], axes[:, 0], radius
 

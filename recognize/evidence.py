@@ -38,6 +38,7 @@ from recognize.column_statistics import finite_rows
 from recognize.quaternions import rotation_vectors
 from recognize.robust import percentile
 from slipkit.core.rotations import angle_between, row_norms
+from slipkit.core.small_linalg import einsum
 
 
 def window_indices(t: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -91,20 +92,24 @@ def _unexplained(jacobian, load, motions):
     return _left_of(vectors, k)
 
 
-def _left_of(vectors, k):
+def _left_of(vectors, k, spans=None):
     """``_unexplained`` of ``vectors`` ``(d, columns, N)``: ``k`` constraint rows, then
-    the load, then the motions, each a column (overwritten), ``(N, d)``."""
+    the load, then the motions, each a column (overwritten), ``(N, d)``.
+    ``spans``: for each row ``i``, how many samples (the first ones) have it; the
+    others hold zeros there and below (a model with fewer rows in a batch), which
+    span nothing and are skipped. None: every sample has all ``k``."""
     for i in range(k):  # each row taken out of the later rows, the load and the motions
-        direction = _unit_columns(vectors[:, i])
-        later = vectors[:, i + 1:]
-        later -= direction[:, None] * np.einsum("dn,dcn->cn", direction, later)
+        block = vectors if spans is None else vectors[:, :, :spans[i]]
+        direction = _unit_columns(block[:, i])
+        later = block[:, i + 1:]
+        later -= direction[:, None] * einsum("dn,dcn->cn", direction, later)
     left = vectors[:, k]
     for i in range(k + 1, vectors.shape[1]):  # each motion's part left, out of the load and the later motions
         direction = _unit_columns(vectors[:, i])
-        left -= direction * np.einsum("dn,dn->n", direction, left)
+        left -= direction * einsum("dn,dn->n", direction, left)
         if i + 1 < vectors.shape[1]:
             later = vectors[:, i + 1:]
-            later -= direction[:, None] * np.einsum("dn,dcn->cn", direction, later)
+            later -= direction[:, None] * einsum("dn,dcn->cn", direction, later)
     return np.ascontiguousarray(left.T)
 
 
@@ -116,7 +121,7 @@ _NEGLIGIBLE = 1e-9
 
 def _unit_columns(vectors):
     """``(d, N)`` columns scaled to unit length; zero where shorter than ``_NEGLIGIBLE``."""
-    size = np.sqrt(np.einsum("dn,dn->n", vectors, vectors))
+    size = np.sqrt(einsum("dn,dn->n", vectors, vectors))
     return vectors * np.where(size > _NEGLIGIBLE, 1.0 / np.maximum(size, 1e-300), 0.0)
 
 
@@ -197,6 +202,8 @@ class Evaluation:
         among_positions = np.cumsum(samples.has_position) - 1  # each row's place among the position rows
         self.pose_rows = samples.has_pose
         self.pose_among_positions = among_positions[samples.has_pose]
+        # Usually every position row has pose: the pose rows' points are then the position rows' own.
+        self.poses_are_positions = bool(np.array_equal(samples.has_pose, samples.has_position))
         self.r = samples.position[samples.has_pose]
         self.A = None if samples.world_R_tong is None else samples.world_R_tong[samples.has_pose]
         # Position rows without orientation need the base part's own distance (pose rows get the pose's).
@@ -216,16 +223,33 @@ class Evaluation:
             self._memo[key] = (part, part.closest_point(self.samples.position[self.samples.has_position]))
         return self._memo[key][1]
 
+    def pose_points(self, part) -> np.ndarray:
+        """``points(part)`` at the pose rows."""
+        if self.poses_are_positions:
+            return self.points(part)
+        key = ("pose points", id(part))
+        if key not in self._memo:
+            self._memo[key] = (part, self.points(part)[self.pose_among_positions])
+        return self._memo[key][1]
+
     def pose(self, model):
         """``(r*, A*)`` at the pose rows, as ``ConstraintModel.closest_pose`` gives them."""
         part = model.orientation_part
         if part is None:
-            return self.points(model.base_part)[self.pose_among_positions], self.A
+            return self.pose_points(model.base_part), self.A
         key = ("pose", id(part))
         if key not in self._memo:
             self._memo[key] = (part, part.closest_pose(self.r, self.A))
         r_star, A_star = self._memo[key][1]
-        return (self.points(model.base_part)[self.pose_among_positions] if r_star is None else r_star), A_star
+        return (self.pose_points(model.base_part) if r_star is None else r_star), A_star
+
+    def distances(self, r_star) -> np.ndarray:
+        """E_r at the pose rows (m) of closest positions ``r_star`` (the models that
+        share a base part and take their positions from it share them)."""
+        key = ("distances", id(r_star))
+        if key not in self._memo:
+            self._memo[key] = (r_star, row_norms(r_star - self.r))
+        return self._memo[key][1]
 
     def angles(self, model) -> np.ndarray:
         """E_q at the pose rows (rad): the angle of each measured orientation from
@@ -266,7 +290,7 @@ def residuals(models: dict, evaluation: Evaluation, poses: dict | None = None) -
             r_star, A_star = evaluation.pose(model)
             if poses is not None:
                 poses[key] = (r_star, A_star)
-            channels["position"][evaluation.pose_rows] = row_norms(r_star - evaluation.r)
+            channels["position"][evaluation.pose_rows] = evaluation.distances(r_star)
             # The free models keep the measured orientation: no angle to measure.
             channels["orientation"][evaluation.pose_rows] = (0.0 if model.orientation_part is None
                                                              else evaluation.angles(model))
@@ -281,34 +305,52 @@ def add_moment_residuals(residuals, models, evaluation: Evaluation, length_m: fl
     if use.size == 0:
         return
     samples, motion, at_pose = evaluation.samples, evaluation.motion, evaluation.wrench_among_poses
-    blocks = [models[key].jacobians(*(pose[at_pose] for pose in poses[key])) for key in models]  # (Φ_r, Φ_π) each
-    rows, n, repeat = max(phi_r.shape[1] for phi_r, _ in blocks), use.size, len(blocks)
+    blocks = {key: models[key].jacobians(*(pose[at_pose] for pose in poses[key])) for key in models}  # (Φ_r, Φ_π)
+    keys = _most_rows_first({key: phi_r.shape[1] for key, (phi_r, _) in blocks.items()})
+    rows, n, repeat = blocks[keys[0]][0].shape[1], use.size, len(keys)
     # The columns of _left_of written in place: [Φ_r, Φ_π / length] rows of each model (zero
     # rows below a model's own), the wrench [f, n / length], the motions [v, 0] and [0, ω length].
     vectors = np.zeros((6, rows + 3, repeat, n))
-    for k, (phi_r, phi_pi) in enumerate(blocks):
+    for k, key in enumerate(keys):
+        phi_r, phi_pi = blocks[key]
         vectors[:3, :phi_r.shape[1], k] = phi_r.transpose(2, 1, 0)
         vectors[3:, :phi_pi.shape[1], k] = phi_pi.transpose(2, 1, 0) * (1.0 / length_m)
     vectors[:3, rows] = samples.force[use].T[:, None]
     vectors[3:, rows] = (samples.moment[use] * (1.0 / length_m)).T[:, None]
     vectors[:3, rows + 1] = motion.velocity[use].T[:, None]
     vectors[3:, rows + 2] = (motion.omega[use] * length_m).T[:, None]
-    left = _left_of(vectors.reshape(6, rows + 3, repeat * n), rows).reshape(repeat, n, 6)
-    for key, moment_left in zip(models, left[:, :, 3:]):
+    spans = _spans([blocks[key][0].shape[1] for key in keys], n)
+    left = _left_of(vectors.reshape(6, rows + 3, repeat * n), rows, spans).reshape(repeat, n, 6)
+    for key, moment_left in zip(keys, left[:, :, 3:]):
         residuals[key]["moment"][use] = row_norms(moment_left) * length_m
+
+
+def _most_rows_first(rows: dict) -> list:
+    """The keys of ``rows`` (key: a model's number of constraint rows), most rows
+    first (ties in their order), so that in a batch the samples of the models that
+    have a row are the first ones (``_spans``)."""
+    return sorted(rows, key=lambda key: -rows[key])
+
+
+def _spans(rows: list, n: int) -> list:
+    """``_left_of``'s spans of a batch of models with ``rows`` rows each (most
+    first), ``n`` samples each: for row ``i``, ``n`` times the models that have it."""
+    return [n * sum(1 for count in rows if count > i) for i in range(rows[0])]
 
 
 def _batched_unexplained(jacobians: list, load, motions) -> list:
     """``_unexplained`` of one load and motions against each of several models'
     ``jacobians`` ``(N, k_i, d)``, in one batch: a model with fewer constraint rows
     gets zero rows, which span nothing."""
-    rows = max(jacobian.shape[1] for jacobian in jacobians)
+    order = _most_rows_first({k: jacobian.shape[1] for k, jacobian in enumerate(jacobians)})
+    rows = jacobians[order[0]].shape[1]
     n, d = load.shape
     repeat = len(jacobians)
     vectors = np.zeros((d, rows + 1 + len(motions), repeat, n))
-    for k, jacobian in enumerate(jacobians):
-        vectors[:, :jacobian.shape[1], k] = jacobian.transpose(2, 1, 0)
+    for k, model in enumerate(order):
+        vectors[:, :jacobians[model].shape[1], k] = jacobians[model].transpose(2, 1, 0)
     for j, vector in enumerate([load, *motions]):
         vectors[:, rows + j] = vector.T[:, None]
-    left = _left_of(vectors.reshape(d, rows + 1 + len(motions), repeat * n), rows)
-    return list(left.reshape(repeat, n, d))
+    spans = _spans([jacobians[model].shape[1] for model in order], n)
+    left = _left_of(vectors.reshape(d, rows + 1 + len(motions), repeat * n), rows, spans).reshape(repeat, n, d)
+    return [left[order.index(model)] for model in range(repeat)]

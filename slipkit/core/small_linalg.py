@@ -39,6 +39,20 @@ except (ImportError, AttributeError):  # pragma: no cover - a numpy without it: 
     _ERROR_STATE = None
 
 
+try:  # the C routine that np.einsum calls where it does not optimise (its default)
+    from numpy._core.multiarray import c_einsum as _C_EINSUM
+except ImportError:  # pragma: no cover - numpy 1.x keeps it in numpy.core
+    _C_EINSUM = np.einsum
+
+
+def einsum(subscripts: str, *operands: np.ndarray) -> np.ndarray:
+    """``np.einsum(subscripts, *operands)`` (no ``optimize``): the same C routine,
+    without the dispatch and the Python wrapper around it (1-2 us a call, as much
+    as the sums of products of a hundred samples it serves)."""
+    result: np.ndarray = _C_EINSUM(subscripts, *operands)
+    return result
+
+
 def _quietly(gufunc, a, signature):
     """``gufunc(a, signature=...)`` with floating-point errors ignored (a failed LAPACK
     call fills NaN and raises the invalid flag: the callers check for NaN themselves).

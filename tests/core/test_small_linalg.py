@@ -75,3 +75,11 @@ def test_a_failed_call_warns_nothing_and_leaves_the_error_state_as_it_was():
         with pytest.raises(FloatingPointError):  # the caller's "raise" still holds outside the call
             np.sqrt(np.array([-1.0]))
     assert np.geterr() == before
+
+
+@pytest.mark.parametrize("subscripts, shapes", [("dn,dcn->cn", [(6, 50), (6, 4, 50)]), ("dn,dn->n", [(3, 7), (3, 7)]),
+                                                ("kij,kj->ki", [(5, 3, 3), (5, 3)]), ("ni,nj->nij", [(9, 3), (9, 3)])])
+def test_einsum_is_numpys_bit_for_bit(subscripts, shapes):
+    rng = np.random.default_rng(len(subscripts))
+    operands = [rng.normal(size=shape) for shape in shapes]
+    np.testing.assert_array_equal(small_linalg.einsum(subscripts, *operands), np.einsum(subscripts, *operands))

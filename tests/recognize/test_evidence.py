@@ -289,3 +289,23 @@ def test_the_unexplained_part_is_the_projection_off_rows_and_motions(k, d, m):
     batched = evidence._batched_unexplained([jacobian, jacobian[:, :1]], load, motions)
     np.testing.assert_allclose(batched[0], expected, atol=1e-9)
     np.testing.assert_allclose(batched[1], evidence._unexplained(jacobian[:, :1], load, motions), atol=1e-12)
+
+
+def test_a_batch_skips_the_padded_rows_and_answers_in_the_models_order():
+    """A batch of models with different numbers of rows, in any order, gives each
+    model what it gives alone: the models with most rows are put first, so the rows
+    that only some have are taken out of their samples alone (``_left_of``'s spans),
+    and each model gets its own answer back; skipping the padded zero rows changes
+    nothing, bit for bit."""
+    rng = np.random.default_rng(12)
+    load, motions = rng.normal(size=(30, 6)), [rng.normal(size=(30, 6)) for _ in range(2)]
+    jacobians = [rng.normal(size=(30, k, 6)) for k in (1, 4, 2)]
+    batched = evidence._batched_unexplained(jacobians, load, motions)
+    for jacobian, left in zip(jacobians, batched):
+        np.testing.assert_allclose(left, evidence._unexplained(jacobian, load, motions), atol=1e-12)
+    vectors = np.zeros((6, 7, 90))
+    for k, count in enumerate((4, 2, 1)):  # most rows first
+        vectors[:, :count, 30 * k:30 * (k + 1)] = jacobians[(1, 2, 0)[k]].transpose(2, 1, 0)
+    vectors[:, 4:] = np.concatenate([np.stack([load, *motions], axis=1).transpose(2, 1, 0)] * 3, axis=2)
+    np.testing.assert_array_equal(evidence._left_of(vectors.copy(), 4, [90, 60, 30, 30]),
+                                  evidence._left_of(vectors.copy(), 4))

@@ -387,3 +387,27 @@ def test_a_fitted_line_points_the_way_the_handle_went(sign):
     line, _, _ = fitting.fit_line(r, np.ones(200), 1e-4, 5)
     assert line.direction @ (r[-1] - r[0]) > 0
     assert abs(line.direction @ way) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_the_fits_given_their_first_principal_axes_are_the_fits_that_compute_them():
+    """The recognizer computes the principal axes of the evaluation rows once, for the
+    line, the arc's first starts and the plane (``frame``): each fit answers exactly as
+    it does when it computes them itself, glitches and all."""
+    rng = np.random.default_rng(31)
+    theta = np.radians(np.linspace(0.0, 35.0, 120))
+    r = np.column_stack([0.4 * np.cos(theta), 0.4 * np.sin(theta), 0.02 * theta]) + rng.normal(0, SIGMA_M, (120, 3))
+    r = glitch(r, np.array([10, 60]), 0.05, rng)
+    weights = np.ones(len(r))
+    frame = circle_fit.principal_axes(r, weights)
+    line, line_given = fitting.fit_line(r, weights, 1e-5, 10), fitting.fit_line(r, weights, 1e-5, 10, frame)
+    arc = fitting.fit_arc(r, weights, 1e-5, 10, line)
+    arc_given = fitting.fit_arc(r, weights, 1e-5, 10, line_given, frame)
+    plane, plane_given = fitting.fit_plane(r, weights, 1e-5, 10), fitting.fit_plane(r, weights, 1e-5, 10, (), frame)
+    for (part, w, iterations), (given, w_given, iterations_given) in ((line, line_given), (arc, arc_given),
+                                                                         (plane, plane_given)):
+        assert iterations == iterations_given
+        np.testing.assert_array_equal(w, w_given)
+        for name, value in vars(part).items():
+            if isinstance(value, np.ndarray):
+                np.testing.assert_array_equal(value, vars(given)[name])
+    assert arc[0].radius == arc_given[0].radius and abs(arc[0].radius - 0.4) < 0.01

@@ -2,6 +2,7 @@
 catalogue is what its Protocol says, in members and in meaning (checked on
 poses built here, not by the parts' own fitting)."""
 
+import dataclasses
 import inspect
 
 import numpy as np
@@ -117,3 +118,23 @@ def test_an_orientation_part_means_what_the_protocol_says(name):
     turned = Rotation.from_rotvec(turn).as_matrix()
     finite_difference = (part.constraints(r, turned @ A) - part.constraints(r, turned.T @ A)) / 2.0
     np.testing.assert_allclose(finite_difference, phi_pi @ turn, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ["arc", "line"])
+def test_closest_points_asked_again_are_the_first_answer_and_new_points_get_their_own(name):
+    """A line's and an arc's closest points are kept for the points they were asked
+    for (the base test, the evidence and the result ask for the same rows): asked
+    again for equal points (a copy), the same read-only answer; for other points, or
+    the first points changed in place afterwards, a fresh one, equal to what a part
+    that never answered gives."""
+    part, (r, _) = BASE_PARTS[name], _poses(seed=3)
+    fresh = dataclasses.replace(part)  # the same fields, nothing kept
+    first = part.closest_point(r)
+    assert part.closest_point(r.copy()) is first
+    assert not first.flags.writeable
+    np.testing.assert_array_equal(first, fresh.closest_point(r))
+    r[4] += 0.1  # the caller's array changed in place: the kept copy of its points no longer matches
+    moved = part.closest_point(r)
+    assert moved is not first
+    np.testing.assert_array_equal(moved, dataclasses.replace(part).closest_point(r))
+    assert np.linalg.norm(moved[4] - first[4]) > 1e-3

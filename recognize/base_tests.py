@@ -65,7 +65,8 @@ import numpy as np
 
 from recognize.robust import percentile
 from slipkit.core import small_linalg
-from slipkit.core.rotations import row_norms, unwrapped
+from slipkit.core.rotations import ones_vector, row_norms, unwrapped
+from slipkit.core.small_linalg import einsum
 
 TESTS = ("significance", "shape", "hinge", "kink", "plane")  # the statistics a base margin can come from
 SCORE_FLOOR = -3.0  # a test that is not close at all scores this, not -inf
@@ -118,14 +119,16 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, arc: tuple[f
         shape = np.log10(sagitta / (settings.arc_sagitta_ratio * slow)) if sagitta > 0 else SCORE_FLOOR
     turned = hand_score(hand, settings)
     kink = np.inf
+    travel = r_raw @ line_direction if r_raw is not None else None  # along the line: the strokes' order, the chord
     if r_raw is not None:  # an arc that two straight strokes fit far better is an approach and a pull
-        kink = np.log10(settings.arc_kink_ratio * (two_lines_rss(r_raw, line_direction) + 1e-12) / max(rss_arc, 1e-12))
+        kink = np.log10(settings.arc_kink_ratio * (two_lines_rss(r_raw, line_direction, travel) + 1e-12)
+                        / max(rss_arc, 1e-12))
     if turned is not None:
         shape = max(shape, turned)
     if turned is not None and turned > 0:  # the tongs turned with a door: its radius is the one they imply
         radius_m = hand["radius_m"]
     hinge = np.log10(settings.hinge_max_radius_m / max(radius_m, 1e-9))
-    exclusion = hinge_exclusion(r_raw, line_direction, n, white, slow, critical, settings)
+    exclusion = hinge_exclusion(r_raw, line_direction, n, white, slow, critical, settings, travel)
     scores = {"significance": significance, "shape": shape, "hinge": hinge, "kink": kink}
     binding = min(scores, key=scores.get)  # the condition nearest to failing (or failing most)
     return {"F": statistic, "F_critical": critical, "sagitta_m": float(sagitta), "slow_residual_m": slow,
@@ -136,17 +139,18 @@ def arc_test(e_line: np.ndarray, e_arc: np.ndarray, noise_m: float, arc: tuple[f
 
 
 def hinge_exclusion(r_raw, line_direction, n: int, white: float, slow: float, critical: float,
-                    settings) -> float | None:
+                    settings, travel=None) -> float | None:
     """How surely a line answer excludes a door: log10 of how far the widest
     hinge (``hinge_max_radius_m``) over the path's chord would have passed both
     position tests (its sagitta ``chord^2 / 8R`` against the slow residual,
     and the F statistic it would have made: the best line leaves
     ``4/45 sagitta^2`` of mean square of a shallow arc's bow). Negative: even
     the widest door would have hidden in the noise, so the line wins only as
-    the simpler model. None without the raw positions."""
+    the simpler model. None without the raw positions; ``travel``: ``r_raw @
+    line_direction`` when computed already."""
     if r_raw is None or len(r_raw) < 3:
         return None
-    travel = r_raw @ line_direction
+    travel = r_raw @ line_direction if travel is None else travel
     chord = float(np.subtract(*percentile(travel, [98, 2])))
     sagitta = chord**2 / (8.0 * settings.hinge_max_radius_m)
     expected_f = 0.5 * n * (4.0 / 45.0) * sagitta**2 / white
@@ -174,32 +178,33 @@ def hand_score(hand: dict | None, settings) -> float | None:
 @functools.lru_cache(maxsize=64)
 def _breaks(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``two_lines_rss``'s breaks for ``n`` points (1 <= breaks < n, increasing), the
-    starts of the segments between them and the count of points before each break
-    and in all (read-only: shared by every recording of ``n`` rows)."""
+    starts of the segments between them and the count of points before each break,
+    then after it, ``(2k, 1, 1)`` (read-only: shared by every recording of ``n`` rows)."""
     breaks = np.linspace(0.1 * n, 0.9 * n, 17).astype(int)  # increasing: each once (np.unique imports numpy.ma)
     breaks = breaks[np.concatenate(([True], breaks[1:] != breaks[:-1]))]
-    arrays = (breaks, np.concatenate([[0], breaks]), np.concatenate([breaks, [n]]).astype(float))
+    before = breaks.astype(float)
+    arrays = (breaks, np.concatenate([[0], breaks]), np.concatenate([before, n - before])[:, None, None])
     for array in arrays:
         array.flags.writeable = False
     return arrays
 
 
-def two_lines_rss(r: np.ndarray, direction: np.ndarray) -> float:
+def two_lines_rss(r: np.ndarray, direction: np.ndarray, travel=None) -> float:
     """Least squared distances (m^2) of ``r`` ``(N, 3)`` from two lines, one
     through the points before a break and one through those after, the break
-    at the best of the 10 %-90 % quantiles of travel along ``direction``."""
+    at the best of the 10 %-90 % quantiles of travel along ``direction``
+    (``travel``: ``r @ direction`` when computed already)."""
     n = len(r)
     if n < 10:
         return np.inf
     # (np.take and a product with ones: numpy's fancy indexing and mean cost several times more here)
-    r = np.take(r, np.argsort(r @ direction), axis=0)
-    r = r - np.ones(n) @ r / n
+    r = np.take(r, np.argsort(r @ direction if travel is None else travel), axis=0)
+    r = r - ones_vector(n) @ r / n
     # Sums of the rows before each break: segment sums up to each break, accumulated.
-    breaks, starts, count = _breaks(n)
+    breaks, starts, c = _breaks(n)
     first = np.cumsum(np.add.reduceat(r, starts, axis=0), axis=0)  # (k + 1, 3): [0, b_1), ..., [0, n)
-    second = np.cumsum(np.add.reduceat(np.einsum("ni,nj->nij", r, r).reshape(n, 9), starts, axis=0), axis=0)
+    second = np.cumsum(np.add.reduceat(einsum("ni,nj->nij", r, r).reshape(n, 9), starts, axis=0), axis=0)
     # Before each break (k of them), then after it: totals less the part before.
-    c = np.concatenate([count[:-1], n - count[:-1]])[:, None, None]
     f = np.concatenate([first[:-1], first[-1] - first[:-1]])[:, :, None]
     s = np.concatenate([second[:-1], second[-1] - second[:-1]]).reshape(-1, 3, 3)
     values = small_linalg.eigvalsh(s - f @ np.swapaxes(f, -1, -2) / c)

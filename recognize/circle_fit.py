@@ -200,18 +200,18 @@ def starts(r, weights, frame=None):
     return [(centroid + c[0] * e1 + c[1] * e2, normal, radius) for c, radius in filter(None, found)]
 
 
-def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None):
+def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None, start_distances=None):
     """Levenberg-Marquardt steps on the weighted geometric distances from
     ``circle`` = (centre, axis, radius); a step is taken only if it lowers
     the cost, so the result is never worse than the start. Returns the
     refined (centre, axis, radius), the ``distances`` of ``r`` from that
     circle and its offsets (``_Offsets``), which the refinement computed
-    already; ``offsets``: those of the start, when a refinement with other
-    weights ended there."""
+    already; ``offsets`` and ``start_distances``: those of the start, when a
+    refinement with other weights ended there."""
     centre, axis, radius = circle
     ww = np.concatenate([w, w])
     offsets = _Offsets(r, centre, axis) if offsets is None else offsets
-    e = offsets.distances(radius)
+    e = offsets.distances(radius) if start_distances is None else start_distances
     cost = float(ww @ (e * e))
     damping = 1e-6
     J_rows = None

@@ -35,6 +35,7 @@ from slipkit.core.rotations import (
     row_norms,
     skew,
 )
+from slipkit.core.small_linalg import einsum
 
 # IRLS stops when no weight moves by more than this: a Tukey weight that changes by
 # one percent moves a fit by a small fraction of its own noise, and the slip axis's
@@ -117,22 +118,23 @@ def fit_plane(r, weights, floor_m, iterations, special=(), frame=None):
     hold the line or the arc, each with the line's or the arc's
     ``nesting.Bound`` (``planes_holding``), kept if they cost less; ``frame``:
     ``principal_axes(r, weights)`` when computed already."""
-    def refit(w):
+    def refit(w):  # (origin, normal): a Plane, whose in-plane axes cost a frame, only at the end
         centroid, axes = _axes(r, w, weights, frame)
-        return Plane(origin=centroid, normal=axes[:, 0])
+        return centroid, axes[:, 0]
 
     def residuals(planes):  # |n·(r - o)| of each plane, (k, N)
         normals = np.array([plane.normal for plane in planes])
-        offsets = np.einsum("ij,ij->i", normals, np.array([plane.origin for plane in planes]))
+        offsets = einsum("ij,ij->i", normals, np.array([plane.origin for plane in planes]))
         return np.abs(normals @ r.T - offsets[:, None])
 
     def residual(plane):
-        return np.abs((r - plane.origin) @ plane.normal)
+        origin, normal = plane
+        return np.abs((r - origin) @ normal)
 
-    planes = [plane for plane, _ in special]
-    bounds = [bound for _, bound in special]
-    return _keep_cheapest(_irls(refit, residual, weights, floor_m, iterations), planes, residuals, weights, floor_m,
-                          bounds)
+    (origin, normal), fitted_weights, fitted_iterations = _irls(refit, residual, weights, floor_m, iterations)
+    fit = Plane(origin=origin, normal=normal), fitted_weights, fitted_iterations
+    return _keep_cheapest(fit, [plane for plane, _ in special], residuals, weights, floor_m,
+                          [bound for _, bound in special])
 
 
 def planes_holding(r, weights, line, arc, floor_m) -> list:
@@ -193,7 +195,7 @@ def fit_arc(r, weights, floor_m, iterations, line=None, frame=None):
     state = [circle_fit.refined(r, weights, best, steps=2) if best is not line else (*line, None, None)]
 
     def refit(w):  # from where the last refinement ended, with its offsets
-        state[0] = circle_fit.refined(r, w, state[0][:3], steps=2, offsets=state[0][4])
+        state[0] = circle_fit.refined(r, w, state[0][:3], steps=2, offsets=state[0][4], start_distances=state[0][3])
         return Arc(center=state[0][0], axis=state[0][1], radius=state[0][2], zero_direction=None)
 
     n = len(r)

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from slipkit.core.rotations import ones_vector
+from slipkit.core.small_linalg import quietly
 
 
 def _columns_as_rows(values: np.ndarray) -> np.ndarray:
@@ -67,5 +68,5 @@ def finite_rows(values: np.ndarray) -> np.ndarray:
     """
     values = np.asarray(values, dtype=float)
     flat = values.reshape(len(values), math.prod(values.shape[1:]))  # (np.prod of a tuple: 3 µs a call)
-    with np.errstate(invalid="ignore"):  # inf - inf: a NaN sum, as it should be
-        return np.isfinite(flat @ ones_vector(flat.shape[1]))
+    # inf - inf: a NaN sum, as it should be, without numpy's warning
+    return np.isfinite(quietly(np.matmul, flat, ones_vector(flat.shape[1])))

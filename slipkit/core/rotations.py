@@ -72,7 +72,8 @@ def rotate_rows(world_R: np.ndarray, vector: np.ndarray) -> np.ndarray:
     """``world_R @ vector`` for ``(N, 3, 3)`` rotations and one 3-vector (or
     ``(3, k)`` vectors), ``(N, 3)`` (``(N, 3, k)``): one matrix product of the
     stacked rows, several times cheaper than numpy's batched ``@``."""
-    rotated: np.ndarray = (world_R.reshape(-1, 3) @ vector).reshape(world_R.shape[:-1] + np.shape(vector)[1:])
+    shape = vector.shape if isinstance(vector, np.ndarray) else np.shape(vector)  # (np.shape: a wrapper)
+    rotated: np.ndarray = (world_R.reshape(-1, 3) @ vector).reshape(world_R.shape[:-1] + shape[1:])
     return rotated
 
 
@@ -80,7 +81,7 @@ def skew(vector: np.ndarray) -> np.ndarray:
     """Cross-product matrix ``[v]x`` of a 3-vector, so ``skew(a) @ b == a x b``."""
     # As floats: unpacking an array makes three numpy scalars, each slower to place in the matrix.
     x, y, z = vector.tolist() if isinstance(vector, np.ndarray) else vector
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.array([0.0, -z, y, z, 0.0, -x, -y, x, 0.0]).reshape(3, 3)  # flat: a nested list costs twice as much
 
 
 def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
@@ -174,7 +175,8 @@ def orthonormal_frame(axis: np.ndarray) -> np.ndarray:
         e1 = (-y, x, 0.0)
     size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
     a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
-    return np.array([[a, b, c], [y * c - z * b, z * a - x * c, x * b - y * a], [x, y, z]])
+    # One flat list, reshaped: numpy builds an array of nested lists at about twice the cost.
+    return np.array([a, b, c, y * c - z * b, z * a - x * c, x * b - y * a, x, y, z]).reshape(3, 3)
 
 
 def align_rotations(from_vectors: np.ndarray, to_vector: np.ndarray) -> np.ndarray:

@@ -10,7 +10,10 @@ finite (a singular matrix, no convergence: the gufunc then fills NaN), so
 ``np.linalg``'s results and errors (:class:`numpy.linalg.LinAlgError`) are
 kept. ``scipy.linalg.lapack`` would do the same, but importing ``scipy.linalg``
 costs every ``slipkit recognize`` process about 0.15 s. Where a numpy release
-lacks these gufuncs, ``np.linalg`` is called directly.
+lacks these gufuncs, ``np.linalg`` is called directly. Two more fixed costs of
+the same size go likewise: ``quietly`` runs any numpy call under the error state
+of ``np.errstate(all="ignore")`` without building that state each time, and
+``einsum`` is ``np.einsum`` without its Python wrapper.
 """
 
 from __future__ import annotations
@@ -53,20 +56,25 @@ def einsum(subscripts: str, *operands: np.ndarray) -> np.ndarray:
     return result
 
 
-def _quietly(gufunc, a, signature):
-    """``gufunc(a, signature=...)`` with floating-point errors ignored (a failed LAPACK
-    call fills NaN and raises the invalid flag: the callers check for NaN themselves).
-    The error state is set through numpy's own context variable, as ``np.errstate``
-    does, without building it anew: ``np.errstate`` costs about 2 us a call, as much as
-    the 3x3 routine."""
+def quietly(function, *args, **kwargs):
+    """``function(*args, **kwargs)`` as under ``np.errstate(all="ignore")``. The
+    error state is set through numpy's own context variable, as ``np.errstate``
+    does, without building it anew: ``np.errstate`` costs about 2 us a call, as
+    much as a 3x3 LAPACK routine or a row check of a thousand samples."""
     if _ERROR_STATE is None:
         with np.errstate(all="ignore"):
-            return gufunc(*a, signature=signature)
+            return function(*args, **kwargs)
     token = _ERROR_STATE.set(_IGNORE_ALL)
     try:
-        return gufunc(*a, signature=signature)
+        return function(*args, **kwargs)
     finally:
         _ERROR_STATE.reset(token)
+
+
+def _quietly(gufunc, a, signature):
+    """``gufunc(*a, signature=...)`` with floating-point errors ignored (a failed LAPACK
+    call fills NaN and raises the invalid flag: the callers check for NaN themselves)."""
+    return quietly(gufunc, *a, signature=signature)
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -19,6 +19,7 @@ of ``np.errstate(all="ignore")`` without building that state each time, and
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -34,7 +35,7 @@ except (ImportError, AttributeError):  # pragma: no cover - numpy 1.x names its 
     _SOLVE = _EIGH = _EIGVALSH = _SVD = None
 
 try:  # the floating-point error state that np.errstate(all="ignore") sets, made once
-    from numpy._core._ufunc_config import _extobj_contextvar as _ERROR_STATE
+    from numpy._core._ufunc_config import _extobj_contextvar as _ERROR_STATE  # type: ignore[attr-defined]
 
     with np.errstate(all="ignore"):
         _IGNORE_ALL: Any = _ERROR_STATE.get()
@@ -56,7 +57,7 @@ def einsum(subscripts: str, *operands: np.ndarray) -> np.ndarray:
     return result
 
 
-def quietly(function, *args, **kwargs):
+def quietly(function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
     """``function(*args, **kwargs)`` as under ``np.errstate(all="ignore")``. The
     error state is set through numpy's own context variable, as ``np.errstate``
     does, without building it anew: ``np.errstate`` costs about 2 us a call, as
@@ -71,7 +72,7 @@ def quietly(function, *args, **kwargs):
         _ERROR_STATE.reset(token)
 
 
-def _quietly(gufunc, a, signature):
+def _quietly(gufunc: Any, a: tuple[np.ndarray, ...], signature: str) -> Any:
     """``gufunc(*a, signature=...)`` with floating-point errors ignored (a failed LAPACK
     call fills NaN and raises the invalid flag: the callers check for NaN themselves)."""
     return quietly(gufunc, *a, signature=signature)

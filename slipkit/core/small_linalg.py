@@ -10,12 +10,16 @@ finite (a singular matrix, no convergence: the gufunc then fills NaN), so
 ``np.linalg``'s results and errors (:class:`numpy.linalg.LinAlgError`) are
 kept. ``scipy.linalg.lapack`` would do the same, but importing ``scipy.linalg``
 costs every ``slipkit recognize`` process about 0.15 s. Where a numpy release
-lacks these gufuncs, ``np.linalg`` is called directly.
+lacks these gufuncs, ``np.linalg`` is called directly. Two more fixed costs of
+the same size go likewise: ``quietly`` runs any numpy call under the error state
+of ``np.errstate(all="ignore")`` without building that state each time, and
+``einsum`` is ``np.einsum`` without its Python wrapper.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -30,12 +34,54 @@ try:  # numpy's own LAPACK gufuncs (numpy >= 2.0 names); np.linalg where they ar
 except (ImportError, AttributeError):  # pragma: no cover - numpy 1.x names its SVD gufuncs otherwise
     _SOLVE = _EIGH = _EIGVALSH = _SVD = None
 
+try:  # the floating-point error state that np.errstate(all="ignore") sets, made once
+    from numpy._core._ufunc_config import _extobj_contextvar as _ERROR_STATE  # type: ignore[attr-defined]
+
+    with np.errstate(all="ignore"):
+        _IGNORE_ALL: Any = _ERROR_STATE.get()
+except (ImportError, AttributeError):  # pragma: no cover - a numpy without it: np.errstate each call
+    _ERROR_STATE = None
+
+
+try:  # the C routine that np.einsum calls where it does not optimise (its default)
+    from numpy._core.multiarray import c_einsum as _C_EINSUM
+except ImportError:  # pragma: no cover - numpy 1.x keeps it in numpy.core
+    _C_EINSUM = np.einsum
+
+
+def einsum(subscripts: str, *operands: np.ndarray) -> np.ndarray:
+    """``np.einsum(subscripts, *operands)`` (no ``optimize``): the same C routine,
+    without the dispatch and the Python wrapper around it (1-2 us a call, as much
+    as the sums of products of a hundred samples it serves)."""
+    result: np.ndarray = _C_EINSUM(subscripts, *operands)
+    return result
+
+
+def quietly(function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """``function(*args, **kwargs)`` as under ``np.errstate(all="ignore")``. The
+    error state is set through numpy's own context variable, as ``np.errstate``
+    does, without building it anew: ``np.errstate`` costs about 2 us a call, as
+    much as a 3x3 LAPACK routine or a row check of a thousand samples."""
+    if _ERROR_STATE is None:
+        with np.errstate(all="ignore"):
+            return function(*args, **kwargs)
+    token = _ERROR_STATE.set(_IGNORE_ALL)
+    try:
+        return function(*args, **kwargs)
+    finally:
+        _ERROR_STATE.reset(token)
+
+
+def _quietly(gufunc: Any, a: tuple[np.ndarray, ...], signature: str) -> Any:
+    """``gufunc(*a, signature=...)`` with floating-point errors ignored (a failed LAPACK
+    call fills NaN and raises the invalid flag: the callers check for NaN themselves)."""
+    return quietly(gufunc, *a, signature=signature)
+
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``np.linalg.solve(a, b)`` for one small square ``a`` and vector ``b`` (LU, partial pivoting)."""
     if _SOLVE is not None and b.ndim == 1:
-        with np.errstate(all="ignore"):
-            x: np.ndarray = _SOLVE(a, b, signature="dd->d")
+        x: np.ndarray = _quietly(_SOLVE, (a, b), "dd->d")
         if math.isfinite(sum(x.tolist())):  # NaN where LAPACK failed (floats: ndarray.sum's wrapper costs more)
             return x
     return np.linalg.solve(a, b)
@@ -44,8 +90,7 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def eigh(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.linalg.eigh(a)`` (lower triangle, ascending eigenvalues) for one small symmetric ``a``."""
     if _EIGH is not None:
-        with np.errstate(all="ignore"):
-            values, vectors = _EIGH(a, signature="d->dd")
+        values, vectors = _quietly(_EIGH, (a,), "d->dd")
         if math.isfinite(sum(values.tolist())):
             return values, vectors
     values, vectors = np.linalg.eigh(a)
@@ -56,8 +101,7 @@ def eigvalsh(a: np.ndarray) -> np.ndarray:
     """``np.linalg.eigvalsh(a)`` (lower triangle, ascending) for small symmetric ``a``
     ``(..., k, k)``, a stack of them too."""
     if _EIGVALSH is not None:
-        with np.errstate(all="ignore"):
-            values: np.ndarray = _EIGVALSH(a, signature="d->d")
+        values: np.ndarray = _quietly(_EIGVALSH, (a,), "d->d")
         if math.isfinite(values.sum()):
             return values
     return np.linalg.eigvalsh(a)
@@ -66,8 +110,7 @@ def eigvalsh(a: np.ndarray) -> np.ndarray:
 def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``np.linalg.svd(a)`` (``U``, descending singular values, ``Vt``) for one small ``a``."""
     if _SVD is not None:
-        with np.errstate(all="ignore"):
-            u, s, vt = _SVD(a, signature="d->ddd")
+        u, s, vt = _quietly(_SVD, (a,), "d->ddd")
         if math.isfinite(sum(s.tolist())):
             return u, s, vt
     u, s, vt = np.linalg.svd(a)

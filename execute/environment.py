@@ -47,8 +47,9 @@ The arm's base belongs on the person's side: :attr:`Environment.person_side`
 is the world direction from the object towards the person.
 
 Arms whose gripper is not in their URDF (``robots.arms``: "no mesh") get a
-cylinder for it, from the flange to ``gripper_tip_clearance_m`` short of the
-held point, radius ``gripper_radius_m``.
+stand-in for it (:mod:`robots.grippers`, the rollout's too): a cylinder from the
+flange to ``gripper_tip_clearance_m`` short of the held point, radius
+``gripper_radius_m``, and the fingers.
 """
 
 from __future__ import annotations
@@ -58,6 +59,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from robots.grippers import STAND_IN_RADIUS_M, STAND_IN_TIP_CLEARANCE_M
 from slipkit.core.result import as_result
 from slipkit.core.rotations import perpendicular
 
@@ -79,8 +81,8 @@ class EnvironmentSettings:
     surface_thickness_m: float = 0.05
     gap_m: float = 0.005                 # between a moving part and the fixed one
     clearance_m: float = 0.01            # the planner's safety distance to every obstacle
-    gripper_radius_m: float = 0.04       # modelled gripper (arms without one in the URDF)
-    gripper_tip_clearance_m: float = 0.03
+    gripper_radius_m: float = STAND_IN_RADIUS_M   # modelled gripper (arms without one in the URDF)
+    gripper_tip_clearance_m: float = STAND_IN_TIP_CLEARANCE_M
 
 
 @dataclass

@@ -1,7 +1,8 @@
 """An arm's joint path against the environment's obstacles (coal through a Pinocchio GeometryModel).
 
-One ``GeometryModel`` holds the arm's collision geometries, a cylinder for a
-gripper its URDF lacks (:mod:`execute.environment`), and the obstacles; its
+One ``GeometryModel`` holds the arm's collision geometries, a stand-in for a
+gripper its URDF lacks (:mod:`robots.grippers`: a cylinder and the fingers the
+rollout squeezes with), and the obstacles; its
 collision pairs are every arm geometry against every obstacle, each with the
 settings' ``clearance_m`` as coal's security margin (a pair closer than that
 counts as a contact). Fixed obstacles are placed once (in the arm's base
@@ -15,6 +16,7 @@ import pinocchio as pin
 
 from execute.checked_samples import checked_samples
 from execute.environment import Environment
+from robots.grippers import Fingers, StandInGripper
 
 #: Name of the modelled gripper geometry, for arms whose URDF has none.
 GRIPPER_GEOMETRY = "slipkit_gripper"
@@ -31,14 +33,32 @@ def stand_in_gripper(arm, settings) -> dict | None:
     length, tip = arm.spec.tool_offset_m, settings.gripper_tip_clearance_m
     if arm.spec.gripper_in_urdf or length <= tip:
         return None
-    return {"stand_in": True, "length_m": length, "radius_m": settings.gripper_radius_m, "tip_clearance_m": tip}
+    return StandInGripper(length, settings.gripper_radius_m, tip).to_dict()
+
+
+def stand_in_geometries(gripper: dict, joint: int, joint_T_tool: pin.SE3) -> list:
+    """The stand-in's ``pin.GeometryObject`` s on ``joint``: the cylinder (:data:`GRIPPER_GEOMETRY`)
+    and the fingers with their pads closed on the planner's handle (:class:`robots.grippers.Fingers`,
+    the rollout's own, ``execute.physics.scene``)."""
+    import coal
+
+    from execute.grip import GripSettings
+
+    stand_in = StandInGripper.from_dict(gripper)
+    far, near = stand_in.span_m
+    out = [pin.GeometryObject(GRIPPER_GEOMETRY, joint, joint_T_tool * pin.SE3(np.eye(3), np.array([0.0, 0.0, (far + near) / 2])),
+                              coal.Cylinder(stand_in.radius_m, near - far))]
+    for i, box in enumerate(Fingers().boxes(GripSettings().handle_radius_m)):
+        out.append(pin.GeometryObject(f"{GRIPPER_GEOMETRY}_{box.name}_{i // 2}", joint,
+                                      joint_T_tool * pin.SE3(np.eye(3), np.array(box.centre)),
+                                      coal.Box(*(2 * np.asarray(box.half_size)))))
+    return out
 
 
 class EnvironmentCheck:
     """Contacts between ``arm`` (base at ``world_T_base``) and ``environment``."""
 
     def __init__(self, arm, environment: Environment, world_T_base):
-        import coal
 
         self.arm, self.environment = arm, environment
         settings = environment.settings
@@ -49,11 +69,8 @@ class EnvironmentCheck:
         gripper = stand_in_gripper(arm, settings)
         if gripper is not None:
             tool = model.frames[arm.tool_frame_id]
-            offset, tip = gripper["length_m"], gripper["tip_clearance_m"]
-            centre = pin.SE3(np.eye(3), np.array([0.0, 0.0, -(offset + tip) / 2]))
-            self.geometry_model.addGeometryObject(pin.GeometryObject(
-                GRIPPER_GEOMETRY, tool.parentJoint, tool.placement * centre,
-                coal.Cylinder(gripper["radius_m"], offset - tip)))
+            for geometry in stand_in_geometries(gripper, tool.parentJoint, tool.placement):
+                self.geometry_model.addGeometryObject(geometry)
         arm_count = self.geometry_model.ngeoms
         base_T_world = world_T_base.inverse().homogeneous
         self.obstacle_ids, self.moving = [], []

@@ -72,7 +72,7 @@ def _arm_mjcf(motion, handle: Handle, settings) -> tuple[str, str, str]:
     tool = next((b for b in world.iter("body") if b.get("name") == motion.tool_frame), None)
     if tool is None:
         raise ExecuteError(f"arm mode: no link {motion.tool_frame!r} in {motion.urdf_path}", key="tool.frame")
-    tool.append(ET.fromstring(gripper_body(motion.frame_T_tool, handle, settings, free=False)))
+    tool.append(ET.fromstring(gripper_body(motion.frame_T_tool, handle, settings, free=False, gripper=motion.gripper)))
     T = motion.world_T_base
     body = (f'<body name="arm_base" pos="{_v(T[:3, 3])}" quat="{_quat(T[:3, :3])}">'
             + "".join(ET.tostring(child, encoding="unicode") for child in world) + "</body>")

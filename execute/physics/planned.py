@@ -7,7 +7,8 @@ trajectory names, joints not named at the model's neutral value), the grip
 force (``grip_force_N``, as written: a trajectory edited by hand is tried as
 written), the friction coefficient the plan assumed, and the tool's slip
 axis (``tool_slip_axis``, else the tool frame's x: the handle lies across
-the fingers along it, ``robots.arms``).
+the fingers along it, ``robots.arms``), and the stand-in gripper the plan was
+checked with where the URDF has none (``gripper``, :mod:`robots.grippers`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import numpy as np
 
 from execute.exceptions import ExecuteError
 from execute.pull_cone import turn_about
+from robots.grippers import StandInGripper
 from slipkit.core.validation import check_trajectory
 
 
@@ -41,6 +43,7 @@ class PlannedMotion:
     frame_T_tool: np.ndarray      # (4, 4)
     tool_slip_axis: np.ndarray    # (3,) tool frame: the handle's axis across the fingers
     slip_bounded: bool = False    # slip: the hand turns by the cone's schedule (``metrics.slip.bounded_by_cone``)
+    gripper: StandInGripper | None = None   # the stand-in the plan was checked with (key ``gripper``), if any
 
     @property
     def world_handle_axis(self) -> np.ndarray:
@@ -126,7 +129,8 @@ def planned_motion(trajectory: dict, source: str = "trajectory") -> PlannedMotio
         grip_force_N=np.asarray(trajectory["grip_force_N"], float),
         mu=float(mu) if mu else None, urdf_path=path, tool_frame=trajectory["tool"]["frame"],
         frame_T_tool=_pose(trajectory["tool"]), tool_slip_axis=_slip_axis(trajectory, source),
-        slip_bounded=bool((metrics.get("slip") or {}).get("bounded_by_cone")))
+        slip_bounded=bool((metrics.get("slip") or {}).get("bounded_by_cone")),
+        gripper=StandInGripper.from_dict(trajectory.get("gripper")))
 
 
 def _slip_axis(trajectory: dict, source: str) -> np.ndarray:

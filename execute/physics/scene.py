@@ -17,11 +17,12 @@ and never itself; a block (8) also rests on its surface.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from execute.physics.mechanism import Mechanism, surface_distance
+from robots.grippers import FRANKA_HAND_BOX
 
 HANDLE, ENVIRONMENT, BLOCK = 2, 4, 8
 
@@ -92,13 +93,15 @@ def _post(mechanism: Mechanism, centre: np.ndarray, settings) -> str:
 
 
 def _block(mechanism: Mechanism, handle: Handle, centre: np.ndarray, settings) -> str:
-    """The wiped block: from 2 cm behind the handle (clear of fingers that hold it at 45 deg;
-    the handle stands on a post that nothing touches) to its surface."""
-    near, far = handle.radius_m + 0.02, surface_distance(mechanism)
+    """The wiped block: a slab ``block_thickness_m`` thick on its surface (the handle stands on a
+    post that nothing touches). Thinner than the planner's clearance to the surface, it lies where
+    the plan keeps every part of the robot away from, whichever way the handle points."""
+    far = surface_distance(mechanism)
+    half = settings.block_thickness_m / 2
     R = np.column_stack([*mechanism.plane_axes(), mechanism.axis])
-    pos = centre + mechanism.axis * (near + far) / 2
+    pos = centre + mechanism.axis * (far - half)
     mu = mechanism.friction_loss
-    return (f'<geom name="block" type="box" size="0.08 0.08 {max((far - near) / 2, 0.002):.9g}" '
+    return (f'<geom name="block" type="box" size="0.08 0.08 {half:.9g}" '
             f'pos="{_v(pos)}" quat="{_quat(R)}" friction="{mu:.9g} 0 0" condim="3" priority="2" '
             f'contype="{BLOCK | ENVIRONMENT}" conaffinity="0" rgba=".5 .6 .7 1"/>')
 
@@ -112,34 +115,45 @@ def handle_frame(mechanism: Mechanism) -> np.ndarray:
     return np.column_stack([x, y, np.cross(x, y)])
 
 
-def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool = True) -> str:
-    """The hand at the tool pose (tool frame = body frame) with its two fingers and pads."""
-    px, py, pz = settings.pad_half_size_m
-    reach = handle.radius_m + 0.03
-    pad = (f'type="box" size="{px} {py} {pz}" friction="{handle.mu:.9g} 0 0" condim="3" priority="1" '
-           f'margin="0.001" gap="0.001" '
+def _tool_box(box, attributes: str) -> str:
+    return f'<geom name="{box.name}" type="box" size="{_v(box.half_size)}" pos="{_v(box.centre)}" {attributes}/>'
+
+
+def hand_geom(gripper=None) -> str:
+    """The hand's body (tool frame): the planner's stand-in cylinder where the URDF has no
+    gripper (``gripper``, a :class:`robots.grippers.StandInGripper`), else the Franka Hand's box."""
+    touches = f'contype="0" conaffinity="{ENVIRONMENT}" rgba=".8 .8 .8 1"'
+    if gripper is None:
+        return _tool_box(FRANKA_HAND_BOX, touches)
+    far, near = gripper.span_m
+    return f'<geom name="hand" type="cylinder" fromto="0 0 {far:.9g} 0 0 {near:.9g}" size="{gripper.radius_m:.9g}" {touches}/>'
+
+
+def gripper_body(world_T_tool: np.ndarray, handle: Handle, settings, free: bool = True, gripper=None) -> str:
+    """The hand at the tool pose (tool frame = body frame) with its two fingers and pads
+    (:class:`robots.grippers.Fingers`); ``gripper`` the stand-in the plan was checked with, if any."""
+    fingers = settings.fingers
+    pad = (f'friction="{handle.mu:.9g} 0 0" condim="3" priority="1" margin="0.001" gap="0.001" '
            f'solref="{settings.contact_timeconst_s:.9g} 1" solimp="{_v(settings.pad_solimp)}" '
-           f'contype="0" conaffinity="{HANDLE | ENVIRONMENT}" '
-           f'rgba=".9 .5 .1 1"')
-    fingers = []
+           f'contype="0" conaffinity="{HANDLE | ENVIRONMENT}" rgba=".9 .5 .1 1"')
+    parts = []
     for side, sign in (("left", 1.0), ("right", -1.0)):
-        y = sign * (handle.radius_m + py)
-        fingers.append(
+        pad_box, finger_box = fingers.pad(handle.radius_m, sign), fingers.finger(handle.radius_m, sign)
+        parts.append(
             f'<body name="finger_{side}">'
             f'<joint name="finger_{side}" type="slide" axis="0 {-sign:g} 0" range="-0.03 {handle.radius_m:.9g}" '
             f'limited="true" damping="{settings.finger_damping:.9g}"/>'
-            f'<inertial pos="0 {y:.9g} -0.02" mass="{settings.finger_mass_kg:.9g}" diaginertia="1e-5 1e-5 1e-5"/>'
-            f'<geom name="pad_{side}" pos="0 {y:.9g} 0" {pad}/>'
-            f'<geom name="finger_{side}" type="box" size="{px} 0.006 0.018" pos="0 {y + sign * (py + 0.006):.9g} -0.025" '
-            f'contype="0" conaffinity="{ENVIRONMENT}" rgba=".8 .8 .8 1"/>'
-            f'</body>')
+            f'<inertial pos="0 {pad_box.centre[1]:.9g} -0.02" mass="{settings.finger_mass_kg:.9g}" '
+            f'diaginertia="1e-5 1e-5 1e-5"/>'
+            + _tool_box(replace(pad_box, name=f"pad_{side}"), pad)
+            + _tool_box(replace(finger_box, name=f"finger_{side}"),
+                        f'contype="0" conaffinity="{ENVIRONMENT}" rgba=".8 .8 .8 1"')
+            + '</body>')
     joint = '<freejoint name="hand"/>' if free else ""
     return (f'<body name="hand" pos="{_v(world_T_tool[:3, 3])}" quat="{_quat(world_T_tool[:3, :3])}">{joint}'
             f'<inertial pos="0 0 -0.07" mass="{settings.hand_mass_kg:.9g}" '
             f'diaginertia="{_v([settings.hand_inertia_kgm2] * 3)}"/>'
-            f'<geom name="hand" type="box" size="0.03 {reach + 0.04:.9g} 0.025" pos="0 0 -0.07" '
-            f'contype="0" conaffinity="{ENVIRONMENT}" rgba=".8 .8 .8 1"/>'
-            f'<site name="grasp"/>{"".join(fingers)}</body>')
+            f'{hand_geom(gripper)}<site name="grasp"/>{"".join(parts)}</body>')
 
 
 def gripper_extras(settings, actuators: str = "") -> str:
@@ -153,15 +167,17 @@ def gripper_extras(settings, actuators: str = "") -> str:
             f'{actuators}</actuator>')
 
 
-def scene_xml(mechanism: Mechanism, handle: Handle, world_T_tool0: np.ndarray, settings, arm=None) -> str:
+def scene_xml(mechanism: Mechanism, handle: Handle, world_T_tool0: np.ndarray, settings, arm=None,
+              gripper=None) -> str:
     """MJCF of the scene. Hand mode: the tool starts at ``world_T_tool0`` (4, 4) on the
-    handle, welded to a mocap body. Arm mode: ``arm`` is ``(assets, body, actuators)``,
-    MJCF of the arm with the gripper already on its tool link (:mod:`execute.physics.arm`)."""
+    handle, welded to a mocap body; ``gripper`` the plan's stand-in (:func:`hand_geom`). Arm mode:
+    ``arm`` is ``(assets, body, actuators)``, MJCF of the arm with the gripper already on its tool
+    link (:mod:`execute.physics.arm`)."""
     fixed = "".join(_box(box, np.eye(4), ENVIRONMENT, BLOCK) for box in mechanism.boxes if not box.moving)
     if arm is None:
         assets, actuators = "", ""
         hand = (f'<body name="target" mocap="true" pos="{_v(world_T_tool0[:3, 3])}" '
-                f'quat="{_quat(world_T_tool0[:3, :3])}"/>{gripper_body(world_T_tool0, handle, settings)}')
+                f'quat="{_quat(world_T_tool0[:3, :3])}"/>{gripper_body(world_T_tool0, handle, settings, gripper=gripper)}')
         weld = f'<weld body1="target" body2="hand" solref="{settings.hand_timeconst_s:.9g} 1"/>'
     else:
         assets, hand, actuators = arm

@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from execute.checks.slip_hand import HAND_TURN_TOLERANCE_DEG
+from robots.grippers import Fingers
 
 #: The two ways of moving the hand: a weld to a mocap body, or the whole arm.
 MODES = ("hand", "arm")
@@ -53,11 +54,11 @@ class RolloutSettings:
     handle_half_length_m: float = 0.06
     joint_damping: float = 0.0           # N·m·s/rad or N·s/m on the mechanism's joint
     block_surface_mu: float = 0.5        # block on its surface; press force = load / this
+    block_thickness_m: float = 0.005     # a slab on the surface, within the planner's 1 cm clearance to it
     post_stiffness_N_m: float = 500.0    # the block's handle on a sprung post along the normal
     post_damping_N_s_m: float = 20.0
-    # the gripper
-    # the Franka Hand's rubber fingertip (panda.urdf: a 17.5 x 15.2 x 18.5 mm box), 8 mm thick here
-    pad_half_size_m: tuple = (0.00875, 0.004, 0.00925)  # along the slip axis, finger travel, approach
+    # the gripper: its pads and fingers (robots.grippers: the Franka Hand's rubber fingertips)
+    fingers: Fingers = Fingers()
     finger_mass_kg: float = 0.2          # heavy enough for stiff pad contacts (MuJoCo scales by mass)
     finger_damping: float = 2.0          # N·s/m on the finger slides: no chatter
     hand_mass_kg: float = 0.7            # with hand_timeconst_s: ~1900 N/m translational stiffness

@@ -115,7 +115,8 @@ def rollout(result: dict, trajectory: dict, mode: str = "hand", settings: Rollou
         from execute.physics.scene import Handle, scene_xml
 
         model = mujoco.MjModel.from_xml_string(
-            scene_xml(mechanism, Handle(settings.handle_radius_m, settings.mu), motion.world_T_tool[0], settings))
+            scene_xml(mechanism, Handle(settings.handle_radius_m, settings.mu), motion.world_T_tool[0], settings,
+                      gripper=motion.gripper))
         driver_of = HandDriver
     build_s = time.perf_counter() - started
     times = step_times(motion, settings.timestep_s)

@@ -113,3 +113,111 @@ def test_a_hinge_with_known_damping_follows_its_analytic_response():
     expected = torque / damping * (1 - np.exp(-damping * np.array(times) / inertia))
     assert np.max(np.abs(np.array(speeds) - expected)) < 0.01 * torque / damping
     assert math.isclose(hinge.lever_m, lever)
+
+
+def _gripper_contacts(gripper, probe_half: float, probe_at) -> list[bool]:
+    """For each probe position (tool frame), whether MuJoCo finds the rollout's hand, fingers
+    or pads inside a probe cube of half-size ``probe_half`` there (a penetrating contact)."""
+    import mujoco
+
+    from execute.physics.scene import ENVIRONMENT, gripper_body
+
+    out = []
+    for point in probe_at:
+        xml = (f'<mujoco><worldbody>{gripper_body(np.eye(4), Handle(RADIUS, MU), SETTINGS, gripper=gripper)}'
+               f'<geom name="probe" type="box" size="{probe_half} {probe_half} {probe_half}" '
+               f'pos="{" ".join(map(str, point))}" contype="{ENVIRONMENT}" conaffinity="0"/></worldbody></mujoco>')
+        model = mujoco.MjModel.from_xml_string(xml)
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        probe = model.geom("probe").id
+        out.append(any(probe in (c.geom1, c.geom2) and c.dist < 0 for c in data.contact[:data.ncon]))
+    return out
+
+
+def test_the_rollouts_stand_in_gripper_is_the_one_the_planner_checks():
+    """A UR5 plan is checked against a stand-in gripper (no gripper in its URDF): the rollout must
+    build that gripper, not another. A probe cube swept around the tool: MuJoCo's contact with the
+    rollout's hand and fingers against coal's signed distance to the planner's stand-in geometries
+    (execute.environment_check), at every probe further than 1 mm from touching."""
+    import coal
+    import pinocchio as pin
+
+    from execute.environment_check import stand_in_geometries
+    from robots.grippers import StandInGripper
+
+    gripper = StandInGripper(length_m=0.15)
+    planned = stand_in_geometries(gripper.to_dict(), 0, pin.SE3.Identity())
+    half = 0.005
+    grid = [(x, y, z) for x in (0.0, 0.03) for y in np.arange(-0.1, 0.101, 0.01) for z in np.arange(-0.17, 0.03, 0.01)]
+
+    def distance(point):
+        probe = coal.Transform3s(np.eye(3), np.asarray(point, float))
+        return min(coal.distance(g.geometry, coal.Transform3s(g.placement.rotation, g.placement.translation),
+                                 coal.Box(2 * half, 2 * half, 2 * half), probe, coal.DistanceRequest(),
+                                 coal.DistanceResult()) for g in planned)
+
+    distances = [distance(p) for p in grid]
+    touching = _gripper_contacts(gripper, half, grid)
+    clear_of_boundary = [abs(d) > 1e-3 for d in distances]
+    assert sum(clear_of_boundary) > 0.9 * len(grid)
+    assert {d < 0 for d in distances} == {True, False}                # both sides of the gripper's surface probed
+    disagree = [p for p, d, hit, c in zip(grid, distances, touching, clear_of_boundary) if c and (d < 0) != hit]
+    assert not disagree, f"the rollout's gripper and the planner's differ at {disagree[:5]} (tool frame, m)"
+
+
+def test_the_rollouts_franka_hand_lies_within_the_urdfs_hand_mesh():
+    """Where the URDF has the gripper (the Panda), the planner checks its collision mesh; the rollout's
+    hand box must lie inside that mesh's bounds in the tool frame (panda_hand_tcp), so that a plan
+    the mesh keeps clear is clear in the rollout too."""
+    import itertools
+
+    from robots.arms import load_arm
+    from robots.grippers import FRANKA_HAND_BOX
+
+    arm = load_arm("panda")
+    hand = next(g for g in arm.collision_model.geometryObjects if g.name.startswith("panda_hand"))
+    hand.geometry.computeLocalAABB()
+    box = hand.geometry.aabb_local
+    tool_T_mesh = arm.model.frames[arm.tool_frame_id].placement.inverse() * hand.placement
+    corners = np.array([tool_T_mesh.act(np.array(c)) for c in itertools.product(*zip(box.min_, box.max_))])
+    centre, half = np.asarray(FRANKA_HAND_BOX.centre), np.asarray(FRANKA_HAND_BOX.half_size)
+    assert np.all(centre - half >= corners.min(axis=0) - 1e-9), corners.min(axis=0)
+    assert np.all(centre + half <= corners.max(axis=0) + 1e-9), corners.max(axis=0)
+
+
+@pytest.mark.parametrize("press, pointing", [((1.0, 0, 0), "the handle along the normal"),
+                                             ((0, 0, 1.0), "the handle along the surface")])
+def test_a_wiped_block_keeps_to_where_the_planner_keeps_the_robot_away_from(press, pointing):
+    """The block a wipe's handle stands on is the rollout's own: it must lie within the planner's
+    clearance of the surface (1 cm, execute.environment), where no part of a plan's robot may be,
+    whichever way the handle points. With the handle along the normal, a block starting 2 cm
+    behind the handle reached 3.5 cm along the handle into the UR5's 4 cm stand-in gripper."""
+    import mujoco
+
+    from execute.environment import EnvironmentSettings
+    from execute.physics.mechanism import Box
+    from robots.grippers import StandInGripper
+
+    press = np.asarray(press)
+    point = WORLD_T_TOOL[:3, 3]
+    standoff, thickness = 0.05, 0.05
+    world_T_surface = np.eye(4)
+    world_T_surface[:3, 3] = point + (standoff + thickness / 2) * press
+    size = np.where(press != 0, thickness, 1.0)
+    block = Mechanism("block", "block", press, point, point, np.array([1.0, 0, 0]), None, friction_loss=0.5,
+                      press_force_N=20.0, mass_kg=0.5, boxes=(Box("surface", size, world_T_surface, False),))
+    clearance = EnvironmentSettings().clearance_m
+    for gripper in (None, StandInGripper(length_m=0.15)):
+        model = mujoco.MjModel.from_xml_string(scene_xml(block, Handle(RADIUS, MU), WORLD_T_TOOL, SETTINGS,
+                                                         gripper=gripper))
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        ids = Ids.of(model)
+        touching = [(c.geom1, c.geom2) for c in data.contact[:data.ncon]
+                    if model.geom("block").id in (c.geom1, c.geom2) and ({c.geom1, c.geom2} & ids.gripper)]
+        assert not touching, (pointing, gripper)
+        # the block's face towards the hand lies within the clearance of the surface's face
+        geom = model.geom("block").id
+        near_face = (data.geom_xpos[geom] - point) @ press - model.geom_size[geom][2]
+        assert standoff - clearance < near_face < standoff, pointing

@@ -110,3 +110,26 @@ def test_bad_inputs_are_one_line_errors(toaster):
         rollout(toaster["result"], toaster["rigid"], mode="foot")
     with pytest.raises(SlipkitError, match="urdf"):
         rollout(toaster["result"], {**toaster["rigid"], "urdf": "nowhere/robot.urdf"})
+
+
+def test_a_ur5_drawer_plan_the_planner_calls_clear_starts_clear_and_holds():
+    """The UR5 has no gripper in its URDF: the planner checks a stand-in (robots.grippers) clear of the
+    drawer front by its 1 cm clearance. The rollout builds that same gripper: the plan starts clear of
+    the front and keeps its grasp (it was lost at t = 0 with the Franka Hand's 17 cm box on the UR5,
+    the hand pressed 270 N into the front)."""
+    import slipkit
+
+    n = 501
+    s = np.linspace(0, 1, n)
+    result = {"base": "prismatic", "interaction": "rigid",
+              "parameters": {"direction": (np.array([1.0, 0.0, -1.0]) / math.sqrt(2)).tolist(), "origin": [0.0, 0.0, 0.5]},
+              "demonstration": {"t": np.linspace(0, 5, n).tolist(),
+                                "coordinate": (0.15 * (10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5)).tolist()}}
+    comparison = slipkit.compare(result, slipkit.load_arm("ur5"), strategies=("rigid",))
+    trajectory = comparison.trajectories["rigid"].to_dict()
+    assert trajectory["feasible"], comparison.trajectories["rigid"].failures
+    assert trajectory["gripper"]["stand_in"]
+    answer = rollout(result, trajectory, measure_creep=False)
+    assert answer.figures["environment_force_max_N"] < 1.0
+    assert not answer.figures["grasp_lost"]
+    assert answer.success, answer.reasons

@@ -11,7 +11,9 @@ rolled out (:func:`execute.physics.trial.rollout`, hand mode, the plan's own
 grip force). Printed: the fraction that succeed in physics per strategy and
 arm, every failure with its reasons; the sabotaged plans: each plan with its grip
 x0.2, and each slip plan that turns the handle in the hand (more than 10 deg)
-with its grip x5, which must all fail; the slip plans the planner refuses only
+with its grip x5, which must all fail (a plan that holds at x0.2 is tried below half
+the planner's pull, where no grasp holds, and said how far its pull lies from the
+finger travel: along it the pads' normal forces hold down to N = f / 2); the slip plans the planner refuses only
 because the pull leaves atan(mu) of the finger travel or the hand turns
 (execute.pull_cone), rolled out as well: how many fail in physics, and which
 do not (where the planner is stricter than physics); the grip window measured by
@@ -31,16 +33,23 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import numpy as np  # noqa: E402
 from planning import tasks  # noqa: E402  the planning benchmark's tasks, same order
 
 import slipkit  # noqa: E402
+from execute.grip import GripSettings  # noqa: E402
+from execute.physics.planned import planned_motion  # noqa: E402
 from execute.physics.sweep import sweep_grip, sweep_summary  # noqa: E402
 from execute.physics.trial import rollout  # noqa: E402
 from slipkit.core.errors import SlipkitError  # noqa: E402
 
 
 def sabotage(result, trajectory: dict, mode: str) -> list[dict]:
-    """The plan with its grip x0.2 and (a slip plan turning the handle) x5: whether each failed."""
+    """The plan with its grip x0.2 and (a slip plan turning the handle) x5: whether each failed.
+
+    A plan that holds at x0.2 is tried again below half the planner's pull, ``0.8 f / (2 N)``: along
+    the finger travel the pads' normal forces hold a pull down to ``N = f / 2`` whatever mu
+    (tests/execute/physics/test_scene.py), and below it no grasp can."""
     factors = [0.2]
     hand_turn = abs(trajectory["metrics"].get("hand_turn_deg", 0.0))
     if trajectory["strategy"] == "slip" and result["base"] == "axial" and hand_turn < 10.0:
@@ -49,7 +58,22 @@ def sabotage(result, trajectory: dict, mode: str) -> list[dict]:
     for factor in factors:
         answer = rollout(result, trajectory, mode, grip_scale=factor, measure_creep=False)
         out.append({"factor": factor, "failed": not answer.success, "reasons": answer.reasons})
+    if not out[0]["failed"]:
+        half_pull = 0.8 * GripSettings().load_force_N / 2 / min(trajectory["grip_force_N"])
+        answer = rollout(result, trajectory, mode, grip_scale=half_pull, measure_creep=False)
+        out[0].update(below_half_pull={"factor": half_pull, "failed": not answer.success},
+                      pull_from_travel_deg=pull_from_travel_deg(trajectory))
     return out
+
+
+def pull_from_travel_deg(trajectory: dict) -> float:
+    """The largest angle between the grasp point's path and the finger travel (tool y), deg, where it moves."""
+    motion = planned_motion(trajectory)
+    velocity = np.gradient(motion.world_T_tool[:, :3, 3], motion.t, axis=0)
+    speed = np.linalg.norm(velocity, axis=1)
+    moving = speed > 0.2 * speed.max()
+    along = np.abs(np.einsum("ij,ij->i", velocity, motion.world_T_tool[:, :3, 1]))[moving] / speed[moving]
+    return float(np.degrees(np.arccos(np.clip(along, 0.0, 1.0))).max())
 
 
 #: How a slip plan refused by the pull's cone, or for a hand that turns, says so (execute.checks).
@@ -109,7 +133,11 @@ def summarize(rows, sweeps: int, mode: str = "hand") -> None:
         for r in rows:
             for s in r.get("sabotage", []):
                 if s["factor"] == factor and not s["failed"]:
-                    print(f"  NOT caught: {r['arm']} {r['task']} {r['strategy']}")
+                    below = s.get("below_half_pull")
+                    print(f"  NOT caught: {r['arm']} {r['task']} {r['strategy']}" + (
+                        f" (the pull up to {s['pull_from_travel_deg']:.1f} deg from the finger travel); below half "
+                        f"the pull, x{below['factor']:.3f}: {'fails' if below['failed'] else 'still holds'}"
+                        if below else ""))
     print(f"slip plans refused by the pull's cone (or a turning hand): {len(refused)}; fail in physics: "
           f"{sum(not r['success'] for r in refused)}/{len(refused)}")
     for r in refused:

@@ -221,3 +221,34 @@ def test_a_wiped_block_keeps_to_where_the_planner_keeps_the_robot_away_from(pres
         geom = model.geom("block").id
         near_face = (data.geom_xpos[geom] - point) @ press - model.geom_size[geom][2]
         assert standoff - clearance < near_face < standoff, pointing
+
+
+@pytest.mark.parametrize("grip_share, holds", [(0.6, True), (0.4, False)])
+def test_a_pull_along_the_finger_travel_is_held_by_the_pads_normal_forces_down_to_half_of_it(grip_share, holds):
+    """Along the finger travel the pads' normal forces carry the pull, not their friction: the far pad
+    keeps its contact while N >= f / 2 (statics of the coupled fingers), whatever mu. So a grasp whose
+    pull lies along the finger travel holds at 0.6 f / N, below the friction bound f / (2 mu) = 0.83 f,
+    and loses the far pad at 0.4 f (why a rigid crank plan with the finger travel along the crank's
+    tangent holds at a fifth of its grip: docs/physics.md)."""
+    import mujoco
+
+    from execute.physics.probes import read_contacts
+
+    pull = 10.0
+    model, data, ids = _model(_slide((0, 1, 0)))
+    data.ctrl[0] = grip_share * pull
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    start = data.site_xpos[ids.handle_site] - data.site_xpos[ids.grasp_site]
+    data.qfrc_applied[ids.mechanism_dof] = pull
+    far_pad = []
+    for _ in range(300):
+        mujoco.mj_step(model, data)
+        far_pad.append(read_contacts(model, data, ids, np.array([1.0, 0, 0])).pad_normal_N[1])
+    moved = np.linalg.norm(data.site_xpos[ids.handle_site] - data.site_xpos[ids.grasp_site] - start)
+    assert grip_share * pull < pull / (2 * MU)                        # below the friction-only bound
+    if holds:
+        assert moved < 0.2e-3
+        assert np.mean(far_pad[150:]) == pytest.approx(grip_share * pull - pull / 2, abs=0.5)
+    else:
+        assert moved > 5e-3 and max(far_pad[150:]) == 0.0              # the far pad came off the handle

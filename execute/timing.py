@@ -29,32 +29,13 @@ sharp bend of the joint path between its points), and then with the limits
 tightened by the excess.
 
 The robot starts and ends at rest: at an end where the demonstration is at
-rest already (every joint slower than :data:`REST_SPEED` at the demonstrated
-pace), at the demonstrated pace, ``s' = 1``; elsewhere ``s' = 0``.
-
-At rest in acceleration too (the ramp). Stopping at ``s' = 0`` alone lets the
-last sample interval brake at the full acceleration limit: a joint path that
-still moves at 0.05 rad/s one sample before the end stops within that sample,
-with up to 3 rad/s^2 at the last point. So each end is a ramp of about
-:data:`RAMP_TIME_S`: a start (or stop) from rest with constant jerk ``J`` has,
-at joint travel ``p`` along its path from the end, speed at most
-``v(p) = (J^(1/3) / 2) (6 p)^(2/3)`` (``a = J t``, ``v = J t^2 / 2``,
-``p = J t^3 / 6``), then, once at the acceleration limit,
-``sqrt(v1^2 + 2 a (p - p1))``; and zero acceleration at the end itself. Each
-joint's ``|q' s'|`` is held under ``v(p)`` within ``RAMP_TIME_S`` of demonstrated time of
-each end (a velocity limit of the extra "s" coordinate that varies along the path,
-the bound toppra's ``JointVelocityConstraintVarying`` gives, vectorised: ``_RampedVelocity``),
-so that TOPP-RA slows down for it in time;
-every sample there is a grid point), with ``J`` the jerk
-that reaches the joint's speed near that end (its largest ``|q'|`` within
-``RAMP_TIME_S`` of demonstrated time, ``v``) in ``RAMP_TIME_S``
-(``J = 4 v / T^2``, a triangle of acceleration), at most the acceleration
-limit in :data:`RAMP_TIME_S` / 4, and only within the ramp's own travel (``p <= v T``;
-there ``v(p)`` is 2.6 ``v``): a joint at rest at an end that moves elsewhere is not
-held. The speed thus falls over tens of samples,
-not in the last one, and the first and last samples are written with zero
-velocity and acceleration. A demonstration that starts gently (a minimum-jerk
-one) is below the bound and keeps its timing.
+rest already (every joint slower than :data:`~execute.rest_ramp.REST_SPEED` at
+the demonstrated pace), at the demonstrated pace, ``s' = 1``; elsewhere
+``s' = 0``, in acceleration too: each end is a jerk-limited ramp of about
+:data:`~execute.rest_ramp.RAMP_TIME_S` (:mod:`execute.rest_ramp`; every sample
+there a grid point), so the speed falls over tens of samples, not in the last
+one, and the first and last samples are written with zero velocity and
+acceleration. TOPP-RA itself, on the samples: :mod:`execute.topp_ra`.
 
 Because ``s' = 1 / c`` everywhere (uniform scaling by the smallest ``c`` that
 fits) is one of the timings TOPP-RA chooses from, the result is never longer
@@ -66,25 +47,16 @@ interpolation between samples.
 
 from __future__ import annotations
 
-import functools
-import logging
 from dataclasses import dataclass
 
 import numpy as np
-from toppra import algorithm, constraint  # at import, not in the first plan: about 0.35 s
-from toppra.algorithm.algorithm import ParameterizationAlgorithm
-from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
 
 from execute.exceptions import ExecuteError
+from execute.rest_ramp import RAMP_TIME_S, REST_SPEED, at_rest_ends, ramp_bound
+from execute.topp_ra import augmented_path, squared_path_speed
 
-#: Acceleration bound of the extra "s" coordinate: no bound in practice.
-_UNBOUNDED = 1e9
 #: TOPP-RA runs before falling back to uniform scaling (docstring of retime).
 TIMING_ATTEMPTS = 6
-#: Joint speed (rad/s) below which the demonstration counts as at rest at an end.
-REST_SPEED = 1e-3
-#: Time (s) of the ramp from rest at either end (module docstring).
-RAMP_TIME_S = 0.2
 
 
 @dataclass(frozen=True)
@@ -124,33 +96,6 @@ def _derivatives(t_demo: np.ndarray, Q: np.ndarray):
     return dq, ddq
 
 
-class _SampledPath:
-    """The joint path at its samples with given derivatives, for toppra's constraints.
-
-    toppra evaluates a path only at the grid points, which are samples here;
-    between samples the values are interpolated linearly.
-    """
-
-    def __init__(self, s, Q, dQ, ddQ):
-        self.s, self.values = s, (Q, dQ, ddQ)
-
-    @property
-    def dof(self) -> int:
-        return self.values[0].shape[1]
-
-    @property
-    def path_interval(self) -> np.ndarray:
-        return np.array([self.s[0], self.s[-1]])
-
-    @property
-    def waypoints(self):
-        return self.s, self.values[0]
-
-    def __call__(self, positions, order: int = 0):
-        values = self.values[order]
-        positions = np.atleast_1d(positions)
-        return np.column_stack([np.interp(positions, self.s, column) for column in values.T])
-
 def uniform_scale(dq: np.ndarray, ddq: np.ndarray, velocity_limit, acceleration_limit) -> float:
     """The smallest c >= 1 with |dq|/c <= v and |ddq|/c^2 <= a at every sample."""
     speed = np.max(np.abs(dq) / velocity_limit, initial=0.0)
@@ -158,103 +103,10 @@ def uniform_scale(dq: np.ndarray, ddq: np.ndarray, velocity_limit, acceleration_
     return float(max(1.0, speed, np.sqrt(acceleration)))
 
 
-@functools.lru_cache(maxsize=64)
-def _constraints(velocity_limit: tuple, acceleration_limit: tuple):
-    """toppra's joint constraints on the augmented path, kept: building one formats its limits
-    into a description string, which costs more than a TOPP-RA pass on a coarse grid."""
-    return [constraint.JointVelocityConstraint(np.r_[velocity_limit, 1.0]),
-            constraint.JointAccelerationConstraint(np.r_[acceleration_limit, _UNBOUNDED])]
-
-
-# toppra's warnings only (its own setup_logging adds a new console handler at every call).
-logging.getLogger("toppra").setLevel(logging.WARNING)
-
-
-class _SeidelTOPPRA(algorithm.TOPPRA):
-    """toppra's TOPPRA with the seidel solver wrapper and the constant-acceleration
-    parametrizer, built directly: TOPPRA's own constructor looks its optional solvers up
-    on disk (two ``importlib.util.find_spec``, about 1 ms) every time, which costs as
-    much as a TOPP-RA pass on a door's grid."""
-
-    def __init__(self, constraints, path, gridpoints):
-        ParameterizationAlgorithm.__init__(self, constraints, path, gridpoints=gridpoints,
-                                           parametrizer="ParametrizeConstAccel")
-        self.solver_wrapper = seidelWrapper(self.constraints, self.path, self.gridpoints, solve_lp1d=True)
-
-
-class _RampedVelocity(constraint.LinearConstraint):
-    """toppra's joint velocity constraint ``velocity`` (kept, :func:`_constraints`) with a further
-    bound ``s'^2 <= ramp`` at each grid point (``ramp`` (N,) at the samples ``s``): a velocity
-    limit of the augmented "s" coordinate (whose derivative is 1) that varies along the path,
-    the same bound as toppra's ``JointVelocityConstraintVarying`` gives, without a Python call
-    per grid point."""
-
-    def __init__(self, velocity, s: np.ndarray, ramp: np.ndarray):
-        super().__init__()
-        self.velocity, self.s, self.ramp = velocity, s, ramp
-        self.dof, self._format_string = velocity.dof, velocity._format_string + "    and the ramp\n"
-
-    def compute_constraint_params(self, path, gridpoints):
-        *params, xbound = self.velocity.compute_constraint_params(path, gridpoints)
-        xbound[:, 1] = np.minimum(xbound[:, 1], np.interp(gridpoints, self.s, self.ramp))
-        return (*params, xbound)
-
-
-def _toppra_speed(t_demo, Q, dq, ddq, grid, limits, ends=(0.0, 0.0), ramp=None):
-    """s'^2 at the grid points, or None when TOPP-RA fails (or the ``ends`` speeds
-    (start, end) are not reachable). ``limits``: (velocity, acceleration), (n,) each.
-
-    ``ramp`` (N,): the largest s'^2 at each sample (:func:`ramp_bound`, :class:`_RampedVelocity`).
-    """
-    velocity_limit, acceleration_limit = limits
-    n = len(t_demo)
-    augmented = _SampledPath(t_demo, np.column_stack([Q, t_demo]),
-                             np.column_stack([dq, np.ones(n)]), np.column_stack([ddq, np.zeros(n)]))
-    constraints = _constraints(tuple(velocity_limit), tuple(acceleration_limit))
-    if ramp is not None:
-        constraints = [_RampedVelocity(constraints[0], t_demo, np.clip(ramp, 1e-12, 1.0)), constraints[1]]
-    instance = _SeidelTOPPRA(constraints, augmented, grid)
-    _, sd, _ = instance.compute_parameterization(*ends)
-    if sd is None or not np.all(np.isfinite(sd)):
-        return None
-    return np.minimum(np.square(sd), 1.0)
-
-
 def _at_samples(t_demo, grid, x_grid):
     """s'^2 at every sample (linear in s between grid points) and s'' per sample interval."""
     x = np.maximum(np.interp(t_demo, grid, x_grid), 0.0)
     return x, np.diff(x) / (2 * np.diff(t_demo))  # exact: x is linear in s, slope 2 s''
-
-
-def ramp_speed(travel: np.ndarray, acceleration: np.ndarray, jerk: np.ndarray) -> np.ndarray:
-    """The fastest speed at ``travel`` from rest with jerk at most ``jerk`` and
-    acceleration at most ``acceleration`` (per joint, broadcast): constant jerk
-    until the acceleration limit (``t1 = a / J``), constant acceleration after."""
-    v1, p1 = acceleration**2 / (2 * jerk), acceleration**3 / (6 * jerk**2)
-    jerk_phase = np.cbrt(jerk) / 2 * np.cbrt(6 * travel) ** 2
-    return np.where(travel <= p1, jerk_phase,
-                    np.sqrt(v1**2 + 2 * acceleration * np.maximum(travel - p1, 0.0)))
-
-
-def ramp_bound(t_demo: np.ndarray, Q: np.ndarray, dq: np.ndarray,
-               acceleration: np.ndarray) -> np.ndarray:
-    """(N,) the largest s'^2 at each sample that keeps every joint under the
-    ramp's speed at its travel from either end (module docstring)."""
-    steps = np.abs(np.diff(Q, axis=0))  # travel along the path, not displacement: a joint
-    from_start = np.vstack([np.zeros(Q.shape[1]), np.cumsum(steps, axis=0)])  # may turn back
-    bound = np.full(len(t_demo), np.inf)
-    moving = np.abs(dq) > REST_SPEED
-    for travel, near in ((from_start, t_demo <= RAMP_TIME_S),
-                         (from_start[-1] - from_start, t_demo >= t_demo[-1] - RAMP_TIME_S)):
-        end_speed = np.abs(dq[near]).max(axis=0)
-        jerk = np.clip(4 * end_speed / RAMP_TIME_S**2, 1e-9, 4 * acceleration / RAMP_TIME_S)
-        speed = ramp_speed(travel, acceleration, jerk)
-        # Only within the ramp's own travel (where v(p) is below 2.6 x the end's speed):
-        # a joint at rest at the end that moves elsewhere is not held by it.
-        ramp = moving & (travel <= end_speed * RAMP_TIME_S) & (end_speed > REST_SPEED) & near[:, None]
-        ratio = np.where(ramp, speed / np.where(ramp, np.abs(dq), 1.0), np.inf)
-        bound = np.minimum(bound, np.square(ratio.min(axis=1)))
-    return bound
 
 
 def _times(t_demo, x) -> np.ndarray:
@@ -284,17 +136,6 @@ def _sample_excess(qd, qdd_before, qdd_after, fd_acceleration, velocity_limit,
                                 np.abs(qdd_after) / acceleration_limit]).max(axis=1)
     excess[1:-1] = np.maximum(excess[1:-1], (np.abs(fd_acceleration) / acceleration_limit).max(axis=1))
     return excess
-
-
-def _at_rest_ends(qdd: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """The accelerations with zero at an end reached at rest (s' = 0): the ramp's
-    jerk-limited stop has none there; the constant-s'' interval beside it is the
-    mean over that interval, which its neighbour sample carries."""
-    qdd = qdd.copy()
-    for k in (0, -1):
-        if x[k] == 0.0:
-            qdd[k] = 0.0
-    return qdd
 
 
 def finite_difference_acceleration(t: np.ndarray, Q: np.ndarray) -> np.ndarray:
@@ -333,12 +174,14 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
     ends_width = min(max(2 * grid_stride, int(np.searchsorted(t_demo, RAMP_TIME_S)) + 1), n)
     grid = np.unique(np.r_[np.arange(0, n, grid_stride), np.arange(ends_width),
                            np.arange(n - ends_width, n)])
-    below = margin
+    path = augmented_path(t_demo, Q, dq, ddq)
+    below, ramp_below, ramp = margin, None, None
     for _ in range(TIMING_ATTEMPTS):
-        ramp = ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below))
-        x_grid = _toppra_speed(t_demo, Q, dq, ddq, t_demo[grid],
-                               (velocity_limit * (1 - below), acceleration_limit * (1 - below)), tuple(ends),
-                               ramp=ramp if (ramp < 1.0).any() else None)  # only where it binds
+        if ramp_below != below:  # the ramp's bound changes with the limits only
+            ramp_below, ramp = below, ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below))
+        x_grid = squared_path_speed(path, t_demo[grid],
+                                    (velocity_limit * (1 - below), acceleration_limit * (1 - below)), tuple(ends),
+                                    ramp=ramp if (ramp < 1.0).any() else None)  # only where it binds
         if x_grid is None and any(ends):
             ends = [0.0, 0.0]
             continue
@@ -350,7 +193,7 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
         excess = _sample_excess(qd, qdd_before, qdd_after, finite_difference_acceleration(t, Q),
                                 velocity_limit, acceleration_limit)
         if excess.max() <= 1 + 1e-9:
-            return Timing(t, qd, _at_rest_ends((qdd_before + qdd_after) / 2, x), np.sqrt(x),
+            return Timing(t, qd, at_rest_ends((qdd_before + qdd_after) / 2, x), np.sqrt(x),
                           float(t[-1]), float(t_demo[-1]), uniform_duration, "toppra")
         # Where a limit is exceeded, every sample within a stride becomes a grid
         # point (the coarse grid missed a sharp bend of the joint path there);

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from execute.timing import RAMP_TIME_S, REST_SPEED, ramp_speed, retime, uniform_scale
+from execute.rest_ramp import RAMP_TIME_S, REST_SPEED
+from execute.timing import retime, uniform_scale
 
 
 def _min_jerk(n, duration):
@@ -93,16 +94,6 @@ def test_uniform_scale_closed_form():
     assert uniform_scale(dq / 10, ddq / 100, np.ones(2), np.full(2, 4.0)) == 1.0
 
 
-def test_ramp_speed_is_constant_jerk_then_constant_acceleration():
-    # Integrate a = min(J t, a_max) from rest and compare speed at equal travel.
-    jerk, a_max, dt = 50.0, 5.0, 1e-5
-    t = np.arange(0, 0.5, dt)
-    acceleration = np.minimum(jerk * t, a_max)
-    speed = np.cumsum(acceleration) * dt
-    travel = np.cumsum(speed) * dt
-    assert ramp_speed(travel[::1000], a_max, jerk) == pytest.approx(speed[::1000], rel=2e-3, abs=1e-6)
-
-
 def test_a_path_still_moving_at_its_ends_comes_to_rest_over_a_ramp():
     # The issue's case: the joint path moves at 0.05 rad/s at the demonstrated pace up to
     # its last sample. Braking within the last sample asked 2.5 rad/s^2 there.
@@ -121,55 +112,3 @@ def test_a_path_still_moving_at_its_ends_comes_to_rest_over_a_ramp():
     assert np.max(np.abs(accel)) < 1.0
     # The time a ramp costs: under RAMP_TIME_S at each end.
     assert 5.0 < timing.duration_s < 5.0 + 2 * RAMP_TIME_S
-
-
-def test_ramped_velocity_bound_is_toppras_varying_limit_of_the_s_coordinate():
-    """The ramp as one vectorised bound gives what toppra's JointVelocityConstraintVarying
-    (a velocity limit of the augmented "s" coordinate varying along the path) gives."""
-    from toppra import constraint
-
-    from execute.timing import _constraints, _RampedVelocity, _SampledPath
-
-    rng = np.random.default_rng(3)
-    s = np.linspace(0.0, 2.0, 41)
-    Q = np.cumsum(rng.normal(0, 0.05, (41, 3)), axis=0)
-    dq, ddq = np.gradient(Q, s, axis=0), np.zeros_like(Q)
-    path = _SampledPath(s, np.column_stack([Q, s]), np.column_stack([dq, np.ones(41)]),
-                        np.column_stack([ddq, np.zeros(41)]))
-    velocity = np.array([0.4, 0.5, 0.6])
-    ramp = np.clip(rng.uniform(0.0, 1.5, 41), 1e-12, 1.0)
-    limits = np.column_stack([-np.r_[velocity, 1.0], np.r_[velocity, 1.0]])
-
-    def varying(at):
-        out = limits.copy()
-        out[-1] = np.array([-1.0, 1.0]) * np.interp(at, s, np.sqrt(ramp))
-        return out
-
-    grid = s[::2]
-    expected = constraint.JointVelocityConstraintVarying(varying).compute_constraint_params(path, grid)[-1]
-    ours = _RampedVelocity(_constraints(tuple(velocity), (1.0, 1.0, 1.0))[0], s, ramp)
-    got = ours.compute_constraint_params(path, grid)[-1]
-    # toppra's varying limit passes through single precision (~1e-7); ours stays in double.
-    np.testing.assert_allclose(got, expected, rtol=1e-6, atol=1e-12)
-    assert (got[:, 1] < 1.0).any()  # the ramp binds somewhere, the joints elsewhere
-
-
-def test_seidel_toppra_built_directly_is_toppras_own():
-    """_SeidelTOPPRA (the solver wrapper built without toppra's look-up of optional
-    solvers) gives the same path speeds as toppra's TOPPRA with solver_wrapper="seidel"."""
-    from toppra import algorithm
-
-    from execute.timing import _constraints, _SampledPath, _SeidelTOPPRA
-
-    s = np.linspace(0.0, 1.0, 51)
-    Q = np.column_stack([np.sin(3 * s), s**2, np.cos(2 * s)])
-    dq = np.column_stack([3 * np.cos(3 * s), 2 * s, -2 * np.sin(2 * s)])
-    ddq = np.column_stack([-9 * np.sin(3 * s), 2 * np.ones_like(s), -4 * np.cos(2 * s)])
-    ones, zeros = np.ones((51, 1)), np.zeros((51, 1))  # and the augmented "s" coordinate
-    path = _SampledPath(s, np.hstack([Q, s[:, None]]), np.hstack([dq, ones]), np.hstack([ddq, zeros]))
-    constraints = _constraints((1.0, 1.5, 2.0), (2.0, 3.0, 4.0))
-    theirs = algorithm.TOPPRA(constraints, path, gridpoints=s, parametrizer="ParametrizeConstAccel",
-                              solver_wrapper="seidel").compute_parameterization(0.0, 0.0)[1]
-    ours = _SeidelTOPPRA(constraints, path, s).compute_parameterization(0.0, 0.0)[1]
-    np.testing.assert_array_equal(ours, theirs)
-    assert ours[0] == 0.0 and ours.max() > 0.1

@@ -175,13 +175,14 @@ def retime(t_demo: np.ndarray, Q: np.ndarray, velocity_limit: np.ndarray,
     grid = np.unique(np.r_[np.arange(0, n, grid_stride), np.arange(ends_width),
                            np.arange(n - ends_width, n)])
     path = augmented_path(t_demo, Q, dq, ddq)
-    below, ramp_below, ramp = margin, None, None
+    below, ramp_below, ramp, found = margin, None, None, None
     for _ in range(TIMING_ATTEMPTS):
         if ramp_below != below:  # the ramp's bound changes with the limits only
-            ramp_below, ramp = below, ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below))
-        x_grid = squared_path_speed(path, t_demo[grid],
-                                    (velocity_limit * (1 - below), acceleration_limit * (1 - below)), tuple(ends),
-                                    ramp=ramp if (ramp < 1.0).any() else None)  # only where it binds
+            ramp_below, ramp, found = below, ramp_bound(t_demo, Q, dq, acceleration_limit * (1 - below)), None
+        x_grid, found = squared_path_speed(path, t_demo[grid],
+                                           (velocity_limit * (1 - below), acceleration_limit * (1 - below)),
+                                           tuple(ends), ramp=ramp if (ramp < 1.0).any() else None,  # where it binds
+                                           previous=found)  # a refined grid starts from what was found
         if x_grid is None and any(ends):
             ends = [0.0, 0.0]
             continue

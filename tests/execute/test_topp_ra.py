@@ -47,6 +47,51 @@ def test_path_speeds_are_toppras_own_to_the_bit(seed, ends):
         assert ours[0] == ends[0] and ours.max() > 0.05
 
 
+class _CountingSolver:
+    """A seidel wrapper that counts its LPs."""
+
+    def __init__(self, wrapper):
+        self.wrapper, self.lps = wrapper, 0
+
+    def solve_stagewise_optim(self, *args):
+        self.lps += 1
+        return self.wrapper.solve_stagewise_optim(*args)
+
+    def get_deltas(self):
+        return self.wrapper.get_deltas()
+
+
+def _solve(constraints, path, grid, ends, previous=None):
+    solver = SeidelTOPPRA(constraints, path, grid)
+    solver.solver_wrapper = _CountingSolver(solver.solver_wrapper)
+    return solver.path_speeds(*ends, previous=previous), solver
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_a_refined_grid_started_from_the_previous_solve_is_a_whole_solve(seed):
+    """Refining a grid where the previous solve's samples exceeded a limit (as retime does)
+    and starting from what that solve found gives the whole solve's speeds (to rounding:
+    the solver's warm start after a degenerate LP), with fewer LPs: the stages before and
+    after the refined stretch are not solved again."""
+    s, path = _random_path(seed, samples=301)
+    rng = np.random.default_rng(200 + seed)
+    constraints = joint_constraints(tuple(rng.uniform(0.15, 0.4, 3)), tuple(rng.uniform(0.3, 2.0, 3)))
+    ends = (0.0, 0.0)
+    coarse = np.arange(0, 301, 6)
+    refined = coarse
+    for _ in range(3):  # three refinements in turn, each starting from the last
+        first, previous = _solve(constraints, path, s[refined], ends)
+        assert first is not None and np.mean(first < 0.999) >= 0.1  # slower than demonstrated in places
+        centre = rng.integers(20, 280)
+        refined = np.union1d(refined, np.arange(centre - 12, centre + 13))
+        whole, whole_solver = _solve(constraints, path, s[refined], ends)
+        reused, reused_solver = _solve(constraints, path, s[refined], ends, previous.reachability)
+        np.testing.assert_allclose(reused, whole, rtol=1e-13, atol=1e-15)
+        np.testing.assert_allclose(reused_solver.reachability.upper, whole_solver.reachability.upper,
+                                   rtol=1e-13, atol=1e-15)
+        assert reused_solver.solver_wrapper.lps < whole_solver.solver_wrapper.lps
+
+
 def test_a_start_speed_out_of_reach_fails_as_toppra_fails():
     # Demonstrated 10x faster than the velocity limit allows: starting at s' = 1 is not controllable.
     s = np.linspace(0.0, 1.0, 51)
@@ -55,7 +100,7 @@ def test_a_start_speed_out_of_reach_fails_as_toppra_fails():
     constraints = joint_constraints((0.5,), (2.0,))
     assert _toppras_own(constraints, path, s, (1.0, 0.0)) is None
     assert SeidelTOPPRA(constraints, path, s).path_speeds(1.0, 0.0) is None
-    assert squared_path_speed(path, s, (np.array([0.5]), np.array([2.0])), (1.0, 0.0)) is None
+    assert squared_path_speed(path, s, (np.array([0.5]), np.array([2.0])), (1.0, 0.0)) == (None, None)
 
 
 def test_a_straight_joint_path_is_timed_bang_bang():
@@ -67,7 +112,7 @@ def test_a_straight_joint_path_is_timed_bang_bang():
     s = np.linspace(0.0, demonstrated, 1001)
     Q = (c * s)[:, None]
     path = augmented_path(s, Q, np.full_like(Q, c), np.zeros_like(Q))
-    x = squared_path_speed(path, s, (np.array([v]), np.array([a])))
+    x, _ = squared_path_speed(path, s, (np.array([v]), np.array([a])))
     expected = np.minimum.reduce([2 * a / c * s, np.full_like(s, (v / c) ** 2), 2 * a / c * (s[-1] - s)])
     np.testing.assert_allclose(x, expected, rtol=0, atol=1e-3 * (v / c) ** 2)
     sd = np.sqrt(x)

@@ -196,7 +196,7 @@ class SeidelTOPPRA(algorithm.TOPPRA):
         same_start, same_end = shared if shared is not None else (0, 0)
         rejoin, offset = stages + 1 - same_end, len(previous.xs) - (stages + 1) if previous is not None else 0
         while i + 1 < same_start and lower[i + 1] == previous.lower[i + 1] and upper[i + 1] == previous.upper[i + 1]:
-            xs[i + 1] = previous.xs[i + 1]  # the previous solve's first stages
+            xs[i:i + 2] = previous.xs[i:i + 2]  # the previous solve's first stages (with its retries)
             i += 1
         if 0 < i < stages:  # the warm start the whole pass leaves at this stage
             solve(i - 1, None, objectives[i - 1], xs[i - 1], xs[i - 1], lower[i], upper[i])

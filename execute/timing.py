@@ -25,8 +25,9 @@ difference of the samples at their new times (what a controller that
 differentiates the samples sees; where the path's pace changes fast the two
 differ by a few percent). Should either exceed a limit, the timing is redone
 with every sample near the excess a grid point (a coarse grid can miss a
-sharp bend of the joint path between its points), and then with the limits
-tightened by the excess.
+sharp bend of the joint path between its points), starting from what the
+previous solve found (:meth:`execute.topp_ra.SeidelTOPPRA.path_speeds`), and
+then with the limits tightened by the excess.
 
 The robot starts and ends at rest: at an end where the demonstration is at
 rest already (every joint slower than :data:`~execute.rest_ramp.REST_SPEED` at

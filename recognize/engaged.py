@@ -36,10 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize import base_tests, fitting
+from recognize import base_tests, fitting, order_statistics
 from recognize.column_statistics import column_percentiles
 from recognize.exceptions import RecognizeError
-from recognize.robust import percentile, robust_scale
+from recognize.robust import robust_scale
 from slipkit.core.rotations import row_norms
 
 METHODS = ("grip", "motion", "given", "whole")
@@ -99,7 +99,7 @@ def from_grip(t: np.ndarray, grip_force_N: np.ndarray, grip_noise_N: float, sett
     valid = np.isfinite(grip_force_N)
     if valid.sum() < 10:
         return None
-    typical = float(percentile(grip_force_N[valid], 75))
+    typical = order_statistics.percentile(grip_force_N[valid], 75)
     level = max(settings.engaged_grip_fraction * typical, settings.engaged_grip_sigmas * grip_noise_N,
                 settings.engaged_min_grip_N)
     run = longest_run(t, valid & (grip_force_N > level), settings.engaged_gap_s)
@@ -177,7 +177,7 @@ def _stroke_end(t, r, valid, order, trimmed, settings):
     if rows.size < 4:
         return None
     step = np.linalg.norm(np.diff(r[rows], axis=0), axis=1) / np.abs(np.diff(t[rows]))
-    slow = np.concatenate([step < settings.engaged_pause_fraction * percentile(step, 90), [False]])
+    slow = np.concatenate([step < settings.engaged_pause_fraction * order_statistics.percentile(step, 90), [False]])
     travel = np.linalg.norm(r[rows] - r[rows[0]], axis=1)
     moved = False
     for k in range(1, rows.size):
@@ -190,7 +190,7 @@ def _stroke_end(t, r, valid, order, trimmed, settings):
             if abs(t[rows[min(k + length, rows.size - 1)]] - t[rows[k]]) >= settings.engaged_pause_min_s:
                 # The stroke's own deceleration ends where the hand is stiller still.
                 stiller = np.flatnonzero(step[k:k + length] < 0.5 * settings.engaged_pause_fraction
-                                         * percentile(step, 90))
+                                         * order_statistics.percentile(step, 90))
                 k += int(stiller[0]) if stiller.size else 0
                 # An approach is followed by more motion than itself; a small door's
                 # whole swing ending in the final rest is not an approach.

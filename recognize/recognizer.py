@@ -15,6 +15,7 @@ friction, and combine. It returns a ``Recognition`` holding the result (a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -81,8 +82,9 @@ def _rigid_axial(arc, poses, weights, noise, levels, settings, pivot=None):
 def _another_hinge(hinge, arc, settings) -> bool:
     """Whether ``hinge`` turns about another centre than the base's ``arc``
     (farther than ``rigid_centre_tolerance_fraction`` of its radius)."""
-    offset = float(np.linalg.norm(hinge.center - arc.center))
-    return offset > settings.rigid_centre_tolerance_fraction * arc.radius
+    apart = hinge.center - arc.center
+    # (np.linalg.norm of a vector is this square root, behind a wrapper that costs more)
+    return math.sqrt(float(apart @ apart)) > settings.rigid_centre_tolerance_fraction * arc.radius
 
 
 def _fit_bases(samples, noise, settings):
@@ -127,25 +129,28 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
     return models
 
 
-def _count(values, level):
-    """(exceedances, samples evaluated) of one residual channel."""
-    # NaN (not evaluated) compares False, so no sample is picked first.
-    return int(np.count_nonzero(values > level)), int(np.count_nonzero(np.isfinite(values)))
+def _exceedances(channels, level) -> list:
+    """How many samples of each of the equally long residual ``channels`` exceed
+    ``level`` (NaN, not evaluated, compares False): one comparison for them all."""
+    return np.count_nonzero(np.array(channels) > level, axis=1).tolist()
+
+
+def _counts(channels, level):
+    """(exceedances, samples evaluated) of each residual channel, as two lists."""
+    stacked = np.array(channels)
+    return np.count_nonzero(stacked > level, axis=1).tolist(), np.count_nonzero(np.isfinite(stacked), axis=1).tolist()
 
 
 def _base_counts(residuals, samples, levels):
     """Exceedances of E_r and E_f per base model (the paper's base criterion)."""
-    counts = {}
+    free = [residuals[f"{b}/free"] for b in BASES]
+    above_r = _exceedances([res["position"] for res in free], levels.position_m)
+    above_f = [0] * len(BASES)
     if samples.force is not None:
         limit = np.maximum(levels.force_ratio * row_norms(samples.force), levels.force_N or 0.0)
-    for b in BASES:
-        res = residuals[f"{b}/free"]
-        entry = {"position": _count(res["position"], levels.position_m)[0], "force": 0}
-        if samples.force is not None:
-            entry["force"] = int(np.count_nonzero(res["force_N"] > limit))  # NaN: not evaluated, never above
-        entry["total"] = entry["position"] + entry["force"]
-        counts[b] = entry
-    return counts
+        above_f = _exceedances([res["force_N"] for res in free], limit)
+    return {b: {"position": above_r[k], "force": above_f[k], "total": above_r[k] + above_f[k]}
+            for k, b in enumerate(BASES)}
 
 
 def _interaction_counts(residuals, models, base, levels, settings):
@@ -154,19 +159,21 @@ def _interaction_counts(residuals, models, base, levels, settings):
     tongs right only by moving the grasp point off the path does not fit.
     A rigid axial model about another hinge than the base's (see
     ``_rigid_axial``) misses every pose."""
+    res = [residuals[f"{base}/{m}"] for m in INTERACTIONS]
+    above_r, n_r = _counts([entry["position"] for entry in res], levels.position_m)
+    above_q, n_q = _counts([entry["orientation"] for entry in res], levels.orientation_rad)
+    if levels.moment_Nm is not None:
+        above_n, n_n = _counts([entry["moment"] for entry in res], levels.moment_Nm)
     counts = {}
-    for m in INTERACTIONS:
-        res = residuals[f"{base}/{m}"]
-        above_r, n_r = _count(res["position"], levels.position_m)
-        above_q, n_q = _count(res["orientation"], levels.orientation_rad)
+    for k, m in enumerate(INTERACTIONS):
         part, own = models[f"{base}/{m}"].base_part, models[f"{base}/free"].base_part
         if part is not own and _another_hinge(part, own, settings):
-            above_r = n_r
-        entry = {"position": above_r, "orientation": above_q, "moment": 0}
-        total = selection.excess(above_r, n_r, settings) + selection.excess(above_q, n_q, settings)
+            above_r[k] = n_r[k]
+        entry = {"position": above_r[k], "orientation": above_q[k], "moment": 0}
+        total = selection.excess(above_r[k], n_r[k], settings) + selection.excess(above_q[k], n_q[k], settings)
         if levels.moment_Nm is not None:
-            entry["moment"], n_n = _count(res["moment"], levels.moment_Nm)
-            total += selection.excess(entry["moment"], n_n, settings)
+            entry["moment"] = above_n[k]
+            total += selection.excess(above_n[k], n_n[k], settings)
         entry["total"] = total
         counts[m] = entry
     return counts
@@ -197,7 +204,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     levels = ErrorLevels.from_noise(noise, extent, turn_rad, settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
-    raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
+    in_part = part.rows(recording.t)  # (the raw samples' own times)
+    raw_rows = in_part & raw.has_position & ~glitches
     hand = turning.hand(samples, parts["axial"], noise, levels, settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
                                  base_weights, (noise.position_m, raw_noise.position_m), extent, settings, hand)
@@ -219,7 +227,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     base_counts = _base_counts(residuals, samples, levels)
     mu_k = recording.mu_k
     if mu_k is not None:
-        mu_k = np.where(part.rows(recording.t), mu_k, np.nan)
+        mu_k = np.where(in_part, mu_k, np.nan)
     interaction = counts = p_residual = p_friction = p_turn = probabilities = None
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments

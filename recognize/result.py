@@ -13,12 +13,13 @@ import numpy as np
 
 from recognize.models import BASES, INTERACTIONS, MODEL_KEYS, RigidAxial, SlipAxis
 from recognize.models.orientation_parts import FixedOrientation
+from recognize.order_statistics import percentiles
 from recognize.quaternions import quaternions_from_matrices
-from recognize.robust import median, percentile
+from recognize.robust import median
 from slipkit.core.constraints import CONSTRAINTS
 from slipkit.core.demonstration import Demonstration
 from slipkit.core.result import Result
-from slipkit.core.rotations import unwrapped
+from slipkit.core.rotations import ones_vector, unwrapped
 
 EVIDENCE_CHANNELS = ("position", "orientation", "force", "moment", "pads")
 
@@ -57,19 +58,22 @@ def _rms_rows(rows: np.ndarray) -> list:
     """Root mean square of the finite entries of each row of ``rows`` ``(M, N)``
     (None for a row without any), all rows at once."""
     finite = np.isfinite(rows)
-    squares = np.where(finite, rows, 0.0) ** 2 @ np.ones(rows.shape[1])
-    counts = finite @ np.ones(rows.shape[1])
-    return [float(np.sqrt(total / count)) if count else None for total, count in zip(squares, counts)]
+    ones = ones_vector(rows.shape[1])
+    squares = np.square(np.where(finite, rows, 0.0)) @ ones
+    counts = finite @ ones
+    rms = np.sqrt(squares / np.maximum(counts, 1.0)).tolist()  # (the same division and root as one by one)
+    return [value if count else None for value, count in zip(rms, counts.tolist())]
 
 
 def _fits(models, residuals, iterations):
     keys = [key for key in MODEL_KEYS if key in models]
-    rms = {channel: _rms_rows(np.stack([residuals[key][channel] for key in keys])) for channel in ("position", "orientation")}
+    # Both channels of every model as the rows of one array.
+    rms = _rms_rows(np.array([residuals[key][channel] for channel in ("position", "orientation") for key in keys]))
     fits, known = {}, {}
     for k, key in enumerate(keys):
         fits[key] = {"parameters": _model_parameters(models[key], known),
-                     "rms_position_m": rms["position"][k],
-                     "rms_orientation_rad": rms["orientation"][k],
+                     "rms_position_m": rms[k],
+                     "rms_orientation_rad": rms[len(keys) + k],
                      "iterations": int(iterations[key])}
     return fits
 
@@ -92,7 +96,7 @@ def _friction(recording, mu_k):
         return None
     valid = mu_k[np.isfinite(mu_k)]
     grip = recording.grip_force[np.isfinite(recording.grip_force)]
-    q25, q50, q75 = percentile(valid, [25.0, 50.0, 75.0])  # one partition for the three
+    q25, q50, q75 = percentiles(valid, (25.0, 50.0, 75.0))  # one sort for the three
     mean = float(valid.sum()) / valid.size  # np.mean and np.std, without their wrappers' cost
     spread = valid - mean
     return {"mu_k_median": float(q50), "mu_k_mean": mean,

@@ -30,7 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from recognize.robust import median, percentile
+from recognize.order_statistics import percentile, percentiles
+from recognize.robust import median
 from recognize.selection import blurred_uniform
 from slipkit.core.rotations import orthonormal_frame, rotate_rows, rotations_about_axis, unwrapped
 
@@ -66,7 +67,8 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     lags = step * np.arange(-reach, reach + 1)
     # Rows that every lag can use, so that all lags are judged on the same samples.
     common = (t >= t[0] + lags[-1]) & (t <= t[-1] + lags[0])
-    door_turn = float(np.subtract(*percentile(theta, [98, 2])))
+    low, high = percentiles(theta, (2, 98))
+    door_turn = high - low
     if common.sum() < 10:
         return {"lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": raw,
                 "door_turn_rad": door_turn}

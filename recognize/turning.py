@@ -17,7 +17,8 @@ import numpy as np
 
 from recognize import fitting, tracker
 from recognize.noise import ErrorLevels
-from recognize.robust import median, percentile
+from recognize.order_statistics import percentile
+from recognize.robust import median
 from slipkit.core.rotations import angle_between, chordal_mean, rotate_rows, unwrapped
 
 # A door from pose may leave the grasp point this many times the squared distance

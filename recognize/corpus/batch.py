@@ -16,23 +16,32 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from recognize.corpus.pool import check_workers, pool_answers
 from recognize.exceptions import RecognizeError
-from recognize.readers.rosbag import BagTopics, is_bag, read_bag
 from recognize.settings import Settings
 from slipkit.core.errors import SlipkitError
 from slipkit.core.files import write_json_atomically
+
+if TYPE_CHECKING:
+    from recognize.readers.rosbag import BagTopics
 
 
 def read_source(path, tongs=None, topics: BagTopics | None = None):
     """A :class:`~recognize.readers.recording.Recording` from a CSV file or a ROS bag (by its name)."""
     from recognize.readers.recording import read_recording
 
-    if is_bag(path):
-        if topics is None:
-            raise RecognizeError(f"{path}: a ROS bag needs --pose-topic (and the wrench topics it has)", file=str(path), key="--pose-topic")
-        return read_bag(path, topics, tongs)
+    # The bag reader only for what may be a bag (``rosbag.is_bag``): a batch of CSV files does
+    # not pay for importing it in every process.
+    if Path(path).suffix.lower() != ".csv" or Path(path).is_dir():
+        from recognize.readers.rosbag import is_bag, read_bag
+
+        if is_bag(path):
+            if topics is None:
+                raise RecognizeError(f"{path}: a ROS bag needs --pose-topic (and the wrench topics it has)",
+                                     file=str(path), key="--pose-topic")
+            return read_bag(path, topics, tongs)
     return read_recording(path, tongs)
 
 

@@ -133,8 +133,10 @@ class Recording:
             "moment": self.moment,
             "pads": self.grip_force,
         }
+        # The first row settles it for most recordings (a scan of every row only where it is missing).
         return tuple(
-            kind for kind, values in arrays.items() if values is not None and np.isfinite(values).any()
+            kind for kind, values in arrays.items()
+            if values is not None and len(values) and (np.isfinite(values[0]).any() or np.isfinite(values).any())
         )
 
 

@@ -66,14 +66,14 @@ def add_bag_arguments(parser) -> None:
 def bag_topics(args):
     """The ``recognize.readers.rosbag.BagTopics`` the flags name; None without --pose-topic (a wrench
     flag alone is an error)."""
-    from recognize.readers.rosbag import BagTopics
-
     if args.pose_topic is None:
         given = [flag for flag, value in (("--pose-frame", args.pose_frame), ("--left-wrench", args.left_wrench),
                                           ("--right-wrench", args.right_wrench), ("--wrench", args.wrench)) if value]
         if given:
             raise RecognizeError(f"{given[0]} needs --pose-topic")
         return None
+    from recognize.readers.rosbag import BagTopics  # (a bag's reader only for bags)
+
     return BagTopics(args.pose_topic, args.pose_frame, args.left_wrench, args.right_wrench, args.wrench)
 
 

@@ -100,6 +100,8 @@ def unwrapped(angles: np.ndarray) -> np.ndarray:
     if angles.size < 2:
         return result
     steps = angles[1:] - angles[:-1]
+    if float(np.abs(steps).max()) < np.pi:  # no step to unwrap (a path sampled finely): nothing is added
+        return result
     wrapped = np.mod(steps + np.pi, 2.0 * np.pi) - np.pi
     wrapped[(wrapped == -np.pi) & (steps > 0)] = np.pi
     correction = wrapped - steps

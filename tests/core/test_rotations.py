@@ -184,3 +184,8 @@ def test_unwrapped_is_numpys_unwrap():
     angles[[10, 11]] = [np.pi, -np.pi]  # a step of exactly -2π: numpy's tie rule
     np.testing.assert_array_equal(unwrapped(angles), np.unwrap(angles))
     np.testing.assert_array_equal(unwrapped(angles[:1]), angles[:1])
+    fine = np.angle(np.exp(1j * np.cumsum(rng.normal(scale=0.3, size=500))))  # every step below π but the wraps
+    np.testing.assert_array_equal(unwrapped(fine), np.unwrap(fine))
+    smooth = np.cumsum(rng.normal(scale=0.3, size=500))  # nothing to unwrap: the angles themselves
+    np.testing.assert_array_equal(unwrapped(smooth), np.unwrap(smooth))
+    assert not np.shares_memory(unwrapped(smooth), smooth)

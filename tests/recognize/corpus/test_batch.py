@@ -4,6 +4,8 @@ exactly what one worker gives; bad files get their error line and the others go 
 import io
 import json
 import re
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -112,6 +114,23 @@ def test_bag_without_pose_topic_is_its_own_error_line(corpus, capsys):
     assert status == 2 and "base" in lines[0]
     assert lines[1] == {"file": corpus[6], "error": f"{corpus[6]}: a ROS bag needs --pose-topic "
                                                     "(and the wrench topics it has)"}
+
+
+def _rosbag_reader_loaded(argv) -> tuple[bool, str]:
+    """Whether ``slipkit recognize ARGV`` run in a fresh process imports the bag reader, and what it printed."""
+    code = ("import sys\nfrom slipkit.cli import main\nmain(sys.argv[1:])\n"
+            "print('rosbag', 'recognize.readers.rosbag' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code, "recognize", "--json", *argv], capture_output=True, text=True,
+                         check=True).stdout
+    return out.splitlines()[-1] == "rosbag True", out
+
+
+def test_a_batch_of_csv_files_does_not_import_the_bag_reader(corpus):
+    csv_files = [path for path in corpus if path.endswith(".csv")]
+    loaded, out = _rosbag_reader_loaded(csv_files[:2])
+    assert not loaded and out.count('"base"') == 2
+    loaded, out = _rosbag_reader_loaded([csv_files[0], corpus[6], *BAG_FLAGS])  # a bag among them: read as a bag
+    assert loaded and out.count('"base"') == 2
 
 
 def test_dask_cluster_answers_like_local(corpus, capsys):

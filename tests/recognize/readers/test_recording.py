@@ -265,6 +265,22 @@ def test_net_wrench_columns(tmp_path):
     assert recording.evidence_available == ("position", "orientation", "force", "moment")
 
 
+def test_evidence_available_whatever_row_holds_it(tmp_path):
+    """A channel counts when any row has it: the first row missing it, or every row."""
+    columns, _ = pose_columns(15, seed=11)
+    rng = np.random.default_rng(12)
+    net = rng.normal(size=(15, 6))
+    net[:3, :3] = np.nan  # the force only from the fourth row on
+    net[:, 3:] = np.nan  # no moment at all
+    columns |= dict(zip(("fx", "fy", "fz", "mx", "my", "mz"), net.T))
+    recording = read_recording(write_csv(tmp_path / "late.csv", columns))
+    assert recording.evidence_available == ("position", "orientation", "force")
+    arrays = {"position": recording.position, "orientation": recording.quaternion, "force": recording.force,
+              "moment": recording.moment}
+    assert recording.evidence_available == tuple(kind for kind, values in arrays.items()
+                                                 if np.isfinite(values).any())
+
+
 def test_pads_win_over_net_wrench_columns(tmp_path):
     columns, truth = physical_pad_recording(n=20, seed=13)
     columns |= {name: np.full(20, 99.0) for name in ("fx", "fy", "fz", "mx", "my", "mz")}

@@ -1,0 +1,25 @@
+"""recognize.order_statistics against numpy's percentile and recognize.robust's."""
+
+import numpy as np
+import pytest
+
+from recognize import order_statistics, robust
+
+
+@pytest.mark.parametrize("size", [1, 2, 7, 100, 101, 1001])
+def test_percentiles_are_numpys_and_robusts(size):
+    rng = np.random.default_rng(size)
+    values = rng.normal(size=size)
+    values[rng.integers(size)] = values[0]  # a tie
+    qs = [0.0, 2.0, 25.0, 50.0, 75.0, 95.0, 98.0, 100.0]
+    got = order_statistics.percentiles(values, qs)
+    np.testing.assert_allclose(got, np.percentile(values, qs), rtol=1e-15, atol=1e-15)
+    assert got == robust.percentile(values, qs).tolist()  # the same order statistics, the same formula
+    assert [order_statistics.percentile(values, q) for q in qs] == got
+    assert all(isinstance(value, float) for value in got)
+
+
+def test_the_values_are_left_as_they_were():
+    values = np.array([3.0, 1.0, 2.0])
+    assert order_statistics.percentiles(values, (50,)) == [2.0]
+    np.testing.assert_array_equal(values, [3.0, 1.0, 2.0])

@@ -75,7 +75,7 @@ def given(t: np.ndarray, start_s: float, end_s: float, name: str) -> Engaged:
     """A caller's interval, checked against the recording ``name``."""
     check_interval(start_s, end_s, f"{name}: ")
     inside = (t >= start_s) & (t <= end_s)
-    if inside.sum() < 10:
+    if np.count_nonzero(inside) < 10:
         raise RecognizeError(f"{name}: --engaged {start_s} {end_s}: fewer than 10 samples lie in it "
                              f"(the recording runs from {t[0]:g} to {t[-1]:g} s)")
     return Engaged(float(start_s), float(end_s), "given")
@@ -84,10 +84,13 @@ def given(t: np.ndarray, start_s: float, end_s: float, name: str) -> Engaged:
 def longest_run(t: np.ndarray, inside: np.ndarray, gap_s: float) -> tuple[int, int] | None:
     """First and last index of the longest-lasting run of ``inside`` samples,
     where interruptions shorter than ``gap_s`` do not end a run."""
-    rows = np.flatnonzero(inside)
+    rows = inside.nonzero()[0]
     if rows.size == 0:
         return None
-    breaks = np.flatnonzero(np.diff(t[rows]) > gap_s)
+    times = t[rows]
+    breaks = (times[1:] - times[:-1] > gap_s).nonzero()[0]
+    if breaks.size == 0:  # one run (numpy's wrappers of diff and concatenate cost more than the rest)
+        return int(rows[0]), int(rows[-1])
     starts = np.concatenate([[0], breaks + 1])
     ends = np.concatenate([breaks, [rows.size - 1]])
     k = int(np.argmax(t[rows[ends]] - t[rows[starts]]))
@@ -97,7 +100,7 @@ def longest_run(t: np.ndarray, inside: np.ndarray, gap_s: float) -> tuple[int, i
 def from_grip(t: np.ndarray, grip_force_N: np.ndarray, grip_noise_N: float, settings) -> Engaged | None:
     """The longest stretch gripped, or None when the pads never squeeze."""
     valid = np.isfinite(grip_force_N)
-    if valid.sum() < 10:
+    if np.count_nonzero(valid) < 10:
         return None
     typical = order_statistics.percentile(grip_force_N[valid], 75)
     level = max(settings.engaged_grip_fraction * typical, settings.engaged_grip_sigmas * grip_noise_N,

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from itertools import accumulate
 
 import numpy as np
 
@@ -61,7 +62,7 @@ class ErrorLevels:
         and how far the tongs turn (rad)."""
         orientation = moment = force = None
         if noise.orientation_rad is not None:
-            tolerance = max(np.radians(settings.orientation_tolerance_deg),
+            tolerance = max(math.radians(settings.orientation_tolerance_deg),
                             settings.orientation_tolerance_fraction * turn_rad)
             orientation = float(np.hypot(settings.orientation_sigmas * noise.orientation_rad, tolerance))
         if noise.moment_Nm is not None:
@@ -92,9 +93,10 @@ def third_difference_sigma(values: np.ndarray, t: np.ndarray | None = None) -> f
     """
     valid = finite_rows(values)
     window_ok = valid[:-3] & valid[1:-2] & valid[2:-1] & valid[3:]
-    if window_ok.sum() < MIN_NOISE_WINDOWS:
+    windows = np.count_nonzero(window_ok)
+    if windows < MIN_NOISE_WINDOWS:
         gapped = _gapped_third_difference_sigma(values, valid, t)
-        if gapped is not None or window_ok.sum() < 4:
+        if gapped is not None or windows < 4:
             return gapped
     return _rms((1.4826 / THIRD_DIFFERENCE_GAIN) * _third_difference_mads([values], window_ok))
 
@@ -109,10 +111,10 @@ def third_difference_sigmas(signals, t: np.ndarray | None = None) -> list:
         return [None if values is None else third_difference_sigma(values, t) for values in signals]
     rows = valid[0]
     window_ok = rows[:-3] & rows[1:-2] & rows[2:-1] & rows[3:]
-    if window_ok.sum() < MIN_NOISE_WINDOWS:
+    if np.count_nonzero(window_ok) < MIN_NOISE_WINDOWS:
         return [None if values is None else third_difference_sigma(values, t) for values in signals]
     scaled = ((1.4826 / THIRD_DIFFERENCE_GAIN) * _third_difference_mads(present, window_ok)).tolist()
-    ends = np.cumsum([0] + [part.shape[1] for part in present]).tolist()
+    ends = list(accumulate([part.shape[1] for part in present], initial=0))
     sigmas = iter([_rms(scaled[first:last]) for first, last in zip(ends[:-1], ends[1:])])
     return [None if values is None else next(sigmas) for values in signals]
 
@@ -128,7 +130,7 @@ def _third_difference_mads(signals: list, window_ok: np.ndarray) -> np.ndarray:
     third += 3.0 * columns[:, 1:-2]
     third -= columns[:, :-3]
     np.abs(third, out=third)
-    if not window_ok.all():  # (a recording without dropouts: every window, no copy)
+    if np.count_nonzero(window_ok) < window_ok.size:  # (a recording without dropouts: every window, no copy)
         third = third[:, window_ok]
     return row_medians_in_place(third)
 
@@ -201,10 +203,10 @@ def estimate_noise(position, world_R_tong, force, moment, t=None) -> NoiseLevels
         increments = _orientation_increments(world_R_tong)
         valid = finite_rows(increments)
         ok = valid[:-2] & valid[1:-1] & valid[2:]
-        if ok.sum() >= MIN_NOISE_WINDOWS:
+        if np.count_nonzero(ok) >= MIN_NOISE_WINDOWS:
             second = increments[2:] - 2.0 * increments[1:-1] + increments[:-2]
             mad = column_medians(np.abs(second[ok]))
-            orientation_sigma = float(np.sqrt(np.mean((1.4826 * mad / THIRD_DIFFERENCE_GAIN) ** 2)))
+            orientation_sigma = _rms([1.4826 * value / THIRD_DIFFERENCE_GAIN for value in mad.tolist()])
         else:
             entries = world_R_tong.reshape(len(world_R_tong), 9)
             entry_sigma = _gapped_third_difference_sigma(entries, finite_rows(entries), t)
@@ -230,7 +232,7 @@ def glitch_mask(position, world_R_tong, noise: NoiseLevels, settings) -> np.ndar
     _mark_glitches(mask, step, row_norms(position[2:] - position[:-2]), jump_m)
     if world_R_tong is not None and noise.orientation_rad is not None:
         jump_rad = max(settings.glitch_sigmas * noise.orientation_rad,
-                       np.radians(settings.glitch_orientation_floor_deg))
+                       math.radians(settings.glitch_orientation_floor_deg))
         _mark_glitches(mask, angle_between(world_R_tong[1:], world_R_tong[:-1]),
                        angle_between(world_R_tong[2:], world_R_tong[:-2]), jump_rad)
     return mask

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from slipkit.core.rotations import ones_vector
+
 
 def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
     """Unit quaternions ``(..., 4)`` ``[qx, qy, qz, qw]`` of rotation matrices
@@ -34,9 +36,13 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
     quaternion[:, 1] = R[:, 2] - R[:, 6]
     quaternion[:, 2] = R[:, 3] - R[:, 1]
     quaternion[:, 3] = 1.0 + trace
-    choice = np.argmax(np.column_stack([R[:, 0], R[:, 4], R[:, 8], trace]), axis=1)
+    # Rows where a diagonal entry is at least the trace take that entry's formula (argmax: the
+    # first largest); where none is, as for every small turn, none needs one.
+    if np.count_nonzero(trace > np.maximum(np.maximum(R[:, 0], R[:, 4]), R[:, 8])) == len(R):
+        return _unit_rows(quaternion).reshape(shape + (4,))
+    choice = np.argmax(np.array([R[:, 0], R[:, 4], R[:, 8], trace]), axis=0)
     for i in range(3):
-        rows = np.flatnonzero(choice == i)
+        rows = (choice == i).nonzero()[0]
         if rows.size == 0:
             continue
         j, k = (i + 1) % 3, (i + 2) % 3
@@ -45,8 +51,13 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
         quaternion[rows, j] = m[:, j, i] + m[:, i, j]
         quaternion[rows, k] = m[:, k, i] + m[:, i, k]
         quaternion[rows, 3] = m[:, k, j] - m[:, j, k]
-    quaternion /= np.sqrt(np.square(quaternion) @ np.ones(4))[:, None]
-    return quaternion.reshape(shape + (4,))
+    return _unit_rows(quaternion).reshape(shape + (4,))
+
+
+def _unit_rows(quaternion: np.ndarray) -> np.ndarray:
+    """``quaternion`` ``(N, 4)`` with each row scaled to unit length, in place."""
+    quaternion /= np.sqrt(np.square(quaternion) @ ones_vector(4))[:, None]
+    return quaternion
 
 
 def _quaternion_of_one(m: list) -> np.ndarray:

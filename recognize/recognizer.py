@@ -104,13 +104,14 @@ def _fit_bases(samples, noise, settings):
 def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=None):
     """The nine models on the fitted base parts: orientation parts fitted to the poses."""
     models = {f"{b}/free": ConstraintModel(parts[b], "free", None) for b in BASES}
-    if samples.world_R_tong is None or samples.has_pose.sum() < 4:
+    if samples.world_R_tong is None or np.count_nonzero(samples.has_pose) < 4:
         return models
     pose_rows = samples.has_pose
     # Every row with pose (the usual case): the samples themselves, which nothing here writes to.
-    poses = samples if bool(pose_rows.all()) else samples.subset(pose_rows)
+    pose_count = np.count_nonzero(pose_rows)
+    poses = samples if pose_count == len(pose_rows) else samples.subset(pose_rows)
     A = poses.world_R_tong
-    wq = np.ones(int(pose_rows.sum()))
+    wq = np.ones(pose_count)
     it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
@@ -239,7 +240,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         sliding = selection.turned_in_grasp(counts, settings)
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
         p_turn = tracker.turn_probabilities(measured, settings)
-        if base != "axial" and samples.has_pose.sum() >= 10:
+        if base != "axial" and np.count_nonzero(samples.has_pose) >= 10:
             # samples are replaced (allow_for_tracker) only on the axial base: the turn measured above
             p_turn = selection.still_probabilities(turn_rad, levels.orientation_rad)
         probabilities = selection.combine(selection.combine(p_residual, p_friction), p_turn)

@@ -67,8 +67,8 @@ def _rms_rows(rows: np.ndarray) -> list:
 
 def _fits(models, residuals, iterations):
     keys = [key for key in MODEL_KEYS if key in models]
-    # Both channels of every model as the rows of one array.
-    rms = _rms_rows(np.array([residuals[key][channel] for channel in ("position", "orientation") for key in keys]))
+    rms = [value for channel in ("position", "orientation")
+           for value in _rms_rows(np.array([residuals[key][channel] for key in keys]))]
     fits, known = {}, {}
     for k, key in enumerate(keys):
         fits[key] = {"parameters": _model_parameters(models[key], known),
@@ -80,13 +80,13 @@ def _fits(models, residuals, iterations):
 
 def _demonstration(base_part, samples, weights) -> Demonstration:
     """The demonstration on the chosen constraint: time and coordinate of the inliers."""
-    rows = np.flatnonzero(samples.has_position)[weights > 0]
+    rows = samples.has_position.nonzero()[0][weights > 0]
     coordinate = base_part.coordinate(base_part.closest_point(samples.position[rows]))
     if base_part.base == "axial":
         coordinate = unwrapped(coordinate)
     start = None
     if samples.world_R_tong is not None and samples.has_pose.any():
-        first = np.flatnonzero(samples.has_pose)[0]
+        first = samples.has_pose.nonzero()[0][0]
         start = quaternions_from_matrices(samples.world_R_tong[first])
     return Demonstration(samples.t[rows], coordinate, base_part.coordinate_kind, start)
 

@@ -10,7 +10,9 @@ a :class:`Prepared`. Positions in m, world frame; times in s.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from itertools import accumulate
 
 import numpy as np
 
@@ -85,7 +87,10 @@ class Samples:
         q = self.quaternion.copy()
         t = self.t[rows]
         times = np.minimum(np.maximum(t + lag_s, t[0]), t[-1])
-        q[rows] = unit(np.column_stack([np.interp(times, t, q[rows, k]) for k in range(4)]))
+        advanced = np.empty((len(t), 4))
+        for k in range(4):
+            advanced[:, k] = np.interp(times, t, q[rows, k])
+        q[rows] = unit(advanced)
         return self.with_orientation(matrices_from_quaternions(q), q)
 
     def smoothed(self, glitches: np.ndarray, window_s: float) -> tuple["Samples", dict[str, float]]:
@@ -113,8 +118,8 @@ class Samples:
             result, gain = QuadraticWindows(self.t, used, window_s, at).smooth(
                 np.concatenate([channels[name][0] for name in names], axis=1))
             kept = used[at]
-            shared_gain = median(gain[kept]) if kept.any() else 1.0
-            columns = np.cumsum([0] + [channels[name][0].shape[1] for name in names])
+            shared_gain = median(gain[kept]) if np.count_nonzero(kept) else 1.0
+            columns = list(accumulate([channels[name][0].shape[1] for name in names], initial=0))
             for name, first, last in zip(names, columns[:-1], columns[1:]):
                 out[name], gains[name] = np.ascontiguousarray(result[:, first:last]), shared_gain
         position, flat, force, moment = out["position"], out["orientation"], out["force"], out["moment"]
@@ -135,7 +140,8 @@ def rows_finite(values, n):
 def _motion_size(samples) -> float:
     """The diagonal (m) of the box holding 98 % of the grasp positions."""
     low, high = column_percentiles(samples.position[samples.has_position], [1, 99])
-    return float(np.linalg.norm(high - low))
+    size = high - low
+    return math.sqrt(float(size @ size))  # (np.linalg.norm's own root of the dot product)
 
 
 def _needed_motion(noise, settings) -> float:
@@ -172,7 +178,7 @@ def _engaged_samples(recording, whole, noise, settings, given):
     levels = ErrorLevels.from_noise(noise, _extent(recording, whole_size, noise, settings), 0.0, settings)
     part = _engaged(recording, whole, levels, settings, given)
     samples = whole.subset(part.rows(whole.t))
-    enough_rows = samples.has_position.sum() >= 10
+    enough_rows = np.count_nonzero(samples.has_position) >= 10
     size = _motion_size(samples) if enough_rows else 0.0
     if part.method != "given" and (not enough_rows or size < _needed_motion(noise, settings)):
         # A found part too short or too still to recognize is no engaged part: use everything.
@@ -213,7 +219,7 @@ def prepare(recording, settings: Settings, engaged=None) -> Prepared:
             engaged part, or a motion no larger than the noise.
     """
     raw = Samples.of(recording)
-    if raw.has_position.sum() < 10:
+    if np.count_nonzero(raw.has_position) < 10:
         raise RecognizeError(f"{recording.path}: fewer than 10 samples with a grasp-point position")
     raw_noise = estimate_noise(raw.position, raw.world_R_tong, raw.force, raw.moment, raw.t)
     glitches = glitch_mask(raw.position, raw.world_R_tong, raw_noise, settings)

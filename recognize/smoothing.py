@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from recognize.robust import median
+from slipkit.core.rotations import ones_vector
 
 
 def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = None) -> np.ndarray:
@@ -32,10 +33,10 @@ def evaluation_rows(t: np.ndarray, window_s: float, valid: np.ndarray | None = N
     grid (every 10th row at 200 Hz, every 2nd row) are normal in real
     tracking, and a grid of missing rows would leave nothing to evaluate.
     """
-    candidates = np.arange(len(t)) if valid is None else np.flatnonzero(valid)
+    candidates = np.arange(len(t)) if valid is None else valid.nonzero()[0]
     if len(candidates) < 2:
         return candidates
-    step = max(median(np.diff(t)), 0.25 * window_s)
+    step = max(median(t[1:] - t[:-1]), 0.25 * window_s)
     t_valid = t[candidates]
     grid = np.arange(t_valid[0], t_valid[-1] + 0.5 * step, step)
     # The sample nearest each grid time: the first one at or after it would skip
@@ -70,7 +71,7 @@ class QuadraticWindows:
         weighted = [weight]
         for _ in range(4):
             weighted.append(weighted[-1] * tau)
-        mu = np.stack(weighted) @ np.ones(width)  # (5, m): a product sums the short rows fastest
+        mu = np.array(weighted) @ ones_vector(width)  # (5, m): a product sums the short rows fastest
         # First row of the inverse of the symmetric moment matrix [[mu0 mu1 mu2] [mu1 mu2 mu3] [mu2 mu3 mu4]],
         # by cofactors: the quadratic's value at the sample is row0 · b.
         c00 = mu[2] * mu[4] - mu[3] ** 2
@@ -94,10 +95,10 @@ class QuadraticWindows:
         # np.take and a stacked matrix product: the same sums as fancy indexing and
         # einsum, in half their time on windows of tens of samples. (Where every row is
         # valid and every window full, as in most recordings, no masking is needed.)
-        every_row = bool(valid.all())
+        every_row = np.count_nonzero(valid) == valid.size
         x = np.take(values if every_row else np.where(valid[:, None], values, 0.0), self.index, axis=0)
         weighted = (self.kernel[:, None, :] @ x)[:, 0, :]
-        if every_row and enough.all():
+        if every_row and np.count_nonzero(enough) == enough.size:
             return weighted, self.gain.copy()
         smoothed = np.where(valid[at, None], values[at], np.nan)
         smoothed[enough] = weighted[enough]

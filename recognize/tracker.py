@@ -28,12 +28,14 @@ Units: s, rad. Frames: world.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from recognize.order_statistics import percentile, percentiles
 from recognize.robust import median
 from recognize.selection import blurred_uniform
-from slipkit.core.rotations import orthonormal_frame, rotate_rows, rotations_about_axis, unwrapped
+from slipkit.core.rotations import ones_vector, orthonormal_frame, rotate_rows, rotations_about_axis, unwrapped
 
 LAG_STEP_S = 0.005
 MEASURED = ("lag_s", "scale", "bias_rad", "residual_rad", "departure_p95_rad", "door_turn_rad")  # measure's keys
@@ -62,14 +64,14 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     theta = door_angle - door_angle[0]
     departure = phi - theta
     raw = percentile(np.abs(departure - median(departure)), 95)
-    step = min(median(np.diff(t)), LAG_STEP_S)  # θ is interpolated between rows
-    reach = np.floor(min(settings.tracker_max_lag_s, 0.25 * (t[-1] - t[0])) / step)
+    step = min(median(t[1:] - t[:-1]), LAG_STEP_S)  # θ is interpolated between rows
+    reach = math.floor(min(settings.tracker_max_lag_s, 0.25 * (t[-1] - t[0])) / step)
     lags = step * np.arange(-reach, reach + 1)
     # Rows that every lag can use, so that all lags are judged on the same samples.
     common = (t >= t[0] + lags[-1]) & (t <= t[-1] + lags[0])
     low, high = percentiles(theta, (2, 98))
     door_turn = high - low
-    if common.sum() < 10:
+    if np.count_nonzero(common) < 10:
         return {"lag_s": None, "scale": None, "bias_rad": None, "residual_rad": None, "departure_p95_rad": raw,
                 "door_turn_rad": door_turn}
     x = np.interp(t[common][None, :] - lags[:, None], t, theta)  # (lags, rows): θ(t - lag)
@@ -78,7 +80,7 @@ def measure(t: np.ndarray, door_angle: np.ndarray, world_R_tong: np.ndarray, axi
     # var(y) - cov(x, y)² / var(x). (The door's turn, about a radian, against a residual of
     # milliradians: the difference keeps ten digits, the rms five or more.)
     count = len(y)
-    x_mean, y_mean = x @ np.ones(count) / count, float(y.sum()) / count
+    x_mean, y_mean = x @ ones_vector(count) / count, float(y.sum()) / count
     variance = np.maximum(np.einsum("ij,ij->i", x, x) / count - x_mean**2, 1e-18)
     covariance = x @ y / count - x_mean * y_mean
     scale = covariance / variance
@@ -122,7 +124,7 @@ def turn_probabilities(measured: dict | None, settings) -> dict | None:
     if measured is None or measured.get("scale") is None:
         return None
     turn_rad = measured["door_turn_rad"]
-    if turn_rad < np.radians(settings.hand_turn_min_deg) or measured["residual_rad"] > 0.25 * turn_rad:
+    if turn_rad < math.radians(settings.hand_turn_min_deg) or measured["residual_rad"] > 0.25 * turn_rad:
         return None
     scale, tolerance = measured["scale"], settings.tracker_scale_tolerance
     sigma = float(np.hypot(measured["residual_rad"] / turn_rad, EDGE_SOFTNESS))

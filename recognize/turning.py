@@ -13,13 +13,15 @@ Units: s, rad, m; world frame.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from recognize import fitting, tracker
 from recognize.noise import ErrorLevels
 from recognize.order_statistics import percentile
 from recognize.robust import median
-from slipkit.core.rotations import angle_between, chordal_mean, rotate_rows, unwrapped
+from slipkit.core.rotations import angle_between, chordal_mean, ones_vector, rotate_rows, unwrapped
 
 # A door from pose may leave the grasp point this many times the squared distance
 # of the arc from positions alone (the arc minimises that distance, the door from
@@ -47,7 +49,7 @@ def turn(samples) -> float:
     if samples.world_R_tong is None or not samples.has_pose.any():
         return 0.0
     A = samples.world_R_tong[samples.has_pose]
-    mean = chordal_mean(A, np.ones(len(A)))
+    mean = chordal_mean(A, ones_vector(len(A)))
     return 2.0 * percentile(angle_between(A, mean), 98)
 
 
@@ -58,7 +60,7 @@ def aligned(samples, measured):
         return samples
     if _last_aligned[0] is samples and _last_aligned[1] == lag:  # ``hand`` and ``allow_for_tracker`` align the same
         return _last_aligned[2]
-    step = median(np.diff(samples.t)) if len(samples.t) > 1 else 0.0
+    step = median(samples.t[1:] - samples.t[:-1]) if len(samples.t) > 1 else 0.0
     # (a shift by less than a quarter of the row spacing changes nothing noise does not)
     result = samples.orientation_advanced(lag) if abs(lag) >= 0.25 * step else samples
     _last_aligned[:] = [samples, lag, result]
@@ -95,13 +97,13 @@ def hand(samples, arc, noise, levels, settings):
     imaginary larger door, whose curvature the positions refuse. Otherwise it
     is the arc.
     """
-    if samples.world_R_tong is None or samples.has_pose.sum() < 10:
+    if samples.world_R_tong is None or np.count_nonzero(samples.has_pose) < 10:
         return None
     rows = samples.has_pose
     r = samples.position[rows]
     lagged = measure_turn(samples, arc, settings)  # the lag first: a rigid body needs pose at one time
     lag_free = aligned(samples, lagged) if lagged is not None else samples
-    pivot = fitting.fit_rigid_axial(r, lag_free.world_R_tong[rows], np.ones(int(rows.sum())),
+    pivot = fitting.fit_rigid_axial(r, lag_free.world_R_tong[rows], np.ones(np.count_nonzero(rows)),
                                     max(noise.position_m, 1e-5), levels.orientation_rad, settings.irls_iterations)
     rss_pivot = float(((pivot[0].arc.closest_point(r) - r) ** 2).sum())
     rss_arc = float(((arc.closest_point(r) - r) ** 2).sum())
@@ -153,7 +155,7 @@ def rigid_hinge(pivot, arc, poses, weights):
     ``poses``: the samples with pose; ``weights``: theirs."""
     axis = pivot.arc.axis if pivot.arc.axis @ arc.axis >= 0 else -pivot.arc.axis
     r = poses.position
-    if tongs_own_orientation(poses) and off_axis_rms(poses, pivot) <= np.radians(PIVOT_MAX_OFF_AXIS_DEG):
+    if tongs_own_orientation(poses) and off_axis_rms(poses, pivot) <= math.radians(PIVOT_MAX_OFF_AXIS_DEG):
         return fitting.arc_from(r, weights, pivot.arc.center, axis, pivot.arc.radius)
     # About the axis the tongs' rotation gives: a path of a few tens of degrees
     # with wobble tilts the arc's plane by degrees, the tongs' rotation by less than one.
@@ -178,9 +180,10 @@ def slip_hinge(slip, arc, poses, weights):
     leaves the axis undetermined; an axis far from the arc's is not a door's
     slip. ``poses``: the samples with pose; ``weights``: theirs."""
     axis = slip.world_axis if slip.world_axis @ arc.axis >= 0 else -slip.world_axis
-    if np.degrees(np.arccos(min(float(axis @ arc.axis), 1.0))) > SLIP_HINGE_MAX_TILT_DEG:
+    if math.degrees(math.acos(min(float(axis @ arc.axis), 1.0))) > SLIP_HINGE_MAX_TILT_DEG:
         return arc
-    if np.ptp(tracker.turn_about(poses.world_R_tong, axis)) < np.radians(SLIP_HINGE_MIN_TURN_DEG):
+    turned = tracker.turn_about(poses.world_R_tong, axis)
+    if turned.max() - turned.min() < math.radians(SLIP_HINGE_MIN_TURN_DEG):  # (np.ptp's wrapper: 10 us)
         return arc
     return fitting.arc_about(poses.position, weights, axis)
 
@@ -191,7 +194,8 @@ def off_axis_rms(poses, pivot) -> float:
     leaves one axis."""
     tong_axis = pivot.door_R_tong.T @ pivot.arc.axis
     cosine = np.minimum(rotate_rows(poses.world_R_tong, tong_axis) @ pivot.arc.axis, 1.0)
-    return float(np.sqrt(np.mean(np.arccos(np.maximum(cosine, -1.0)) ** 2)))
+    squares = np.arccos(np.maximum(cosine, -1.0)) ** 2
+    return math.sqrt(float(squares.sum()) / squares.size)  # (np.mean: this sum and division, behind a wrapper)
 
 
 def door_from_pose(parts, decision, turned):
@@ -207,7 +211,7 @@ def door_from_pose(parts, decision, turned):
 
 def measure_turn(samples, arc, settings):
     """The tracker's orientation against the arc's rotation, or None off a door."""
-    if arc is None or samples.has_pose.sum() < 10:
+    if arc is None or np.count_nonzero(samples.has_pose) < 10:
         return None
     rows = samples.has_pose
     angle = unwrapped(arc.coordinate(samples.position[rows]))

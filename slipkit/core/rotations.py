@@ -8,6 +8,7 @@ loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -82,6 +83,9 @@ def skew(vector: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+_TWO_SQRT_2 = 2.0 * math.sqrt(2.0)  # (np.sqrt of a float is the same root, at a call's cost)
+
+
 def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     """Geodesic angle (rad) between rotations, row by row.
 
@@ -89,7 +93,7 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     small angles where ``arccos`` of the trace does not.
     """
     difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
-    angle: np.ndarray = 2.0 * np.arcsin(np.minimum(difference / (2.0 * np.sqrt(2.0)), 1.0))  # (a norm: >= 0)
+    angle: np.ndarray = 2.0 * np.arcsin(np.minimum(difference / _TWO_SQRT_2, 1.0))  # (a norm: >= 0)
     return angle
 
 
@@ -168,13 +172,13 @@ def orthonormal_frame(axis: np.ndarray) -> np.ndarray:
     """
     x, y, z = axis.tolist() if isinstance(axis, np.ndarray) else (float(c) for c in axis)
     if abs(x) <= abs(y) and abs(x) <= abs(z):  # helper (1, 0, 0): e1 = helper x axis
-        e1 = (0.0, -z, y)
+        p, q, r = 0.0, -z, y
     elif abs(y) <= abs(z):  # helper (0, 1, 0)
-        e1 = (z, 0.0, -x)
+        p, q, r = z, 0.0, -x
     else:  # helper (0, 0, 1)
-        e1 = (-y, x, 0.0)
-    size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
-    a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
+        p, q, r = -y, x, 0.0
+    size = (p ** 2 + q ** 2 + r ** 2) ** 0.5
+    a, b, c = p / size, q / size, r / size
     return np.array([[a, b, c], [y * c - z * b, z * a - x * c, x * b - y * a], [x, y, z]])
 
 

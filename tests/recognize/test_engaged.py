@@ -82,6 +82,7 @@ def test_longest_run_bridges_short_gaps_only():
     assert longest_run(t, inside, 0.25) == (0, 9)
     assert longest_run(t, inside, 0.6) == (0, 19)
     assert longest_run(t, np.zeros(20, dtype=bool), 0.25) is None
+    assert longest_run(t, (t > 0.15) & (t < 0.75), 0.25) == (2, 7)  # one run, not from the first sample
 
 
 def test_engaged_rows_and_dictionary():

@@ -47,3 +47,13 @@ def test_shapes_follow_the_leading_axes():
     np.testing.assert_allclose(quaternions_from_matrices(stacked).reshape(6, 4), quaternions_from_matrices(matrices))
     assert rotation_vectors(stacked).shape == (2, 3, 3)
     np.testing.assert_allclose(quaternions_from_matrices(np.eye(3)), [0.0, 0.0, 0.0, 1.0])
+
+
+def test_small_turns_alone_and_among_large_ones_give_the_same_quaternions():
+    """Every row a turn below 90 degrees (one formula for all) and the same rows among
+    half turns (a formula per row): the same quaternions, to the last bit."""
+    small = _rotations(np.random.default_rng(7).uniform(0.0, 1.5, 40), seed=7).as_matrix()
+    large = _rotations(np.full(5, 3.0), seed=8).as_matrix()
+    mixed = quaternions_from_matrices(np.concatenate([small, large]))
+    np.testing.assert_array_equal(quaternions_from_matrices(small), mixed[:40])
+    np.testing.assert_allclose(mixed[40:], Rotation.from_matrix(large).as_quat(), atol=1e-15)

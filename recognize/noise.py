@@ -229,18 +229,21 @@ def glitch_mask(position, world_R_tong, noise: NoiseLevels, settings) -> np.ndar
     jump_m = max(settings.glitch_sigmas * noise.position_m, settings.glitch_position_floor_m)
     # A sample's step after is its successor's step before: each step measured once.
     step = row_norms(position[1:] - position[:-1])
-    _mark_glitches(mask, step, row_norms(position[2:] - position[:-2]), jump_m)
+    _mark_glitches(mask, step, lambda: row_norms(position[2:] - position[:-2]), jump_m)
     if world_R_tong is not None and noise.orientation_rad is not None:
         jump_rad = max(settings.glitch_sigmas * noise.orientation_rad,
                        math.radians(settings.glitch_orientation_floor_deg))
         _mark_glitches(mask, angle_between(world_R_tong[1:], world_R_tong[:-1]),
-                       angle_between(world_R_tong[2:], world_R_tong[:-2]), jump_rad)
+                       lambda: angle_between(world_R_tong[2:], world_R_tong[:-2]), jump_rad)
     return mask
 
 
 def _mark_glitches(mask, step, across, jump):
     """Mark in ``mask`` the samples more than ``jump`` from both neighbours (``step``:
-    (N-1,) from each sample to the next) whose neighbours are close (``across``: (N-2,)
-    from each sample's predecessor to its successor)."""
+    (N-1,) from each sample to the next) whose neighbours are close (``across()``: (N-2,)
+    from each sample's predecessor to its successor, measured only where some sample
+    jumps from both neighbours: in most recordings none does)."""
     before, after = step[:-1], step[1:]
-    mask[1:-1] |= (before > jump) & (after > jump) & (across < 0.5 * np.minimum(before, after))
+    jumps = (before > jump) & (after > jump)
+    if np.count_nonzero(jumps):
+        mask[1:-1] |= jumps & (across() < 0.5 * np.minimum(before, after))

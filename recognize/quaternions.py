@@ -83,13 +83,19 @@ def rotation_vectors(world_R_b: np.ndarray) -> np.ndarray:
     matrices ``(..., 3, 3)``: 2 atan2(|v|, w) along the vector part ``v`` of the
     quaternion with ``w >= 0``, with scipy's series below 1e-3 rad."""
     quaternion = quaternions_from_matrices(world_R_b)
-    quaternion = np.where(quaternion[..., 3:] < 0.0, -quaternion, quaternion)
+    if np.count_nonzero(quaternion[..., 3] < 0.0):  # (none for turns below half a turn: w's formula)
+        quaternion = np.where(quaternion[..., 3:] < 0.0, -quaternion, quaternion)
     vector = quaternion[..., :3]
-    sine_half = np.sqrt(np.sum(vector * vector, axis=-1, keepdims=True))
+    sine_half = np.sqrt(np.add.reduce(vector * vector, axis=-1, keepdims=True))  # (np.sum, less its wrapper)
     angle = 2.0 * np.arctan2(sine_half, quaternion[..., 3:])
     small = angle <= 1e-3
+    # angle / sin(angle / 2), by its series where the division would lose digits (each
+    # form alone where every row takes it: the same numbers, fewer passes).
+    count = np.count_nonzero(small)
+    if count == 0:
+        return angle / np.sin(0.5 * angle) * vector
     squared = angle * angle
-    # angle / sin(angle / 2), by its series where the division would lose digits.
-    scale = np.where(small, 2.0 + squared / 12.0 + 7.0 * squared * squared / 2880.0,
-                     angle / np.where(small, 1.0, np.sin(0.5 * angle)))
-    return scale * vector
+    series = 2.0 + squared / 12.0 + 7.0 * squared * squared / 2880.0
+    if count == small.size:
+        return series * vector
+    return np.where(small, series, angle / np.where(small, 1.0, np.sin(0.5 * angle))) * vector

@@ -88,6 +88,22 @@ def _pad_wrench_map(pad: PadGeometry, tong_grasp_point: np.ndarray) -> np.ndarra
     return wrench_map
 
 
+def pads_wrench_map(geometry: TongGeometry) -> np.ndarray:
+    """(12, 6) ``W`` with ``[left wrench, right wrench] @ W`` = the net ``[force, moment
+    about the grasp point]`` in the tong frame (``_pad_wrench_map`` of each pad, stacked);
+    read-only. The last geometry's is kept: a batch's recordings share one geometry
+    (``readers.tongs`` reads each geometry text once, and geometries are read-only)."""
+    if _LAST_MAP[0] is not geometry:
+        wrench_map = np.vstack([_pad_wrench_map(geometry.left, geometry.grasp_point),
+                                _pad_wrench_map(geometry.right, geometry.grasp_point)])
+        wrench_map.flags.writeable = False
+        _LAST_MAP[:] = [geometry, wrench_map]  # the geometry held, so that ``is`` cannot match another
+    return _LAST_MAP[1]
+
+
+_LAST_MAP: list = [None, None]
+
+
 def net_wrench_at_grasp(
     world_R_tong: np.ndarray,
     left_wrench: np.ndarray,
@@ -115,9 +131,8 @@ def net_wrench_at_grasp(
         frame; NaN where an input is NaN.
     """
     # Both pads' readings to the net wrench in the tong frame in one product, then to the world.
-    pads_map = np.vstack([_pad_wrench_map(geometry.left, geometry.grasp_point),
-                          _pad_wrench_map(geometry.right, geometry.grasp_point)])
-    tong_wrench = np.hstack([np.asarray(left_wrench, dtype=float), np.asarray(right_wrench, dtype=float)]) @ pads_map
+    tong_wrench = (np.hstack([np.asarray(left_wrench, dtype=float), np.asarray(right_wrench, dtype=float)])
+                   @ pads_wrench_map(geometry))
     world_R_tong = np.asarray(world_R_tong, dtype=float)
     # Each row turned by its R (the transposes made contiguous first: half the product's time).
     world_wrench = tong_wrench.reshape(-1, 2, 3) @ np.ascontiguousarray(np.swapaxes(world_R_tong, 1, 2))

@@ -18,7 +18,8 @@ def _rotations(angles, seed):
     np.random.default_rng(0).uniform(0.0, np.pi, 400),      # every case of the largest component
     np.full(50, 1e-7), np.full(50, 2e-3),                  # the series and just above it
     np.full(50, np.pi * (1.0 - 1e-9)),                     # half a turn: w near zero
-], ids=["any", "tiny", "small", "half-turn"])
+    np.tile([1e-7, 5e-4, 2e-3, 1.0, 3.0], 10),             # the series and the division in one stack
+], ids=["any", "tiny", "small", "half-turn", "mixed"])
 def test_quaternions_and_rotation_vectors_are_scipys(angles):
     rotation = _rotations(angles, seed=len(angles))
     matrices = rotation.as_matrix()

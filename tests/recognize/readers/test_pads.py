@@ -8,6 +8,7 @@ from recognize.readers.pads import (
     grip_and_friction_forces,
     net_wrench_at_grasp,
     opposite_component,
+    pads_wrench_map,
 )
 from recognize.readers.tongs import DEFAULT_TONGS, PadGeometry, TongGeometry
 
@@ -146,6 +147,23 @@ def test_net_wrench_transports_like_a_wrench():
     grasp = world_p_tong + world_rotation.apply(geometry.grasp_point)
     np.testing.assert_allclose(force, total_force, atol=1e-12)
     np.testing.assert_allclose(moment + np.cross(grasp, force), moment_about_origin, atol=1e-12)
+
+
+def test_the_kept_wrench_map_is_each_geometrys_own():
+    """Geometries in turn (a batch with two tongs): each net wrench as with that geometry alone."""
+    rng = np.random.default_rng(16)
+    left, right = rng.normal(size=(10, 6)), rng.normal(size=(10, 6))
+    world_R_tong = Rotation.random(10, random_state=17).as_matrix()
+    other = TongGeometry(grasp_point=[0.18, 0.01, -0.02], left=rotated_sensor_geometry(7).left,
+                         right=rotated_sensor_geometry(8).right)
+    first = net_wrench_at_grasp(world_R_tong, left, right, DEFAULT_TONGS)
+    second = net_wrench_at_grasp(world_R_tong, left, right, other)
+    assert not np.allclose(first[1], second[1])
+    for geometry, expected in ((DEFAULT_TONGS, first), (other, second), (DEFAULT_TONGS, first)):
+        np.testing.assert_array_equal(np.hstack(net_wrench_at_grasp(world_R_tong, left, right, geometry)),
+                                      np.hstack(expected))
+    with pytest.raises(ValueError):
+        pads_wrench_map(DEFAULT_TONGS)[0, 0] = 1.0
 
 
 def test_missing_samples_stay_local():

@@ -50,7 +50,7 @@ def check_values(columns: dict, name: str, rows: np.ndarray) -> None:
     """Every value NaN (missing) or finite and within MAX_ABS_VALUE; t never missing."""
     names = list(columns)
     # One comparison over every cell: NaN compares False (missing is allowed), inf True.
-    bad = np.abs(np.stack([columns[column] for column in names])) > MAX_ABS_VALUE
+    bad = np.abs(np.array([columns[column] for column in names])) > MAX_ABS_VALUE  # (np.stack's wrapper costs more)
     if bad.any():
         index = int(np.argmax(bad.any(axis=0)))  # the first row with a bad cell,
         column = names[int(np.argmax(bad[:, index]))]  # its first column in the set's order
@@ -103,6 +103,10 @@ def check_positions(columns: dict, name: str, rows: np.ndarray) -> None:
 
 def group(columns: dict, names) -> np.ndarray:
     """(N, k) stack of a column group; a row with any missing cell is all NaN."""
-    values = np.stack([columns[column] for column in names], axis=1)
-    values[~finite_rows(values)] = np.nan
+    # The columns as rows, then one transposing copy: np.stack along axis 1 writes every
+    # column with a stride and costs two to three times as much.
+    values = np.array([columns[column] for column in names]).T.copy()
+    missing = ~finite_rows(values)
+    if np.count_nonzero(missing):
+        values[missing] = np.nan
     return values

@@ -19,6 +19,9 @@ from slipkit.core import small_linalg
 _IDENTITY = np.eye(3)
 _IDENTITY.flags.writeable = False
 
+#: 2 sqrt(2) (``angle_between``): np.sqrt of a float gives the same root, at a call's cost.
+_TWO_SQRT_2 = 2.0 * math.sqrt(2.0)
+
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
     """Rotation matrices ``a_R_b`` ``(..., 3, 3)`` of unit quaternions ``a_q_b``
@@ -81,9 +84,6 @@ def skew(vector: np.ndarray) -> np.ndarray:
     """Cross-product matrix ``[v]x`` of a 3-vector, so ``skew(a) @ b == a x b``."""
     x, y, z = vector
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-
-
-_TWO_SQRT_2 = 2.0 * math.sqrt(2.0)  # (np.sqrt of a float is the same root, at a call's cost)
 
 
 def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
@@ -172,13 +172,13 @@ def orthonormal_frame(axis: np.ndarray) -> np.ndarray:
     """
     x, y, z = axis.tolist() if isinstance(axis, np.ndarray) else (float(c) for c in axis)
     if abs(x) <= abs(y) and abs(x) <= abs(z):  # helper (1, 0, 0): e1 = helper x axis
-        p, q, r = 0.0, -z, y
+        e1 = (0.0, -z, y)
     elif abs(y) <= abs(z):  # helper (0, 1, 0)
-        p, q, r = z, 0.0, -x
+        e1 = (z, 0.0, -x)
     else:  # helper (0, 0, 1)
-        p, q, r = -y, x, 0.0
-    size = (p ** 2 + q ** 2 + r ** 2) ** 0.5
-    a, b, c = p / size, q / size, r / size
+        e1 = (-y, x, 0.0)
+    size = (e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) ** 0.5
+    a, b, c = e1[0] / size, e1[1] / size, e1[2] / size
     return np.array([[a, b, c], [y * c - z * b, z * a - x * c, x * b - y * a], [x, y, z]])
 
 

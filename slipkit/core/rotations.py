@@ -232,8 +232,9 @@ def nearest_rotation(matrix: np.ndarray) -> np.ndarray:
     U, _, Vt = small_linalg.svd(matrix)
     # det(U Vt) is ±1 (both orthogonal), so the triple product's sign is LU's:
     # np.linalg.det's fixed cost is most of a 3x3 mean's.
-    (a, b, c), (d, e, f), (g, h, i) = (U @ Vt).tolist()
+    world_R_nearest: np.ndarray = U @ Vt
+    (a, b, c), (d, e, f), (g, h, i) = world_R_nearest.tolist()
     if a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) < 0:
         U = U * np.array([1.0, 1.0, -1.0])  # the third column flipped: U diag(1, 1, -1)
-    world_R_nearest: np.ndarray = U @ Vt
+        world_R_nearest = U @ Vt
     return world_R_nearest

@@ -160,11 +160,11 @@ def _interaction_counts(residuals, models, base, levels, settings):
     tongs right only by moving the grasp point off the path does not fit.
     A rigid axial model about another hinge than the base's (see
     ``_rigid_axial``) misses every pose."""
-    res = [residuals[f"{base}/{m}"] for m in INTERACTIONS]
-    above_r, n_r = _counts([entry["position"] for entry in res], levels.position_m)
-    above_q, n_q = _counts([entry["orientation"] for entry in res], levels.orientation_rad)
+    by_model = [residuals[f"{base}/{m}"] for m in INTERACTIONS]
+    above_r, n_r = _counts([channels["position"] for channels in by_model], levels.position_m)
+    above_q, n_q = _counts([channels["orientation"] for channels in by_model], levels.orientation_rad)
     if levels.moment_Nm is not None:
-        above_n, n_n = _counts([entry["moment"] for entry in res], levels.moment_Nm)
+        above_n, n_n = _counts([channels["moment"] for channels in by_model], levels.moment_Nm)
     counts = {}
     for k, m in enumerate(INTERACTIONS):
         part, own = models[f"{base}/{m}"].base_part, models[f"{base}/free"].base_part

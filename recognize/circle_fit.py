@@ -130,7 +130,8 @@ def pratt(xy, w):
     mean = w @ xy / total
     p = xy - mean
     z = np.square(p) @ ones_vector(p.shape[1])
-    F = np.column_stack([p, z])
+    F = np.empty((len(p), 3))  # columns x, y, z (np.column_stack's wrapper costs more than the copy)
+    F[:, :2], F[:, 2] = p, z
     (mxx, mxy, mxz), (_, myy, myz), (_, _, mzz) = ((F.T * w) @ F / total).tolist()
     mz = mxx + myy
     cov_xy = mxx * myy - mxy * mxy
@@ -182,7 +183,8 @@ def line_limit(r, weights, frame=None):
     second principal axis: (centre, axis, radius). ``frame``:
     ``principal_axes(r, weights)`` when computed already."""
     centroid, axes = principal_axes(r, weights) if frame is None else frame
-    extent = float(np.ptp((r - centroid) @ axes[:, 2])) or 1.0
+    travel = (r - centroid) @ axes[:, 2]
+    extent = float(travel.max() - travel.min()) or 1.0  # np.ptp, without its wrapper
     radius = LINE_LIMIT_RADIUS_FACTOR * extent
     return centroid + radius * axes[:, 1], axes[:, 0], radius
 
@@ -198,18 +200,18 @@ def starts(r, weights, frame=None):
     return [(centroid + c[0] * e1 + c[1] * e2, normal, radius) for c, radius in filter(None, found)]
 
 
-def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None):
+def refined(r, w, circle, steps=MAX_REFINE_STEPS, offsets=None, start_distances=None):
     """Levenberg-Marquardt steps on the weighted geometric distances from
     ``circle`` = (centre, axis, radius); a step is taken only if it lowers
     the cost, so the result is never worse than the start. Returns the
     refined (centre, axis, radius), the ``distances`` of ``r`` from that
     circle and its offsets (``_Offsets``), which the refinement computed
-    already; ``offsets``: those of the start, when a refinement with other
-    weights ended there."""
+    already; ``offsets`` and ``start_distances``: those of the start, when a
+    refinement with other weights ended there."""
     centre, axis, radius = circle
     ww = np.concatenate([w, w])
     offsets = _Offsets(r, centre, axis) if offsets is None else offsets
-    e = offsets.distances(radius)
+    e = offsets.distances(radius) if start_distances is None else start_distances
     cost = float(ww @ (e * e))
     damping = 1e-6
     J_rows = None

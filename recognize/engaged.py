@@ -36,10 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize import base_tests, fitting
+from recognize import base_tests, fitting, order_statistics
 from recognize.column_statistics import column_percentiles
 from recognize.exceptions import RecognizeError
-from recognize.robust import percentile, robust_scale
+from recognize.robust import robust_scale
 from slipkit.core.rotations import row_norms
 
 METHODS = ("grip", "motion", "given", "whole")
@@ -75,7 +75,7 @@ def given(t: np.ndarray, start_s: float, end_s: float, name: str) -> Engaged:
     """A caller's interval, checked against the recording ``name``."""
     check_interval(start_s, end_s, f"{name}: ")
     inside = (t >= start_s) & (t <= end_s)
-    if inside.sum() < 10:
+    if np.count_nonzero(inside) < 10:
         raise RecognizeError(f"{name}: --engaged {start_s} {end_s}: fewer than 10 samples lie in it "
                              f"(the recording runs from {t[0]:g} to {t[-1]:g} s)")
     return Engaged(float(start_s), float(end_s), "given")
@@ -84,10 +84,13 @@ def given(t: np.ndarray, start_s: float, end_s: float, name: str) -> Engaged:
 def longest_run(t: np.ndarray, inside: np.ndarray, gap_s: float) -> tuple[int, int] | None:
     """First and last index of the longest-lasting run of ``inside`` samples,
     where interruptions shorter than ``gap_s`` do not end a run."""
-    rows = np.flatnonzero(inside)
+    rows = inside.nonzero()[0]
     if rows.size == 0:
         return None
-    breaks = np.flatnonzero(np.diff(t[rows]) > gap_s)
+    times = t[rows]
+    breaks = (times[1:] - times[:-1] > gap_s).nonzero()[0]
+    if breaks.size == 0:  # one run (numpy's wrappers of diff and concatenate cost more than the rest)
+        return int(rows[0]), int(rows[-1])
     starts = np.concatenate([[0], breaks + 1])
     ends = np.concatenate([breaks, [rows.size - 1]])
     k = int(np.argmax(t[rows[ends]] - t[rows[starts]]))
@@ -97,9 +100,9 @@ def longest_run(t: np.ndarray, inside: np.ndarray, gap_s: float) -> tuple[int, i
 def from_grip(t: np.ndarray, grip_force_N: np.ndarray, grip_noise_N: float, settings) -> Engaged | None:
     """The longest stretch gripped, or None when the pads never squeeze."""
     valid = np.isfinite(grip_force_N)
-    if valid.sum() < 10:
+    if np.count_nonzero(valid) < 10:
         return None
-    typical = float(percentile(grip_force_N[valid], 75))
+    typical = order_statistics.percentile(grip_force_N[valid], 75)
     level = max(settings.engaged_grip_fraction * typical, settings.engaged_grip_sigmas * grip_noise_N,
                 settings.engaged_min_grip_N)
     run = longest_run(t, valid & (grip_force_N > level), settings.engaged_gap_s)
@@ -177,7 +180,7 @@ def _stroke_end(t, r, valid, order, trimmed, settings):
     if rows.size < 4:
         return None
     step = np.linalg.norm(np.diff(r[rows], axis=0), axis=1) / np.abs(np.diff(t[rows]))
-    slow = np.concatenate([step < settings.engaged_pause_fraction * percentile(step, 90), [False]])
+    slow = np.concatenate([step < settings.engaged_pause_fraction * order_statistics.percentile(step, 90), [False]])
     travel = np.linalg.norm(r[rows] - r[rows[0]], axis=1)
     moved = False
     for k in range(1, rows.size):
@@ -190,7 +193,7 @@ def _stroke_end(t, r, valid, order, trimmed, settings):
             if abs(t[rows[min(k + length, rows.size - 1)]] - t[rows[k]]) >= settings.engaged_pause_min_s:
                 # The stroke's own deceleration ends where the hand is stiller still.
                 stiller = np.flatnonzero(step[k:k + length] < 0.5 * settings.engaged_pause_fraction
-                                         * percentile(step, 90))
+                                         * order_statistics.percentile(step, 90))
                 k += int(stiller[0]) if stiller.size else 0
                 # An approach is followed by more motion than itself; a small door's
                 # whole swing ending in the final rest is not an approach.

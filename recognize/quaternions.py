@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from slipkit.core.rotations import ones_vector
+
 
 def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
     """Unit quaternions ``(..., 4)`` ``[qx, qy, qz, qw]`` of rotation matrices
@@ -34,9 +36,13 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
     quaternion[:, 1] = R[:, 2] - R[:, 6]
     quaternion[:, 2] = R[:, 3] - R[:, 1]
     quaternion[:, 3] = 1.0 + trace
-    choice = np.argmax(np.column_stack([R[:, 0], R[:, 4], R[:, 8], trace]), axis=1)
+    # Rows where a diagonal entry is at least the trace take that entry's formula (argmax: the
+    # first largest); where none is, as for every small turn, none needs one.
+    if np.count_nonzero(trace > np.maximum(np.maximum(R[:, 0], R[:, 4]), R[:, 8])) == len(R):
+        return _unit_rows(quaternion).reshape(shape + (4,))
+    choice = np.argmax(np.array([R[:, 0], R[:, 4], R[:, 8], trace]), axis=0)
     for i in range(3):
-        rows = np.flatnonzero(choice == i)
+        rows = (choice == i).nonzero()[0]
         if rows.size == 0:
             continue
         j, k = (i + 1) % 3, (i + 2) % 3
@@ -45,8 +51,13 @@ def quaternions_from_matrices(world_R_b: np.ndarray) -> np.ndarray:
         quaternion[rows, j] = m[:, j, i] + m[:, i, j]
         quaternion[rows, k] = m[:, k, i] + m[:, i, k]
         quaternion[rows, 3] = m[:, k, j] - m[:, j, k]
-    quaternion /= np.sqrt(np.square(quaternion) @ np.ones(4))[:, None]
-    return quaternion.reshape(shape + (4,))
+    return _unit_rows(quaternion).reshape(shape + (4,))
+
+
+def _unit_rows(quaternion: np.ndarray) -> np.ndarray:
+    """``quaternion`` ``(N, 4)`` with each row scaled to unit length, in place."""
+    quaternion /= np.sqrt(np.square(quaternion) @ ones_vector(4))[:, None]
+    return quaternion
 
 
 def _quaternion_of_one(m: list) -> np.ndarray:
@@ -72,13 +83,19 @@ def rotation_vectors(world_R_b: np.ndarray) -> np.ndarray:
     matrices ``(..., 3, 3)``: 2 atan2(|v|, w) along the vector part ``v`` of the
     quaternion with ``w >= 0``, with scipy's series below 1e-3 rad."""
     quaternion = quaternions_from_matrices(world_R_b)
-    quaternion = np.where(quaternion[..., 3:] < 0.0, -quaternion, quaternion)
+    if np.count_nonzero(quaternion[..., 3] < 0.0):  # (none for turns below half a turn: w's formula)
+        quaternion = np.where(quaternion[..., 3:] < 0.0, -quaternion, quaternion)
     vector = quaternion[..., :3]
-    sine_half = np.sqrt(np.sum(vector * vector, axis=-1, keepdims=True))
+    sine_half = np.sqrt(np.add.reduce(vector * vector, axis=-1, keepdims=True))  # (np.sum, less its wrapper)
     angle = 2.0 * np.arctan2(sine_half, quaternion[..., 3:])
     small = angle <= 1e-3
+    # angle / sin(angle / 2), by its series where the division would lose digits (each
+    # form alone where every row takes it: the same numbers, fewer passes).
+    count = np.count_nonzero(small)
+    if count == 0:
+        return angle / np.sin(0.5 * angle) * vector
     squared = angle * angle
-    # angle / sin(angle / 2), by its series where the division would lose digits.
-    scale = np.where(small, 2.0 + squared / 12.0 + 7.0 * squared * squared / 2880.0,
-                     angle / np.where(small, 1.0, np.sin(0.5 * angle)))
-    return scale * vector
+    series = 2.0 + squared / 12.0 + 7.0 * squared * squared / 2880.0
+    if count == small.size:
+        return series * vector
+    return np.where(small, series, angle / np.where(small, 1.0, np.sin(0.5 * angle))) * vector

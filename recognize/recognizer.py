@@ -15,6 +15,7 @@ friction, and combine. It returns a ``Recognition`` holding the result (a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -82,8 +83,9 @@ def _rigid_axial(arc, poses, weights, noise, levels, settings, pivot=None):
 def _another_hinge(hinge, arc, settings) -> bool:
     """Whether ``hinge`` turns about another centre than the base's ``arc``
     (farther than ``rigid_centre_tolerance_fraction`` of its radius)."""
-    offset = float(np.linalg.norm(hinge.center - arc.center))
-    return offset > settings.rigid_centre_tolerance_fraction * arc.radius
+    apart = hinge.center - arc.center
+    # (np.linalg.norm of a vector is this square root, behind a wrapper that costs more)
+    return math.sqrt(float(apart @ apart)) > settings.rigid_centre_tolerance_fraction * arc.radius
 
 
 def _fit_bases(samples, noise, settings):
@@ -104,13 +106,14 @@ def _fit_bases(samples, noise, settings):
 def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=None):
     """The nine models on the fitted base parts: orientation parts fitted to the poses."""
     models = {f"{b}/free": ConstraintModel(parts[b], "free", None) for b in BASES}
-    if samples.world_R_tong is None or samples.has_pose.sum() < 4:
+    if samples.world_R_tong is None or np.count_nonzero(samples.has_pose) < 4:
         return models
     pose_rows = samples.has_pose
     # Every row with pose (the usual case): the samples themselves, which nothing here writes to.
-    poses = samples if bool(pose_rows.all()) else samples.subset(pose_rows)
+    pose_count = np.count_nonzero(pose_rows)
+    poses = samples if pose_count == len(pose_rows) else samples.subset(pose_rows)
     A = poses.world_R_tong
-    wq = np.ones(int(pose_rows.sum()))
+    wq = np.ones(pose_count)
     it = settings.irls_iterations
     q_floor = max(noise.orientation_rad or 0.0, 1e-4)
     fixed, _, iterations["fixed"] = fitting.fit_fixed_orientation(A, wq, q_floor, it)
@@ -129,25 +132,28 @@ def _fit_catalogue(samples, parts, iterations, noise, levels, settings, pivot=No
     return models
 
 
-def _count(values, level):
-    """(exceedances, samples evaluated) of one residual channel."""
-    # NaN (not evaluated) compares False, so no sample is picked first.
-    return int(np.count_nonzero(values > level)), int(np.count_nonzero(np.isfinite(values)))
+def _exceedances(channels, level) -> list:
+    """How many samples of each of the equally long residual ``channels`` exceed
+    ``level`` (NaN, not evaluated, compares False): one comparison for them all."""
+    return np.count_nonzero(np.array(channels) > level, axis=1).tolist()
+
+
+def _counts(channels, level):
+    """(exceedances, samples evaluated) of each residual channel, as two lists."""
+    stacked = np.array(channels)
+    return np.count_nonzero(stacked > level, axis=1).tolist(), np.count_nonzero(np.isfinite(stacked), axis=1).tolist()
 
 
 def _base_counts(residuals, samples, levels):
     """Exceedances of E_r and E_f per base model (the paper's base criterion)."""
-    counts = {}
+    free = [residuals[f"{b}/free"] for b in BASES]
+    above_r = _exceedances([res["position"] for res in free], levels.position_m)
+    above_f = [0] * len(BASES)
     if samples.force is not None:
         limit = np.maximum(levels.force_ratio * row_norms(samples.force), levels.force_N or 0.0)
-    for b in BASES:
-        res = residuals[f"{b}/free"]
-        entry = {"position": _count(res["position"], levels.position_m)[0], "force": 0}
-        if samples.force is not None:
-            entry["force"] = int(np.count_nonzero(res["force_N"] > limit))  # NaN: not evaluated, never above
-        entry["total"] = entry["position"] + entry["force"]
-        counts[b] = entry
-    return counts
+        above_f = _exceedances([res["force_N"] for res in free], limit)
+    return {b: {"position": above_r[k], "force": above_f[k], "total": above_r[k] + above_f[k]}
+            for k, b in enumerate(BASES)}
 
 
 def _interaction_counts(residuals, models, base, levels, settings):
@@ -156,19 +162,21 @@ def _interaction_counts(residuals, models, base, levels, settings):
     tongs right only by moving the grasp point off the path does not fit.
     A rigid axial model about another hinge than the base's (see
     ``_rigid_axial``) misses every pose."""
+    by_model = [residuals[f"{base}/{m}"] for m in INTERACTIONS]
+    above_r, n_r = _counts([channels["position"] for channels in by_model], levels.position_m)
+    above_q, n_q = _counts([channels["orientation"] for channels in by_model], levels.orientation_rad)
+    if levels.moment_Nm is not None:
+        above_n, n_n = _counts([channels["moment"] for channels in by_model], levels.moment_Nm)
     counts = {}
-    for m in INTERACTIONS:
-        res = residuals[f"{base}/{m}"]
-        above_r, n_r = _count(res["position"], levels.position_m)
-        above_q, n_q = _count(res["orientation"], levels.orientation_rad)
+    for k, m in enumerate(INTERACTIONS):
         part, own = models[f"{base}/{m}"].base_part, models[f"{base}/free"].base_part
         if part is not own and _another_hinge(part, own, settings):
-            above_r = n_r
-        entry = {"position": above_r, "orientation": above_q, "moment": 0}
-        total = selection.excess(above_r, n_r, settings) + selection.excess(above_q, n_q, settings)
+            above_r[k] = n_r[k]
+        entry = {"position": above_r[k], "orientation": above_q[k], "moment": 0}
+        total = selection.excess(above_r[k], n_r[k], settings) + selection.excess(above_q[k], n_q[k], settings)
         if levels.moment_Nm is not None:
-            entry["moment"], n_n = _count(res["moment"], levels.moment_Nm)
-            total += selection.excess(entry["moment"], n_n, settings)
+            entry["moment"] = above_n[k]
+            total += selection.excess(above_n[k], n_n[k], settings)
         entry["total"] = total
         counts[m] = entry
     return counts
@@ -199,7 +207,8 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     levels = ErrorLevels.from_noise(noise, extent, turn_rad, settings)
 
     parts, base_weights, iterations = _fit_bases(samples, noise, settings)
-    raw_rows = part.rows(raw.t) & raw.has_position & ~glitches
+    in_part = part.rows(recording.t)  # (the raw samples' own times)
+    raw_rows = in_part & raw.has_position & ~glitches
     hand = turning.hand(samples, parts["axial"], noise, levels, settings)
     decision = base_tests.decide(samples.position[samples.has_position], raw.position[raw_rows], parts,
                                  base_weights, (noise.position_m, raw_noise.position_m), extent, settings, hand)
@@ -221,7 +230,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
     base_counts = _base_counts(residuals, samples, levels)
     mu_k = recording.mu_k
     if mu_k is not None:
-        mu_k = np.where(part.rows(recording.t), mu_k, np.nan)
+        mu_k = np.where(in_part, mu_k, np.nan)
     interaction = counts = p_residual = p_friction = p_turn = probabilities = None
     if f"{base}/rigid" in models:
         if samples.has_wrench.any():  # only the chosen base's models need moments
@@ -233,7 +242,7 @@ def recognize(recording, settings: Settings | None = None, engaged=None) -> Reco
         sliding = selection.turned_in_grasp(counts, settings)
         p_friction = selection.friction_probabilities(valid_mu, settings, sliding) if len(valid_mu) >= 10 else None
         p_turn = tracker.turn_probabilities(measured, settings)
-        if base != "axial" and samples.has_pose.sum() >= 10:
+        if base != "axial" and np.count_nonzero(samples.has_pose) >= 10:
             # samples are replaced (allow_for_tracker) only on the axial base: the turn measured above
             p_turn = selection.still_probabilities(turn_rad, levels.orientation_rad)
         probabilities = selection.combine(selection.combine(p_residual, p_friction), p_turn)

@@ -8,6 +8,7 @@ loops, so these helpers work on ``(N, 3, 3)`` arrays directly.
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -17,6 +18,9 @@ from slipkit.core import small_linalg
 #: The 3x3 identity, made once (np.eye costs a microsecond or two a call in the inner loops); read-only.
 _IDENTITY = np.eye(3)
 _IDENTITY.flags.writeable = False
+
+#: 2 sqrt(2) (``angle_between``): np.sqrt of a float gives the same root, at a call's cost.
+_TWO_SQRT_2 = 2.0 * math.sqrt(2.0)
 
 
 def matrices_from_quaternions(quaternions: np.ndarray) -> np.ndarray:
@@ -91,7 +95,7 @@ def angle_between(world_R_a: np.ndarray, world_R_b: np.ndarray) -> np.ndarray:
     small angles where ``arccos`` of the trace does not.
     """
     difference = row_norms((world_R_a - world_R_b).reshape(-1, 9))
-    angle: np.ndarray = 2.0 * np.arcsin(np.minimum(difference / (2.0 * np.sqrt(2.0)), 1.0))  # (a norm: >= 0)
+    angle: np.ndarray = 2.0 * np.arcsin(np.minimum(difference / _TWO_SQRT_2, 1.0))  # (a norm: >= 0)
     return angle
 
 
@@ -102,6 +106,8 @@ def unwrapped(angles: np.ndarray) -> np.ndarray:
     if angles.size < 2:
         return result
     steps = angles[1:] - angles[:-1]
+    if float(np.abs(steps).max()) < np.pi:  # no step to unwrap (a path sampled finely): nothing is added
+        return result
     wrapped = np.mod(steps + np.pi, 2.0 * np.pi) - np.pi
     wrapped[(wrapped == -np.pi) & (steps > 0)] = np.pi
     correction = wrapped - steps
@@ -229,8 +235,9 @@ def nearest_rotation(matrix: np.ndarray) -> np.ndarray:
     U, _, Vt = small_linalg.svd(matrix)
     # det(U Vt) is ±1 (both orthogonal), so the triple product's sign is LU's:
     # np.linalg.det's fixed cost is most of a 3x3 mean's.
-    (a, b, c), (d, e, f), (g, h, i) = (U @ Vt).tolist()
+    world_R_nearest: np.ndarray = U @ Vt
+    (a, b, c), (d, e, f), (g, h, i) = world_R_nearest.tolist()
     if a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) < 0:
         U = U * np.array([1.0, 1.0, -1.0])  # the third column flipped: U diag(1, 1, -1)
-    world_R_nearest: np.ndarray = U @ Vt
+        world_R_nearest = U @ Vt
     return world_R_nearest

@@ -18,7 +18,8 @@ def _rotations(angles, seed):
     np.random.default_rng(0).uniform(0.0, np.pi, 400),      # every case of the largest component
     np.full(50, 1e-7), np.full(50, 2e-3),                  # the series and just above it
     np.full(50, np.pi * (1.0 - 1e-9)),                     # half a turn: w near zero
-], ids=["any", "tiny", "small", "half-turn"])
+    np.tile([1e-7, 5e-4, 2e-3, 1.0, 3.0], 10),             # the series and the division in one stack
+], ids=["any", "tiny", "small", "half-turn", "mixed"])
 def test_quaternions_and_rotation_vectors_are_scipys(angles):
     rotation = _rotations(angles, seed=len(angles))
     matrices = rotation.as_matrix()
@@ -47,3 +48,13 @@ def test_shapes_follow_the_leading_axes():
     np.testing.assert_allclose(quaternions_from_matrices(stacked).reshape(6, 4), quaternions_from_matrices(matrices))
     assert rotation_vectors(stacked).shape == (2, 3, 3)
     np.testing.assert_allclose(quaternions_from_matrices(np.eye(3)), [0.0, 0.0, 0.0, 1.0])
+
+
+def test_small_turns_alone_and_among_large_ones_give_the_same_quaternions():
+    """Every row a turn below 90 degrees (one formula for all) and the same rows among
+    half turns (a formula per row): the same quaternions, to the last bit."""
+    small = _rotations(np.random.default_rng(7).uniform(0.0, 1.5, 40), seed=7).as_matrix()
+    large = _rotations(np.full(5, 3.0), seed=8).as_matrix()
+    mixed = quaternions_from_matrices(np.concatenate([small, large]))
+    np.testing.assert_array_equal(quaternions_from_matrices(small), mixed[:40])
+    np.testing.assert_allclose(mixed[40:], Rotation.from_matrix(large).as_quat(), atol=1e-15)

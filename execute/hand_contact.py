@@ -1,6 +1,7 @@
 """The hand against the obstacles, placed by the tool pose alone: a grasp whose hand would touch
-needs no IK to be turned down, and a slip hand turned by the friction cone's schedule
-(:mod:`execute.slip_schedule`) meets a moving door leaf or crank arm wherever the base stands.
+needs no IK to be turned down, and a slip hand, still or turned by the friction cone's schedule
+(:mod:`execute.slip_schedule`), meets a moving door leaf or crank arm wherever the base stands:
+its pose is the grasp's on the handle, which only the obstacle's motion changes.
 
 Poses in the arm's base frame; the obstacles are those of an
 :class:`execute.environment_check.EnvironmentCheck`.
@@ -85,11 +86,15 @@ class HandSweeps:
 
     def touching(self, task: Task, btask: BaseTask, hand: HandContact, strategy, base_R_tool0: np.ndarray):
         """:meth:`HandContact.touching_along` of this grasp turned by ``strategy.turn(btask)`` (an
-        :mod:`execute.strategies` strategy whose hand turns by its ``schedule``), once per task."""
+        :mod:`execute.strategies` slip strategy: its hand turns by its ``schedule``, or keeps still
+        where its ``turn`` is None), once per task."""
         self._for(task, hand.arm, hand.environment, strategy)
         key = np.round(btask.base_R_world.T @ base_R_tool0, 6).tobytes()
         if key not in self.answers:
-            self.answers[key] = hand.touching_along(btask, strategy.turn(btask), base_R_tool0)
+            turn = strategy.turn(btask)
+            if turn is None:
+                turn = np.broadcast_to(np.eye(3), (len(btask.positions), 3, 3))
+            self.answers[key] = hand.touching_along(btask, turn, base_R_tool0)
         return self.answers[key]
 
     def every_grasp_blocked(self, task: Task, arm, environment, grasps_of, strategy) -> bool:

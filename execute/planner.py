@@ -57,7 +57,7 @@ from execute.no_start import unreachable_start
 from execute.placement import placements
 from execute.planner_cache import PlannerCache
 from execute.problem import Candidate, PlanProblem
-from execute.pull_cone import slip_sweep, still_hand_can_hold
+from execute.pull_cone import slip_sweep, still_hand_sweep
 from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
 from execute.start_search import Start, choose_starts
@@ -231,9 +231,7 @@ def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:
     if strategy != "slip":
         return False
     mu = task_mu(task, settings.grip)
-    if not settings.bounded_slip:
-        return not still_hand_can_hold(task, settings.grip, mu)
-    swept = slip_sweep(task, settings.grip, mu)
+    swept = slip_sweep(task, settings.grip, mu) if settings.bounded_slip else still_hand_sweep(task, settings.grip)
     return swept is not None and swept.best > math.atan(mu)
 
 

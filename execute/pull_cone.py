@@ -20,11 +20,12 @@ of ``F_load`` at the benchmark's speeds). Only the pull's line matters: a pull a
 A still hand meets a door that turns the pull with it, so the pull sweeps the door's
 opening ``D`` past a finger travel that stays put: the best grasp
 (:func:`centred_finger_axis`) puts the finger travel in the middle of the sweep and still
-has the pull ``D / 2`` off it at the ends. Where that is beyond ``atan(mu)`` (a door opening
-more than ``2 atan(mu)``, 60 deg at mu 0.58, or a crank, whose pull sweeps 360 deg) the slip
-plan's hand turns about the slip axis, but only as far as keeps the pull inside the cone
-(:func:`slip_schedule`, :mod:`execute.slip_schedule`); a drawer's pull does not turn (and
-its handle does not turn in the hand).
+has the pull ``D / 2`` off it at the ends. A still hand is planned where that is within
+``alpha = CONE_FRACTION atan(mu)``, the margin the bounded schedule keeps too (a door opening
+at most ``2 alpha``, 48 deg at mu 0.58); beyond it (a wider door, or a crank, whose pull
+sweeps 360 deg) the slip plan's hand turns about the slip axis, but only as far as keeps the
+pull within ``alpha`` (:func:`slip_schedule`, :mod:`execute.slip_schedule`); a drawer's pull
+does not turn (and its handle does not turn in the hand).
 
 Vectors are in one frame (the arm's base frame in the planner); angles in rad.
 """
@@ -225,10 +226,13 @@ def still_hand_sweep(task, grip: GripSettings) -> HandSweep | None:
 
 
 def still_hand_can_hold(task, grip: GripSettings, mu: float) -> bool:
-    """Whether a slip grasp whose hand keeps still about the handle axis can hold ``task``
-    between flat pads: the centred grasp has the pull within ``atan(mu)`` everywhere."""
+    """Whether a slip grasp whose hand keeps still about the handle axis holds ``task`` between
+    flat pads with the bounded schedule's margin: the centred grasp has the pull within
+    ``alpha = CONE_FRACTION atan(mu)`` everywhere (:func:`~execute.slip_schedule.half_width`: the
+    sweep at most ``2 alpha``). The same margin both ways: a door a still hand holds only at the
+    cone's edge (60 deg at mu 0.58, the edge 60.2) is a bounded schedule's."""
     swept = still_hand_sweep(task, grip)
-    return swept is None or swept.best <= math.atan(mu)
+    return swept is None or swept.best <= half_width(mu)
 
 
 def slip_schedule(task, grip: GripSettings, mu: float) -> SlipSchedule | None:
@@ -261,6 +265,16 @@ def slip_sweep(task, grip: GripSettings, mu: float) -> HandSweep | None:
     return _SLIP.get(task, (grip, mu), compute)
 
 
+def cone_sweep(task, grip: GripSettings, mu: float, bounded: bool = True) -> HandSweep | None:
+    """The sweep that decides a slip plan's grasps (:func:`slip_sweep`, or the still hand's where
+    ``bounded`` is False): None where the handle never turns, or where even the centred grasp has
+    the pull beyond ``atan(mu)`` (no grasp holds it). Where it is not None only grasps within the
+    cone are tried (:func:`cone_ranked`), and each one's hand is swept along the path against the
+    moving obstacles first (:mod:`execute.hand_contact`)."""
+    swept = slip_sweep(task, grip, mu) if bounded else still_hand_sweep(task, grip)
+    return None if swept is None or swept.best > math.atan(mu) else swept
+
+
 def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: GripSettings, mu: float,
                 bounded: bool = True) -> list:
     """The slip strategy's grasps (``[(base_R_tool, tool handle axis)]``, base frame) ranked by the cone,
@@ -271,16 +285,16 @@ def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: G
     largest angle between the pull and its finger travel (:func:`slip_sweep`: the pulls as
     the hand sees them) is what the grasp risks: first every grasp turned about the handle
     to the middle of the pull's sweep (:func:`centred`, in the family's order, repeats
-    dropped), then the family by its largest angle (stable: ties keep the family's order;
-    where the hand turns by the schedule, only those within ``atan(mu)``).
+    dropped), then those of the family within ``atan(mu)`` by their largest angle (stable: ties
+    keep the family's order; the others the cone check would refuse).
     The pull is :func:`pull_forces` at the demonstrated pace with ``grip``'s load and handle
     mass. The family stays as it is where the handle does not turn, and where even the
     centred grasp has the pull beyond ``atan(mu)`` (a pull along the handle axis: no grasp
     holds it; the plan is refused by :class:`~execute.checks.pull_cone.PullConeCheck`).
     ``bounded`` False: the hand keeps still whatever the sweep (``PlanSettings.bounded_slip``).
     """
-    swept = slip_sweep(task, grip, mu) if bounded else still_hand_sweep(task, grip)
-    if swept is None or swept.best > math.atan(mu):
+    swept = cone_sweep(task, grip, mu, bounded)
+    if swept is None:
         return grasps
     pulls, finger = swept.pulls @ btask.base_R_world.T, btask.base_R_world @ swept.finger
     centred_grasps, seen = [], set()
@@ -294,6 +308,4 @@ def cone_ranked(grasps: list, task, btask, tool_finger_axis: np.ndarray, grip: G
     fingers = np.array([R @ tool_finger_axis for R, _ in grasps])              # (m, 3)
     worst = np.arccos(np.clip(np.abs(pulls @ fingers.T).min(axis=0), 0.0, 1.0))
     order = np.argsort(np.round(worst, 6), kind="stable")
-    if swept.schedule is not None:  # a turning hand's plan is new: no grasp the cone refuses is tried
-        order = [i for i in order if worst[i] <= math.atan(mu)]
-    return centred_grasps + [grasps[i] for i in order]
+    return centred_grasps + [grasps[i] for i in order if worst[i] <= math.atan(mu)]

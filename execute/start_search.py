@@ -23,7 +23,7 @@ import numpy as np
 from execute.grip import task_mu
 from execute.hand_contact import HAND_SWEEPS, HandContact
 from execute.knots import knot_indices, progress
-from execute.pull_cone import cone_ranked
+from execute.pull_cone import cone_ranked, cone_sweep
 from execute.settings import PlanSettings
 from execute.strategies import Strategy
 from execute.task import BaseTask, Task
@@ -147,11 +147,20 @@ def strategy_grasps(task: Task, btask: BaseTask, strategy: Strategy, settings: P
     return grasps
 
 
+def swept_against_obstacles(task: Task, strategy: Strategy, settings: PlanSettings) -> bool:
+    """Whether ``strategy``'s grasps are the friction cone's (:func:`execute.pull_cone.cone_sweep`: a
+    slip plan whose handle turns between the pads), each one's hand, still or turned by the cone's
+    schedule, swept along the path against the moving obstacles before IK."""
+    return strategy.name == "slip" and cone_sweep(task, settings.grip, task_mu(task, settings.grip),
+                                                  bounded=strategy.hand_turns) is not None
+
+
 def hand_blocked(task: Task, arm, strategy: Strategy, settings: PlanSettings, environment) -> bool:
-    """Whether a slip hand turned by the friction cone's schedule meets ``environment``'s obstacles
-    (world frame; None: none) from every grasp the cone allows, wherever the base stands
-    (:meth:`execute.hand_contact.HandSweeps.every_grasp_blocked`); False for other strategies."""
-    if environment is None or strategy.name != "slip" or not strategy.hand_turns:
+    """Whether a slip hand whose grasps are the friction cone's (:func:`swept_against_obstacles`)
+    meets ``environment``'s obstacles (world frame; None: none) from every grasp the cone allows,
+    wherever the base stands (:meth:`execute.hand_contact.HandSweeps.every_grasp_blocked`); False
+    for other strategies."""
+    if environment is None or not swept_against_obstacles(task, strategy, settings):
         return False
     hint = np.array([1.0, 0.0, 0.0])  # the order of the grasps does not matter here, only the set
     return HAND_SWEEPS.every_grasp_blocked(
@@ -193,14 +202,14 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     tried = 0
     grasps = strategy_grasps(task, btask, strategy, settings, arm, hint, ik.tool_slip_axis)
     hand = HandContact(contact) if contact is not None else None
-    # a slip hand turned by the cone's schedule meets a moving leaf or crank arm wherever it stands
-    turning_hand = strategy.name == "slip" and strategy.hand_turns
+    # a slip hand, still or turned by the cone's schedule, meets a moving leaf or crank arm wherever it stands
+    swept_hand = swept_against_obstacles(task, strategy, settings)
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]
         index += 1
         if hand is not None and (hand.touches(p0, R0) or (
-                turning_hand and HAND_SWEEPS.touching(task, btask, hand, strategy, R0) is not None)):
+                swept_hand and HAND_SWEEPS.touching(task, btask, hand, strategy, R0) is not None)):
             continue
         angle = np.arccos(np.clip((R_lib_rows @ R0.ravel() - 1) / 2, -1, 1))
         distance = seed_position_error / 0.2 + angle / 1.0

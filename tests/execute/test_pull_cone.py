@@ -26,7 +26,7 @@ from execute.pull_cone import (
     turn_about,
     turning_samples,
 )
-from execute.slip_schedule import half_width
+from execute.slip_schedule import CONE_FRACTION, half_width
 from execute.start_search import grasp_family
 from slipkit.core.constraints import Hinge
 from slipkit.core.rotations import rotations_about_axis
@@ -155,16 +155,22 @@ def _tasks(degrees: float):
                                  base_R_world=np.eye(3))
 
 
-def test_cone_ranked_puts_the_centred_grasps_first_then_the_family_by_its_largest_angle():
-    task, btask = _tasks(50.0)
+def test_cone_ranked_puts_the_centred_grasps_first_then_the_family_within_the_cone_by_its_largest_angle():
+    """A 40 deg door, which a still hand holds (within 2 alpha = 72 deg at mu 1): the centred grasps
+    have the pull 20 deg off at the ends; then every grasp of the family within atan(mu) = 45 deg,
+    by its largest angle, and none beyond (the cone check would refuse it)."""
+    task, btask = _tasks(40.0)
     grasps = grasp_family([AXIS], np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
-    ranked = cone_ranked(grasps, task, btask, Y, GripSettings(), mu=0.58)
+    ranked = cone_ranked(grasps, task, btask, Y, GripSettings(), mu=1.0)
     t = np.r_[0.0, np.cumsum(btask.dt)]
     pulls = pull_forces(t, btask.positions, 10.0, 0.5)
     worst = [math.degrees(line_angles(pulls, R @ Y).max()) for R, _ in ranked]
-    assert worst[0] == pytest.approx(25.0, abs=0.1)
+    assert worst[0] == pytest.approx(20.0, abs=0.1)
     centred_count = sum(1 for w in worst if abs(w - worst[0]) < 1e-6)
-    assert len(ranked) == len(grasps) + centred_count                  # the family, all of it, after them
+    inside = [R for R, _ in grasps if math.degrees(line_angles(pulls, R @ Y).max()) <= 45.0]
+    assert 0 < len(inside) < len(grasps)
+    assert len(ranked) == centred_count + len(inside)                  # the family within the cone after them
+    assert max(worst) <= 45.0 + 1e-6
     assert np.all(np.diff(worst[centred_count:]) >= -1e-4)             # then by the largest angle
     for R, tool_axis in ranked[:centred_count]:                        # still holding the handle
         assert abs(abs((R @ tool_axis) @ AXIS) - 1.0) < 1e-9
@@ -222,7 +228,7 @@ def test_the_slip_schedule_of_a_door_turns_the_hand_d_minus_2_alpha(degrees):
 
 
 def test_no_slip_schedule_where_a_still_hand_holds_or_the_handle_does_not_turn():
-    task, _ = _tasks(50.0)
+    task, _ = _tasks(40.0)
     assert slip_schedule(task, GripSettings(), 0.58) is None
     assert slip_sweep(task, GripSettings(), 0.58) is still_hand_sweep(task, GripSettings())
     t = np.linspace(0.0, 5.0, 101)
@@ -231,16 +237,20 @@ def test_no_slip_schedule_where_a_still_hand_holds_or_the_handle_does_not_turn()
     assert slip_schedule(drawer, GripSettings(), 0.01) is None and slip_sweep(drawer, GripSettings(), 0.01) is None
 
 
-@pytest.mark.parametrize("degrees, mu, holds", [(50.0, 0.58, True), (70.0, 0.58, False), (70.0, 1.0, True),
+@pytest.mark.parametrize("degrees, mu, holds", [(45.0, 0.58, True), (48.0, 0.58, True), (48.5, 0.58, False),
+                                                 (60.0, 0.58, False), (70.0, 0.58, False), (70.0, 1.0, True),
                                                  (360.0, 1.0, False)])
-def test_a_still_hand_can_hold_a_door_whose_half_opening_is_within_atan_mu(degrees, mu, holds):
+def test_a_still_hand_holds_a_door_whose_half_opening_is_within_the_schedules_alpha(degrees, mu, holds):
     """The closed form: the centred grasp has the pull D / 2 off at the ends, so a still hand
-    holds a door of D deg exactly while D / 2 <= atan(mu) (60 deg at mu 0.58, 90 at mu 1);
-    a crank's pull turns all the way round, so none holds it."""
+    holds a door of D deg while D / 2 <= alpha = CONE_FRACTION atan(mu), the margin the bounded
+    schedule keeps (2 alpha = 48.2 deg at mu 0.58, 72 at mu 1): the benchmark's 60 deg doors, at
+    the cone's very edge (2 atan(mu) = 60.2 deg), are the schedule's; a crank's pull turns all the
+    way round, so none holds it."""
     t, points, turns, _ = door(degrees)
     task = SimpleNamespace(t=t, tool_position=points, world_R_handle=turns, handle_axis=AXIS)
     assert still_hand_can_hold(task, GripSettings(), mu) is holds
-    assert (math.radians(degrees) / 2 <= math.atan(mu)) is holds
+    assert (math.radians(degrees) / 2 <= CONE_FRACTION * math.atan(mu)) is holds
+    assert (slip_schedule(task, GripSettings(), mu) is None) is holds
 
 
 def test_a_still_hand_can_hold_a_handle_that_does_not_turn():

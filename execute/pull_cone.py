@@ -44,6 +44,11 @@ from slipkit.core.rotations import cross, perpendicular, rotations_about_axis, u
 #: Slower than this the handle's turn in the hand (rad/s) counts as held, not turning:
 #: ten times the creep the rollout measures with the pads holding (0.1 deg/s).
 TURNING_RATE = math.radians(1.0)
+#: A handle whose turn in the hand spans less than this (rad) in all is held, whatever its rate:
+#: the plan's orientation tolerance (1 deg). A hand held still on a handle nothing turns (a
+#: drawer, a wipe) jitters by hundredths of a degree from sample to sample, which at 100 Hz
+#: reads as turning faster than :data:`TURNING_RATE`; no slip is that small.
+HELD_TURN = math.radians(1.0)
 
 
 @dataclass(frozen=True)
@@ -112,8 +117,9 @@ def turn_about(R: np.ndarray, axis: np.ndarray) -> np.ndarray:
 
 
 def turning_samples(t: np.ndarray, turn_in_hand: np.ndarray) -> np.ndarray:
-    """(N,) bool: where the handle's turn in the hand (rad, (N,)) runs faster than :data:`TURNING_RATE`."""
-    if len(t) < 2:
+    """(N,) bool: where the handle's turn in the hand (rad, (N,)) runs faster than :data:`TURNING_RATE`;
+    nowhere when it spans no more than :data:`HELD_TURN` in all."""
+    if len(t) < 2 or np.ptp(turn_in_hand) <= HELD_TURN:
         return np.zeros(len(t), dtype=bool)
     return np.abs(np.gradient(turn_in_hand, t)) > TURNING_RATE
 

@@ -16,6 +16,11 @@ which rotation cost term it puts in the differential-IK QP (:mod:`execute.qp`):
   pull (:mod:`execute.slip_schedule`): the hand turns about the slip axis by the
   schedule, ``base_R_tool[k] = Rot(axis, h(k) - h(0)) base_R_tool[0]`` (N, 3, 3), and
   the handle turns in the fingers for the rest. QP term: the full orientation, as rigid.
+- :data:`HELD_SLIP` (named ``"slip"`` too): slip where the mechanism never turns the
+  handle (a drawer, a wipe): the hand is held still in full, ``base_R_tool[k] =
+  base_R_tool[0]``, tracked as rigid is. Its turn about the slip axis would only turn the
+  handle in the fingers against nothing, which the checks refuse (beyond 5 deg, or once the
+  pull is off the finger travel); the light cost of :data:`SLIP` let the wrist drift there.
 - :data:`FREE`: the orientation is the arm's to choose. No target; QP term:
   :class:`~execute.qp.wrist_still.WristStill`, a light cost on turning.
 
@@ -27,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from execute.grip import task_mu
-from execute.pull_cone import slip_schedule
+from execute.pull_cone import slip_schedule, still_hand_sweep
 from execute.qp.rigid_rotation import RigidRotation
 from execute.qp.slip_axis_alignment import SlipAxisAlignment
 from execute.qp.wrist_still import WristStill
@@ -132,11 +137,26 @@ class BoundedSlip(Slip):
         return world_R_base @ targets[0] @ tool_slip_axis
 
 
+class HeldSlip(Slip):
+    """Slip where the mechanism never turns the handle: the hand held still in full (module
+    docstring), tracked like :class:`Rigid` with no turn."""
+
+    hand_turns = True
+
+    def turn(self, btask):
+        return np.broadcast_to(np.eye(3), (len(btask.positions), 3, 3))
+
+    targets = Rigid.targets
+    orientation_errors = Rigid.orientation_errors
+    orientation_cost = Rigid.orientation_cost
+    world_slip_axis = BoundedSlip.world_slip_axis
+
+
 class Free(Strategy):
     name = "free"
 
 
-RIGID, SLIP, FREE = Rigid(), Slip(), Free()
+RIGID, SLIP, HELD_SLIP, FREE = Rigid(), Slip(), HeldSlip(), Free()
 
 #: The strategies by name.
 BY_NAME = {strategy.name: strategy for strategy in (RIGID, SLIP, FREE)}
@@ -146,11 +166,15 @@ def strategy_for(name: str, task, settings) -> Strategy:
     """The strategy ``name`` plans ``task`` (an ``execute.task.Task``) with under ``settings``
     (``execute.settings.PlanSettings``): :data:`BY_NAME`'s, except slip where no still hand
     holds the pull (:func:`execute.pull_cone.slip_schedule`) and ``settings.bounded_slip``:
-    a :class:`BoundedSlip`."""
-    if name == "slip" and settings.bounded_slip:
-        mu = task_mu(task, settings.grip)
-        schedule = slip_schedule(task, settings.grip, mu)
+    a :class:`BoundedSlip`; and slip where the handle never turns (no sweep,
+    :func:`execute.pull_cone.still_hand_sweep`): :data:`HELD_SLIP`."""
+    if name != "slip":
+        return BY_NAME[name]
+    if still_hand_sweep(task, settings.grip) is None:
+        return HELD_SLIP
+    if settings.bounded_slip:
+        schedule = slip_schedule(task, settings.grip, task_mu(task, settings.grip))
         if schedule is not None:
             return BoundedSlip(schedule)
-    return BY_NAME[name]
+    return SLIP
 

@@ -42,10 +42,10 @@ def make_door_result(radius=0.3, degrees=90.0, duration=5.0, axis=(0, 0, 1), cen
                               "coordinate": np.linspace(0, math.radians(degrees), n).tolist()}}
 
 
-#: A door that slip between flat pads can open (for tests of slip as such): it opens 50 deg,
-#: within 2 atan(mu) = 60 deg at the default mu, so a still hand keeps the pull within
-#: atan(mu) of the finger travel (execute.pull_cone) ...
-SLIP_DOOR = dict(radius=0.4, degrees=50.0, center=(0.55, 0.0, 0.45))
+#: A door that slip between flat pads can open (for tests of slip as such): it opens 45 deg,
+#: within 2 alpha = 2 x 0.8 atan(mu) = 48.2 deg at the default mu, so a still hand keeps the
+#: pull within alpha of the finger travel (execute.pull_cone) ...
+SLIP_DOOR = dict(radius=0.4, degrees=45.0, center=(0.55, 0.0, 0.45))
 #: ... and its handle stands on a bar 15 cm off the leaf: the finger travel along the pull
 #: puts the 20 cm wide hand across the door's motion, for which 5 cm leaves no room
 #: (`slipkit plan --handle-standoff 0.15`; tests/execute/physics/test_pull_cone.py).

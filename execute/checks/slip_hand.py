@@ -57,7 +57,7 @@ class SlipHandCheck:
         beyond = np.flatnonzero(off > HAND_TURN_TOLERANCE_DEG)
         if len(beyond):
             k = int(beyond[0])
-            if not candidate.problem.strategy.hand_turns:
+            if candidate.problem.strategy.schedule is None:
                 why = (f"the hand turns {np.degrees(np.abs(turn)).max():.1f} deg about the slip axis (steering "
                        f"clear or following the handle); a slip plan keeps it within "
                        f"{HAND_TURN_TOLERANCE_DEG:g} deg, so that the handle turns in the fingers")

@@ -12,6 +12,7 @@ from scipy.spatial.transform import Rotation
 
 from execute.grip import GripSettings
 from execute.pull_cone import (
+    TURNING_RATE,
     PullCone,
     centred,
     centred_finger_axis,
@@ -123,6 +124,19 @@ def test_turning_samples_by_the_rate_of_the_turn():
     turn = np.where(t < 1.0, math.radians(0.5) * t, math.radians(0.5) + math.radians(5.0) * (t - 1.0))
     turning = turning_samples(t, turn)
     assert not turning[t < 0.95].any() and turning[t > 1.05].all()
+
+
+def test_a_turn_in_the_hand_within_the_orientation_tolerance_is_held_however_fast_it_jitters():
+    """A hand held still jitters from sample to sample: 0.03 deg at 100 Hz reads as several deg/s,
+    above TURNING_RATE at most samples, yet spans well under 1 deg in all: held. A turn at 5 deg/s
+    that stops at 0.9 deg is held too; one that goes on to 2 deg turns while it runs."""
+    t = np.linspace(0.0, 2.0, 201)
+    jitter = math.radians(0.03) * np.random.default_rng(3).standard_normal(len(t))
+    assert (np.abs(np.gradient(jitter, t)) > TURNING_RATE).mean() > 0.5
+    assert np.degrees(np.ptp(jitter)) < 0.5 and not turning_samples(t, jitter).any()
+    assert not turning_samples(t, np.minimum(math.radians(5.0) * t, math.radians(0.9))).any()
+    turning = turning_samples(t, np.minimum(math.radians(5.0) * t, math.radians(2.0)))
+    assert turning[t < 0.39].all() and not turning[t > 0.41].any()
 
 
 def test_the_cone_is_atan_mu_and_only_where_the_handle_turns():

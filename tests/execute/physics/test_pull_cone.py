@@ -3,7 +3,7 @@ hold their grasp and turn the handle as planned; the still-hand plan the cone re
 
 Doors on the Panda with the handle standing 15 cm off the leaf (a pull bar: the finger travel along
 the pull puts the 20 cm wide hand across the door's motion, which a 5 cm standoff does not leave room
-for): 50 deg, within 2 atan(mu) = 60 deg, where the hand keeps still; 90 and 120 deg, beyond it, where
+for): 45 deg, within 2 alpha = 48 deg (alpha = CONE_FRACTION atan(mu)), where the hand keeps still; 90 and 120 deg, beyond it, where
 the hand turns by the cone's schedule (90 - 2 alpha and 120 - 2 alpha) and the handle turns 2 alpha in
 the fingers, alpha = CONE_FRACTION atan(mu). The same 90 deg door planned with the hand kept still
 (``bounded_slip=False``, the plan before the schedule) has the pull 45 deg off the finger travel at
@@ -34,7 +34,7 @@ STILL = PlanSettings(environment_settings=EnvironmentSettings(handle_standoff_m=
 def doors(panda):
     """{(degrees, bounded): (result, slip plan dict, rollout)}."""
     out = {}
-    for degrees, settings in ((50, SETTINGS), (90, SETTINGS), (120, SETTINGS), (90, STILL)):
+    for degrees, settings in ((45, SETTINGS), (90, SETTINGS), (120, SETTINGS), (90, STILL)):
         result = make_door_result(radius=0.4, degrees=degrees, center=(0.55, 0.0, 0.45))
         trajectory = plan(result, panda, "slip", settings).to_dict()
         out[degrees, settings.bounded_slip] = result, trajectory, rollout(result, trajectory, measure_creep=False)
@@ -42,14 +42,14 @@ def doors(panda):
 
 
 def test_a_slip_plan_called_feasible_keeps_its_grasp_and_turns_the_handle(doors):
-    result, trajectory, answer = doors[50, True]
+    result, trajectory, answer = doors[45, True]
     assert trajectory["feasible"], trajectory["infeasible"]
     assert not trajectory["metrics"]["slip"]["bounded_by_cone"]          # a still hand holds it
     assert answer.success, answer.reasons
     figures = answer.figures
     assert not figures["grasp_lost"]
     turn = figures["turn_in_hand_deg"]
-    assert abs(turn["achieved_end"]) > 45.0                 # the handle turned in the fingers ...
+    assert abs(turn["achieved_end"]) > 40.0                 # the handle turned in the fingers ...
     assert turn["error_max"] < 5.0                           # ... as planned
     assert figures["coordinate"]["error_max"] < 3.0          # and the door followed the hand
 

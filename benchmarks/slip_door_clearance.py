@@ -121,7 +121,8 @@ def main():
                      for s in ("hinge side", "past the free edge", "along the handle axis")]
             percent = 100.0 * best["k"] / max(row["samples"] - 1, 1)
             missing = need_mm - 1e3 * best["d"]
-            needed = "clear" if missing < 0 else f"over {args.standoff + missing / 1e3:.3f} m"
+            needed = ("at the clearance: no margin" if abs(missing) < 0.1 else "clear" if missing < 0
+                      else f"over {args.standoff + missing / 1e3:.3f} m")
             print(f"{arm_name:6s} {name[5:]:26s} {row['hand']:8s} {row['offsets_deg'][0]:6.1f}/{row['offsets_deg'][1]:5.1f} "
                   + " ".join(cells) + f" {1e3 * best['d']:8.1f}  tilt {best['tilt_deg']:+.0f} offset "
                   f"{best['offset_deg']:+.1f} deg, {percent:.0f}% of the path, {best['hand']} / {best['obstacle']}; "

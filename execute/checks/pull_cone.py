@@ -8,6 +8,7 @@ import numpy as np
 
 from execute.problem import Candidate
 from execute.pull_cone import PullCone, line_angles, pull_forces, pull_sweep, turn_about, turning_samples
+from execute.slip_schedule import half_width
 from execute.trajectory import Failure
 
 
@@ -58,7 +59,8 @@ def _what_holds(candidate: Candidate, cone: PullCone) -> str:
     schedule = candidate.problem.strategy.schedule
     if schedule is None:
         return (f"the pull sweeps {math.degrees(cone.sweep):.0f} deg, a still hand holds at most "
-                f"2 atan(mu) = {math.degrees(2 * cone.limit):.0f} deg")
+                f"2 atan(mu) = {math.degrees(2 * cone.limit):.0f} deg and is planned for at most "
+                f"2 alpha = {math.degrees(2 * half_width(cone.mu)):.0f} deg")
     return (f"the hand turns by the slip schedule, which keeps the pull within {math.degrees(schedule.alpha):.1f} "
             f"deg of the finger travel of a grasp turned onto the schedule's start, and this grasp is not")
 

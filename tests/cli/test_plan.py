@@ -420,7 +420,8 @@ def test_a_result_with_only_the_contracts_keys_is_enough_to_plan(tmp_path, capsy
     assert capsys.readouterr().err == (f"slipkit plan: error: {path}: no demonstration to replay (key 'demonstration' "
                                        "is missing): give --range START END and --duration S\n")
     span = ["0", "60"] if base == "axial" else ["0", "0.2"]
-    # rigid: a 60 deg turn is at the edge of what slip between flat pads holds (2 atan(mu) = 60.2 deg)
+    # rigid: a 60 deg turn is at the edge of what slip between flat pads holds (2 atan(mu) = 60.2 deg; a
+    # still hand is planned within 2 alpha = 48.2 deg)
     assert main(["plan", str(path), "--range", *span, "--duration", "4", "--strategy", "rigid", "-o", str(out)]) == 0
     err = capsys.readouterr().err
     tool = np.asarray(json.loads(out.read_text())["task"]["tool_position_world"])

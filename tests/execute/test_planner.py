@@ -266,3 +266,35 @@ def test_the_grip_keeps_the_far_pad_on_against_the_plans_own_departure_from_the_
     assert np.all(force >= 0.95 * required - 0.05)             # ... and the grip covers it (5 %: targets vs circle)
     assert force.max() > 1.05 * np.hypot(10.0, 20.0) * 1.5 / (2 * 0.58)   # above the plain rigid grip
     assert traj["metrics"]["grip_force_N"]["departure_max_mm"] == pytest.approx(1e3 * departure.max(), rel=0.1)
+
+
+def _wall_wipe(n=501, duration=5.0):
+    """The planning benchmark's 'wipe wall side': a 0.3 m stroke three times over on the wall
+    whose normal is y, creeping 6 cm across (contract §3 planar)."""
+    from slipkit.core.profiles import minimum_jerk
+
+    s = np.linspace(0.0, 1.0, n)
+    coordinate = np.column_stack([0.3 * (0.5 - 0.5 * np.cos(6 * math.pi * s)), 0.06 * minimum_jerk(s)])
+    return {"base": "planar", "interaction": "free",
+            "parameters": {"normal": [0.0, 1.0, 0.0], "origin": [0.0, 0.0, 0.5],
+                           "plane_axes": [[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]]},
+            "demonstration": {"t": np.linspace(0.0, duration, n).tolist(), "coordinate": coordinate.tolist()}}
+
+
+def test_a_slip_wipe_holds_its_hand_still_about_the_slip_axis(panda):
+    """Nothing turns a wipe's handle, so the slip plan holds the hand still in full (HeldSlip): by
+    forward kinematics of the written joints its turn about the slip axis stays within a quarter
+    degree (the tracking target), where SLIP's light cost let the Panda's wall-side wipe drift 11 deg
+    and the plan was refused; and it is feasible."""
+    from execute.pull_cone import turn_about
+
+    trajectory = plan(_wall_wipe(), panda, "slip", PlanSettings())
+    assert trajectory.feasible, trajectory.infeasible_reason
+    data = panda.model.createData()
+    R = []
+    for q in trajectory.q:
+        pin.framesForwardKinematics(panda.model, data, q)
+        R.append(data.oMf[panda.tool_frame_id].rotation.copy())
+    R = np.array(R)
+    axis = R[0] @ np.asarray(trajectory.tool_slip_axis, float)
+    assert np.degrees(np.abs(turn_about(R, axis / np.linalg.norm(axis)))).max() < 0.25

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from scipy.spatial.transform import Rotation
 
@@ -52,3 +53,28 @@ def test_free_has_no_rule():
     assert FREE.targets(None, R0, TOOL_SLIP_AXIS) is None
     assert np.all(FREE.orientation_errors(rotations, None, TOOL_SLIP_AXIS) == 0.0)
     assert FREE.world_slip_axis(np.eye(3), None, TOOL_SLIP_AXIS) is None and RIGID.world_slip_axis(np.eye(3), None, TOOL_SLIP_AXIS) is None
+
+
+def test_slip_where_nothing_turns_the_handle_holds_the_hand_still_in_full():
+    """A drawer's handle never turns: slip is HELD_SLIP, whose targets are the start's rotation at
+    every sample (a turn about the slip axis now costs as much as any other, unlike SLIP's), named
+    slip; a door's still hand (45 deg) stays SLIP and a wide door (90 deg) a BoundedSlip."""
+    from conftest import make_door_result, make_drawer_result
+
+    from execute.settings import PlanSettings
+    from execute.strategies import HELD_SLIP, BoundedSlip, strategy_for
+    from execute.task import base_task, task_from_result
+
+    settings = PlanSettings()
+    drawer = task_from_result(make_drawer_result(), 100.0)
+    held = strategy_for("slip", drawer, settings)
+    assert held is HELD_SLIP and held.name == "slip" and held.schedule is None
+    btask = base_task(drawer, pin.SE3.Identity())
+    targets = held.targets(held.turn(btask), R0, TOOL_SLIP_AXIS)
+    assert targets.shape == (drawer.samples, 3, 3) and np.allclose(targets, R0, atol=1e-12)
+    about = Rotation.from_rotvec(0.2 * R0[:, 0]).as_matrix() @ R0   # turned about the slip axis
+    assert held.orientation_errors(about[None], targets[:1], TOOL_SLIP_AXIS)[0] == pytest.approx(0.2, abs=1e-9)
+    np.testing.assert_allclose(held.world_slip_axis(np.eye(3), targets, TOOL_SLIP_AXIS), R0[:, 0], atol=1e-12)
+    assert strategy_for("slip", task_from_result(make_door_result(degrees=45.0), 100.0), settings) is SLIP
+    assert isinstance(strategy_for("slip", task_from_result(make_door_result(degrees=90.0), 100.0), settings),
+                      BoundedSlip)

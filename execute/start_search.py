@@ -148,18 +148,16 @@ def strategy_grasps(task: Task, btask: BaseTask, strategy: Strategy, settings: P
 
 
 def swept_against_obstacles(task: Task, strategy: Strategy, settings: PlanSettings) -> bool:
-    """Whether ``strategy``'s grasps are the friction cone's (:func:`execute.pull_cone.cone_sweep`: a
-    slip plan whose handle turns between the pads), each one's hand, still or turned by the cone's
-    schedule, swept along the path against the moving obstacles before IK."""
+    """Whether ``strategy``'s grasps are the friction cone's (:func:`execute.pull_cone.cone_sweep`: slip
+    on a turning handle), each hand, still or on the schedule, swept against the moving obstacles first."""
     return strategy.name == "slip" and cone_sweep(task, settings.grip, task_mu(task, settings.grip),
                                                   bounded=strategy.hand_turns) is not None
 
 
 def hand_blocked(task: Task, arm, strategy: Strategy, settings: PlanSettings, environment) -> bool:
-    """Whether a slip hand whose grasps are the friction cone's (:func:`swept_against_obstacles`)
-    meets ``environment``'s obstacles (world frame; None: none) from every grasp the cone allows,
-    wherever the base stands (:meth:`execute.hand_contact.HandSweeps.every_grasp_blocked`); False
-    for other strategies."""
+    """Whether a slip hand whose grasps are the cone's (:func:`swept_against_obstacles`) meets
+    ``environment``'s obstacles (world frame; None: none) from every one, wherever the base stands
+    (:meth:`execute.hand_contact.HandSweeps.every_grasp_blocked`); False for other strategies."""
     if environment is None or not swept_against_obstacles(task, strategy, settings):
         return False
     hint = np.array([1.0, 0.0, 0.0])  # the order of the grasps does not matter here, only the set
@@ -202,8 +200,7 @@ def choose_starts(cache, task: Task, btask: BaseTask, strategy: Strategy,
     tried = 0
     grasps = strategy_grasps(task, btask, strategy, settings, arm, hint, ik.tool_slip_axis)
     hand = HandContact(contact) if contact is not None else None
-    # a slip hand, still or turned by the cone's schedule, meets a moving leaf or crank arm wherever it stands
-    swept_hand = swept_against_obstacles(task, strategy, settings)
+    swept_hand = swept_against_obstacles(task, strategy, settings)  # meets a moving leaf wherever it stands
     index = first
     while index < len(grasps) and tried < settings.start_candidates:
         R0, axis = grasps[index]

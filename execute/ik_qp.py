@@ -149,22 +149,25 @@ class DiffIK:
         rotation, weights = self.orientation_term(strategy)
         base_R_tool = X[:3, :3]
         e = np.concatenate((self.position.error(X[:3, 3], target_p), rotation.error(base_R_tool, target)))
+        # ndarray.dot rather than @: the same BLAS product with less call overhead
+        # (a QP step is a few dozen small array operations, each ~1 us).
         WJ = weights * J
-        H = J.T @ WJ
+        H = J.T.dot(WJ)
         rotation.add_curvature(H, J, base_R_tool)
         if clamp:
             self.last_error = float(weights[:, 0] @ (e * e))
             e[:3] *= min(1.0, 0.05 / (math.sqrt(e[:3] @ e[:3]) + 1e-300))
             e[3:] *= min(1.0, 0.3 / (math.sqrt(e[3:] @ e[3:]) + 1e-300))
         H += self.constant_hessian
-        f = self.posture.gradient(q, q_post) - e @ WJ
+        f = self.posture.gradient(q, q_post) - e.dot(WJ)
         self.barrier.add_to(H, f, q)
         if bounds.rows is not None and len(bounds.rows[0]):
             dq = self._solve_with_rows(H, f, bounds.dq_low, bounds.dq_high, *bounds.rows)
             if dq is not None:
                 return dq, J, X
-        self.qp.update(H=H, f=f, bupper=bounds.dq_high, blower=bounds.dq_low)
-        dq, _, exitflag, _ = self.qp.solve()
+        qp = self.qp
+        qp.update(H, f, None, bounds.dq_high, bounds.dq_low)  # positional: no keyword parsing
+        dq, _, exitflag, _ = qp.solve()
         if exitflag < 1:  # bounds cross only if q lies outside the limits already
             dq = np.clip(np.zeros(self.n), bounds.dq_low, bounds.dq_high)
         return dq, J, X
@@ -213,15 +216,14 @@ class DiffIK:
         q = np.array(q_start, dtype=float)
         Q[0] = q
         step_max = self.step_limit.bounds_along(dt, max_time_scale)
-        per_sample = strategy.hand_turns
+        step_min = -step_max
+        q_min, q_max = self.q_min, self.q_max   # ConfigurationLimit.bounds, inlined in the loop
+        per_sample, step = strategy.hand_turns, self.step
         for k in range(1, n_samples):
-            target = targets[k] if per_sample else targets
-            bound = step_max[k - 1]
-            low, high = self.configuration_limit.bounds(q)
             rows = avoidance.rows_into(q, k) if avoidance is not None else None
-            dq, jacobians[k - 1], poses[k - 1] = self.step(
-                q, strategy, positions[k], target, q_post,
-                StepBounds(np.maximum(low, -bound), np.minimum(high, bound), rows))
+            dq, jacobians[k - 1], poses[k - 1] = step(
+                q, strategy, positions[k], targets[k] if per_sample else targets, q_post,
+                StepBounds(np.maximum(q_min - q, step_min[k - 1]), np.minimum(q_max - q, step_max[k - 1]), rows))
             q = q + dq
             Q[k] = q
         jacobians[-1] = pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)

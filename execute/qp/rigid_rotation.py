@@ -18,7 +18,7 @@ class RigidRotation:
 
     def error(self, base_R_tool: np.ndarray, base_R_target: np.ndarray) -> np.ndarray:
         """(3,) the rotation vector (base frame, rad) that turns ``base_R_tool`` onto the target."""
-        return pin.log3(base_R_target @ base_R_tool.T)
+        return pin.log3(base_R_target.dot(base_R_tool.T))
 
     def add_curvature(self, H: np.ndarray, J: np.ndarray, base_R_tool: np.ndarray) -> None:
         """Nothing beyond the weighted rows' ``J^T W J``."""

@@ -37,10 +37,17 @@ def _skew(v: np.ndarray) -> np.ndarray:
 
 
 def _convex(shape):
-    """The convex hull of a mesh (coal), or the shape itself (boxes, cylinders, ...)."""
-    if not hasattr(shape, "buildConvexRepresentation"):
+    """The convex hull of a mesh (coal, by qhull; built once per mesh and kept on it), or the
+    shape itself (boxes, cylinders, ...).
+
+    Not ``buildConvexRepresentation``: that takes the mesh's own triangles for the faces of a
+    convex shape, and GJK's support search over a non-convex mesh's triangles stops at a
+    local extreme, a distance up to 35 cm too large on the UR5's forearm
+    (tests/execute/qp/test_collision_avoidance_limit.py compares the hulls with the meshes)."""
+    if not hasattr(shape, "buildConvexHull"):
         return shape
-    shape.buildConvexRepresentation(False)
+    if shape.convex is None:
+        shape.buildConvexHull(False, "Qt")
     return shape.convex
 
 

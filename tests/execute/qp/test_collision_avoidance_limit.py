@@ -114,3 +114,34 @@ def test_broadphase_measures_only_pairs_that_can_be_close():
             for index, _ in limit.obstacles:
                 if measure(first, index)[0] < 0.05:
                     assert (first, index) in [r["ids"] for r in rows] or len(rows) == limit.max_rows
+
+
+@pytest.mark.parametrize("arm_name", ["panda", "ur5"])
+def test_distances_to_the_hulls_are_never_more_than_to_the_meshes(arm_name):
+    """The rows measure each link mesh's convex hull, which contains the mesh: its distance to a
+    box is at most the mesh's (coal's BVH distance), and the hull reaches every mesh vertex."""
+    import coal
+
+    from execute.qp.collision_avoidance_limit import _convex
+
+    arm = load_arm(arm_name)
+    rng = np.random.default_rng(5)
+    box, request, identity = coal.Box(0.4, 0.4, 0.02), coal.DistanceRequest(), coal.Transform3s()
+    meshes = [g.geometry for g in arm.collision_model.geometryObjects if hasattr(g.geometry, "buildConvexHull")]
+    assert meshes
+    closer = 0
+    for mesh in meshes:
+        hull = _convex(mesh)
+        vertices = np.array(mesh.vertices())
+        for _ in range(40):
+            R = pin.exp3(rng.normal(size=3))
+            placed = coal.Transform3s(R, rng.normal(scale=0.3, size=3))
+            to_mesh = coal.distance(mesh, identity, box, placed, request, coal.DistanceResult())
+            to_hull = coal.distance(hull, identity, box, placed, request, coal.DistanceResult())
+            assert to_hull <= to_mesh + 1e-6  # GJK stops within its tolerance (about 1e-7 m here)
+            closer += to_hull < to_mesh - 1e-4
+        # every vertex lies in the hull: its support in any direction reaches the vertices' furthest
+        for direction in rng.normal(size=(20, 3)):
+            points = np.array(hull.points())
+            assert (points @ direction).max() >= (vertices @ direction).max() - 1e-9
+    assert closer > 0  # the hull is not the mesh itself: concave links are closer as hulls

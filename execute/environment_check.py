@@ -63,15 +63,16 @@ class EnvironmentCheck:
                 pin.GeometryObject(obstacle.name, 0, placement, obstacle.shape()))
             self.obstacle_ids.append(index)
             if obstacle.moving:
-                self.moving.append((index, np.einsum("ij,njk->nik", base_T_world,
-                                                     obstacle.world_T_box)))
+                self.moving.append((index, base_T_world @ obstacle.world_T_box))
         for i in range(arm_count):
             for j in self.obstacle_ids:
                 self.geometry_model.addCollisionPair(pin.CollisionPair(i, j))
         self.data = model.createData()
         self.geometry_data = self.geometry_model.createData()
-        for request in self.geometry_data.collisionRequests:
-            request.security_margin = settings.clearance_m
+        # every pair (arm geometry i < obstacle j) at the clearance, in one call
+        ngeoms = self.geometry_model.ngeoms
+        self.geometry_data.setSecurityMargins(self.geometry_model, np.full((ngeoms, ngeoms), settings.clearance_m),
+                                              True, False)
 
     def _place(self, q, k: int) -> None:
         pin.updateGeometryPlacements(self.arm.model, self.data, self.geometry_model,

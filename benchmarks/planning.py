@@ -176,7 +176,8 @@ def run(arm_names, repeat, with_environment=True):
                     trajectory = plan_task(task, cache, strategy, world_T_base, settings,
                                            environment=environment)
                     elapsed = time.perf_counter() - began
-                    if trajectory.feasible or index + 1 >= placement_attempts(task, strategy, settings):
+                    attempts = placement_attempts(task, strategy, settings, arm, environment)
+                    if trajectory.feasible or index + 1 >= attempts:
                         break
                     retries_s += elapsed
                     if index + 1 == len(tried):

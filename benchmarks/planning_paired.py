@@ -35,17 +35,21 @@ WORKER = """
 import sys
 sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in str(getattr(f, "__module__", "")).lower()]
 sys.path[:0] = [sys.argv[1], sys.argv[1] + "/benchmarks"]
-import json, time
+import inspect, json, time
 from planning import RATE, tasks
 from execute.compare import applicable_strategies
 from execute.environment import environment_for
 from execute.placement import placements
 from execute.planner import plan_task
 try:  # as slipkit plan: one placement for a slip plan that no still hand can hold
-    from execute.planner import placement_attempts
+    from execute.planner import placement_attempts as _attempts
 except ImportError:  # a checkout from before it
-    def placement_attempts(task, strategy, settings):
+    def _attempts(task, strategy, settings):
         return settings.placement_attempts
+def placement_attempts(task, strategy, settings, arm, environment):  # the tree's own rule
+    if len(inspect.signature(_attempts).parameters) > 3:  # it knows the hand blocked from every grasp
+        return _attempts(task, strategy, settings, arm, environment)
+    return _attempts(task, strategy, settings)
 from execute.task import task_from_result
 from robots.arms import load_arm
 try:
@@ -70,11 +74,11 @@ for line in sys.stdin:
     tried, rows = [next(ranked)], []
     for strategy in strategies:
         retry_wall = retry_cpu = 0.0
-        index = 0
+        index, attempts = 0, placement_attempts(task, strategy, settings, cache.arm, environment)
         while True:
             wall, cpu = time.perf_counter(), time.process_time()
             trajectory = plan_task(task, cache, strategy, tried[index][0], settings, environment=environment)
-            if trajectory.feasible or index + 1 >= placement_attempts(task, strategy, settings):
+            if trajectory.feasible or index + 1 >= attempts:
                 break
             retry_wall += time.perf_counter() - wall
             retry_cpu += time.process_time() - cpu

@@ -60,7 +60,7 @@ from execute.problem import Candidate, PlanProblem
 from execute.pull_cone import slip_sweep, still_hand_can_hold
 from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
-from execute.start_search import Start, choose_starts
+from execute.start_search import Start, choose_starts, hand_blocked
 from execute.strategies import BY_NAME, Strategy, strategy_for
 from execute.task import Task, base_task, task_from_result
 from execute.time_scaling import time_scaling
@@ -145,7 +145,7 @@ def plan_searched(task: Task, cache: PlannerCache, strategy: str, settings: Plan
     many were planned.
     """
     ranked = placements(task, cache, [strategy], settings, environment)
-    attempts = placement_attempts(task, strategy, settings)
+    attempts = placement_attempts(task, strategy, settings, cache.arm, environment)
     first, trajectory, tried, placement_s = None, None, 0, 0.0
     while tried < attempts:
         started = time.perf_counter()
@@ -217,11 +217,20 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
     return trajectory
 
 
-def placement_attempts(task: Task, strategy: str, settings: PlanSettings) -> int:
+def placement_attempts(task: Task, strategy: str, settings: PlanSettings, arm=None,
+                       environment: Environment | None = None) -> int:
     """How many placements to plan from, best first, while the plan fails: ``settings.placement_attempts``;
     one for a slip plan that no slip grasp can hold, still or turning by the cone's schedule, to be
-    shown and tried: no other placement or start could make it feasible."""
-    return 1 if _slip_refused(task, strategy, settings) else settings.placement_attempts
+    shown and tried: no other placement or start could make it feasible. One as well, given the
+    ``arm`` and the ``environment`` (world frame), for a slip plan whose hand, turned by the cone's
+    schedule, meets an obstacle from every grasp the cone allows (:func:`execute.start_search.hand_blocked`:
+    placed by the tool pose alone, wherever the base stands): every placement refuses it alike."""
+    if _slip_refused(task, strategy, settings):
+        return 1
+    if arm is not None and environment is not None and strategy == "slip" and \
+            hand_blocked(task, arm, strategy_for(strategy, task, settings), settings, environment):
+        return 1
+    return settings.placement_attempts
 
 
 def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:

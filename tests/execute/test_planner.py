@@ -266,3 +266,29 @@ def test_the_grip_keeps_the_far_pad_on_against_the_plans_own_departure_from_the_
     assert np.all(force >= 0.95 * required - 0.05)             # ... and the grip covers it (5 %: targets vs circle)
     assert force.max() > 1.05 * np.hypot(10.0, 20.0) * 1.5 / (2 * 0.58)   # above the plain rigid grip
     assert traj["metrics"]["grip_force_N"]["departure_max_mm"] == pytest.approx(1e3 * departure.max(), rel=0.1)
+
+
+def test_a_slip_plan_whose_turning_hand_meets_the_leaf_from_every_grasp_is_planned_from_one_placement(
+        door_result, panda):
+    """A 90 deg door at the default 5 cm standoff: the bounded slip hand meets the leaf from every
+    grasp the cone allows, placed by the tool pose alone (execute.start_search.hand_blocked, the
+    rule by which the placement search already declines to search for it): one placement is
+    planned, refused saying so; rigid, and slip on a pull bar, keep every placement attempt."""
+    from execute.environment import environment_for
+    from execute.planner import placement_attempts
+    from execute.task import task_from_result
+
+    result = door_result(radius=0.4, degrees=90.0, center=(0.55, 0.0, 0.45))
+    settings = PlanSettings()
+    task = task_from_result(result, settings.rate_hz)
+    environment = environment_for(task, result, settings.environment_settings)
+    assert placement_attempts(task, "slip", settings, panda, environment) == 1
+    assert placement_attempts(task, "slip", settings) == settings.placement_attempts > 1  # no environment given
+    assert placement_attempts(task, "rigid", settings, panda, environment) == settings.placement_attempts
+    bar = environment_for(task, result, PULL_BAR)
+    bar_settings = PlanSettings(environment_settings=PULL_BAR)
+    assert placement_attempts(task, "slip", bar_settings, panda, bar) == settings.placement_attempts
+    trajectory = plan(result, panda, "slip", settings).to_dict()
+    assert not trajectory["feasible"]
+    assert "against the door leaf" in trajectory["infeasible"][0]["why"]
+    assert trajectory["metrics"]["placement"]["plans"] == 1

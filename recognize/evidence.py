@@ -37,8 +37,8 @@ import numpy as np
 from recognize.column_statistics import finite_rows
 from recognize.quaternions import rotation_vectors
 from recognize.robust import percentile
+from recognize.unexplained import batched_unexplained, left_of, most_rows_first, row_spans, unexplained
 from slipkit.core.rotations import angle_between, row_norms
-from slipkit.core.small_linalg import einsum
 
 
 def window_indices(t: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -66,69 +66,10 @@ def angular_velocity(t, A, window_s, indices=None):
     return rotation_vectors(relative) / (t[upper] - t[lower])[:, None]
 
 
-def _unexplained(jacobian, load, motions):
-    """What of ``load`` neither the rows of ``jacobian`` (reactions) nor
-    friction along each of ``motions`` within the allowed motions explains.
-
-    ``jacobian`` ``(N, k, d)``, ``load`` ``(N, d)``, ``motions`` a list of
-    ``(N, d)`` motion directions (each joint of the model has its own
-    friction: the door's hinge, the slip between pads and handle).
-
-    The reaction is the least-squares projection of the load onto the rows'
-    span, friction the projection of what is left onto the motions' parts
-    outside it: both at once by modified Gram-Schmidt over the rows, then
-    the motions, of every sample together (the vectors as columns of one
-    ``(d, columns, N)`` array, so that each step is a few operations on all
-    samples: numpy's stacked products and solves of 5x5 matrices cost two to
-    three times more). A row or motion left shorter than ``_NEGLIGIBLE`` by the
-    ones before it explains nothing.
-    """
-    n, k, d = jacobian.shape
-    vectors = np.empty((d, k + 1 + len(motions), n))
-    vectors[:, :k] = jacobian.transpose(2, 1, 0)
-    vectors[:, k] = load.T
-    for j, motion in enumerate(motions):
-        vectors[:, k + 1 + j] = motion.T
-    return _left_of(vectors, k)
-
-
-def _left_of(vectors, k, spans=None):
-    """``_unexplained`` of ``vectors`` ``(d, columns, N)``: ``k`` constraint rows, then
-    the load, then the motions, each a column (overwritten), ``(N, d)``.
-    ``spans``: for each row ``i``, how many samples (the first ones) have it; the
-    others hold zeros there and below (a model with fewer rows in a batch), which
-    span nothing and are skipped. None: every sample has all ``k``."""
-    for i in range(k):  # each row taken out of the later rows, the load and the motions
-        block = vectors if spans is None else vectors[:, :, :spans[i]]
-        direction = _unit_columns(block[:, i])
-        later = block[:, i + 1:]
-        later -= direction[:, None] * einsum("dn,dcn->cn", direction, later)
-    left = vectors[:, k]
-    for i in range(k + 1, vectors.shape[1]):  # each motion's part left, out of the load and the later motions
-        direction = _unit_columns(vectors[:, i])
-        left -= direction * einsum("dn,dn->n", direction, left)
-        if i + 1 < vectors.shape[1]:
-            later = vectors[:, i + 1:]
-            later -= direction[:, None] * einsum("dn,dcn->cn", direction, later)
-    return np.ascontiguousarray(left.T)
-
-
-#: A constraint row (of order one) or a motion (m/s) shorter than this after the
-#: ones before it are taken out spans nothing new: a padded zero row, a motion the
-#: constraint forbids.
-_NEGLIGIBLE = 1e-9
-
-
-def _unit_columns(vectors):
-    """``(d, N)`` columns scaled to unit length; zero where shorter than ``_NEGLIGIBLE``."""
-    size = np.sqrt(einsum("dn,dn->n", vectors, vectors))
-    return vectors * np.where(size > _NEGLIGIBLE, 1.0 / np.maximum(size, 1e-300), 0.0)
-
-
 def force_residual(model, r_star, force, velocity):
     """Unexplained force (N), ``(N, 3)``, with the base model's position rows only."""
     phi_r = model.base_part.position_jacobian(r_star)
-    return _unexplained(np.asarray(phi_r), force, [velocity])
+    return unexplained(np.asarray(phi_r), force, [velocity])
 
 
 def moment_residual(model, r_star, A_star, force, moment, velocity, omega, length_m):
@@ -139,7 +80,7 @@ def moment_residual(model, r_star, A_star, force, moment, velocity, omega, lengt
     """
     wrench, translation, rotation = _wrench_motions(force, moment, velocity, omega, length_m)
     jacobian = _wrench_jacobian(model, r_star, A_star, length_m)
-    return _unexplained(jacobian, wrench, [translation, rotation])[:, 3:] * length_m
+    return unexplained(jacobian, wrench, [translation, rotation])[:, 3:] * length_m
 
 
 def _wrench_jacobian(model, r_star, A_star, length_m):
@@ -277,8 +218,8 @@ def residuals(models: dict, evaluation: Evaluation, poses: dict | None = None) -
         use = evaluation.force_rows
         jacobians = [model.base_part.position_jacobian(evaluation.points(model.base_part)[evaluation.force_among_positions])
                      for model in free.values()]
-        unexplained = _batched_unexplained(jacobians, evaluation.force, [motion.velocity[use]])
-        for key, left in zip(free, unexplained):
+        left_parts = batched_unexplained(jacobians, evaluation.force, [motion.velocity[use]])
+        for key, left in zip(free, left_parts):
             out[key]["force_N"][use] = row_norms(left)
             out[key]["force"][use] = out[key]["force_N"][use] / evaluation.force_size
     for key, model in models.items():
@@ -306,9 +247,9 @@ def add_moment_residuals(residuals, models, evaluation: Evaluation, length_m: fl
         return
     samples, motion, at_pose = evaluation.samples, evaluation.motion, evaluation.wrench_among_poses
     blocks = {key: models[key].jacobians(*(pose[at_pose] for pose in poses[key])) for key in models}  # (Φ_r, Φ_π)
-    keys = _most_rows_first({key: phi_r.shape[1] for key, (phi_r, _) in blocks.items()})
+    keys = most_rows_first({key: phi_r.shape[1] for key, (phi_r, _) in blocks.items()})
     rows, n, repeat = blocks[keys[0]][0].shape[1], use.size, len(keys)
-    # The columns of _left_of written in place: [Φ_r, Φ_π / length] rows of each model (zero
+    # The columns of left_of written in place: [Φ_r, Φ_π / length] rows of each model (zero
     # rows below a model's own), the wrench [f, n / length], the motions [v, 0] and [0, ω length].
     vectors = np.zeros((6, rows + 3, repeat, n))
     for k, key in enumerate(keys):
@@ -319,38 +260,7 @@ def add_moment_residuals(residuals, models, evaluation: Evaluation, length_m: fl
     vectors[3:, rows] = (samples.moment[use] * (1.0 / length_m)).T[:, None]
     vectors[:3, rows + 1] = motion.velocity[use].T[:, None]
     vectors[3:, rows + 2] = (motion.omega[use] * length_m).T[:, None]
-    spans = _spans([blocks[key][0].shape[1] for key in keys], n)
-    left = _left_of(vectors.reshape(6, rows + 3, repeat * n), rows, spans).reshape(repeat, n, 6)
+    spans = row_spans([blocks[key][0].shape[1] for key in keys], n)
+    left = left_of(vectors.reshape(6, rows + 3, repeat * n), rows, spans).reshape(repeat, n, 6)
     for key, moment_left in zip(keys, left[:, :, 3:]):
         residuals[key]["moment"][use] = row_norms(moment_left) * length_m
-
-
-def _most_rows_first(rows: dict) -> list:
-    """The keys of ``rows`` (key: a model's number of constraint rows), most rows
-    first (ties in their order), so that in a batch the samples of the models that
-    have a row are the first ones (``_spans``)."""
-    return sorted(rows, key=lambda key: -rows[key])
-
-
-def _spans(rows: list, n: int) -> list:
-    """``_left_of``'s spans of a batch of models with ``rows`` rows each (most
-    first), ``n`` samples each: for row ``i``, ``n`` times the models that have it."""
-    return [n * sum(1 for count in rows if count > i) for i in range(rows[0])]
-
-
-def _batched_unexplained(jacobians: list, load, motions) -> list:
-    """``_unexplained`` of one load and motions against each of several models'
-    ``jacobians`` ``(N, k_i, d)``, in one batch: a model with fewer constraint rows
-    gets zero rows, which span nothing."""
-    order = _most_rows_first({k: jacobian.shape[1] for k, jacobian in enumerate(jacobians)})
-    rows = jacobians[order[0]].shape[1]
-    n, d = load.shape
-    repeat = len(jacobians)
-    vectors = np.zeros((d, rows + 1 + len(motions), repeat, n))
-    for k, model in enumerate(order):
-        vectors[:, :jacobians[model].shape[1], k] = jacobians[model].transpose(2, 1, 0)
-    for j, vector in enumerate([load, *motions]):
-        vectors[:, rows + j] = vector.T[:, None]
-    spans = _spans([jacobians[model].shape[1] for model in order], n)
-    left = _left_of(vectors.reshape(d, rows + 1 + len(motions), repeat * n), rows, spans).reshape(repeat, n, d)
-    return [left[order.index(model)] for model in range(repeat)]

@@ -65,13 +65,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robots.grippers import HANDLE_RADIUS_M
 from slipkit.core.vocabulary import MU_K_MEAN
 
 
 @dataclass(frozen=True)
 class GripSettings:
     default_mu: float = MU_K_MEAN
-    handle_radius_m: float = 0.015
+    handle_radius_m: float = HANDLE_RADIUS_M
     load_force_N: float = 10.0
     handle_mass_kg: float = 0.5
     handle_torque_Nm: float = 0.3

@@ -19,6 +19,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: The handle's radius the pads close on by default, m (``execute.grip.GripSettings.handle_radius_m``).
+HANDLE_RADIUS_M = 0.015
+
 #: The stand-in's radius and how far short of the held point it stops, m.
 STAND_IN_RADIUS_M = 0.04
 STAND_IN_TIP_CLEARANCE_M = 0.03

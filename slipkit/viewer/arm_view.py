@@ -104,26 +104,32 @@ def arm_path(trajectory: dict, source: str, fps: float = 30.0) -> ArmPath:
     )
 
 
-#: Names of the stand-in gripper's visual geometries (the body, then the two fingers).
-STAND_IN_GEOMETRIES = ("slipkit_stand_in_body", "slipkit_stand_in_finger_a", "slipkit_stand_in_finger_b")
+#: Names of the stand-in gripper's visual geometries: the body, then each side's pad and finger.
+STAND_IN_GEOMETRIES = ("slipkit_stand_in_body", "slipkit_stand_in_pad_a", "slipkit_stand_in_finger_a",
+                       "slipkit_stand_in_pad_b", "slipkit_stand_in_finger_b")
 
 
 def with_stand_in_gripper(model, visual_model, frame_id: int, frame_T_tool: np.ndarray, gripper: dict):
     """A copy of ``visual_model`` with a stand-in for a gripper the URDF lacks (trajectory key
-    ``gripper``): the planner's cylinder along the tool's approach axis (z) from ``length_m``
-    behind the held point to ``tip_clearance_m`` short of it, and two fingers either side of
-    the held point along the finger travel (y). Grey: a stand-in, not the real gripper."""
+    ``gripper``), as the planner checks it and the rollout builds it (:mod:`robots.grippers`):
+    the cylinder along the tool's approach axis (z) from ``length_m`` behind the held point to
+    ``tip_clearance_m`` short of it, and the pads and fingers either side of the held point
+    along the finger travel (y), closed on a handle of the default radius. Grey: a stand-in,
+    not the real gripper."""
     import coal
     import pinocchio as pin
 
-    length, radius, tip = (float(gripper[key]) for key in ("length_m", "radius_m", "tip_clearance_m"))
+    from robots.grippers import HANDLE_RADIUS_M, Fingers, StandInGripper
+
+    stand_in = StandInGripper.from_dict(gripper)
+    far, near = stand_in.span_m
     frame = model.frames[frame_id]
     joint_T_tool = frame.placement * pin.SE3(frame_T_tool)
-    finger = coal.Box(0.4 * radius, 0.25 * radius, tip + 0.01)
-    parts = [(coal.Cylinder(radius, length - tip), [0.0, 0.0, -(length + tip) / 2])]
-    parts += [(finger, [0.0, side * 0.6 * radius, -tip / 2]) for side in (1.0, -1.0)]
+    parts = [(coal.Cylinder(stand_in.radius_m, near - far), [0.0, 0.0, (far + near) / 2])]
+    parts += [(coal.Box(*[2 * h for h in box.half_size]), list(box.centre))
+              for box in Fingers().boxes(HANDLE_RADIUS_M)]
     out = visual_model.copy()
-    for name, (shape, centre) in zip(STAND_IN_GEOMETRIES, parts):
+    for name, (shape, centre) in zip(STAND_IN_GEOMETRIES, parts, strict=True):
         geometry = pin.GeometryObject(name, frame.parentJoint, joint_T_tool * pin.SE3(np.eye(3), np.array(centre)),
                                       shape)
         geometry.meshColor = np.array([0.55, 0.55, 0.6, 1.0])

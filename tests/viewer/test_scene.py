@@ -253,8 +253,13 @@ def test_a_stand_in_gripper_is_drawn_where_the_trajectory_says_the_urdf_has_none
         body = placements["slipkit_stand_in_body"][k]
         np.testing.assert_allclose(body[:3, 3], base_T_tool[:3, :3] @ [0.0, 0.0, -(0.1034 + 0.03) / 2]
                                    + base_T_tool[:3, 3], atol=1e-9)
-        fingers = [placements[name][k][:3, 3] for name in arm_view.STAND_IN_GEOMETRIES[1:]]
-        # Either side of the held point along the finger travel (tool y), 0.015 m behind it.
-        np.testing.assert_allclose(0.5 * (fingers[0] + fingers[1]),
-                                   base_T_tool[:3, :3] @ [0.0, 0.0, -0.015] + base_T_tool[:3, 3], atol=1e-9)
-        assert abs((fingers[0] - fingers[1]) @ base_T_tool[:3, 1]) == pytest.approx(2 * 0.6 * 0.04)
+        pad_a, finger_a, pad_b, finger_b = (placements[name][k][:3, 3] - base_T_tool[:3, 3]
+                                            for name in arm_view.STAND_IN_GEOMETRIES[1:])
+        y, z = base_T_tool[:3, 1], base_T_tool[:3, 2]
+        # The pads close on the handle (1.5 cm radius) across the finger travel: their centres
+        # a handle's diameter plus one pad (8 mm) apart along tool y, on the held point's level.
+        assert (pad_a - pad_b) @ y == pytest.approx(2 * 0.015 + 0.008, abs=1e-9)
+        np.testing.assert_allclose([(pad_a + pad_b) @ y, pad_a @ z, pad_b @ z], 0.0, atol=1e-9)
+        # Each finger outside its pad along the travel, and behind it along the approach.
+        assert finger_a @ y > pad_a @ y > 0 > pad_b @ y > finger_b @ y
+        assert finger_a @ z < 0 and finger_b @ z < 0

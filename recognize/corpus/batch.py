@@ -97,9 +97,11 @@ class RecognitionJob:
 
                 recording = replace(recording, up=np.array(self.up, dtype=float))
             recognition = recognizer.recognize(recording, self.settings, engaged=self.engaged)
+            # The result's own trees, not a deep copy: the result is dropped once answered.
+            answer = {"file": path, **recognition.result.json_object()}
             output = self._destination(self.output, path, ".result.json")
             if output is not None:
-                write_json_atomically(output, {"file": path, **recognition.result.to_dict()})
+                write_json_atomically(output, answer)
             plot = self._destination(self.plot, path, ".evidence.png")
             if plot is not None:
                 from recognize.plot import plot_evidence
@@ -112,7 +114,7 @@ class RecognitionJob:
         except Exception as error:  # a bug: this file's answer says so, the batch goes on
             return {"file": path, "error": f"{path}: unexpected {type(error).__name__} in recognition: {error} "
                                            "(a bug in slipkit: please report it with this recording)"}
-        return {"file": path, **recognition.result.to_dict()}
+        return answer
 
     def _destination(self, option: str | None, path: str, suffix: str) -> Path | None:
         where = destination(option, path, self.several, suffix, self.root)

@@ -68,6 +68,11 @@ def _copied(value: Any) -> Any:
     return copy.deepcopy(value)
 
 
+def _shared(value: dict[str, Any]) -> dict[str, Any]:
+    """``value`` itself (:meth:`Result.json_object`: no copy)."""
+    return value
+
+
 @dataclass(frozen=True, eq=False)
 class Result:
     """What recognition found in one recording.
@@ -126,10 +131,13 @@ class Result:
     @property
     def parameters(self) -> dict[str, Any]:
         """Contract §3's ``parameters`` object (plain floats and lists)."""
+        return self._parameters(_copied)
+
+    def _parameters(self, copied) -> dict[str, Any]:
         parameters = self.constraint.to_parameters()
         if self.slip_axis is not None:
             parameters["slip_axis"] = [float(x) for x in self.slip_axis]
-        parameters.update(_copied(self.parameters_extra))
+        parameters.update(copied(self.parameters_extra))
         return parameters
 
     def _entry(self, key: str) -> dict[str, Any] | None:
@@ -174,14 +182,25 @@ class Result:
 
     def to_dict(self) -> dict[str, Any]:
         """The result JSON object (contract §3 plus extras); a fresh dictionary."""
-        values: dict[str, Any] = {"base": self.base, "interaction": self.interaction, "parameters": self.parameters}
+        return self._object(_copied)
+
+    def json_object(self) -> dict[str, Any]:
+        """The object of :meth:`to_dict`, key for key, whose nested extras are this
+        result's own, not copies: for a result written out, or handed on, and then
+        dropped (``recognize.corpus.batch``), where the deep copy would be most of
+        the cost. Changing what it holds changes this result."""
+        return self._object(_shared)
+
+    def _object(self, copied) -> dict[str, Any]:
+        values: dict[str, Any] = {"base": self.base, "interaction": self.interaction,
+                                  "parameters": self._parameters(copied)}
         if self.probabilities is not None:
             values["probabilities"] = dict(self.probabilities)
         if self.demonstration is not None:
             values["demonstration"] = self.demonstration.to_dict()
         if self.up is not None:
             values["up"] = [float(x) for x in self.up]
-        values.update(_copied(self.extras))
+        values.update(copied(self.extras))
         ordered = {key: values.pop(key) for key in KEY_ORDER if key in values}
         ordered.update(values)
         return ordered

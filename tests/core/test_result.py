@@ -43,6 +43,41 @@ def test_a_real_result_round_trips_byte_for_byte(stem):
     _round_trip_is_byte_identical(recognize(read_recording(str(REAL / f"{stem}.csv"))).result)
 
 
+def _containers(value) -> list:
+    """Every dict and list of a JSON-like tree, the tree's root included."""
+    if isinstance(value, dict):
+        return [value] + [inner for item in value.values() for inner in _containers(item)]
+    if isinstance(value, list):
+        return [value] + [inner for item in value for inner in _containers(item)]
+    return []
+
+
+def test_json_object_is_to_dict_without_the_copy():
+    demo = simulate(random_scenario("axial", "slip", np.random.default_rng(5)), seed=5)
+    recording = demo.to_recording()
+    result = recognize(recording).result
+    copied, shared = result.to_dict(), result.json_object()
+    assert list(shared) == list(copied) and shared == copied
+    assert json.dumps(shared, allow_nan=False) == json.dumps(copied, allow_nan=False)
+    # to_dict's nested values are the caller's own; json_object's are the result's.
+    assert shared["evidence"] is result.extras["evidence"] and copied["evidence"] is not result.extras["evidence"]
+    copied["evidence"]["noise"]["position_m"] = -1.0
+    copied["parameters"]["radius"] = -1.0
+    assert result.to_dict() == shared
+    # Each recognition makes trees of its own: two answers share no container that
+    # one caller could change under the other.
+    again = recognize(recording).result.json_object()
+    assert again == shared
+    assert not {id(c) for c in _containers(again)} & {id(c) for c in _containers(shared)}
+
+
+def test_json_object_of_a_read_result_matches_to_dict(door_result):
+    result = Result.from_dict(door_result(), "door.json")
+    assert json.dumps(result.json_object()) == json.dumps(result.to_dict())
+    contract_only = Result.from_dict(copy.deepcopy(CONTRACT_ONLY))
+    assert contract_only.json_object() == contract_only.to_dict() == CONTRACT_ONLY
+
+
 def test_fields_are_typed_and_match_the_json(door_result):
     data = door_result(degrees=60.0, duration=3.0)
     result = Result.from_dict(data)

@@ -140,7 +140,7 @@ def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
         # Every column is read: numpy's parser refuses a line as wide as no other and
         # skips blank ones, so a table of as many rows as lines and as many columns as the
         # header means a file as written, every check of the lines done.
-        rows, values = range(1, len(lines)), _loadtxt(lines[1:], None, len(header))
+        rows, values = np.arange(1, len(lines)), _loadtxt(lines[1:], None, len(header))
     if values is None:
         rows, data = _data_lines(lines, len(header) - 1, name)
         values = _parse_fast(data, indices)
@@ -148,7 +148,7 @@ def parse_csv_columns(text: str, name: str) -> tuple[dict, np.ndarray]:
             values = _parse_slow(data, indices, header, rows, name)
     by_column = values.T.copy()  # each column contiguous, all in one block
     columns = {header[index]: by_column[k] for k, index in enumerate(indices)}
-    return columns, np.asarray(rows)
+    return columns, np.asarray(rows)  # (np.arange where it can: asarray walks a range in Python)
 
 
 

@@ -19,7 +19,6 @@ import os
 import re
 import signal
 import stat
-import tempfile
 import threading
 from collections.abc import Callable, Iterable, Iterator
 from types import FrameType
@@ -176,6 +175,8 @@ def _checked_path(path: StrPath, error: ErrorType) -> tuple[str, str]:
 
 def _write_part(path: str, target: str, write: Callable[[BinaryIO], object], error: ErrorType) -> str:
     """A temporary file beside ``target`` filled by ``write(stream)``; removed on failure."""
+    import tempfile  # (here: a batch that prints its answers never writes, nor pays for the import)
+
     folder = os.path.dirname(os.path.abspath(target))
     remove_stale_parts(folder)
     try:

@@ -116,13 +116,17 @@ def test_bag_without_pose_topic_is_its_own_error_line(corpus, capsys):
                                                     "(and the wrench topics it has)"}
 
 
+def _module_loaded(module: str, argv) -> tuple[bool, str]:
+    """Whether ``slipkit recognize ARGV`` run in a fresh process imports ``module``, and what it printed."""
+    code = ("import sys\nfrom slipkit.cli import main\nmain(sys.argv[2:])\n"
+            "print('loaded', sys.argv[1] in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code, module, "recognize", "--json", *argv], capture_output=True,
+                         text=True, check=True).stdout
+    return out.splitlines()[-1] == "loaded True", out
+
+
 def _rosbag_reader_loaded(argv) -> tuple[bool, str]:
-    """Whether ``slipkit recognize ARGV`` run in a fresh process imports the bag reader, and what it printed."""
-    code = ("import sys\nfrom slipkit.cli import main\nmain(sys.argv[1:])\n"
-            "print('rosbag', 'recognize.readers.rosbag' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code, "recognize", "--json", *argv], capture_output=True, text=True,
-                         check=True).stdout
-    return out.splitlines()[-1] == "rosbag True", out
+    return _module_loaded("recognize.readers.rosbag", argv)
 
 
 def test_a_batch_of_csv_files_does_not_import_the_bag_reader(corpus):
@@ -192,3 +196,11 @@ def test_progress_bar_is_full_when_the_consumer_stops_at_the_last_answer(monkeyp
     pairs = list(zip(items, ordered_map(SlowEcho(), items, workers=1, progress=True)))
     assert pairs == [(k, k * k) for k in items]
     assert re.findall(r"(\d+)/(\d+) \[", terminal.getvalue())[-1] == ("5", "5")
+
+
+def test_a_batch_that_only_prints_does_not_import_tempfile(corpus, tmp_path):
+    csv_files = [path for path in corpus if path.endswith(".csv")][:2]
+    loaded, out = _module_loaded("tempfile", csv_files)
+    assert not loaded and out.count('"base"') == 2
+    loaded, out = _module_loaded("tempfile", [*csv_files, "-o", str(tmp_path)])  # writing: the atomic write's part file
+    assert loaded and len(list(tmp_path.glob("*.result.json"))) == 2

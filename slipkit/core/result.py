@@ -14,6 +14,7 @@ from __future__ import annotations
 import copy
 import math
 import numbers
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -133,7 +134,7 @@ class Result:
         """Contract §3's ``parameters`` object (plain floats and lists)."""
         return self._parameters(_copied)
 
-    def _parameters(self, copied) -> dict[str, Any]:
+    def _parameters(self, copied: Callable[[Any], Any]) -> dict[str, Any]:
         parameters = self.constraint.to_parameters()
         if self.slip_axis is not None:
             parameters["slip_axis"] = [float(x) for x in self.slip_axis]
@@ -191,7 +192,7 @@ class Result:
         the cost. Changing what it holds changes this result."""
         return self._object(_shared)
 
-    def _object(self, copied) -> dict[str, Any]:
+    def _object(self, copied: Callable[[Any], Any]) -> dict[str, Any]:
         values: dict[str, Any] = {"base": self.base, "interaction": self.interaction,
                                   "parameters": self._parameters(copied)}
         if self.probabilities is not None:

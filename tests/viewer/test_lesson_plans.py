@@ -54,6 +54,11 @@ def test_the_card_shows_the_planners_grip_where_the_arms_squeeze_raises_it(tmp_p
         assert browser_page.query_selector("#recommendation") is None   # no comparison given
         unheld_card = browser_page.inner_text("#verdict-slip")
         assert "The plan commands no grip force. Infeasible: " in unheld_card and "out of reach" in unheld_card
+        # The grip slider starts where a slip grip would hold the largest pull between the pads
+        # (2 mu N >= f_t), not at the clock's start, where the pull is 0 and every card would say "lost".
+        pulls = browser_page.evaluate("slipkitLesson.plans.find((p) => p.strategy === 'slip').ft")
+        mu, force = (float(browser_page.input_value(f"#{name}")) for name in ("mu", "force"))
+        assert max(pulls) > 0 and force >= max(pulls) / (2 * mu) * (1 - 1e-6)
     assert log.errors == [] and log.refused == []
 
 

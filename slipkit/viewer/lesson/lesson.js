@@ -175,15 +175,18 @@
   const gripPlots = plans.map((plan) => {
     const plot = timePlot(planPanels, { title: `${plan.strategy} plan: grip force and the grip window`,
       ylabel: "N", y: [0, forceMax] }, false);
-    if (plan.grip_force_N) plot.line(plan.grip_t.map((t) => t + plan.start), plan.grip_force_N,
+    if (plan.grip_force_N && commandsGrip(plan)) plot.line(plan.grip_t.map((t) => t + plan.start), plan.grip_force_N,
       { color: COLORS[plan.strategy] || "#444", width: 2.4, label: "planned grip" });
     plot.legend(COLORS.window, "window: held, and the handle can turn", null, true);
     plot.legend("#000", "your grip (slider)", "4 3");
     return plot;
   });
+  // The slider starts at the slip plan's own grip, or, for a slip plan that commands none (no
+  // start held the handle), at what a slip grip would need at the largest pull: at the clock's
+  // start the pull is 0, and a slider at 0 N would show every plan losing the handle.
   const slipPlan = plans.find((p) => p.strategy === "slip" && p.ft);
-  state.force = !slipPlan ? 10 : slipPlan.window_force_N ? slipPlan.window_force_N[0]
-    : SlipkitGrip.plannedForce("slip", slipPlan.ft[0], state.mu, grip, slipPlan.min_force_N);
+  state.force = !slipPlan ? 10 : commandsGrip(slipPlan) ? slipPlan.window_force_N[0]
+    : Math.max(...slipPlan.ft.map((ft) => SlipkitGrip.plannedForce("slip", ft, state.mu, grip, slipPlan.min_force_N)));
   forceSlider.value = state.force;
   byId("grip-lead").textContent = grip
     ? "Two pads squeeze the handle with force N. They can pass a pull of up to 2 mu N along themselves, so below the "
@@ -244,7 +247,7 @@
       const hold = SlipkitGrip.holdingForce(ft, state.mu), turn = SlipkitGrip.turningForce(ft, state.mu, grip);
       const verdict = SlipkitGrip.verdict(state.force, ft, state.mu, grip);
       // the planner's own number; none where it planned no grip (no start held the handle)
-      const planned = plan.window_force_N && typeof plan.mu === "number" ? plan.window_force_N[i] : null;
+      const planned = commandsGrip(plan) ? plan.window_force_N[i] : null;
       const plannedVerdict = planned === null ? null : SlipkitGrip.verdict(planned, ft, state.mu, grip);
       card.dataset.verdict = verdict;
       card.dataset.sample = i;
@@ -257,6 +260,12 @@
       appendRollouts(card, plan.strategy);
       box.appendChild(card);
     }
+  }
+
+  // Whether the planner commanded a grip force for the plan (a plan that no start holds has none:
+  // its trajectory's forces are zeros, with no mu they were planned at).
+  function commandsGrip(plan) {
+    return Boolean(plan.window_force_N) && typeof plan.mu === "number";
   }
 
   // What the plan squeezes (the planner's force at this sample, planned at the plan's mu) and

@@ -61,7 +61,7 @@ from execute.pull_cone import slip_sweep, still_hand_sweep
 from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
 from execute.start_search import Start, choose_starts, hand_blocked
-from execute.strategies import BY_NAME, Strategy, strategy_for
+from execute.strategies import strategy_for, strategy_named
 from execute.task import Task, base_task, task_from_result
 from execute.time_scaling import time_scaling
 from execute.trajectory import Trajectory
@@ -69,13 +69,6 @@ from slipkit.core.result import Result, as_result
 
 __all__ = ["PlanSettings", "PlannerCache", "placement_attempts", "plan", "plan_searched", "plan_task",
            "strategy_named"]
-
-
-def strategy_named(name: str) -> Strategy:
-    """The :mod:`execute.strategies` object for ``"rigid"``, ``"slip"`` or ``"free"``."""
-    if name not in BY_NAME:
-        raise ExecuteError(f"unknown strategy '{name}' (one of {', '.join(BY_NAME)})", key="strategy")
-    return BY_NAME[name]
 
 
 def check_arguments(arm, settings, cache) -> None:
@@ -109,7 +102,7 @@ def plan(result: Result | dict, arm, strategy: str, settings: PlanSettings | Non
     Always returns a :class:`Trajectory`; one the arm cannot follow has
     ``feasible`` False and ``failures`` saying where and why.
     """
-    strategy_named(strategy)
+    strategy_named(strategy)   # an unknown name refused before the result is read and the arm prepared
     result, settings, cache, task, environment = prepare(result, arm, settings, cache, source)
     if settings.world_T_base is not None:
         trajectory = plan_task(task, cache, strategy, settings.world_T_base, settings,
@@ -180,7 +173,6 @@ def plan_task(task: Task, cache: PlannerCache, strategy: str, world_T_base, sett
     started = time.perf_counter()
     contact = (EnvironmentCheck(cache.arm, environment, world_T_base)
                if environment is not None else None)
-    strategy_named(strategy)
     problem = PlanProblem(task, base_task(task, world_T_base), world_T_base, strategy_for(strategy, task, settings),
                           cache, settings, contact)
     one_start = _slip_refused(task, strategy, settings)  # no other start could hold it

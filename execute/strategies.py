@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from execute.exceptions import ExecuteError
 from execute.grip import task_mu
 from execute.pull_cone import slip_schedule, still_hand_sweep
 from execute.qp.rigid_rotation import RigidRotation
@@ -162,14 +163,22 @@ RIGID, SLIP, HELD_SLIP, FREE = Rigid(), Slip(), HeldSlip(), Free()
 BY_NAME = {strategy.name: strategy for strategy in (RIGID, SLIP, FREE)}
 
 
+def strategy_named(name: str) -> Strategy:
+    """The :data:`BY_NAME` object for ``"rigid"``, ``"slip"`` or ``"free"``; an unknown name is an
+    :class:`~execute.exceptions.ExecuteError` naming the key."""
+    if name not in BY_NAME:
+        raise ExecuteError(f"unknown strategy '{name}' (one of {', '.join(BY_NAME)})", key="strategy")
+    return BY_NAME[name]
+
+
 def strategy_for(name: str, task, settings) -> Strategy:
     """The strategy ``name`` plans ``task`` (an ``execute.task.Task``) with under ``settings``
-    (``execute.settings.PlanSettings``): :data:`BY_NAME`'s, except slip where no still hand
+    (``execute.settings.PlanSettings``): :func:`strategy_named`'s, except slip where no still hand
     holds the pull (:func:`execute.pull_cone.slip_schedule`) and ``settings.bounded_slip``:
     a :class:`BoundedSlip`; and slip where the handle never turns (no sweep,
     :func:`execute.pull_cone.still_hand_sweep`): :data:`HELD_SLIP`."""
     if name != "slip":
-        return BY_NAME[name]
+        return strategy_named(name)
     if still_hand_sweep(task, settings.grip) is None:
         return HELD_SLIP
     if settings.bounded_slip:

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from execute.qp.collision_avoidance_limit import _convex
+from execute.qp.collision_avoidance_limit import convex_hull
 from slipkit.core.rotations import cross, rotations_about_axis, unit
 
 
@@ -38,7 +38,7 @@ class HandClearance:
 
     def __init__(self, hand):
         objects = hand.model.geometryObjects
-        self.hand = [(objects[i].name, objects[i].placement, _convex(objects[i].geometry)) for i in hand.hand]
+        self.hand = [(objects[i].name, objects[i].placement, convex_hull(objects[i].geometry)) for i in hand.hand]
         self.fixed = [(objects[j].name, placement, objects[j].geometry) for j, placement in hand.fixed
                       if j not in dict(hand.moving)]
         self.moving = [(objects[j].name, base_T_box, objects[j].geometry) for j, base_T_box in hand.moving]

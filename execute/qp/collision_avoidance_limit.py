@@ -36,7 +36,7 @@ def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def _convex(shape):
+def convex_hull(shape):
     """The convex hull of a mesh (coal, by qhull; built once per mesh and kept on it), or the
     shape itself (boxes, cylinders, ...).
 
@@ -75,7 +75,7 @@ class CollisionAvoidanceLimit:
         self.names = [g.name for g in objects]
         # Distances to each mesh's convex hull (GJK, a few microseconds; the mesh's BVH costs
         # a hundred): never more than the mesh's own, so the rows stay on the safe side.
-        self.shapes = [_convex(g.geometry) for g in objects]
+        self.shapes = [convex_hull(g.geometry) for g in objects]
         centres, radii = [], []
         for i in self.arm_ids:
             shape = objects[i].geometry

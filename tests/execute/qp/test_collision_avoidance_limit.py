@@ -122,7 +122,7 @@ def test_distances_to_the_hulls_are_never_more_than_to_the_meshes(arm_name):
     box is at most the mesh's (coal's BVH distance), and the hull reaches every mesh vertex."""
     import coal
 
-    from execute.qp.collision_avoidance_limit import _convex
+    from execute.qp.collision_avoidance_limit import convex_hull
 
     arm = load_arm(arm_name)
     rng = np.random.default_rng(5)
@@ -131,7 +131,7 @@ def test_distances_to_the_hulls_are_never_more_than_to_the_meshes(arm_name):
     assert meshes
     closer = 0
     for mesh in meshes:
-        hull = _convex(mesh)
+        hull = convex_hull(mesh)
         vertices = np.array(mesh.vertices())
         for _ in range(40):
             R = pin.exp3(rng.normal(size=3))

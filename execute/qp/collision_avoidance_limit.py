@@ -29,11 +29,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from slipkit.core.rotations import skew
+
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def convex_hull(shape):
@@ -136,7 +134,7 @@ class CollisionAvoidanceLimit:
         if joint == 0:
             return np.zeros((3, self.model.nv))
         J = pin.getJointJacobian(self.model, self.data, joint, _LWA)
-        return J[:3] - _skew(point - self.data.oMi[joint].translation) @ J[3:]
+        return J[:3] - skew(point - self.data.oMi[joint].translation) @ J[3:]
 
     # -- rows ---------------------------------------------------------------
 

@@ -57,7 +57,7 @@ from execute.no_start import unreachable_start
 from execute.placement import placements
 from execute.planner_cache import PlannerCache
 from execute.problem import Candidate, PlanProblem
-from execute.pull_cone import slip_sweep, still_hand_sweep
+from execute.pull_cone import planned_sweep
 from execute.qp.collision_avoidance_limit import CollisionAvoidanceLimit
 from execute.settings import PlanSettings
 from execute.start_search import Start, choose_starts, hand_blocked
@@ -226,13 +226,13 @@ def placement_attempts(task: Task, strategy: str, settings: PlanSettings, arm=No
 
 
 def _slip_refused(task: Task, strategy: str, settings: PlanSettings) -> bool:
-    """A slip plan whose pull leaves the cone whatever the grasp (:func:`execute.pull_cone.slip_sweep`:
+    """A slip plan whose pull leaves the cone whatever the grasp (:func:`execute.pull_cone.planned_sweep`:
     a pull with a large part along the handle axis); False for the other strategies, which do not
     let the handle turn between the pads, and for the doors and cranks the bounded slip schedule holds."""
     if strategy != "slip":
         return False
     mu = task_mu(task, settings.grip)
-    swept = slip_sweep(task, settings.grip, mu) if settings.bounded_slip else still_hand_sweep(task, settings.grip)
+    swept = planned_sweep(task, settings.grip, mu, settings.bounded_slip)
     return swept is not None and swept.best > math.atan(mu)
 
 

@@ -271,13 +271,19 @@ def slip_sweep(task, grip: GripSettings, mu: float) -> HandSweep | None:
     return _SLIP.get(task, (grip, mu), compute)
 
 
+def planned_sweep(task, grip: GripSettings, mu: float, bounded: bool = True) -> HandSweep | None:
+    """The sweep the slip plan's hand meets: :func:`slip_sweep`, or the still hand's where
+    ``bounded`` is False (``PlanSettings.bounded_slip``); None where the handle never turns."""
+    return slip_sweep(task, grip, mu) if bounded else still_hand_sweep(task, grip)
+
+
 def cone_sweep(task, grip: GripSettings, mu: float, bounded: bool = True) -> HandSweep | None:
-    """The sweep that decides a slip plan's grasps (:func:`slip_sweep`, or the still hand's where
-    ``bounded`` is False): None where the handle never turns, or where even the centred grasp has
-    the pull beyond ``atan(mu)`` (no grasp holds it). Where it is not None only grasps within the
-    cone are tried (:func:`cone_ranked`), and each one's hand is swept along the path against the
-    moving obstacles first (:mod:`execute.hand_contact`)."""
-    swept = slip_sweep(task, grip, mu) if bounded else still_hand_sweep(task, grip)
+    """The sweep that decides a slip plan's grasps (:func:`planned_sweep`): None where the handle
+    never turns, or where even the centred grasp has the pull beyond ``atan(mu)`` (no grasp holds
+    it). Where it is not None only grasps within the cone are tried (:func:`cone_ranked`), and
+    each one's hand is swept along the path against the moving obstacles first
+    (:mod:`execute.hand_contact`)."""
+    swept = planned_sweep(task, grip, mu, bounded)
     return None if swept is None or swept.best > math.atan(mu) else swept
 
 

@@ -16,7 +16,7 @@ import pinocchio as pin
 
 from execute.checked_samples import checked_samples
 from execute.environment import Environment
-from robots.grippers import Fingers, StandInGripper
+from robots.grippers import StandInGripper, stand_in_geometry_objects
 
 #: Name of the modelled gripper geometry, for arms whose URDF has none.
 GRIPPER_GEOMETRY = "slipkit_gripper"
@@ -36,25 +36,6 @@ def stand_in_gripper(arm, settings) -> dict | None:
     return StandInGripper(length, settings.gripper_radius_m, tip).to_dict()
 
 
-def stand_in_geometries(gripper: dict, joint: int, joint_T_tool: pin.SE3) -> list:
-    """The stand-in's ``pin.GeometryObject`` s on ``joint``: the cylinder (:data:`GRIPPER_GEOMETRY`)
-    and the fingers with their pads closed on the planner's handle (:class:`robots.grippers.Fingers`,
-    the rollout's own, ``execute.physics.scene``)."""
-    import coal
-
-    from execute.grip import GripSettings
-
-    stand_in = StandInGripper.from_dict(gripper)
-    far, near = stand_in.span_m
-    out = [pin.GeometryObject(GRIPPER_GEOMETRY, joint, joint_T_tool * pin.SE3(np.eye(3), np.array([0.0, 0.0, (far + near) / 2])),
-                              coal.Cylinder(stand_in.radius_m, near - far))]
-    for i, box in enumerate(Fingers().boxes(GripSettings().handle_radius_m)):
-        out.append(pin.GeometryObject(f"{GRIPPER_GEOMETRY}_{box.name}_{i // 2}", joint,
-                                      joint_T_tool * pin.SE3(np.eye(3), np.array(box.centre)),
-                                      coal.Box(*(2 * np.asarray(box.half_size)))))
-    return out
-
-
 class EnvironmentCheck:
     """Contacts between ``arm`` (base at ``world_T_base``) and ``environment``."""
 
@@ -69,7 +50,7 @@ class EnvironmentCheck:
         gripper = stand_in_gripper(arm, settings)
         if gripper is not None:
             tool = model.frames[arm.tool_frame_id]
-            for geometry in stand_in_geometries(gripper, tool.parentJoint, tool.placement):
+            for geometry in stand_in_geometry_objects(gripper, tool.parentJoint, tool.placement, GRIPPER_GEOMETRY):
                 self.geometry_model.addGeometryObject(geometry)
         arm_count = self.geometry_model.ngeoms
         base_T_world = world_T_base.inverse().homogeneous

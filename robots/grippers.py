@@ -88,3 +88,27 @@ class Fingers:
         """Pads and fingers of both sides, closed on the handle."""
         return [part(handle_radius_m, sign) for sign in (1.0, -1.0) for part in (self.pad, self.finger)]
 
+
+def stand_in_names(name: str) -> tuple[str, ...]:
+    """The names :func:`stand_in_geometry_objects` gives its parts: ``name`` for the cylinder, then
+    ``{name}_pad_0``, ``{name}_finger_0`` (the +y side), ``{name}_pad_1``, ``{name}_finger_1``."""
+    return (name, *(f"{name}_{box.name}_{i // 2}" for i, box in enumerate(Fingers().boxes(HANDLE_RADIUS_M))))
+
+
+def stand_in_geometry_objects(gripper: dict, joint: int, joint_T_tool, name: str) -> list:
+    """The stand-in a trajectory's ``gripper`` key describes, as ``pin.GeometryObject`` s on
+    ``joint`` (``joint_T_tool``: the tool frame in the joint's, ``pin.SE3``), named by
+    :func:`stand_in_names`: the cylinder along the approach (:class:`StandInGripper`) and the
+    pads and fingers closed on a handle of :data:`HANDLE_RADIUS_M` (:class:`Fingers`). One
+    source for the planner's environment check and the view; the rollout builds the same
+    boxes (``execute.physics.scene``)."""
+    import coal
+    import numpy as np
+    import pinocchio as pin
+
+    stand_in = StandInGripper.from_dict(gripper)
+    far, near = stand_in.span_m
+    parts = [(coal.Cylinder(stand_in.radius_m, near - far), (0.0, 0.0, (far + near) / 2))]
+    parts += [(coal.Box(*(2 * np.asarray(box.half_size))), box.centre) for box in Fingers().boxes(HANDLE_RADIUS_M)]
+    return [pin.GeometryObject(part_name, joint, joint_T_tool * pin.SE3(np.eye(3), np.asarray(centre, float)), shape)
+            for part_name, (shape, centre) in zip(stand_in_names(name), parts, strict=True)]

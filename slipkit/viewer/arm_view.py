@@ -104,34 +104,26 @@ def arm_path(trajectory: dict, source: str, fps: float = 30.0) -> ArmPath:
     )
 
 
-#: Names of the stand-in gripper's visual geometries: the body, then each side's pad and finger.
-STAND_IN_GEOMETRIES = ("slipkit_stand_in_body", "slipkit_stand_in_pad_a", "slipkit_stand_in_finger_a",
-                       "slipkit_stand_in_pad_b", "slipkit_stand_in_finger_b")
+#: Name of the stand-in gripper's cylinder; its pads and fingers are named after it
+#: (``robots.grippers.stand_in_names``).
+STAND_IN_NAME = "slipkit_stand_in"
 
 
 def with_stand_in_gripper(model, visual_model, frame_id: int, frame_T_tool: np.ndarray, gripper: dict):
     """A copy of ``visual_model`` with a stand-in for a gripper the URDF lacks (trajectory key
-    ``gripper``), as the planner checks it and the rollout builds it (:mod:`robots.grippers`):
-    the cylinder along the tool's approach axis (z) from ``length_m`` behind the held point to
-    ``tip_clearance_m`` short of it, and the pads and fingers either side of the held point
-    along the finger travel (y), closed on a handle of the default radius. Grey: a stand-in,
-    not the real gripper."""
-    import coal
+    ``gripper``), as the planner checks it and the rollout builds it
+    (``robots.grippers.stand_in_geometry_objects``): the cylinder along the tool's approach
+    axis (z) from ``length_m`` behind the held point to ``tip_clearance_m`` short of it, and
+    the pads and fingers either side of the held point along the finger travel (y), closed on
+    a handle of the default radius. Grey: a stand-in, not the real gripper."""
     import pinocchio as pin
 
-    from robots.grippers import HANDLE_RADIUS_M, Fingers, StandInGripper
+    from robots.grippers import stand_in_geometry_objects
 
-    stand_in = StandInGripper.from_dict(gripper)
-    far, near = stand_in.span_m
     frame = model.frames[frame_id]
-    joint_T_tool = frame.placement * pin.SE3(frame_T_tool)
-    parts = [(coal.Cylinder(stand_in.radius_m, near - far), [0.0, 0.0, (far + near) / 2])]
-    parts += [(coal.Box(*[2 * h for h in box.half_size]), list(box.centre))
-              for box in Fingers().boxes(HANDLE_RADIUS_M)]
     out = visual_model.copy()
-    for name, (shape, centre) in zip(STAND_IN_GEOMETRIES, parts, strict=True):
-        geometry = pin.GeometryObject(name, frame.parentJoint, joint_T_tool * pin.SE3(np.eye(3), np.array(centre)),
-                                      shape)
+    for geometry in stand_in_geometry_objects(gripper, frame.parentJoint, frame.placement * pin.SE3(frame_T_tool),
+                                              STAND_IN_NAME):
         geometry.meshColor = np.array([0.55, 0.55, 0.6, 1.0])
         out.addGeometryObject(geometry)
     return out

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import view_cases
 
+from robots.grippers import stand_in_names
 from slipkit.cli import main
 from slipkit.core.validation import check_result
 from slipkit.viewer import arm_view, camera, compose, export, scene, shapes
@@ -234,12 +235,13 @@ def test_a_stand_in_gripper_is_drawn_where_the_trajectory_says_the_urdf_has_none
     import pinocchio as pin
 
     trajectory = dict(view_cases.cached_trajectory("toaster", "slip"))
-    assert not any(g.name in arm_view.STAND_IN_GEOMETRIES
+    names = stand_in_names(arm_view.STAND_IN_NAME)
+    assert not any(g.name in names
                    for g in arm_view.arm_path(trajectory, "t.json").visual_model.geometryObjects)
     gripper = {"stand_in": True, "length_m": 0.1034, "radius_m": 0.04, "tip_clearance_m": 0.03}
     path = arm_view.arm_path({**trajectory, "gripper": gripper}, "t.json")
     placements = arm_view.geometry_placements(path)
-    assert set(arm_view.STAND_IN_GEOMETRIES) <= set(placements)
+    assert set(names) <= set(placements)
     # Independently: the URDF's model, the tool frame's pose, the cylinder's centre on the approach axis.
     from example_robot_data.robots_loader import getModelPath
 
@@ -250,11 +252,11 @@ def test_a_stand_in_gripper_is_drawn_where_the_trajectory_says_the_urdf_has_none
     for k in (0, len(path.q) // 2, len(path.q) - 1):
         pin.framesForwardKinematics(model, data, path.q[k])
         base_T_tool = data.oMf[frame].homogeneous @ frame_T_tool
-        body = placements["slipkit_stand_in_body"][k]
+        body = placements[names[0]][k]
         np.testing.assert_allclose(body[:3, 3], base_T_tool[:3, :3] @ [0.0, 0.0, -(0.1034 + 0.03) / 2]
                                    + base_T_tool[:3, 3], atol=1e-9)
         pad_a, finger_a, pad_b, finger_b = (placements[name][k][:3, 3] - base_T_tool[:3, 3]
-                                            for name in arm_view.STAND_IN_GEOMETRIES[1:])
+                                            for name in names[1:])
         y, z = base_T_tool[:3, 1], base_T_tool[:3, 2]
         # The pads close on the handle (1.5 cm radius) across the finger travel: their centres
         # a handle's diameter plus one pad (8 mm) apart along tool y, on the held point's level.

@@ -139,15 +139,15 @@ def test_the_rollouts_stand_in_gripper_is_the_one_the_planner_checks():
     """A UR5 plan is checked against a stand-in gripper (no gripper in its URDF): the rollout must
     build that gripper, not another. A probe cube swept around the tool: MuJoCo's contact with the
     rollout's hand and fingers against coal's signed distance to the planner's stand-in geometries
-    (execute.environment_check), at every probe further than 1 mm from touching."""
+    (robots.grippers, as execute.environment_check places them), at every probe further than 1 mm from touching."""
     import coal
     import pinocchio as pin
 
-    from execute.environment_check import stand_in_geometries
-    from robots.grippers import StandInGripper
+    from execute.environment_check import GRIPPER_GEOMETRY
+    from robots.grippers import StandInGripper, stand_in_geometry_objects
 
     gripper = StandInGripper(length_m=0.15)
-    planned = stand_in_geometries(gripper.to_dict(), 0, pin.SE3.Identity())
+    planned = stand_in_geometry_objects(gripper.to_dict(), 0, pin.SE3.Identity(), GRIPPER_GEOMETRY)
     half = 0.005
     grid = [(x, y, z) for x in (0.0, 0.03) for y in np.arange(-0.1, 0.101, 0.01) for z in np.arange(-0.17, 0.03, 0.01)]
 

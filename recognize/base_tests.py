@@ -63,7 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recognize.robust import percentile
+from recognize.order_statistics import percentile, percentiles
 from slipkit.core import small_linalg
 from slipkit.core.rotations import ones_vector, row_norms, unwrapped
 from slipkit.core.small_linalg import einsum
@@ -151,7 +151,7 @@ def hinge_exclusion(r_raw, line_direction, n: int, white: float, slow: float, cr
     if r_raw is None or len(r_raw) < 3:
         return None
     travel = r_raw @ line_direction if travel is None else travel
-    chord = float(np.subtract(*percentile(travel, [98, 2])))
+    chord = float(np.subtract(*percentiles(travel, [98, 2])))
     sagitta = chord**2 / (8.0 * settings.hinge_max_radius_m)
     expected_f = 0.5 * n * (4.0 / 45.0) * sagitta**2 / white
     scores = [np.log10(max(expected_f, 1e-12) / critical)]
@@ -237,7 +237,7 @@ def decide(r: np.ndarray, r_raw: np.ndarray, parts: dict, weights: dict, noise_m
         rows = np.ones(len(r), dtype=bool)
     arc_part = parts["axial"]
     angles = unwrapped(arc_part.coordinate(r[rows]))
-    turn = float(np.subtract(*percentile(angles, [98, 2])))
+    turn = float(np.subtract(*percentiles(angles, [98, 2])))
     e_raw = {b: parts[b].closest_point(r_raw) - r_raw for b in ("prismatic", "axial")}
     arc = arc_test(e_raw["prismatic"], e_raw["axial"], raw_noise_m, (arc_part.radius, turn), settings, hand,
                    (r_raw, parts["prismatic"].direction))

@@ -35,8 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from recognize.column_statistics import finite_rows
+from recognize.order_statistics import percentile
 from recognize.quaternions import rotation_vectors
-from recognize.robust import percentile
 from recognize.unexplained import batched_unexplained, left_of, most_rows_first, row_spans, unexplained
 from slipkit.core.rotations import angle_between, row_norms
 

@@ -1,11 +1,11 @@
 """Percentiles of a 1-D array by one sort of a copy.
 
 What ``np.percentile(values, q)`` gives (linear interpolation between the
-order statistics around ``q / 100 * (N - 1)``), as ``recognize.robust.percentile``
-does by ``np.partition``. On the few hundred to thousand samples of a recording
-numpy's vectorised sort of a copy costs 0.5-6 µs, while a partition at the two
-(or, for several percentiles, four to six) places it needs costs 5-25 µs: its
-wrapper and its multi-place selection are the cost, not the work.
+order statistics around ``q / 100 * (N - 1)``), recognition's one percentile. On
+the few hundred to thousand samples of a recording numpy's vectorised sort of a
+copy costs 0.5-6 µs, while ``np.partition`` at the two (or, for several
+percentiles, four to six) places they need costs 5-25 µs: its wrapper and its
+multi-place selection are the cost, not the work.
 """
 
 from __future__ import annotations

@@ -8,8 +8,6 @@ Huber weight would still let it pull the fit.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 TUKEY_C = 4.685  # 95 % efficiency under Gaussian noise
@@ -49,32 +47,3 @@ def tukey_weights(residuals: np.ndarray, scale: float) -> np.ndarray:
     np.fmax(weights, 0.0, out=weights)
     weights *= weights
     return weights
-
-
-def percentile(values: np.ndarray, q):
-    """``np.percentile`` of a 1-D array (linear interpolation) by one
-    partition, for a percentile ``q`` or a sequence of them."""
-    if isinstance(q, (int, float, np.number)):  # one: the two order statistics around it
-        last = values.size - 1
-        position = float(q) / 100.0 * last
-        low = math.floor(position)
-        high = min(low + 1, last)
-        part = np.partition(values, (low, high) if high != low else low)
-        below = part.item(low)
-        return below + (position - low) * (part.item(high) - below)
-    return np.array(_percentiles(values, [float(x) for x in q]))
-
-
-def _percentiles(values: np.ndarray, qs) -> list:
-    """``percentile`` of ``values`` at each of ``qs`` (0 to 100), as floats."""
-    last = values.size - 1
-    positions = [x / 100.0 * last for x in qs]
-    lows = [math.floor(position) for position in positions]
-    highs = [min(low + 1, last) for low in lows]
-    kth = sorted({*lows, *highs})
-    part = np.partition(values, kth if len(kth) > 1 else kth[0])
-    result = []
-    for position, low, high in zip(positions, lows, highs):
-        below = part.item(low)
-        result.append(below + (position - low) * (part.item(high) - below))
-    return result

@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.stats import norm
 
-from recognize.robust import TUKEY_C, median, percentile, robust_scale, tukey_weights
+from recognize.robust import TUKEY_C, median, robust_scale, tukey_weights
 
 
 def test_tukey_weights_closed_form():
@@ -46,17 +46,6 @@ def test_robust_scale_floor():
     assert robust_scale(np.zeros(10), 1e-4) == 1e-4
     assert robust_scale(np.array([]), 2e-3) == 2e-3
     assert robust_scale(np.full(5, -1.0), 1e-4) == pytest.approx(1.4826)
-
-
-@pytest.mark.parametrize("n", [1, 2, 7, 100, 1001])
-def test_percentile_by_one_partition_is_numpys(n):
-    values = np.random.default_rng(n).normal(size=n)
-    for q in (0, 2, 50, 90, 95, 98, 100, np.float64(37.5)):
-        assert percentile(values, q) == pytest.approx(np.percentile(values, q), abs=1e-15)
-        assert np.ndim(percentile(values, q)) == 0
-    for qs in ([98, 2], (1, 99, 50), np.array([25.0, 75.0])):
-        np.testing.assert_allclose(percentile(values, qs), np.percentile(values, qs), atol=1e-15)
-    assert np.all(values == np.random.default_rng(n).normal(size=n))  # the input is left as it was
 
 
 def test_tukey_weights_of_missing_or_infinite_residuals_are_zero():

@@ -72,16 +72,10 @@ def quietly(function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         _ERROR_STATE.reset(token)
 
 
-def _quietly(gufunc: Any, a: tuple[np.ndarray, ...], signature: str) -> Any:
-    """``gufunc(*a, signature=...)`` with floating-point errors ignored (a failed LAPACK
-    call fills NaN and raises the invalid flag: the callers check for NaN themselves)."""
-    return quietly(gufunc, *a, signature=signature)
-
-
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``np.linalg.solve(a, b)`` for one small square ``a`` and vector ``b`` (LU, partial pivoting)."""
     if _SOLVE is not None and b.ndim == 1:
-        x: np.ndarray = _quietly(_SOLVE, (a, b), "dd->d")
+        x: np.ndarray = quietly(_SOLVE, a, b, signature="dd->d")
         if math.isfinite(sum(x.tolist())):  # NaN where LAPACK failed (floats: ndarray.sum's wrapper costs more)
             return x
     return np.linalg.solve(a, b)
@@ -90,7 +84,7 @@ def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def eigh(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.linalg.eigh(a)`` (lower triangle, ascending eigenvalues) for one small symmetric ``a``."""
     if _EIGH is not None:
-        values, vectors = _quietly(_EIGH, (a,), "d->dd")
+        values, vectors = quietly(_EIGH, a, signature="d->dd")
         if math.isfinite(sum(values.tolist())):
             return values, vectors
     values, vectors = np.linalg.eigh(a)
@@ -101,7 +95,7 @@ def eigvalsh(a: np.ndarray) -> np.ndarray:
     """``np.linalg.eigvalsh(a)`` (lower triangle, ascending) for small symmetric ``a``
     ``(..., k, k)``, a stack of them too."""
     if _EIGVALSH is not None:
-        values: np.ndarray = _quietly(_EIGVALSH, (a,), "d->d")
+        values: np.ndarray = quietly(_EIGVALSH, a, signature="d->d")
         if math.isfinite(values.sum()):
             return values
     return np.linalg.eigvalsh(a)
@@ -110,7 +104,7 @@ def eigvalsh(a: np.ndarray) -> np.ndarray:
 def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``np.linalg.svd(a)`` (``U``, descending singular values, ``Vt``) for one small ``a``."""
     if _SVD is not None:
-        u, s, vt = _quietly(_SVD, (a,), "d->ddd")
+        u, s, vt = quietly(_SVD, a, signature="d->ddd")
         if math.isfinite(sum(s.tolist())):
             return u, s, vt
     u, s, vt = np.linalg.svd(a)

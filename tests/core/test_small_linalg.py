@@ -70,7 +70,7 @@ def test_a_failed_call_warns_nothing_and_leaves_the_error_state_as_it_was():
         with pytest.raises(np.linalg.LinAlgError):
             small_linalg.solve(np.ones((3, 3)), np.ones(3))
         # LAPACK's failure raises the invalid flag, which "raise" would turn into an error here
-        assert np.isnan(small_linalg._quietly(small_linalg._SOLVE, (np.ones((3, 3)), np.ones(3)), "dd->d")).all()
+        assert np.isnan(small_linalg.quietly(small_linalg._SOLVE, np.ones((3, 3)), np.ones(3), signature="dd->d")).all()
         assert np.isnan(small_linalg.quietly(np.subtract, np.inf, np.inf))  # any numpy call, likewise
         assert np.geterr() == inner
         with pytest.raises(FloatingPointError):  # the caller's "raise" still holds outside the call
